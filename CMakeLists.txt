@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(silo VERSION 0.1.0 LANGUAGES CXX)
+
+# silo: pseudo-dynamic packings of hard disks in a 2D silo.
+# Layers, dependencies pointing one way: geometry <- core <- analysis <- apps.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SILO_BUILD_TESTS "Build the unit and end-to-end tests" ON)
+option(SILO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(SILO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(CGAL REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Boost REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# CGAL's configuration forces -frounding-math on its users; keep CGAL private to
+# the few translation units that need it.
+add_subdirectory(geometry)
+add_subdirectory(core)
+add_subdirectory(analysis)
+add_subdirectory(apps)
+
+if(SILO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SILO_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

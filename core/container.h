@@ -1,0 +1,25 @@
+// The container of a packing: a flat base y = 0 between walls x = 0 and x = width,
+// an optional centered aperture in the base, optionally periodic in x (no walls).
+// All lengths in disk diameters; the engine works in these container coordinates.
+#pragma once
+#include <cmath>
+
+namespace silo {
+
+struct Container {
+  double width = 24.78;
+  double aperture = 0.0;  // width of the centered opening in the base; 0 = closed base
+  bool periodic = false;  // x wraps with period `width`; no walls then
+
+  double center_x() const { return 0.5 * width; }
+  double aperture_lo() const { return 0.5 * (width - aperture); }
+  double aperture_hi() const { return 0.5 * (width + aperture); }
+  // The aperture is the open interval (lo, hi) of the base line: a center exactly
+  // on an edge is over the base (SPEC section 4: edges are never obstacles, but
+  // the base exists wherever the aperture is not).
+  bool is_over_aperture(double x) const {
+    return aperture > 0.0 && x > aperture_lo() && x < aperture_hi();
+  }
+};
+
+}  // namespace silo

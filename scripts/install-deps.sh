@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian packages silo needs to build, test and plot.
+# Idempotent: installs only what is missing; `apt-get update` runs only if something is.
+set -euo pipefail
+packages=(
+  g++ cmake make pkg-config git
+  libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  libcairo2-dev libomp-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "install-deps: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per layer; every *.cpp in the layer's folder is part of it.
+foreach(layer geometry core analysis apps)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(sources)
+    add_executable(test_${layer} ${sources})
+    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${layer} PRIVATE silo_analysis silo_core silo_geometry
+      GTest::gtest GTest::gtest_main CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+    target_compile_definitions(test_${layer} PRIVATE
+      SILO_BINARY="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(test_${layer} silo)
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  endif()
+endforeach()
