@@ -1,0 +1,94 @@
+// silo deposit: random filling of N disks, then deposition (SPEC section 2).
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "apps/cli_util.h"
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "core/error.h"
+#include "core/filling.h"
+#include "core/io/atomic_file.h"
+#include "core/io/packing_io.h"
+
+namespace silo::app {
+namespace {
+
+struct Deposit_args {
+  long long n = 1500;
+  double width = 24.78;
+  double radius = 0.5;
+  double radius2 = 0;
+  double fraction2 = 0;
+  double fill_fraction = 0.3;
+  bool periodic = false;
+  std::uint64_t seed = 1;
+  std::string out;
+  bool quiet = false;
+  Engine_flags engine;
+};
+
+void run_deposit(const Deposit_args& a) {
+  if (a.n < 1 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
+  if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
+  if (!std::isfinite(a.radius) || a.radius <= 0) throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
+  if (a.fraction2 < 0 || a.fraction2 > 1 || !std::isfinite(a.fraction2))
+    throw Error("--fraction2 " + io::format_double(a.fraction2) + " must be in [0, 1]");
+  if (a.fraction2 > 0 && !(a.radius2 > 0)) throw Error("--fraction2 needs --radius2 > 0");
+  if (!(a.fill_fraction > 0 && a.fill_fraction < 0.5))
+    throw Error("--fill-fraction " + io::format_double(a.fill_fraction) + " must be in (0, 0.5)");
+  const double rmax = std::max(a.radius, a.radius2);
+  if (!a.periodic && a.width <= 2 * rmax)
+    throw Error("--width " + io::format_double(a.width) + " must exceed the largest diameter " +
+                io::format_double(2 * rmax));
+  const Deposition_options options = a.engine.options(a.seed);
+  Container c;
+  c.width = a.width;
+  c.periodic = a.periodic;
+  Rng rng(a.seed, 1);
+  std::vector<double> radii(static_cast<std::size_t>(a.n), a.radius);
+  const auto n_second = static_cast<std::size_t>(std::llround(a.fraction2 * static_cast<double>(a.n)));
+  for (std::size_t k = 0; k < n_second; ++k) radii[k] = a.radius2;
+  // Shuffle so the second size is spread through the filling (Fisher-Yates).
+  for (std::size_t k = radii.size(); k > 1; --k) std::swap(radii[k - 1], radii[rng.below(k)]);
+  Filling_options fill;
+  fill.packing_fraction = a.fill_fraction;
+  fill.clearance = 2 * options.delta + 1e-6;
+  Packing p = random_filling(c, radii, fill, rng);
+  Progress bar("deposit", "disks stable", static_cast<double>(a.n), a.quiet);
+  Deposition_options o = options;
+  o.progress = [&](const Deposition_progress& pr) {
+    bar.update(static_cast<double>(pr.total - pr.unstable), std::to_string(pr.sweeps) + " sweeps");
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const Deposition_result res = deposit(p, o);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bar.finish("(" + std::to_string(res.stats.total_moves()) + " moves, " + std::to_string(res.stats.sweeps) +
+             " sweeps, " + std::to_string(secs) + " s)");
+  p.set_meta("seed", std::to_string(a.seed));
+  p.set_meta("delta", io::format_double(options.delta));
+  p.set_meta("fill_fraction", io::format_double(a.fill_fraction));
+  io::write_packing(a.out, p);
+}
+
+void setup(CLI::App& cmd) {
+  auto a = std::make_shared<Deposit_args>();
+  cmd.add_option("--n", a->n, "number of disks")->required();
+  cmd.add_option("--width", a->width, "container width, in diameters")->required();
+  cmd.add_option("--seed", a->seed, "random seed")->capture_default_str();
+  cmd.add_option("--out", a->out, "packing file to write")->required();
+  cmd.add_option("--radius", a->radius, "disk radius (0.5 = monodisperse unit diameter)")->capture_default_str();
+  cmd.add_option("--radius2", a->radius2, "radius of a second species (bidisperse)");
+  cmd.add_option("--fraction2", a->fraction2, "number fraction of the second species")->capture_default_str();
+  cmd.add_option("--fill-fraction", a->fill_fraction, "packing fraction of the random initial filling")
+      ->capture_default_str();
+  cmd.add_flag("--periodic", a->periodic, "periodic lateral boundaries (x wraps with period width)");
+  cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
+  a->engine.add_to(cmd);
+  cmd.callback([a] { run_deposit(*a); });
+}
+
+Command_registration reg{"deposit", "Fill a box with N random disks and deposit them (pseudo-dynamics)", 10, setup};
+
+}  // namespace
+}  // namespace silo::app

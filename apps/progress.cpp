@@ -1,0 +1,67 @@
+#include "apps/progress.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace silo::app {
+
+namespace {
+std::string format_seconds(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[32];
+  const long t = std::lround(s);
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+}  // namespace
+
+Progress::Progress(std::string label, std::string unit, double total, bool quiet)
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      quiet_(quiet),
+      tty_(::isatty(2) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+Progress::~Progress() {
+  if (!finished_ && tty_ && !quiet_) std::fputc('\n', stderr);
+}
+
+void Progress::update(double done, const std::string& note) {
+  if (quiet_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since_last = std::chrono::duration<double>(now - last_).count();
+  if (since_last < (tty_ ? 0.2 : 5.0)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double rate = elapsed > 0 ? done / elapsed : 0;
+  const double left = (total_ > 0 && rate > 0) ? (total_ - done) / rate : NAN;
+  if (tty_) {
+    const int width = 30;
+    const double frac = total_ > 0 ? std::min(1.0, done / total_) : 0;
+    std::string bar(static_cast<std::size_t>(frac * width), '#');
+    bar.resize(width, '.');
+    std::fprintf(stderr, "\r%s [%s] %.0f/%.0f %s  %.1f %s/s  %s left %s\033[K", label_.c_str(), bar.c_str(), done,
+                 total_, unit_.c_str(), rate, unit_.c_str(), format_seconds(left).c_str(), note.c_str());
+  } else {
+    std::fprintf(stderr, "%s: %.0f/%.0f %s, %.1f %s/s, %s left %s\n", label_.c_str(), done, total_, unit_.c_str(),
+                 rate, unit_.c_str(), format_seconds(left).c_str(), note.c_str());
+  }
+  std::fflush(stderr);
+}
+
+void Progress::finish(const std::string& note) {
+  if (quiet_ || finished_) return;
+  finished_ = true;
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::fprintf(stderr, "%s%s: done in %s %s\n", tty_ ? "\r\033[K" : "", label_.c_str(),
+               format_seconds(elapsed).c_str(), note.c_str());
+}
+
+}  // namespace silo::app

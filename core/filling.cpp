@@ -1,0 +1,64 @@
+#include "core/filling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "geometry/spatial_index.h"
+
+namespace silo {
+
+double filling_height(const std::vector<double>& radii, double width, double packing_fraction) {
+  double area = 0;
+  for (double r : radii) area += M_PI * r * r;
+  return area / (width * packing_fraction);
+}
+
+Packing random_filling(const Container& container, const std::vector<double>& radii, const Filling_options& options,
+                       Rng& rng) {
+  Packing p;
+  p.container = container;
+  const std::size_t n = radii.size();
+  if (n == 0) return p;
+  const double W = container.width;
+  double r_max = 0;
+  for (double r : radii) r_max = std::max(r_max, r);
+  if (!container.periodic && 2 * r_max > W)
+    throw Error("a disk of diameter " + std::to_string(2 * r_max) + " does not fit in width " + std::to_string(W));
+  const double gap = options.clearance;
+  const double height = std::max(filling_height(radii, W, options.packing_fraction), 2 * r_max + 2 * gap);
+  auto index = geo::make_grid_index(W, container.periodic, 2 * r_max + gap + 1e-9, n);
+  std::vector<geo::Neighbor> near;
+  p.x.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = radii[i];
+    bool placed = false;
+    for (int attempt = 0; attempt < options.max_attempts_per_disk && !placed; ++attempt) {
+      const double x = container.periodic ? rng.uniform(0, W) : rng.uniform(r, W - r);
+      const double y = rng.uniform(r + gap, std::max(r + gap, height - r));
+      near.clear();
+      index->query({x, y}, r + r_max + gap, -1, near);
+      bool free = true;
+      for (const auto& nb : near) {
+        const double dx = p.x[nb.id] + nb.shift_x - x, dy = p.y[nb.id] - y;
+        const double need = r + p.r[nb.id] + gap;
+        if (dx * dx + dy * dy < need * need) {
+          free = false;
+          break;
+        }
+      }
+      if (!free) continue;
+      index->insert(static_cast<int>(i), {x, y});
+      p.add_disk(x, y, r);
+      placed = true;
+    }
+    if (!placed)
+      throw Error("cannot place disk " + std::to_string(i) + " of " + std::to_string(n) +
+                  " in the initial filling (packing fraction " + std::to_string(options.packing_fraction) +
+                  " too high for this box)");
+  }
+  return p;
+}
+
+}  // namespace silo
