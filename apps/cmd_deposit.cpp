@@ -7,7 +7,7 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "core/error.h"
-#include "core/filling.h"
+#include "core/scenes.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 
@@ -42,19 +42,17 @@ void run_deposit(const Deposit_args& a) {
     throw Error("--width " + io::format_double(a.width) + " must exceed the largest diameter " +
                 io::format_double(2 * rmax));
   const Deposition_options options = a.engine.options(a.seed);
-  Container c;
-  c.width = a.width;
-  c.periodic = a.periodic;
-  Rng rng(a.seed, 1);
-  std::vector<double> radii(static_cast<std::size_t>(a.n), a.radius);
-  const auto n_second = static_cast<std::size_t>(std::llround(a.fraction2 * static_cast<double>(a.n)));
-  for (std::size_t k = 0; k < n_second; ++k) radii[k] = a.radius2;
-  // Shuffle so the second size is spread through the filling (Fisher-Yates).
-  for (std::size_t k = radii.size(); k > 1; --k) std::swap(radii[k - 1], radii[rng.below(k)]);
-  Filling_options fill;
-  fill.packing_fraction = a.fill_fraction;
-  fill.clearance = 2 * options.delta + 1e-6;
-  Packing p = random_filling(c, radii, fill, rng);
+  Filling_spec spec;
+  spec.n = static_cast<std::size_t>(a.n);
+  spec.width = a.width;
+  spec.radius = a.radius;
+  spec.radius2 = a.radius2;
+  spec.fraction2 = a.fraction2;
+  spec.periodic = a.periodic;
+  spec.fill_fraction = a.fill_fraction;
+  spec.delta = options.delta;
+  spec.seed = a.seed;
+  Packing p = make_filling(spec);
   Progress bar("deposit", "disks stable", static_cast<double>(a.n), a.quiet);
   Deposition_options o = options;
   o.progress = [&](const Deposition_progress& pr) {

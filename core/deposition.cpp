@@ -28,6 +28,10 @@ struct Candidate {
   double shift;
 };
 
+}  // namespace
+
+namespace detail {
+
 class Engine {
  public:
   Engine(Packing& p, const Deposition_options& o) : p_(p), o_(o), rng_(o.seed, 0x5e1f) {
@@ -45,6 +49,16 @@ class Engine {
     in_active_.assign(n, 0);
     in_group_.assign(n, 0);
   }
+
+  // One move of disk i, as a sweep would make it (for tests and diagnostics).
+  void single_step(int i) {
+    if (!set_up_) {
+      setup();
+      set_up_ = true;
+    }
+    if (!removed_[i] && !is_stable(i)) step(i);
+  }
+  bool is_removed(int i) const { return removed_[i] != 0; }
 
   Deposition_result run() {
     setup();
@@ -661,17 +675,26 @@ class Engine {
   std::vector<Candidate> cand_;
   std::vector<geo::Neighbor> nb_;
   bool moved_this_sweep_ = false;
+  bool set_up_ = false;
   Deposition_stats stats_;
 };
 
-}  // namespace
+}  // namespace detail
+
+Single_stepper::Single_stepper(Packing& packing, const Deposition_options& options) : options_(options) {
+  options_.lazy_free_fall = false;
+  engine_ = std::make_unique<detail::Engine>(packing, options_);
+}
+Single_stepper::~Single_stepper() = default;
+void Single_stepper::step(int i) { engine_->single_step(i); }
+bool Single_stepper::is_removed(int i) const { return engine_->is_removed(i); }
 
 Deposition_result deposit(Packing& packing, const Deposition_options& options) {
   if (!(options.delta > 0) || !std::isfinite(options.delta)) throw Error("delta must be a positive number");
   if (packing.size() == 0) return {};
   const auto previous = geo::numeric_mode();
   geo::set_numeric_mode(options.numeric);
-  Engine engine(packing, options);
+  detail::Engine engine(packing, options);
   Deposition_result result;
   try {
     result = engine.run();

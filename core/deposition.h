@@ -18,6 +18,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/packing.h"
@@ -81,6 +82,25 @@ struct Deposition_result {
 // erased from the packing at the end and the remaining ids renumbered (supports
 // remapped), keeping the order of the survivors.
 Deposition_result deposit(Packing& packing, const Deposition_options& options);
+
+namespace detail {
+class Engine;
+}
+
+// Moves single disks one step at a time with the engine's rules (lazy free fall
+// off): for tests of individual moves and for diagnostics. The packing is
+// updated in place after every step; removed disks stay in it, flagged.
+class Single_stepper {
+ public:
+  Single_stepper(Packing& packing, const Deposition_options& options);
+  ~Single_stepper();
+  void step(int i);  // no-op if i is stable or removed
+  bool is_removed(int i) const;
+
+ private:
+  Deposition_options options_;
+  std::unique_ptr<detail::Engine> engine_;
+};
 
 // True if the disk's recorded supports make it stable (on the base, or two supports).
 inline bool has_stable_supports(const Packing& p, std::size_t i) {

@@ -1,0 +1,288 @@
+// Each move of SPEC section 2 against hand-computed positions, and the three
+// traps, one step at a time through Single_stepper.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/deposition.h"
+#include "geometry/equilibrium.h"
+
+namespace silo {
+namespace {
+
+constexpr double delta = 0.0062;
+
+Deposition_options opts(std::uint64_t seed = 1) {
+  Deposition_options o;
+  o.delta = delta;
+  o.seed = seed;
+  return o;
+}
+
+Packing box(double width) {
+  Packing p;
+  p.container.width = width;
+  return p;
+}
+
+double dist(const Packing& p, int a, int b) { return std::hypot(p.x[a] - p.x[b], p.y[a] - p.y[b]); }
+
+TEST(Fall, FreeFallMovesDownByDelta) {
+  Packing p = box(10);
+  p.add_disk(5, 3, 0.5);
+  Single_stepper s(p, opts());
+  s.step(0);
+  EXPECT_EQ(p.x[0], 5.0);
+  EXPECT_DOUBLE_EQ(p.y[0], 3 - delta);
+  EXPECT_EQ(p.s1[0], support_none);
+}
+
+TEST(Fall, OntoTheBaseStopsExactlyInContact) {
+  Packing p = box(10);
+  p.add_disk(5, 0.503, 0.5);
+  Single_stepper s(p, opts());
+  s.step(0);
+  EXPECT_EQ(p.y[0], 0.5);
+  EXPECT_EQ(p.s1[0], support_base);
+}
+
+TEST(Fall, OntoADiskHitOffCenter) {
+  Packing p = box(10);
+  p.add_disk(5, 0.5, 0.5, support_base);
+  p.add_disk(5.3, 2.0, 0.5);
+  const double expected = 0.5 + std::sqrt(1.0 - 0.3 * 0.3);  // y_j + sqrt(R^2 - dx^2)
+  Single_stepper s(p, opts());
+  for (int k = 0; k < 1000 && p.s1[1] == support_none; ++k) s.step(1);
+  EXPECT_EQ(p.s1[1], 0);
+  EXPECT_EQ(p.x[1], 5.3);
+  EXPECT_NEAR(p.y[1], expected, 1e-15);
+}
+
+TEST(Roll, EndsOnASecondDiskInEquilibrium) {
+  // Base disks at x = 5 and 6.2; the rolling disk comes to rest touching both at
+  // x = 5.6, y = 0.5 + sqrt(1 - 0.6^2) = 1.3.
+  Packing p = box(10);
+  p.add_disk(5, 0.5, 0.5, support_base);
+  p.add_disk(6.2, 0.5, 0.5, support_base);
+  const double phi = 1.4;  // start high on the right of disk 0
+  p.add_disk(5 + std::cos(phi), 0.5 + std::sin(phi), 0.5, 0);
+  Single_stepper s(p, opts());
+  for (int k = 0; k < 10000 && p.s2[2] == support_none; ++k) s.step(2);
+  EXPECT_EQ(p.s1[2], 0);
+  EXPECT_EQ(p.s2[2], 1);
+  EXPECT_NEAR(p.x[2], 5.6, 1e-14);
+  EXPECT_NEAR(p.y[2], 1.3, 1e-14);
+  EXPECT_TRUE(check_packing(p).valid());
+}
+
+TEST(Roll, EndsAgainstAWall) {
+  // Right wall at x = 6: the roller stops at x = 5.5, touching the wall.
+  Packing p = box(6);
+  p.add_disk(5.2, 0.5, 0.5, support_base);
+  p.add_disk(5.2 + std::cos(1.5), 0.5 + std::sin(1.5), 0.5, 0);
+  Single_stepper s(p, opts());
+  for (int k = 0; k < 10000 && p.s2[1] == support_none; ++k) s.step(1);
+  EXPECT_EQ(p.s2[1], support_right);
+  EXPECT_EQ(p.x[1], 5.5);
+  EXPECT_NEAR(p.y[1], 0.5 + std::sqrt(1 - 0.3 * 0.3), 1e-14);
+  EXPECT_TRUE(check_packing(p).valid());
+}
+
+TEST(Roll, ReachingTheSupportsCenterHeightDetaches) {
+  // Support held high up (recorded as on the base so it never moves).
+  Packing p = box(10);
+  p.add_disk(5, 3, 0.5, support_base);
+  const double phi = 0.2;
+  p.add_disk(5 + std::cos(phi), 3 + std::sin(phi), 0.5, 0);
+  Single_stepper s(p, opts());
+  const int expected_steps = static_cast<int>(std::ceil(phi / delta));  // arc length delta per step, R = 1
+  int steps = 0;
+  while (p.s1[1] == 0 && steps < 1000) {
+    s.step(1);
+    ++steps;
+  }
+  EXPECT_EQ(steps, expected_steps);
+  EXPECT_EQ(p.s1[1], support_none);
+  EXPECT_EQ(p.x[1], 6.0);
+  EXPECT_EQ(p.y[1], 3.0);
+  s.step(1);  // and falls from the next move
+  EXPECT_EQ(p.x[1], 6.0);
+  EXPECT_DOUBLE_EQ(p.y[1], 3.0 - delta);
+}
+
+TEST(Roll, ArcStepHasLengthDelta) {
+  Packing p = box(10);
+  p.add_disk(5, 3, 0.5, support_base);
+  const double phi = 1.0;
+  p.add_disk(5 + std::cos(phi), 3 + std::sin(phi), 0.5, 0);
+  Single_stepper s(p, opts());
+  s.step(1);
+  EXPECT_NEAR(p.x[1], 5 + std::cos(phi - delta), 1e-15);
+  EXPECT_NEAR(p.y[1], 3 + std::sin(phi - delta), 1e-15);
+  EXPECT_NEAR(dist(p, 0, 1), 1.0, 1e-15);
+}
+
+TEST(Roll, MeetingADiskThatCannotHoldItContinuesOnTheLowerOfTheTwo) {
+  // The roller goes down the right side of a high support (0) and meets disk 2,
+  // which lies below and to the left of the contact point: both supports on the
+  // same side, no equilibrium; disk 2 is lower, so the roll continues on it.
+  Packing p = box(10);
+  p.add_disk(5, 3, 0.5, support_base);
+  p.add_disk(5 + std::cos(0.3), 3 + std::sin(0.3), 0.5, 0);
+  const double psi = -1.745;  // direction from the contact position (phi = 0.1) to disk 2
+  p.add_disk(5 + std::cos(0.1) + std::cos(psi), 3 + std::sin(0.1) + std::sin(psi), 0.5, support_base);
+  ASSERT_GT(dist(p, 0, 2), 1.0);
+  ASSERT_GT(dist(p, 1, 2), 1.0);
+  Single_stepper s(p, opts());
+  for (int k = 0; k < 1000 && p.s1[1] == 0; ++k) s.step(1);
+  EXPECT_EQ(p.s1[1], 2);
+  EXPECT_EQ(p.s2[1], support_none);
+  EXPECT_NEAR(dist(p, 1, 0), 1.0, 1e-14);
+  EXPECT_NEAR(dist(p, 1, 2), 1.0, 1e-14);
+  EXPECT_GT(p.x[1], p.x[2]);  // it is right of its new support: it will roll right
+}
+
+TEST(Roll, DiskExactlyAboveItsSupportPicksASideAtRandom) {
+  bool went_left = false, went_right = false;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    Packing p = box(10);
+    p.add_disk(5, 0.5, 0.5, support_base);
+    p.add_disk(5, 1.5, 0.5, 0);
+    Single_stepper s(p, opts(seed));
+    s.step(1);
+    EXPECT_NEAR(std::fabs(p.x[1] - 5), std::sin(delta), 1e-15);
+    EXPECT_NEAR(p.y[1], 0.5 + std::cos(delta), 1e-15);
+    (p.x[1] < 5 ? went_left : went_right) = true;
+  }
+  EXPECT_TRUE(went_left);
+  EXPECT_TRUE(went_right);
+}
+
+TEST(Supports, AMovedDiskReleasesItsDependentsAndOnlyThose) {
+  // 0 and 1 on the base; 2 rests on 0 and 1; 3 and 4 on the base, 5 on 3 and 4.
+  Packing p = box(12);
+  p.add_disk(2, 0.6, 0.5);  // 0: lifted slightly, falling
+  p.add_disk(3.2, 0.5, 0.5, support_base);
+  p.add_disk(2.6, 0.6 + 0.8, 0.5, 0, 1);  // touches 0 (dx 0.6, dy 0.8)
+  p.add_disk(7, 0.5, 0.5, support_base);
+  p.add_disk(8.2, 0.5, 0.5, support_base);
+  p.add_disk(7.6, 1.3, 0.5, 3, 4);
+  ASSERT_NEAR(dist(p, 0, 2), 1.0, 1e-15);
+  Single_stepper s(p, opts());
+  s.step(0);
+  EXPECT_DOUBLE_EQ(p.y[0], 0.6 - delta);
+  EXPECT_EQ(p.s1[2], 1);  // lost 0, now rolls on 1
+  EXPECT_EQ(p.s2[2], support_none);
+  EXPECT_EQ(p.s1[5], 3);
+  EXPECT_EQ(p.s2[5], 4);
+}
+
+TEST(Traps, AStepThatEndsWhereItBeganReleasesNobody) {
+  Packing p = box(12);
+  p.add_disk(2, 0.5, 0.5);  // touching the base but not yet recorded on it
+  p.add_disk(3.2, 0.5, 0.5, support_base);
+  p.add_disk(2.6, 1.3, 0.5, 0, 1);
+  Single_stepper s(p, opts());
+  s.step(0);
+  EXPECT_EQ(p.y[0], 0.5);
+  EXPECT_EQ(p.s1[0], support_base);
+  EXPECT_EQ(p.s1[2], 0);  // still held by both
+  EXPECT_EQ(p.s2[2], 1);
+}
+
+TEST(Traps, ADiskOnASupportWhoseCenterIsNotBelowFallsInTheSameMove) {
+  Packing p = box(12);
+  p.add_disk(5, 2, 0.5, support_base);
+  p.add_disk(6, 2, 0.5, 0);  // side by side: the support is level with it
+  Single_stepper s(p, opts());
+  s.step(1);
+  EXPECT_EQ(p.s1[1], support_none);
+  EXPECT_EQ(p.x[1], 6.0);
+  EXPECT_DOUBLE_EQ(p.y[1], 2 - delta);
+}
+
+TEST(Traps, ARollBlockedAtOnceContinuesOnTheBlockingDisk) {
+  // The roller touches disk 2 in its direction of motion, and {0, 2} cannot hold
+  // it (both left of its center): one step makes 2 the support, without moving.
+  Packing p = box(12);
+  p.add_disk(5, 3, 0.5, support_base);
+  const double phi = 0.3;
+  p.add_disk(5 + std::cos(phi), 3 + std::sin(phi), 0.5, 0);
+  // Disk 2 touches disk 1 below and slightly left of its center, within 90
+  // degrees of the direction of motion (phi - 90 degrees).
+  const double a = -1.693;  // direction from 1 to 2
+  p.add_disk(p.x[1] + std::cos(a) * 1.0, p.y[1] + std::sin(a) * 1.0, 0.5, support_base);
+  ASSERT_LT(p.x[2], p.x[1]);
+  ASSERT_GT(dist(p, 0, 2), 1.0);
+  const double x0 = p.x[1], y0 = p.y[1];
+  Single_stepper s(p, opts());
+  s.step(1);
+  EXPECT_EQ(p.s1[1], 2);
+  EXPECT_EQ(p.x[1], x0);
+  EXPECT_EQ(p.y[1], y0);
+  s.step(1);  // and now it makes progress, rolling on 2
+  EXPECT_LT(p.y[1], y0);
+  EXPECT_NEAR(dist(p, 1, 2), 1.0, 1e-14);
+}
+
+TEST(Traps, StackedAgainstAWallIsHeldByTheClosedCone) {
+  // Both centers at x = W - r exactly: the upper disk is balanced on top of the
+  // lower one, and the wall blocks the side it would roll to.
+  const double W = 3;
+  EXPECT_TRUE(geo::is_in_equilibrium({2.5, 1.5}, geo::Contact_normal::disk({2.5, 0.5}),
+                                     geo::Contact_normal::axis(-1, 0)));
+  EXPECT_FALSE(geo::is_in_equilibrium({2.4, 1.5}, geo::Contact_normal::disk({2.5, 0.5}),
+                                      geo::Contact_normal::axis(-1, 0)));
+  int held = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    Packing p = box(W);
+    p.add_disk(W - 0.5, 0.5, 0.5, support_base);
+    p.add_disk(W - 0.5, 1.5, 0.5, 0);
+    Single_stepper s(p, opts(seed));
+    s.step(1);
+    if (p.s2[1] == support_right) {
+      ++held;
+      EXPECT_EQ(p.x[1], W - 0.5);  // blocked at once: no displacement
+      EXPECT_EQ(p.y[1], 1.5);
+      EXPECT_TRUE(check_packing(p).valid());
+    }
+  }
+  EXPECT_GT(held, 0);
+}
+
+TEST(Deposition, StoppedProgressIsReportedNotLooped) {
+  // A direction tolerance of -2 makes every touching obstacle block every move:
+  // a disk touching two others takes and drops them as supports forever. The
+  // engine must detect this and name the disk.
+  Packing p = box(12);
+  p.add_disk(5, 3, 0.5, support_base);
+  p.add_disk(5 + std::cos(0.6), 3 + std::sin(0.6), 0.5, 0);
+  p.add_disk(p.x[1] - 0.2, p.y[1] + std::sqrt(1 - 0.04), 0.5, support_base);
+  Deposition_options o = opts();
+  o.tolerances.direction = -2;
+  o.max_idle_sweeps = 50;
+  try {
+    deposit(p, o);
+    FAIL() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("stopped making progress"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("disks 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Deposition, UnequalRadiiRollIntoContactWithBoth) {
+  // A small disk between two big base disks comes to rest touching both.
+  Packing p = box(10);
+  p.add_disk(4, 0.7, 0.7, support_base);
+  p.add_disk(5.6, 0.7, 0.7, support_base);
+  p.add_disk(4.3, 3, 0.3);
+  deposit(p, opts());
+  EXPECT_TRUE(check_packing(p).valid());
+  EXPECT_NEAR(dist(p, 2, 0), 1.0, 1e-14);
+  EXPECT_NEAR(dist(p, 2, 1), 1.0, 1e-14);
+  EXPECT_NEAR(p.x[2], 4.8, 1e-14);
+}
+
+}  // namespace
+}  // namespace silo
