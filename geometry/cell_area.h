@@ -1,0 +1,99 @@
+// Sampling cells: an annular sector about O intersected with an axis-aligned rectangle,
+//   {r_in <= |p - O| < r_out, theta_lo <= theta(p) < theta_hi} ∩ [x_lo, x_hi) x [y_lo, y_hi).
+// Guarantees:
+//  - cell_area() is the exact area in closed form (Green's theorem over straight segments and
+//    circular arcs, arcs split into chord + circular segment); no sampling, no polygonal
+//    approximation of arcs. Relative accuracy ~1e-14 for ordinary cells (see docs/density.md).
+//  - is_in_cell() decides membership with exact predicates and the half-open convention, so
+//    every point of the plane belongs to exactly one cell of a partition built from shared
+//    radii, rays and rectangle sides.
+// Ray rule: the ray at angle theta (degrees) has the direction ray_direction(theta), a pair of
+// doubles computed once (exact for multiples of 90, mirror-symmetric about both axes); the
+// angular bounds of a cell are then decided by exact orientation tests against that direction,
+// never by atan2 of rounded coordinates. Areas use the same rounded directions, so area and
+// membership describe the same set.
+// Pure geometry: knows nothing of packings. CGAL is used only inside the .cpp files.
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace silo::geometry {
+
+struct Vector_2d {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+// One sampling cell. Angles in degrees, counter-clockwise from +x; theta_lo < theta_hi, a span
+// of 360 or more means no angular restriction. r_out may be +infinity. The rectangle must be
+// finite. The point O itself has theta = 0 by convention.
+struct Cell_shape {
+  double ox = 0.0, oy = 0.0;
+  double r_in = 0.0;
+  double r_out = std::numeric_limits<double>::infinity();
+  double theta_lo = 0.0, theta_hi = 360.0;
+  double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;
+};
+
+// Direction of the ray at `theta_deg`: theta is reduced to [0, 360) with fmod, folded exactly
+// into [0, 90] by the mirror symmetries (180 - t, t - 180, 360 - t are exact in doubles), then
+// (cos, sin) of the folded angle with signs restored. Not unit length to the last bit, but the
+// same theta always gives the same direction, which is all the partition property needs.
+Vector_2d ray_direction(double theta_deg);
+
+// Exact area of the cell (closed form, double precision). Zero for empty or degenerate cells.
+double cell_area(const Cell_shape& cell);
+
+// Half-open membership with exact predicates (see the header comment).
+bool is_in_cell(const Cell_shape& cell, double px, double py);
+
+// A cell prepared for many membership queries (ray directions computed once); contains()
+// gives exactly the answer of is_in_cell().
+class Prepared_cell {
+ public:
+  explicit Prepared_cell(const Cell_shape& cell);
+  bool contains(double px, double py) const;
+  const Cell_shape& shape() const { return cell_; }
+
+ private:
+  Cell_shape cell_;
+  Vector_2d d_lo_, d_hi_;
+  bool has_inner_ = false, has_outer_ = false;
+  bool all_angles_ = true, no_angles_ = false;
+  int hi_half_ = 0;  // 0 if d_hi is less than 180 degrees counter-clockwise of d_lo
+};
+
+// Exact sign of (px - ox)^2 + (py - oy)^2 - r^2: -1, 0 or +1.
+int compare_distance_to_radius(double ox, double oy, double px, double py, double r);
+
+// Whether theta(p - O) lies in [theta_lo, theta_hi) under the ray rule (exact orientation tests).
+bool is_in_angle_range(double ox, double oy, double theta_lo, double theta_hi, double px, double py);
+
+// Reference area for validation: polygon vertices and circle crossings from CGAL's
+// Exact_circular_kernel_2 (rational cell data, algebraic crossing points), the area itself
+// evaluated with 50-digit floats (Boost.Multiprecision) by a different decomposition (a fan of
+// triangles from O, each intersected with the annulus). Slow: for tests and `validate-areas`.
+double cell_area_high_precision(const Cell_shape& cell);
+
+// Random cells for validation: generic cells (random O, radii including r_in = 0 and
+// r_out = inf, angles, rectangles), cells of the five density families with random parameters,
+// and a fixed list of degenerate ones (see degenerate_validation_cells()).
+std::vector<Cell_shape> random_validation_cells(std::size_t count, std::uint64_t seed);
+
+// Degenerate cells: arcs tangent to rectangle sides, rectangle corners exactly on circles,
+// rays along rectangle sides and through corners, zero-area cells, r_in = 0, r_out = inf.
+std::vector<Cell_shape> degenerate_validation_cells();
+
+struct Area_validation_result {
+  std::size_t cells = 0;
+  double max_relative_difference = 0.0;       // over cells with nonzero reference area
+  double max_absolute_difference_zero = 0.0;  // over cells with zero reference area
+  std::size_t worst_index = 0;
+  double worst_area = 0.0, worst_reference = 0.0;
+};
+
+// Compares cell_area() with cell_area_high_precision() on every cell.
+Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells);
+
+}  // namespace silo::geometry

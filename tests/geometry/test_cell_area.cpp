@@ -1,0 +1,197 @@
+// Cell areas: hand-computed areas, partitions of a region, closed form against the
+// high-precision reference (exact circular kernel + 60-digit floats), and the half-open
+// membership rule on shared radii and rays.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geometry/cell_area.h"
+
+namespace {
+
+using silo::geometry::cell_area;
+using silo::geometry::Cell_shape;
+using silo::geometry::is_in_cell;
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+Cell_shape make(double ox, double oy, double r_in, double r_out, double t_lo, double t_hi, double x_lo, double x_hi,
+                double y_lo, double y_hi) {
+  return {ox, oy, r_in, r_out, t_lo, t_hi, x_lo, x_hi, y_lo, y_hi};
+}
+
+TEST(CellArea, QuarterAnnulusWhollyInsideTheRectangle) {
+  // 1 <= r < 2, 0 <= theta < 90 about (5, 5), rectangle much larger.
+  const double area = cell_area(make(5, 5, 1, 2, 0, 90, 0, 10, 0, 10));
+  EXPECT_NEAR(area, 0.25 * pi * (4 - 1), 1e-14);
+}
+
+TEST(CellArea, HalfDiskTouchingItsRectangle) {
+  EXPECT_NEAR(cell_area(make(0, 0, 0, 1, 0, 180, -1, 1, 0, 1)), 0.5 * pi, 1e-15);
+  // The same half disk as the lower half of a full disk cut by the rectangle.
+  EXPECT_NEAR(cell_area(make(0, 0, 0, 1, 0, 360, -1, 1, -1, 0)), 0.5 * pi, 1e-15);
+}
+
+TEST(CellArea, RingCutByBothWalls) {
+  // Ring 3 <= r < 4 about (2.5, 0) inside [0, 5] x [0, 10]: both walls cut both circles.
+  // Area of {r < R, y >= 0, |x| <= a} = a sqrt(R^2 - a^2) + R^2 asin(a / R).
+  auto clipped_half_disk = [](double R, double a) { return a * std::sqrt(R * R - a * a) + R * R * std::asin(a / R); };
+  const double expected = clipped_half_disk(4, 2.5) - clipped_half_disk(3, 2.5);
+  EXPECT_NEAR(cell_area(make(2.5, 0, 3, 4, 0, 360, 0, 5, 0, 10)), expected, 1e-13);
+  EXPECT_NEAR(cell_area(make(2.5, 0, 3, 4, 0, 180, 0, 5, 0, 10)), expected, 1e-13);
+}
+
+TEST(CellArea, RectangleWithNoRadialOrAngularLimit) {
+  EXPECT_DOUBLE_EQ(cell_area(make(0, 0, 0, inf, 0, 360, -3, 4, -2, 5)), 49.0);
+  EXPECT_DOUBLE_EQ(cell_area(make(100, -50, 0, inf, 0, 360, 1, 2.5, 3, 7)), 6.0);
+}
+
+TEST(CellArea, RaysAlongSidesAndThroughCorners) {
+  EXPECT_DOUBLE_EQ(cell_area(make(0, 0, 0, inf, 0, 90, 0, 1, 0, 1)), 1.0);
+  EXPECT_NEAR(cell_area(make(0, 0, 0, inf, 0, 45, 0, 1, 0, 1)), 0.5, 1e-16);
+  EXPECT_NEAR(cell_area(make(0, 0, 0, inf, 45, 90, 0, 1, 0, 1)), 0.5, 1e-16);
+  EXPECT_EQ(cell_area(make(0, 0, 0, inf, 90, 180, 0, 1, 0, 1)), 0.0);
+  // 60-degree sector of the unit square: the triangle below the ray y = sqrt(3) x ... above it.
+  EXPECT_NEAR(cell_area(make(0, 0, 0, inf, 60, 90, 0, 1, 0, 1)), 0.5 / std::sqrt(3.0), 1e-15);
+}
+
+TEST(CellArea, CornersOnCircles) {
+  EXPECT_DOUBLE_EQ(cell_area(make(0, 0, 0, 5, 0, 360, 0, 3, 0, 4)), 12.0);
+  EXPECT_DOUBLE_EQ(cell_area(make(0, 0, 5, inf, 0, 360, 3, 6, 4, 8)), 12.0);
+  EXPECT_EQ(cell_area(make(0, 0, 0, 5, 0, 360, 3, 6, 4, 8)), 0.0);
+}
+
+TEST(CellArea, ZeroAreaCells) {
+  EXPECT_EQ(cell_area(make(0, 0, 0, 5, 0, 360, 1, 1, 0, 4)), 0.0);      // zero width
+  EXPECT_EQ(cell_area(make(0, 0, 0, 5, 30, 30, 0, 3, 0, 4)), 0.0);      // zero sweep
+  EXPECT_EQ(cell_area(make(0, 0, 2, 2, 0, 360, -3, 3, -3, 3)), 0.0);    // r_in = r_out
+  EXPECT_EQ(cell_area(make(0, 0, 0, 1, 0, 360, 2, 3, 2, 3)), 0.0);      // out of reach
+  EXPECT_EQ(cell_area(make(0, 0, 10, 11, 0, 360, -3, 3, -3, 3)), 0.0);  // inside the hole
+  EXPECT_NEAR(cell_area(make(0, 0, 0, inf, 180, 360, -3, 3, 0, 3)), 0.0, 1e-15);
+}
+
+TEST(CellArea, TangentArcs) {
+  EXPECT_NEAR(cell_area(make(0, 0, 0, 1, 0, 360, -2, 2, -3, 1)), pi, 1e-15);
+  EXPECT_NEAR(cell_area(make(0, 0, 0, 1, 0, 360, -2, 2, 1, 3)), 0.0, 1e-15);
+  EXPECT_NEAR(cell_area(make(0, 0, 1, 2, 0, 360, -1, 1, -1, 1)), 4 - pi, 1e-15);
+}
+
+// Rings about the base center of a silo-like box: the areas sum to the box.
+TEST(CellArea, RingsPartitionTheBox) {
+  const double w = 24.78, h = 61.3, rho = 1.0;
+  double sum = 0;
+  for (int k = 0; k * rho < 5 * w; ++k)
+    sum += cell_area(make(w / 2, 0, k * rho, std::min((k + 1) * rho, 5 * w), 0, 360, 0, w, 0, h));
+  EXPECT_NEAR(sum, w * h, 1e-11 * w * h);
+}
+
+TEST(CellArea, SectorsPartitionTheBox) {
+  const double w = 24.78, h = 61.3;
+  for (double dtheta : {1.0, 10.0, 7.5}) {
+    double sum = 0;
+    for (int k = 0; k * dtheta < 180; ++k)
+      sum += cell_area(make(w / 2, 0, 0, inf, k * dtheta, (k + 1) * dtheta, 0, w, 0, h));
+    EXPECT_NEAR(sum, w * h, 1e-12 * w * h) << dtheta;
+  }
+}
+
+TEST(CellArea, ClosedFormMatchesHighPrecisionOnDegenerateCells) {
+  const auto cells = silo::geometry::degenerate_validation_cells();
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const double area = cell_area(cells[i]);
+    const double reference = silo::geometry::cell_area_high_precision(cells[i]);
+    if (std::abs(reference) < 1e-40)
+      EXPECT_LE(std::abs(area), 1e-12) << "cell " << i;
+    else
+      EXPECT_LE(std::abs(area - reference) / reference, 1e-12) << "cell " << i << " " << area << " vs " << reference;
+  }
+}
+
+TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
+  const auto cells = silo::geometry::random_validation_cells(10000, 20240601);
+  const auto result = silo::geometry::validate_cell_areas(cells);
+  EXPECT_EQ(result.cells, 10000u);
+  EXPECT_LE(result.max_relative_difference, 1e-12)
+      << "worst cell " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
+  EXPECT_LE(result.max_absolute_difference_zero, 1e-12);
+}
+
+TEST(CellMembership, ACenterOnASharedRadiusIsInExactlyTheOuterRing) {
+  const double w = 24.78;
+  // (w/2 + 3, 4) is at distance exactly 5 from O = (w/2, 0)? Only if w/2 + 3 - w/2 == 3 exactly.
+  const double ox = w / 2, px = ox + 3.0, py = 4.0;
+  ASSERT_EQ(px - ox, 3.0);
+  const Cell_shape inner = make(ox, 0, 4, 5, 0, 360, 0, w, 0, 60);
+  const Cell_shape outer = make(ox, 0, 5, 6, 0, 360, 0, w, 0, 60);
+  EXPECT_FALSE(is_in_cell(inner, px, py));
+  EXPECT_TRUE(is_in_cell(outer, px, py));
+  // One ulp inside the radius goes to the inner ring.
+  const double py_in = std::nextafter(4.0, 0.0);
+  EXPECT_TRUE(is_in_cell(inner, px, py_in));
+  EXPECT_FALSE(is_in_cell(outer, px, py_in));
+}
+
+TEST(CellMembership, ACenterOnASectorRayIsInExactlyOneSector) {
+  const double w = 24.78, ox = w / 2;
+  for (double dtheta : {1.0, 10.0, 15.0}) {
+    const int n = static_cast<int>(std::lround(180 / dtheta));
+    for (int k = 1; k < n; ++k) {
+      // Points on (or within rounding of) the ray at k * dtheta: exactly one sector claims each.
+      const auto d = silo::geometry::ray_direction(k * dtheta);
+      for (double s : {0.5, 1.0, 3.0, 7.25, 11.0}) {
+        const double px = ox + s * d.x, py = s * d.y;
+        int owners = 0;
+        for (int j = 0; j < n; ++j)
+          owners += is_in_cell(make(ox, 0, 0, inf, j * dtheta, (j + 1) * dtheta, 0, w, 0, 60), px, py);
+        EXPECT_EQ(owners, 1) << "ray " << k * dtheta << " s " << s;
+      }
+    }
+  }
+  // Exactly on the vertical ray: x == O.x belongs to [90, 100), not to [80, 90).
+  EXPECT_TRUE(is_in_cell(make(ox, 0, 0, inf, 90, 100, 0, w, 0, 60), ox, 5.0));
+  EXPECT_FALSE(is_in_cell(make(ox, 0, 0, inf, 80, 90, 0, w, 0, 60), ox, 5.0));
+  // On the 0-degree ray (the base line right of O): in the first sector.
+  EXPECT_TRUE(is_in_cell(make(ox, 0, 0, inf, 0, 10, 0, w, 0, 60), ox + 1, 0.0));
+}
+
+TEST(CellMembership, ExactOrientationAgainstTheRoundedRay) {
+  // The ray at 60 degrees has an irrational direction; its rounded direction d decides.
+  const auto d = silo::geometry::ray_direction(60);
+  EXPECT_DOUBLE_EQ(d.x, 0.5);
+  const Cell_shape below = make(0, 0, 0, inf, 0, 60, -10, 10, -10, 10);
+  const Cell_shape above = make(0, 0, 0, inf, 60, 120, -10, 10, -10, 10);
+  // p = 2 d is exactly on the rounded ray (multiplying by 2 is exact).
+  EXPECT_FALSE(is_in_cell(below, 2 * d.x, 2 * d.y));
+  EXPECT_TRUE(is_in_cell(above, 2 * d.x, 2 * d.y));
+  // One ulp either side of it.
+  EXPECT_TRUE(is_in_cell(below, 2 * d.x, std::nextafter(2 * d.y, 0.0)));
+  EXPECT_TRUE(is_in_cell(above, 2 * d.x, std::nextafter(2 * d.y, 10.0)));
+}
+
+TEST(CellMembership, RayDirectionsAreExactOnTheAxesAndMirrorSymmetric) {
+  using silo::geometry::ray_direction;
+  EXPECT_EQ(ray_direction(0).x, 1.0);
+  EXPECT_EQ(ray_direction(0).y, 0.0);
+  EXPECT_EQ(ray_direction(90).x, 0.0);
+  EXPECT_EQ(ray_direction(180).x, -1.0);
+  EXPECT_EQ(ray_direction(180).y, 0.0);
+  EXPECT_EQ(ray_direction(270).y, -1.0);
+  EXPECT_EQ(ray_direction(120).x, -ray_direction(60).x);
+  EXPECT_EQ(ray_direction(120).y, ray_direction(60).y);
+  EXPECT_EQ(ray_direction(-30).y, -ray_direction(30).y);
+  EXPECT_EQ(ray_direction(60).x, ray_direction(30).y);
+}
+
+TEST(CellMembership, HalfOpenRectangleAndOrigin) {
+  const Cell_shape c = make(0, 0, 0, inf, 0, 360, 0, 1, 0, 1);
+  EXPECT_TRUE(is_in_cell(c, 0, 0));
+  EXPECT_FALSE(is_in_cell(c, 1, 0.5));
+  EXPECT_FALSE(is_in_cell(c, 0.5, 1));
+  // O has theta = 0: in [0, 10) but not in [10, 20).
+  EXPECT_TRUE(is_in_cell(make(0, 0, 0, inf, 0, 10, -1, 1, -1, 1), 0, 0));
+  EXPECT_FALSE(is_in_cell(make(0, 0, 0, inf, 10, 20, -1, 1, -1, 1), 0, 0));
+}
+
+}  // namespace
