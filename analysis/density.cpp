@@ -1,0 +1,321 @@
+// Density maps in exact sampling cells (see density.h and SPEC section 6).
+#include "analysis/density.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+
+namespace silo::analysis {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double infinity = std::numeric_limits<double>::infinity();
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+std::string number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return io::format_double(v);
+}
+
+// Number of steps of `step` covering [0, range): the last one may be partial.
+int steps_covering(double range, double step) {
+  int n = 0;
+  while (n * step < range) ++n;
+  return n;
+}
+
+// Number of sectors of `dtheta` in 180 degrees (checked to divide it).
+int sector_count(double dtheta) { return static_cast<int>(std::lround(180.0 / dtheta)); }
+
+// Sector boundary k: k * dtheta, and exactly 180 at the end so the family spans 0..180.
+double sector_boundary(int k, int n, double dtheta) { return k == n ? 180.0 : k * dtheta; }
+
+bool is_ring_family(Density_family f) { return f == Density_family::rings || f == Density_family::cone_rings; }
+bool is_sector_family(Density_family f) {
+  return f == Density_family::sectors || f == Density_family::semicircle_sectors;
+}
+
+}  // namespace
+
+std::string_view family_name(Density_family family) {
+  switch (family) {
+    case Density_family::rings: return "rings";
+    case Density_family::sectors: return "sectors";
+    case Density_family::cone_rings: return "cone-rings";
+    case Density_family::semicircle_sectors: return "semicircle-sectors";
+    case Density_family::column: return "column";
+  }
+  return "?";
+}
+
+Density_family parse_density_family(std::string_view name) {
+  for (auto f : {Density_family::rings, Density_family::sectors, Density_family::cone_rings,
+                 Density_family::semicircle_sectors, Density_family::column})
+    if (name == family_name(f)) return f;
+  throw Error("--family: unknown family \"" + std::string(name) +
+              "\" (expected rings, sectors, cone-rings, semicircle-sectors or column)");
+}
+
+double length_scale_of_unit(std::string_view unit) {
+  if (unit == "d") return 1.0;
+  if (unit == "au") return au_per_diameter;
+  throw Error("--unit: unknown unit \"" + std::string(unit) + "\" (expected d or au)");
+}
+
+void check_density_parameters(const Density_parameters& params, const Container& container, double height) {
+  if (!(container.width > 0.0) || !std::isfinite(container.width))
+    throw Error("width " + number(container.width) + " is not a positive number");
+  if (!(height > 0.0) || !std::isfinite(height))
+    throw Error("--height: sampling height " + number(height) + " is not a positive number");
+  if (is_ring_family(params.family) || params.family == Density_family::column) {
+    if (!(params.rho > 0.0) || !std::isfinite(params.rho))
+      throw Error("--rho: " + number(params.rho) + " is not a positive number");
+  }
+  if (is_sector_family(params.family)) {
+    if (!(params.dtheta > 0.0) || !std::isfinite(params.dtheta))
+      throw Error("--dtheta: " + number(params.dtheta) + " is not a positive number");
+    const double n = 180.0 / params.dtheta;
+    if (n > 1e6 || std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
+      throw Error("--dtheta: " + number(params.dtheta) + " does not divide 180 degrees");
+  }
+  if (params.family == Density_family::column) {
+    if (!(params.aperture > 0.0) || !std::isfinite(params.aperture))
+      throw Error("--aperture: column width " + number(params.aperture) + " is not a positive number");
+  }
+}
+
+std::vector<Density_cell> make_density_cells(const Density_parameters& params, const Container& container,
+                                             double height) {
+  check_density_parameters(params, container, height);
+  const double w = container.width, h = height;
+  geometry::Cell_shape base;
+  base.ox = 0.5 * w, base.oy = 0.0;
+  base.x_lo = 0.0, base.x_hi = w, base.y_lo = 0.0, base.y_hi = h;
+  std::vector<Density_cell> cells;
+  auto push = [&](const geometry::Cell_shape& shape) {
+    cells.push_back({static_cast<int>(cells.size()), shape, geometry::cell_area(shape)});
+  };
+  const double rho = params.rho;
+  switch (params.family) {
+    case Density_family::rings:
+    case Density_family::cone_rings: {
+      const bool cone = params.family == Density_family::cone_rings;
+      const double r_max = cone ? 0.5 * w : 5.0 * w;
+      const int n = steps_covering(r_max, rho);
+      for (int k = 0; k < n; ++k) {
+        geometry::Cell_shape c = base;
+        c.r_in = k * rho;
+        c.r_out = std::min((k + 1) * rho, r_max);
+        if (cone) c.theta_lo = 60.0, c.theta_hi = 120.0;
+        push(c);
+      }
+      break;
+    }
+    case Density_family::sectors:
+    case Density_family::semicircle_sectors: {
+      const int n = sector_count(params.dtheta);
+      for (int k = 0; k < n; ++k) {
+        geometry::Cell_shape c = base;
+        c.theta_lo = sector_boundary(k, n, params.dtheta);
+        c.theta_hi = sector_boundary(k + 1, n, params.dtheta);
+        if (params.family == Density_family::semicircle_sectors) c.r_out = 0.5 * w;
+        push(c);
+      }
+      break;
+    }
+    case Density_family::column: {
+      const int n = steps_covering(h, rho);
+      for (int k = 0; k < n; ++k) {
+        geometry::Cell_shape c = base;
+        c.x_lo = std::max(0.0, 0.5 * w - 0.5 * params.aperture);
+        c.x_hi = std::min(w, 0.5 * w + 0.5 * params.aperture);
+        c.y_lo = k * rho;
+        c.y_hi = std::min((k + 1) * rho, h);
+        push(c);
+      }
+      break;
+    }
+  }
+  return cells;
+}
+
+std::vector<std::int64_t> count_centers(const Density_parameters& params, std::span<const Density_cell> cells,
+                                        const Packing& packing) {
+  std::vector<std::int64_t> counts(cells.size(), 0);
+  if (cells.empty()) return counts;
+  std::vector<geometry::Prepared_cell> prepared;
+  prepared.reserve(cells.size());
+  for (const auto& c : cells) prepared.emplace_back(c.shape);
+  const auto& s0 = cells.front().shape;
+  const double ox = s0.ox, oy = s0.oy;
+  const int n = static_cast<int>(cells.size());
+  // The guess is the cell index in floating point; the exact predicate confirms it, and the
+  // two neighbours cover a guess that rounding put on the wrong side of a boundary.
+  auto guess = [&](double x, double y) -> int {
+    switch (params.family) {
+      case Density_family::rings:
+      case Density_family::cone_rings: return static_cast<int>(std::floor(std::hypot(x - ox, y - oy) / params.rho));
+      case Density_family::sectors:
+      case Density_family::semicircle_sectors: {
+        double theta = std::atan2(y - oy, x - ox) * (180.0 / pi);
+        if (theta < 0) theta += 360.0;
+        return static_cast<int>(std::floor(theta / params.dtheta));
+      }
+      case Density_family::column: return static_cast<int>(std::floor(y / params.rho));
+    }
+    return 0;
+  };
+  const double x_lo = s0.x_lo, x_hi = s0.x_hi;  // every family shares the x range of its cells
+  const double y_lo = cells.front().shape.y_lo, y_hi = cells.back().shape.y_hi;
+  const double y_top = std::max(y_hi, s0.y_hi);
+  for (std::size_t i = 0; i < packing.size(); ++i) {
+    const double x = packing.x[i], y = packing.y[i];
+    if (!(x >= x_lo && x < x_hi && y >= std::min(y_lo, 0.0) && y < y_top)) continue;
+    const int k = guess(x, y);
+    for (int j : {k, k - 1, k + 1}) {
+      if (j < 0 || j >= n) continue;
+      if (prepared[j].contains(x, y)) {
+        ++counts[j];
+        break;
+      }
+    }
+  }
+  return counts;
+}
+
+double default_sampling_height(std::span<const Packing> packings) {
+  if (packings.empty()) throw Error("no packings given: cannot choose a sampling height");
+  double lowest_top = infinity;
+  for (std::size_t p = 0; p < packings.size(); ++p) {
+    const Packing& packing = packings[p];
+    if (packing.size() == 0)
+      throw Error("packing " + std::to_string(p) + " has no disks: cannot choose a sampling height");
+    double top = -infinity;
+    for (std::size_t i = 0; i < packing.size(); ++i) top = std::max(top, packing.y[i] + packing.r[i]);
+    lowest_top = std::min(lowest_top, top);
+  }
+  return lowest_top;
+}
+
+Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
+                                         const Container& container, double height, std::vector<Density_cell> cells) {
+  if (packings.empty()) throw Error("no packings given");
+  for (std::size_t p = 0; p < packings.size(); ++p)
+    if (packings[p].container.width != container.width)
+      throw Error("packing " + std::to_string(p) + ": width " + number(packings[p].container.width) + " differs from " +
+                  number(container.width));
+  Density_map map;
+  map.params = params;
+  map.container = container;
+  map.height = height;
+  map.cells = std::move(cells);
+  const std::size_t m = map.cells.size();
+  // Welford's running mean and variance of each cell's density over configurations.
+  std::vector<double> mean(m, 0.0), m2(m, 0.0);
+  double disk_area_sum = 0.0;
+  std::size_t disk_count = 0;
+  std::size_t n = 0;
+  for (const Packing& packing : packings) {
+    const auto counts = count_centers(params, map.cells, packing);
+    ++n;
+    for (std::size_t c = 0; c < m; ++c) {
+      if (!(map.cells[c].area > 0.0)) continue;
+      const double density = static_cast<double>(counts[c]) / map.cells[c].area;
+      const double delta = density - mean[c];
+      mean[c] += delta / static_cast<double>(n);
+      m2[c] += delta * (density - mean[c]);
+    }
+    for (double r : packing.r) disk_area_sum += pi * r * r;
+    disk_count += packing.size();
+  }
+  map.mean_disk_area = disk_count > 0 ? disk_area_sum / static_cast<double>(disk_count) : 0.0;
+  map.stats.resize(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    Cell_statistics& s = map.stats[c];
+    s.n_configs = n;
+    if (!(map.cells[c].area > 0.0)) {
+      s.density = s.density_sem = s.phi = nan;
+      continue;
+    }
+    s.density = mean[c];
+    s.density_sem = n >= 2 ? std::sqrt(m2[c] / static_cast<double>(n - 1) / static_cast<double>(n)) : nan;
+    s.phi = s.density * map.mean_disk_area;
+  }
+  return map;
+}
+
+Density_map compute_density_map(std::span<const Packing> packings, const Density_parameters& params,
+                                std::optional<double> height) {
+  if (packings.empty()) throw Error("no packings given");
+  const double h = height ? *height : default_sampling_height(packings);
+  const Container& container = packings.front().container;
+  auto cells = make_density_cells(params, container, h);
+  return compute_density_map_on_cells(packings, params, container, h, std::move(cells));
+}
+
+namespace {
+
+constexpr std::string_view csv_columns =
+    "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi";
+
+void append_rows(std::string& out, const Density_map& map, double s, std::string_view stage) {
+  const std::string family(family_name(map.params.family));
+  const double s2 = s * s;
+  for (std::size_t c = 0; c < map.cells.size(); ++c) {
+    const auto& cell = map.cells[c];
+    const auto& g = cell.shape;
+    const auto& st = map.stats[c];
+    out += family + "," + std::to_string(cell.index) + "," + number(g.r_in * s) + "," + number(g.r_out * s) + "," +
+           number(g.theta_lo) + "," + number(g.theta_hi) + "," + number(g.x_lo * s) + "," + number(g.x_hi * s) + "," +
+           number(g.y_lo * s) + "," + number(g.y_hi * s) + "," + number(cell.area * s2) + "," +
+           std::to_string(st.n_configs) + "," + number(st.density / s2) + "," + number(st.density_sem / s2) + "," +
+           number(st.phi);
+    if (!stage.empty()) out += "," + std::string(stage);
+    out += "\n";
+  }
+}
+
+}  // namespace
+
+std::string format_density_csv(const Density_map& map, double length_scale) {
+  std::string out(csv_columns);
+  out += "\n";
+  append_rows(out, map, length_scale, "");
+  return out;
+}
+
+void write_density_csv(const std::filesystem::path& path, const Density_map& map, double length_scale) {
+  io::write_file_atomically(path, format_density_csv(map, length_scale));
+}
+
+Density_before_after compute_density_before_after(std::span<const Packing> before, std::span<const Packing> after,
+                                                  const Density_parameters& params, std::optional<double> height) {
+  if (before.empty()) throw Error("no packings before discharge given");
+  if (after.empty()) throw Error("no packings after discharge given");
+  const double h = height ? *height : default_sampling_height(before);
+  const Container& container = before.front().container;
+  auto cells = make_density_cells(params, container, h);
+  Density_before_after maps;
+  maps.before = compute_density_map_on_cells(before, params, container, h, cells);
+  maps.after = compute_density_map_on_cells(after, params, container, h, std::move(cells));
+  return maps;
+}
+
+std::string format_density_csv(const Density_before_after& maps, double length_scale) {
+  std::string out(csv_columns);
+  out += ",stage\n";
+  append_rows(out, maps.before, length_scale, "before");
+  append_rows(out, maps.after, length_scale, "after");
+  return out;
+}
+
+void write_density_csv(const std::filesystem::path& path, const Density_before_after& maps, double length_scale) {
+  io::write_file_atomically(path, format_density_csv(maps, length_scale));
+}
+
+}  // namespace silo::analysis

@@ -1,0 +1,116 @@
+// Density maps in exact sampling cells (SPEC section 6).
+//
+// Cells: the five families about O = (W/2, 0), each cell one geometry::Cell_shape with its exact
+// area. Counting: every disk center is assigned to at most one cell, decided by the exact
+// half-open predicate geometry::is_in_cell (a fast index guess is only a hint). Ensemble: one
+// sampling height H serves every configuration, so each cell has one area; per cell the mean
+// density over configurations, its standard error and the equivalent packing fraction.
+// Units: everything is computed in disk diameters; `length_scale` (1 for d, 1.61 for a.u.)
+// converts lengths on output (areas by its square, densities by its inverse square).
+// Read-only on packings; the CSV writers are the only I/O and go through write_file_atomically.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/container.h"
+#include "core/packing.h"
+#include "geometry/cell_area.h"
+
+namespace silo::analysis {
+
+enum class Density_family { rings, sectors, cone_rings, semicircle_sectors, column };
+
+// "rings", "sectors", "cone-rings", "semicircle-sectors", "column".
+std::string_view family_name(Density_family family);
+// Inverse of family_name; throws silo::Error naming the value.
+Density_family parse_density_family(std::string_view name);
+
+// a.u. of the reference study: 1 d = 1.61 a.u. (SPEC section 1).
+inline constexpr double au_per_diameter = 1.61;
+// "d" -> 1, "au" -> 1.61; throws silo::Error naming the value.
+double length_scale_of_unit(std::string_view unit);
+
+// Family parameters, in disk diameters and degrees.
+struct Density_parameters {
+  Density_family family = Density_family::rings;
+  double rho = 1.0;       // ring thickness (rings, cone rings) or rectangle height (column)
+  double dtheta = 10.0;   // sector opening (sectors, semicircle sectors); must divide 180
+  double aperture = 0.0;  // column width D (column only; must be > 0 there)
+};
+
+struct Density_cell {
+  int index = 0;               // position in the family, from O outwards / from theta = 0 / from y = 0
+  geometry::Cell_shape shape;  // the cell, in disk diameters
+  double area = 0.0;           // exact area of `shape`
+};
+
+// Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
+// width and height > 0); throws silo::Error naming the offending value.
+void check_density_parameters(const Density_parameters& params, const Container& container, double height);
+
+// The cells of one family for a container of width W and sampling height H (S = [0,W] x [0,H]):
+//  rings:              r in [k rho, (k+1) rho) up to 5W (last ring capped), all angles, clipped to S;
+//  sectors:            theta in [k dtheta, (k+1) dtheta) over 0..180, all radii, clipped to S;
+//  cone-rings:         rings of rho inside 60 <= theta < 120, r up to W/2 (last capped), clipped to S;
+//  semicircle-sectors: sectors of dtheta inside r < W/2, clipped to S;
+//  column:             x in [W/2 - D/2, W/2 + D/2), y in [k rho, (k+1) rho) up to H (last capped).
+std::vector<Density_cell> make_density_cells(const Density_parameters& params, const Container& container,
+                                             double height);
+
+// Number of disk centers in each cell (same order as `cells`). A center on a shared boundary
+// is counted once; a center outside every cell is not counted.
+std::vector<std::int64_t> count_centers(const Density_parameters& params, std::span<const Density_cell> cells,
+                                        const Packing& packing);
+
+// Default sampling height for an ensemble: the lowest of the packings' tops (top = highest
+// y + r of a packing). Throws silo::Error if there are no packings or a packing is empty.
+double default_sampling_height(std::span<const Packing> packings);
+
+struct Cell_statistics {
+  std::size_t n_configs = 0;
+  double density = 0.0;      // mean centers per unit area (NaN for a zero-area cell)
+  double density_sem = 0.0;  // standard error of that mean (NaN below 2 configurations)
+  double phi = 0.0;          // density * mean disk area
+};
+
+struct Density_map {
+  Density_parameters params;
+  Container container;
+  double height = 0.0;          // H used for every configuration
+  double mean_disk_area = 0.0;  // pi r^2 averaged over every disk of every configuration
+  std::vector<Density_cell> cells;
+  std::vector<Cell_statistics> stats;  // one per cell
+};
+
+// Averages over the packings (all must share the container width). `height`: H, or the
+// default_sampling_height of the packings when empty. Throws silo::Error on bad input.
+Density_map compute_density_map(std::span<const Packing> packings, const Density_parameters& params,
+                                std::optional<double> height = std::nullopt);
+
+// Same, on given cells (used to evaluate two ensembles on the very same cells).
+Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
+                                         const Container& container, double height, std::vector<Density_cell> cells);
+
+// CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
+// family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi
+std::string format_density_csv(const Density_map& map, double length_scale = 1.0);
+void write_density_csv(const std::filesystem::path& path, const Density_map& map, double length_scale = 1.0);
+
+// Before and after the discharge of the same runs (SPEC section 6): both stages on the same
+// cells, with H taken from the `before` packings (the initial deposits) unless given.
+struct Density_before_after {
+  Density_map before, after;
+};
+Density_before_after compute_density_before_after(std::span<const Packing> before, std::span<const Packing> after,
+                                                  const Density_parameters& params,
+                                                  std::optional<double> height = std::nullopt);
+// One CSV: the CONTRACT columns plus a last column `stage` (before|after); before rows first.
+std::string format_density_csv(const Density_before_after& maps, double length_scale = 1.0);
+void write_density_csv(const std::filesystem::path& path, const Density_before_after& maps, double length_scale = 1.0);
+
+}  // namespace silo::analysis
