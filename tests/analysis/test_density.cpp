@@ -1,0 +1,242 @@
+// Density maps: partitions of the sampling region (areas and counts), hand-made ensembles
+// with known densities, centers on shared boundaries, H choice, units and CSV columns.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "analysis/density.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+
+namespace {
+
+using namespace silo::analysis;
+using silo::Container;
+using silo::Packing;
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double width = 24.78;
+
+Packing random_packing(std::size_t n, double height, std::uint64_t seed) {
+  Packing p;
+  p.container.width = width;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(0.5, width - 0.5), uy(0.5, height - 0.5);
+  for (std::size_t i = 0; i < n; ++i) p.add_disk(ux(rng), uy(rng), 0.5);
+  return p;
+}
+
+Density_parameters params_of(Density_family f, double rho = 1.0, double dtheta = 10.0, double aperture = 2.5) {
+  Density_parameters p;
+  p.family = f;
+  p.rho = rho;
+  p.dtheta = dtheta;
+  p.aperture = aperture;
+  return p;
+}
+
+double area_sum(const std::vector<Density_cell>& cells) {
+  double s = 0;
+  for (const auto& c : cells) s += c.area;
+  return s;
+}
+
+TEST(DensityCells, RingAreasSumToTheSamplingRegion) {
+  Container c;
+  c.width = width;
+  const double h = 57.3;
+  const auto cells = make_density_cells(params_of(Density_family::rings, 1.0), c, h);
+  EXPECT_EQ(cells.size(), static_cast<std::size_t>(std::ceil(5 * width)));
+  EXPECT_EQ(cells.back().shape.r_out, 5 * width);
+  EXPECT_NEAR(area_sum(cells), width * h, 1e-11 * width * h);
+  // The first ring is a half disk of radius 1 inside S.
+  EXPECT_NEAR(cells[0].area, 0.5 * pi, 1e-15);
+}
+
+TEST(DensityCells, SectorAreasSumToTheSamplingRegion) {
+  Container c;
+  c.width = width;
+  for (double dtheta : {1.0, 10.0}) {
+    const auto cells = make_density_cells(params_of(Density_family::sectors, 1.0, dtheta), c, 60.0);
+    EXPECT_EQ(cells.size(), static_cast<std::size_t>(180 / dtheta));
+    EXPECT_EQ(cells.back().shape.theta_hi, 180.0);
+    EXPECT_NEAR(area_sum(cells), width * 60.0, 1e-11 * width * 60.0);
+  }
+}
+
+TEST(DensityCells, ColumnAreasSumToDTimesH) {
+  Container c;
+  c.width = width;
+  const double h = 41.7;
+  const auto cells = make_density_cells(params_of(Density_family::column, 1.242, 10, 2.5), c, h);
+  EXPECT_NEAR(area_sum(cells), 2.5 * h, 1e-12 * 2.5 * h);
+  EXPECT_EQ(cells.back().shape.y_hi, h);
+  EXPECT_NEAR(cells[0].area, 2.5 * 1.242, 1e-14);
+}
+
+TEST(DensityCells, ConeRingsAndSemicircleSectorsCoverTheirRegions) {
+  Container c;
+  c.width = width;
+  const double h = 60.0, big = 0.5 * width;
+  // Cone 60..120 of radius W/2 lies inside S: area = (60/360) pi R^2.
+  const auto cone = make_density_cells(params_of(Density_family::cone_rings, 1.242), c, h);
+  EXPECT_EQ(cone.back().shape.r_out, big);
+  EXPECT_NEAR(area_sum(cone), pi * big * big / 6, 1e-12 * big * big);
+  // Half disk of radius W/2 touches both walls: area = pi R^2 / 2.
+  const auto semi = make_density_cells(params_of(Density_family::semicircle_sectors, 1, 10), c, h);
+  EXPECT_NEAR(area_sum(semi), pi * big * big / 2, 1e-12 * big * big);
+  EXPECT_NEAR(semi[3].area, pi * big * big / 36, 1e-12 * big * big);
+}
+
+TEST(DensityCells, BadParametersAreRejected) {
+  Container c;
+  c.width = width;
+  EXPECT_THROW(make_density_cells(params_of(Density_family::rings, 0.0), c, 10), silo::Error);
+  EXPECT_THROW(make_density_cells(params_of(Density_family::rings, -1.0), c, 10), silo::Error);
+  EXPECT_THROW(make_density_cells(params_of(Density_family::sectors, 1, 7), c, 10), silo::Error);
+  EXPECT_THROW(make_density_cells(params_of(Density_family::semicircle_sectors, 1, 0), c, 10), silo::Error);
+  EXPECT_THROW(make_density_cells(params_of(Density_family::column, 1, 10, 0), c, 10), silo::Error);
+  EXPECT_THROW(make_density_cells(params_of(Density_family::rings), c, -1), silo::Error);
+  EXPECT_THROW(parse_density_family("hexagons"), silo::Error);
+  EXPECT_NO_THROW(make_density_cells(params_of(Density_family::sectors, 1, 7.5), c, 10));
+}
+
+// Counts of each partition sum to the centers inside its region, and match brute force.
+TEST(DensityCounts, EveryFamilyCountsEachCenterOnceAndExactly) {
+  const double h = 50.0;
+  Packing p = random_packing(3000, h + 5, 11);
+  Container c = p.container;
+  for (auto f : {Density_family::rings, Density_family::sectors, Density_family::cone_rings,
+                 Density_family::semicircle_sectors, Density_family::column}) {
+    const auto params = params_of(f, 1.242, 10, 2.5);
+    const auto cells = make_density_cells(params, c, h);
+    const auto counts = count_centers(params, cells, p);
+    std::int64_t total = 0;
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      std::int64_t brute = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) brute += silo::geometry::is_in_cell(cells[k].shape, p.x[i], p.y[i]);
+      EXPECT_EQ(counts[k], brute) << family_name(f) << " cell " << k;
+      total += counts[k];
+    }
+    // Centers in the family's region, counted independently of the cells.
+    std::int64_t inside = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double dx = p.x[i] - width / 2, y = p.y[i], r = std::hypot(dx, y);
+      const double theta = std::atan2(y, dx) * 180 / pi;
+      bool in = y < h;
+      if (f == Density_family::cone_rings) in = in && r < width / 2 && theta >= 60 && theta < 120;
+      if (f == Density_family::semicircle_sectors) in = in && r < width / 2;
+      if (f == Density_family::column) in = in && std::abs(dx) < 1.25;
+      inside += in;
+    }
+    EXPECT_EQ(total, inside) << family_name(f);
+    EXPECT_GT(total, 0);
+  }
+}
+
+TEST(DensityCounts, ACenterOnARingRadiusOrSectorRayIsCountedOnce) {
+  // Width 24 puts O at (12, 0), so the offsets below are exact.
+  Packing p;
+  p.container.width = 24.0;
+  const double ox = 12.0;
+  p.add_disk(ox + 3.0, 4.0, 0.5);  // |p - O| = 5 exactly: in ring [5, 6); theta 53.13: sector 5
+  const auto d = silo::geometry::ray_direction(120);
+  ASSERT_EQ(ox + 16 * d.x - ox, 16 * d.x);   // the offset from O is exactly 16 d
+  p.add_disk(ox + 16 * d.x, 16 * d.y, 0.5);  // exactly on the rounded 120-degree ray: sector [120, 130)
+  p.add_disk(ox, 7.0, 0.5);                  // on the 90-degree ray: in sector [90, 100)
+  const Container c = p.container;
+  const auto rp = params_of(Density_family::rings, 1.0);
+  const auto rings = count_centers(rp, make_density_cells(rp, c, 20), p);
+  EXPECT_EQ(rings[5], 1);
+  EXPECT_EQ(rings[7], 1);
+  EXPECT_EQ(rings[15] + rings[16], 1);  // r = 16 |d| with the rounded d: one side of 16 or the other
+  const auto sp = params_of(Density_family::sectors, 1.0, 10);
+  const auto sectors = count_centers(sp, make_density_cells(sp, c, 20), p);
+  EXPECT_EQ(sectors[5], 1);
+  EXPECT_EQ(sectors[11], 0);
+  EXPECT_EQ(sectors[12], 1);
+  EXPECT_EQ(sectors[8], 0);
+  EXPECT_EQ(sectors[9], 1);
+  std::int64_t total = 0;
+  for (auto n : sectors) total += n;
+  EXPECT_EQ(total, 3);
+}
+
+TEST(DensityMap, KnownDensitiesMeansAndStandardErrors) {
+  // Three configurations with 2, 4 and 6 centers in the column's first cell (area D * rho = 2).
+  std::vector<Packing> ens;
+  for (int n : {2, 4, 6}) {
+    Packing p;
+    p.container.width = width;
+    for (int i = 0; i < n; ++i) p.add_disk(width / 2 - 0.9 + 0.3 * i, 0.5, 0.5);
+    p.add_disk(1.0, 10.0, 0.5);  // sets the top to 10.5, outside the column x range
+    ens.push_back(p);
+  }
+  const auto map = compute_density_map(ens, params_of(Density_family::column, 1.0, 10, 2.0));
+  EXPECT_EQ(map.height, 10.5);
+  ASSERT_EQ(map.cells.size(), 11u);
+  EXPECT_EQ(map.cells.back().shape.y_hi, 10.5);
+  EXPECT_DOUBLE_EQ(map.cells[0].area, 2.0);
+  EXPECT_DOUBLE_EQ(map.stats[0].density, 2.0);                       // mean of 1, 2, 3
+  EXPECT_DOUBLE_EQ(map.stats[0].density_sem, 1.0 / std::sqrt(3.0));  // sd 1 over sqrt(3)
+  EXPECT_DOUBLE_EQ(map.stats[0].phi, 2.0 * pi * 0.25);
+  EXPECT_EQ(map.stats[0].n_configs, 3u);
+  EXPECT_EQ(map.stats[1].density, 0.0);
+}
+
+TEST(DensityMap, HeightIsTheLowestTopOfTheEnsemble) {
+  std::vector<Packing> ens{random_packing(200, 30, 1), random_packing(200, 20, 2)};
+  double lowest = 1e9;
+  for (const auto& p : ens) {
+    double top = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + p.r[i]);
+    lowest = std::min(lowest, top);
+  }
+  EXPECT_EQ(default_sampling_height(ens), lowest);
+  EXPECT_LT(lowest, 20.0 + 1e-12);
+  EXPECT_EQ(compute_density_map(ens, params_of(Density_family::rings)).height, lowest);
+  EXPECT_EQ(compute_density_map(ens, params_of(Density_family::rings), 12.0).height, 12.0);
+}
+
+TEST(DensityCsv, ContractColumnsUnitsAndBeforeAfter) {
+  std::vector<Packing> before{random_packing(500, 30, 3), random_packing(500, 30, 4)};
+  std::vector<Packing> after{random_packing(300, 15, 5)};
+  const auto params = params_of(Density_family::rings, 1.0);
+  const auto map = compute_density_map(before, params);
+  const std::string csv = format_density_csv(map, 1.0);
+  std::istringstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi");
+  std::getline(in, row);
+  EXPECT_EQ(row.rfind("rings,0,0,1,0,360,0,24.78,0,", 0), 0u) << row;
+  // In a.u. lengths scale by 1.61, areas by 1.61^2, densities by 1 / 1.61^2; phi is unchanged.
+  const auto au = format_density_csv(map, au_per_diameter);
+  const std::string w_au = silo::io::format_double(width * au_per_diameter);
+  EXPECT_NE(au.find("rings,0,0,1.61,0,360,0," + w_au + ",0,"), std::string::npos) << au.substr(0, 300);
+  const double area0 = map.cells[0].area * (au_per_diameter * au_per_diameter);
+  EXPECT_NE(au.find("," + silo::io::format_double(area0) + ",2,"), std::string::npos);
+  // Sector rows with an unbounded radius print r_out = inf.
+  const auto sectors = compute_density_map(before, params_of(Density_family::sectors, 1, 10));
+  EXPECT_NE(format_density_csv(sectors).find("sectors,0,0,inf,0,10,"), std::string::npos);
+
+  const auto ba = compute_density_before_after(before, after, params);
+  EXPECT_EQ(ba.before.height, ba.after.height);
+  EXPECT_EQ(ba.before.height, default_sampling_height(before));
+  ASSERT_EQ(ba.before.cells.size(), ba.after.cells.size());
+  for (std::size_t k = 0; k < ba.before.cells.size(); ++k) EXPECT_EQ(ba.before.cells[k].area, ba.after.cells[k].area);
+  const std::string both = format_density_csv(ba);
+  EXPECT_EQ(
+      both.substr(0, both.find('\n')),
+      "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi,stage");
+  const auto n_rows = static_cast<std::size_t>(std::count(both.begin(), both.end(), '\n'));
+  EXPECT_EQ(n_rows, 1 + 2 * ba.before.cells.size());
+  EXPECT_NE(both.find(",2,"), std::string::npos);
+  EXPECT_NE(both.find(",after\n"), std::string::npos);
+  EXPECT_NE(both.find(",before\n"), std::string::npos);
+}
+
+}  // namespace
