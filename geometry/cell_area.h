@@ -3,7 +3,7 @@
 // Guarantees:
 //  - cell_area() is the exact area in closed form (Green's theorem over straight segments and
 //    circular arcs, arcs split into chord + circular segment); no sampling, no polygonal
-//    approximation of arcs. Relative accuracy ~1e-14 for ordinary cells (see docs/density.md).
+//    approximation of arcs. Measured relative error <= 2.5e-13 on 20 000 random cells (docs/density.md).
 //  - is_in_cell() decides membership with exact predicates and the half-open convention, so
 //    every point of the plane belongs to exactly one cell of a partition built from shared
 //    radii, rays and rectangle sides.
