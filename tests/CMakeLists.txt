@@ -14,3 +14,9 @@ foreach(layer geometry core analysis apps)
     gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
   endif()
 endforeach()
+
+# The plotting module lives in the `silo` executable (apps/); its tests draw in process.
+if(TARGET test_apps)
+  target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/plot.cpp)
+  target_link_libraries(test_apps PRIVATE PkgConfig::CAIRO)
+endif()
