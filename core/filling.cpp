@@ -27,7 +27,11 @@ Packing random_filling(const Container& container, const std::vector<double>& ra
   if (!container.periodic && 2 * r_max > W)
     throw Error("a disk of diameter " + std::to_string(2 * r_max) + " does not fit in width " + std::to_string(W));
   const double gap = options.clearance;
-  const double height = std::max(filling_height(radii, W, options.packing_fraction), 2 * r_max + 2 * gap);
+  // The box is sized for disks inflated by half the clearance, so that the
+  // filling stays feasible whatever the clearance (large steps delta).
+  std::vector<double> inflated(radii);
+  for (double& r : inflated) r += 0.5 * gap;
+  const double height = std::max(filling_height(inflated, W, options.packing_fraction), 2 * r_max + 2 * gap);
   auto index = geo::make_grid_index(W, container.periodic, 2 * r_max + gap + 1e-9, n);
   std::vector<geo::Neighbor> near;
   p.x.reserve(n);

@@ -1,6 +1,7 @@
 // The random initial filling (SPEC section 2): N disks placed uniformly at random
 // without overlap in a box of the container's width above the base, tall enough
-// for the requested packing fraction (default 0.3, see docs/model.md). Disks keep
+// for the requested packing fraction (default 0.3, see docs/model.md) of disks
+// inflated by half the clearance. Disks keep
 // a small clearance from each other and from the base so that the first steps
 // of the deposition start from a configuration with no contacts.
 #pragma once

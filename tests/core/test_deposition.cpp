@@ -70,7 +70,7 @@ TEST(Deposit, GoldenHashOfASmallDeposit) {
   spec.width = 10;
   spec.seed = 7;
   const auto text = io::format_packing(deposited(spec, {}));
-  EXPECT_EQ(test::fnv1a(text), 11867254251329452383ull) << "golden hash changed: " << test::fnv1a(text);
+  EXPECT_EQ(test::fnv1a(text), 1049238405149048775ull) << "golden hash changed: " << test::fnv1a(text);
 }
 
 class Equivalence : public ::testing::TestWithParam<std::uint64_t> {};
