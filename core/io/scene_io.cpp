@@ -1,0 +1,489 @@
+// Scene loader and writer on toml++. All range checks go through core/validate.h
+// so that a scene key and the matching command-line flag reject alike.
+#include "core/io/scene_io.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <initializer_list>
+#include <optional>
+
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/validate.h"
+
+namespace silo::io {
+
+namespace {
+
+const char* type_name(toml::node_type t) {
+  switch (t) {
+    case toml::node_type::none: return "nothing";
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "floating-point";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::date: return "date";
+    case toml::node_type::time: return "time";
+    case toml::node_type::date_time: return "date-time";
+  }
+  return "unknown";
+}
+
+std::string one_line(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out)
+    if (c == '\n' || c == '\r') c = ' ';
+  return out;
+}
+
+// Reads typed values out of one parsed document, naming the file and the
+// dotted key in every message.
+class Scene_reader {
+ public:
+  explicit Scene_reader(const std::string& source) : source_(source) {}
+
+  [[noreturn]] void fail(const std::string& what) const { throw Error(source_ + ": " + what); }
+
+  // "FILE: section.key", the name passed to the validate.h helpers.
+  std::string name(std::string_view key) const { return source_ + ": " + std::string(key); }
+
+  // Every key of `table` (named `prefix`) is one of `allowed`.
+  void require_known_keys(const toml::table& table, std::string_view prefix,
+                          std::initializer_list<std::string_view> allowed) const {
+    for (const auto& [key, node] : table) {
+      const std::string_view k = key.str();
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        fail("unknown key '" + qualified(prefix, k) + "'");
+    }
+  }
+
+  // The sub-table `key` of the root, or nullptr when absent.
+  const toml::table* section(const toml::table& root, std::string_view key, bool required) const {
+    const toml::node* node = root.get(key);
+    if (!node) {
+      if (required) fail("missing section [" + std::string(key) + "]");
+      return nullptr;
+    }
+    if (!node->is_table()) type_error(key, "a table", *node);
+    return node->as_table();
+  }
+
+  const toml::node* find(const toml::table* t, std::string_view key) const { return t ? t->get(key) : nullptr; }
+
+  const toml::node& required(const toml::table* t, std::string_view prefix, std::string_view key) const {
+    const toml::node* n = find(t, key);
+    if (!n) fail("missing key '" + qualified(prefix, key) + "'");
+    return *n;
+  }
+
+  double number(const toml::node& n, const std::string& key) const {
+    if (const auto* f = n.as_floating_point()) return f->get();
+    if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+    type_error(key, "a number", n);
+  }
+  std::int64_t integer(const toml::node& n, const std::string& key) const {
+    if (const auto* i = n.as_integer()) return i->get();
+    type_error(key, "an integer", n);
+  }
+  bool boolean(const toml::node& n, const std::string& key) const {
+    if (const auto* b = n.as_boolean()) return b->get();
+    type_error(key, "a boolean", n);
+  }
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (const auto* s = n.as_string()) return s->get();
+    type_error(key, "a string", n);
+  }
+  // A number or an array of numbers; a single number becomes a one-element list.
+  std::vector<double> numbers(const toml::node& n, const std::string& key, bool scalar_allowed) const {
+    std::vector<double> out;
+    if (const auto* a = n.as_array()) {
+      for (std::size_t i = 0; i < a->size(); ++i) out.push_back(number((*a)[i], key + "[" + std::to_string(i) + "]"));
+      return out;
+    }
+    if (!scalar_allowed) type_error(key, "an array of numbers", n);
+    if (!n.is_number()) type_error(key, "a number or an array of numbers", n);
+    out.push_back(number(n, key));
+    return out;
+  }
+  std::vector<std::string> strings(const toml::node& n, const std::string& key) const {
+    const auto* a = n.as_array();
+    if (!a) type_error(key, "an array of strings", n);
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < a->size(); ++i) out.push_back(string((*a)[i], key + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  // Optional typed values: `fallback` when the key is absent.
+  double number_or(const toml::table* t, std::string_view prefix, std::string_view key, double fallback) const {
+    const toml::node* n = find(t, key);
+    return n ? number(*n, qualified(prefix, key)) : fallback;
+  }
+  std::int64_t integer_or(const toml::table* t, std::string_view prefix, std::string_view key,
+                          std::int64_t fallback) const {
+    const toml::node* n = find(t, key);
+    return n ? integer(*n, qualified(prefix, key)) : fallback;
+  }
+  bool boolean_or(const toml::table* t, std::string_view prefix, std::string_view key, bool fallback) const {
+    const toml::node* n = find(t, key);
+    return n ? boolean(*n, qualified(prefix, key)) : fallback;
+  }
+
+  // One of `choices` (TOML spelling), returned as its position in the list.
+  std::size_t choice(const toml::table* t, std::string_view prefix, std::string_view key,
+                     std::initializer_list<std::string_view> choices, std::size_t fallback) const {
+    const toml::node* n = find(t, key);
+    if (!n) return fallback;
+    const std::string value = string(*n, qualified(prefix, key));
+    std::size_t i = 0;
+    for (auto c : choices) {
+      if (value == c) return i;
+      ++i;
+    }
+    std::string list;
+    for (auto c : choices) list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+    fail(qualified(prefix, key) + " = \"" + one_line(value) + "\" must be one of " + list);
+  }
+
+  static std::string qualified(std::string_view prefix, std::string_view key) {
+    return prefix.empty() ? std::string(key) : std::string(prefix) + "." + std::string(key);
+  }
+
+ private:
+  [[noreturn]] void type_error(std::string_view key, const char* wanted, const toml::node& n) const {
+    fail("key '" + std::string(key) + "' must be " + wanted + " (got " + type_name(n.type()) + ")");
+  }
+
+  const std::string& source_;
+};
+
+toml::table parse_toml(std::string_view text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw Error(source + ":" + std::to_string(e.source().begin.line) + ": " + one_line(e.description()));
+  }
+}
+
+void read_container(const Scene_reader& in, const toml::table& root, Scene& s) {
+  const toml::table* t = in.section(root, "container", true);
+  in.require_known_keys(*t, "container", {"width", "aperture", "periodic"});
+  s.container.width =
+      require_positive(in.number(in.required(t, "container", "width"), "container.width"), in.name("container.width"));
+  s.container.periodic = in.boolean_or(t, "container", "periodic", false);
+
+  // The apertures come from [container] aperture or [discharge] aperture; a
+  // single 0 (or an empty list) means no discharge.
+  const toml::table* d = in.section(root, "discharge", false);
+  if (d) in.require_known_keys(*d, "discharge", {"aperture"});
+  const toml::node* from_container = in.find(t, "aperture");
+  const toml::node* from_discharge = in.find(d, "aperture");
+  if (from_container && from_discharge)
+    in.fail("give the aperture as container.aperture or as discharge.aperture, not both");
+  const std::string key = from_container ? "container.aperture" : "discharge.aperture";
+  const toml::node* node = from_container ? from_container : from_discharge;
+  if (!node) return;
+  const bool is_list = node->is_array();
+  auto apertures = in.numbers(*node, key, true);
+  if (!is_list && apertures.size() == 1 && apertures[0] == 0.0) return;
+  for (std::size_t i = 0; i < apertures.size(); ++i)
+    require_aperture(apertures[i], s.container.width, in.name(is_list ? key + "[" + std::to_string(i) + "]" : key));
+  s.container.apertures = std::move(apertures);
+}
+
+void read_particles(const Scene_reader& in, const toml::table& root, Scene& s) {
+  using Distribution = Scene_particles::Distribution;
+  const toml::table* t = in.section(root, "particles", true);
+  in.require_known_keys(
+      *t, "particles",
+      {"count", "distribution", "radius", "radius2", "fraction2", "radius_min", "radius_max", "mean", "sigma"});
+  auto& p = s.particles;
+  p.count = in.integer(in.required(t, "particles", "count"), "particles.count");
+  require_disk_count(p.count, in.name("particles.count"));
+  p.distribution = static_cast<Distribution>(
+      in.choice(t, "particles", "distribution", {"mono", "bidisperse", "uniform", "gaussian"}, 0));
+
+  // Keys that belong to another distribution are an error, not silently ignored.
+  auto uses = [&](std::initializer_list<std::string_view> keys) {
+    for (std::string_view k : {"radius", "radius2", "fraction2", "radius_min", "radius_max", "mean", "sigma"})
+      if (in.find(t, k) && std::find(keys.begin(), keys.end(), k) == keys.end())
+        in.fail("key 'particles." + std::string(k) + "' is not used by distribution = \"" + to_string(p.distribution) +
+                "\"");
+  };
+  auto positive = [&](std::string_view key) {
+    return require_positive(in.number(in.required(t, "particles", key), "particles." + std::string(key)),
+                            in.name("particles." + std::string(key)));
+  };
+  auto require_ordered = [&](std::string_view lo_key, double lo, std::string_view hi_key, double hi) {
+    if (!(lo <= hi))
+      in.fail("particles." + std::string(lo_key) + " = " + value_text(lo) + " must be <= particles." +
+              std::string(hi_key) + " = " + value_text(hi));
+  };
+  switch (p.distribution) {
+    case Distribution::mono:
+      uses({"radius"});
+      p.radius = require_positive(in.number_or(t, "particles", "radius", 0.5), in.name("particles.radius"));
+      break;
+    case Distribution::bidisperse:
+      uses({"radius", "radius2", "fraction2"});
+      p.radius = require_positive(in.number_or(t, "particles", "radius", 0.5), in.name("particles.radius"));
+      p.radius2 = positive("radius2");
+      p.fraction2 = require_fraction(in.number(in.required(t, "particles", "fraction2"), "particles.fraction2"),
+                                     in.name("particles.fraction2"));
+      break;
+    case Distribution::uniform:
+      uses({"radius_min", "radius_max"});
+      p.radius_min = positive("radius_min");
+      p.radius_max = positive("radius_max");
+      require_ordered("radius_min", p.radius_min, "radius_max", p.radius_max);
+      break;
+    case Distribution::gaussian:
+      uses({"mean", "sigma", "radius_min", "radius_max"});
+      p.mean = positive("mean");
+      p.sigma = require_non_negative(in.number(in.required(t, "particles", "sigma"), "particles.sigma"),
+                                     in.name("particles.sigma"));
+      p.radius_min = positive("radius_min");
+      p.radius_max = positive("radius_max");
+      // Truncation must contain the mean, or drawing radii by rejection would stall.
+      require_ordered("radius_min", p.radius_min, "mean", p.mean);
+      require_ordered("mean", p.mean, "radius_max", p.radius_max);
+      break;
+  }
+  require_fillable(p.count, s.container.width, p.max_radius(), in.name("particles.count"), in.name("container.width"));
+}
+
+void read_deposition(const Scene_reader& in, const toml::table& root, Scene& s) {
+  using Index = Scene_deposition::Index;
+  using Numeric = Scene_deposition::Numeric;
+  const toml::table* t = in.section(root, "deposition", false);
+  if (t) in.require_known_keys(*t, "deposition", {"delta", "fill_fraction", "index", "numeric"});
+  auto& dep = s.deposition;
+  dep.delta = require_positive(in.number_or(t, "deposition", "delta", dep.delta), in.name("deposition.delta"));
+  dep.fill_fraction = require_fill_fraction(in.number_or(t, "deposition", "fill_fraction", dep.fill_fraction),
+                                            in.name("deposition.fill_fraction"));
+  dep.index = static_cast<Index>(in.choice(t, "deposition", "index", {"grid", "delaunay"}, 0));
+  dep.numeric = static_cast<Numeric>(in.choice(t, "deposition", "numeric", {"filtered", "double", "extended"}, 0));
+}
+
+void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
+  const toml::table* t = in.section(root, "tapping", true);
+  in.require_known_keys(*t, "tapping",
+                        {"amplitudes", "mc_sweeps", "equilibration_taps", "production_taps", "save_every", "replicas"});
+  auto& tap = s.tapping;
+  tap.amplitudes = in.numbers(in.required(t, "tapping", "amplitudes"), "tapping.amplitudes", false);
+  if (tap.amplitudes.empty()) in.fail("tapping.amplitudes must list at least one amplitude");
+  for (std::size_t i = 0; i < tap.amplitudes.size(); ++i)
+    require_amplitude(tap.amplitudes[i], in.name("tapping.amplitudes[" + std::to_string(i) + "]"));
+  auto count = [&](std::string_view key, std::int64_t fallback, bool zero_allowed) {
+    const std::int64_t v = in.integer_or(t, "tapping", key, fallback);
+    const std::string n = in.name("tapping." + std::string(key));
+    return zero_allowed ? require_non_negative_count(v, n) : require_count(v, n);
+  };
+  tap.mc_sweeps = count("mc_sweeps", tap.mc_sweeps, true);
+  tap.equilibration_taps = count("equilibration_taps", tap.equilibration_taps, true);
+  tap.production_taps = count("production_taps", tap.production_taps, false);
+  tap.save_every = count("save_every", tap.save_every, false);
+  tap.replicas = count("replicas", tap.replicas, false);
+  if (tap.save_every > tap.production_taps)
+    in.fail("tapping.save_every = " + std::to_string(tap.save_every) + " must be <= tapping.production_taps = " +
+            std::to_string(tap.production_taps) + " (no deposit would be stored)");
+}
+
+void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
+  using Unit = Scene_analysis::Unit;
+  const toml::table* t = in.section(root, "analysis", false);
+  if (!t) return;
+  in.require_known_keys(*t, "analysis", {"unit", "rho", "dtheta", "cone_rho", "column_rho", "families", "height"});
+  Scene_analysis a;
+  a.unit = static_cast<Unit>(in.choice(t, "analysis", "unit", {"d", "au"}, 0));
+  // Defaults are physical lengths (rho = 1 d, cone/column rho = 2 a.u.), expressed in the chosen unit.
+  const double per_d = a.unit == Unit::au ? Scene_analysis::au_per_d : 1.0;
+  auto length = [&](std::string_view key, double default_in_d) {
+    return require_positive(in.number_or(t, "analysis", key, default_in_d * per_d),
+                            in.name("analysis." + std::string(key)));
+  };
+  a.rho = length("rho", 1.0);
+  a.cone_rho = length("cone_rho", 2.0 / Scene_analysis::au_per_d);
+  a.column_rho = length("column_rho", 2.0 / Scene_analysis::au_per_d);
+  if (const toml::node* n = in.find(t, "dtheta")) {
+    a.dtheta = in.numbers(*n, "analysis.dtheta", true);
+    if (a.dtheta.empty()) in.fail("analysis.dtheta must list at least one angle");
+    for (std::size_t i = 0; i < a.dtheta.size(); ++i) {
+      const std::string key = "analysis.dtheta[" + std::to_string(i) + "]";
+      require_positive(a.dtheta[i], in.name(key));
+      if (a.dtheta[i] > 180) in.fail(key + " = " + value_text(a.dtheta[i]) + " must be <= 180 (degrees)");
+    }
+  }
+  const bool has_aperture = !s.container.apertures.empty();
+  if (const toml::node* n = in.find(t, "families")) {
+    a.families = in.strings(*n, "analysis.families");
+    if (a.families.empty()) in.fail("analysis.families must list at least one family");
+    for (std::size_t i = 0; i < a.families.size(); ++i) {
+      const std::string key = "analysis.families[" + std::to_string(i) + "]";
+      const auto& f = a.families[i];
+      const auto* all_end = std::end(Scene_analysis::all_families);
+      if (std::find(std::begin(Scene_analysis::all_families), all_end, f) == all_end)
+        in.fail(key + " = \"" + one_line(f) +
+                "\" must be one of \"rings\", \"sectors\", \"cone-rings\", \"semicircle-sectors\", \"column\"");
+      if (std::find(a.families.begin(), a.families.begin() + i, f) != a.families.begin() + i)
+        in.fail(key + " = \"" + f + "\" is listed twice");
+      if (f == "column" && !has_aperture)
+        in.fail(key + " = \"column\" needs an aperture (container.aperture), and the scene has none");
+    }
+  } else if (!has_aperture) {
+    a.families.pop_back();  // the column family is defined over the aperture
+  }
+  if (const toml::node* n = in.find(t, "height"))
+    a.height = require_positive(in.number(*n, "analysis.height"), in.name("analysis.height"));
+  s.analysis = std::move(a);
+}
+
+void read_run(const Scene_reader& in, const toml::table& root, Scene& s) {
+  const toml::table* t = in.section(root, "run", false);
+  if (t) in.require_known_keys(*t, "run", {"seed", "threads", "name"});
+  s.run.seed =
+      static_cast<std::uint64_t>(require_non_negative_count(in.integer_or(t, "run", "seed", 1), in.name("run.seed")));
+  s.run.threads = require_non_negative_count(in.integer_or(t, "run", "threads", 0), in.name("run.threads"));
+  if (const toml::node* n = in.find(t, "name")) {
+    s.run.name = in.string(*n, "run.name");
+    if (s.run.name.find_first_of("/\\\n\r") != std::string::npos || s.run.name == "." || s.run.name == "..")
+      in.fail("run.name = \"" + one_line(s.run.name) + "\" must be usable as a file name (no '/', '\\', newline)");
+  }
+}
+
+void read_figures(const Scene_reader& in, const toml::table& root, Scene& s) {
+  const toml::table* t = in.section(root, "figures", false);
+  if (t) in.require_known_keys(*t, "figures", {"enabled"});
+  s.figures.enabled = in.boolean_or(t, "figures", "enabled", true);
+}
+
+// TOML text of a double: shortest round-trip digits, always recognisable as a float.
+std::string toml_number(double v) {
+  std::string s = format_double(v);
+  if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string toml_list(const std::vector<double>& values) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) s += (i ? ", " : "") + toml_number(values[i]);
+  return s + "]";
+}
+
+std::string toml_string(std::string_view value) {
+  std::string s = "\"";
+  for (const char c : value) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      s += buf;
+    } else {
+      s += c;
+    }
+  }
+  return s + "\"";
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& source) {
+  const toml::table root = parse_toml(text, source);
+  const Scene_reader in(source);
+  in.require_known_keys(root, "",
+                        {"container", "particles", "deposition", "tapping", "discharge", "analysis", "run", "figures"});
+  Scene s;
+  read_container(in, root, s);
+  read_particles(in, root, s);
+  read_deposition(in, root, s);
+  read_tapping(in, root, s);
+  read_analysis(in, root, s);
+  read_run(in, root, s);
+  read_figures(in, root, s);
+  return s;
+}
+
+Scene load_scene(const std::filesystem::path& path) {
+  Scene s = parse_scene(read_file(path), path.string());
+  if (s.run.name.empty()) s.run.name = path.stem().string();
+  return s;
+}
+
+std::string scene_to_toml(const Scene& s) {
+  using Distribution = Scene_particles::Distribution;
+  std::string out = "# Effective scene (every key written out); `silo run` reads it back unchanged.\n";
+  auto line = [&](std::string_view key, const std::string& value) { out += std::string(key) + " = " + value + "\n"; };
+  out += "\n[container]\n";
+  line("width", toml_number(s.container.width));
+  line("aperture", s.container.apertures.empty() ? "0.0" : toml_list(s.container.apertures));
+  line("periodic", s.container.periodic ? "true" : "false");
+
+  const auto& p = s.particles;
+  out += "\n[particles]\n";
+  line("count", std::to_string(p.count));
+  line("distribution", toml_string(to_string(p.distribution)));
+  switch (p.distribution) {
+    case Distribution::mono: line("radius", toml_number(p.radius)); break;
+    case Distribution::bidisperse:
+      line("radius", toml_number(p.radius));
+      line("radius2", toml_number(p.radius2));
+      line("fraction2", toml_number(p.fraction2));
+      break;
+    case Distribution::uniform:
+      line("radius_min", toml_number(p.radius_min));
+      line("radius_max", toml_number(p.radius_max));
+      break;
+    case Distribution::gaussian:
+      line("mean", toml_number(p.mean));
+      line("sigma", toml_number(p.sigma));
+      line("radius_min", toml_number(p.radius_min));
+      line("radius_max", toml_number(p.radius_max));
+      break;
+  }
+
+  out += "\n[deposition]\n";
+  line("delta", toml_number(s.deposition.delta));
+  line("fill_fraction", toml_number(s.deposition.fill_fraction));
+  line("index", toml_string(to_string(s.deposition.index)));
+  line("numeric", toml_string(to_string(s.deposition.numeric)));
+
+  const auto& t = s.tapping;
+  out += "\n[tapping]\n";
+  line("amplitudes", toml_list(t.amplitudes));
+  line("mc_sweeps", std::to_string(t.mc_sweeps));
+  line("equilibration_taps", std::to_string(t.equilibration_taps));
+  line("production_taps", std::to_string(t.production_taps));
+  line("save_every", std::to_string(t.save_every));
+  line("replicas", std::to_string(t.replicas));
+
+  if (s.analysis) {
+    const auto& a = *s.analysis;
+    out += "\n[analysis]\n";
+    line("unit", toml_string(to_string(a.unit)));
+    line("rho", toml_number(a.rho));
+    line("dtheta", toml_list(a.dtheta));
+    line("cone_rho", toml_number(a.cone_rho));
+    line("column_rho", toml_number(a.column_rho));
+    std::string families = "[";
+    for (std::size_t i = 0; i < a.families.size(); ++i) families += (i ? ", " : "") + toml_string(a.families[i]);
+    line("families", families + "]");
+    if (a.height) line("height", toml_number(*a.height));
+  }
+
+  out += "\n[run]\n";
+  line("seed", std::to_string(s.run.seed));
+  line("threads", std::to_string(s.run.threads));
+  if (!s.run.name.empty()) line("name", toml_string(s.run.name));
+
+  out += "\n[figures]\n";
+  line("enabled", s.figures.enabled ? "true" : "false");
+  return out;
+}
+
+}  // namespace silo::io

@@ -1,0 +1,28 @@
+// Scene files (TOML, shared/CONTRACT.md "Scene file"): loading with strict
+// validation and writing back a complete, re-loadable scene. toml++ stays inside
+// scene_io.cpp. Every error is one line naming the file and the key:
+//   FILE:LINE: <TOML syntax error>
+//   FILE: unknown key 'section.key'
+//   FILE: missing key 'section.key'
+//   FILE: key 'deposition.delta' must be a number (got string)
+//   FILE: deposition.delta = -1 must be > 0
+#pragma once
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "core/scene.h"
+
+namespace silo::io {
+
+// Parses scene text; `source` names it in messages. Throws silo::Error.
+Scene parse_scene(std::string_view text, const std::string& source);
+
+// Reads and parses a scene file; an absent run.name defaults to the file's stem.
+Scene load_scene(const std::filesystem::path& path);
+
+// A complete TOML scene with every key written out (defaults included), such that
+// parse_scene(scene_to_toml(s), ...) == s. Used to record the effective scene of a run.
+std::string scene_to_toml(const Scene& scene);
+
+}  // namespace silo::io

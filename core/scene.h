@@ -1,0 +1,106 @@
+// A scene: everything `silo run` needs to reproduce a study (container, particles,
+// deposition, tapping protocol, discharges, density analysis, run settings).
+// Pure data with the defaults of shared/CONTRACT.md and SPEC.md; loading and
+// writing TOML lives in core/io/scene_io.h. Lengths are in disk diameters except
+// the [analysis] lengths, which are in `Scene_analysis::unit`.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace silo {
+
+struct Scene_container {
+  double width = 24.78;
+  std::vector<double> apertures;  // one discharge study per aperture; empty = no discharge
+  bool periodic = false;
+  bool operator==(const Scene_container&) const = default;
+};
+
+struct Scene_particles {
+  enum class Distribution { mono, bidisperse, uniform, gaussian };
+  std::int64_t count = 1500;
+  Distribution distribution = Distribution::mono;
+  double radius = 0.5;      // mono: every disk; bidisperse: the first species
+  double radius2 = 0.0;     // bidisperse: the second species
+  double fraction2 = 0.0;   // bidisperse: number fraction of the second species
+  double radius_min = 0.0;  // uniform: support; gaussian: truncation
+  double radius_max = 0.0;
+  double mean = 0.0;   // gaussian: mean radius before truncation
+  double sigma = 0.0;  // gaussian: standard deviation before truncation
+
+  // Largest radius the distribution can draw (what must fit between the walls).
+  double max_radius() const;
+  // Mean disk area, for the height of the initial filling.
+  double mean_area() const;
+  bool operator==(const Scene_particles&) const = default;
+};
+
+struct Scene_deposition {
+  enum class Index { grid, delaunay };
+  enum class Numeric { filtered, plain_double, extended };  // TOML: "filtered", "double", "extended"
+  double delta = 0.0062;
+  double fill_fraction = 0.3;  // packing fraction of the initial random filling
+  Index index = Index::grid;
+  Numeric numeric = Numeric::filtered;
+  bool operator==(const Scene_deposition&) const = default;
+};
+
+struct Scene_tapping {
+  std::vector<double> amplitudes;
+  std::int64_t mc_sweeps = 20;
+  std::int64_t equilibration_taps = 1000;
+  std::int64_t production_taps = 5000;
+  std::int64_t save_every = 10;
+  std::int64_t replicas = 1;  // independent runs (own initial deposit) per amplitude
+  bool operator==(const Scene_tapping&) const = default;
+};
+
+struct Scene_analysis {
+  enum class Unit { d, au };
+  static constexpr double au_per_d = 1.61;  // SPEC section 1: d = 1.61 a.u.
+  static constexpr const char* all_families[5] = {"rings", "sectors", "cone-rings", "semicircle-sectors", "column"};
+  Unit unit = Unit::d;
+  // Lengths below are in `unit`; to_d() converts to disk diameters.
+  double rho = 1.0;                       // ring thickness, families (a)
+  std::vector<double> dtheta{1.0, 10.0};  // sector openings in degrees, (b) and (d)
+  double cone_rho = 2.0 / au_per_d;       // ring thickness inside the cone, (c)
+  double column_rho = 2.0 / au_per_d;     // rectangle height of the column, (e)
+  std::vector<std::string> families{all_families, all_families + 5};
+  std::optional<double> height;  // top of the sampling region; absent = from the initial deposits
+
+  double to_d(double length_in_unit) const { return unit == Unit::au ? length_in_unit / au_per_d : length_in_unit; }
+  bool operator==(const Scene_analysis&) const = default;
+};
+
+struct Scene_run {
+  std::uint64_t seed = 1;
+  std::int64_t threads = 0;  // 0 = all hardware threads
+  std::string name;          // label of the run; load_scene defaults it to the file's stem
+  bool operator==(const Scene_run&) const = default;
+};
+
+struct Scene_figures {
+  bool enabled = true;
+  bool operator==(const Scene_figures&) const = default;
+};
+
+struct Scene {
+  Scene_container container;
+  Scene_particles particles;
+  Scene_deposition deposition;
+  Scene_tapping tapping;
+  std::optional<Scene_analysis> analysis;  // absent = no density maps
+  Scene_run run;
+  Scene_figures figures;
+  bool operator==(const Scene&) const = default;
+};
+
+// TOML spellings of the enumerations.
+const char* to_string(Scene_particles::Distribution d);
+const char* to_string(Scene_deposition::Index i);
+const char* to_string(Scene_deposition::Numeric n);
+const char* to_string(Scene_analysis::Unit u);
+
+}  // namespace silo

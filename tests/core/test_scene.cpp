@@ -1,0 +1,253 @@
+// Scene files: the shipped scenes load, every kind of bad input gets its one-line
+// message naming the file and the key, and scene_to_toml round-trips.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/io/scene_io.h"
+#include "error_message.h"
+
+namespace {
+
+using silo::Scene;
+using silo::io::load_scene;
+using silo::io::parse_scene;
+using silo::io::scene_to_toml;
+using silo::test::error_message;
+using testing::HasSubstr;
+using testing::StartsWith;
+
+const std::filesystem::path scenes = std::filesystem::path(SILO_SOURCE_DIR) / "data" / "scenes";
+
+// A minimal valid scene; tests append or replace lines to break it.
+const std::string minimal = R"(
+[container]
+width = 10.0
+aperture = 2.5
+[particles]
+count = 50
+[tapping]
+amplitudes = [1.5]
+production_taps = 20
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return text.replace(pos, from.size(), to);
+}
+
+std::string parse_error(const std::string& text) {
+  return error_message([&] { parse_scene(text, "bad.toml"); });
+}
+
+TEST(Scene, ExampleScenesLoad) {
+  for (const char* name : {"reference.toml", "quick.toml", "tiny.toml"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(load_scene(scenes / name));
+  }
+}
+
+TEST(Scene, ReferenceSceneIsTheStudyProtocol) {
+  const Scene s = load_scene(scenes / "reference.toml");
+  EXPECT_EQ(s.particles.count, 1500);
+  EXPECT_EQ(s.container.width, 24.78);
+  EXPECT_EQ(s.container.apertures, (std::vector<double>{2.5, 2.75}));
+  EXPECT_EQ(s.deposition.delta, 0.0062);
+  EXPECT_EQ(s.tapping.amplitudes, (std::vector<double>{1.05, 1.1, 1.5, 2.0}));
+  EXPECT_EQ(s.tapping.equilibration_taps, 1000);
+  EXPECT_EQ(s.tapping.production_taps, 5000);
+  EXPECT_EQ(s.tapping.save_every, 10);
+  EXPECT_EQ(s.tapping.mc_sweeps, 20);
+  ASSERT_TRUE(s.analysis.has_value());
+  EXPECT_EQ(s.analysis->rho, 1.0);
+  EXPECT_EQ(s.analysis->dtheta, (std::vector<double>{1.0, 10.0}));
+  EXPECT_DOUBLE_EQ(s.analysis->cone_rho * silo::Scene_analysis::au_per_d, 2.0);
+  EXPECT_DOUBLE_EQ(s.analysis->column_rho * silo::Scene_analysis::au_per_d, 2.0);
+  EXPECT_EQ(s.analysis->families.size(), 5u);
+}
+
+TEST(Scene, DefaultsOfAMinimalScene) {
+  const Scene s = parse_scene(minimal, "min.toml");
+  EXPECT_EQ(s.particles.radius, 0.5);
+  EXPECT_EQ(s.particles.distribution, silo::Scene_particles::Distribution::mono);
+  EXPECT_EQ(s.deposition.delta, 0.0062);
+  EXPECT_EQ(s.deposition.fill_fraction, 0.3);
+  EXPECT_EQ(s.deposition.index, silo::Scene_deposition::Index::grid);
+  EXPECT_EQ(s.deposition.numeric, silo::Scene_deposition::Numeric::filtered);
+  EXPECT_EQ(s.tapping.mc_sweeps, 20);
+  EXPECT_EQ(s.tapping.equilibration_taps, 1000);
+  EXPECT_EQ(s.tapping.save_every, 10);
+  EXPECT_EQ(s.tapping.replicas, 1);
+  EXPECT_FALSE(s.analysis.has_value());
+  EXPECT_EQ(s.run.seed, 1u);
+  EXPECT_EQ(s.run.threads, 0);
+  EXPECT_TRUE(s.figures.enabled);
+  EXPECT_FALSE(s.container.periodic);
+}
+
+TEST(Scene, ApertureAsNumberListZeroOrDischargeTable) {
+  EXPECT_EQ(parse_scene(minimal, "a").container.apertures, std::vector<double>{2.5});
+  EXPECT_EQ(parse_scene(replaced(minimal, "aperture = 2.5", "aperture = [2.5, 3]"), "a").container.apertures,
+            (std::vector<double>{2.5, 3.0}));
+  EXPECT_TRUE(parse_scene(replaced(minimal, "aperture = 2.5", "aperture = 0"), "a").container.apertures.empty());
+  EXPECT_TRUE(parse_scene(replaced(minimal, "aperture = 2.5", ""), "a").container.apertures.empty());
+  const auto from_discharge = replaced(minimal, "aperture = 2.5", "") + "[discharge]\naperture = [2.75]\n";
+  EXPECT_EQ(parse_scene(from_discharge, "a").container.apertures, std::vector<double>{2.75});
+  EXPECT_THAT(parse_error(minimal + "[discharge]\naperture = 3.0\n"), HasSubstr("not both"));
+}
+
+TEST(Scene, AnalysisDefaultsFollowTheUnit) {
+  const Scene d = parse_scene(minimal + "[analysis]\n", "a");
+  ASSERT_TRUE(d.analysis);
+  EXPECT_EQ(d.analysis->rho, 1.0);
+  EXPECT_DOUBLE_EQ(d.analysis->cone_rho, 2.0 / 1.61);
+  const Scene au = parse_scene(minimal + "[analysis]\nunit = \"au\"\n", "a");
+  EXPECT_DOUBLE_EQ(au.analysis->rho, 1.61);
+  EXPECT_DOUBLE_EQ(au.analysis->cone_rho, 2.0);
+  EXPECT_DOUBLE_EQ(au.analysis->to_d(au.analysis->column_rho), 2.0 / 1.61);
+  // Without an aperture there is no column to sample.
+  const Scene closed = parse_scene(replaced(minimal, "aperture = 2.5", "") + "[analysis]\n", "a");
+  EXPECT_EQ(closed.analysis->families.size(), 4u);
+  EXPECT_THAT(parse_error(replaced(minimal, "aperture = 2.5", "") + "[analysis]\nfamilies = [\"column\"]\n"),
+              HasSubstr("needs an aperture"));
+}
+
+TEST(SceneErrors, UnknownKeyNamesSectionAndKey) {
+  EXPECT_EQ(parse_error(minimal + "[deposition]\ndelt = 0.01\n"), "bad.toml: unknown key 'deposition.delt'");
+  EXPECT_EQ(parse_error(minimal + "[extra]\n"), "bad.toml: unknown key 'extra'");
+}
+
+TEST(SceneErrors, WrongTypeNamesKeyAndType) {
+  EXPECT_EQ(parse_error(minimal + "[deposition]\ndelta = \"small\"\n"),
+            "bad.toml: key 'deposition.delta' must be a number (got string)");
+  EXPECT_EQ(parse_error(replaced(minimal, "count = 50", "count = 50.5")),
+            "bad.toml: key 'particles.count' must be an integer (got floating-point)");
+  EXPECT_EQ(parse_error(replaced(minimal, "amplitudes = [1.5]", "amplitudes = [1.5, \"x\"]")),
+            "bad.toml: key 'tapping.amplitudes[1]' must be a number (got string)");
+  EXPECT_EQ(parse_error("container = 3\n" + minimal.substr(minimal.find("[particles]"))),
+            "bad.toml: key 'container' must be a table (got integer)");
+}
+
+TEST(SceneErrors, NegativeDelta) {
+  EXPECT_EQ(parse_error(minimal + "[deposition]\ndelta = -1\n"), "bad.toml: deposition.delta = -1 must be > 0");
+}
+
+TEST(SceneErrors, AmplitudeNotAboveOne) {
+  EXPECT_THAT(parse_error(replaced(minimal, "amplitudes = [1.5]", "amplitudes = [1.5, 1.0]")),
+              StartsWith("bad.toml: tapping.amplitudes[1] = 1 must be > 1"));
+  EXPECT_THAT(parse_error(replaced(minimal, "amplitudes = [1.5]", "amplitudes = [0.5]")),
+              StartsWith("bad.toml: tapping.amplitudes[0] = 0.5 must be > 1"));
+}
+
+TEST(SceneErrors, ApertureNotInsideTheWidth) {
+  EXPECT_THAT(parse_error(replaced(minimal, "aperture = 2.5", "aperture = 10")),
+              StartsWith("bad.toml: container.aperture = 10 must be > 0 and < the container width 10"));
+  EXPECT_THAT(parse_error(replaced(minimal, "aperture = 2.5", "aperture = [2.5, -1]")),
+              StartsWith("bad.toml: container.aperture[1] = -1 must be > 0"));
+}
+
+TEST(SceneErrors, NanIsNotFinite) {
+  EXPECT_EQ(parse_error(minimal + "[deposition]\ndelta = nan\n"),
+            "bad.toml: deposition.delta = nan must be a finite number");
+  EXPECT_EQ(parse_error(replaced(minimal, "width = 10.0", "width = inf")),
+            "bad.toml: container.width = inf must be a finite number");
+}
+
+TEST(SceneErrors, CountZeroOrAbsurd) {
+  EXPECT_EQ(parse_error(replaced(minimal, "count = 50", "count = 0")),
+            "bad.toml: particles.count = 0 must be an integer >= 1");
+  EXPECT_EQ(parse_error(replaced(minimal, "count = 50", "count = 100000000")),
+            "bad.toml: particles.count = 100000000 must be <= 10000000");
+}
+
+TEST(SceneErrors, WidthBelowOneDiameter) {
+  EXPECT_THAT(parse_error(replaced(replaced(minimal, "width = 10.0", "width = 0.9"), "aperture = 2.5", "")),
+              StartsWith("bad.toml: container.width = 0.9 must be >= the largest disk diameter 1"));
+}
+
+TEST(SceneErrors, MissingRequiredKey) {
+  EXPECT_EQ(parse_error(replaced(minimal, "count = 50", "")), "bad.toml: missing key 'particles.count'");
+  EXPECT_EQ(parse_error(replaced(minimal, "[tapping]", "[run]")), "bad.toml: missing section [tapping]");
+}
+
+TEST(SceneErrors, OtherRangeRules) {
+  EXPECT_THAT(parse_error(minimal + "[deposition]\nindex = \"kd-tree\"\n"),
+              HasSubstr("deposition.index = \"kd-tree\" must be one of \"grid\", \"delaunay\""));
+  EXPECT_THAT(parse_error(replaced(minimal, "production_taps = 20", "production_taps = 5")),
+              HasSubstr("tapping.save_every = 10 must be <= tapping.production_taps = 5"));
+  EXPECT_THAT(parse_error(minimal + "[deposition]\nfill_fraction = 0.8\n"),
+              StartsWith("bad.toml: deposition.fill_fraction = 0.8 must be > 0 and <= 0.5"));
+  EXPECT_THAT(parse_error(replaced(minimal, "count = 50", "count = 50\nradius2 = 0.3")),
+              HasSubstr("key 'particles.radius2' is not used by distribution = \"mono\""));
+  EXPECT_THAT(parse_error(replaced(minimal, "count = 50",
+                                   "count = 50\ndistribution = \"uniform\"\nradius_min = 0.5\nradius_max = 0.4")),
+              HasSubstr("particles.radius_min = 0.5 must be <= particles.radius_max = 0.4"));
+  EXPECT_THAT(parse_error(minimal + "[analysis]\ndtheta = [200]\n"), HasSubstr("analysis.dtheta[0] = 200"));
+  EXPECT_THAT(parse_error(minimal + "[run]\nseed = -3\n"), HasSubstr("run.seed = -3 must be an integer >= 0"));
+}
+
+TEST(SceneErrors, MalformedTomlGivesTheLine) {
+  const std::string text = "[container]\nwidth = 10.0\n\n[particles\ncount = 4\n";
+  const std::string msg = parse_error(text);
+  EXPECT_THAT(msg, StartsWith("bad.toml:4: "));
+  EXPECT_EQ(msg.find('\n'), std::string::npos);
+}
+
+TEST(SceneErrors, EveryMessageIsOneLine) {
+  for (const std::string& bad :
+       {minimal + "[x]\n", minimal + "[deposition]\ndelta = -1\n", std::string("a = \"\n"), std::string("= 3")}) {
+    const std::string msg = parse_error(bad);
+    EXPECT_THAT(msg, StartsWith("bad.toml")) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
+TEST(SceneErrors, LoadSceneNamesAMissingFile) {
+  EXPECT_THAT(error_message([] { load_scene("/nonexistent/scene.toml"); }), HasSubstr("/nonexistent/scene.toml"));
+}
+
+TEST(SceneRoundTrip, ExampleScenes) {
+  for (const char* name : {"reference.toml", "quick.toml", "tiny.toml"}) {
+    SCOPED_TRACE(name);
+    const Scene s = load_scene(scenes / name);
+    const std::string text = scene_to_toml(s);
+    EXPECT_EQ(parse_scene(text, "roundtrip.toml"), s) << text;
+    EXPECT_EQ(scene_to_toml(parse_scene(text, "roundtrip.toml")), text);
+  }
+}
+
+TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
+  Scene s = parse_scene(minimal, "a");
+  s.container.periodic = true;
+  s.container.apertures = {0.1, 2.5, 9.999999999999998};
+  s.deposition = {1e-5, 0.25, silo::Scene_deposition::Index::delaunay, silo::Scene_deposition::Numeric::extended};
+  s.tapping.amplitudes = {1.0000000000000002, 3};
+  s.tapping.equilibration_taps = 0;
+  s.tapping.mc_sweeps = 0;
+  s.run = {123456789012345, 4, "my \"run\"\tname é"};
+  s.figures.enabled = false;
+  silo::Scene_analysis a;
+  a.unit = silo::Scene_analysis::Unit::au;
+  a.height = 33.3;
+  a.families = {"column", "rings"};
+  s.analysis = a;
+  using D = silo::Scene_particles::Distribution;
+  for (D d : {D::mono, D::bidisperse, D::uniform, D::gaussian}) {
+    s.particles = silo::Scene_particles{};
+    s.particles.count = 77;
+    s.particles.distribution = d;
+    if (d == D::bidisperse) s.particles.radius2 = 0.35, s.particles.fraction2 = 0.5;
+    if (d == D::uniform) s.particles.radius_min = 0.4, s.particles.radius_max = 0.6;
+    if (d == D::gaussian)
+      s.particles.mean = 0.5, s.particles.sigma = 0.05, s.particles.radius_min = 0.4, s.particles.radius_max = 0.6;
+    SCOPED_TRACE(silo::to_string(d));
+    const std::string text = scene_to_toml(s);
+    EXPECT_EQ(parse_scene(text, "roundtrip.toml"), s) << text;
+  }
+}
+
+}  // namespace
