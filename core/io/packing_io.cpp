@@ -1,5 +1,6 @@
 #include "core/io/packing_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <vector>
@@ -32,20 +33,72 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   }
 }
 
+// A decimal or hexadecimal ("0x1.8p+1", CONTRACT.md) floating-point number with
+// an optional sign; nothing else in the field (no spaces).
 bool parse_double(std::string_view field, double& out) {
-  if (field.empty()) return false;
-  if (field.front() == '+') field.remove_prefix(1);
-  const auto res = std::from_chars(field.data(), field.data() + field.size(), out);
-  return res.ec == std::errc() && res.ptr == field.data() + field.size();
+  bool negative = false;
+  if (!field.empty() && (field.front() == '+' || field.front() == '-')) {
+    negative = field.front() == '-';
+    field.remove_prefix(1);
+  }
+  // from_chars takes no '+' and a '-' only before the digits: after the sign we
+  // need a digit, a '.', or the letters of nan/inf (rejected later as not finite).
+  if (field.empty() || field.front() == '+' || field.front() == '-') return false;
+  auto format = std::chars_format::general;
+  if (field.size() > 2 && field[0] == '0' && (field[1] == 'x' || field[1] == 'X')) {
+    field.remove_prefix(2);
+    format = std::chars_format::hex;
+    if (field.front() == '+' || field.front() == '-') return false;
+  }
+  const auto res = std::from_chars(field.data(), field.data() + field.size(), out, format);
+  if (res.ec != std::errc() || res.ptr != field.data() + field.size()) return false;
+  if (negative) out = -out;
+  return true;
 }
 
+// A signed decimal integer.
 bool parse_int(std::string_view field, long long& out) {
   if (field.empty()) return false;
   const auto res = std::from_chars(field.data(), field.data() + field.size(), out);
   return res.ec == std::errc() && res.ptr == field.data() + field.size();
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+// A disk id as written by format_packing: decimal digits only (no sign).
+bool parse_id(std::string_view field, long long& out) {
+  if (field.empty() || field.front() < '0' || field.front() > '9') return false;
+  return parse_int(field, out);
+}
+
+// The field in quotes, with control characters escaped so messages stay on one line.
+std::string quote_field(std::string_view s) {
+  std::string out = "'";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      static constexpr char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+bool is_reserved_header_key(std::string_view key) {
+  return key == "width" || key == "aperture" || key == "periodic" || key == "n";
+}
+
+// A metadata key or value that the reader splits back unchanged: no spaces or
+// control characters (and no '=' in keys).
+bool is_header_token(std::string_view s, bool is_key) {
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u <= 0x20 || u == 0x7f || (is_key && c == '=')) return false;
+  }
+  return !is_key || !s.empty();
+}
 
 }  // namespace
 
@@ -65,7 +118,14 @@ std::string format_packing(const Packing& p) {
   out += magic;
   out += "\n# width=" + format_double(p.container.width) + " aperture=" + format_double(p.container.aperture) +
          " periodic=" + (p.container.periodic ? "1" : "0") + " n=" + std::to_string(p.size()) + "\n";
-  for (const auto& [k, v] : p.metadata) out += "# " + k + "=" + v + "\n";
+  for (const auto& [k, v] : p.metadata) {
+    if (is_reserved_header_key(k))
+      throw Error("packing metadata key " + quote_field(k) + " is reserved for the container");
+    if (!is_header_token(k, true) || !is_header_token(v, false))
+      throw Error("packing metadata " + quote_field(k) + " = " + quote_field(v) +
+                  " cannot be written: keys and values take no spaces or control characters");
+    out += "# " + k + "=" + v + "\n";
+  }
   out += columns;
   out += '\n';
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -92,6 +152,8 @@ Packing parse_packing(std::string_view text, const std::string& source) {
   std::size_t line_no = 0;
   std::size_t pos = 0;
   bool seen_columns = false;
+  std::size_t header_line = 1;  // last line of the header, for errors about the header as a whole
+  std::vector<std::string> header_keys;
   long long declared_n = -1;
   struct Pending {
     std::string_view s1, s2;
@@ -117,31 +179,34 @@ Packing parse_packing(std::string_view text, const std::string& source) {
           if (token.empty()) continue;
           const auto eq = token.find('=');
           if (eq == std::string_view::npos || eq == 0)
-            fail(source, line_no, "header token " + quoted(token) + " is not key=value");
+            fail(source, line_no, "header token " + quote_field(token) + " is not key=value");
           const std::string key(token.substr(0, eq));
           const std::string_view value = token.substr(eq + 1);
+          if (std::find(header_keys.begin(), header_keys.end(), key) != header_keys.end())
+            fail(source, line_no, "header key " + quote_field(key) + " given twice");
+          header_keys.push_back(key);
           if (key == "width") {
-            if (!parse_double(value, p.container.width) || !std::isfinite(p.container.width) ||
-                p.container.width <= 0)
-              fail(source, line_no, "width " + quoted(value) + " is not a positive number");
+            if (!parse_double(value, p.container.width) || !std::isfinite(p.container.width) || p.container.width <= 0)
+              fail(source, line_no, "width " + quote_field(value) + " is not a positive number");
           } else if (key == "aperture") {
             if (!parse_double(value, p.container.aperture) || !std::isfinite(p.container.aperture) ||
                 p.container.aperture < 0)
-              fail(source, line_no, "aperture " + quoted(value) + " is not a number >= 0");
+              fail(source, line_no, "aperture " + quote_field(value) + " is not a number >= 0");
           } else if (key == "periodic") {
             if (value != "0" && value != "1") fail(source, line_no, "periodic must be 0 or 1");
             p.container.periodic = value == "1";
           } else if (key == "n") {
             if (!parse_int(value, declared_n) || declared_n < 0)
-              fail(source, line_no, "n " + quoted(value) + " is not a count");
+              fail(source, line_no, "n " + quote_field(value) + " is not a count");
           } else {
             p.set_meta(key, std::string(value));
           }
         }
+        header_line = line_no;
         continue;
       }
       if (line != columns)
-        fail(source, line_no, "expected the column header '" + std::string(columns) + "', got " + quoted(line));
+        fail(source, line_no, "expected the column header '" + std::string(columns) + "', got " + quote_field(line));
       seen_columns = true;
       continue;
     }
@@ -153,26 +218,33 @@ Packing parse_packing(std::string_view text, const std::string& source) {
     if (fields.size() != 6)
       fail(source, line_no, "expected 6 columns (id,x,y,r,s1,s2), found " + std::to_string(fields.size()));
     long long id = 0;
-    if (!parse_int(fields[0], id)) fail(source, line_no, "id " + quoted(fields[0]) + " is not an integer");
+    if (!parse_id(fields[0], id)) fail(source, line_no, "id " + quote_field(fields[0]) + " is not an integer");
     if (id != static_cast<long long>(p.size()))
-      fail(source, line_no, "id " + std::to_string(id) + " out of sequence (expected " + std::to_string(p.size()) + ")");
+      fail(source, line_no,
+           "id " + std::to_string(id) + " out of sequence (expected " + std::to_string(p.size()) + ")");
     double v[3];
     const char* names[3] = {"x", "y", "r"};
     for (int k = 0; k < 3; ++k) {
       if (!parse_double(fields[1 + k], v[k]) || !std::isfinite(v[k]))
-        fail(source, line_no, std::string(names[k]) + " " + quoted(fields[1 + k]) + " is not a finite number");
+        fail(source, line_no, std::string(names[k]) + " " + quote_field(fields[1 + k]) + " is not a finite number");
     }
-    if (v[2] <= 0) fail(source, line_no, "r " + quoted(fields[3]) + " must be positive");
+    if (v[2] <= 0) fail(source, line_no, "r " + quote_field(fields[3]) + " must be positive");
     p.add_disk(v[0], v[1], v[2]);
     pending.push_back({fields[4], fields[5], line_no});
   }
   if (line_no < 2 || !seen_columns) fail(source, line_no, "truncated packing file: no column header");
-  if (p.container.width < 0) throw Error(source + ": header has no width=");
+  if (p.container.width < 0) fail(source, header_line, "header has no width=");
+  if (p.container.aperture >= p.container.width)
+    fail(source, header_line,
+         "aperture '" + format_double(p.container.aperture) + "' must be smaller than the width " +
+             format_double(p.container.width));
+  // A cut inside the last row can leave a valid-looking shorter number, so a
+  // missing final line end is a truncation even when the row count matches.
+  if (!ended_with_newline && p.size() > 0) fail(source, line_no, "truncated packing file: last row has no line end");
   if (declared_n >= 0 && declared_n != static_cast<long long>(p.size()))
-    fail(source, line_no, "truncated packing file: header says n=" + std::to_string(declared_n) + " but " +
-                              std::to_string(p.size()) + " disk rows");
-  if (!ended_with_newline && declared_n < 0 && p.size() > 0)
-    fail(source, line_no, "truncated packing file: last row has no line end");
+    fail(source, line_no,
+         std::string(declared_n > static_cast<long long>(p.size()) ? "truncated packing file: " : "") +
+             "header says n=" + std::to_string(declared_n) + " but " + std::to_string(p.size()) + " disk rows");
   const auto n = static_cast<long long>(p.size());
   for (std::size_t i = 0; i < pending.size(); ++i) {
     Support* slots[2] = {&p.s1[i], &p.s2[i]};
@@ -180,30 +252,32 @@ Packing parse_packing(std::string_view text, const std::string& source) {
     for (int k = 0; k < 2; ++k) {
       const auto f = fields[k];
       Support s = support_none;
-      if (f.empty()) s = support_none;
-      else if (f == "base") s = support_base;
-      else if (f == "left") s = support_left;
-      else if (f == "right") s = support_right;
+      if (f.empty())
+        s = support_none;
+      else if (f == "base")
+        s = support_base;
+      else if (f == "left")
+        s = support_left;
+      else if (f == "right")
+        s = support_right;
       else {
         long long id = 0;
-        if (!parse_int(f, id)) fail(source, pending[i].line, "support " + quoted(f) + " is not a disk id, base, left or right");
-        if (id < 0 || id >= n) fail(source, pending[i].line, "support " + quoted(f) + " names no disk");
-        if (id == static_cast<long long>(i)) fail(source, pending[i].line, "disk " + std::to_string(i) + " names itself as support");
+        if (!parse_int(f, id))
+          fail(source, pending[i].line, "support " + quote_field(f) + " is not a disk id, base, left or right");
+        if (id < 0 || id >= n) fail(source, pending[i].line, "support " + quote_field(f) + " names no disk");
+        if (id == static_cast<long long>(i))
+          fail(source, pending[i].line, "disk " + std::to_string(i) + " names itself as support");
         s = static_cast<Support>(id);
       }
       *slots[k] = s;
     }
-    if (p.s1[i] == support_none && p.s2[i] != support_none)
-      fail(source, pending[i].line, "s2 given without s1");
-    if (p.s1[i] != support_none && p.s1[i] == p.s2[i])
-      fail(source, pending[i].line, "s1 and s2 are the same support");
+    if (p.s1[i] == support_none && p.s2[i] != support_none) fail(source, pending[i].line, "s2 given without s1");
+    if (p.s1[i] != support_none && p.s1[i] == p.s2[i]) fail(source, pending[i].line, "s1 and s2 are the same support");
   }
   return p;
 }
 
-Packing read_packing(const std::filesystem::path& path) {
-  return parse_packing(read_file(path), path.string());
-}
+Packing read_packing(const std::filesystem::path& path) { return parse_packing(read_file(path), path.string()); }
 
 void write_packing(const std::filesystem::path& path, const Packing& packing) {
   write_file_atomically(path, format_packing(packing));
