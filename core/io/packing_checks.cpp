@@ -1,0 +1,113 @@
+// Wall, base and overlap checks on a uniform hashed cell grid.
+#include "core/io/packing_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <unordered_map>
+#include <vector>
+
+#include "core/error.h"
+
+namespace silo::io {
+
+namespace {
+
+// Cell index of a coordinate, clamped so that absurd but finite coordinates
+// cannot overflow; clamping only merges far-away cells, which adds candidate
+// pairs but never loses one.
+std::int64_t cell_of(double coordinate, double cell_size) {
+  constexpr double limit = 1e15;
+  return static_cast<std::int64_t>(std::clamp(std::floor(coordinate / cell_size), -limit, limit));
+}
+
+std::uint64_t cell_key(std::int64_t cx, std::int64_t cy) {
+  // Mix the two indices; collisions only add candidates.
+  return static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(cy);
+}
+
+// Amounts in messages: a few significant digits say enough.
+std::string amount(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+}  // namespace
+
+void require_inside_and_disjoint(const Packing& p, const std::string& source, double tolerance) {
+  const Container& box = p.container;
+  const std::size_t n = p.size();
+  auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
+  auto disk = [](std::size_t i) { return "disk " + std::to_string(i); };
+
+  double max_radius = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.r[i]) || !(p.r[i] > 0))
+      fail(disk(i) + " has a non-finite position or a radius <= 0");
+    max_radius = std::max(max_radius, p.r[i]);
+    if (p.y[i] - p.r[i] < -tolerance)
+      fail(disk(i) + " crosses the base by " + amount(p.r[i] - p.y[i]) + " (tolerance " + amount(tolerance) + ")");
+    if (box.periodic) {
+      if (2 * p.r[i] > box.width + tolerance)
+        fail(disk(i) + " (diameter " + amount(2 * p.r[i]) + ") overlaps its own periodic image (width " +
+             amount(box.width) + ")");
+      continue;
+    }
+    if (p.x[i] - p.r[i] < -tolerance)
+      fail(disk(i) + " crosses the left wall by " + amount(p.r[i] - p.x[i]) + " (tolerance " + amount(tolerance) + ")");
+    if (p.x[i] + p.r[i] > box.width + tolerance)
+      fail(disk(i) + " crosses the right wall by " + amount(p.x[i] + p.r[i] - box.width) + " (tolerance " +
+           amount(tolerance) + ")");
+  }
+  if (n < 2) return;
+
+  // Two disks can only overlap if their centers are closer than 2 * max_radius,
+  // so with cells that large only the 3 x 3 neighbourhood matters. In a periodic
+  // box the x cells tile the width exactly and wrap.
+  const double cell = 2 * max_radius;
+  std::int64_t columns = 0;
+  double cell_x = cell;
+  if (box.periodic) {
+    columns = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::min(box.width / cell, 1e6)));
+    cell_x = box.width / static_cast<double>(columns);
+  }
+  auto wrapped_x = [&](std::size_t i) {
+    return box.periodic ? p.x[i] - box.width * std::floor(p.x[i] / box.width) : p.x[i];
+  };
+  auto column_of = [&](std::size_t i) {
+    const std::int64_t c = cell_of(wrapped_x(i), cell_x);
+    return box.periodic ? std::clamp<std::int64_t>(c, 0, columns - 1) : c;
+  };
+
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+  cells.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) cells[cell_key(column_of(i), cell_of(p.y[i], cell))].push_back(i);
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t cx = column_of(i), cy = cell_of(p.y[i], cell);
+    const std::int64_t dx_range = box.periodic ? std::min<std::int64_t>(1, columns / 2) : 1;
+    for (std::int64_t dx = -dx_range; dx <= dx_range; ++dx) {
+      // With one or two columns, -1 and +1 name the same column: visit it once.
+      if (box.periodic && columns == 2 && dx == 1) continue;
+      const std::int64_t nx = box.periodic ? ((cx + dx) % columns + columns) % columns : cx + dx;
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto it = cells.find(cell_key(nx, cy + dy));
+        if (it == cells.end()) continue;
+        for (const std::size_t j : it->second) {
+          if (j <= i) continue;
+          double ddx = p.x[i] - p.x[j];
+          if (box.periodic) ddx -= box.width * std::round(ddx / box.width);
+          const double distance = std::hypot(ddx, p.y[i] - p.y[j]);
+          const double overlap = p.r[i] + p.r[j] - distance;
+          if (overlap > tolerance)
+            fail("disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap by " + amount(overlap) +
+                 " (tolerance " + amount(tolerance) + ")");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace silo::io
