@@ -180,6 +180,8 @@ Packing parse_packing(std::string_view text, const std::string& source) {
           const auto eq = token.find('=');
           if (eq == std::string_view::npos || eq == 0)
             fail(source, line_no, "header token " + quote_field(token) + " is not key=value");
+          if (!is_header_token(token, false))
+            fail(source, line_no, "header token " + quote_field(token) + " contains a control character");
           const std::string key(token.substr(0, eq));
           const std::string_view value = token.substr(eq + 1);
           if (std::find(header_keys.begin(), header_keys.end(), key) != header_keys.end())

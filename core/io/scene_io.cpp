@@ -160,7 +160,42 @@ class Scene_reader {
   const std::string& source_;
 };
 
+bool is_key_start(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+         c == '"' || c == '\'';
+}
+
+// toml++ 3.3 enters parse_key() on a table header such as "[&" or "[[[" without
+// checking its precondition (an assertion in debug builds, undefined behaviour
+// under clang with NDEBUG: marzer/tomlplusplus issue #294, fixed by PR #301).
+// Found by fuzz/fuzz_scene_loader.cpp. Reject such headers before toml++ sees
+// them: a line that starts (after indentation) with '[' or '[[' and whitespace
+// must go on with a key or ']'. Inside a multi-line string or array this can
+// also fire, but no valid scene has such a string or a nested array there.
+void reject_malformed_table_headers(std::string_view text, const std::string& source) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte order mark
+  std::size_t line = 1;
+  for (std::size_t pos = 0; pos < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    std::size_t i = pos;
+    auto skip_blanks = [&] {
+      while (i < end && (text[i] == ' ' || text[i] == '\t')) ++i;
+    };
+    skip_blanks();
+    if (i < end && text[i] == '[') {
+      ++i;
+      if (i < end && text[i] == '[') ++i;
+      skip_blanks();
+      if (i < end && text[i] != ']' && !is_key_start(text[i]))
+        throw Error(source + ":" + std::to_string(line) + ": table header must start with a key, got '" +
+                    one_line(text.substr(i, 1)) + "'");
+    }
+    pos = end + 1;
+  }
+}
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
+  reject_malformed_table_headers(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {

@@ -190,6 +190,16 @@ TEST(PackingErrors, BadHeaderValues) {
             "p.csv:2: header token 'junk' is not key=value");
 }
 
+// Found by fuzz/fuzz_packing_reader.cpp: the reader accepted a header value with
+// control characters that format_packing then refused to write back.
+TEST(PackingErrors, FuzzRegressionControlCharacterInHeader) {
+  const std::string text =
+      std::string("# silo-packing 1\n# width=24.98 n=0\n# amplitude=\xff") + '\0' + "5\nid,x,y,r,s1,s2\n";
+  EXPECT_EQ(parse_error(text), "p.csv:3: header token 'amplitude=\xff\\x005' contains a control character");
+  EXPECT_THAT(parse_error("# silo-packing 1\n# width=10\tn=0\nid,x,y,r,s1,s2\n"),
+              HasSubstr("p.csv:2: header token 'width=10\\x09n=0' contains a control character"));
+}
+
 TEST(PackingErrors, EmptyLineInsideRows) {
   EXPECT_EQ(parse_error(header + "0,1,0.5,0.5,base,\n\n1,2,0.5,0.5,base,\n"),
             "p.csv:5: empty line inside the disk rows");

@@ -197,6 +197,21 @@ TEST(SceneErrors, MalformedTomlGivesTheLine) {
   EXPECT_EQ(msg.find('\n'), std::string::npos);
 }
 
+// Found by fuzz/fuzz_scene_loader.cpp: toml++ 3.3 asserts (or, in clang release
+// builds, runs into undefined behaviour) on these headers; the loader rejects them first.
+TEST(SceneErrors, FuzzRegressionMalformedTableHeaders) {
+  EXPECT_EQ(parse_error("[container]\nwidth = 10.0\n[|apping]\n"),
+            "bad.toml:3: table header must start with a key, got '|'");
+  EXPECT_THAT(parse_error("[&"), StartsWith("bad.toml:1: table header must start with a key"));
+  EXPECT_THAT(parse_error("\xEF\xBB\xBF  [[ [1]]]\n"), StartsWith("bad.toml:1: table header must start with a key"));
+  EXPECT_THAT(parse_error("[[[1]]]"), StartsWith("bad.toml:1: table header must start with a key"));
+  // Valid headers with indentation, quotes and spaces still reach toml++.
+  EXPECT_NO_THROW(
+      parse_scene("  [ container ]\nwidth = 10.0\n[\"particles\"]\ncount = 5\n[tapping]\n"
+                  "amplitudes = [\n  1.5,\n]\nproduction_taps = 10\n",
+                  "ok.toml"));
+}
+
 TEST(SceneErrors, EveryMessageIsOneLine) {
   for (const std::string& bad :
        {minimal + "[x]\n", minimal + "[deposition]\ndelta = -1\n", std::string("a = \"\n"), std::string("= 3")}) {
