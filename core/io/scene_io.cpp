@@ -186,7 +186,9 @@ void reject_malformed_table_headers(std::string_view text, const std::string& so
       ++i;
       if (i < end && text[i] == '[') ++i;
       skip_blanks();
-      if (i < end && text[i] != ']' && !is_key_start(text[i]))
+      if (i == end)
+        throw Error(source + ":" + std::to_string(line) + ": table header must start with a key, got the line end");
+      if (text[i] != ']' && !is_key_start(text[i]))
         throw Error(source + ":" + std::to_string(line) + ": table header must start with a key, got '" +
                     one_line(text.substr(i, 1)) + "'");
     }

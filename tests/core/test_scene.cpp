@@ -205,6 +205,8 @@ TEST(SceneErrors, FuzzRegressionMalformedTableHeaders) {
   EXPECT_THAT(parse_error("[&"), StartsWith("bad.toml:1: table header must start with a key"));
   EXPECT_THAT(parse_error("\xEF\xBB\xBF  [[ [1]]]\n"), StartsWith("bad.toml:1: table header must start with a key"));
   EXPECT_THAT(parse_error("[[[1]]]"), StartsWith("bad.toml:1: table header must start with a key"));
+  EXPECT_EQ(parse_error("[\ncount = 5\n"), "bad.toml:1: table header must start with a key, got the line end");
+  EXPECT_THAT(parse_error("x = 1\n[[ "), StartsWith("bad.toml:2: table header must start with a key"));
   // Valid headers with indentation, quotes and spaces still reach toml++.
   EXPECT_NO_THROW(
       parse_scene("  [ container ]\nwidth = 10.0\n[\"particles\"]\ncount = 5\n[tapping]\n"
