@@ -1,0 +1,22 @@
+// libFuzzer target for the scene loader. A silo::Error is the expected outcome of
+// bad input; any other exception, a crash or a sanitizer report is a bug. An
+// accepted scene must round-trip through scene_to_toml unchanged.
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "core/error.h"
+#include "core/io/scene_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  silo::Scene scene;
+  try {
+    scene = silo::io::parse_scene(text, "fuzz.toml");
+  } catch (const silo::Error&) {
+    return 0;
+  }
+  const silo::Scene again = silo::io::parse_scene(silo::io::scene_to_toml(scene), "roundtrip.toml");
+  if (!(again == scene)) std::abort();
+  return 0;
+}
