@@ -196,7 +196,42 @@ void reject_malformed_table_headers(std::string_view text, const std::string& so
   }
 }
 
+// toml++ 3.3 reaches TOML_UNREACHABLE (undefined behaviour in every build) when
+// it tests a code point in U+00A1..U+0499 or U+FBC6..U+FEFE for being whitespace
+// (is_non_ascii_horizontal_whitespace has no case for those blocks). Found by
+// fuzz/fuzz_scene_loader.cpp. TOML allows non-ASCII text only inside strings and
+// comments, so reject it anywhere else before toml++ sees it.
+void reject_non_ascii_outside_strings(std::string_view text, const std::string& source) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const std::string close(text.substr(i, 3) == std::string(3, c) ? 3 : 1, c);
+      for (i += close.size(); i < text.size(); ++i) {
+        if (text[i] == '\n') {
+          ++line;
+          if (close.size() == 1) break;  // unterminated: toml++ reports it
+        } else if (c == '"' && text[i] == '\\') {
+          if (i + 1 < text.size() && text[i + 1] == '\n') ++line;
+          ++i;
+        } else if (text.substr(i, close.size()) == close) {
+          i += close.size() - 1;
+          break;
+        }
+      }
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      throw Error(source + ":" + std::to_string(line) + ": non-ASCII character outside a string or comment");
+    }
+  }
+}
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
+  reject_non_ascii_outside_strings(text, source);
   reject_malformed_table_headers(text, source);
   try {
     return toml::parse(text, source);

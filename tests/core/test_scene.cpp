@@ -214,6 +214,22 @@ TEST(SceneErrors, FuzzRegressionMalformedTableHeaders) {
                   "ok.toml"));
 }
 
+// Found by fuzz/fuzz_scene_loader.cpp: toml++ 3.3 reaches undefined behaviour on
+// some non-ASCII code points outside strings; the loader rejects them first.
+TEST(SceneErrors, FuzzRegressionNonAsciiOutsideStrings) {
+  EXPECT_EQ(parse_error("\xcd\xaf"
+                        "contain\\r\nwilth @ = 3\n"),
+            "bad.toml:1: non-ASCII character outside a string or comment");
+  EXPECT_EQ(parse_error(minimal + "[run]\nseed = 1 \xc3\xa9\n"),
+            "bad.toml:11: non-ASCII character outside a string or comment");
+  // Inside strings (all four kinds) and comments non-ASCII text is fine.
+  const Scene s = parse_scene(minimal + "# d\xc3\xa9p\xc3\xb4t\n[run]\nname = \"caf\xc3\xa9 \\\" #\"\n", "ok.toml");
+  EXPECT_EQ(s.run.name, "caf\xc3\xa9 \" #");
+  EXPECT_NO_THROW(parse_scene(minimal + "[run]\nname = '\xc3\xa9'\n", "ok.toml"));
+  EXPECT_NO_THROW(parse_scene(minimal + "[run]\nname = \"\"\"\xc3\xa9\\\n  x\"\"\"\n", "ok.toml"));
+  EXPECT_NO_THROW(parse_scene(minimal + "[run]\nname = \'\'\'\xc3\xa9\'\'\'\n", "ok.toml"));
+}
+
 TEST(SceneErrors, EveryMessageIsOneLine) {
   for (const std::string& bad :
        {minimal + "[x]\n", minimal + "[deposition]\ndelta = -1\n", std::string("a = \"\n"), std::string("= 3")}) {
