@@ -230,6 +230,13 @@ TEST(SceneErrors, FuzzRegressionNonAsciiOutsideStrings) {
   EXPECT_NO_THROW(parse_scene(minimal + "[run]\nname = \'\'\'\xc3\xa9\'\'\'\n", "ok.toml"));
 }
 
+// Found by fuzz/fuzz_scene_loader.cpp: a debug assertion of toml++ 3.3 inside
+// parse_array (not guarded here, see docs/reliability.md); the normal build
+// reports a clean error with the line.
+TEST(SceneErrors, FuzzRegressionArrayValueTerminator) {
+  EXPECT_THAT(parse_error(minimal + "[analysis]\nfamilies = [\"rings\", }sectors\"]\n"), StartsWith("bad.toml:11: "));
+}
+
 TEST(SceneErrors, EveryMessageIsOneLine) {
   for (const std::string& bad :
        {minimal + "[x]\n", minimal + "[deposition]\ndelta = -1\n", std::string("a = \"\n"), std::string("= 3")}) {
