@@ -1,0 +1,45 @@
+// silo run SCENE.toml: the whole study of a scene (apps/run_study.h).
+#include <chrono>
+#include <cstdio>
+
+#include "apps/commands.h"
+#include "apps/run_study.h"
+#include "core/io/scene_io.h"
+
+namespace silo::app {
+namespace {
+
+struct Run_args {
+  std::string scene;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void run(const Run_args& a) {
+  Study st;
+  st.scene = io::load_scene(a.scene);
+  st.out = a.out.empty() ? std::filesystem::path("out") / st.scene.run.name : std::filesystem::path(a.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  run_study(st, a.threads, a.quiet);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!a.quiet)
+    std::fprintf(stderr, "silo run: %s done in %.1f s; report %s\n", st.scene.run.name.c_str(), secs,
+                 (st.out / "index.html").c_str());
+}
+
+void setup(CLI::App& cmd) {
+  auto a = std::make_shared<Run_args>();
+  cmd.add_option("scene", a->scene, "scene file (TOML)")->required();
+  cmd.add_option("--out", a->out, "output folder (default out/<scene name>)");
+  cmd.add_option("--threads", a->threads, "threads (default: the scene's run.threads; 0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd.callback([a] { run(*a); });
+}
+
+Command_registration reg{"run", "Run the whole study of a scene: tapping, discharges, arches, density maps, figures",
+                         5, setup};
+
+}  // namespace
+}  // namespace silo::app
