@@ -3,6 +3,7 @@
 // here (the std:: distributions are implementation-defined and would make
 // results depend on the standard library).
 #pragma once
+#include <array>
 #include <cstdint>
 
 namespace silo {
@@ -41,6 +42,14 @@ class Rng {
     return v % n;
   }
   bool coin() { return (next() >> 63) != 0; }
+
+  // The full generator state, for checkpoints: a generator given back this
+  // state continues with exactly the same numbers.
+  using State = std::array<std::uint64_t, 4>;
+  State state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const State& state) {
+    for (int k = 0; k < 4; ++k) s_[k] = state[static_cast<std::size_t>(k)];
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

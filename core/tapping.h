@@ -1,0 +1,72 @@
+// Tapping (SPEC section 3): one tap expands the deposit vertically by the
+// amplitude A (every center's y, measured from the base y = 0, is multiplied by
+// A), shakes it with Monte Carlo sweeps of random displacements that never
+// create an overlap, then clears every support and deposits again with the
+// engine (core/deposition.h).
+//
+// Guarantees:
+//  - A tap keeps every disk (same ids, same radii); the container must be closed
+//    (no aperture), so the redeposition removes nothing.
+//  - A Monte Carlo move is accepted only if the disk ends with no overlap with
+//    any other disk (center distance >= r_i + r_j), inside the walls
+//    (r <= x <= W - r; x wraps instead when the container is periodic) and above
+//    the base (y >= r). Pairs already closer than contact (rounding of the
+//    deposit's contacts) are never pushed closer: every move that ends closer
+//    than contact is rejected.
+//  - Deterministic: the result depends only on the packing, the options and the
+//    state of the Rng given (which the tap advances). No I/O, no printing.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "core/deposition.h"
+#include "core/packing.h"
+#include "core/random.h"
+#include "geometry/spatial_index.h"
+
+namespace silo {
+
+struct Tap_options {
+  double amplitude = 1.1;  // A > 1, finite
+  int mc_sweeps = 20;      // M >= 0 Monte Carlo sweeps per tap
+  // Engine settings of the redeposition. Its `seed` is replaced, tap by tap, by
+  // a number drawn from the tap's Rng, so every tap breaks ties independently.
+  Deposition_options deposition;
+};
+
+struct Tap_stats {
+  std::int64_t mc_trials = 0;
+  std::int64_t mc_accepted = 0;
+  Deposition_stats deposition;
+};
+
+// Throws silo::Error naming the offending value if the options cannot be used.
+void validate_tap_options(const Tap_options& options);
+
+// Multiplies every center's y by `amplitude` (SPEC section 3: y measured from the base).
+void expand_vertically(Packing& packing, double amplitude);
+
+// Grid index over the packing's centers, with cells fitted to its largest disk,
+// for try_displacement.
+std::unique_ptr<geo::Spatial_index> make_mc_index(const Packing& packing);
+
+// Largest radius of the packing (0 if empty).
+double max_radius(const Packing& packing);
+
+// Moves disk i by (dx, dy) if the new position overlaps no other disk, wall or
+// base (see the guarantees above); updates the packing and the index and returns
+// true, or leaves both unchanged and returns false. `r_max` is the largest
+// radius in the packing (the neighbour query reaches r_i + r_max).
+bool try_displacement(Packing& packing, geo::Spatial_index& index, double r_max, std::size_t i, double dx, double dy);
+
+// One Monte Carlo sweep: every disk tried once, in an order shuffled with the
+// Rng (Fisher-Yates), each with a displacement of length uniform in
+// (0, max_step) and uniformly random direction. Returns the accepted moves.
+std::int64_t monte_carlo_sweep(Packing& packing, geo::Spatial_index& index, double r_max, double max_step, Rng& rng);
+
+// One full tap: expansion, options.mc_sweeps sweeps with max_step A - 1,
+// supports cleared, deposition.
+Tap_stats tap(Packing& packing, const Tap_options& options, Rng& rng);
+
+}  // namespace silo
