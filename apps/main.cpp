@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "apps/commands.h"
+#include "apps/stop_signal.h"
 #include "core/error.h"
 
 namespace silo::app {
@@ -16,8 +17,9 @@ std::vector<Command>& command_registry() {
 
 int main(int argc, char** argv) {
   using namespace silo::app;
-  CLI::App app{"silo: pseudo-dynamic packings of hard disks in a 2D silo (deposition, tapping, discharge, "
-               "arches, density maps)"};
+  CLI::App app{
+      "silo: pseudo-dynamic packings of hard disks in a 2D silo (deposition, tapping, discharge, "
+      "arches, density maps)"};
   app.set_version_flag("--version", std::string("silo ") + SILO_VERSION);
   app.require_subcommand(1);
   auto& registry = command_registry();
@@ -32,6 +34,9 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "silo: " << e.what() << "\n";
     return 2;
+  } catch (const silo::app::Interrupted& e) {
+    std::cerr << "silo: " << e.what() << "\n";
+    return e.status();
   } catch (const silo::Error& e) {
     std::cerr << "silo: " << e.what() << "\n";
     return 1;

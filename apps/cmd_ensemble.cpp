@@ -1,0 +1,157 @@
+// silo ensemble: steady-state ensembles by tapping (SPEC section 3), one chain
+// per amplitude and replica, resumable; folder layout in docs/tapping.md.
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_util.h"
+#include "apps/commands.h"
+#include "apps/ensemble_io.h"
+#include "apps/stop_signal.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/packing_io.h"
+
+namespace silo::app {
+namespace {
+
+struct Ensemble_args {
+  std::string in;
+  long long n = 0;
+  double width = 24.78;
+  double radius = 0.5;
+  double fill_fraction = 0.3;
+  bool periodic = false;
+  std::vector<double> amplitudes;
+  long long equilibration = 1000, production = 5000, save_every = 10, checkpoint_every = 0;
+  int replicas = 1;
+  int mc_sweeps = 20;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double bulk_margin = 2.0;
+  std::string out;
+  bool quiet = false;
+  long long stop_after_taps = -1, abort_after_taps = -1;
+  Engine_flags engine;
+};
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+void run(const Ensemble_args& a) {
+  if (a.in.empty() == (a.n == 0)) throw Error("give either --in PACKING or --n N (with --width)");
+  if (a.n < 0 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
+  if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
+  if (!std::isfinite(a.radius) || a.radius <= 0)
+    throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
+  if (a.in.empty() && !a.periodic && a.width <= 2 * a.radius)
+    throw Error("--width " + io::format_double(a.width) + " must exceed the diameter " +
+                io::format_double(2 * a.radius));
+  if (!(a.fill_fraction > 0 && a.fill_fraction < 0.5))
+    throw Error("--fill-fraction " + io::format_double(a.fill_fraction) + " must be in (0, 0.5)");
+  for (double A : a.amplitudes)
+    if (!std::isfinite(A) || !(A > 1))
+      throw Error("--amplitude " + io::format_double(A) + " must be a finite number > 1");
+  if (a.equilibration < 0) throw Error("--equilibration " + std::to_string(a.equilibration) + " must be >= 0");
+  if (a.production < 0) throw Error("--production " + std::to_string(a.production) + " must be >= 0");
+  if (a.save_every < 1) throw Error("--save-every " + std::to_string(a.save_every) + " must be >= 1");
+  if (a.checkpoint_every < 0) throw Error("--checkpoint-every " + std::to_string(a.checkpoint_every) + " must be >= 0");
+  if (a.replicas < 1) throw Error("--replicas " + std::to_string(a.replicas) + " must be >= 1");
+  if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
+  if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
+
+  Ensemble_folder_options o;
+  o.out = a.out;
+  o.amplitudes = a.amplitudes;
+  o.replicas = a.replicas;
+  o.protocol.tap.mc_sweeps = a.mc_sweeps;
+  o.protocol.tap.amplitude = a.amplitudes.front();
+  o.protocol.tap.deposition = a.engine.options(a.seed);
+  o.protocol.equilibration_taps = a.equilibration;
+  o.protocol.production_taps = a.production;
+  o.protocol.save_every = a.save_every;
+  o.protocol.checkpoint_every = a.checkpoint_every;
+  o.protocol.bulk_margin = a.bulk_margin;
+  o.protocol.seed = a.seed;
+  if (!a.in.empty()) {
+    const std::string text = io::read_file(a.in);
+    Packing p = io::parse_packing(text, a.in);
+    if (p.size() == 0) throw Error(a.in + ": has no disks");
+    if (p.container.aperture > 0)
+      throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
+    o.start_description = "file fnv1a=" + std::string(hash);
+    o.start.packing = std::move(p);
+  } else {
+    o.start.n = static_cast<std::size_t>(a.n);
+    o.start.container.width = a.width;
+    o.start.container.periodic = a.periodic;
+    o.start.radius = a.radius;
+    o.start.fill_fraction = a.fill_fraction;
+    o.start_description = "random filling";
+  }
+  o.threads = a.threads;
+  install_stop_on_sigint();
+  o.stop = &stop_flag();
+  o.stop_after_taps = a.stop_after_taps;
+  o.abort_after_taps = a.abort_after_taps;
+  o.quiet = a.quiet;
+
+  const Ensemble_folder_result r = run_ensemble_folder(o);
+  if (!r.complete)
+    throw Interrupted("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +
+                      "; run the same command again to continue");
+  nlohmann::json j;
+  j["out"] = a.out;
+  j["taps_this_run"] = r.taps_this_run;
+  j["chains"] = nlohmann::json::array();
+  for (const Chain_summary& c : r.chains)
+    j["chains"].push_back({{"amplitude", c.chain.amplitude},
+                           {"replica", c.chain.replica},
+                           {"deposits", c.deposits},
+                           {"phi_bulk_mean", c.phi_bulk_mean},
+                           {"phi_bulk_sem", c.phi_bulk_sem},
+                           {"phi_global_mean", c.phi_global_mean},
+                           {"phi_global_sem", c.phi_global_sem}});
+  std::cout << j.dump() << std::endl;
+}
+
+void setup(CLI::App& cmd) {
+  auto a = std::make_shared<Ensemble_args>();
+  cmd.add_option("--in", a->in, "start every chain from this deposit");
+  cmd.add_option("--n", a->n, "start every chain from its own random filling of N disks");
+  cmd.add_option("--width", a->width, "container width for --n, in diameters")->capture_default_str();
+  cmd.add_option("--radius", a->radius, "disk radius for --n")->capture_default_str();
+  cmd.add_option("--fill-fraction", a->fill_fraction, "packing fraction of the random filling for --n")
+      ->capture_default_str();
+  cmd.add_flag("--periodic", a->periodic, "periodic lateral boundaries for --n");
+  cmd.add_option("--amplitude", a->amplitudes, "tap amplitude A > 1 (repeat, or list, for several chains)")->required();
+  cmd.add_option("--equilibration", a->equilibration, "taps to reach the steady state")->required();
+  cmd.add_option("--production", a->production, "production taps")->required();
+  cmd.add_option("--save-every", a->save_every, "store every K-th production deposit")->required();
+  cmd.add_option("--checkpoint-every", a->checkpoint_every,
+                 "taps between checkpoints during equilibration (0 = --save-every)")
+      ->capture_default_str();
+  cmd.add_option("--replicas", a->replicas, "independent chains per amplitude")->capture_default_str();
+  cmd.add_option("--mc-sweeps", a->mc_sweeps, "Monte Carlo sweeps per tap")->capture_default_str();
+  cmd.add_option("--seed", a->seed, "random seed")->capture_default_str();
+  cmd.add_option("--threads", a->threads, "chains run in parallel (0 = OpenMP default)")->capture_default_str();
+  cmd.add_option("--bulk-margin", a->bulk_margin, "bulk window margin from base, walls and surface (diameters)")
+      ->capture_default_str();
+  cmd.add_option("--out", a->out, "ensemble folder (created, or resumed if it exists)")->required();
+  cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd.add_option("--stop-after-taps", a->stop_after_taps, "test hook: stop each chain after N taps")->group("");
+  cmd.add_option("--abort-after-taps", a->abort_after_taps, "test hook: die (like SIGKILL) after N taps")->group("");
+  a->engine.add_to(cmd);
+  cmd.callback([a] { run(*a); });
+}
+
+Command_registration reg{"ensemble", "Steady-state ensembles by tapping: equilibration, production, stored deposits",
+                         25, setup};
+
+}  // namespace
+}  // namespace silo::app

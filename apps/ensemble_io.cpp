@@ -1,0 +1,305 @@
+#include "apps/ensemble_io.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "apps/progress.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/packing_io.h"
+
+namespace silo::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string chain_folder_name(const Chain_id& c) {
+  return "A" + io::format_double(c.amplitude) + "_r" + std::to_string(c.replica);
+}
+
+std::string deposit_file_name(std::int64_t tap) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "deposit_%06" PRId64 ".csv", tap);
+  return buf;
+}
+
+namespace {
+
+constexpr const char* parameters_file = "ensemble.json";
+constexpr const char* checkpoint_file = "checkpoint.csv";
+constexpr const char* chain_phi_file = "phi_vs_tap.csv";
+constexpr const char* chain_phi_header = "tap,phi_bulk,phi_global\n";
+
+json parameters(const Ensemble_folder_options& o) {
+  const Ensemble_protocol& p = o.protocol;
+  const Deposition_options& d = p.tap.deposition;
+  json j;
+  j["format"] = "silo-ensemble 1";
+  j["amplitudes"] = o.amplitudes;
+  j["replicas"] = o.replicas;
+  j["equilibration_taps"] = p.equilibration_taps;
+  j["production_taps"] = p.production_taps;
+  j["save_every"] = p.save_every;
+  j["checkpoint_every"] = p.checkpoint_every;
+  j["mc_sweeps"] = p.tap.mc_sweeps;
+  j["bulk_margin"] = p.bulk_margin;
+  j["seed"] = p.seed;
+  j["delta"] = d.delta;
+  j["index"] = geo::to_string(d.index);
+  j["numeric"] = static_cast<int>(d.numeric);
+  j["lazy_free_fall"] = d.lazy_free_fall;
+  j["start"] = o.start_description;
+  if (!o.start.packing) {
+    j["n"] = o.start.n;
+    j["width"] = o.start.container.width;
+    j["periodic"] = o.start.container.periodic;
+    j["radius"] = o.start.radius;
+    j["fill_fraction"] = o.start.fill_fraction;
+  }
+  return j;
+}
+
+// Resumes only into a folder made with the same parameters.
+void prepare_folder(const Ensemble_folder_options& o, const json& params) {
+  const fs::path file = o.out / parameters_file;
+  if (fs::exists(file)) {
+    json old;
+    try {
+      old = json::parse(io::read_file(file));
+    } catch (const json::exception& e) {
+      throw Error(file.string() + ": not a valid ensemble parameter file: " + e.what());
+    }
+    for (auto it = params.begin(); it != params.end(); ++it)
+      if (!old.contains(it.key()) || old[it.key()] != it.value())
+        throw Error(o.out.string() + ": holds an ensemble with other parameters (key '" + it.key() + "' was " +
+                    (old.contains(it.key()) ? old[it.key()].dump() : "missing") + ", now " + it.value().dump() +
+                    "); use another --out folder");
+  } else {
+    std::error_code ec;
+    fs::create_directories(o.out, ec);
+    if (ec) throw Error(o.out.string() + ": cannot create folder: " + ec.message());
+    io::write_file_atomically(file, params.dump(2) + "\n");
+  }
+}
+
+// Temporary files left by a killed run (write_file_atomically names them
+// ".NAME.tmp.PID.K") are removed so the folder ends as an uninterrupted run's.
+void remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) stale.push_back(e.path());
+  }
+  for (const auto& p : stale) fs::remove(p, ec);
+}
+
+std::string hex_state(const Rng::State& s) {
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64 ":%016" PRIx64 ":%016" PRIx64 ":%016" PRIx64, s[0], s[1], s[2], s[3]);
+  return buf;
+}
+
+Rng::State parse_state(const std::string& text, const std::string& source) {
+  Rng::State s{};
+  unsigned long long w[4];
+  char tail;
+  if (text.size() != 67 ||
+      std::sscanf(text.c_str(), "%16llx:%16llx:%16llx:%16llx%c", &w[0], &w[1], &w[2], &w[3], &tail) != 4)
+    throw Error(source + ": rng state '" + text + "' is not 4 hex words");
+  for (int k = 0; k < 4; ++k) s[static_cast<std::size_t>(k)] = w[k];
+  if ((s[0] | s[1] | s[2] | s[3]) == 0) throw Error(source + ": rng state is all zero");
+  return s;
+}
+
+std::string format_records(const std::vector<Tap_record>& h) {
+  std::string out = chain_phi_header;
+  for (const Tap_record& r : h)
+    out += std::to_string(r.tap) + "," + io::format_double(r.phi_bulk) + "," + io::format_double(r.phi_global) + "\n";
+  return out;
+}
+
+double parse_number(const std::string& s, const std::string& where) {
+  if (s == "nan") return std::nan("");
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0') throw Error(where + ": '" + s + "' is not a number");
+  return v;
+}
+
+// History of taps 0..taps_done from a chain's phi_vs_tap.csv (rows past the
+// checkpoint, written just before a kill, are dropped).
+std::vector<Tap_record> read_records(const fs::path& file, std::int64_t taps_done) {
+  std::istringstream in(io::read_file(file));
+  std::string line;
+  std::vector<Tap_record> h;
+  std::size_t line_no = 1;
+  if (!std::getline(in, line) || line + "\n" != chain_phi_header) throw Error(file.string() + ":1: bad header");
+  while (std::getline(in, line) && static_cast<std::int64_t>(h.size()) <= taps_done) {
+    ++line_no;
+    const std::string where = file.string() + ":" + std::to_string(line_no);
+    std::istringstream row(line);
+    std::string a, b, c;
+    if (!std::getline(row, a, ',') || !std::getline(row, b, ',') || !std::getline(row, c))
+      throw Error(where + ": expected tap,phi_bulk,phi_global");
+    Tap_record r{static_cast<std::int64_t>(parse_number(a, where)), parse_number(b, where), parse_number(c, where)};
+    if (r.tap != static_cast<std::int64_t>(h.size())) throw Error(where + ": tap " + a + " out of sequence");
+    h.push_back(r);
+  }
+  if (static_cast<std::int64_t>(h.size()) != taps_done + 1)
+    throw Error(file.string() + ": has " + std::to_string(h.size()) + " taps, the checkpoint needs " +
+                std::to_string(taps_done + 1));
+  return h;
+}
+
+void erase_meta(Packing& p, const std::string& key) {
+  std::erase_if(p.metadata, [&](const auto& kv) { return kv.first == key; });
+}
+
+std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
+  const fs::path file = dir / checkpoint_file;
+  if (!fs::exists(file)) return std::nullopt;
+  Chain_state s;
+  s.packing = io::read_packing(file);
+  const std::string taps = s.packing.meta("taps_done");
+  if (taps.empty()) throw Error(file.string() + ": no taps_done key");
+  s.taps_done = static_cast<std::int64_t>(parse_number(taps, file.string()));
+  s.rng = parse_state(s.packing.meta("rng"), file.string());
+  erase_meta(s.packing, "taps_done");
+  erase_meta(s.packing, "rng");
+  s.history = read_records(dir / chain_phi_file, s.taps_done);
+  return s;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+}
+
+double sem(const std::vector<double>& v) {
+  if (v.size() < 2) return std::nan("");
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+}
+
+}  // namespace
+
+Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
+  o.protocol.validate();
+  if (o.amplitudes.empty()) throw Error("no amplitude given");
+  if (o.replicas < 1) throw Error("replicas " + std::to_string(o.replicas) + " must be >= 1");
+  for (std::size_t a = 0; a < o.amplitudes.size(); ++a) {
+    Tap_options t = o.protocol.tap;
+    t.amplitude = o.amplitudes[a];
+    validate_tap_options(t);
+    for (std::size_t b = 0; b < a; ++b)
+      if (o.amplitudes[b] == o.amplitudes[a])
+        throw Error("amplitude " + io::format_double(o.amplitudes[a]) + " is given twice");
+  }
+  if (o.threads < 0) throw Error("threads " + std::to_string(o.threads) + " must be >= 0");
+  const json params = parameters(o);
+  prepare_folder(o, params);
+  remove_stale_temporaries(o.out);
+
+  const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
+  std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
+  std::int64_t already = 0;
+  std::vector<std::optional<Chain_state>> resumed(chains.size());
+  for (const Chain_id& c : chains) {
+    resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c));
+    if (resumed[c.index]) already += resumed[c.index]->taps_done;
+  }
+  const std::int64_t total = static_cast<std::int64_t>(chains.size()) * o.protocol.total_taps();
+
+  Progress bar("ensemble", "taps", static_cast<double>(total - already), o.quiet);
+  std::mutex bar_mutex;
+  std::atomic<std::int64_t> taps_here{0};
+
+  Chain_callbacks cb;
+  cb.tap_done = [&](const Chain_id&, const Tap_record&) {
+    const std::int64_t done = ++taps_here;
+    if (o.abort_after_taps >= 0 && done >= o.abort_after_taps) std::_Exit(137);
+    std::lock_guard lock(bar_mutex);
+    bar.update(static_cast<double>(done));
+  };
+  cb.deposit_stored = [&](const Chain_id& c, const Packing& p, const Tap_record& r) {
+    io::write_packing(o.out / chain_folder_name(c) / deposit_file_name(r.tap), p);
+  };
+  cb.checkpoint = [&](const Chain_id& c, const Chain_state& s) {
+    const fs::path dir = o.out / chain_folder_name(c);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw Error(dir.string() + ": cannot create folder: " + ec.message());
+    // The records first, the checkpoint last: the checkpoint is the commit point.
+    io::write_file_atomically(dir / chain_phi_file, format_records(s.history));
+    Packing p = s.packing;
+    p.set_meta("taps_done", std::to_string(s.taps_done));
+    p.set_meta("rng", hex_state(s.rng));
+    io::write_packing(dir / checkpoint_file, p);
+    last[c.index] = s;
+  };
+  if (o.stop) cb.stop_requested = [stop = o.stop] { return stop->load(); };
+
+  auto resume = [&](const Chain_id& c) -> std::optional<Chain_state> {
+    if (resumed[c.index]) last[c.index] = *resumed[c.index];
+    return std::move(resumed[c.index]);
+  };
+  const std::vector<Chain_status> status =
+      run_ensemble(chains, o.protocol, o.start, resume, cb, o.threads, o.stop_after_taps);
+
+  Ensemble_folder_result result;
+  result.taps_this_run = taps_here.load();
+  result.complete = true;
+  for (const Chain_status s : status) result.complete = result.complete && s == Chain_status::finished;
+  for (const Chain_id& c : chains) {
+    Chain_summary sum;
+    sum.chain = c;
+    const Chain_state& s = last[c.index];
+    sum.taps_done = s.taps_done;
+    std::vector<double> bulk, global;
+    for (const Tap_record& r : s.history)
+      if (o.protocol.is_stored_tap(r.tap)) {
+        bulk.push_back(r.phi_bulk);
+        global.push_back(r.phi_global);
+      }
+    sum.deposits = static_cast<std::int64_t>(bulk.size());
+    sum.phi_bulk_mean = mean(bulk);
+    sum.phi_bulk_sem = sem(bulk);
+    sum.phi_global_mean = mean(global);
+    sum.phi_global_sem = sem(global);
+    result.chains.push_back(sum);
+  }
+  if (!result.complete) {
+    bar.finish("(stopped)");
+    return result;
+  }
+  std::string manifest = "amplitude,replica,tap,file,phi_bulk,phi_global,seed\n";
+  std::string phi = "amplitude,replica,tap,phi_bulk,phi_global\n";
+  const std::string seed = std::to_string(o.protocol.seed);
+  for (const Chain_id& c : chains) {
+    const std::string a = io::format_double(c.amplitude), rep = std::to_string(c.replica);
+    for (const Tap_record& r : last[c.index].history) {
+      const std::string values = io::format_double(r.phi_bulk) + "," + io::format_double(r.phi_global);
+      phi += a + "," + rep + "," + std::to_string(r.tap) + "," + values + "\n";
+      if (o.protocol.is_stored_tap(r.tap))
+        manifest += a + "," + rep + "," + std::to_string(r.tap) + "," + chain_folder_name(c) + "/" +
+                    deposit_file_name(r.tap) + "," + values + "," + seed + "\n";
+    }
+  }
+  io::write_file_atomically(o.out / "phi_vs_tap.csv", phi);
+  io::write_file_atomically(o.out / "manifest.csv", manifest);
+  bar.finish();
+  return result;
+}
+
+}  // namespace silo::app

@@ -1,0 +1,62 @@
+// Ensemble folders: runs the chains of analysis/ensemble.h and writes their
+// stored deposits, packing-fraction records and checkpoints into one folder
+// (layout in docs/tapping.md), resumable after SIGINT or SIGKILL.
+//
+// Guarantees:
+//  - Every file is written atomically (core/io/atomic_file.h).
+//  - Started again on the same folder with the same parameters, a stopped or
+//    killed run continues from each chain's last checkpoint and ends with the
+//    same files, byte for byte, as an uninterrupted run (any thread count).
+//  - Started on a folder made with other parameters, it refuses (silo::Error
+//    naming the folder and the first differing key) and writes nothing.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/ensemble.h"
+
+namespace silo::app {
+
+struct Ensemble_folder_options {
+  std::filesystem::path out;
+  std::vector<double> amplitudes;
+  int replicas = 1;
+  Ensemble_protocol protocol;
+  Chain_start start;
+  // Text naming the start in ensemble.json (e.g. the input file and its hash);
+  // part of the parameters checked on resume.
+  std::string start_description;
+  int threads = 0;                          // 0 = OpenMP default
+  const std::atomic<bool>* stop = nullptr;  // polled between taps (SIGINT)
+  std::int64_t stop_after_taps = -1;        // test hook: each chain stops after this many taps in this run
+  std::int64_t abort_after_taps = -1;       // test hook: the process dies (_Exit 137) after this many taps
+  bool quiet = false;                       // no progress on stderr
+};
+
+struct Chain_summary {
+  Chain_id chain;
+  std::int64_t taps_done = 0;
+  std::int64_t deposits = 0;  // stored deposits
+  double phi_bulk_mean = 0, phi_bulk_sem = 0;
+  double phi_global_mean = 0, phi_global_sem = 0;
+};
+
+struct Ensemble_folder_result {
+  bool complete = false;  // every chain finished; manifest.csv and phi_vs_tap.csv written
+  std::int64_t taps_this_run = 0;
+  std::vector<Chain_summary> chains;  // one per chain, in ensemble order
+};
+
+// Runs (or resumes) the ensemble into options.out.
+Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& options);
+
+// Folder of a chain inside the ensemble folder, e.g. "A1.1_r0".
+std::string chain_folder_name(const Chain_id& chain);
+
+// Stored deposit file name, e.g. "deposit_000010.csv".
+std::string deposit_file_name(std::int64_t tap);
+
+}  // namespace silo::app
