@@ -52,7 +52,9 @@ json parameters(const Ensemble_folder_options& o) {
   j["seed"] = p.seed;
   j["delta"] = d.delta;
   j["index"] = geo::to_string(d.index);
-  j["numeric"] = static_cast<int>(d.numeric);
+  j["numeric"] = d.numeric == geo::Numeric_mode::filtered       ? "filtered"
+                 : d.numeric == geo::Numeric_mode::plain_double ? "double"
+                                                                : "extended";
   j["lazy_free_fall"] = d.lazy_free_fall;
   j["start"] = o.start_description;
   if (!o.start.packing) {
