@@ -80,9 +80,15 @@ class Engine {
         skip_to_next_wake();
         continue;
       }
-      std::sort(active_.begin(), active_.end(), [&](int a, int b) {
-        return p_.y[a] < p_.y[b] || (p_.y[a] == p_.y[b] && a < b);
-      });
+      // The previous sweep's order is nearly right (disks move by at most delta),
+      // so an insertion sort costs little more than a pass.
+      auto lower = [&](int a, int b) { return p_.y[a] < p_.y[b] || (p_.y[a] == p_.y[b] && a < b); };
+      for (std::size_t k = 1; k < active_.size(); ++k) {
+        const int v = active_[k];
+        std::size_t m = k;
+        for (; m > 0 && lower(v, active_[m - 1]); --m) active_[m] = active_[m - 1];
+        active_[m] = v;
+      }
       visit.assign(active_.begin(), active_.end());
       moved_this_sweep_ = false;
       for (const int i : visit) {
