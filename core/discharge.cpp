@@ -1,0 +1,66 @@
+#include "core/discharge.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/parallel.h"
+#include "core/random.h"
+
+namespace silo {
+
+void validate_aperture(double aperture, double width) {
+  if (!std::isfinite(aperture) || !(aperture > 0) || !(aperture < width))
+    throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0 and < the container width " +
+                io::format_double(width));
+}
+
+std::vector<int> disks_over_aperture(const Packing& p) {
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.container.is_over_aperture(p.x[i])) ids.push_back(static_cast<int>(i));
+  return ids;
+}
+
+Discharge_result discharge(Packing& packing, double aperture, const Deposition_options& options) {
+  validate_aperture(aperture, packing.container.width);
+  Discharge_result result;
+  result.aperture = aperture;
+  result.initial = packing.size();
+  packing.container.aperture = aperture;
+  // SPEC section 4: the base exists wherever the aperture is not, so a disk on
+  // the base over the opening holds nothing. Its dependents keep it as a support
+  // until it moves (SPEC section 2: supports are lost after a move).
+  for (std::size_t i = 0; i < packing.size(); ++i) {
+    if (packing.s1[i] == support_base && packing.container.is_over_aperture(packing.x[i])) {
+      packing.s1[i] = support_none;
+      packing.s2[i] = support_none;
+    }
+  }
+  Deposition_result run = deposit(packing, options);
+  result.stats = run.stats;
+  result.removed = std::move(run.removed);
+  result.over_aperture = disks_over_aperture(packing);
+  result.clogged = !result.over_aperture.empty();
+  return result;
+}
+
+std::uint64_t discharge_seed(std::uint64_t seed, std::size_t index) {
+  Rng rng(seed, 0xd15c0000ull + index);
+  return rng.next();
+}
+
+std::vector<Discharge_result> discharge_all(std::vector<Packing>& deposits, double aperture,
+                                            const Deposition_options& options, std::uint64_t seed, int threads) {
+  std::vector<Discharge_result> results(deposits.size());
+  run_jobs_in_parallel(deposits.size(), threads, [&](std::size_t k) {
+    Deposition_options o = options;
+    o.progress = nullptr;
+    o.seed = discharge_seed(seed, k);
+    results[k] = discharge(deposits[k], aperture, o);
+  });
+  return results;
+}
+
+}  // namespace silo
