@@ -1,0 +1,98 @@
+// silo discharge-ensemble: discharge every stored deposit of an ensemble once,
+// in parallel and resumably (apps/discharge_io.h); writes the outputs and a
+// manifest CSV into --out, prints the ensemble statistics as JSON on stdout.
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "analysis/discharge_stats.h"
+#include "apps/cli_util.h"
+#include "apps/commands.h"
+#include "apps/discharge_io.h"
+#include "apps/progress.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+
+namespace silo::app {
+namespace {
+
+struct Ensemble_args {
+  std::string manifest;
+  std::vector<std::string> in;
+  double aperture = 2.5;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::size_t bin_width = 1;
+  std::string out;
+  bool quiet = false;
+  Engine_flags engine;
+};
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json to_json(const Avalanche_statistics& s) {
+  return {{"runs", s.runs}, {"mean", number_or_null(s.mean)}, {"sem", number_or_null(s.sem)}, {"min", s.min},
+          {"max", s.max},   {"bin_width", s.bin_width},       {"histogram", s.histogram}};
+}
+
+void run_ensemble(const Ensemble_args& a) {
+  if (a.manifest.empty() == a.in.empty()) throw Error("give exactly one of --manifest or --in");
+  if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
+  if (a.bin_width < 1) throw Error("--bin-width must be >= 1");
+  if (!std::isfinite(a.aperture) || !(a.aperture > 0))
+    throw Error("--aperture " + io::format_double(a.aperture) + " must be a finite number > 0");
+  std::vector<std::filesystem::path> deposits;
+  if (!a.manifest.empty())
+    deposits = read_deposit_list(a.manifest);
+  else
+    deposits.assign(a.in.begin(), a.in.end());
+  Ensemble_discharge_options o;
+  o.aperture = a.aperture;
+  o.engine = a.engine.options(a.seed);
+  o.seed = a.seed;
+  o.threads = a.threads;
+  Progress bar("discharge-ensemble", "discharges", static_cast<double>(deposits.size()), a.quiet);
+  o.progress = [&](std::size_t done, std::size_t) { bar.update(static_cast<double>(done)); };
+  const auto records = discharge_ensemble(deposits, a.out, o);
+  std::size_t resumed = 0;
+  std::vector<Discharge_outcome> outcomes;
+  for (const auto& r : records) {
+    outcomes.push_back({r.removed, r.clogged});
+    resumed += r.resumed;
+  }
+  bar.finish("(" + std::to_string(resumed) + " already done)");
+  const Discharge_statistics st = discharge_statistics(outcomes, a.bin_width);
+  nlohmann::json j;
+  j["aperture"] = a.aperture;
+  j["manifest"] = (std::filesystem::path(a.out) / discharge_manifest_name(a.aperture)).string();
+  j["runs"] = st.runs;
+  j["resumed"] = resumed;
+  j["clogged"] = st.clogged;
+  j["clogging_fraction"] = number_or_null(st.clogging_fraction);
+  j["avalanche"] = to_json(st.all);
+  j["avalanche_clogged"] = to_json(st.clogged_runs);
+  std::cout << j.dump() << "\n";
+}
+
+void setup(CLI::App& cmd) {
+  auto a = std::make_shared<Ensemble_args>();
+  cmd.add_option("--manifest", a->manifest,
+                 "CSV listing the deposits (column deposit_file, file, packing or path; relative to its folder)");
+  cmd.add_option("--in", a->in, "deposit packing files");
+  cmd.add_option("--aperture", a->aperture, "width D of the centered opening, in diameters")->required();
+  cmd.add_option("--seed", a->seed, "random seed; discharge k uses its own stream of (seed, k)")->capture_default_str();
+  cmd.add_option("--threads", a->threads, "OpenMP threads (0: default)")->capture_default_str();
+  cmd.add_option("--bin-width", a->bin_width, "avalanche-size histogram bin width, in disks")->capture_default_str();
+  cmd.add_option("--out", a->out, "output folder (discharged packings and the manifest CSV)")->required();
+  cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
+  a->engine.add_to(cmd);
+  cmd.callback([a] { run_ensemble(*a); });
+}
+
+Command_registration reg{"discharge-ensemble",
+                         "Discharge every deposit of an ensemble once (parallel, resumable); manifest CSV and "
+                         "statistics",
+                         31, setup};
+
+}  // namespace
+}  // namespace silo::app

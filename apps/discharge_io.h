@@ -1,0 +1,72 @@
+// Discharges on files (SPEC section 4, CONTRACT `silo discharge`): the metadata a
+// discharged packing carries, and the resumable ensemble discharge that the
+// `discharge-ensemble` command and the scene runner share.
+//
+// Ensemble layout (docs/discharge.md): for every deposit FILE.packing, the
+// output OUT_DIR/FILE.discharge-D<aperture>.packing, written atomically; and the
+// manifest OUT_DIR/discharge-D<aperture>.csv with one row per deposit, in input
+// order. A deposit whose output already exists is not discharged again: its row
+// is read back from that file's header, so an interrupted run resumes where it
+// stopped and gives the same files as an uninterrupted one.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/deposition.h"
+#include "core/discharge.h"
+#include "core/packing.h"
+
+namespace silo::app {
+
+// Header keys of a discharged packing: removed=, clogged= (0|1), initial=,
+// discharge_seed=; the aperture is the container's own header field.
+void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed);
+
+// One row of the manifest.
+struct Discharge_record {
+  std::string deposit_file;  // as given
+  double aperture = 0;
+  std::size_t removed = 0;
+  bool clogged = false;
+  std::size_t remaining = 0;
+  std::string output_file;  // file name inside the output folder
+  bool resumed = false;     // the output existed already (not written in this run)
+};
+
+struct Ensemble_discharge_options {
+  double aperture = 2.5;
+  Deposition_options engine;  // its seed and progress are replaced per discharge
+  std::uint64_t seed = 1;     // discharge k uses discharge_seed(seed, k)
+  int threads = 0;            // <= 0: OpenMP default
+  // Called after each finished discharge (never concurrently) with (done, total).
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+// Output file name of a deposit's discharge: "<stem>.discharge-D<aperture>.packing".
+std::string discharge_output_name(const std::filesystem::path& deposit, double aperture);
+
+// Manifest file name for an aperture: "discharge-D<aperture>.csv".
+std::string discharge_manifest_name(double aperture);
+
+// Discharges every deposit once into out_dir (created if missing), in parallel,
+// skipping those whose output exists; writes the manifest; returns its rows in
+// input order. Throws silo::Error naming the file on bad input (after the other
+// discharges finished, so a rerun only redoes the failed ones).
+std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesystem::path>& deposits,
+                                                 const std::filesystem::path& out_dir,
+                                                 const Ensemble_discharge_options& options);
+
+std::string format_discharge_manifest(const std::vector<Discharge_record>& records);
+
+// Rows of a discharge manifest written by discharge_ensemble.
+std::vector<Discharge_record> read_discharge_manifest(const std::filesystem::path& manifest);
+
+// Deposit files listed in a CSV with a header row: the column "deposit_file",
+// "file", "packing" or "path" (the first present). Relative paths are taken
+// relative to the manifest's folder.
+std::vector<std::filesystem::path> read_deposit_list(const std::filesystem::path& manifest);
+
+}  // namespace silo::app
