@@ -106,9 +106,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
       records[k] = read_back(outputs[k], source, aperture);
     } else {
       Packing p = io::read_packing(deposits[k]);
-      Deposition_options o = options.engine;
-      o.progress = nullptr;
-      o.seed = discharge_seed(options.seed, k);
+      const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, k);
       Discharge_result res;
       try {
         res = discharge(p, aperture, o);

@@ -51,14 +51,19 @@ std::uint64_t discharge_seed(std::uint64_t seed, std::size_t index) {
   return rng.next();
 }
 
+Deposition_options ensemble_discharge_options(const Deposition_options& options, std::uint64_t seed,
+                                              std::size_t index) {
+  Deposition_options o = options;
+  o.progress = nullptr;
+  o.seed = discharge_seed(seed, index);
+  return o;
+}
+
 std::vector<Discharge_result> discharge_all(std::vector<Packing>& deposits, double aperture,
                                             const Deposition_options& options, std::uint64_t seed, int threads) {
   std::vector<Discharge_result> results(deposits.size());
   run_jobs_in_parallel(deposits.size(), threads, [&](std::size_t k) {
-    Deposition_options o = options;
-    o.progress = nullptr;
-    o.seed = discharge_seed(seed, k);
-    results[k] = discharge(deposits[k], aperture, o);
+    results[k] = discharge(deposits[k], aperture, ensemble_discharge_options(options, seed, k));
   });
   return results;
 }

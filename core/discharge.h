@@ -51,11 +51,15 @@ std::vector<int> disks_over_aperture(const Packing& packing);
 // independent stream per deposit, so results do not depend on the schedule.
 std::uint64_t discharge_seed(std::uint64_t seed, std::size_t index);
 
+// Engine options of discharge number `index` of an ensemble: `options` with
+// seed = discharge_seed(seed, index) and no progress callback.
+Deposition_options ensemble_discharge_options(const Deposition_options& options, std::uint64_t seed, std::size_t index);
+
 // Discharges every packing of `deposits` in place, in parallel over deposits
 // (OpenMP, `threads` <= 0: the OpenMP default). Discharge k uses
-// options.seed = discharge_seed(seed, k); progress callbacks in `options` are
-// ignored. Results are in input order and identical for any thread count. If a
-// discharge throws, the first error (lowest index) is rethrown after all ran.
+// ensemble_discharge_options(options, seed, k). Results are in input order
+// and identical for any thread count. If a discharge throws, the first error
+// (lowest index) is rethrown after all ran.
 std::vector<Discharge_result> discharge_all(std::vector<Packing>& deposits, double aperture,
                                             const Deposition_options& options, std::uint64_t seed, int threads = 0);
 

@@ -192,6 +192,24 @@ TEST(Discharge, DiskOnAFallingDiskRollsToTheBase) {
   }
 }
 
+// Periodic lateral boundaries (no walls): the aperture is still centered at W/2.
+TEST(Discharge, PeriodicSiloConservesDisksAndEndsValid) {
+  Container c;
+  c.width = 12.0;
+  c.periodic = true;
+  Rng rng(5, 1);
+  Filling_options fill;
+  fill.clearance = 2 * Deposition_options{}.delta + 1e-6;
+  Packing p = random_filling(c, std::vector<double>(250, 0.5), fill, rng);
+  deposit(p, {});
+  expect_valid(p);
+  const Discharge_result res = discharge(p, 2.5, {});
+  EXPECT_EQ(p.size() + res.avalanche(), 250u);
+  EXPECT_GT(res.avalanche(), 0u);
+  EXPECT_EQ(res.clogged, !disks_over_aperture(p).empty());
+  expect_valid(p);
+}
+
 // Conservation and validity on real deposits, two apertures.
 class Real_deposit : public ::testing::TestWithParam<std::tuple<std::size_t, double>> {};
 
