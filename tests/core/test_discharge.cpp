@@ -244,22 +244,25 @@ TEST(Discharge, BarelyWiderThanADisk) {
 }
 
 // The engine's documented guarantee (lazy and eager free fall, grid and
-// Delaunay index give identical packings) must hold with an aperture too.
+// Delaunay index give identical packings) must hold with an aperture too,
+// including the wide one through which the whole bed falls freely.
 TEST(Discharge, LazyEagerAndIndexesAgree) {
-  Packing reference = deposit_400();
-  const Discharge_result ref = discharge(reference, 2.5, {});
-  Deposition_options eager;
-  eager.lazy_free_fall = false;
-  Packing e = deposit_400();
-  const Discharge_result re = discharge(e, 2.5, eager);
-  EXPECT_EQ(re.removed, ref.removed);
-  EXPECT_EQ(io::format_packing(e), io::format_packing(reference));
-  Deposition_options delaunay;
-  delaunay.index = geo::Index_kind::delaunay;
-  Packing d = deposit_400();
-  const Discharge_result rd = discharge(d, 2.5, delaunay);
-  EXPECT_EQ(rd.removed, ref.removed);
-  EXPECT_EQ(io::format_packing(d), io::format_packing(reference));
+  for (const double aperture : {2.5, 4.0, deposit_400().container.width - 0.01}) {
+    Packing reference = deposit_400();
+    const Discharge_result ref = discharge(reference, aperture, {});
+    Deposition_options eager;
+    eager.lazy_free_fall = false;
+    Packing e = deposit_400();
+    const Discharge_result re = discharge(e, aperture, eager);
+    EXPECT_EQ(re.removed, ref.removed) << aperture;
+    EXPECT_EQ(io::format_packing(e), io::format_packing(reference)) << aperture;
+    Deposition_options delaunay;
+    delaunay.index = geo::Index_kind::delaunay;
+    Packing d = deposit_400();
+    const Discharge_result rd = discharge(d, aperture, delaunay);
+    EXPECT_EQ(rd.removed, ref.removed) << aperture;
+    EXPECT_EQ(io::format_packing(d), io::format_packing(reference)) << aperture;
+  }
 }
 
 TEST(Discharge, EnsembleIsIdenticalForAnyThreadCount) {
