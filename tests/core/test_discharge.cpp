@@ -192,6 +192,33 @@ TEST(Discharge, DiskOnAFallingDiskRollsToTheBase) {
   }
 }
 
+// Bidisperse bed (radii 0.5 and 0.25): a large disk rolling on a small one can
+// reach its own base level y = r, beside the opening (a base contact) or inside
+// it (removal); the engine must not assume equal radii.
+TEST(Discharge, BidisperseBedConservesDisksAndEndsValid) {
+  Container c;
+  c.width = 14.0;
+  Rng rng(11, 1);
+  std::vector<double> radii(300, 0.5);
+  for (std::size_t k = 0; k < radii.size(); k += 3) radii[k] = 0.25;
+  Filling_options fill;
+  fill.clearance = 2 * Deposition_options{}.delta + 1e-6;
+  const Packing stored = [&] {
+    Packing p = random_filling(c, radii, fill, rng);
+    deposit(p, {});
+    return p;
+  }();
+  expect_valid(stored);
+  for (const double aperture : {1.2, 2.5}) {
+    Packing p = stored;
+    const Discharge_result res = discharge(p, aperture, {});
+    EXPECT_EQ(p.size() + res.avalanche(), radii.size()) << aperture;
+    EXPECT_EQ(res.clogged, !disks_over_aperture(p).empty());
+    for (const int id : res.over_aperture) EXPECT_NE(p.s1[id], support_base) << id;
+    expect_valid(p);
+  }
+}
+
 // Periodic lateral boundaries (no walls): the aperture is still centered at W/2.
 TEST(Discharge, PeriodicSiloConservesDisksAndEndsValid) {
   Container c;
