@@ -192,6 +192,28 @@ TEST(Discharge, DiskOnAFallingDiskRollsToTheBase) {
   }
 }
 
+// SPEC section 4: a disk rolling over small disks in and beside the opening
+// meets the base beside it, an ordinary base contact. Opening (4.7, 5.3); a
+// small arch A, j, B (r = 0.2) blocks it; a unit disk dropped left of j's top
+// lands on j, rolls onto A (lower than j), and reaches the base level y = 0.5
+// at x = 4.65 - sqrt(0.7^2 - 0.3^2), beside the opening.
+TEST(Discharge, DiskRollingOverSmallDisksMeetsTheBaseBesideTheOpening) {
+  Packing p = empty_silo(10);
+  p.add_disk(4.65, 0.2, 0.2, support_base);
+  p.add_disk(5.35, 0.2, 0.2, support_base);
+  p.add_disk(5.0, 0.2 + std::sqrt(0.16 - 0.35 * 0.35), 0.2, 0, 1);
+  p.add_disk(4.95, 2.0, 0.5);
+  const Discharge_result res = discharge(p, 0.6, {});
+  EXPECT_EQ(res.avalanche(), 0u);
+  EXPECT_TRUE(res.clogged);
+  EXPECT_EQ(res.over_aperture, std::vector<int>{2});
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p.s1[3], support_base);
+  EXPECT_NEAR(p.x[3], 4.65 - std::sqrt(0.4), 1e-12);
+  EXPECT_EQ(p.y[3], 0.5);
+  expect_valid(p);
+}
+
 // Bidisperse bed (radii 0.5 and 0.25): a large disk rolling on a small one can
 // reach its own base level y = r, beside the opening (a base contact) or inside
 // it (removal); the engine must not assume equal radii.
