@@ -89,6 +89,8 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
   std::map<std::string, std::string> owner;
   std::vector<std::filesystem::path> outputs;
   for (const auto& d : deposits) {
+    if (d.string().find_first_of(",\n\r") != std::string::npos)
+      throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
     const std::string name = discharge_output_name(d, aperture);
     const auto [it, fresh] = owner.emplace(name, d.string());
     if (!fresh) throw Error(d.string() + ": same file name as " + it->second + " (outputs would collide)");
