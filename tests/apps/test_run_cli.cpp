@@ -1,0 +1,118 @@
+// End to end: a tiny scene through `silo run`: every promised file exists, the
+// summary agrees with the packing files, the figures decode and are not blank,
+// the report links every figure; resuming changes nothing; scene errors.
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/container.h"
+#include "core/io/packing_io.h"
+#include "support/test_util.h"
+
+namespace silo {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string tiny = std::string(SILO_SOURCE_DIR) + "/data/scenes/tiny.toml";
+
+bool png_has_content(const fs::path& png) {
+  cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) return false;
+  cairo_surface_flush(s);
+  const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  std::set<std::uint32_t> colours;
+  for (int y = 0; y < h; y += 3)
+    for (int x = 0; x < w; x += 3) colours.insert(*reinterpret_cast<const std::uint32_t*>(data + y * stride + 4 * x));
+  cairo_surface_destroy(s);
+  return w > 100 && h > 100 && colours.size() > 4;
+}
+
+TEST(RunCli, TinySceneProducesEveryPromisedFile) {
+  const auto dir = test::temp_dir("run");
+  const auto out = dir / "tiny";
+  auto r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"summary.json", "index.html", "scene.toml", "ensembles/manifest.csv", "ensembles/phi_vs_tap.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
+  ASSERT_FALSE(summary["results"].empty());
+  const std::string html = test::slurp(out / "index.html");
+  for (const auto& res : summary["results"]) {
+    const double D = res["aperture"].get<double>();
+    const int deposits = res["deposits"].get<int>();
+    EXPECT_EQ(res["discharges"].get<int>(), deposits);
+    // The discharged packing files agree with the summary.
+    int clogged = 0, removed = 0, files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(out / "discharges")) {
+      if (e.path().extension() != ".packing") continue;
+      const Packing after = io::read_packing(e.path());
+      if (after.container.aperture != D) continue;
+      ++files;
+      const int initial = std::stoi(after.meta("initial"));
+      const int gone = std::stoi(after.meta("removed"));
+      EXPECT_EQ(static_cast<int>(after.size()) + gone, initial) << e.path();
+      bool over = false;
+      for (std::size_t i = 0; i < after.size(); ++i) over = over || after.container.is_over_aperture(after.x[i]);
+      EXPECT_EQ(over, after.meta("clogged") == "1") << e.path();
+      clogged += over;
+      removed += gone;
+    }
+    EXPECT_EQ(files, deposits);
+    EXPECT_EQ(res["clogged"].get<int>(), clogged);
+    EXPECT_NEAR(res["mean_avalanche"].get<double>(), static_cast<double>(removed) / files, 1e-12);
+    for (const auto& csv : res["density_csvs"]) EXPECT_TRUE(fs::exists(out / "density" / csv.get<std::string>()));
+  }
+  ASSERT_FALSE(summary["figures"].empty());
+  for (const auto& f : summary["figures"]) {
+    const std::string name = f.get<std::string>();
+    EXPECT_TRUE(png_has_content(out / "figures" / name)) << name;
+    EXPECT_TRUE(fs::exists(out / "figures" / (name.substr(0, name.size() - 4) + ".svg"))) << name;
+    EXPECT_NE(html.find("figures/" + name), std::string::npos) << name;
+  }
+  // Running again resumes: nothing changes.
+  const std::string before = test::slurp(out / "summary.json");
+  r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::slurp(out / "summary.json"), before);
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, SceneErrorsGiveOneLineMessages) {
+  const auto dir = test::temp_dir("run-bad");
+  struct Case {
+    std::string text, expect;
+  };
+  // Each case is the tiny scene with one line changed.
+  const std::string base = test::slurp(tiny);
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = base;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  const std::vector<Case> cases = {
+      {with("width = 6.0", "width = 6.0\nwobble = 1"), "unknown key"},
+      {with("width = 6.0", "width = \"wide\""), "container.width"},
+      {with("delta = 0.01", "delta = -1"), "deposition.delta"},
+      {with("amplitudes = [1.5]", "amplitudes = [0.9]"), "amplitude"},
+      {with("aperture = 2.5", "aperture = 11"), "aperture"},
+      {with("[container]", "[container"), "bad.toml"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(dir / "bad.toml") << c.text;
+    const auto r = test::run_silo("run " + (dir / "bad.toml").string() + " --out " + (dir / "o").string());
+    EXPECT_NE(r.exit_code, 0) << c.text;
+    EXPECT_EQ(test::count_lines(r.err), 1) << c.text << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.text << r.err;
+    EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o")) << c.text;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace silo
