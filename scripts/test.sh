@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs the whole test suite (ctest).
+# Installs what is missing, builds, and runs the whole test suite (ctest), then
+# the same suite built with AddressSanitizer and UndefinedBehaviorSanitizer.
+# SILO_SKIP_SANITIZE=1 skips the sanitizer pass (quicker local runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
+if [ "${SILO_SKIP_SANITIZE:-0}" != 1 ]; then
+  bash scripts/test-sanitize.sh
+fi
