@@ -117,7 +117,8 @@ std::unique_ptr<Spatial_index> make_grid_index(double width, bool periodic, doub
 
 std::unique_ptr<Spatial_index> make_index(Index_kind kind, double width, bool periodic, double cell_size,
                                           std::size_t capacity) {
-  if (kind == Index_kind::delaunay) return make_delaunay_index(width, periodic, capacity);
+  if (kind == Index_kind::delaunay)
+    return periodic ? make_periodic_delaunay_index(width, capacity) : make_delaunay_index(width, periodic, capacity);
   return make_grid_index(width, periodic, cell_size, capacity);
 }
 

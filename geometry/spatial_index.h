@@ -43,9 +43,21 @@ class Spatial_index {
 std::unique_ptr<Spatial_index> make_grid_index(double width, bool periodic, double cell_size, std::size_t capacity);
 
 // Delaunay triangulation of the stored points (CGAL, Epick); queries walk the
-// triangulation from the nearest vertex.
+// triangulation from the nearest vertex. Periodic x is handled by one walk per
+// x-image of the query point (the triangulation itself is not periodic).
 std::unique_ptr<Spatial_index> make_delaunay_index(double width, bool periodic, std::size_t capacity);
 
+// Periodic Delaunay triangulation (CGAL Periodic_2_Delaunay_triangulation_2) of
+// the centers wrapped onto the square torus [0, width)^2; x-periodic with period
+// `width`. Queries walk the torus and keep the true neighbours (docs/periodic.md),
+// so they report exactly what the periodic grid reports. Ids are 0..capacity-1;
+// stored x must lie in [0, width) up to wrapping, any y >= 0 (y is never wrapped
+// in what the queries report). Throws std::invalid_argument if width <= 0.
+std::unique_ptr<Spatial_index> make_periodic_delaunay_index(double width, std::size_t capacity);
+
+// The backend of `kind` for a container of this width: the grid (cells of side
+// >= cell_size), or for delaunay the plain triangulation when not periodic and
+// the periodic triangulation when periodic.
 std::unique_ptr<Spatial_index> make_index(Index_kind kind, double width, bool periodic, double cell_size,
                                           std::size_t capacity);
 
