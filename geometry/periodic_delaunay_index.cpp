@@ -12,6 +12,14 @@
 // Centers W apart in y wrap onto the same site; CGAL would merge them, so a site
 // carries a chain of ids (every id at that wrapped point) instead of a single id.
 //
+// A periodic triangulation of few or badly spread sites is only valid on CGAL's
+// 9-sheeted covering, and CGAL converts back and forth as sites come and go (a
+// full rebuild each time; at the start of a deposit few disks are indexed). A
+// fixed 6 x 6 grid of anchor sites with no ids keeps it a 1-sheeted covering
+// for good: every empty circle of a superset of the anchors has a radius below
+// W sqrt(2) / 12, so every Delaunay edge is shorter than W / 4, below CGAL's
+// bound W / sqrt(6). Anchors are walked through like any site and report nothing.
+//
 // The walk is the one of the plain Delaunay backend, on the torus: the lift of
 // the periodic triangulation to the plane is the Delaunay triangulation of the
 // periodic point set, and there every site within the radius is joined to the
@@ -39,7 +47,9 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Gt = CGAL::Periodic_2_Delaunay_triangulation_traits_2<K>;
 struct Site {
-  int head = -1;  // first id of the chain of ids at this wrapped point
+  int head = -1;               // first id of the chain of ids at this wrapped point (-1: none)
+  bool anchor = false;         // one of the fixed anchor sites, never removed
+  mutable unsigned stamp = 0;  // visit mark of the current query
 };
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<Site, Gt, CGAL::Periodic_2_triangulation_vertex_base_2<Gt>>;
 using Fb = CGAL::Periodic_2_triangulation_face_base_2<Gt>;
@@ -48,6 +58,8 @@ using Pdt = CGAL::Periodic_2_Delaunay_triangulation_2<Gt, Tds>;
 using Vertex_handle = Pdt::Vertex_handle;
 
 class Periodic_delaunay_index final : public Spatial_index {
+  static constexpr int anchors_per_side = 6;
+
  public:
   Periodic_delaunay_index(double width, std::size_t capacity)
       : width_(width),
@@ -56,8 +68,14 @@ class Periodic_delaunay_index final : public Spatial_index {
         next_(capacity, -1),
         prev_(capacity, -1),
         points_(capacity),
-        present_(capacity, 0),
-        stamp_(capacity, 0) {}
+        present_(capacity, 0) {
+    for (int i = 0; i < anchors_per_side; ++i)
+      for (int j = 0; j < anchors_per_side; ++j) {
+        const Vertex_handle v =
+            pdt_.insert(K::Point_2((i + 0.5) * width / anchors_per_side, (j + 0.5) * width / anchors_per_side));
+        v->info().anchor = true;
+      }
+  }
 
   void insert(int id, Point p) override {
     points_[id] = p;
@@ -69,8 +87,14 @@ class Periodic_delaunay_index final : public Spatial_index {
     const K::Point_2 old_site = site_of(points_[id]);
     points_[id] = p;
     if (site_of(p) == old_site) return;
+    // Locate the new site from near the old one (a move is short): from the old
+    // vertex, or from a neighbour if the old vertex goes away with the move.
+    Vertex_handle near = handles_[id];
+    if (!near->info().anchor && near->info().head == id && next_[id] < 0)
+      near = pdt_.get_original_vertex(pdt_.adjacent_vertices(near));
     unlink(id);
-    link(id);
+    const Pdt::Face_handle hint = near->face();
+    link(id, hint);
   }
   void remove(int id) override {
     unlink(id);
@@ -100,7 +124,7 @@ class Periodic_delaunay_index final : public Spatial_index {
     ++epoch_;
     stack_.clear();
     stack_.push_back(start);
-    stamp_[start->info().head] = epoch_;
+    start->info().stamp = epoch_;
     while (!stack_.empty()) {
       const Vertex_handle v = stack_.back();
       stack_.pop_back();
@@ -109,10 +133,9 @@ class Periodic_delaunay_index final : public Spatial_index {
       if (circ == nullptr) continue;
       do {
         const Vertex_handle w = pdt_.get_original_vertex(circ);
-        const int head = w->info().head;
-        if (stamp_[head] == epoch_) continue;
+        if (w->info().stamp == epoch_) continue;
         if (!inside_torus(w)) continue;
-        stamp_[head] = epoch_;
+        w->info().stamp = epoch_;
         stack_.push_back(w);
       } while (++circ != done);
     }
@@ -142,17 +165,13 @@ class Periodic_delaunay_index final : public Spatial_index {
     }
   }
 
-  // Puts id (with points_[id] set) at its site, creating the vertex if needed.
-  void link(int id) {
-    const std::size_t before = pdt_.number_of_vertices();
-    const Vertex_handle v = pdt_.insert(site_of(points_[id]));
-    if (pdt_.number_of_vertices() == before) {  // the site exists: join its chain
-      const int head = v->info().head;
-      next_[id] = head;
-      prev_[head] = id;
-    } else {
-      next_[id] = -1;
-    }
+  // Puts id (with points_[id] set) at its site, creating the vertex if needed
+  // (CGAL returns the existing vertex of a site already present).
+  void link(int id, Pdt::Face_handle hint = Pdt::Face_handle()) {
+    const Vertex_handle v = pdt_.insert(site_of(points_[id]), hint);
+    const int head = v->info().head;
+    next_[id] = head;
+    if (head >= 0) prev_[head] = id;
     prev_[id] = -1;
     v->info().head = id;
     handles_[id] = v;
@@ -165,7 +184,7 @@ class Periodic_delaunay_index final : public Spatial_index {
     else
       v->info().head = next_[id];
     if (next_[id] >= 0) prev_[next_[id]] = prev_[id];
-    if (v->info().head < 0) pdt_.remove(v);
+    if (v->info().head < 0 && !v->info().anchor) pdt_.remove(v);
     next_[id] = prev_[id] = -1;
   }
 
@@ -175,7 +194,6 @@ class Periodic_delaunay_index final : public Spatial_index {
   std::vector<int> next_, prev_;  // chains of ids sharing a site
   std::vector<Point> points_;     // true (unwrapped in y) positions
   std::vector<char> present_;
-  mutable std::vector<unsigned> stamp_;
   mutable unsigned epoch_ = 0;
   mutable std::vector<Vertex_handle> stack_;
   std::size_t count_ = 0;
