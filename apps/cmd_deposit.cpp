@@ -7,9 +7,9 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "core/error.h"
-#include "core/scenes.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "core/scenes.h"
 
 namespace silo::app {
 namespace {
@@ -18,8 +18,12 @@ struct Deposit_args {
   long long n = 1500;
   double width = 24.78;
   double radius = 0.5;
+  std::string distribution;  // empty: mono, or bidisperse if --fraction2 > 0
   double radius2 = 0;
   double fraction2 = 0;
+  double radius_min = 0;
+  double radius_max = 0;
+  double sigma = 0;
   double fill_fraction = 0.3;
   bool periodic = false;
   std::uint64_t seed = 1;
@@ -31,27 +35,56 @@ struct Deposit_args {
 void run_deposit(const Deposit_args& a) {
   if (a.n < 1 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
   if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
-  if (!std::isfinite(a.radius) || a.radius <= 0) throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
+  if (!std::isfinite(a.radius) || a.radius <= 0)
+    throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
+  Size_distribution dist = a.fraction2 > 0 ? Size_distribution::bidisperse : Size_distribution::mono;
+  if (!a.distribution.empty()) dist = parse_size_distribution(a.distribution, "--distribution");
   if (a.fraction2 < 0 || a.fraction2 > 1 || !std::isfinite(a.fraction2))
     throw Error("--fraction2 " + io::format_double(a.fraction2) + " must be in [0, 1]");
-  if (a.fraction2 > 0 && !(a.radius2 > 0)) throw Error("--fraction2 needs --radius2 > 0");
+  const bool continuous = dist == Size_distribution::uniform || dist == Size_distribution::gaussian;
+  if (dist != Size_distribution::bidisperse && (a.fraction2 > 0 || a.radius2 > 0))
+    throw Error("--fraction2 and --radius2 need --distribution bidisperse");
+  if (dist == Size_distribution::bidisperse && !(a.radius2 > 0 && std::isfinite(a.radius2)))
+    throw Error("--distribution bidisperse needs --radius2 > 0");
+  if (!continuous && (a.radius_min > 0 || a.radius_max > 0))
+    throw Error("--radius-min and --radius-max need --distribution uniform or gaussian");
+  if (dist != Size_distribution::gaussian && a.sigma > 0) throw Error("--sigma needs --distribution gaussian");
+  if (continuous) {
+    if (!(a.radius_min > 0 && std::isfinite(a.radius_min)))
+      throw Error("--radius-min " + io::format_double(a.radius_min) + " must be > 0 (needed by --distribution " +
+                  a.distribution + ")");
+    if (!(a.radius_max >= a.radius_min && std::isfinite(a.radius_max)))
+      throw Error("--radius-max " + io::format_double(a.radius_max) + " must be >= --radius-min " +
+                  io::format_double(a.radius_min));
+  }
+  if (dist == Size_distribution::gaussian) {
+    if (!(a.sigma > 0 && std::isfinite(a.sigma)))
+      throw Error("--sigma " + io::format_double(a.sigma) + " must be > 0 (needed by --distribution gaussian)");
+    if (!(a.radius_max > a.radius_min))
+      throw Error("--radius-max " + io::format_double(a.radius_max) + " must be > --radius-min " +
+                  io::format_double(a.radius_min) + " for --distribution gaussian");
+  }
   if (!(a.fill_fraction > 0 && a.fill_fraction < 0.5))
     throw Error("--fill-fraction " + io::format_double(a.fill_fraction) + " must be in (0, 0.5)");
-  const double rmax = std::max(a.radius, a.radius2);
+  Filling_spec spec;
+  spec.n = static_cast<std::size_t>(a.n);
+  spec.width = a.width;
+  spec.distribution = dist;
+  spec.radius = a.radius;
+  spec.radius2 = a.radius2;
+  spec.fraction2 = a.fraction2;
+  spec.radius_min = a.radius_min;
+  spec.radius_max = a.radius_max;
+  spec.sigma = a.sigma;
+  spec.periodic = a.periodic;
+  spec.fill_fraction = a.fill_fraction;
+  spec.seed = a.seed;
+  const double rmax = max_radius(spec);
   if (!a.periodic && a.width <= 2 * rmax)
     throw Error("--width " + io::format_double(a.width) + " must exceed the largest diameter " +
                 io::format_double(2 * rmax));
   const Deposition_options options = a.engine.options(a.seed);
-  Filling_spec spec;
-  spec.n = static_cast<std::size_t>(a.n);
-  spec.width = a.width;
-  spec.radius = a.radius;
-  spec.radius2 = a.radius2;
-  spec.fraction2 = a.fraction2;
-  spec.periodic = a.periodic;
-  spec.fill_fraction = a.fill_fraction;
   spec.delta = options.delta;
-  spec.seed = a.seed;
   Packing p = make_filling(spec);
   Progress bar("deposit", "disks stable", static_cast<double>(a.n), a.quiet);
   Deposition_options o = options;
@@ -75,9 +108,16 @@ void setup(CLI::App& cmd) {
   cmd.add_option("--width", a->width, "container width, in diameters")->required();
   cmd.add_option("--seed", a->seed, "random seed")->capture_default_str();
   cmd.add_option("--out", a->out, "packing file to write")->required();
-  cmd.add_option("--radius", a->radius, "disk radius (0.5 = monodisperse unit diameter)")->capture_default_str();
+  cmd.add_option(
+      "--distribution", a->distribution,
+      "size distribution: mono, bidisperse, uniform, gaussian (default mono, or bidisperse with --fraction2)");
+  cmd.add_option("--radius", a->radius, "disk radius (0.5 = monodisperse unit diameter); first species; gaussian mean")
+      ->capture_default_str();
   cmd.add_option("--radius2", a->radius2, "radius of a second species (bidisperse)");
   cmd.add_option("--fraction2", a->fraction2, "number fraction of the second species")->capture_default_str();
+  cmd.add_option("--radius-min", a->radius_min, "smallest radius (uniform, gaussian)");
+  cmd.add_option("--radius-max", a->radius_max, "largest radius (uniform, gaussian)");
+  cmd.add_option("--sigma", a->sigma, "standard deviation of the gaussian before truncation");
   cmd.add_option("--fill-fraction", a->fill_fraction, "packing fraction of the random initial filling")
       ->capture_default_str();
   cmd.add_flag("--periodic", a->periodic, "periodic lateral boundaries (x wraps with period width)");

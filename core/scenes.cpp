@@ -1,15 +1,105 @@
 #include "core/scenes.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
 
 namespace silo {
 
+namespace {
+
+bool is_bidisperse(const Filling_spec& spec) {
+  return spec.distribution == Size_distribution::bidisperse ||
+         (spec.distribution == Size_distribution::mono && spec.fraction2 > 0);
+}
+
+bool positive(double v) { return std::isfinite(v) && v > 0; }
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// One radius of the truncated gaussian: uniform proposal, accepted with the
+// density relative to its maximum over the proposal interval (at the mode).
+double truncated_gaussian(const Filling_spec& spec, Rng& rng) {
+  const double mode = std::clamp(spec.radius, spec.radius_min, spec.radius_max);
+  const double lo = std::max(spec.radius_min, mode - 9 * spec.sigma);
+  const double hi = std::min(spec.radius_max, mode + 9 * spec.sigma);
+  const double inv_two_var = 1.0 / (2 * spec.sigma * spec.sigma);
+  const double peak = (mode - spec.radius) * (mode - spec.radius);
+  for (;;) {
+    const double x = rng.uniform(lo, hi);
+    const double accept = std::exp(-((x - spec.radius) * (x - spec.radius) - peak) * inv_two_var);
+    if (rng.uniform() < accept) return x;
+  }
+}
+
+}  // namespace
+
+Size_distribution parse_size_distribution(const std::string& name, const std::string& what) {
+  if (name == "mono") return Size_distribution::mono;
+  if (name == "bidisperse") return Size_distribution::bidisperse;
+  if (name == "uniform") return Size_distribution::uniform;
+  if (name == "gaussian") return Size_distribution::gaussian;
+  throw Error(what + " '" + name + "' is not one of mono, bidisperse, uniform, gaussian");
+}
+
+const char* to_string(Size_distribution kind) {
+  switch (kind) {
+    case Size_distribution::mono: return "mono";
+    case Size_distribution::bidisperse: return "bidisperse";
+    case Size_distribution::uniform: return "uniform";
+    case Size_distribution::gaussian: return "gaussian";
+  }
+  return "?";
+}
+
+void validate_size_distribution(const Filling_spec& spec) {
+  if (!positive(spec.radius)) throw Error("radius " + num(spec.radius) + " must be > 0");
+  if (is_bidisperse(spec)) {
+    if (!(spec.fraction2 >= 0 && spec.fraction2 <= 1))
+      throw Error("fraction2 " + num(spec.fraction2) + " must be in [0, 1]");
+    if (!positive(spec.radius2)) throw Error("radius2 " + num(spec.radius2) + " must be > 0 for a bidisperse filling");
+  }
+  if (spec.distribution == Size_distribution::uniform || spec.distribution == Size_distribution::gaussian) {
+    if (!positive(spec.radius_min)) throw Error("radius_min " + num(spec.radius_min) + " must be > 0");
+    if (!positive(spec.radius_max)) throw Error("radius_max " + num(spec.radius_max) + " must be > 0");
+    if (spec.radius_max < spec.radius_min)
+      throw Error("radius_max " + num(spec.radius_max) + " must be >= radius_min " + num(spec.radius_min));
+  }
+  if (spec.distribution == Size_distribution::gaussian) {
+    if (!positive(spec.sigma)) throw Error("sigma " + num(spec.sigma) + " must be > 0");
+    if (!(spec.radius_max > spec.radius_min))
+      throw Error("radius_max " + num(spec.radius_max) + " must be > radius_min " + num(spec.radius_min) +
+                  " for a gaussian");
+  }
+}
+
+double max_radius(const Filling_spec& spec) {
+  if (is_bidisperse(spec)) return std::max(spec.radius, spec.radius2);
+  if (spec.distribution == Size_distribution::uniform || spec.distribution == Size_distribution::gaussian)
+    return spec.radius_max;
+  return spec.radius;
+}
+
 std::vector<double> filling_radii(const Filling_spec& spec, Rng& rng) {
+  validate_size_distribution(spec);
   std::vector<double> radii(spec.n, spec.radius);
-  if (spec.fraction2 > 0) {
-    const auto n2 = static_cast<std::size_t>(std::llround(spec.fraction2 * static_cast<double>(spec.n)));
-    for (std::size_t k = 0; k < n2 && k < spec.n; ++k) radii[k] = spec.radius2;
-    for (std::size_t k = radii.size(); k > 1; --k) std::swap(radii[k - 1], radii[rng.below(k)]);
+  if (is_bidisperse(spec)) {
+    if (spec.fraction2 > 0) {
+      const auto n2 = static_cast<std::size_t>(std::llround(spec.fraction2 * static_cast<double>(spec.n)));
+      for (std::size_t k = 0; k < n2 && k < spec.n; ++k) radii[k] = spec.radius2;
+      for (std::size_t k = radii.size(); k > 1; --k) std::swap(radii[k - 1], radii[rng.below(k)]);
+    }
+  } else if (spec.distribution == Size_distribution::uniform) {
+    for (double& r : radii)
+      r = spec.radius_min == spec.radius_max ? spec.radius_min : rng.uniform(spec.radius_min, spec.radius_max);
+  } else if (spec.distribution == Size_distribution::gaussian) {
+    for (double& r : radii) r = truncated_gaussian(spec, rng);
   }
   return radii;
 }

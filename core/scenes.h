@@ -1,7 +1,14 @@
 // Standard scenes, built in one place and shared by the commands, the tests and
-// the benchmarks: the random initial filling of a container with given radii.
+// the benchmarks: the random initial filling of a container with radii drawn
+// from a size distribution (monodisperse, bidisperse, uniform, truncated
+// Gaussian; docs/library.md).
+//
+// Guarantees: the radii and the filling depend only on the spec (seed
+// included), on every platform: they are drawn with silo::Rng, never with the
+// std:: distributions. Every radius lies in the range of its distribution.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/filling.h"
@@ -9,22 +16,51 @@
 
 namespace silo {
 
+enum class Size_distribution {
+  mono,        // every disk has `radius`
+  bidisperse,  // a number fraction `fraction2` (rounded to a count) has `radius2`, the rest `radius`
+  uniform,     // radii uniform in [radius_min, radius_max)
+  gaussian,    // normal of mean `radius` and deviation `sigma`, truncated to [radius_min, radius_max]
+};
+
+// "mono" | "bidisperse" | "uniform" | "gaussian"; throws silo::Error naming `what` otherwise.
+Size_distribution parse_size_distribution(const std::string& name, const std::string& what = "distribution");
+const char* to_string(Size_distribution kind);
+
 struct Filling_spec {
   std::size_t n = 1500;
   double width = 24.78;
-  double radius = 0.5;     // radius of the first (or only) species
-  double radius2 = 0.0;    // radius of a second species; used when fraction2 > 0
-  double fraction2 = 0.0;  // number fraction of the second species
+  Size_distribution distribution = Size_distribution::mono;
+  double radius = 0.5;      // mono radius; first species (bidisperse); mean (gaussian)
+  double radius2 = 0.0;     // radius of the second species (bidisperse)
+  double fraction2 = 0.0;   // number fraction of the second species (bidisperse)
+  double radius_min = 0.0;  // range of uniform and gaussian radii
+  double radius_max = 0.0;
+  double sigma = 0.0;  // standard deviation of the gaussian before truncation
   bool periodic = false;
   double fill_fraction = 0.3;
-  double delta = 0.0062;   // the filling keeps a clearance of 2 delta between disks
+  double delta = 0.0062;  // the filling keeps a clearance of 2 delta between disks
   std::uint64_t seed = 1;
 };
 
-// Radii of the spec, the second species spread at random through the ids.
+// Throws silo::Error (one line naming the field) unless the spec's distribution
+// parameters are usable: positive radii, fraction2 in [0, 1], 0 < radius_min <=
+// radius_max (strictly below for gaussian), sigma > 0.
+void validate_size_distribution(const Filling_spec& spec);
+
+// Largest radius the spec can produce (for container and index sizing).
+double max_radius(const Filling_spec& spec);
+
+// The spec.n radii of the spec, drawn from `rng`. For compatibility, a mono spec
+// with fraction2 > 0 is bidisperse. Bidisperse: exactly llround(fraction2 * n)
+// disks get radius2, spread at random through the ids. Gaussian: rejection
+// sampling from a uniform proposal over [radius_min, radius_max] clipped to
+// 9 sigma around the mode (the density beyond is below 1e-17 of its peak).
+// Throws silo::Error if the spec is invalid (validate_size_distribution).
 std::vector<double> filling_radii(const Filling_spec& spec, Rng& rng);
 
-// The random initial filling of the spec (stream 1 of its seed).
+// The random initial filling of the spec (stream 1 of its seed): radii from
+// filling_radii, placed by random_filling; supports empty.
 Packing make_filling(const Filling_spec& spec);
 
 }  // namespace silo
