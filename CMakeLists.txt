@@ -40,6 +40,31 @@ add_subdirectory(core)
 add_subdirectory(analysis)
 add_subdirectory(apps)
 
+# Installation: headers of the three library layers, the static libraries as
+# exported targets silo::geometry, silo::core, silo::analysis, the `silo` tool,
+# and a package configuration so that find_package(silo) works (docs/library.md).
+# The libraries link CGAL, Boost and OpenMP privately; being static, the export
+# still names them ($<LINK_ONLY:...>), and siloConfig.cmake finds them again.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(SILO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/silo CACHE STRING "Where siloConfig.cmake is installed")
+install(TARGETS silo_geometry silo_core silo_analysis EXPORT siloTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS silo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(layer geometry core analysis)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${layer}
+    FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(EXPORT siloTargets NAMESPACE silo:: DESTINATION ${SILO_INSTALL_CMAKEDIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/siloConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/siloConfig.cmake INSTALL_DESTINATION ${SILO_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/siloConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/siloConfig.cmake ${PROJECT_BINARY_DIR}/siloConfigVersion.cmake
+  DESTINATION ${SILO_INSTALL_CMAKEDIR})
+
 if(SILO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -20,3 +20,9 @@ if(TARGET test_apps)
   target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/plot.cpp)
   target_link_libraries(test_apps PRIVATE PkgConfig::CAIRO)
 endif()
+
+# The installed package works from another CMake project (examples/): install
+# into a temporary prefix, build the example against it, run it.
+add_test(NAME install_example
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-install-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_example PROPERTIES LABELS "apps;install" TIMEOUT 300)
