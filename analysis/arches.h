@@ -83,6 +83,8 @@ struct Arch_statistics {
   double mean_blocking_size = 0;          // over blocked packings (0 if none)
 };
 
+// Ensemble statistics of the arch reports of several packings (one report per
+// packing); all means are 0 when there is nothing to average.
 Arch_statistics arch_statistics(std::span<const Arch_report> reports);
 
 // Arch size histogram: counts[s] = number of arches with s disks (indices 0, 1 are 0).

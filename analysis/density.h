@@ -99,6 +99,7 @@ Density_map compute_density_map_on_cells(std::span<const Packing> packings, cons
 // CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi
 std::string format_density_csv(const Density_map& map, double length_scale = 1.0);
+// Writes format_density_csv to `path` atomically (throws silo::Error on I/O failure).
 void write_density_csv(const std::filesystem::path& path, const Density_map& map, double length_scale = 1.0);
 
 // Before and after the discharge of the same runs (SPEC section 6): both stages on the same
@@ -111,6 +112,7 @@ Density_before_after compute_density_before_after(std::span<const Packing> befor
                                                   std::optional<double> height = std::nullopt);
 // One CSV: the CONTRACT columns plus a last column `stage` (before|after); before rows first.
 std::string format_density_csv(const Density_before_after& maps, double length_scale = 1.0);
+// Writes that CSV to `path` atomically (throws silo::Error on I/O failure).
 void write_density_csv(const std::filesystem::path& path, const Density_before_after& maps, double length_scale = 1.0);
 
 }  // namespace silo::analysis

@@ -19,6 +19,8 @@ double packing_fraction_in(const Packing& p, const Window& w);
 // each column of width 1 (the free surface), so the window sees only bulk.
 Window bulk_window(const Packing& p, double margin = 2.0);
 
+// packing_fraction_in(p, bulk_window(p, margin)): the bulk packing fraction;
+// NaN when the bed is too small for a bulk window.
 double bulk_packing_fraction(const Packing& p, double margin = 2.0);
 
 }  // namespace silo

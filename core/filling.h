@@ -18,7 +18,8 @@ struct Filling_options {
   int max_attempts_per_disk = 100000;
 };
 
-// Height of the filling box for these radii.
+// Height of the filling box for these radii: total disk area / (width *
+// packing_fraction), so the box holds them at that packing fraction.
 double filling_height(const std::vector<double>& radii, double width, double packing_fraction);
 
 // Places disks of the given radii (in that order: id i gets radii[i]) in the

@@ -18,6 +18,7 @@ inline constexpr Support support_base = -2;
 inline constexpr Support support_left = -3;
 inline constexpr Support support_right = -4;
 
+// A support code names a disk (an id) or a wall.
 inline bool is_disk(Support s) { return s >= 0; }
 inline bool is_wall(Support s) { return s == support_left || s == support_right; }
 

@@ -25,7 +25,7 @@ enum class Size_distribution {
 
 // "mono" | "bidisperse" | "uniform" | "gaussian"; throws silo::Error naming `what` otherwise.
 Size_distribution parse_size_distribution(const std::string& name, const std::string& what = "distribution");
-const char* to_string(Size_distribution kind);
+const char* to_string(Size_distribution kind);  // the name parse_size_distribution accepts
 
 struct Filling_spec {
   std::size_t n = 1500;

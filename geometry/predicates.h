@@ -15,6 +15,7 @@ struct Point {
 
 enum class Numeric_mode { filtered, plain_double, extended };
 
+// Exact fallbacks of the filtered predicates below (not for direct use).
 namespace detail {
 int orientation_exact(Point p, Point q, Point r);
 int compare_squared_distance_exact(Point p, Point q, double d2);
@@ -26,7 +27,7 @@ inline int sign(double v) { return (v > 0) - (v < 0); }
 // Chooses the predicate mode for the calling thread (plain_double disables the
 // exact fallback; filtered and extended keep it).
 void set_numeric_mode(Numeric_mode mode);
-Numeric_mode numeric_mode();
+Numeric_mode numeric_mode();  // the calling thread's mode
 
 // Sign of x_p - x_q and y_p - y_q: exact in double already.
 inline int compare_x(Point p, Point q) { return detail::sign(p.x - q.x); }

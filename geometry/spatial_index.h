@@ -1,6 +1,7 @@
-// Neighbour queries over moving points (the disk centers), with two backends
-// behind one interface: a uniform cell grid and a CGAL Delaunay triangulation
-// kept up to date as points move. A query reports candidates only (every stored
+// Neighbour queries over moving points (the disk centers), with backends behind
+// one interface: a uniform cell grid, a CGAL Delaunay triangulation kept up to
+// date as points move, and for periodic containers CGAL's periodic Delaunay
+// triangulation (docs/periodic.md). A query reports candidates only (every stored
 // point within the radius, with the x-shift of the periodic image it was found
 // at); the caller decides contacts with predicates. Both backends report the same
 // set for the same query, so the engine (which orders candidates by id) gives
@@ -28,13 +29,18 @@ const char* to_string(Index_kind kind);
 class Spatial_index {
  public:
   virtual ~Spatial_index() = default;
+  // Stores point `id` (0 <= id < capacity, not stored yet) at p.
   virtual void insert(int id, Point p) = 0;
+  // Moves stored point `id` to p.
   virtual void move(int id, Point p) = 0;
+  // Forgets stored point `id`.
   virtual void remove(int id) = 0;
-  virtual bool contains(int id) const = 0;
-  virtual std::size_t size() const = 0;
+  virtual bool contains(int id) const = 0;  // true if `id` is stored
+  virtual std::size_t size() const = 0;     // number of stored points
   // Appends every stored point within `radius` of p (ids of all periodic images
-  // within reach). `near_id`, if >= 0, is a stored id close to p (a hint).
+  // within reach, each (id, shift) once, in no particular order: callers sort).
+  // `near_id`, if >= 0, is a stored id close to p (a hint). Every backend
+  // reports the same pairs for the same stored points and query.
   virtual void query(Point p, double radius, int near_id, std::vector<Neighbor>& out) const = 0;
 };
 
