@@ -63,7 +63,13 @@ Chain_state initial_chain_state(const Chain_id& chain, const Ensemble_protocol& 
     Filling_options fill;
     fill.packing_fraction = start.fill_fraction;
     fill.clearance = 2 * protocol.tap.deposition.delta + 1e-6;
-    s.packing = random_filling(start.container, std::vector<double>(start.n, start.radius), fill, rng);
+    std::vector<double> radii(start.n, start.radius);
+    if (start.sizes) {
+      Filling_spec sizes = *start.sizes;
+      sizes.n = start.n;
+      radii = filling_radii(sizes, rng);
+    }
+    s.packing = random_filling(start.container, radii, fill, rng);
   }
   Deposition_options d = protocol.tap.deposition;
   d.seed = rng.next();

@@ -26,6 +26,7 @@
 
 #include "core/packing.h"
 #include "core/random.h"
+#include "core/scenes.h"
 #include "core/tapping.h"
 
 namespace silo {
@@ -75,6 +76,9 @@ struct Chain_start {
   Container container;
   double radius = 0.5;
   double fill_fraction = 0.3;
+  // Size distribution of the filling (its n, width and seed are not used: the
+  // chain's own stream draws the radii); absent = every disk of `radius`.
+  std::optional<Filling_spec> sizes;
 };
 
 struct Chain_state {

@@ -63,6 +63,15 @@ json parameters(const Ensemble_folder_options& o) {
     j["periodic"] = o.start.container.periodic;
     j["radius"] = o.start.radius;
     j["fill_fraction"] = o.start.fill_fraction;
+    if (o.start.sizes) {
+      const Filling_spec& z = *o.start.sizes;
+      j["distribution"] = to_string(z.distribution);
+      j["radius2"] = z.radius2;
+      j["fraction2"] = z.fraction2;
+      j["radius_min"] = z.radius_min;
+      j["radius_max"] = z.radius_max;
+      j["sigma"] = z.sigma;
+    }
   }
   return j;
 }

@@ -56,9 +56,25 @@ Filling_spec filling_of(const Scene& sc) {
   f.width = sc.container.width;
   f.periodic = sc.container.periodic;
   f.radius = sc.particles.radius;
-  if (sc.particles.distribution == Scene_particles::Distribution::bidisperse) {
-    f.radius2 = sc.particles.radius2;
-    f.fraction2 = sc.particles.fraction2;
+  switch (sc.particles.distribution) {
+    case Scene_particles::Distribution::mono: f.distribution = Size_distribution::mono; break;
+    case Scene_particles::Distribution::bidisperse:
+      f.distribution = Size_distribution::bidisperse;
+      f.radius2 = sc.particles.radius2;
+      f.fraction2 = sc.particles.fraction2;
+      break;
+    case Scene_particles::Distribution::uniform:
+      f.distribution = Size_distribution::uniform;
+      f.radius_min = sc.particles.radius_min;
+      f.radius_max = sc.particles.radius_max;
+      break;
+    case Scene_particles::Distribution::gaussian:
+      f.distribution = Size_distribution::gaussian;
+      f.radius = sc.particles.mean;
+      f.sigma = sc.particles.sigma;
+      f.radius_min = sc.particles.radius_min;
+      f.radius_max = sc.particles.radius_max;
+      break;
   }
   f.fill_fraction = sc.deposition.fill_fraction;
   f.delta = sc.deposition.delta;
@@ -122,6 +138,7 @@ void run_tapping(Study& st, int threads, bool quiet) {
   eo.start.container.periodic = sc.container.periodic;
   eo.start.radius = sc.particles.radius;
   eo.start.fill_fraction = sc.deposition.fill_fraction;
+  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_of(sc);
   eo.start_description = "random filling";
   eo.threads = threads;
   eo.stop = &stop_flag();

@@ -82,6 +82,27 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
   fs::remove_all(dir);
 }
 
+TEST(RunCli, BidisperseSceneRunsTheWholePipeline) {
+  const auto dir = test::temp_dir("run-bi");
+  std::string text = test::slurp(tiny);
+  text.replace(text.find("count = 40"), 10, "count = 40\ndistribution = \"bidisperse\"\nradius2 = 0.7\nfraction2 = 0.25");
+  std::ofstream(dir / "bi.toml") << text;
+  const auto r = test::run_silo("run " + (dir / "bi.toml").string() + " --out " + (dir / "o").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(test::slurp(dir / "o" / "summary.json"));
+  EXPECT_FALSE(summary["results"].empty());
+  int big = 0, files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "o" / "ensembles")) {
+    if (e.path().filename().string().rfind("deposit_", 0) != 0) continue;
+    const Packing p = io::read_packing(e.path());
+    ++files;
+    for (double radius : p.r) big += radius == 0.7;
+  }
+  ASSERT_GT(files, 0);
+  EXPECT_EQ(big, 10 * files);  // the fraction of each size is conserved through the taps
+  fs::remove_all(dir);
+}
+
 TEST(RunCli, SceneErrorsGiveOneLineMessages) {
   const auto dir = test::temp_dir("run-bad");
   struct Case {
