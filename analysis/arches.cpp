@@ -13,7 +13,7 @@ namespace silo::analysis {
 
 namespace {
 
-using geometry::Horizontal_side;
+using geo::Horizontal_side;
 
 constexpr std::size_t no_partner = std::numeric_limits<std::size_t>::max();
 
@@ -28,14 +28,14 @@ Horizontal_side support_side(const Packing& p, std::size_t i, Support s) {
   if (s == support_left) return Horizontal_side::left;
   if (s == support_right) return Horizontal_side::right;
   const auto j = static_cast<std::size_t>(s);
-  if (p.container.periodic) return geometry::periodic_horizontal_side(p.x[j], p.x[i], p.container.width);
-  return geometry::horizontal_side(p.x[j], p.x[i]);
+  if (p.container.periodic) return geo::periodic_horizontal_side(p.x[j], p.x[i], p.container.width);
+  return geo::horizontal_side(p.x[j], p.x[i]);
 }
 
 // x of disk `to`, as the image nearest to `x_from_unwrapped` of disk `from`.
 double unwrapped_x(const Packing& p, std::size_t from, double x_from_unwrapped, std::size_t to) {
   if (!p.container.periodic) return p.x[to];
-  return x_from_unwrapped + geometry::periodic_displacement(p.x[from], p.x[to], p.container.width);
+  return x_from_unwrapped + geo::periodic_displacement(p.x[from], p.x[to], p.container.width);
 }
 
 // Where an end disk rests on its outer side: the outer support's x, or its own.

@@ -93,12 +93,12 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
                                              double height) {
   check_density_parameters(params, container, height);
   const double w = container.width, h = height;
-  geometry::Cell_shape base;
+  geo::Cell_shape base;
   base.ox = 0.5 * w, base.oy = 0.0;
   base.x_lo = 0.0, base.x_hi = w, base.y_lo = 0.0, base.y_hi = h;
   std::vector<Density_cell> cells;
-  auto push = [&](const geometry::Cell_shape& shape) {
-    cells.push_back({static_cast<int>(cells.size()), shape, geometry::cell_area(shape)});
+  auto push = [&](const geo::Cell_shape& shape) {
+    cells.push_back({static_cast<int>(cells.size()), shape, geo::cell_area(shape)});
   };
   const double rho = params.rho;
   switch (params.family) {
@@ -108,7 +108,7 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
       const double r_max = cone ? 0.5 * w : 5.0 * w;
       const int n = steps_covering(r_max, rho);
       for (int k = 0; k < n; ++k) {
-        geometry::Cell_shape c = base;
+        geo::Cell_shape c = base;
         c.r_in = k * rho;
         c.r_out = std::min((k + 1) * rho, r_max);
         if (cone) c.theta_lo = 60.0, c.theta_hi = 120.0;
@@ -120,7 +120,7 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
     case Density_family::semicircle_sectors: {
       const int n = sector_count(params.dtheta);
       for (int k = 0; k < n; ++k) {
-        geometry::Cell_shape c = base;
+        geo::Cell_shape c = base;
         c.theta_lo = sector_boundary(k, n, params.dtheta);
         c.theta_hi = sector_boundary(k + 1, n, params.dtheta);
         if (params.family == Density_family::semicircle_sectors) c.r_out = 0.5 * w;
@@ -131,7 +131,7 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
     case Density_family::column: {
       const int n = steps_covering(h, rho);
       for (int k = 0; k < n; ++k) {
-        geometry::Cell_shape c = base;
+        geo::Cell_shape c = base;
         c.x_lo = std::max(0.0, 0.5 * w - 0.5 * params.aperture);
         c.x_hi = std::min(w, 0.5 * w + 0.5 * params.aperture);
         c.y_lo = k * rho;
@@ -148,7 +148,7 @@ std::vector<std::int64_t> count_centers(const Density_parameters& params, std::s
                                         const Packing& packing) {
   std::vector<std::int64_t> counts(cells.size(), 0);
   if (cells.empty()) return counts;
-  std::vector<geometry::Prepared_cell> prepared;
+  std::vector<geo::Prepared_cell> prepared;
   prepared.reserve(cells.size());
   for (const auto& c : cells) prepared.emplace_back(c.shape);
   const auto& s0 = cells.front().shape;

@@ -1,8 +1,8 @@
 // Density maps in exact sampling cells (SPEC section 6).
 //
-// Cells: the five families about O = (W/2, 0), each cell one geometry::Cell_shape with its exact
+// Cells: the five families about O = (W/2, 0), each cell one geo::Cell_shape with its exact
 // area. Counting: every disk center is assigned to at most one cell, decided by the exact
-// half-open predicate geometry::is_in_cell (a fast index guess is only a hint). Ensemble: one
+// half-open predicate geo::is_in_cell (a fast index guess is only a hint). Ensemble: one
 // sampling height H serves every configuration, so each cell has one area; per cell the mean
 // density over configurations, its standard error and the equivalent packing fraction.
 // Units: everything is computed in disk diameters; `length_scale` (1 for d, 1.61 for a.u.)
@@ -45,7 +45,7 @@ struct Density_parameters {
 
 struct Density_cell {
   int index = 0;               // position in the family, from O outwards / from theta = 0 / from y = 0
-  geometry::Cell_shape shape;  // the cell, in disk diameters
+  geo::Cell_shape shape;  // the cell, in disk diameters
   double area = 0.0;           // exact area of `shape`
 };
 

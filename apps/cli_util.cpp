@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/validate.h"
 #include "core/io/atomic_file.h"
 
 namespace silo::app {
@@ -23,7 +24,7 @@ geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string&
 }
 
 Deposition_options Engine_flags::options(std::uint64_t seed) const {
-  if (!std::isfinite(delta) || delta <= 0) throw Error("--delta " + io::format_double(delta) + " must be > 0");
+  require_positive(delta, "--delta");
   if (delta > 1) throw Error("--delta " + io::format_double(delta) + " must be at most 1 diameter");
   Deposition_options o;
   o.delta = delta;

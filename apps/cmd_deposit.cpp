@@ -7,6 +7,7 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "core/error.h"
+#include "core/validate.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
@@ -33,14 +34,12 @@ struct Deposit_args {
 };
 
 void run_deposit(const Deposit_args& a) {
-  if (a.n < 1 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
-  if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
-  if (!std::isfinite(a.radius) || a.radius <= 0)
-    throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
+  require_disk_count(a.n, "--n");
+  require_positive(a.width, "--width");
+  require_positive(a.radius, "--radius");
   Size_distribution dist = a.fraction2 > 0 ? Size_distribution::bidisperse : Size_distribution::mono;
   if (!a.distribution.empty()) dist = parse_size_distribution(a.distribution, "--distribution");
-  if (a.fraction2 < 0 || a.fraction2 > 1 || !std::isfinite(a.fraction2))
-    throw Error("--fraction2 " + io::format_double(a.fraction2) + " must be in [0, 1]");
+  require_fraction(a.fraction2, "--fraction2");
   const bool continuous = dist == Size_distribution::uniform || dist == Size_distribution::gaussian;
   if (dist != Size_distribution::bidisperse && (a.fraction2 > 0 || a.radius2 > 0))
     throw Error("--fraction2 and --radius2 need --distribution bidisperse");
@@ -64,8 +63,7 @@ void run_deposit(const Deposit_args& a) {
       throw Error("--radius-max " + io::format_double(a.radius_max) + " must be > --radius-min " +
                   io::format_double(a.radius_min) + " for --distribution gaussian");
   }
-  if (!(a.fill_fraction > 0 && a.fill_fraction < 0.5))
-    throw Error("--fill-fraction " + io::format_double(a.fill_fraction) + " must be in (0, 0.5)");
+  require_fill_fraction(a.fill_fraction, "--fill-fraction");
   Filling_spec spec;
   spec.n = static_cast<std::size_t>(a.n);
   spec.width = a.width;

@@ -15,10 +15,10 @@ void setup(CLI::App& app) {
   app.add_option("--cells", *cells, "number of random cells (the degenerate cells are added)");
   app.add_option("--seed", *seed, "random seed");
   app.callback([cells, seed] {
-    auto list = geometry::random_validation_cells(*cells, *seed);
-    const auto degenerate = geometry::degenerate_validation_cells();
+    auto list = geo::random_validation_cells(*cells, *seed);
+    const auto degenerate = geo::degenerate_validation_cells();
     list.insert(list.end(), degenerate.begin(), degenerate.end());
-    const auto r = geometry::validate_cell_areas(list);
+    const auto r = geo::validate_cell_areas(list);
     nlohmann::json out{{"cells", r.cells},
                        {"seed", *seed},
                        {"max_relative_difference", r.max_relative_difference},

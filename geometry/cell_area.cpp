@@ -20,7 +20,7 @@
 #include <cmath>
 #include <limits>
 
-namespace silo::geometry {
+namespace silo::geo {
 
 namespace {
 
@@ -339,4 +339,4 @@ bool is_in_angle_range(double ox, double oy, double theta_lo, double theta_hi, d
 
 bool is_in_cell(const Cell_shape& cell, double px, double py) { return Prepared_cell(cell).contains(px, py); }
 
-}  // namespace silo::geometry
+}  // namespace silo::geo

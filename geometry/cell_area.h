@@ -18,7 +18,7 @@
 #include <limits>
 #include <vector>
 
-namespace silo::geometry {
+namespace silo::geo {
 
 struct Vector_2d {
   double x = 0.0;
@@ -96,4 +96,4 @@ struct Area_validation_result {
 // Compares cell_area() with cell_area_high_precision() on every cell.
 Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells);
 
-}  // namespace silo::geometry
+}  // namespace silo::geo

@@ -16,7 +16,7 @@
 
 #include "geometry/cell_area.h"
 
-namespace silo::geometry {
+namespace silo::geo {
 
 namespace {
 
@@ -279,4 +279,4 @@ Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells)
   return result;
 }
 
-}  // namespace silo::geometry
+}  // namespace silo::geo

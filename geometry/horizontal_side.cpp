@@ -1,6 +1,6 @@
 #include "geometry/horizontal_side.h"
 
-namespace silo::geometry {
+namespace silo::geo {
 
 Horizontal_side horizontal_side(double x_point, double x_line) {
   if (x_point < x_line) return Horizontal_side::left;
@@ -28,4 +28,4 @@ Horizontal_side periodic_horizontal_side(double x_point, double x_line, double p
   return horizontal_side(x_point, x_line);
 }
 
-}  // namespace silo::geometry
+}  // namespace silo::geo

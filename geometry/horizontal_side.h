@@ -7,7 +7,7 @@
 // disks of a strip wider than two diameters.
 #pragma once
 
-namespace silo::geometry {
+namespace silo::geo {
 
 enum class Horizontal_side { left, on, right };
 
@@ -22,4 +22,4 @@ Horizontal_side periodic_horizontal_side(double x_point, double x_line, double p
 // `period` (rounded like one subtraction and at most one addition).
 double periodic_displacement(double x_from, double x_to, double period);
 
-}  // namespace silo::geometry
+}  // namespace silo::geo

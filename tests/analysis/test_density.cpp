@@ -116,7 +116,7 @@ TEST(DensityCounts, EveryFamilyCountsEachCenterOnceAndExactly) {
     std::int64_t total = 0;
     for (std::size_t k = 0; k < cells.size(); ++k) {
       std::int64_t brute = 0;
-      for (std::size_t i = 0; i < p.size(); ++i) brute += silo::geometry::is_in_cell(cells[k].shape, p.x[i], p.y[i]);
+      for (std::size_t i = 0; i < p.size(); ++i) brute += silo::geo::is_in_cell(cells[k].shape, p.x[i], p.y[i]);
       EXPECT_EQ(counts[k], brute) << family_name(f) << " cell " << k;
       total += counts[k];
     }
@@ -142,7 +142,7 @@ TEST(DensityCounts, ACenterOnARingRadiusOrSectorRayIsCountedOnce) {
   p.container.width = 24.0;
   const double ox = 12.0;
   p.add_disk(ox + 3.0, 4.0, 0.5);  // |p - O| = 5 exactly: in ring [5, 6); theta 53.13: sector 5
-  const auto d = silo::geometry::ray_direction(120);
+  const auto d = silo::geo::ray_direction(120);
   ASSERT_EQ(ox + 16 * d.x - ox, 16 * d.x);   // the offset from O is exactly 16 d
   p.add_disk(ox + 16 * d.x, 16 * d.y, 0.5);  // exactly on the rounded 120-degree ray: sector [120, 130)
   p.add_disk(ox, 7.0, 0.5);                  // on the 90-degree ray: in sector [90, 100)

@@ -10,9 +10,9 @@
 
 namespace {
 
-using silo::geometry::cell_area;
-using silo::geometry::Cell_shape;
-using silo::geometry::is_in_cell;
+using silo::geo::cell_area;
+using silo::geo::Cell_shape;
+using silo::geo::is_in_cell;
 
 constexpr double pi = 3.14159265358979323846;
 constexpr double inf = std::numeric_limits<double>::infinity();
@@ -98,10 +98,10 @@ TEST(CellArea, SectorsPartitionTheBox) {
 }
 
 TEST(CellArea, ClosedFormMatchesHighPrecisionOnDegenerateCells) {
-  const auto cells = silo::geometry::degenerate_validation_cells();
+  const auto cells = silo::geo::degenerate_validation_cells();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const double area = cell_area(cells[i]);
-    const double reference = silo::geometry::cell_area_high_precision(cells[i]);
+    const double reference = silo::geo::cell_area_high_precision(cells[i]);
     if (std::abs(reference) < 1e-40)
       EXPECT_LE(std::abs(area), 1e-12) << "cell " << i;
     else
@@ -110,8 +110,8 @@ TEST(CellArea, ClosedFormMatchesHighPrecisionOnDegenerateCells) {
 }
 
 TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
-  const auto cells = silo::geometry::random_validation_cells(10000, 20240601);
-  const auto result = silo::geometry::validate_cell_areas(cells);
+  const auto cells = silo::geo::random_validation_cells(10000, 20240601);
+  const auto result = silo::geo::validate_cell_areas(cells);
   EXPECT_EQ(result.cells, 10000u);
   EXPECT_LE(result.max_relative_difference, 1e-12)
       << "worst cell " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
@@ -139,7 +139,7 @@ TEST(CellMembership, ACenterOnASectorRayIsInExactlyOneSector) {
     const int n = static_cast<int>(std::lround(180 / dtheta));
     for (int k = 1; k < n; ++k) {
       // Points on (or within rounding of) the ray at k * dtheta: exactly one sector claims each.
-      const auto d = silo::geometry::ray_direction(k * dtheta);
+      const auto d = silo::geo::ray_direction(k * dtheta);
       for (double s : {0.5, 1.0, 3.0, 7.25, 11.0}) {
         const double px = ox + s * d.x, py = s * d.y;
         int owners = 0;
@@ -158,7 +158,7 @@ TEST(CellMembership, ACenterOnASectorRayIsInExactlyOneSector) {
 
 TEST(CellMembership, ExactOrientationAgainstTheRoundedRay) {
   // The ray at 60 degrees has an irrational direction; its rounded direction d decides.
-  const auto d = silo::geometry::ray_direction(60);
+  const auto d = silo::geo::ray_direction(60);
   EXPECT_DOUBLE_EQ(d.x, 0.5);
   const Cell_shape below = make(0, 0, 0, inf, 0, 60, -10, 10, -10, 10);
   const Cell_shape above = make(0, 0, 0, inf, 60, 120, -10, 10, -10, 10);
@@ -171,7 +171,7 @@ TEST(CellMembership, ExactOrientationAgainstTheRoundedRay) {
 }
 
 TEST(CellMembership, RayDirectionsAreExactOnTheAxesAndMirrorSymmetric) {
-  using silo::geometry::ray_direction;
+  using silo::geo::ray_direction;
   EXPECT_EQ(ray_direction(0).x, 1.0);
   EXPECT_EQ(ray_direction(0).y, 0.0);
   EXPECT_EQ(ray_direction(90).x, 0.0);
