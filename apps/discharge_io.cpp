@@ -1,5 +1,7 @@
 #include "apps/discharge_io.h"
 
+#include "core/io/csv.h"
+
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -16,14 +18,7 @@ namespace {
 
 constexpr const char* manifest_columns = "deposit_file,aperture,removed,clogged,remaining,output_file";
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
+using io::split_csv_line;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;

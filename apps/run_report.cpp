@@ -11,6 +11,7 @@
 #include "apps/run_study.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/csv.h"
 #include "core/io/scene_io.h"
 
 namespace silo::app {
@@ -217,10 +218,7 @@ void write_study_figures(Study& st) {
     std::getline(in, line);
     std::map<double, plot::Series> by_a;
     while (std::getline(in, line)) {
-      std::vector<std::string> f;
-      std::istringstream ls(line);
-      std::string cell;
-      while (std::getline(ls, cell, ',')) f.push_back(cell);
+      const auto f = io::split_csv_line(line);
       if (f.size() < 5 || f[1] != "0") continue;  // replica 0 of each amplitude
       auto& s = by_a[std::stod(f[0])];
       s.label = label_of(std::stod(f[0]));

@@ -25,6 +25,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/csv.h"
 #include "core/io/packing_io.h"
 #include "core/io/scene_io.h"
 #include "core/scenes.h"
@@ -82,22 +83,13 @@ Filling_spec filling_of(const Scene& sc) {
   return f;
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> f;
-  std::string cur;
-  std::istringstream in(line);
-  while (std::getline(in, cur, ',')) f.push_back(cur);
-  if (!line.empty() && line.back() == ',') f.emplace_back();
-  return f;
-}
-
 // Rows of ensembles/manifest.csv grouped by amplitude, in file order.
 void read_tapping_manifest(const fs::path& dir, Study& st) {
   const fs::path manifest = dir / "manifest.csv";
   std::istringstream in(io::read_file(manifest));
   std::string line;
   std::getline(in, line);
-  const auto header = split_csv(line);
+  const auto header = io::split_csv_line(line);
   auto col = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) throw Error(manifest.string() + ": no column '" + name + "'");
@@ -106,7 +98,7 @@ void read_tapping_manifest(const fs::path& dir, Study& st) {
   const std::size_t ca = col("amplitude"), cf = col("file"), cb = col("phi_bulk"), cg = col("phi_global");
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    const auto f = split_csv(line);
+    const auto f = io::split_csv_line(line);
     const double a = std::stod(f[ca]);
     auto it = std::find_if(st.amplitudes.begin(), st.amplitudes.end(),
                            [&](const Amplitude_results& r) { return r.amplitude == a; });

@@ -408,7 +408,6 @@ class Engine {
     geo::Vec<Real> hit_pos{0, 0};
     // Obstacles touched at the start that the motion goes into.
     int blocker = -1, eq_blocker = -1;
-    double blocker_shift = 0, eq_blocker_shift = 0;
     bool base_block = false, wall_block = false;
     const double dir_tol = o_.tolerances.direction;
     for (const auto& c : cand_) {
@@ -418,51 +417,36 @@ class Engine {
       const double Rk = ri + p_.r[k];
       const geo::Vec<Real> ck{Real(xk), Real(yk)};
       const double touch = Rk + tol_;
-      if (geo::compare_squared_distance({xi, yi}, {xk, yk}, touch * touch) <= 0) {
+      const bool touching = geo::compare_squared_distance({xi, yi}, {xk, yk}, touch * touch) <= 0;
+      if (touching) {
         const double wx = xk - xi, wy = yk - yi;
         const double dot = (static_cast<double>(t.x) * wx + static_cast<double>(t.y) * wy) / std::sqrt(wx * wx + wy * wy);
         if (dot > dir_tol) {
           if (eq_blocker < 0 &&
-              geo::is_in_equilibrium({xi, yi}, normal_of(j, shift_j), geo::Contact_normal::disk({xk, yk}))) {
+              geo::is_in_equilibrium({xi, yi}, normal_of(j, shift_j), geo::Contact_normal::disk({xk, yk})))
             eq_blocker = k;
-            eq_blocker_shift = c.shift;
-          }
-          if (blocker < 0) {
-            blocker = k;
-            blocker_shift = c.shift;
-          }
+          if (blocker < 0) blocker = k;
           continue;
         }
-        // Tangent or moving away: only the far crossing counts.
-        geo::Vec<Real> P, Q;
-        if (!geo::circle_intersections<Real>(cj, R, ck, Real(Rk), P, Q)) continue;
-        const geo::Vec<Real> oP{P.x - cj.x, P.y - cj.y}, oQ{Q.x - cj.x, Q.y - cj.y};
-        const Real aP = geo::swept_angle<Real>(v, oP, dir), aQ = geo::swept_angle<Real>(v, oQ, dir);
-        auto dist0 = [](Real a) { return std::min(a, Real(two_pi) - a); };
-        const bool far_is_P = dist0(aP) > dist0(aQ);
-        const Real a = far_is_P ? aP : aQ;
-        if (dist0(a) <= Real(o_.tolerances.tangent_angle)) continue;
-        if (a < best) {
-          best = a;
-          event = Event::disk;
-          hit = k;
-          hit_shift = c.shift;
-          hit_pos = far_is_P ? P : Q;
-        }
-        continue;
       }
+      // The crossings of the rolling circle with k's reach. Outside it now, the
+      // first crossing along the roll enters it; touching it (tangent or moving
+      // away), only the far crossing counts, unless it is the near crossing of a
+      // tangent contact.
       geo::Vec<Real> P, Q;
       if (!geo::circle_intersections<Real>(cj, R, ck, Real(Rk), P, Q)) continue;
       const geo::Vec<Real> oP{P.x - cj.x, P.y - cj.y}, oQ{Q.x - cj.x, Q.y - cj.y};
       const Real aP = geo::swept_angle<Real>(v, oP, dir), aQ = geo::swept_angle<Real>(v, oQ, dir);
-      const bool first_is_P = aP <= aQ;  // outside k's reach now: the first crossing enters it
-      const Real a = first_is_P ? aP : aQ;
+      auto dist0 = [](Real a) { return std::min(a, Real(two_pi) - a); };
+      const bool take_P = touching ? dist0(aP) > dist0(aQ) : aP <= aQ;
+      const Real a = take_P ? aP : aQ;
+      if (touching && dist0(a) <= Real(o_.tolerances.tangent_angle)) continue;
       if (a < best) {
         best = a;
         event = Event::disk;
         hit = k;
         hit_shift = c.shift;
-        hit_pos = first_is_P ? P : Q;
+        hit_pos = take_P ? P : Q;
       }
     }
     // Walls: the one the roll moves toward.
@@ -511,19 +495,20 @@ class Engine {
     }
     if (eq_blocker >= 0) {
       p_.s2[i] = eq_blocker;
-      (void)eq_blocker_shift;
       return;
     }
-    if (wall_block) {
-      if (geo::is_in_equilibrium({xi, yi}, normal_of(j, shift_j), normal_of(wall, 0))) p_.s2[i] = wall;
-      else if (blocker < 0) start_fall(i);
-      if (blocker < 0 || p_.s2[i] == wall) return;
+    if (wall_block && geo::is_in_equilibrium({xi, yi}, normal_of(j, shift_j), normal_of(wall, 0))) {
+      p_.s2[i] = wall;
+      return;
     }
     if (blocker >= 0) {
       // Trap 3: continue on the disk that blocks, not on the one that is blocked.
       p_.s1[i] = blocker;
       p_.s2[i] = support_none;
-      (void)blocker_shift;
+      return;
+    }
+    if (wall_block) {
+      start_fall(i);  // a wall alone holds nothing
       return;
     }
     // Move to the first event on the arc.
