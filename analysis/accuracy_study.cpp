@@ -1,0 +1,222 @@
+#include "analysis/accuracy_study.h"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "analysis/arches.h"
+#include "analysis/packing_fraction.h"
+#include "core/check.h"
+#include "core/discharge.h"
+#include "core/error.h"
+#include "core/filling.h"
+#include "core/parallel.h"
+#include "core/random.h"
+#include "core/tapping.h"
+
+namespace silo::analysis {
+namespace {
+
+// CPU time of the calling thread: the cost of a chain, independent of what the
+// other developers on a shared machine are running.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Mean_sem {
+  double mean = 0, sem = 0;
+};
+
+Mean_sem mean_sem(const std::vector<double>& v) {
+  Mean_sem m;
+  if (v.empty()) return m;
+  for (double x : v) m.mean += x;
+  m.mean /= static_cast<double>(v.size());
+  if (v.size() < 2) return m;
+  double ss = 0;
+  for (double x : v) ss += (x - m.mean) * (x - m.mean);
+  m.sem = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+  return m;
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+const char* numeric_name(geo::Numeric_mode m) {
+  switch (m) {
+    case geo::Numeric_mode::filtered: return "filtered";
+    case geo::Numeric_mode::plain_double: return "double";
+    case geo::Numeric_mode::extended: return "extended";
+  }
+  return "?";
+}
+
+Deposition_options engine_with(double delta, geo::Numeric_mode numeric, geo::Index_kind index) {
+  Deposition_options o;
+  o.delta = delta;
+  o.numeric = numeric;
+  o.index = index;
+  return o;
+}
+
+void record_check(Chain_measurement& m, const Packing& p) {
+  const Check_report c = check_packing(p);
+  m.max_overlap = std::max(m.max_overlap, c.max_overlap);
+  m.max_support_gap = std::max(m.max_support_gap, c.max_support_gap);
+  if (!c.valid()) ++m.invalid_packings;
+  ++m.packings;
+}
+
+}  // namespace
+
+std::vector<Accuracy_setting> default_accuracy_settings() {
+  using geo::Index_kind;
+  using geo::Numeric_mode;
+  std::vector<Accuracy_setting> s;
+  for (double d : {0.1, 0.05, 0.02, 0.01, 0.0062, 0.004, 0.002, 0.001})
+    s.push_back({"delta", engine_with(d, Numeric_mode::filtered, Index_kind::grid)});
+  s.push_back({"numeric", engine_with(0.0062, Numeric_mode::plain_double, Index_kind::grid)});
+  s.push_back({"numeric", engine_with(0.0062, Numeric_mode::extended, Index_kind::grid)});
+  s.push_back({"index", engine_with(0.0062, Numeric_mode::filtered, Index_kind::delaunay)});
+  s.push_back({"reference", engine_with(0.001, Numeric_mode::extended, Index_kind::grid)});
+  return s;
+}
+
+std::string setting_label(const Deposition_options& e) {
+  return "delta=" + number(e.delta) + " " + numeric_name(e.numeric) + " " + geo::to_string(e.index);
+}
+
+void Accuracy_study_options::validate() const {
+  if (n < 1) throw Error("--n " + std::to_string(n) + " must be >= 1");
+  if (!std::isfinite(width) || !(width > 1)) throw Error("--width " + number(width) + " must exceed one diameter");
+  if (chains < 2) throw Error("--deposits " + std::to_string(chains) + " must be >= 2 (a standard error needs two)");
+  if (taps < 0) throw Error("--taps " + std::to_string(taps) + " must be >= 0");
+  if (skip_taps < 0 || skip_taps >= taps)
+    throw Error("--skip-taps " + std::to_string(skip_taps) + " must be in [0, --taps)");
+  if (!std::isfinite(amplitude) || !(amplitude > 1)) throw Error("--amplitude " + number(amplitude) + " must be > 1");
+  if (!std::isfinite(aperture) || !(aperture > 0) || !(aperture < width))
+    throw Error("--aperture " + number(aperture) + " must be in (0, width)");
+  if (mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(mc_sweeps) + " must be >= 0");
+}
+
+Chain_measurement run_accuracy_chain(const Deposition_options& engine, const Accuracy_study_options& o, std::size_t k) {
+  Rng rng(o.seed, k);
+  Chain_measurement m;
+  Container box;
+  box.width = o.width;
+  Filling_options fill;
+  fill.packing_fraction = o.fill_fraction;
+  fill.clearance = 2 * engine.delta + 1e-6;  // as in the ensembles (analysis/ensemble.cpp)
+  Packing p = random_filling(box, std::vector<double>(o.n, 0.5), fill, rng);
+  Deposition_options d = engine;
+  d.progress = nullptr;
+  d.seed = rng.next();
+  const std::uint64_t discharge_seed = rng.next();
+
+  double t0 = thread_cpu_seconds();
+  deposit(p, d);
+  m.deposit_cpu_seconds = thread_cpu_seconds() - t0;
+  record_check(m, p);
+
+  Tap_options tap_options;
+  tap_options.amplitude = o.amplitude;
+  tap_options.mc_sweeps = o.mc_sweeps;
+  tap_options.deposition = d;
+  double phi_sum = 0, arch_sum = 0;
+  int recorded = 0;
+  for (int t = 1; t <= o.taps; ++t) {
+    t0 = thread_cpu_seconds();
+    tap(p, tap_options, rng);
+    m.tap_cpu_seconds += thread_cpu_seconds() - t0;
+    record_check(m, p);
+    if (t > o.skip_taps) {
+      phi_sum += bulk_packing_fraction(p, o.bulk_margin);
+      arch_sum += analyse_arches(p).fraction_in_arches;
+      ++recorded;
+    }
+  }
+  m.mean_phi_bulk = recorded > 0 ? phi_sum / recorded : NAN;
+  m.mean_fraction_in_arches = recorded > 0 ? arch_sum / recorded : NAN;
+
+  Deposition_options dd = d;
+  dd.seed = discharge_seed;
+  const Discharge_result r = discharge(p, o.aperture, dd);
+  m.avalanche = r.avalanche();
+  m.clogged = r.clogged;
+  record_check(m, p);
+  return m;
+}
+
+Accuracy_row run_accuracy_setting(const Accuracy_setting& setting, const Accuracy_study_options& o) {
+  o.validate();
+  Accuracy_row row;
+  row.setting = setting;
+  row.chains.resize(static_cast<std::size_t>(o.chains));
+  const auto start = std::chrono::steady_clock::now();
+  run_jobs_in_parallel(row.chains.size(), o.threads,
+                       [&](std::size_t k) { row.chains[k] = run_accuracy_chain(setting.engine, o, k); });
+  row.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::vector<double> phi, avalanche;
+  double deposit_s = 0, tap_s = 0, arches = 0, clogged = 0;
+  for (const Chain_measurement& c : row.chains) {
+    phi.push_back(c.mean_phi_bulk);
+    avalanche.push_back(static_cast<double>(c.avalanche));
+    deposit_s += c.deposit_cpu_seconds;
+    tap_s += c.tap_cpu_seconds;
+    arches += c.mean_fraction_in_arches;
+    clogged += c.clogged ? 1 : 0;
+    row.max_overlap = std::max(row.max_overlap, c.max_overlap);
+    row.max_support_gap = std::max(row.max_support_gap, c.max_support_gap);
+    row.invalid_packings += c.invalid_packings;
+    row.packings += c.packings;
+  }
+  const auto chains = static_cast<double>(row.chains.size());
+  row.ms_per_deposit = 1e3 * deposit_s / chains;
+  row.ms_per_tap = o.taps > 0 ? 1e3 * tap_s / (chains * o.taps) : 0;
+  const Mean_sem p = mean_sem(phi), a = mean_sem(avalanche);
+  row.phi_mean = p.mean;
+  row.phi_sem = p.sem;
+  row.avalanche_mean = a.mean;
+  row.avalanche_sem = a.sem;
+  row.fraction_in_arches = arches / chains;
+  row.clog_fraction = clogged / chains;
+  return row;
+}
+
+void compare_with_reference(std::vector<Accuracy_row>& rows, std::size_t reference) {
+  if (reference >= rows.size()) throw Error("reference setting " + std::to_string(reference) + " does not exist");
+  const Accuracy_row ref = rows[reference];
+  auto z = [](double m, double s, double m_ref, double s_ref) {
+    const double e = std::sqrt(s * s + s_ref * s_ref);
+    if (e > 0) return (m - m_ref) / e;
+    return m == m_ref ? 0.0 : (m > m_ref ? INFINITY : -INFINITY);
+  };
+  for (Accuracy_row& r : rows) {
+    r.z_phi = z(r.phi_mean, r.phi_sem, ref.phi_mean, ref.phi_sem);
+    r.z_avalanche = z(r.avalanche_mean, r.avalanche_sem, ref.avalanche_mean, ref.avalanche_sem);
+  }
+}
+
+std::vector<Accuracy_row> run_accuracy_study(const std::vector<Accuracy_setting>& settings,
+                                             const Accuracy_study_options& options, std::size_t reference,
+                                             const std::function<void(const Accuracy_row&)>& row_done) {
+  options.validate();
+  if (reference >= settings.size()) throw Error("reference setting " + std::to_string(reference) + " does not exist");
+  std::vector<Accuracy_row> rows;
+  for (const Accuracy_setting& s : settings) {
+    rows.push_back(run_accuracy_setting(s, options));
+    if (row_done) row_done(rows.back());
+  }
+  compare_with_reference(rows, reference);
+  return rows;
+}
+
+}  // namespace silo::analysis
