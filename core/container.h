@@ -10,6 +10,10 @@ struct Container {
   double width = 24.78;
   double aperture = 0.0;  // width of the centered opening in the base; 0 = closed base
   bool periodic = false;  // x wraps with period `width`; no walls then
+  // Where the container's base-left corner lies in the coordinates of the file
+  // it was read from (header keys base_x, base_y; docs/model.md). The engine
+  // ignores them: it always works with the base at y = 0 and the left wall at x = 0.
+  double origin_x = 0.0, origin_y = 0.0;
 
   double center_x() const { return 0.5 * width; }
   double aperture_lo() const { return 0.5 * (width - aperture); }
@@ -17,9 +21,7 @@ struct Container {
   // The aperture is the open interval (lo, hi) of the base line: a center exactly
   // on an edge is over the base (SPEC section 4: edges are never obstacles, but
   // the base exists wherever the aperture is not).
-  bool is_over_aperture(double x) const {
-    return aperture > 0.0 && x > aperture_lo() && x < aperture_hi();
-  }
+  bool is_over_aperture(double x) const { return aperture > 0.0 && x > aperture_lo() && x < aperture_hi(); }
 };
 
 }  // namespace silo

@@ -87,7 +87,7 @@ std::string quote_field(std::string_view s) {
 }
 
 bool is_reserved_header_key(std::string_view key) {
-  return key == "width" || key == "aperture" || key == "periodic" || key == "n";
+  return key == "width" || key == "aperture" || key == "periodic" || key == "n" || key == "base_x" || key == "base_y";
 }
 
 // A metadata key or value that the reader splits back unchanged: no spaces or
@@ -117,7 +117,12 @@ std::string format_packing(const Packing& p) {
   out.reserve(64 + p.size() * 64);
   out += magic;
   out += "\n# width=" + format_double(p.container.width) + " aperture=" + format_double(p.container.aperture) +
-         " periodic=" + (p.container.periodic ? "1" : "0") + " n=" + std::to_string(p.size()) + "\n";
+         " periodic=" + (p.container.periodic ? "1" : "0") + " n=" + std::to_string(p.size());
+  // The origin is written only when set, so the file of a container at the
+  // origin is byte for byte what it was before origins existed.
+  const double ox = p.container.origin_x, oy = p.container.origin_y;
+  if (ox != 0 || oy != 0) out += " base_x=" + format_double(ox) + " base_y=" + format_double(oy);
+  out += "\n";
   for (const auto& [k, v] : p.metadata) {
     if (is_reserved_header_key(k))
       throw Error("packing metadata key " + quote_field(k) + " is reserved for the container");
@@ -131,9 +136,10 @@ std::string format_packing(const Packing& p) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     out += std::to_string(i);
     out += ',';
-    out += format_double(p.x[i]);
+    // Only a set origin is added: x + 0 would turn -0 into +0.
+    out += format_double(ox != 0 ? p.x[i] + ox : p.x[i]);
     out += ',';
-    out += format_double(p.y[i]);
+    out += format_double(oy != 0 ? p.y[i] + oy : p.y[i]);
     out += ',';
     out += format_double(p.r[i]);
     out += ',';
@@ -197,6 +203,10 @@ Packing parse_packing(std::string_view text, const std::string& source) {
           } else if (key == "periodic") {
             if (value != "0" && value != "1") fail(source, line_no, "periodic must be 0 or 1");
             p.container.periodic = value == "1";
+          } else if (key == "base_x" || key == "base_y") {
+            double& origin = key == "base_x" ? p.container.origin_x : p.container.origin_y;
+            if (!parse_double(value, origin) || !std::isfinite(origin))
+              fail(source, line_no, std::string(key) + " " + quote_field(value) + " is not a finite number");
           } else if (key == "n") {
             if (!parse_int(value, declared_n) || declared_n < 0)
               fail(source, line_no, "n " + quote_field(value) + " is not a count");
@@ -231,7 +241,9 @@ Packing parse_packing(std::string_view text, const std::string& source) {
         fail(source, line_no, std::string(names[k]) + " " + quote_field(fields[1 + k]) + " is not a finite number");
     }
     if (v[2] <= 0) fail(source, line_no, "r " + quote_field(fields[3]) + " must be positive");
-    p.add_disk(v[0], v[1], v[2]);
+    // Container coordinates: the engine's base is at y = 0, its left wall at x = 0.
+    const double ox = p.container.origin_x, oy = p.container.origin_y;
+    p.add_disk(ox != 0 ? v[0] - ox : v[0], oy != 0 ? v[1] - oy : v[1], v[2]);
     pending.push_back({fields[4], fields[5], line_no});
   }
   if (line_no < 2 || !seen_columns) fail(source, line_no, "truncated packing file: no column header");
