@@ -11,7 +11,10 @@ foreach(layer geometry core analysis apps)
     target_compile_definitions(test_${layer} PRIVATE
       SILO_BINARY="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(test_${layer} silo)
-    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+    # Tests whose name contains "Slow_" also get the label `slow`, so the fast
+    # suite is `ctest -LE slow`.
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow_*" PROPERTIES LABELS ${layer})
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow_*" PROPERTIES LABELS "${layer};slow")
   endif()
 endforeach()
 
