@@ -12,9 +12,14 @@ foreach(layer geometry core analysis apps)
       SILO_BINARY="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(test_${layer} silo)
     # Tests whose name contains "Slow_" also get the label `slow`, so the fast
-    # suite is `ctest -LE slow`.
+    # suite is `ctest -LE slow`. Discovery flattens list-valued properties, so the
+    # second label is added by a ctest include file that runs after discovery's.
     gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow_*" PROPERTIES LABELS ${layer})
-    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow_*" PROPERTIES LABELS "${layer};slow")
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow_*" TEST_LIST test_${layer}_slow_tests)
+    set(slow_labels ${CMAKE_CURRENT_BINARY_DIR}/test_${layer}_slow_labels.cmake)
+    file(WRITE ${slow_labels} "foreach(t IN LISTS test_${layer}_slow_tests)\n"
+      "  set_tests_properties(\${t} PROPERTIES LABELS \"${layer};slow\")\nendforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${slow_labels})
   endif()
 endforeach()
 
