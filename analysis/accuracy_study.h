@@ -40,7 +40,7 @@ std::string setting_label(const Deposition_options& engine);
 struct Accuracy_study_options {
   std::size_t n = 500;
   double width = 15;
-  int chains = 16;
+  int chains = 48;
   int taps = 20;
   int skip_taps = 5;  // taps 1..skip_taps are not recorded (relaxation from the first deposit)
   double amplitude = 1.5;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -157,7 +158,14 @@ void run_study_accuracy(const Study_args& a) {
   bar.finish();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.csv.empty()) io::write_file_atomically(a.csv, csv_text(rows));
-  io::write_file_atomically(a.out, markdown_text(a, rows, secs));
+  // A hand-written conclusion (from a line "## Conclusion" on) survives a rerun.
+  std::string report = markdown_text(a, rows, secs);
+  if (std::filesystem::exists(a.out)) {
+    const std::string old = io::read_file(a.out);
+    const auto at = old.find("\n## Conclusion");
+    if (at != std::string::npos) report += old.substr(at);
+  }
+  io::write_file_atomically(a.out, report);
   std::cout << csv_text(rows);
 }
 
