@@ -11,6 +11,7 @@
 #include "core/discharge.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 
 namespace silo::app {
@@ -26,7 +27,7 @@ struct Discharge_args {
 
 void run_discharge(const Discharge_args& a) {
   Deposition_options o = a.engine.options(a.seed);
-  Packing p = io::read_packing(a.in);
+  Packing p = io::read_admissible_packing(a.in);
   try {
     validate_aperture(a.aperture, p.container.width);
   } catch (const Error& e) {

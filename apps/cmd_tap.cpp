@@ -11,6 +11,7 @@
 #include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/tapping.h"
 
@@ -39,7 +40,7 @@ void run_tap(const Tap_args& a) {
   if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
     throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
   options.deposition = a.engine.options(a.seed);
-  Packing p = io::read_packing(a.in);
+  Packing p = io::read_admissible_packing(a.in);
   if (p.size() == 0) throw Error(a.in + ": has no disks");
   if (p.container.aperture > 0)
     throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");

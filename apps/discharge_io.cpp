@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
 
@@ -102,7 +103,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
     if (std::filesystem::exists(outputs[k])) {
       records[k] = read_back(outputs[k], source, aperture);
     } else {
-      Packing p = io::read_packing(deposits[k]);
+      Packing p = io::read_admissible_packing(deposits[k]);
       const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, k);
       Discharge_result res;
       try {

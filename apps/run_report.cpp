@@ -45,7 +45,6 @@ Mean_sem mean_sem(const std::vector<double>& v) {
   return m;
 }
 
-double json_number(double v) { return v; }
 
 nlohmann::json to_json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 

@@ -1,6 +1,8 @@
 // Wall, base and overlap checks on a uniform hashed cell grid.
 #include "core/io/packing_checks.h"
 
+#include "core/io/packing_io.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -108,6 +110,12 @@ void require_inside_and_disjoint(const Packing& p, const std::string& source, do
       }
     }
   }
+}
+
+Packing read_admissible_packing(const std::filesystem::path& path) {
+  Packing p = read_packing(path);
+  require_inside_and_disjoint(p, path.string());
+  return p;
 }
 
 }  // namespace silo::io

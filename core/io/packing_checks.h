@@ -2,6 +2,7 @@
 // must refuse impossible input (tap, discharge, analyze) rather than simulate it.
 // `silo check` measures the same quantities to report them; this only decides.
 #pragma once
+#include <filesystem>
 #include <string>
 
 #include "core/packing.h"
@@ -16,5 +17,9 @@ namespace silo::io {
 // uniform cell grid (hashed, so a sparse or very tall packing costs no memory)
 // with cells as large as the largest diameter.
 void require_inside_and_disjoint(const Packing& packing, const std::string& source, double tolerance = 1e-9);
+
+// read_packing followed by require_inside_and_disjoint: the input of every
+// command that moves disks.
+Packing read_admissible_packing(const std::filesystem::path& path);
 
 }  // namespace silo::io

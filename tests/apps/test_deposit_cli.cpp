@@ -33,7 +33,7 @@ TEST(DepositCli, WritesAPackingThatChecks) {
 TEST(DepositCli, BadValuesGiveOneLineErrorsAndNoFile) {
   const auto dir = test::temp_dir("deposit-bad");
   const auto out = dir / "p.csv";
-  for (const std::string args : {"--n 0 --width 10", "--n 10 --width -1", "--n 10 --width 10 --delta nan",
+  for (const std::string& args : std::vector<std::string>{"--n 0 --width 10", "--n 10 --width -1", "--n 10 --width 10 --delta nan",
                                  "--n 10 --width 10 --delta -0.1", "--n 10 --width 0.9",
                                  "--n 10 --width 10 --index kdtree", "--n 100000 --width 10 --fill-fraction 0.9"}) {
     const auto r = run_silo("deposit " + args + " --quiet --out " + out.string());
@@ -72,6 +72,32 @@ TEST(CheckCli, MalformedFileNamesTheLine) {
   r = run_silo("check --in " + (dir / "missing.csv").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("missing.csv"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace silo
+
+namespace silo {
+namespace {
+
+TEST(EngineInput, TapAndDischargeRefuseImpossiblePackings) {
+  const auto dir = test::temp_dir("admissible");
+  const auto f = dir / "overlap.csv";
+  // Two base disks overlapping by 0.1 d, and a disk crossing the right wall.
+  std::ofstream(f) << "# silo-packing 1\n# width=5 aperture=0\nid,x,y,r,s1,s2\n0,2,0.5,0.5,base,\n1,2.9,0.5,0.5,base,\n";
+  for (const std::string& cmd : std::vector<std::string>{"tap --in " + f.string() + " --amplitude 1.5 --taps 1 --out " + (dir / "o.csv").string(),
+                                "discharge --in " + f.string() + " --aperture 1.5 --out " + (dir / "o.csv").string()}) {
+    const auto r = test::run_silo(cmd);
+    EXPECT_NE(r.exit_code, 0) << cmd;
+    EXPECT_EQ(test::count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("overlap.csv"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "o.csv"));
+  }
+  std::ofstream(f) << "# silo-packing 1\n# width=5 aperture=0\nid,x,y,r,s1,s2\n0,4.8,0.5,0.5,base,\n";
+  const auto r = test::run_silo("tap --in " + f.string() + " --amplitude 1.5 --taps 1 --out " + (dir / "o.csv").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.csv"));
   std::filesystem::remove_all(dir);
 }
 
