@@ -104,7 +104,7 @@ TEST_F(TapCli, BadInputGivesOneLineErrorAndWritesNothing) {
   const fs::path d = scratch("bad");
   const std::string in = " --in " + deposit().string();
   const std::string out = " --quiet --out " + (d / "x.csv").string();
-  for (const std::string args :
+  for (const std::string& args :
        {"tap" + in + " --amplitude 1 --taps 2" + out, "tap" + in + " --amplitude 0.5 --taps 2" + out,
         "tap" + in + " --amplitude nan --taps 2" + out, "tap" + in + " --amplitude 1.5 --taps -1" + out,
         "tap" + in + " --amplitude 1.5 --taps 2 --mc-sweeps -3" + out,
@@ -115,7 +115,7 @@ TEST_F(TapCli, BadInputGivesOneLineErrorAndWritesNothing) {
     EXPECT_FALSE(fs::exists(d / "x.csv")) << args;
   }
   const std::string ens = " --equilibration 1 --production 2 --save-every 1 --quiet --out " + (d / "ens").string();
-  for (const std::string args :
+  for (const std::string& args :
        {"ensemble --n 100 --width 7 --amplitude 1" + ens, "ensemble --n 100 --width 7 --amplitude nan" + ens,
         "ensemble --n 100 --width 7 --amplitude 1.5 --equilibration -1 --production 2 --save-every 1 --quiet --out " +
             (d / "ens").string(),
