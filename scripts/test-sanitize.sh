@@ -4,9 +4,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILO_SANITIZE=ON -DSILO_BUILD_BENCHMARKS=OFF >/dev/null
+# -O1 with line tables: fast enough to run the whole suite, cheap to compile,
+# and sanitizer reports still name file and line.
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DSILO_SANITIZE=ON \
+  -DSILO_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizer/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" --timeout 900
+# The install test only repackages the libraries already tested here (it runs in the release pass).
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" --timeout 900 -LE install
