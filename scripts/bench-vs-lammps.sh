@@ -6,6 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 input=${1:-../shared/peers/lammps/in.deposit2d}
+[ -f "$input" ] || { echo "bench-vs-lammps: $input not found (give the LAMMPS input as the first argument)" >&2; exit 1; }
 command -v lmp >/dev/null || { echo "bench-vs-lammps: lmp not found (apt-get install lammps)" >&2; exit 1; }
 work=$(mktemp -d)
 input=$(realpath "$input")
