@@ -1,5 +1,7 @@
 #include "analysis/accuracy_study.h"
 
+#include "analysis/statistics.h"
+
 #include <time.h>
 
 #include <chrono>
@@ -27,19 +29,12 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-struct Mean_sem {
-  double mean = 0, sem = 0;
-};
-
-Mean_sem mean_sem(const std::vector<double>& v) {
-  Mean_sem m;
-  if (v.empty()) return m;
-  for (double x : v) m.mean += x;
-  m.mean /= static_cast<double>(v.size());
-  if (v.size() < 2) return m;
-  double ss = 0;
-  for (double x : v) ss += (x - m.mean) * (x - m.mean);
-  m.sem = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+// The shared definition, with 0 (not NaN) where it is undefined, as the
+// report's table prints it.
+analysis::Mean_sem mean_sem(const std::vector<double>& v) {
+  analysis::Mean_sem m = analysis::mean_sem(v);
+  if (!std::isfinite(m.mean) && v.empty()) m.mean = 0;
+  if (v.size() < 2) m.sem = 0;
   return m;
 }
 

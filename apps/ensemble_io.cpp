@@ -1,5 +1,7 @@
 #include "apps/ensemble_io.h"
 
+#include "analysis/statistics.h"
+
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -189,20 +191,6 @@ std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
   return s;
 }
 
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
-}
-
-double sem(const std::vector<double>& v) {
-  if (v.size() < 2) return std::nan("");
-  const double m = mean(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
-}
-
 }  // namespace
 
 Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
@@ -284,10 +272,11 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
         global.push_back(r.phi_global);
       }
     sum.deposits = static_cast<std::int64_t>(bulk.size());
-    sum.phi_bulk_mean = mean(bulk);
-    sum.phi_bulk_sem = sem(bulk);
-    sum.phi_global_mean = mean(global);
-    sum.phi_global_sem = sem(global);
+    const auto b = analysis::mean_sem(bulk), g = analysis::mean_sem(global);
+    sum.phi_bulk_mean = b.mean;
+    sum.phi_bulk_sem = b.sem;
+    sum.phi_global_mean = g.mean;
+    sum.phi_global_sem = g.sem;
     result.chains.push_back(sum);
   }
   if (!result.complete) {

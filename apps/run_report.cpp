@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "analysis/arches.h"
+#include "analysis/statistics.h"
 #include "apps/plot.h"
 #include "apps/run_study.h"
 #include "core/error.h"
@@ -24,27 +25,13 @@ std::string num(double v) { return io::format_double(v); }
 std::string label_of(double a) { return a > 0 ? "A = " + num(a) : "deposits"; }
 std::string file_label(double a) { return a > 0 ? "A" + num(a) : "deposits"; }
 
-struct Mean_sem {
-  double mean = NAN, sem = NAN;
-  std::size_t n = 0;
-};
-
-Mean_sem mean_sem(const std::vector<double>& v) {
-  Mean_sem m;
+// Mean and SEM over the finite values (a bulk window can be empty: NaN).
+analysis::Mean_sem mean_sem(const std::vector<double>& v) {
   std::vector<double> x;
   for (double d : v)
     if (std::isfinite(d)) x.push_back(d);
-  m.n = x.size();
-  if (x.empty()) return m;
-  m.mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-  if (x.size() > 1) {
-    double s = 0;
-    for (double d : x) s += (d - m.mean) * (d - m.mean);
-    m.sem = std::sqrt(s / static_cast<double>(x.size() - 1) / static_cast<double>(x.size()));
-  }
-  return m;
+  return analysis::mean_sem(x);
 }
-
 
 nlohmann::json to_json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
