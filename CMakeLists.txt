@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(silo VERSION 0.1.0 LANGUAGES CXX)
 
 # silo: pseudo-dynamic packings of hard disks in a 2D silo.
-# Layers, dependencies pointing one way: geometry <- core <- analysis <- apps.
+# Layers, dependencies pointing one way (docs/ARCHITECTURE.md):
+#   geometry <- core <- analysis <- plot, study <- apps (and the Python bindings).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,19 +17,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SILO_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(SILO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SILO_WERROR "Treat the project's warnings as errors (scripts/test.sh turns it on)" OFF)
 
+# Instrumentation applies to every translation unit, the libraries included.
 if(SILO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_options(-Wall -Wextra)
-# GCC 12 reports a false -Wrestrict inside libstdc++ string concatenation (GCC bug 105329).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-Wno-restrict)
-endif()
+
+include(GNUInstallDirs)
+include(${PROJECT_SOURCE_DIR}/cmake/SiloTarget.cmake)
 
 find_package(CGAL REQUIRED)
-find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -37,28 +37,30 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-# CGAL's configuration forces -frounding-math on its users; keep CGAL private to
-# the few translation units that need it.
-add_subdirectory(geometry)
-add_subdirectory(core)
-add_subdirectory(analysis)
+# CGAL's configuration forces -frounding-math on its users; only geometry/
+# includes CGAL, and links it privately (the others see only its libraries).
+set(SILO_LAYERS geometry core analysis plot study)
+foreach(layer ${SILO_LAYERS})
+  add_subdirectory(${layer})
+endforeach()
 add_subdirectory(apps)
 
-# Installation: headers of the three library layers, the static libraries as
-# exported targets silo::geometry, silo::core, silo::analysis, the `silo` tool,
-# and a package configuration so that find_package(silo) works (docs/library.md).
-# The libraries link CGAL, Boost and OpenMP privately; being static, the export
-# still names them ($<LINK_ONLY:...>), and siloConfig.cmake finds them again.
-include(GNUInstallDirs)
+# Installation: headers of the library layers under include/silo/<layer>/, the
+# static libraries as exported targets silo::geometry, silo::core,
+# silo::analysis, silo::plot, silo::study, the `silo` tool, and a package
+# configuration so that find_package(silo) works (docs/library.md). The
+# libraries link CGAL, Boost, OpenMP, cairo, toml++ and nlohmann_json
+# privately; being static, the export still names them ($<LINK_ONLY:...>), and
+# siloConfig.cmake finds them again.
 include(CMakePackageConfigHelpers)
 set(SILO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/silo CACHE STRING "Where siloConfig.cmake is installed")
-install(TARGETS silo_geometry silo_core silo_analysis EXPORT siloTargets
+list(TRANSFORM SILO_LAYERS PREPEND silo_ OUTPUT_VARIABLE SILO_LAYER_TARGETS)
+install(TARGETS ${SILO_LAYER_TARGETS} EXPORT siloTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS silo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer geometry core analysis)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${layer}
+foreach(layer ${SILO_LAYERS})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/silo/${layer}
     FILES_MATCHING PATTERN "*.h")
 endforeach()
 install(EXPORT siloTargets NAMESPACE silo:: DESTINATION ${SILO_INSTALL_CMAKEDIR})

@@ -1,7 +1,3 @@
-file(GLOB SILO_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(silo_analysis STATIC ${SILO_ANALYSIS_SOURCES})
-target_include_directories(silo_analysis PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
-# Installed and exported as silo::analysis (see the top CMakeLists.txt).
-set_target_properties(silo_analysis PROPERTIES EXPORT_NAME analysis)
-add_library(silo::analysis ALIAS silo_analysis)
-target_link_libraries(silo_analysis PUBLIC silo_core PRIVATE CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX)
+# silo::analysis: read-only computations on packings.
+silo_add_layer(analysis)
+target_link_libraries(silo_analysis PUBLIC silo_core PRIVATE OpenMP::OpenMP_CXX)

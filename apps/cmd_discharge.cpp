@@ -6,13 +6,13 @@
 
 #include "apps/cli_util.h"
 #include "apps/commands.h"
-#include "apps/discharge_io.h"
 #include "apps/progress.h"
 #include "core/discharge.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "study/discharge_folder.h"
 
 namespace silo::app {
 namespace {
@@ -44,7 +44,7 @@ void run_discharge(const Discharge_args& a) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish("(" + std::to_string(res.avalanche()) + " removed, " + std::to_string(res.stats.total_moves()) +
              " moves, " + std::to_string(secs) + " s)");
-  record_discharge(p, res, a.seed);
+  study::record_discharge(p, res, a.seed);
   io::write_packing(a.out, p);
   nlohmann::json j;
   j["in"] = a.in;

@@ -1,5 +1,5 @@
 // silo discharge-ensemble: discharge every stored deposit of an ensemble once,
-// in parallel and resumably (apps/discharge_io.h); writes the outputs and a
+// in parallel and resumably (study/discharge_folder.h); writes the outputs and a
 // manifest CSV into --out, prints the ensemble statistics as JSON on stdout.
 #include <cmath>
 #include <iostream>
@@ -8,10 +8,11 @@
 #include "analysis/discharge_stats.h"
 #include "apps/cli_util.h"
 #include "apps/commands.h"
-#include "apps/discharge_io.h"
 #include "apps/progress.h"
+#include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "study/discharge_folder.h"
 
 namespace silo::app {
 namespace {
@@ -43,28 +44,29 @@ void run_ensemble(const Ensemble_args& a) {
     throw Error("--aperture " + io::format_double(a.aperture) + " must be a finite number > 0");
   std::vector<std::filesystem::path> deposits;
   if (!a.manifest.empty())
-    deposits = read_deposit_list(a.manifest);
+    deposits = study::read_deposit_list(a.manifest);
   else
     deposits.assign(a.in.begin(), a.in.end());
-  Ensemble_discharge_options o;
+  study::Ensemble_discharge_options o;
   o.aperture = a.aperture;
   o.engine = a.engine.options(a.seed);
   o.seed = a.seed;
-  o.threads = a.threads;
-  Progress bar("discharge-ensemble", "discharges", static_cast<double>(deposits.size()), a.quiet);
-  o.progress = [&](std::size_t done, std::size_t) { bar.update(static_cast<double>(done)); };
-  const auto records = discharge_ensemble(deposits, a.out, o);
+  study::Run_control control;
+  control.threads = a.threads;
+  install_stop_on_sigint();
+  control.stop = &stop_flag();
+  control.progress = progress_printer(a.quiet);
+  const auto records = study::discharge_ensemble(deposits, a.out, o, control);
   std::size_t resumed = 0;
   std::vector<Discharge_outcome> outcomes;
   for (const auto& r : records) {
     outcomes.push_back({r.removed, r.clogged});
     resumed += r.resumed;
   }
-  bar.finish("(" + std::to_string(resumed) + " already done)");
   const Discharge_statistics st = discharge_statistics(outcomes, a.bin_width);
   nlohmann::json j;
   j["aperture"] = a.aperture;
-  j["manifest"] = (std::filesystem::path(a.out) / discharge_manifest_name(a.aperture)).string();
+  j["manifest"] = (std::filesystem::path(a.out) / study::discharge_manifest_name(a.aperture)).string();
   j["runs"] = st.runs;
   j["resumed"] = resumed;
   j["clogged"] = st.clogged;

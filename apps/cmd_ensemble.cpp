@@ -6,11 +6,12 @@
 
 #include "apps/cli_util.h"
 #include "apps/commands.h"
-#include "apps/ensemble_io.h"
+#include "apps/progress.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "study/ensemble_folder.h"
 
 namespace silo::app {
 namespace {
@@ -63,7 +64,7 @@ void run(const Ensemble_args& a) {
   if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
   if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
 
-  Ensemble_folder_options o;
+  study::Ensemble_folder_options o;
   o.out = a.out;
   o.amplitudes = a.amplitudes;
   o.replicas = a.replicas;
@@ -94,22 +95,23 @@ void run(const Ensemble_args& a) {
     o.start.fill_fraction = a.fill_fraction;
     o.start_description = "random filling";
   }
-  o.threads = a.threads;
   install_stop_on_sigint();
-  o.stop = &stop_flag();
+  study::Run_control control;
+  control.threads = a.threads;
+  control.stop = &stop_flag();
+  control.progress = progress_printer(a.quiet);
   o.stop_after_taps = a.stop_after_taps;
   o.abort_after_taps = a.abort_after_taps;
-  o.quiet = a.quiet;
 
-  const Ensemble_folder_result r = run_ensemble_folder(o);
+  const study::Ensemble_folder_result r = study::run_ensemble_folder(o, control);
   if (!r.complete)
-    throw Interrupted("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +
-                      "; run the same command again to continue");
+    throw study::Stopped("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +
+                         "; run the same command again to continue");
   nlohmann::json j;
   j["out"] = a.out;
   j["taps_this_run"] = r.taps_this_run;
   j["chains"] = nlohmann::json::array();
-  for (const Chain_summary& c : r.chains)
+  for (const study::Chain_summary& c : r.chains)
     j["chains"].push_back({{"amplitude", c.chain.amplitude},
                            {"replica", c.chain.replica},
                            {"deposits", c.deposits},

@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "apps/commands.h"
-#include "apps/plot.h"
 #include "core/io/packing_io.h"
+#include "plot/plot.h"
 
 namespace silo::app {
 

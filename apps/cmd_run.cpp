@@ -1,10 +1,12 @@
-// silo run SCENE.toml: the whole study of a scene (apps/run_study.h).
+// silo run SCENE.toml: the whole study of a scene (study/pipeline.h).
 #include <chrono>
 #include <cstdio>
 
 #include "apps/commands.h"
-#include "apps/run_study.h"
-#include "core/io/scene_io.h"
+#include "apps/progress.h"
+#include "apps/stop_signal.h"
+#include "study/pipeline.h"
+#include "study/scene_io.h"
 
 namespace silo::app {
 namespace {
@@ -17,11 +19,16 @@ struct Run_args {
 };
 
 void run(const Run_args& a) {
-  Study st;
-  st.scene = io::load_scene(a.scene);
+  study::Study st;
+  st.scene = study::load_scene(a.scene);
   st.out = a.out.empty() ? std::filesystem::path("out") / st.scene.run.name : std::filesystem::path(a.out);
+  install_stop_on_sigint();
+  study::Run_control control;
+  control.threads = a.threads;
+  control.stop = &stop_flag();
+  control.progress = progress_printer(a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  run_study(st, a.threads, a.quiet);
+  study::run_study(st, control);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet)
     std::fprintf(stderr, "silo run: %s done in %.1f s; report %s\n", st.scene.run.name.c_str(), secs,
@@ -38,8 +45,8 @@ void setup(CLI::App& cmd) {
   cmd.callback([a] { run(*a); });
 }
 
-Command_registration reg{"run", "Run the whole study of a scene: tapping, discharges, arches, density maps, figures",
-                         5, setup};
+Command_registration reg{"run", "Run the whole study of a scene: tapping, discharges, arches, density maps, figures", 5,
+                         setup};
 
 }  // namespace
 }  // namespace silo::app

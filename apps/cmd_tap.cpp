@@ -4,7 +4,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "analysis/ensemble.h"
 #include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
@@ -14,6 +13,7 @@
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/tapping.h"
+#include "study/ensemble.h"
 
 namespace silo::app {
 namespace {
@@ -51,8 +51,8 @@ void run_tap(const Tap_args& a) {
   std::int64_t trials = 0, accepted = 0;
   for (long long k = 0; k < a.taps; ++k) {
     if (stop_flag().load())
-      throw Interrupted("interrupted after " + std::to_string(k) + " of " + std::to_string(a.taps) +
-                        " taps; nothing written");
+      throw study::Stopped("interrupted after " + std::to_string(k) + " of " + std::to_string(a.taps) +
+                           " taps; nothing written");
     const Tap_stats s = tap(p, options, rng);
     trials += s.mc_trials;
     accepted += s.mc_accepted;
@@ -71,7 +71,7 @@ void run_tap(const Tap_args& a) {
   p.set_meta("mc_sweeps", std::to_string(a.mc_sweeps));
   p.set_meta("seed", std::to_string(a.seed));
   p.set_meta("delta", io::format_double(options.deposition.delta));
-  const Tap_record rec = measure_deposit(p, a.taps, a.bulk_margin);
+  const study::Tap_record rec = study::measure_deposit(p, a.taps, a.bulk_margin);
   io::write_packing(a.out, p);
   nlohmann::json j;
   j["taps"] = a.taps;

@@ -7,6 +7,7 @@
 #include "apps/commands.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
+#include "study/run_control.h"
 
 namespace silo::app {
 std::vector<Command>& command_registry() {
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "silo: " << e.what() << "\n";
     return 2;
-  } catch (const silo::app::Interrupted& e) {
+  } catch (const silo::study::Stopped& e) {
     std::cerr << "silo: " << e.what() << "\n";
     return e.status();
   } catch (const silo::Error& e) {

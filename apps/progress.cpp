@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 
 namespace silo::app {
 
@@ -12,9 +14,12 @@ std::string format_seconds(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   char buf[32];
   const long t = std::lround(s);
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", t);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", t);
   return buf;
 }
 }  // namespace
@@ -49,8 +54,8 @@ void Progress::update(double done, const std::string& note) {
     std::fprintf(stderr, "\r%s [%s] %.0f/%.0f %s  %.1f %s/s  %s left %s\033[K", label_.c_str(), bar.c_str(), done,
                  total_, unit_.c_str(), rate, unit_.c_str(), format_seconds(left).c_str(), note.c_str());
   } else {
-    std::fprintf(stderr, "%s: %.0f/%.0f %s, %.1f %s/s, %s left %s\n", label_.c_str(), done, total_, unit_.c_str(),
-                 rate, unit_.c_str(), format_seconds(left).c_str(), note.c_str());
+    std::fprintf(stderr, "%s: %.0f/%.0f %s, %.1f %s/s, %s left %s\n", label_.c_str(), done, total_, unit_.c_str(), rate,
+                 unit_.c_str(), format_seconds(left).c_str(), note.c_str());
   }
   std::fflush(stderr);
 }
@@ -58,10 +63,28 @@ void Progress::update(double done, const std::string& note) {
 void Progress::finish(const std::string& note) {
   if (quiet_ || finished_) return;
   finished_ = true;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  std::fprintf(stderr, "%s%s: done in %s %s\n", tty_ ? "\r\033[K" : "", label_.c_str(),
-               format_seconds(elapsed).c_str(), note.c_str());
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::fprintf(stderr, "%s%s: done in %s %s\n", tty_ ? "\r\033[K" : "", label_.c_str(), format_seconds(elapsed).c_str(),
+               note.c_str());
+}
+
+study::Progress_callback progress_printer(bool quiet) {
+  if (quiet) return {};
+  auto bars = std::make_shared<std::map<std::string, std::unique_ptr<Progress>>>();
+  return [bars](const study::Progress_event& e) {
+    auto& bar = (*bars)[e.task];
+    switch (e.kind) {
+      case study::Progress_event::Kind::start: bar = std::make_unique<Progress>(e.task, e.unit, e.total); break;
+      case study::Progress_event::Kind::advance:
+        if (bar) bar->update(e.done, e.note);
+        break;
+      case study::Progress_event::Kind::finish:
+        if (bar) bar->finish(e.note);
+        bars->erase(e.task);
+        break;
+      case study::Progress_event::Kind::cancel: bars->erase(e.task); break;
+    }
+  };
 }
 
 }  // namespace silo::app

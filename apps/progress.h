@@ -4,6 +4,8 @@
 #include <chrono>
 #include <string>
 
+#include "study/run_control.h"
+
 namespace silo::app {
 
 class Progress {
@@ -20,5 +22,9 @@ class Progress {
   bool quiet_, tty_, finished_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
+
+// A progress callback for the study layer (study/run_control.h) that draws one
+// Progress bar per task; nothing when `quiet`.
+study::Progress_callback progress_printer(bool quiet);
 
 }  // namespace silo::app

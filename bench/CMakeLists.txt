@@ -2,5 +2,6 @@ file(GLOB SILO_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 foreach(src ${SILO_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  silo_configure_target(${name})
   target_link_libraries(${name} PRIVATE silo_analysis silo_core benchmark::benchmark OpenMP::OpenMP_CXX)
 endforeach()

@@ -11,7 +11,7 @@
 //  - Deterministic: the same deposit, aperture and options (seed included) give
 //    the same result; an ensemble gives byte-identical results for any thread
 //    count (each deposit gets its own seed from (seed, deposit index)).
-//  - Pure: no I/O, no printing. File handling lives in apps/discharge_io.h.
+//  - Pure: no I/O, no printing. File handling lives in study/discharge_folder.h.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "analysis/packing_fraction.h"
-#include "core/check.h"
-#include "core/deposition.h"
-#include "core/scenes.h"
+#include "silo/analysis/packing_fraction.h"
+#include "silo/core/check.h"
+#include "silo/core/deposition.h"
+#include "silo/core/scenes.h"
 
 int main(int argc, char** argv) {
   bool periodic = false;

@@ -6,17 +6,17 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "core/io/scene_io.h"
+#include "study/scene_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  silo::Scene scene;
+  silo::study::Scene scene;
   try {
-    scene = silo::io::parse_scene(text, "fuzz.toml");
+    scene = silo::study::parse_scene(text, "fuzz.toml");
   } catch (const silo::Error&) {
     return 0;
   }
-  const silo::Scene again = silo::io::parse_scene(silo::io::scene_to_toml(scene), "roundtrip.toml");
+  const silo::study::Scene again = silo::study::parse_scene(silo::study::scene_to_toml(scene), "roundtrip.toml");
   if (!(again == scene)) std::abort();
   return 0;
 }

@@ -16,7 +16,7 @@ cxx=${CXX_FUZZ:-clang++}
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
   -I. -DTOML_HEADER_ONLY=0)
 # Sources of the readers under test (toml++ is compiled header-only, so it is instrumented too).
-common=(core/io/packing_io.cpp core/io/atomic_file.cpp core/io/packing_checks.cpp core/io/scene_io.cpp core/scene.cpp
+common=(core/io/packing_io.cpp core/io/atomic_file.cpp core/io/packing_checks.cpp study/scene_io.cpp study/scene.cpp
   core/validate.cpp)
 
 declare -A dict=([packing_reader]=fuzz/packing.dict [scene_loader]=fuzz/scene.dict)

@@ -9,7 +9,8 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/silo-install-example.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
 cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
-for f in include/core/deposition.h include/geometry/spatial_index.h include/analysis/packing_fraction.h \
+for f in include/silo/core/deposition.h include/silo/geometry/spatial_index.h include/silo/analysis/packing_fraction.h \
+         include/silo/study/pipeline.h include/silo/plot/plot.h \
          lib/cmake/silo/siloConfig.cmake lib/cmake/silo/siloTargets.cmake; do
   [[ -f "$work/prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
@@ -30,4 +31,13 @@ for mode in "" "--periodic"; do
   phi=$(sed -n 's/^packing fraction: //p' <<<"$out")
   awk -v p="$phi" 'BEGIN { exit !(p > 0.6 && p < 0.9) }' || { echo "packing fraction $phi out of range"; exit 1; }
 done
+# A small study through silo::study: every stage runs, the summary is written,
+# and a second run on the same folder resumes to the same summary.
+out=$("$work/build/small_study" "$work/study" 2>"$work/study.log") || { cat "$work/study.log"; exit 1; }
+echo "$out"
+[[ $(grep -c "^A .* D 2.5: 3 deposits" <<<"$out") == 2 ]] || { echo "small study: expected 2 amplitudes x 3 deposits"; exit 1; }
+[[ -f "$work/study/summary.json" && -f "$work/study/index.html" ]] || { echo "small study wrote no summary"; exit 1; }
+cp "$work/study/summary.json" "$work/summary.first"
+"$work/build/small_study" "$work/study" >/dev/null 2>&1
+cmp -s "$work/summary.first" "$work/study/summary.json" || { echo "small study: resuming changed summary.json"; exit 1; }
 echo "install example: ok"

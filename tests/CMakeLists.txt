@@ -1,13 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test executable per layer; every *.cpp in the layer's folder is part of it.
-foreach(layer geometry core analysis apps)
+# Each links its own layer (the layers below come along); the apps tests drive
+# the executable and read its outputs with the study and plot libraries.
+set(test_links_geometry silo_geometry CGAL::CGAL Boost::boost)
+set(test_links_core silo_core)
+set(test_links_analysis silo_analysis)
+set(test_links_plot silo_plot PkgConfig::CAIRO)
+set(test_links_study silo_study)
+set(test_links_apps silo_study PkgConfig::CAIRO)
+foreach(layer geometry core analysis plot study apps)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(sources)
     add_executable(test_${layer} ${sources})
+    silo_configure_target(test_${layer})
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(test_${layer} PRIVATE silo_analysis silo_core silo_geometry
-      GTest::gtest GTest::gtest_main CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+    target_link_libraries(test_${layer} PRIVATE ${test_links_${layer}}
+      GTest::gtest GTest::gtest_main OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
     target_compile_definitions(test_${layer} PRIVATE
       SILO_BINARY="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(test_${layer} silo)
@@ -22,12 +31,6 @@ foreach(layer geometry core analysis apps)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${slow_labels})
   endif()
 endforeach()
-
-# The plotting module lives in the `silo` executable (apps/); its tests draw in process.
-if(TARGET test_apps)
-  target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/plot.cpp)
-  target_link_libraries(test_apps PRIVATE PkgConfig::CAIRO)
-endif()
 
 # The installed package works from another CMake project (examples/): install
 # into a temporary prefix, build the example against it, run it.

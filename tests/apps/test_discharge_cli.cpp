@@ -15,6 +15,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "study/discharge_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -51,31 +52,6 @@ fs::path deposit_file(int n, int seed) {
     EXPECT_EQ(r.code, 0) << r.err;
   }
   return file;
-}
-
-// Rows of a discharge manifest (apps/discharge_io.h lives in the executable, so
-// the test reads the CSV itself): deposit_file,aperture,removed,clogged,remaining,output_file.
-struct Row {
-  std::string deposit, output;
-  double aperture;
-  std::size_t removed, remaining;
-  bool clogged;
-};
-
-std::vector<Row> read_manifest(const fs::path& file) {
-  std::istringstream in(silo::io::read_file(file));
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "deposit_file,aperture,removed,clogged,remaining,output_file");
-  std::vector<Row> rows;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string f[6];
-    for (auto& v : f) std::getline(fields, v, ',');
-    EXPECT_TRUE(f[3] == "0" || f[3] == "1") << line;
-    rows.push_back({f[0], f[5], std::stod(f[1]), std::stoul(f[2]), std::stoul(f[4]), f[3] == "1"});
-  }
-  return rows;
 }
 
 std::size_t line_count(const std::string& s) {
@@ -143,11 +119,11 @@ TEST(DischargeEnsembleCli, SameBytesForAnyThreadCountAndResumes) {
   ASSERT_EQ(two.code, 0) << two.err;
   const std::string manifest = "discharge-D2.5.csv";
   EXPECT_EQ(silo::io::read_file(dir / "t1" / manifest), silo::io::read_file(dir / "t2" / manifest));
-  const auto rows = read_manifest(dir / "t1" / manifest);
+  const auto rows = silo::study::read_discharge_manifest(dir / "t1" / manifest);
   ASSERT_EQ(rows.size(), 4u);
   std::size_t clogged = 0;
   for (const auto& row : rows) {
-    EXPECT_EQ(silo::io::read_file(dir / "t1" / row.output), silo::io::read_file(dir / "t2" / row.output));
+    EXPECT_EQ(silo::io::read_file(dir / "t1" / row.output_file), silo::io::read_file(dir / "t2" / row.output_file));
     EXPECT_EQ(row.removed + row.remaining, 300u);
     EXPECT_EQ(row.aperture, 2.5);
     clogged += row.clogged;
@@ -158,13 +134,13 @@ TEST(DischargeEnsembleCli, SameBytesForAnyThreadCountAndResumes) {
   EXPECT_EQ(summary["resumed"], 0);
 
   // Resume: one output lost; it is redone identically, the others are read back.
-  const std::string lost = silo::io::read_file(dir / "t1" / rows[2].output);
-  fs::remove(dir / "t1" / rows[2].output);
+  const std::string lost = silo::io::read_file(dir / "t1" / rows[2].output_file);
+  fs::remove(dir / "t1" / rows[2].output_file);
   const Cli_run again = silo(
       "discharge-ensemble --in" + inputs + " --aperture 2.5 --threads 2 --quiet --out " + (dir / "t1").string(), dir);
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["resumed"], 3);
-  EXPECT_EQ(silo::io::read_file(dir / "t1" / rows[2].output), lost);
+  EXPECT_EQ(silo::io::read_file(dir / "t1" / rows[2].output_file), lost);
   EXPECT_EQ(silo::io::read_file(dir / "t1" / manifest), silo::io::read_file(dir / "t2" / manifest));
 }
 

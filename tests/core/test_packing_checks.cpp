@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/io/packing_checks.h"
-#include "error_message.h"
+#include "support/error_message.h"
 
 namespace {
 

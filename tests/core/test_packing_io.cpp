@@ -10,7 +10,7 @@
 #include <random>
 
 #include "core/io/packing_io.h"
-#include "error_message.h"
+#include "support/error_message.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "core/validate.h"
-#include "error_message.h"
+#include "support/error_message.h"
 
 namespace {
 

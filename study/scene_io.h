@@ -11,9 +11,9 @@
 #include <string>
 #include <string_view>
 
-#include "core/scene.h"
+#include "study/scene.h"
 
-namespace silo::io {
+namespace silo::study {
 
 // Parses scene text; `source` names it in messages. Throws silo::Error.
 Scene parse_scene(std::string_view text, const std::string& source);
@@ -25,4 +25,4 @@ Scene load_scene(const std::filesystem::path& path);
 // parse_scene(scene_to_toml(s), ...) == s. Used to record the effective scene of a run.
 std::string scene_to_toml(const Scene& scene);
 
-}  // namespace silo::io
+}  // namespace silo::study

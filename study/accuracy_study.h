@@ -1,8 +1,8 @@
 // Speed against accuracy (SPEC section 8): the same small ensemble run under
 // several engine settings (step delta, numeric mode, spatial index), with the
 // cost and the measured observables of each, compared with the most accurate
-// setting. No I/O here: `silo study-accuracy` (apps/cmd_study_accuracy.cpp)
-// writes the Markdown report and the CSV.
+// setting. No I/O here: format_accuracy_csv and format_accuracy_markdown give
+// the texts that `silo study-accuracy` (apps/cmd_study_accuracy.cpp) writes.
 //
 // The ensemble: `chains` independent chains; chain k draws every random number
 // (filling, engine seeds, Monte Carlo) from Rng(seed, k), so a setting's results
@@ -22,7 +22,7 @@
 
 #include "core/deposition.h"
 
-namespace silo::analysis {
+namespace silo::study {
 
 struct Accuracy_setting {
   std::string group;  // "delta", "numeric", "index", "reference"
@@ -98,4 +98,13 @@ std::vector<Accuracy_row> run_accuracy_study(const std::vector<Accuracy_setting>
                                              const Accuracy_study_options& options, std::size_t reference,
                                              const std::function<void(const Accuracy_row&)>& row_done = {});
 
-}  // namespace silo::analysis
+// One CSV row per setting, every number in shortest round-trip form.
+std::string format_accuracy_csv(const std::vector<Accuracy_row>& rows);
+
+// The Markdown report (docs/speed-accuracy.md): machine, date, `command` (the
+// command line that reproduces it), the protocol, the results table; `csv_path`
+// names the CSV with the same numbers ("" if none was written).
+std::string format_accuracy_markdown(const Accuracy_study_options& options, const std::vector<Accuracy_row>& rows,
+                                     const std::string& command, const std::string& csv_path, double total_seconds);
+
+}  // namespace silo::study

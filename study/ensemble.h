@@ -7,7 +7,7 @@
 //
 // Guarantees:
 //  - No I/O here: the caller gets every stored deposit, every tap record and
-//    every checkpoint through callbacks (apps/ensemble_io.h writes the folder).
+//    every checkpoint through callbacks (study/ensemble_folder.h writes the folder).
 //  - A chain's random numbers come only from its own Rng stream, derived from
 //    (seed, amplitude, replica) by chain_stream(); chains run in parallel with
 //    OpenMP and the results are identical for every thread count.
@@ -29,7 +29,7 @@
 #include "core/scenes.h"
 #include "core/tapping.h"
 
-namespace silo {
+namespace silo::study {
 
 struct Chain_id {
   double amplitude = 1.1;
@@ -123,4 +123,4 @@ std::vector<Chain_status> run_ensemble(const std::vector<Chain_id>& chains, cons
                                        const std::function<std::optional<Chain_state>(const Chain_id&)>& resume,
                                        const Chain_callbacks& callbacks, int threads, std::int64_t max_taps = -1);
 
-}  // namespace silo
+}  // namespace silo::study

@@ -1,4 +1,4 @@
-#include "apps/plot.h"
+#include "plot/plot.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>

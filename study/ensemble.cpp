@@ -1,4 +1,4 @@
-#include "analysis/ensemble.h"
+#include "study/ensemble.h"
 
 #include <omp.h>
 
@@ -13,7 +13,7 @@
 #include "core/filling.h"
 #include "core/io/atomic_file.h"
 
-namespace silo {
+namespace silo::study {
 
 namespace {
 std::uint64_t mix64(std::uint64_t x) {
@@ -158,4 +158,4 @@ std::vector<Chain_status> run_ensemble(const std::vector<Chain_id>& chains, cons
   return status;
 }
 
-}  // namespace silo
+}  // namespace silo::study

@@ -1,11 +1,11 @@
 // Derived quantities and enumeration names of a scene.
-#include "core/scene.h"
+#include "study/scene.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace silo {
+namespace silo::study {
 
 double Scene_particles::max_radius() const {
   switch (distribution) {
@@ -60,4 +60,4 @@ const char* to_string(Scene_deposition::Numeric n) {
 
 const char* to_string(Scene_analysis::Unit u) { return u == Scene_analysis::Unit::d ? "d" : "au"; }
 
-}  // namespace silo
+}  // namespace silo::study

@@ -1,6 +1,6 @@
 // Scene loader and writer on toml++. All range checks go through core/validate.h
 // so that a scene key and the matching command-line flag reject alike.
-#include "core/io/scene_io.h"
+#include "study/scene_io.h"
 
 #include <toml++/toml.h>
 
@@ -13,7 +13,7 @@
 #include "core/io/atomic_file.h"
 #include "core/validate.h"
 
-namespace silo::io {
+namespace silo::study {
 
 namespace {
 
@@ -434,7 +434,7 @@ void read_figures(const Scene_reader& in, const toml::table& root, Scene& s) {
 
 // TOML text of a double: shortest round-trip digits, always recognisable as a float.
 std::string toml_number(double v) {
-  std::string s = format_double(v);
+  std::string s = io::format_double(v);
   if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
   return s;
 }
@@ -482,7 +482,7 @@ Scene parse_scene(std::string_view text, const std::string& source) {
 }
 
 Scene load_scene(const std::filesystem::path& path) {
-  Scene s = parse_scene(read_file(path), path.string());
+  Scene s = parse_scene(io::read_file(path), path.string());
   if (s.run.name.empty()) s.run.name = path.stem().string();
   return s;
 }
@@ -558,4 +558,4 @@ std::string scene_to_toml(const Scene& s) {
   return out;
 }
 
-}  // namespace silo::io
+}  // namespace silo::study

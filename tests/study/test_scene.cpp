@@ -7,15 +7,15 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/io/scene_io.h"
-#include "error_message.h"
+#include "study/scene_io.h"
+#include "support/error_message.h"
 
 namespace {
 
-using silo::Scene;
-using silo::io::load_scene;
-using silo::io::parse_scene;
-using silo::io::scene_to_toml;
+using silo::study::load_scene;
+using silo::study::parse_scene;
+using silo::study::Scene;
+using silo::study::scene_to_toml;
 using silo::test::error_message;
 using testing::HasSubstr;
 using testing::StartsWith;
@@ -65,19 +65,19 @@ TEST(Scene, ReferenceSceneIsTheStudyProtocol) {
   ASSERT_TRUE(s.analysis.has_value());
   EXPECT_EQ(s.analysis->rho, 1.0);
   EXPECT_EQ(s.analysis->dtheta, (std::vector<double>{1.0, 10.0}));
-  EXPECT_DOUBLE_EQ(s.analysis->cone_rho * silo::Scene_analysis::au_per_d, 2.0);
-  EXPECT_DOUBLE_EQ(s.analysis->column_rho * silo::Scene_analysis::au_per_d, 2.0);
+  EXPECT_DOUBLE_EQ(s.analysis->cone_rho * silo::study::Scene_analysis::au_per_d, 2.0);
+  EXPECT_DOUBLE_EQ(s.analysis->column_rho * silo::study::Scene_analysis::au_per_d, 2.0);
   EXPECT_EQ(s.analysis->families.size(), 5u);
 }
 
 TEST(Scene, DefaultsOfAMinimalScene) {
   const Scene s = parse_scene(minimal, "min.toml");
   EXPECT_EQ(s.particles.radius, 0.5);
-  EXPECT_EQ(s.particles.distribution, silo::Scene_particles::Distribution::mono);
+  EXPECT_EQ(s.particles.distribution, silo::study::Scene_particles::Distribution::mono);
   EXPECT_EQ(s.deposition.delta, 0.0062);
   EXPECT_EQ(s.deposition.fill_fraction, 0.3);
-  EXPECT_EQ(s.deposition.index, silo::Scene_deposition::Index::grid);
-  EXPECT_EQ(s.deposition.numeric, silo::Scene_deposition::Numeric::filtered);
+  EXPECT_EQ(s.deposition.index, silo::study::Scene_deposition::Index::grid);
+  EXPECT_EQ(s.deposition.numeric, silo::study::Scene_deposition::Numeric::filtered);
   EXPECT_EQ(s.tapping.mc_sweeps, 20);
   EXPECT_EQ(s.tapping.equilibration_taps, 1000);
   EXPECT_EQ(s.tapping.save_every, 10);
@@ -264,27 +264,28 @@ TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
   Scene s = parse_scene(minimal, "a");
   s.container.periodic = true;
   s.container.apertures = {0.1, 2.5, 9.999999999999998};
-  s.deposition = {1e-5, 0.25, silo::Scene_deposition::Index::delaunay, silo::Scene_deposition::Numeric::extended};
+  s.deposition = {1e-5, 0.25, silo::study::Scene_deposition::Index::delaunay,
+                  silo::study::Scene_deposition::Numeric::extended};
   s.tapping.amplitudes = {1.0000000000000002, 3};
   s.tapping.equilibration_taps = 0;
   s.tapping.mc_sweeps = 0;
   s.run = {123456789012345, 4, "my \"run\"\tname é"};
   s.figures.enabled = false;
-  silo::Scene_analysis a;
-  a.unit = silo::Scene_analysis::Unit::au;
+  silo::study::Scene_analysis a;
+  a.unit = silo::study::Scene_analysis::Unit::au;
   a.height = 33.3;
   a.families = {"column", "rings"};
   s.analysis = a;
-  using D = silo::Scene_particles::Distribution;
+  using D = silo::study::Scene_particles::Distribution;
   for (D d : {D::mono, D::bidisperse, D::uniform, D::gaussian}) {
-    s.particles = silo::Scene_particles{};
+    s.particles = silo::study::Scene_particles{};
     s.particles.count = 77;
     s.particles.distribution = d;
     if (d == D::bidisperse) s.particles.radius2 = 0.35, s.particles.fraction2 = 0.5;
     if (d == D::uniform) s.particles.radius_min = 0.4, s.particles.radius_max = 0.6;
     if (d == D::gaussian)
       s.particles.mean = 0.5, s.particles.sigma = 0.05, s.particles.radius_min = 0.4, s.particles.radius_max = 0.6;
-    SCOPED_TRACE(silo::to_string(d));
+    SCOPED_TRACE(silo::study::to_string(d));
     const std::string text = scene_to_toml(s);
     EXPECT_EQ(parse_scene(text, "roundtrip.toml"), s) << text;
   }

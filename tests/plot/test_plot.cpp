@@ -1,4 +1,4 @@
-// Figures (apps/plot.h): PNGs decode with the expected size and are not blank,
+// Figures (plot/plot.h): PNGs decode with the expected size and are not blank,
 // snapshots show red arches and blue contacts exactly when the packing has them,
 // SVGs are SVG. Set SILO_TEST_FIGURES=DIR to keep the figures for a look.
 #include <cairo.h>
@@ -14,8 +14,8 @@
 #include <set>
 #include <sstream>
 
-#include "apps/plot.h"
 #include "core/error.h"
+#include "plot/plot.h"
 
 namespace silo::plot {
 namespace {

@@ -1,4 +1,4 @@
-// Ensemble folders: runs the chains of analysis/ensemble.h and writes their
+// Ensemble folders: runs the chains of study/ensemble.h and writes their
 // stored deposits, packing-fraction records and checkpoints into one folder
 // (layout in docs/tapping.md), resumable after SIGINT or SIGKILL.
 //
@@ -9,6 +9,9 @@
 //    same files, byte for byte, as an uninterrupted run (any thread count).
 //  - Started on a folder made with other parameters, it refuses (silo::Error
 //    naming the folder and the first differing key) and writes nothing.
+//  - Chains are independent units of work: a call may run only some of them
+//    (`chains`), e.g. one process per chain on a shared folder; the folder's
+//    manifest is written by whichever call finds every chain finished.
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -16,9 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "analysis/ensemble.h"
+#include "study/ensemble.h"
+#include "study/run_control.h"
 
-namespace silo::app {
+namespace silo::study {
 
 struct Ensemble_folder_options {
   std::filesystem::path out;
@@ -29,11 +33,10 @@ struct Ensemble_folder_options {
   // Text naming the start in ensemble.json (e.g. the input file and its hash);
   // part of the parameters checked on resume.
   std::string start_description;
-  int threads = 0;                          // 0 = OpenMP default
-  const std::atomic<bool>* stop = nullptr;  // polled between taps (SIGINT)
-  std::int64_t stop_after_taps = -1;        // test hook: each chain stops after this many taps in this run
-  std::int64_t abort_after_taps = -1;       // test hook: the process dies (_Exit 137) after this many taps
-  bool quiet = false;                       // no progress on stderr
+  // Indices (Chain_id::index) of the chains this call runs; empty = all.
+  std::vector<std::size_t> chains;
+  std::int64_t stop_after_taps = -1;   // test hook: each chain stops after this many taps in this run
+  std::int64_t abort_after_taps = -1;  // test hook: the process dies (_Exit 137) after this many taps
 };
 
 struct Chain_summary {
@@ -45,13 +48,15 @@ struct Chain_summary {
 };
 
 struct Ensemble_folder_result {
-  bool complete = false;  // every chain finished; manifest.csv and phi_vs_tap.csv written
+  bool complete = false;  // every chain of the ensemble finished; manifest.csv and phi_vs_tap.csv written
   std::int64_t taps_this_run = 0;
   std::vector<Chain_summary> chains;  // one per chain, in ensemble order
 };
 
-// Runs (or resumes) the ensemble into options.out.
-Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& options);
+// Runs (or resumes) the ensemble, or the chains it selects, into options.out.
+// Progress: one task "ensemble" counting taps. A stop request ends every chain
+// after its current tap (checkpoint written); the result is then incomplete.
+Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& options, const Run_control& control = {});
 
 // Folder of a chain inside the ensemble folder, e.g. "A1.1_r0".
 std::string chain_folder_name(const Chain_id& chain);
@@ -59,4 +64,4 @@ std::string chain_folder_name(const Chain_id& chain);
 // Stored deposit file name, e.g. "deposit_000010.csv".
 std::string deposit_file_name(std::int64_t tap);
 
-}  // namespace silo::app
+}  // namespace silo::study

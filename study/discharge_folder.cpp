@@ -1,43 +1,23 @@
-#include "apps/discharge_io.h"
+#include "study/discharge_folder.h"
 
-#include "core/io/csv.h"
-
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <map>
-#include <sstream>
+#include <optional>
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
+#include "study/manifest.h"
 
-namespace silo::app {
+namespace silo::study {
 
 namespace {
 
-constexpr const char* manifest_columns = "deposit_file,aperture,removed,clogged,remaining,output_file";
-
-using io::split_csv_line;
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
-}
-
 bool parse_size(const std::string& s, std::size_t& out) {
-  const auto res = std::from_chars(s.data(), s.data() + s.size(), out);
-  return !s.empty() && res.ec == std::errc() && res.ptr == s.data() + s.size();
-}
-
-bool parse_number(const std::string& s, double& out) {
   const auto res = std::from_chars(s.data(), s.data() + s.size(), out);
   return !s.empty() && res.ec == std::errc() && res.ptr == s.data() + s.size();
 }
@@ -76,58 +56,70 @@ std::string discharge_output_name(const std::filesystem::path& deposit, double a
 
 std::string discharge_manifest_name(double aperture) { return "discharge-D" + io::format_double(aperture) + ".csv"; }
 
+Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
+                               const Ensemble_discharge_options& options, std::size_t index) {
+  const std::string source = deposit.string();
+  const std::filesystem::path output = out_dir / discharge_output_name(deposit, options.aperture);
+  if (std::filesystem::exists(output)) return read_back(output, source, options.aperture);
+  Packing p = io::read_admissible_packing(deposit);
+  const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, index);
+  Discharge_result res;
+  try {
+    res = discharge(p, options.aperture, o);
+  } catch (const Error& e) {
+    throw Error(source + ": " + e.what());
+  }
+  record_discharge(p, res, o.seed);
+  io::write_packing(output, p);
+  return {source, options.aperture, res.avalanche(), res.clogged, res.remaining(), output.filename().string(), false};
+}
+
 std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesystem::path>& deposits,
                                                  const std::filesystem::path& out_dir,
-                                                 const Ensemble_discharge_options& options) {
+                                                 const Ensemble_discharge_options& options,
+                                                 const Run_control& control) {
   const double aperture = options.aperture;
   if (!std::isfinite(aperture) || !(aperture > 0))
     throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0");
   std::map<std::string, std::string> owner;
-  std::vector<std::filesystem::path> outputs;
   for (const auto& d : deposits) {
     if (d.string().find_first_of(",\n\r") != std::string::npos)
       throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
     const std::string name = discharge_output_name(d, aperture);
     const auto [it, fresh] = owner.emplace(name, d.string());
     if (!fresh) throw Error(d.string() + ": same file name as " + it->second + " (outputs would collide)");
-    outputs.push_back(out_dir / name);
   }
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw Error(out_dir.string() + ": cannot create folder: " + ec.message());
 
   std::vector<Discharge_record> records(deposits.size());
+  std::atomic<bool> skipped{false};
   std::size_t done = 0;
-  run_jobs_in_parallel(deposits.size(), options.threads, [&](std::size_t k) {
-    const std::string source = deposits[k].string();
-    if (std::filesystem::exists(outputs[k])) {
-      records[k] = read_back(outputs[k], source, aperture);
-    } else {
-      Packing p = io::read_admissible_packing(deposits[k]);
-      const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, k);
-      Discharge_result res;
-      try {
-        res = discharge(p, aperture, o);
-      } catch (const Error& e) {
-        throw Error(source + ": " + e.what());
-      }
-      record_discharge(p, res, o.seed);
-      io::write_packing(outputs[k], p);
-      records[k] = {source, aperture, res.avalanche(), res.clogged, res.remaining(), outputs[k].filename().string(),
-                    false};
+  Progress_task bar(control, options.task, "discharges", static_cast<double>(deposits.size()));
+  run_jobs_in_parallel(deposits.size(), control.threads, [&](std::size_t k) {
+    if (control.stop_requested()) {
+      skipped = true;
+      return;
     }
+    records[k] = discharge_one(deposits[k], out_dir, options, k);
 #pragma omp critical(silo_discharge_progress)
-    {
-      ++done;
-      if (options.progress) options.progress(done, deposits.size());
-    }
+    bar.advance(static_cast<double>(++done));
   });
+  if (skipped) {
+    bar.finish("(stopped)");
+    throw Stopped("stopped; finished discharges are kept in " + out_dir.string() +
+                  " (run the same command again to resume)");
+  }
+  std::size_t resumed = 0;
+  for (const auto& r : records) resumed += r.resumed;
+  bar.finish(resumed ? "(" + std::to_string(resumed) + " already done)" : "");
   io::write_file_atomically(out_dir / discharge_manifest_name(aperture), format_discharge_manifest(records));
   return records;
 }
 
 std::string format_discharge_manifest(const std::vector<Discharge_record>& records) {
-  std::string out = std::string(manifest_columns) + "\n";
+  std::string out = "deposit_file,aperture,removed,clogged,remaining,output_file\n";
   for (const auto& r : records) {
     out += r.deposit_file + "," + io::format_double(r.aperture) + "," + std::to_string(r.removed) + "," +
            (r.clogged ? "1" : "0") + "," + std::to_string(r.remaining) + "," + r.output_file + "\n";
@@ -136,53 +128,29 @@ std::string format_discharge_manifest(const std::vector<Discharge_record>& recor
 }
 
 std::vector<Discharge_record> read_discharge_manifest(const std::filesystem::path& manifest) {
-  const auto lines = lines_of(io::read_file(manifest));
-  const std::string where = manifest.string();
-  if (lines.empty() || lines[0] != manifest_columns)
-    throw Error(where + ":1: expected the header '" + std::string(manifest_columns) + "'");
+  const Csv_table t = Csv_table::read(manifest);
+  t.require_header({"deposit_file", "aperture", "removed", "clogged", "remaining", "output_file"});
   std::vector<Discharge_record> records;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    if (lines[i].empty()) continue;
-    const auto f = split_csv_line(lines[i]);
-    const std::string at = where + ":" + std::to_string(i + 1) + ": ";
-    if (f.size() != 6) throw Error(at + "expected 6 fields, found " + std::to_string(f.size()));
-    Discharge_record r;
-    r.deposit_file = f[0];
-    if (!parse_number(f[1], r.aperture)) throw Error(at + "aperture '" + f[1] + "' is not a number");
-    if (!parse_size(f[2], r.removed)) throw Error(at + "removed '" + f[2] + "' is not a count");
-    if (f[3] != "0" && f[3] != "1") throw Error(at + "clogged '" + f[3] + "' is not 0 or 1");
-    r.clogged = f[3] == "1";
-    if (!parse_size(f[4], r.remaining)) throw Error(at + "remaining '" + f[4] + "' is not a count");
-    r.output_file = f[5];
-    records.push_back(r);
-  }
+  for (std::size_t i = 0; i < t.size(); ++i)
+    records.push_back({t.text(i, 0), t.number(i, 1), t.count(i, 2), t.flag(i, 3), t.count(i, 4), t.text(i, 5), false});
   return records;
 }
 
 std::vector<std::filesystem::path> read_deposit_list(const std::filesystem::path& manifest) {
-  const auto lines = lines_of(io::read_file(manifest));
-  const std::string where = manifest.string();
-  if (lines.empty()) throw Error(where + ": empty manifest");
-  const auto header = split_csv_line(lines[0]);
-  int column = -1;
-  for (const char* name : {"deposit_file", "file", "packing", "path"}) {
-    for (std::size_t c = 0; c < header.size() && column < 0; ++c)
-      if (header[c] == name) column = static_cast<int>(c);
-    if (column >= 0) break;
-  }
-  if (column < 0) throw Error(where + ":1: no column deposit_file, file, packing or path in the header");
+  const Csv_table t = Csv_table::read(manifest);
+  std::optional<std::size_t> column;
+  for (const char* name : {"deposit_file", "file", "packing", "path"})
+    if (!column) column = t.find_column(name);
+  if (!column) throw Error(manifest.string() + ":1: no column deposit_file, file, packing or path in the header");
   const auto dir = manifest.parent_path();
   std::vector<std::filesystem::path> files;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    if (lines[i].empty()) continue;
-    const auto f = split_csv_line(lines[i]);
-    if (static_cast<int>(f.size()) <= column || f[column].empty())
-      throw Error(where + ":" + std::to_string(i + 1) + ": missing the file name");
-    const std::filesystem::path p = f[column];
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t.text(i, *column).empty()) throw Error(t.where(i) + ": missing the file name");
+    const std::filesystem::path p = t.text(i, *column);
     files.push_back(p.is_absolute() ? p : dir / p);
   }
-  if (files.empty()) throw Error(where + ": lists no deposits");
+  if (files.empty()) throw Error(manifest.string() + ": lists no deposits");
   return files;
 }
 
-}  // namespace silo::app
+}  // namespace silo::study

@@ -1,7 +1,6 @@
-#include "apps/ensemble_io.h"
+#include "study/ensemble_folder.h"
 
-#include "analysis/statistics.h"
-
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -9,14 +8,14 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
-#include "apps/progress.h"
+#include "analysis/statistics.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "study/manifest.h"
 
-namespace silo::app {
+namespace silo::study {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -139,31 +138,16 @@ std::string format_records(const std::vector<Tap_record>& h) {
   return out;
 }
 
-double parse_number(const std::string& s, const std::string& where) {
-  if (s == "nan") return std::nan("");
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0') throw Error(where + ": '" + s + "' is not a number");
-  return v;
-}
-
 // History of taps 0..taps_done from a chain's phi_vs_tap.csv (rows past the
 // checkpoint, written just before a kill, are dropped).
 std::vector<Tap_record> read_records(const fs::path& file, std::int64_t taps_done) {
-  std::istringstream in(io::read_file(file));
-  std::string line;
+  const Csv_table t = Csv_table::read(file);
+  t.require_header({"tap", "phi_bulk", "phi_global"});
   std::vector<Tap_record> h;
-  std::size_t line_no = 1;
-  if (!std::getline(in, line) || line + "\n" != chain_phi_header) throw Error(file.string() + ":1: bad header");
-  while (std::getline(in, line) && static_cast<std::int64_t>(h.size()) <= taps_done) {
-    ++line_no;
-    const std::string where = file.string() + ":" + std::to_string(line_no);
-    std::istringstream row(line);
-    std::string a, b, c;
-    if (!std::getline(row, a, ',') || !std::getline(row, b, ',') || !std::getline(row, c))
-      throw Error(where + ": expected tap,phi_bulk,phi_global");
-    Tap_record r{static_cast<std::int64_t>(parse_number(a, where)), parse_number(b, where), parse_number(c, where)};
-    if (r.tap != static_cast<std::int64_t>(h.size())) throw Error(where + ": tap " + a + " out of sequence");
+  for (std::size_t i = 0; i < t.size() && static_cast<std::int64_t>(h.size()) <= taps_done; ++i) {
+    const Tap_record r{t.integer(i, 0), t.number(i, 1), t.number(i, 2)};
+    if (r.tap != static_cast<std::int64_t>(h.size()))
+      throw Error(t.where(i) + ": tap " + t.text(i, 0) + " out of sequence");
     h.push_back(r);
   }
   if (static_cast<std::int64_t>(h.size()) != taps_done + 1)
@@ -182,8 +166,9 @@ std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
   Chain_state s;
   s.packing = io::read_packing(file);
   const std::string taps = s.packing.meta("taps_done");
-  if (taps.empty()) throw Error(file.string() + ": no taps_done key");
-  s.taps_done = static_cast<std::int64_t>(parse_number(taps, file.string()));
+  const auto parsed = std::from_chars(taps.data(), taps.data() + taps.size(), s.taps_done);
+  if (taps.empty() || parsed.ec != std::errc() || parsed.ptr != taps.data() + taps.size() || s.taps_done < 0)
+    throw Error(file.string() + ": taps_done '" + taps + "' is not a tap count");
   s.rng = parse_state(s.packing.meta("rng"), file.string());
   erase_meta(s.packing, "taps_done");
   erase_meta(s.packing, "rng");
@@ -193,7 +178,7 @@ std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
 
 }  // namespace
 
-Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
+Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
   o.protocol.validate();
   if (o.amplitudes.empty()) throw Error("no amplitude given");
   if (o.replicas < 1) throw Error("replicas " + std::to_string(o.replicas) + " must be >= 1");
@@ -205,31 +190,36 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
       if (o.amplitudes[b] == o.amplitudes[a])
         throw Error("amplitude " + io::format_double(o.amplitudes[a]) + " is given twice");
   }
-  if (o.threads < 0) throw Error("threads " + std::to_string(o.threads) + " must be >= 0");
+  if (control.threads < 0) throw Error("threads " + std::to_string(control.threads) + " must be >= 0");
+  const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
+  std::vector<Chain_id> selected;
+  for (const std::size_t k : o.chains) {
+    if (k >= chains.size())
+      throw Error("chain " + std::to_string(k) + " does not exist (the ensemble has " + std::to_string(chains.size()) +
+                  ")");
+    selected.push_back(chains[k]);
+  }
+  if (o.chains.empty()) selected = chains;
   const json params = parameters(o);
   prepare_folder(o, params);
   remove_stale_temporaries(o.out);
 
-  const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
   std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
   std::int64_t already = 0;
   std::vector<std::optional<Chain_state>> resumed(chains.size());
-  for (const Chain_id& c : chains) {
-    resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c));
+  for (const Chain_id& c : chains) resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c));
+  for (const Chain_id& c : selected)
     if (resumed[c.index]) already += resumed[c.index]->taps_done;
-  }
-  const std::int64_t total = static_cast<std::int64_t>(chains.size()) * o.protocol.total_taps();
+  const std::int64_t total = static_cast<std::int64_t>(selected.size()) * o.protocol.total_taps();
 
-  Progress bar("ensemble", "taps", static_cast<double>(total - already), o.quiet);
-  std::mutex bar_mutex;
+  Progress_task bar(control, "ensemble", "taps", static_cast<double>(total - already));
   std::atomic<std::int64_t> taps_here{0};
 
   Chain_callbacks cb;
   cb.tap_done = [&](const Chain_id&, const Tap_record&) {
     const std::int64_t done = ++taps_here;
     if (o.abort_after_taps >= 0 && done >= o.abort_after_taps) std::_Exit(137);
-    std::lock_guard lock(bar_mutex);
-    bar.update(static_cast<double>(done));
+    bar.advance(static_cast<double>(done));
   };
   cb.deposit_stored = [&](const Chain_id& c, const Packing& p, const Tap_record& r) {
     io::write_packing(o.out / chain_folder_name(c) / deposit_file_name(r.tap), p);
@@ -247,19 +237,24 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
     io::write_packing(dir / checkpoint_file, p);
     last[c.index] = s;
   };
-  if (o.stop) cb.stop_requested = [stop = o.stop] { return stop->load(); };
+  if (control.stop) cb.stop_requested = [&control] { return control.stop_requested(); };
 
-  auto resume = [&](const Chain_id& c) -> std::optional<Chain_state> {
-    if (resumed[c.index]) last[c.index] = *resumed[c.index];
-    return std::move(resumed[c.index]);
-  };
+  // Chains this call does not run count as finished if their checkpoint says so.
+  std::vector<bool> finished(chains.size(), false);
+  for (const Chain_id& c : chains)
+    if (resumed[c.index]) {
+      last[c.index] = *resumed[c.index];
+      finished[c.index] = resumed[c.index]->taps_done >= o.protocol.total_taps();
+    }
+  auto resume = [&](const Chain_id& c) -> std::optional<Chain_state> { return std::move(resumed[c.index]); };
   const std::vector<Chain_status> status =
-      run_ensemble(chains, o.protocol, o.start, resume, cb, o.threads, o.stop_after_taps);
+      run_ensemble(selected, o.protocol, o.start, resume, cb, control.threads, o.stop_after_taps);
+  for (std::size_t k = 0; k < selected.size(); ++k) finished[selected[k].index] = status[k] == Chain_status::finished;
 
   Ensemble_folder_result result;
   result.taps_this_run = taps_here.load();
   result.complete = true;
-  for (const Chain_status s : status) result.complete = result.complete && s == Chain_status::finished;
+  for (const bool f : finished) result.complete = result.complete && f;
   for (const Chain_id& c : chains) {
     Chain_summary sum;
     sum.chain = c;
@@ -302,4 +297,4 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o) {
   return result;
 }
 
-}  // namespace silo::app
+}  // namespace silo::study

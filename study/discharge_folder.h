@@ -18,8 +18,9 @@
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/packing.h"
+#include "study/run_control.h"
 
-namespace silo::app {
+namespace silo::study {
 
 // Header keys of a discharged packing: removed=, clogged= (0|1), initial=,
 // discharge_seed=; the aperture is the container's own header field.
@@ -38,11 +39,9 @@ struct Discharge_record {
 
 struct Ensemble_discharge_options {
   double aperture = 2.5;
-  Deposition_options engine;  // its seed and progress are replaced per discharge
-  std::uint64_t seed = 1;     // discharge k uses discharge_seed(seed, k)
-  int threads = 0;            // <= 0: OpenMP default
-  // Called after each finished discharge (never concurrently) with (done, total).
-  std::function<void(std::size_t, std::size_t)> progress;
+  Deposition_options engine;                // its seed and progress are replaced per discharge
+  std::uint64_t seed = 1;                   // discharge k uses discharge_seed(seed, k)
+  std::string task = "discharge-ensemble";  // the name of the progress task (unit "discharges")
 };
 
 // Output file name of a deposit's discharge: "<stem>.discharge-D<aperture>.packing".
@@ -51,13 +50,22 @@ std::string discharge_output_name(const std::filesystem::path& deposit, double a
 // Manifest file name for an aperture: "discharge-D<aperture>.csv".
 std::string discharge_manifest_name(double aperture);
 
-// Discharges every deposit once into out_dir (created if missing), in parallel,
-// skipping those whose output exists; writes the manifest; returns its rows in
-// input order. Throws silo::Error naming the file on bad input (after the other
-// discharges finished, so a rerun only redoes the failed ones).
+// One unit of work: discharge number `index` of an ensemble, deposit `deposit`
+// into out_dir (which must exist), or its row read back if the output exists.
+// Any process may run it; the output file is written atomically.
+Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
+                               const Ensemble_discharge_options& options, std::size_t index);
+
+// Discharges every deposit once into out_dir (created if missing), in parallel
+// over control.threads, skipping those whose output exists; writes the manifest;
+// returns its rows in input order. Throws silo::Error naming the file on bad
+// input (after the other discharges finished, so a rerun only redoes the failed
+// ones). On a stop request the discharges not yet started are skipped, no
+// manifest is written, and Stopped is thrown.
 std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesystem::path>& deposits,
                                                  const std::filesystem::path& out_dir,
-                                                 const Ensemble_discharge_options& options);
+                                                 const Ensemble_discharge_options& options,
+                                                 const Run_control& control = {});
 
 std::string format_discharge_manifest(const std::vector<Discharge_record>& records);
 
@@ -69,4 +77,4 @@ std::vector<Discharge_record> read_discharge_manifest(const std::filesystem::pat
 // relative to the manifest's folder.
 std::vector<std::filesystem::path> read_deposit_list(const std::filesystem::path& manifest);
 
-}  // namespace silo::app
+}  // namespace silo::study

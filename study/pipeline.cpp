@@ -1,36 +1,34 @@
-// The study pipeline: stages in order, each one resumable (see run_study.h).
+// The study pipeline: stages in order, each one resumable (see pipeline.h).
 //
 // Output folder:
 //   scene.toml          the effective scene (a rerun with another scene is refused)
-//   ensembles/          tapping ensembles (apps/ensemble_io.h layout); or deposits/ without tapping
-//   discharges/A<A>/    discharged states and manifests per aperture (apps/discharge_io.h)
+//   ensembles/          tapping ensembles (study/ensemble_folder.h layout); or deposits/ without tapping
+//   discharges/A<A>/    discharged states and manifests per aperture (study/discharge_folder.h)
 //   density/            density CSVs, clogged runs, before and after (CONTRACT columns + stage)
 //   figures/            PNG and SVG figures of SPEC section 7
 //   summary.json        per amplitude and aperture
 //   index.html          the report
-#include "apps/run_study.h"
-
-#include <omp.h>
+#include "study/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "analysis/packing_fraction.h"
-#include "apps/discharge_io.h"
-#include "apps/ensemble_io.h"
-#include "apps/progress.h"
-#include "apps/stop_signal.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
-#include "core/io/csv.h"
 #include "core/io/packing_io.h"
-#include "core/io/scene_io.h"
+#include "core/parallel.h"
 #include "core/scenes.h"
+#include "study/ensemble_folder.h"
+#include "study/manifest.h"
+#include "study/scene_io.h"
 
-namespace silo::app {
+namespace silo::study {
 
 namespace fs = std::filesystem;
 
@@ -41,7 +39,8 @@ std::string num(double v) { return io::format_double(v); }
 Deposition_options engine_options(const Scene& sc) {
   Deposition_options o;
   o.delta = sc.deposition.delta;
-  o.index = sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
+  o.index =
+      sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
   switch (sc.deposition.numeric) {
     case Scene_deposition::Numeric::filtered: o.numeric = geo::Numeric_mode::filtered; break;
     case Scene_deposition::Numeric::plain_double: o.numeric = geo::Numeric_mode::plain_double; break;
@@ -85,21 +84,11 @@ Filling_spec filling_of(const Scene& sc) {
 
 // Rows of ensembles/manifest.csv grouped by amplitude, in file order.
 void read_tapping_manifest(const fs::path& dir, Study& st) {
-  const fs::path manifest = dir / "manifest.csv";
-  std::istringstream in(io::read_file(manifest));
-  std::string line;
-  std::getline(in, line);
-  const auto header = io::split_csv_line(line);
-  auto col = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw Error(manifest.string() + ": no column '" + name + "'");
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t ca = col("amplitude"), cf = col("file"), cb = col("phi_bulk"), cg = col("phi_global");
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto f = io::split_csv_line(line);
-    const double a = std::stod(f[ca]);
+  const Csv_table t = Csv_table::read(dir / "manifest.csv");
+  const std::size_t ca = t.column("amplitude"), cf = t.column("file"), cb = t.column("phi_bulk"),
+                    cg = t.column("phi_global");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double a = t.number(i, ca);
     auto it = std::find_if(st.amplitudes.begin(), st.amplitudes.end(),
                            [&](const Amplitude_results& r) { return r.amplitude == a; });
     if (it == st.amplitudes.end()) {
@@ -107,13 +96,13 @@ void read_tapping_manifest(const fs::path& dir, Study& st) {
       it = st.amplitudes.end() - 1;
       it->amplitude = a;
     }
-    it->deposit_files.push_back(dir / f[cf]);
-    it->phi_bulk.push_back(std::stod(f[cb]));
-    it->phi_global.push_back(std::stod(f[cg]));
+    it->deposit_files.push_back(dir / t.text(i, cf));
+    it->phi_bulk.push_back(t.number(i, cb));
+    it->phi_global.push_back(t.number(i, cg));
   }
 }
 
-void run_tapping(Study& st, int threads, bool quiet) {
+Ensemble_folder_options tapping_folder(const Study& st) {
   const Scene& sc = st.scene;
   Ensemble_folder_options eo;
   eo.out = st.out / "ensembles";
@@ -132,18 +121,15 @@ void run_tapping(Study& st, int threads, bool quiet) {
   eo.start.fill_fraction = sc.deposition.fill_fraction;
   if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_of(sc);
   eo.start_description = "random filling";
-  eo.threads = threads;
-  eo.stop = &stop_flag();
-  eo.quiet = quiet;
-  const auto res = run_ensemble_folder(eo);
-  if (!res.complete)
-    throw Interrupted("silo run: stopped; finished work is kept in " + st.out.string() +
-                      " (run the same command again to resume)");
-  read_tapping_manifest(eo.out, st);
+  return eo;
+}
+
+[[noreturn]] void stopped(const Study& st) {
+  throw Stopped("stopped; finished work is kept in " + st.out.string() + " (run the same command again to resume)");
 }
 
 // Without tapping: `replicas` deposits from independent random fillings.
-void run_plain_deposits(Study& st, int threads, bool quiet) {
+void run_plain_deposits(Study& st, const Run_control& control) {
   const Scene& sc = st.scene;
   const fs::path dir = st.out / "deposits";
   fs::create_directories(dir);
@@ -155,13 +141,15 @@ void run_plain_deposits(Study& st, int threads, bool quiet) {
     std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
     res.deposit_files[k] = dir / name;
   }
-  Progress bar("deposits", "deposits", static_cast<double>(count), quiet);
+  Progress_task bar(control, "deposits", "deposits", static_cast<double>(count));
+  std::atomic<bool> skipped{false};
   std::size_t done = 0;
-  std::string error;
-#pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? threads : omp_get_max_threads())
-  for (std::size_t k = 0; k < count; ++k) {
-    if (fs::exists(res.deposit_files[k])) continue;
-    try {
+  run_jobs_in_parallel(count, study_threads(st, control), [&](std::size_t k) {
+    if (control.stop_requested()) {
+      skipped = true;
+      return;
+    }
+    if (!fs::exists(res.deposit_files[k])) {
       Filling_spec f = filling_of(sc);
       f.seed = sc.run.seed * 1000003 + k;
       Packing p = make_filling(f);
@@ -170,62 +158,30 @@ void run_plain_deposits(Study& st, int threads, bool quiet) {
       deposit(p, o);
       p.set_meta("seed", std::to_string(f.seed));
       io::write_packing(res.deposit_files[k], p);
-    } catch (const std::exception& e) {
-#pragma omp critical
-      error = e.what();
     }
-#pragma omp critical
-    bar.update(static_cast<double>(++done));
+#pragma omp critical(silo_plain_deposit_progress)
+    bar.advance(static_cast<double>(++done));
+  });
+  if (skipped) {
+    bar.finish("(stopped)");
+    stopped(st);
   }
   bar.finish();
-  if (!error.empty()) throw Error(error);
   st.amplitudes.push_back(std::move(res));
-}
-
-void load_deposits(Study& st) {
-  for (auto& a : st.amplitudes) {
-    a.deposits.resize(a.deposit_files.size());
-    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.deposits[k] = io::read_packing(a.deposit_files[k]);
-    if (a.phi_bulk.empty()) {
-      for (const auto& p : a.deposits) {
-        a.phi_bulk.push_back(bulk_packing_fraction(p));
-        a.phi_global.push_back(global_packing_fraction(p));
-      }
-    }
-    a.arches_before.clear();
-    for (const auto& p : a.deposits) a.arches_before.push_back(analysis::analyse_arches(p));
-  }
 }
 
 std::string amplitude_label(double a) { return a > 0 ? "A" + num(a) : "deposits"; }
 
-void run_discharges(Study& st, int threads, bool quiet) {
-  const Scene& sc = st.scene;
-  for (auto& a : st.amplitudes) {
-    for (const double D : sc.container.apertures) {
-      Amplitude_results::Aperture_results r;
-      r.aperture = D;
-      Ensemble_discharge_options o;
-      o.aperture = D;
-      o.engine = engine_options(sc);
-      o.seed = sc.run.seed;
-      o.threads = threads;
-      Progress bar("discharge " + amplitude_label(a.amplitude) + " D=" + num(D), "discharges",
-                   static_cast<double>(a.deposit_files.size()), quiet);
-      o.progress = [&](std::size_t done, std::size_t) { bar.update(static_cast<double>(done)); };
-      const fs::path dir = st.out / "discharges" / amplitude_label(a.amplitude);
-      const auto records = discharge_ensemble(a.deposit_files, dir, o);
-      bar.finish();
-      for (const auto& rec : records) {
-        r.discharged.push_back(io::read_packing(dir / rec.output_file));
-        r.outcomes.push_back({rec.removed, rec.clogged});
-        r.arches_after.push_back(analysis::analyse_arches(r.discharged.back()));
-      }
-      r.stats = discharge_statistics(r.outcomes);
-      a.apertures.push_back(std::move(r));
-    }
-  }
+Ensemble_discharge_options discharge_options(const Study& st, double aperture, double amplitude) {
+  Ensemble_discharge_options o;
+  o.aperture = aperture;
+  o.engine = engine_options(st.scene);
+  o.seed = st.scene.run.seed;
+  o.task = "discharge " + amplitude_label(amplitude) + " D=" + num(aperture);
+  return o;
 }
+
+fs::path discharge_dir(const Study& st, double amplitude) { return st.out / "discharges" / amplitude_label(amplitude); }
 
 struct Family_job {
   std::string stem;
@@ -263,6 +219,22 @@ std::vector<Family_job> family_jobs(const Scene_analysis& an, double aperture) {
   }
   return jobs;
 }
+
+void record_scene(const Study& st) {
+  const fs::path file = st.out / "scene.toml";
+  const std::string text = scene_to_toml(st.scene);
+  if (fs::exists(file)) {
+    const Scene previous = load_scene(file);
+    Scene mine = st.scene;
+    mine.run.threads = previous.run.threads;  // the thread count does not change results
+    if (!(previous == mine))
+      throw Error(st.out.string() + ": holds a run of another scene (" + file.string() +
+                  "); choose another --out or remove it");
+  }
+  io::write_file_atomically(file, text);
+}
+
+}  // namespace
 
 void run_density(Study& st) {
   const Scene& sc = st.scene;
@@ -305,36 +277,101 @@ void run_density(Study& st) {
   }
 }
 
-void record_scene(const Study& st) {
-  const fs::path file = st.out / "scene.toml";
-  const std::string text = io::scene_to_toml(st.scene);
-  if (fs::exists(file)) {
-    const Scene previous = io::load_scene(file);
-    Scene mine = st.scene;
-    mine.run.threads = previous.run.threads;  // the thread count does not change results
-    if (!(previous == mine))
-      throw Error(st.out.string() + ": holds a run of another scene (" + file.string() +
-                  "); choose another --out or remove it");
-  }
-  io::write_file_atomically(file, text);
+int study_threads(const Study& st, const Run_control& control) {
+  return control.threads > 0 ? control.threads : static_cast<int>(st.scene.run.threads);
 }
 
-}  // namespace
-
-void run_study(Study& st, int threads, bool quiet) {
-  if (threads <= 0) threads = static_cast<int>(st.scene.run.threads);
+void prepare_folder(const Study& st) {
   fs::create_directories(st.out);
   record_scene(st);
-  install_stop_on_sigint();
-  if (!st.scene.tapping.amplitudes.empty()) run_tapping(st, threads, quiet);
-  else run_plain_deposits(st, threads, quiet);
-  if (stop_flag().load()) throw Interrupted("silo run: stopped; run the same command again to resume");
+}
+
+void run_deposits(Study& st, const Run_control& control) {
+  st.amplitudes.clear();
+  if (st.scene.tapping.amplitudes.empty()) return run_plain_deposits(st, control);
+  Run_control c = control;
+  c.threads = study_threads(st, control);
+  const Ensemble_folder_result res = run_ensemble_folder(tapping_folder(st), c);
+  if (!res.complete) stopped(st);
+  read_tapping_manifest(st.out / "ensembles", st);
+}
+
+void load_deposits(Study& st) {
+  for (auto& a : st.amplitudes) {
+    a.deposits.resize(a.deposit_files.size());
+    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.deposits[k] = io::read_packing(a.deposit_files[k]);
+    if (a.phi_bulk.empty()) {
+      for (const auto& p : a.deposits) {
+        a.phi_bulk.push_back(bulk_packing_fraction(p));
+        a.phi_global.push_back(global_packing_fraction(p));
+      }
+    }
+    a.arches_before.clear();
+    for (const auto& p : a.deposits) a.arches_before.push_back(analysis::analyse_arches(p));
+  }
+}
+
+void run_discharges(Study& st, const Run_control& control) {
+  Run_control c = control;
+  c.threads = study_threads(st, control);
+  for (auto& a : st.amplitudes) {
+    a.apertures.clear();
+    for (const double D : st.scene.container.apertures) {
+      Amplitude_results::Aperture_results r;
+      r.aperture = D;
+      const fs::path dir = discharge_dir(st, a.amplitude);
+      const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
+      for (const auto& rec : records) {
+        r.discharged.push_back(io::read_packing(dir / rec.output_file));
+        r.outcomes.push_back({rec.removed, rec.clogged});
+        r.arches_after.push_back(analysis::analyse_arches(r.discharged.back()));
+      }
+      r.stats = discharge_statistics(r.outcomes);
+      a.apertures.push_back(std::move(r));
+    }
+  }
+}
+
+void run_study(Study& st, const Run_control& control) {
+  prepare_folder(st);
+  run_deposits(st, control);
+  if (control.stop_requested()) stopped(st);
   load_deposits(st);
-  run_discharges(st, threads, quiet);
+  run_discharges(st, control);
   run_density(st);
   if (st.scene.figures.enabled) write_study_figures(st);
   write_study_summary(st);
   write_study_report(st);
 }
 
-}  // namespace silo::app
+std::vector<Chain_id> tapping_chains(const Scene& scene) {
+  if (scene.tapping.amplitudes.empty()) return {};
+  return ensemble_chains(scene.tapping.amplitudes, static_cast<int>(scene.tapping.replicas));
+}
+
+bool run_tapping_chains(const Study& st, const std::vector<std::size_t>& chains, const Run_control& control) {
+  if (st.scene.tapping.amplitudes.empty()) throw Error(st.scene.run.name + ": the scene has no tapping amplitudes");
+  if (chains.empty()) throw Error("no tapping chain selected");
+  Ensemble_folder_options eo = tapping_folder(st);
+  eo.chains = chains;
+  Run_control c = control;
+  c.threads = study_threads(st, control);
+  const Ensemble_folder_result res = run_ensemble_folder(eo, c);
+  if (control.stop_requested()) stopped(st);
+  return res.complete;
+}
+
+Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit) {
+  if (amplitude >= st.amplitudes.size())
+    throw Error("amplitude index " + std::to_string(amplitude) + " out of range (run_deposits first)");
+  if (aperture >= st.scene.container.apertures.size())
+    throw Error("aperture index " + std::to_string(aperture) + " out of range");
+  const Amplitude_results& a = st.amplitudes[amplitude];
+  if (deposit >= a.deposit_files.size()) throw Error("deposit index " + std::to_string(deposit) + " out of range");
+  const double D = st.scene.container.apertures[aperture];
+  const fs::path dir = discharge_dir(st, a.amplitude);
+  fs::create_directories(dir);
+  return discharge_one(a.deposit_files[deposit], dir, discharge_options(st, D, a.amplitude), deposit);
+}
+
+}  // namespace silo::study

@@ -1,7 +1,7 @@
 // A scene: everything `silo run` needs to reproduce a study (container, particles,
 // deposition, tapping protocol, discharges, density analysis, run settings).
 // Pure data with the defaults of shared/CONTRACT.md and SPEC.md; loading and
-// writing TOML lives in core/io/scene_io.h. Lengths are in disk diameters except
+// writing TOML lives in study/scene_io.h. Lengths are in disk diameters except
 // the [analysis] lengths, which are in `Scene_analysis::unit`.
 #pragma once
 #include <cstdint>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace silo {
+namespace silo::study {
 
 struct Scene_container {
   double width = 24.78;
@@ -103,4 +103,4 @@ const char* to_string(Scene_deposition::Index i);
 const char* to_string(Scene_deposition::Numeric n);
 const char* to_string(Scene_analysis::Unit u);
 
-}  // namespace silo
+}  // namespace silo::study

@@ -8,14 +8,14 @@
 
 #include "analysis/arches.h"
 #include "analysis/statistics.h"
-#include "apps/plot.h"
-#include "apps/run_study.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
-#include "core/io/csv.h"
-#include "core/io/scene_io.h"
+#include "plot/plot.h"
+#include "study/manifest.h"
+#include "study/pipeline.h"
+#include "study/scene_io.h"
 
-namespace silo::app {
+namespace silo::study {
 
 namespace fs = std::filesystem;
 
@@ -129,8 +129,14 @@ void density_figures(Figure_writer& fw, double aperture_index_value, std::size_t
     if (p.series.empty()) continue;
     std::string what, xl;
     switch (fam) {
-      case analysis::Density_family::rings: what = "rings about the outlet"; xl = "ring radius r (" + unit + ")"; break;
-      case analysis::Density_family::sectors: what = "angular sectors"; xl = "sector angle \u03b8 (degrees)"; break;
+      case analysis::Density_family::rings:
+        what = "rings about the outlet";
+        xl = "ring radius r (" + unit + ")";
+        break;
+      case analysis::Density_family::sectors:
+        what = "angular sectors";
+        xl = "sector angle \u03b8 (degrees)";
+        break;
       case analysis::Density_family::cone_rings:
         what = "rings in the 60-120\u00b0 cone";
         xl = "ring radius r (" + unit + ")";
@@ -151,9 +157,9 @@ void density_figures(Figure_writer& fw, double aperture_index_value, std::size_t
         if (ai >= a.apertures.size()) continue;
         const auto it = a.apertures[ai].density.find(other);
         if (it == a.apertures[ai].density.end()) continue;
-        auto s = density_series(discharged ? it->second.after : it->second.before,
-                                label_of(a.amplitude) + " unlimited sectors" + (discharged ? " after" : ""), scale,
-                                false);
+        auto s =
+            density_series(discharged ? it->second.after : it->second.before,
+                           label_of(a.amplitude) + " unlimited sectors" + (discharged ? " after" : ""), scale, false);
         s.err.clear();
         p.series.push_back(std::move(s));
       }
@@ -199,18 +205,18 @@ void write_study_figures(Study& st) {
     p.title = "Packing fraction during tapping";
     p.xlabel = "tap number";
     p.ylabel = "bulk packing fraction";
-    std::istringstream in(io::read_file(phi_csv));
-    std::string line;
-    std::getline(in, line);
+    const Csv_table t = Csv_table::read(phi_csv);
+    const std::size_t ca = t.column("amplitude"), cr = t.column("replica"), ct = t.column("tap"),
+                      cb = t.column("phi_bulk");
     std::map<double, plot::Series> by_a;
-    while (std::getline(in, line)) {
-      const auto f = io::split_csv_line(line);
-      if (f.size() < 5 || f[1] != "0") continue;  // replica 0 of each amplitude
-      auto& s = by_a[std::stod(f[0])];
-      s.label = label_of(std::stod(f[0]));
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t.integer(i, cr) != 0) continue;  // replica 0 of each amplitude
+      const double a = t.number(i, ca);
+      auto& s = by_a[a];
+      s.label = label_of(a);
       s.points = false;
-      s.x.push_back(std::stod(f[2]));
-      s.y.push_back(std::stod(f[3]));
+      s.x.push_back(t.number(i, ct));
+      s.y.push_back(t.number(i, cb));
     }
     for (auto& [a, s] : by_a) p.series.push_back(std::move(s));
     if (!p.series.empty())
@@ -372,10 +378,14 @@ namespace {
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -396,16 +406,15 @@ void write_study_report(const Study& st) {
        "pre{background:#f4f4f4;padding:1em;overflow:auto}</style></head><body>\n";
   h << "<h1>silo study: " << html_escape(st.scene.run.name) << "</h1>\n";
   h << "<p>" << st.scene.particles.count << " disks in a box " << num(st.scene.container.width)
-    << " diameters wide, step &delta; = " << num(st.scene.deposition.delta) << ". Files: <a href=\"summary.json\">summary.json</a>, "
+    << " diameters wide, step &delta; = " << num(st.scene.deposition.delta)
+    << ". Files: <a href=\"summary.json\">summary.json</a>, "
     << "<a href=\"scene.toml\">scene.toml</a>, density CSVs in <a href=\"density/\">density/</a>.</p>\n";
   h << "<h2>Summary</h2>\n<table><tr><th>A</th><th>D</th><th>deposits</th><th>&phi; (bulk)</th><th>&plusmn;</th>"
        "<th>in arches</th><th>discharges</th><th>clogged</th><th>mean avalanche</th><th>&plusmn;</th>"
        "<th>in arches after</th></tr>\n";
   for (const auto& a : st.amplitudes) {
     const auto b = mean_sem(a.phi_bulk), fa = mean_sem(fractions(a.arches_before));
-    auto row_start = [&] {
-      h << "<tr><td>" << (a.amplitude > 0 ? num(a.amplitude) : "&ndash;") << "</td>";
-    };
+    auto row_start = [&] { h << "<tr><td>" << (a.amplitude > 0 ? num(a.amplitude) : "&ndash;") << "</td>"; };
     bool any = false;
     for (const auto& r : a.apertures) {
       if (r.outcomes.empty()) continue;
@@ -427,10 +436,11 @@ void write_study_report(const Study& st) {
     const auto it = st.captions.find(f);
     const std::string stem = f.substr(0, f.size() - 4);
     h << "<figure><a href=\"figures/" << stem << ".svg\"><img src=\"figures/" << f << "\" alt=\"" << stem
-      << "\"></a><figcaption>" << html_escape(it != st.captions.end() ? it->second : stem) << "</figcaption></figure>\n";
+      << "\"></a><figcaption>" << html_escape(it != st.captions.end() ? it->second : stem)
+      << "</figcaption></figure>\n";
   }
-  h << "<h2>Scene</h2>\n<pre>" << html_escape(io::scene_to_toml(st.scene)) << "</pre>\n</body></html>\n";
+  h << "<h2>Scene</h2>\n<pre>" << html_escape(scene_to_toml(st.scene)) << "</pre>\n</body></html>\n";
   io::write_file_atomically(st.out / "index.html", h.str());
 }
 
-}  // namespace silo::app
+}  // namespace silo::study

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "analysis/accuracy_study.h"
 #include "core/error.h"
+#include "study/accuracy_study.h"
 
-namespace silo::analysis {
+namespace silo::study {
 namespace {
 
 Accuracy_study_options tiny_study() {
@@ -106,4 +106,4 @@ TEST(AccuracyStudy, BadOptionsNameTheFlag) {
 }
 
 }  // namespace
-}  // namespace silo::analysis
+}  // namespace silo::study

@@ -1,24 +1,28 @@
-#include "analysis/accuracy_study.h"
-
-#include "analysis/statistics.h"
+#include "study/accuracy_study.h"
 
 #include <time.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "analysis/arches.h"
 #include "analysis/packing_fraction.h"
+#include "analysis/statistics.h"
 #include "core/check.h"
 #include "core/discharge.h"
 #include "core/error.h"
 #include "core/filling.h"
+#include "core/io/atomic_file.h"
 #include "core/parallel.h"
 #include "core/random.h"
 #include "core/tapping.h"
 
-namespace silo::analysis {
+namespace silo::study {
 namespace {
 
 // CPU time of the calling thread: the cost of a chain, independent of what the
@@ -69,6 +73,38 @@ void record_check(Chain_measurement& m, const Packing& p) {
   ++m.packings;
 }
 
+std::string fixed(double v, int digits) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string sci(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1e", v);
+  return buf;
+}
+
+std::string machine_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  return "unknown";
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+  return buf;
+}
+
 }  // namespace
 
 std::vector<Accuracy_setting> default_accuracy_settings() {
@@ -108,7 +144,7 @@ Chain_measurement run_accuracy_chain(const Deposition_options& engine, const Acc
   box.width = o.width;
   Filling_options fill;
   fill.packing_fraction = o.fill_fraction;
-  fill.clearance = 2 * engine.delta + 1e-6;  // as in the ensembles (analysis/ensemble.cpp)
+  fill.clearance = 2 * engine.delta + 1e-6;  // as in the ensembles (study/ensemble.cpp)
   Packing p = random_filling(box, std::vector<double>(o.n, 0.5), fill, rng);
   Deposition_options d = engine;
   d.progress = nullptr;
@@ -133,7 +169,7 @@ Chain_measurement run_accuracy_chain(const Deposition_options& engine, const Acc
     record_check(m, p);
     if (t > o.skip_taps) {
       phi_sum += bulk_packing_fraction(p, o.bulk_margin);
-      arch_sum += analyse_arches(p).fraction_in_arches;
+      arch_sum += analysis::analyse_arches(p).fraction_in_arches;
       ++recorded;
     }
   }
@@ -176,7 +212,7 @@ Accuracy_row run_accuracy_setting(const Accuracy_setting& setting, const Accurac
   const auto chains = static_cast<double>(row.chains.size());
   row.ms_per_deposit = 1e3 * deposit_s / chains;
   row.ms_per_tap = o.taps > 0 ? 1e3 * tap_s / (chains * o.taps) : 0;
-  const Mean_sem p = mean_sem(phi), a = mean_sem(avalanche);
+  const analysis::Mean_sem p = mean_sem(phi), a = mean_sem(avalanche);
   row.phi_mean = p.mean;
   row.phi_sem = p.sem;
   row.avalanche_mean = a.mean;
@@ -214,4 +250,79 @@ std::vector<Accuracy_row> run_accuracy_study(const std::vector<Accuracy_setting>
   return rows;
 }
 
-}  // namespace silo::analysis
+std::string format_accuracy_csv(const std::vector<Accuracy_row>& rows) {
+  std::ostringstream c;
+  c << "group,delta,numeric,index,label,chains,ms_per_deposit,ms_per_tap,phi_mean,phi_sem,z_phi,avalanche_mean,"
+       "avalanche_sem,z_avalanche,fraction_in_arches,clog_fraction,max_overlap,max_support_gap,invalid_packings,"
+       "packings,wall_seconds\n";
+  for (const Accuracy_row& r : rows) {
+    const auto& e = r.setting.engine;
+    const std::string label = setting_label(e);
+    std::istringstream parts(label);
+    std::string d, numeric, index;
+    parts >> d >> numeric >> index;
+    c << r.setting.group << ',' << io::format_double(e.delta) << ',' << numeric << ',' << index << ",\"" << label
+      << "\"," << r.chains.size() << ',' << io::format_double(r.ms_per_deposit) << ','
+      << io::format_double(r.ms_per_tap) << ',' << io::format_double(r.phi_mean) << ',' << io::format_double(r.phi_sem)
+      << ',' << io::format_double(r.z_phi) << ',' << io::format_double(r.avalanche_mean) << ','
+      << io::format_double(r.avalanche_sem) << ',' << io::format_double(r.z_avalanche) << ','
+      << io::format_double(r.fraction_in_arches) << ',' << io::format_double(r.clog_fraction) << ','
+      << io::format_double(r.max_overlap) << ',' << io::format_double(r.max_support_gap) << ',' << r.invalid_packings
+      << ',' << r.packings << ',' << io::format_double(r.wall_seconds) << '\n';
+  }
+  return c.str();
+}
+
+std::string format_accuracy_markdown(const Accuracy_study_options& s, const std::vector<Accuracy_row>& rows,
+                                     const std::string& command, const std::string& csv_path, double total_seconds) {
+  std::ostringstream m;
+  m << "# Speed against accuracy, measured\n\n"
+    << "SPEC section 8. Generated by `silo study-accuracy` (apps/cmd_study_accuracy.cpp, "
+       "study/accuracy_study.h).\n\n"
+    << "- Machine: `" << machine_name() << "` (`lscpu | grep 'Model name'`), " << std::thread::hardware_concurrency()
+    << " hardware threads\n"
+    << "- Date: " << today() << "\n"
+    << "- Command (Release build): `" << command << "`\n"
+    << "- Whole study: " << fixed(total_seconds, 0) << " s wall time\n\n"
+    << "## The ensemble\n\n"
+    << s.chains << " independent chains per setting (chain k uses Rng stream k of seed " << s.seed
+    << ", the same seeds under every setting). Each chain: random filling (fill fraction "
+    << io::format_double(s.fill_fraction) << ") of N = " << s.n
+    << " monodisperse disks in W = " << io::format_double(s.width) << ", deposit; " << s.taps
+    << " taps at A = " << io::format_double(s.amplitude) << " (" << s.mc_sweeps
+    << " Monte Carlo sweeps each), the bulk packing fraction (margin " << io::format_double(s.bulk_margin)
+    << ") and the fraction of disks in arches of taps " << s.skip_taps + 1 << ".." << s.taps
+    << " recorded; then one discharge of the final deposit through D = " << io::format_double(s.aperture) << ".\n\n"
+    << "- *ms/deposit*: CPU time of the initial deposit (thread CPU time, mean over chains); *ms/tap*: CPU time "
+       "per tap (expansion, Monte Carlo, redeposition).\n"
+    << "- *phi*: mean over chains of each chain's mean bulk packing fraction, +- its standard error (chains are "
+       "independent; taps within a chain are not, so the error is taken over chain means).\n"
+    << "- *avalanche*: mean number of disks removed by the discharge, +- standard error over chains.\n"
+    << "- *z*: (mean - reference mean) / sqrt(sem^2 + sem_ref^2). The reference is the most accurate setting "
+       "(delta 0.001, extended precision). Every setting uses the same seeds, so where two settings give "
+       "correlated results this combined error overstates the error of the difference: |z| < 2 is agreement "
+       "within statistical error, not a proof of equality.\n"
+    << "- *overlap*, *gap*: the largest overlap and support gap (diameters) over all " << rows.front().packings
+    << " packings of the setting (initial deposits, every tap, the discharged states), from check_packing; "
+       "*invalid*: packings that check_packing rejects (tolerance 1e-9).\n\n"
+    << "## Results\n\n"
+    << "| setting | ms/deposit | ms/tap | phi | z(phi) | avalanche | z(aval.) | in arches | clogged | overlap | gap "
+       "| invalid |\n"
+    << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const Accuracy_row& r : rows) {
+    std::string label = setting_label(r.setting.engine);
+    if (r.setting.group == "reference") label = "**" + label + "** (reference)";
+    const auto& e = r.setting.engine;
+    if (e.delta == 0.0062 && e.numeric == geo::Numeric_mode::filtered && e.index == geo::Index_kind::grid)
+      label += " (default)";
+    m << "| " << label << " | " << fixed(r.ms_per_deposit, 1) << " | " << fixed(r.ms_per_tap, 1) << " | "
+      << fixed(r.phi_mean, 4) << " +- " << fixed(r.phi_sem, 4) << " | " << fixed(r.z_phi, 2) << " | "
+      << fixed(r.avalanche_mean, 1) << " +- " << fixed(r.avalanche_sem, 1) << " | " << fixed(r.z_avalanche, 2) << " | "
+      << fixed(r.fraction_in_arches, 3) << " | " << fixed(r.clog_fraction, 2) << " | " << sci(r.max_overlap) << " | "
+      << sci(r.max_support_gap) << " | " << r.invalid_packings << " |\n";
+  }
+  m << "\nThe same numbers, unrounded: `" << (csv_path.empty() ? std::string("(no CSV written)") : csv_path) << "`.\n";
+  return m.str();
+}
+
+}  // namespace silo::study

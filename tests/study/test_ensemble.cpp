@@ -6,11 +6,11 @@
 #include <map>
 #include <mutex>
 
-#include "analysis/ensemble.h"
 #include "analysis/packing_fraction.h"
 #include "core/io/packing_io.h"
+#include "study/ensemble.h"
 
-namespace silo {
+namespace silo::study {
 namespace {
 
 TEST(PackingFraction, HexagonalPatchInAnInteriorWindow) {
@@ -113,4 +113,4 @@ TEST(Ensemble, ResumedChainEqualsUninterrupted) {
 }
 
 }  // namespace
-}  // namespace silo
+}  // namespace silo::study

@@ -1,0 +1,110 @@
+// The study pipeline behind `silo run SCENE`: tapping ensembles, discharges,
+// arches, density maps, summary, figures and report, all in one output folder
+// (layout in docs/run.md).
+//
+// Guarantees:
+//  - Every stage is resumable: finished files are kept and not recomputed, so
+//    a stage may be called again after a stop, a kill, or on a folder whose
+//    units of work (tapping chains, discharges) other processes finished.
+//  - The files written depend only on the scene, never on the thread count or
+//    on how the units of work were spread.
+//  - Nothing is written before the scene is known to be valid (load_scene
+//    validates the whole scene) and the folder is free or holds this scene.
+//
+// A front end runs the whole study with run_study(), or the stages one by one
+// in the order below (each needs the ones before it, run here or elsewhere on
+// the same folder), or single units of work: run_tapping_chains() for some
+// chains, run_one_discharge() for one stored deposit.
+#pragma once
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/arches.h"
+#include "analysis/density.h"
+#include "analysis/discharge_stats.h"
+#include "core/packing.h"
+#include "study/discharge_folder.h"
+#include "study/ensemble.h"
+#include "study/run_control.h"
+#include "study/scene.h"
+
+namespace silo::study {
+
+// One amplitude's stored deposits ("before") and, per aperture, their discharged
+// states ("after"), in the same order.
+struct Amplitude_results {
+  double amplitude = 0;  // 0 when the scene has no tapping (plain deposits)
+  std::vector<std::filesystem::path> deposit_files;
+  std::vector<Packing> deposits;
+  std::vector<double> phi_bulk, phi_global;
+  struct Aperture_results {
+    double aperture = 0;
+    std::vector<Packing> discharged;
+    std::vector<Discharge_outcome> outcomes;
+    std::vector<analysis::Arch_report> arches_after;
+    Discharge_statistics stats;
+    std::vector<std::string> density_csvs;                          // file names inside density/
+    std::map<std::string, analysis::Density_before_after> density;  // by CSV stem
+  };
+  std::vector<Aperture_results> apertures;
+  std::vector<analysis::Arch_report> arches_before;
+};
+
+struct Study {
+  Scene scene;
+  std::filesystem::path out;
+  std::vector<Amplitude_results> amplitudes;
+  std::vector<std::string> figures;  // PNG files inside figures/, in report order
+  std::map<std::string, std::string> captions;
+};
+
+// The threads a stage uses: control.threads if > 0, else the scene's run.threads (0 = all cores).
+int study_threads(const Study& study, const Run_control& control);
+
+// 1. Creates the folder and records the effective scene in scene.toml; refuses
+//    (silo::Error, nothing written) a folder that holds a run of another scene.
+void prepare_folder(const Study& study);
+
+// 2. The deposits: the tapping ensembles (ensembles/), or without amplitudes
+//    `tapping.replicas` plain deposits (deposits/). Fills study.amplitudes with
+//    the stored deposit files and their packing fractions. Throws Stopped on a
+//    stop request (checkpoints written).
+void run_deposits(Study& study, const Run_control& control = {});
+
+// 3. Reads the stored deposits and their arches.
+void load_deposits(Study& study);
+
+// 4. Discharges every stored deposit through every aperture (discharges/A<A>/),
+//    with the arches of the discharged states. Throws Stopped on a stop request.
+void run_discharges(Study& study, const Run_control& control = {});
+
+// 5. Density maps of the clogged runs, before and after (density/); nothing
+//    without an [analysis] section.
+void run_density(Study& study);
+
+// 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures.
+void write_study_figures(Study& study);
+
+// 7. summary.json and index.html.
+void write_study_summary(const Study& study);
+void write_study_report(const Study& study);
+
+// All stages in order (figures only if scene.figures.enabled).
+void run_study(Study& study, const Run_control& control = {});
+
+// Units of work. The tapping chains of the scene (empty without amplitudes):
+std::vector<Chain_id> tapping_chains(const Scene& scene);
+// Runs (or resumes) only these chains (indices into tapping_chains) into the
+// study's ensemble folder; true if afterwards every chain of the ensemble is
+// finished (then the ensemble's manifest is written). Throws Stopped on a stop.
+bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chains, const Run_control& control = {});
+// Discharge of stored deposit `deposit` of amplitude `amplitude` (indices into
+// study.amplitudes and its deposit_files, after run_deposits) through aperture
+// `aperture` (an index into scene.container.apertures), written into the folder
+// run_discharges reads; returns its manifest row.
+Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture,
+                                   std::size_t deposit);
+
+}  // namespace silo::study
