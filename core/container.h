@@ -22,6 +22,13 @@ struct Container {
   // on an edge is over the base (SPEC section 4: edges are never obstacles, but
   // the base exists wherever the aperture is not).
   bool is_over_aperture(double x) const { return aperture > 0.0 && x > aperture_lo() && x < aperture_hi(); }
+  // x of the periodic image of a point at `x_of` nearest to `x_near` (x_of itself
+  // when not periodic). The one rule for every caller: the image whose offset is
+  // the rounded number of periods (half a period exactly: std::round, away from 0).
+  double nearest_image_x(double x_of, double x_near) const {
+    if (!periodic) return x_of;
+    return x_of + width * std::round((x_near - x_of) / width);
+  }
 };
 
 }  // namespace silo

@@ -1,11 +1,15 @@
-// The deposition engine. Layout: per-disk hot state lives in the Packing's
-// arrays (x, y, r, s1, s2) plus a few engine arrays (fall anchors, flags); the
-// active set holds the unstable disks that are not in the lazy free-fall group.
+// The deposition engine (SPEC section 2). Layout: per-disk state lives in the
+// Packing's arrays (x, y, r, s1, s2) plus the engine's fall anchors and flags;
+// the active set holds the disks the sweeps move; the lock-step group
+// (Free_fall_group) holds free-falling disks that are not moved at all until
+// something that does not fall in lock-step can reach them (docs/model.md,
+// "Lock-step free fall", has the proof that this gives the eager run's bits).
 #include "core/deposition.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "core/error.h"
@@ -21,77 +25,207 @@ using geo::Point;
 
 constexpr double two_pi = 2.0 * M_PI;
 
-enum class Event { none, step, support_end, disk, wall, base, leave };
+enum class Event { none, step, support_end, disk, wall, base };
 
 struct Candidate {
   int id;
   double shift;
 };
 
+// The canonical order of candidates (id, then image shift). Events at the same
+// parameter go to the earlier candidate in this order, so the result does not
+// depend on the order in which an index backend reports them (and needs no sort).
+bool precedes(const Candidate& a, const Candidate& b) { return a.id < b.id || (a.id == b.id && a.shift < b.shift); }
+
+// Numeric policies (Deposition_options::numeric): the number type of the
+// constructions and whether the predicates fall back to exact arithmetic.
+struct Filtered_policy {
+  using Real = double;
+  static constexpr bool exact = true;
+};
+struct Plain_policy {
+  using Real = double;
+  static constexpr bool exact = false;
+};
+struct Extended_policy {
+  using Real = long double;
+  static constexpr bool exact = true;
+};
+
+// Position in the sweep order: center height at the start of the sweep, then id.
+struct Sweep_key {
+  double y;
+  int id;
+};
+bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.id < b.id); }
+
+// The lock-step free-fall group: disks in free fall that the sweeps do not move.
+// A member that started its fall (anchor a, step count 0) at sweep `base` is at
+// a - (s - base) delta at the start of sweep s: the eager fall's own formula.
+// Members are kept at fixed positions in a frame that falls delta per sweep
+// (frame y = y + s delta), where they do not move; the group keeps the wake-up
+// schedule (a heap of (sweep, id), stale entries skipped).
+class Free_fall_group {
+ public:
+  Free_fall_group(double width, bool periodic, double cell, std::size_t n)
+      : frame_(geo::make_grid_index(width, periodic, cell, n)), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
+
+  bool contains(int g) const { return member_[g] != 0; }
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  std::int64_t base_sweep(int g) const { return base_[g]; }
+
+  void join(int g, std::int64_t base, Point frame_position) {
+    member_[g] = 1;
+    base_[g] = base;
+    scheduled_[g] = std::numeric_limits<std::int64_t>::max();
+    frame_->insert(g, frame_position);
+    ++count_;
+  }
+  void leave(int g) {
+    member_[g] = 0;
+    frame_->remove(g);
+    --count_;
+  }
+  // Examine member g at the start of `sweep` at the latest.
+  void schedule_by(int g, std::int64_t sweep) {
+    if (sweep >= scheduled_[g]) return;
+    scheduled_[g] = sweep;
+    queue_.push_back({sweep, g});
+    std::push_heap(queue_.begin(), queue_.end(), later);
+  }
+  // The next member due for examination at `sweep` (false if none).
+  bool pop_due(std::int64_t sweep, int& g) {
+    while (!queue_.empty() && queue_.front().sweep <= sweep) {
+      std::pop_heap(queue_.begin(), queue_.end(), later);
+      const Wake w = queue_.back();
+      queue_.pop_back();
+      if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
+      scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
+      g = w.id;
+      return true;
+    }
+    return false;
+  }
+  // Earliest scheduled examination (the next sweep if none is queued).
+  std::int64_t next_due(std::int64_t sweep) const {
+    return queue_.empty() ? sweep + 1 : std::max(sweep + 1, queue_.front().sweep);
+  }
+  // Members whose frame position lies within `radius` of frame point p.
+  void near(Point p, double radius, std::vector<geo::Neighbor>& out) const { frame_->query(p, radius, -1, out); }
+
+ private:
+  struct Wake {
+    std::int64_t sweep;
+    int id;
+  };
+  static bool later(const Wake& a, const Wake& b) { return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id); }
+
+  std::unique_ptr<geo::Spatial_index> frame_;
+  std::vector<std::int64_t> base_, scheduled_;
+  std::vector<char> member_;
+  std::vector<Wake> queue_;
+  std::size_t count_ = 0;
+};
+
+// The first event of a roll (find_roll_event) and what it does (apply_roll).
+template <class Real>
+struct Roll_event {
+  int j = -1;     // the support rolled on
+  double xj = 0;  // x of its image nearest to the rolling disk
+  int side = 0;   // +1: the disk is right of the support, -1 left
+  int dir = 0;    // -1 clockwise, +1 counter-clockwise
+  geo::Vec<Real> cj{}, v{}, t{};
+  Real R = 0;
+  // Obstacles touched at the start that the motion goes into (no displacement).
+  bool base_block = false, wall_block = false;
+  int blocker = -1, eq_blocker = -1;
+  Support wall = support_none;  // the wall the roll moves toward
+  // Otherwise the first event along the arc.
+  Event event = Event::step;
+  Real angle = 0;
+  int hit = -1;
+  double hit_shift = 0;
+  geo::Vec<Real> hit_pos{};
+};
+
 }  // namespace
 
 namespace detail {
 
-class Engine {
+class Engine_base {
+ public:
+  virtual ~Engine_base() = default;
+  virtual void single_step(int i) = 0;
+};
+
+template <class Policy>
+class Engine final : public Engine_base {
+  using Real = typename Policy::Real;
+  static constexpr bool exact = Policy::exact;
+
  public:
   Engine(Packing& p, const Deposition_options& o) : p_(p), o_(o), rng_(o.seed, 0x5e1f) {
     const std::size_t n = p_.size();
     width_ = p_.container.width;
     periodic_ = p_.container.periodic;
     r_max_ = 0;
-    for (double r : p_.r) r_max_ = std::max(r_max_, r);
+    double y_max = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      r_max_ = std::max(r_max_, p_.r[i]);
+      y_max = std::max(y_max, std::fabs(p_.y[i]));
+    }
     tol_ = o_.tolerances.contact;
     reach_ = r_max_ + o_.delta + 2 * tol_ + 1e-9;
+    // Rounding of positions: a fall step anchor - (k + 1) delta moves by delta
+    // only up to a few ulps of the coordinates; margins absorb that.
+    slack_ = 16 * std::numeric_limits<double>::epsilon() * (y_max + r_max_ + width_);
+    step_bound_ = o_.delta + slack_;
+    margin_ = 2 * tol_ + 1e-9 + slack_;
     index_ = geo::make_index(o_.index, width_, periodic_, r_max_ + reach_, n);
     anchor_.assign(n, 0.0);
     steps_.assign(n, 0);
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
-    in_group_.assign(n, 0);
+    lockstep_.assign(n, 0);
   }
 
-  // One move of disk i, as a sweep would make it (for tests and diagnostics).
-  void single_step(int i) {
+  void single_step(int i) override {
     if (!set_up_) {
       setup();
       set_up_ = true;
     }
     if (!removed_[i] && !is_stable(i)) step(i);
   }
-  bool is_removed(int i) const { return removed_[i] != 0; }
 
   Deposition_result run() {
     setup();
     Deposition_result result;
     std::int64_t idle = 0;
-    std::vector<int> visit;
     while (true) {
-      wake_group();
-      // Disks unstable at the start of the sweep, lowest center first.
-      std::size_t kept = 0;
-      for (const int i : active_) {
-        if (!removed_[i] && !is_stable(i)) active_[kept++] = i;
-        else in_active_[i] = 0;
-      }
-      active_.resize(kept);
-      const std::size_t group_left = group_count_;
+      examine_due_members();
+      collect_active();
       if (active_.empty()) {
-        if (group_left == 0) break;
-        skip_to_next_wake();
+        if (!group_ || group_->empty()) break;
+        skip_to_next_examination();
         continue;
       }
-      // The previous sweep's order is nearly right (disks move by at most delta),
-      // so an insertion sort costs little more than a pass.
-      auto lower = [&](int a, int b) { return p_.y[a] < p_.y[b] || (p_.y[a] == p_.y[b] && a < b); };
-      for (std::size_t k = 1; k < active_.size(); ++k) {
-        const int v = active_[k];
-        std::size_t m = k;
-        for (; m > 0 && lower(v, active_[m - 1]); --m) active_[m] = active_[m - 1];
-        active_[m] = v;
-      }
-      visit.assign(active_.begin(), active_.end());
-      moved_this_sweep_ = false;
-      for (const int i : visit) {
+      visit_.clear();
+      for (const int i : active_) visit_.push_back({p_.y[i], i});
+      // Members falling in lock-step are progress too.
+      moved_this_sweep_ = group_ && !group_->empty();
+      const std::size_t group_left = group_ ? group_->size() : 0;
+      std::size_t k = 0;
+      while (k < visit_.size() || !late_.empty()) {
+        // Members woken during the sweep take their place in the sweep order.
+        if (!late_.empty() && (k == visit_.size() || key_less(late_.front(), visit_[k]))) {
+          std::pop_heap(late_.begin(), late_.end(), later_key);
+          current_ = late_.back();
+          late_.pop_back();
+        } else {
+          current_ = visit_[k++];
+        }
+        const int i = current_.id;
         if (removed_[i] || is_stable(i)) continue;
         step(i);
       }
@@ -127,17 +261,42 @@ class Engine {
     p_.s2[i] = support_none;
     anchor_[i] = p_.y[i];
     steps_[i] = 0;
+    lockstep_[i] = 1;  // in lock-step with the falling frame from its next move on
   }
 
-  // ----- setup and the lazy free-fall group ---------------------------------
-  // Group disks fall in lock-step without being moved: at sweep k a member is at
-  // anchor - (k - base) delta, the position the eager fall computes. A member is
-  // woken (made an ordinary active disk) before anything can reach it: its
-  // clearance to every non-member and to the base shrinks by at most 2 delta per
-  // sweep (it falls delta, the other moves at most delta), so a clearance c is
-  // safe for floor((c - margin) / (2 delta)) sweeps; members are re-examined then.
-  // Members never approach each other (they move together), so the group holds
-  // only disks that start clear of every other disk by more than 2 delta.
+  // The disks unstable at the start of the sweep, lowest center first. Disks
+  // activated since the last sweep sit at the end: the old part is nearly in
+  // order (disks move by at most delta), so it gets an insertion sort; the new
+  // part a sort; then the two are merged.
+  void collect_active() {
+    std::size_t kept = 0, kept_sorted = 0;
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+      const int i = active_[k];
+      if (!removed_[i] && !is_stable(i)) {
+        active_[kept++] = i;
+        if (k < sorted_) ++kept_sorted;
+      } else {
+        in_active_[i] = 0;
+      }
+    }
+    active_.resize(kept);
+    auto lower = [&](int a, int b) { return p_.y[a] < p_.y[b] || (p_.y[a] == p_.y[b] && a < b); };
+    for (std::size_t k = 1; k < kept_sorted; ++k) {
+      const int v = active_[k];
+      std::size_t m = k;
+      for (; m > 0 && lower(v, active_[m - 1]); --m) active_[m] = active_[m - 1];
+      active_[m] = v;
+    }
+    const auto mid = active_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
+    std::sort(mid, active_.end(), lower);
+    std::inplace_merge(active_.begin(), mid, active_.end(), lower);
+    sorted_ = active_.size();
+  }
+
+  // ----- setup and the lock-step group ---------------------------------------
+  // Members: free-falling disks clear of every other disk by more than margin_
+  // (so no move of the eager run can make them touch a disk falling with them).
+  // Every member is examined at the first sweep.
   void setup() {
     const std::size_t n = p_.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -145,37 +304,43 @@ class Engine {
       if (is_wall(p_.s1[i]) && p_.s2[i] == support_none) p_.s1[i] = support_none;
       if (p_.s1[i] == support_none) start_fall(static_cast<int>(i));
     }
+    top_[0] = top_[1] = -std::numeric_limits<double>::infinity();
+    top_id_ = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = p_.y[i] + p_.r[i];
+      if (t > top_[0]) {
+        top_[1] = top_[0];
+        top_[0] = t;
+        top_id_ = static_cast<int>(i);
+      } else if (t > top_[1]) {
+        top_[1] = t;
+      }
+    }
     std::vector<char> member(n, 0);
-    margin_ = 2 * tol_ + 1e-9;
     if (o_.lazy_free_fall) {
-      frame_ = geo::make_grid_index(width_, periodic_, 2 * r_max_ + wake_reach, n);
-      for (std::size_t i = 0; i < n; ++i) frame_->insert(static_cast<int>(i), center(static_cast<int>(i)));
-      std::vector<geo::Neighbor> near;
+      group_.emplace(width_, periodic_, 2 * r_max_ + wake_reach, n);
+      auto all = geo::make_grid_index(width_, periodic_, 2 * r_max_ + margin_, n);
+      for (std::size_t i = 0; i < n; ++i) all->insert(static_cast<int>(i), center(static_cast<int>(i)));
       for (std::size_t i = 0; i < n; ++i) {
         if (p_.s1[i] != support_none) continue;
-        near.clear();
-        frame_->query(center(static_cast<int>(i)), p_.r[i] + r_max_ + 2 * o_.delta + 2 * tol_, -1, near);
+        nb_.clear();
+        all->query(center(static_cast<int>(i)), p_.r[i] + r_max_ + margin_, -1, nb_);
         bool clear = true;
-        for (const auto& nb : near) {
+        for (const auto& nb : nb_) {
           if (nb.id == static_cast<int>(i)) continue;
-          const double dx = p_.x[nb.id] + nb.shift_x - p_.x[i], dy = p_.y[nb.id] - p_.y[i];
-          const double reach = p_.r[i] + p_.r[nb.id] + 2 * o_.delta + 2 * tol_;
-          if (dx * dx + dy * dy <= reach * reach) clear = false;
+          if (gap_between(static_cast<int>(i), p_.x[i], p_.y[i], nb.id, p_.x[nb.id] + nb.shift_x, p_.y[nb.id]) <=
+              margin_)
+            clear = false;
         }
         member[i] = clear;
       }
-      for (std::size_t i = 0; i < n; ++i)
-        if (!member[i]) frame_->remove(static_cast<int>(i));
+      nb_.clear();
     }
-    base_sweep_.assign(n, 0);
-    scheduled_.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
       if (member[i]) {
-        in_group_[i] = 1;
-        ++group_count_;
-        base_sweep_[i] = 0;
-        schedule(id, 0);
+        group_->join(id, 0, center(id));
+        group_->schedule_by(id, 0);
       } else {
         index_->insert(id, center(id));
         if (!is_stable(id)) activate(id);
@@ -184,74 +349,109 @@ class Engine {
     sweep_ = 0;
   }
 
-  // Height of a group member at the start of the current sweep.
-  double group_y(int g) const { return anchor_[g] - static_cast<double>(sweep_ - base_sweep_[g]) * o_.delta; }
-
-  void schedule(int g, std::int64_t sweep) {
-    scheduled_[g] = sweep;
-    wake_queue_.push_back({sweep, g});
-    std::push_heap(wake_queue_.begin(), wake_queue_.end(), later);
+  static double gap_between_centers(double dx, double dy, double ra, double rb) {
+    return std::sqrt(dx * dx + dy * dy) - ra - rb;
+  }
+  double gap_between(int a, double xa, double ya, int b, double xb, double yb) const {
+    return gap_between_centers(xb - xa, yb - ya, p_.r[a], p_.r[b]);
   }
 
-  // Sweeps for which a clearance c stays safe.
-  std::int64_t safe_sweeps(double c) const {
+  // Height of member g at the start of sweep s.
+  double member_y(int g, std::int64_t s) const {
+    return anchor_[g] - static_cast<double>(s - group_->base_sweep(g)) * o_.delta;
+  }
+
+  // Sweeps for which a clearance c, closing by at most `rate` per sweep, stays safe.
+  std::int64_t safe_sweeps(double c, double rate) const {
     if (!(c > margin_)) return 0;
-    return static_cast<std::int64_t>(std::floor((c - margin_) / (2 * o_.delta)));
+    const double k = std::floor((c - margin_) / rate);
+    return k >= 9e15 ? static_cast<std::int64_t>(9e15) : static_cast<std::int64_t>(k);
   }
 
-  // Clearance of group member g to the base and to every disk not in the group.
-  double clearance(int g) {
-    const double y = group_y(g);
-    double c = std::min(y - p_.r[g], wake_reach);
-    nb_.clear();
-    index_->query({p_.x[g], y}, p_.r[g] + r_max_ + wake_reach, -1, nb_);
-    for (const auto& nb : nb_) {
-      const double dx = p_.x[nb.id] + nb.shift_x - p_.x[g], dy = p_.y[nb.id] - y;
-      c = std::min(c, std::sqrt(dx * dx + dy * dy) - p_.r[g] - p_.r[nb.id]);
+  // Examination of a member at the start of the sweep: it stays in the group
+  // for every sweep in which neither the base nor a disk that is not falling in
+  // lock-step can reach it (SPEC 2 moves are at most delta long), else it wakes.
+  //  - The base: the member alone approaches it, by delta per sweep.
+  //  - A disk of the index that is not in lock-step: both may move, so the gap
+  //    closes by at most 2 delta per sweep.
+  //  - A disk falling in lock-step (lockstep_) keeps its place in the frame; it
+  //    is ignored here while its gap exceeds margin_, and reports itself
+  //    (on_deviation) the moment it stops falling in lock-step.
+  //  - Other members: never closer than margin_, never approach.
+  // Nothing within wake_reach: the gap is at least wake_reach, and at least the
+  // vertical gap down to the highest top of any other disk (no disk ever moves
+  // up, so that bound only grows slower than the member falls).
+  void examine_due_members() {
+    if (!group_) return;
+    int g;
+    while (group_->pop_due(sweep_, g)) {
+      const double y = member_y(g, sweep_), rg = p_.r[g];
+      double c = wake_reach;
+      nb_.clear();
+      index_->query({p_.x[g], y}, rg + r_max_ + wake_reach, -1, nb_);
+      for (const auto& nb : nb_) {
+        const double gap = gap_between(g, p_.x[g], y, nb.id, p_.x[nb.id] + nb.shift_x, p_.y[nb.id]);
+        if (lockstep_[nb.id] && gap > margin_) continue;
+        c = std::min(c, gap);
+      }
+      nb_.clear();
+      if (c >= wake_reach) c = std::max(c, y - rg - (g == top_id_ ? top_[1] : top_[0]) - slack_);
+      const std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(c, 2 * step_bound_));
+      if (safe >= 1)
+        group_->schedule_by(g, sweep_ + safe);
+      else
+        wake(g);
     }
-    nb_.clear();
-    return c;
   }
 
-  void wake_group() {
-    while (!wake_queue_.empty() && wake_queue_.front().sweep <= sweep_) {
-      std::pop_heap(wake_queue_.begin(), wake_queue_.end(), later);
-      const Wake w = wake_queue_.back();
-      wake_queue_.pop_back();
-      if (!in_group_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
-      const std::int64_t safe = safe_sweeps(clearance(w.id));
-      if (safe >= 1) schedule(w.id, sweep_ + safe);
-      else wake(w.id);
-    }
-  }
-
+  // Member g becomes an ordinary active disk, still falling in lock-step, at its
+  // position at the start of the current sweep.
   void wake(int g) {
-    const double y = group_y(g);
-    in_group_[g] = 0;
-    --group_count_;
-    steps_[g] = sweep_ - base_sweep_[g];
-    const Point frame_pos{p_.x[g], p_.y[g]};
-    p_.y[g] = y;
-    frame_->remove(g);
+    const std::int64_t base = group_->base_sweep(g);
+    p_.y[g] = member_y(g, sweep_);
+    steps_[g] = sweep_ - base;
+    group_->leave(g);
     index_->insert(g, center(g));
     activate(g);
-    // Members near g must now keep clear of it (it will soon slow down).
-    std::vector<geo::Neighbor> near;
-    frame_->query(frame_pos, p_.r[g] + r_max_ + wake_reach, -1, near);
-    for (const auto& nb : near) {
-      const int h = nb.id;
-      const double dx = p_.x[h] + nb.shift_x - frame_pos.x, dy = p_.y[h] - frame_pos.y;
-      const double c = std::sqrt(dx * dx + dy * dy) - p_.r[g] - p_.r[h];
-      const std::int64_t at = sweep_ + safe_sweeps(c);
-      if (at < scheduled_[h]) schedule(h, at);
-    }
+    lockstep_[g] = 1;
   }
 
+  // A disk falling in lock-step has just made a move that was not a free lock-step
+  // step (it met something, or was blocked): from now on it can move against the
+  // frame, closing gaps by up to 2 delta per sweep. Examinations ignored it up to
+  // wake_reach, so every member within wake_reach of it is scheduled again from
+  // its gap to it. A member that comes later in this sweep's order and is within
+  // reach of it now moves this sweep: it is woken at once and takes its place in
+  // the order (late_). The others are safe for the rest of the sweep (the disk
+  // moves no more in it) and from the next sweep on as scheduled.
+  void on_deviation(int i) {
+    lockstep_[i] = 0;
+    if (!group_ || group_->empty()) return;
+    const double fy = p_.y[i] + static_cast<double>(sweep_) * o_.delta;
+    const double pad = margin_ + 1e-9 + 8 * std::numeric_limits<double>::epsilon() * std::fabs(fy);
+    near_.clear();
+    group_->near({p_.x[i], fy}, p_.r[i] + r_max_ + wake_reach + pad, near_);
+    for (const auto& nb : near_) {
+      const int m = nb.id;
+      const double ym = member_y(m, sweep_);
+      const bool later_this_sweep = key_less(current_, {ym, m});
+      const double gap = gap_between(i, p_.x[i], p_.y[i], m, p_.x[m] + nb.shift_x, ym);
+      if (later_this_sweep && gap <= 2 * step_bound_ + margin_) {
+        wake(m);
+        late_.push_back({ym, m});
+        std::push_heap(late_.begin(), late_.end(), later_key);
+      } else {
+        group_->schedule_by(m, sweep_ + 1 + safe_sweeps(gap - step_bound_, 2 * step_bound_));
+      }
+    }
+    near_.clear();
+  }
+  static bool later_key(const Sweep_key& a, const Sweep_key& b) { return key_less(b, a); }
+
   // Nothing is active: jump the group ahead to the next scheduled examination.
-  void skip_to_next_wake() {
-    std::int64_t next = sweep_ + 1;
-    if (!wake_queue_.empty()) next = std::max(next, wake_queue_.front().sweep);
-    stats_.lazy_moves += (next - sweep_) * static_cast<std::int64_t>(group_count_);
+  void skip_to_next_examination() {
+    const std::int64_t next = group_->next_due(sweep_);
+    stats_.lazy_moves += (next - sweep_) * static_cast<std::int64_t>(group_->size());
     stats_.sweeps += next - sweep_;
     sweep_ = next;
   }
@@ -259,18 +459,12 @@ class Engine {
   // ----- moves ---------------------------------------------------------------
   void step(int i) {
     ++stats_.moves;
-    if (o_.numeric == geo::Numeric_mode::extended) step_in<long double>(i);
-    else step_in<double>(i);
-  }
-
-  template <class Real>
-  void step_in(int i) {
     const Support s = p_.s1[i];
     if (is_disk(s)) {
-      roll<Real>(i);
+      roll(i);
     } else {
       if (s != support_none) start_fall(i);  // a wall alone holds nothing
-      fall<Real>(i);
+      fall(i);
     }
   }
 
@@ -280,27 +474,32 @@ class Engine {
     for (const auto& nb : nb_)
       if (nb.id != i) cand_.push_back({nb.id, nb.shift_x});
     nb_.clear();
-    // Canonical order, so that both index backends give identical runs.
-    std::sort(cand_.begin(), cand_.end(),
-              [](const Candidate& a, const Candidate& b) { return a.id < b.id || (a.id == b.id && a.shift < b.shift); });
   }
 
-  template <class Real>
   void fall(int i) {
     ++stats_.falls;
+    const bool was_lockstep = lockstep_[i] != 0;
+    const bool free_step = fall_step(i);
+    if (was_lockstep && !free_step && !removed_[i]) on_deviation(i);
+  }
+
+  // One fall of disk i; returns true if it was a free step of delta (the
+  // lock-step move), false if it met or was blocked by something.
+  bool fall_step(int i) {
     gather(i);
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
     const double target = anchor_[i] - static_cast<double>(steps_[i] + 1) * o_.delta;
     double travel = yi - target;
     Event event = Event::step;
-    int hit = -1;
-    int blocker = -1;
+    const Candidate* hit = nullptr;
+    const Candidate* blocker = nullptr;
     double blocker_dot = -1;
     bool blocked_by_base = false;
     const bool over_hole = p_.container.is_over_aperture(xi);
     if (!over_hole) {
       const double gap = yi - ri;
-      if (gap <= tol_) blocked_by_base = true;
+      if (gap <= tol_)
+        blocked_by_base = true;
       else if (gap <= travel) {
         travel = gap;
         event = Event::base;
@@ -313,12 +512,11 @@ class Engine {
       if (!(yk < yi)) continue;  // level or above: a fall moves away from it
       const double R = ri + p_.r[k];
       const double dx = xk - xi, dy = yk - yi;
-      const double d2 = dx * dx + dy * dy;
       const double touch = R + tol_;
-      if (geo::compare_squared_distance({xi, yi}, {xk, yk}, touch * touch) <= 0) {
-        const double dot = -dy / std::sqrt(d2);
-        if (dot > o_.tolerances.direction && dot > blocker_dot) {
-          blocker = k;
+      if (geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0) {
+        const double dot = -dy / std::sqrt(dx * dx + dy * dy);
+        if (dot > o_.tolerances.direction && (dot > blocker_dot || (dot == blocker_dot && precedes(c, *blocker)))) {
+          blocker = &c;
           blocker_dot = dot;
         }
         continue;
@@ -326,106 +524,111 @@ class Engine {
       if (std::fabs(dx) >= R) continue;
       const double yc = static_cast<double>(geo::fall_contact_y<Real>(xi, xk, yk, R));
       const double t = yi - yc;
-      if (t < travel) {
+      if (t < travel || (t == travel && event == Event::disk && precedes(c, *hit))) {
         travel = t;
         event = Event::disk;
-        hit = k;
+        hit = &c;
         contact_y = yc;
       }
     }
     if (blocked_by_base) {
       p_.s1[i] = support_base;
       p_.s2[i] = support_none;
-      return;
+      return false;
     }
-    if (blocker >= 0) {
-      p_.s1[i] = blocker;
+    if (blocker) {
+      p_.s1[i] = blocker->id;
       p_.s2[i] = support_none;
-      return;
+      return false;
     }
     const double y_new = event == Event::step ? target : event == Event::base ? ri : contact_y;
     if (over_hole && y_new < ri) {
       leave(i);
-      return;
+      return false;
     }
+    const int hit_id = hit ? hit->id : -1;
     displace(i, xi, y_new);
     if (event == Event::step) {
       ++steps_[i];
-    } else if (event == Event::base) {
-      p_.s1[i] = support_base;
-    } else {
-      p_.s1[i] = hit;
+      return true;
     }
+    p_.s1[i] = event == Event::base ? support_base : hit_id;
+    return false;
   }
 
-  // Position of disk j's image nearest to x (periodic containers).
-  double image_x(int j, double x) const {
-    const double xj = p_.x[j];
-    if (!periodic_) return xj;
-    return xj + width_ * std::round((x - xj) / width_);
-  }
-
+  // The contact normal of support s (a disk: its image shifted by `shift` in x).
   geo::Contact_normal normal_of(Support s, double shift) const {
     if (s == support_left) return geo::Contact_normal::axis(1, 0);
     if (s == support_right) return geo::Contact_normal::axis(-1, 0);
     if (s == support_base) return geo::Contact_normal::axis(0, 1);
     return geo::Contact_normal::disk({p_.x[s] + shift, p_.y[s]});
   }
+  // Shift of the image of disk j nearest to x.
+  double image_shift(int j, double x) const { return p_.container.nearest_image_x(p_.x[j], x) - p_.x[j]; }
 
-  template <class Real>
   void roll(int i) {
     const int j = p_.s1[i];
-    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
-    const double xj = image_x(j, xi), yj = p_.y[j];
-    const double shift_j = xj - p_.x[j];
+    const double xi = p_.x[i], yi = p_.y[i];
+    const double xj = p_.container.nearest_image_x(p_.x[j], xi), yj = p_.y[j];
     // Trap 2: a support whose center is not below ours holds nothing: fall now.
     if (geo::compare_y({xj, yj}, {xi, yi}) >= 0) {
       start_fall(i);
-      fall<Real>(i);
+      fall(i);
       return;
     }
     ++stats_.rolls;
     gather(i);
-    const Real R = Real(ri) + Real(p_.r[j]);
-    const geo::Vec<Real> cj{Real(xj), Real(yj)};
-    const geo::Vec<Real> v{Real(xi) - cj.x, Real(yi) - cj.y};
+    apply_roll(i, find_roll_event(i, j, xj));
+  }
+
+  // The first event of a roll of i on j (at x image xj): obstacles touched at
+  // the start that the motion goes into, else the first crossing along the arc
+  // of length delta (ties: lowest candidate, then disk before wall before base).
+  Roll_event<Real> find_roll_event(int i, int j, double xj) {
+    Roll_event<Real> e;
+    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i], yj = p_.y[j];
+    const double shift_j = xj - p_.x[j];
+    e.j = j;
+    e.xj = xj;
+    e.R = Real(ri) + Real(p_.r[j]);
+    e.cj = {Real(xj), Real(yj)};
+    e.v = {Real(xi) - e.cj.x, Real(yi) - e.cj.y};
     int side = geo::compare_x({xi, yi}, {xj, yj});
     if (side == 0) side = rng_.coin() ? 1 : -1;  // exactly above: a side at random
-    const int dir = side > 0 ? -1 : 1;           // right: clockwise; left: counter-clockwise
+    e.side = side;
+    e.dir = side > 0 ? -1 : 1;  // right: clockwise; left: counter-clockwise
+    const int dir = e.dir;
+    const auto& v = e.v;
     using std::atan2, std::sqrt;
     const Real vlen = sqrt(v.x * v.x + v.y * v.y);
-    const geo::Vec<Real> t = dir < 0 ? geo::Vec<Real>{v.y / vlen, -v.x / vlen} : geo::Vec<Real>{-v.y / vlen, v.x / vlen};
+    e.t = dir < 0 ? geo::Vec<Real>{v.y / vlen, -v.x / vlen} : geo::Vec<Real>{-v.y / vlen, v.x / vlen};
     const Real a_end = dir < 0 ? atan2(v.y, v.x) : atan2(v.y, -v.x);
-    const Real a_step = Real(o_.delta) / R;
-    Real best = a_step;
-    Event event = Event::step;
+    const Real a_step = Real(o_.delta) / e.R;
+    e.angle = a_step;
     if (a_end <= a_step) {
-      best = a_end;
-      event = Event::support_end;
+      e.angle = a_end;
+      e.event = Event::support_end;
     }
-    int hit = -1;
-    double hit_shift = 0;
-    geo::Vec<Real> hit_pos{0, 0};
-    // Obstacles touched at the start that the motion goes into.
-    int blocker = -1, eq_blocker = -1;
-    bool base_block = false, wall_block = false;
+    const Candidate* hit = nullptr;
+    const Candidate* blocker = nullptr;
+    const Candidate* eq_blocker = nullptr;
     const double dir_tol = o_.tolerances.direction;
+    const double tx = static_cast<double>(e.t.x), ty = static_cast<double>(e.t.y);
     for (const auto& c : cand_) {
       const int k = c.id;
       if (k == j && c.shift == shift_j) continue;
       const double xk = p_.x[k] + c.shift, yk = p_.y[k];
       const double Rk = ri + p_.r[k];
-      const geo::Vec<Real> ck{Real(xk), Real(yk)};
       const double touch = Rk + tol_;
-      const bool touching = geo::compare_squared_distance({xi, yi}, {xk, yk}, touch * touch) <= 0;
+      const bool touching = geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0;
       if (touching) {
         const double wx = xk - xi, wy = yk - yi;
-        const double dot = (static_cast<double>(t.x) * wx + static_cast<double>(t.y) * wy) / std::sqrt(wx * wx + wy * wy);
+        const double dot = (tx * wx + ty * wy) / std::sqrt(wx * wx + wy * wy);
         if (dot > dir_tol) {
-          if (eq_blocker < 0 &&
-              geo::is_in_equilibrium({xi, yi}, normal_of(j, shift_j), geo::Contact_normal::disk({xk, yk})))
-            eq_blocker = k;
-          if (blocker < 0) blocker = k;
+          if ((!eq_blocker || precedes(c, *eq_blocker)) &&
+              geo::is_in_equilibrium<exact>({xi, yi}, normal_of(j, shift_j), geo::Contact_normal::disk({xk, yk})))
+            eq_blocker = &c;
+          if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
         }
       }
@@ -434,120 +637,130 @@ class Engine {
       // away), only the far crossing counts, unless it is the near crossing of a
       // tangent contact.
       geo::Vec<Real> P, Q;
-      if (!geo::circle_intersections<Real>(cj, R, ck, Real(Rk), P, Q)) continue;
-      const geo::Vec<Real> oP{P.x - cj.x, P.y - cj.y}, oQ{Q.x - cj.x, Q.y - cj.y};
+      const geo::Vec<Real> ck{Real(xk), Real(yk)};
+      if (!geo::circle_intersections<Real>(e.cj, e.R, ck, Real(Rk), P, Q)) continue;
+      const geo::Vec<Real> oP{P.x - e.cj.x, P.y - e.cj.y}, oQ{Q.x - e.cj.x, Q.y - e.cj.y};
       const Real aP = geo::swept_angle<Real>(v, oP, dir), aQ = geo::swept_angle<Real>(v, oQ, dir);
       auto dist0 = [](Real a) { return std::min(a, Real(two_pi) - a); };
       const bool take_P = touching ? dist0(aP) > dist0(aQ) : aP <= aQ;
       const Real a = take_P ? aP : aQ;
       if (touching && dist0(a) <= Real(o_.tolerances.tangent_angle)) continue;
-      if (a < best) {
-        best = a;
-        event = Event::disk;
-        hit = k;
-        hit_shift = c.shift;
-        hit_pos = take_P ? P : Q;
+      if (a < e.angle || (a == e.angle && e.event == Event::disk && precedes(c, *hit))) {
+        e.angle = a;
+        e.event = Event::disk;
+        hit = &c;
+        e.hit_pos = take_P ? P : Q;
       }
     }
+    if (hit) {
+      e.hit = hit->id;
+      e.hit_shift = hit->shift;
+    }
+    if (blocker) e.blocker = blocker->id;
+    if (eq_blocker) e.eq_blocker = eq_blocker->id;
     // Walls: the one the roll moves toward.
-    Support wall = support_none;
     if (!periodic_) {
       const double xw = dir < 0 ? width_ - ri : ri;
       const double gap = dir < 0 ? xw - xi : xi - xw;
-      const double into = dir < 0 ? static_cast<double>(t.x) : -static_cast<double>(t.x);
+      const double into = dir < 0 ? tx : -tx;
       if (gap <= tol_) {
-        if (into > dir_tol) wall_block = true;
-      } else if (std::fabs(xw - xj) <= static_cast<double>(R)) {
-        const auto o = geo::circle_at_x<Real>(cj, R, Real(xw));
+        if (into > dir_tol) e.wall_block = true;
+      } else if (std::fabs(xw - xj) <= static_cast<double>(e.R)) {
+        const auto o = geo::circle_at_x<Real>(e.cj, e.R, Real(xw));
         const Real a = geo::swept_angle<Real>(v, o, dir);
-        if (a < best) {
-          best = a;
-          event = Event::wall;
-          hit_pos = {cj.x + o.x, cj.y + o.y};
-          hit_pos.x = Real(xw);
+        if (a < e.angle) {
+          e.angle = a;
+          e.event = Event::wall;
+          e.hit_pos = {Real(xw), e.cj.y + o.y};
         }
       }
-      wall = dir < 0 ? support_right : support_left;
+      e.wall = dir < 0 ? support_right : support_left;
     }
     // The base level y = r_i, reachable only when the support's center is below it.
-    {
-      const double gap = yi - ri;
-      if (gap <= tol_) {
-        if (-static_cast<double>(t.y) > dir_tol) base_block = true;
-      } else if (yj < ri) {
-        const auto o = geo::circle_at_y<Real>(cj, R, Real(ri), side);
-        const Real a = geo::swept_angle<Real>(v, o, dir);
-        if (a < best) {
-          best = a;
-          event = Event::base;
-          hit_pos = {cj.x + o.x, Real(ri)};
-        }
+    const double gap = yi - ri;
+    if (gap <= tol_) {
+      if (-ty > dir_tol) e.base_block = true;
+    } else if (yj < ri) {
+      const auto o = geo::circle_at_y<Real>(e.cj, e.R, Real(ri), side);
+      const Real a = geo::swept_angle<Real>(v, o, dir);
+      if (a < e.angle) {
+        e.angle = a;
+        e.event = Event::base;
+        e.hit_pos = {e.cj.x + o.x, Real(ri)};
       }
     }
+    return e;
+  }
+
+  void apply_roll(int i, const Roll_event<Real>& e) {
+    const double xi = p_.x[i], yi = p_.y[i];
+    const int j = e.j;
     // Blocked at once: no displacement, so nobody is released (trap 1).
-    if (base_block) {
-      if (p_.container.is_over_aperture(xi)) leave(i);
+    if (e.base_block) {
+      if (p_.container.is_over_aperture(xi))
+        leave(i);
       else {
         p_.s1[i] = support_base;
         p_.s2[i] = support_none;
       }
       return;
     }
-    if (eq_blocker >= 0) {
-      p_.s2[i] = eq_blocker;
+    if (e.eq_blocker >= 0) {
+      p_.s2[i] = e.eq_blocker;
       return;
     }
-    if (wall_block && geo::is_in_equilibrium({xi, yi}, normal_of(j, shift_j), normal_of(wall, 0))) {
-      p_.s2[i] = wall;
+    if (e.wall_block && geo::is_in_equilibrium<exact>({xi, yi}, normal_of(j, e.xj - p_.x[j]), normal_of(e.wall, 0))) {
+      p_.s2[i] = e.wall;
       return;
     }
-    if (blocker >= 0) {
+    if (e.blocker >= 0) {
       // Trap 3: continue on the disk that blocks, not on the one that is blocked.
-      p_.s1[i] = blocker;
+      p_.s1[i] = e.blocker;
       p_.s2[i] = support_none;
       return;
     }
-    if (wall_block) {
+    if (e.wall_block) {
       start_fall(i);  // a wall alone holds nothing
       return;
     }
     // Move to the first event on the arc.
     double nx, ny;
-    if (event == Event::step) {
-      const auto w = geo::rotate<Real>(v, best, dir);
+    if (e.event == Event::step) {
+      using std::sqrt;
+      const auto w = geo::rotate<Real>(e.v, e.angle, e.dir);
       const Real wl = sqrt(w.x * w.x + w.y * w.y);
-      nx = static_cast<double>(cj.x + R * w.x / wl);
-      ny = static_cast<double>(cj.y + R * w.y / wl);
-    } else if (event == Event::support_end) {
-      nx = static_cast<double>(cj.x + R * side);
-      ny = yj;
+      nx = static_cast<double>(e.cj.x + e.R * w.x / wl);
+      ny = static_cast<double>(e.cj.y + e.R * w.y / wl);
+    } else if (e.event == Event::support_end) {
+      nx = static_cast<double>(e.cj.x + e.R * e.side);
+      ny = p_.y[j];
     } else {
-      nx = static_cast<double>(hit_pos.x);
-      ny = static_cast<double>(hit_pos.y);
+      nx = static_cast<double>(e.hit_pos.x);
+      ny = static_cast<double>(e.hit_pos.y);
     }
-    if (event == Event::base && p_.container.is_over_aperture(nx)) {
+    if (e.event == Event::base && p_.container.is_over_aperture(nx)) {
       leave(i);
       return;
     }
     if (periodic_) nx -= width_ * std::floor(nx / width_);
     displace(i, nx, ny);
-    switch (event) {
+    switch (e.event) {
       case Event::support_end: start_fall(i); break;
       case Event::base:
         p_.s1[i] = support_base;
         p_.s2[i] = support_none;
         break;
       case Event::wall:
-        if (geo::is_in_equilibrium({nx, ny}, normal_of(j, image_x(j, nx) - p_.x[j]), normal_of(wall, 0)))
-          p_.s2[i] = wall;
+        if (geo::is_in_equilibrium<exact>({nx, ny}, normal_of(j, image_shift(j, nx)), normal_of(e.wall, 0)))
+          p_.s2[i] = e.wall;
         break;
       case Event::disk: {
-        const double xk = p_.x[hit] + hit_shift;
-        const double xjn = image_x(j, nx);
-        if (geo::is_in_equilibrium({nx, ny}, normal_of(j, xjn - p_.x[j]), geo::Contact_normal::disk({xk, p_.y[hit]}))) {
-          p_.s2[i] = hit;
-        } else if (geo::compare_y({xk, p_.y[hit]}, {xj, yj}) < 0) {
-          p_.s1[i] = hit;  // the lower of the two carries the roll on
+        const double xk = p_.x[e.hit] + e.hit_shift;
+        if (geo::is_in_equilibrium<exact>({nx, ny}, normal_of(j, image_shift(j, nx)),
+                                          geo::Contact_normal::disk({xk, p_.y[e.hit]}))) {
+          p_.s2[i] = e.hit;
+        } else if (geo::compare_y({xk, p_.y[e.hit]}, {e.xj, p_.y[j]}) < 0) {
+          p_.s1[i] = e.hit;  // the lower of the two carries the roll on
         }
         break;
       }
@@ -566,6 +779,7 @@ class Engine {
     release_dependents(i);
   }
 
+  // The dependents of i are among its candidates (they touch it).
   void release_dependents(int i) {
     for (const auto& c : cand_) {
       const int d = c.id;
@@ -583,6 +797,7 @@ class Engine {
 
   void leave(int i) {
     removed_[i] = 1;
+    lockstep_[i] = 0;
     moved_this_sweep_ = true;
     removed_order_.push_back(i);
     index_->remove(i);
@@ -642,59 +857,66 @@ class Engine {
     p_.s2.resize(m);
   }
 
+  // How far an examination looks for obstacles (diameters).
+  static constexpr double wake_reach = 2.0;
+
   Packing& p_;
   const Deposition_options& o_;
   Rng rng_;
-  double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, front_ = 0, margin_ = 0;
+  double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0;
   bool periodic_ = false;
   std::unique_ptr<geo::Spatial_index> index_;
   std::vector<double> anchor_;
   std::vector<std::int64_t> steps_;
-  std::vector<char> removed_, in_active_, in_group_;
+  // removed_: left through the aperture; lockstep_: falling in lock-step since
+  // its anchor (free steps only).
+  std::vector<char> removed_, in_active_, lockstep_;
   std::vector<int> active_, removed_order_;
-  struct Wake {
-    std::int64_t sweep;
-    int id;
-  };
-  static bool later(const Wake& a, const Wake& b) { return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id); }
-  static constexpr double wake_reach = 2.0;  // how far a member looks for obstacles (diameters)
-  std::unique_ptr<geo::Spatial_index> frame_;  // group members at their (fixed) frame positions
-  std::vector<std::int64_t> base_sweep_, scheduled_;
-  std::vector<Wake> wake_queue_;
-  std::size_t group_count_ = 0;
+  std::size_t sorted_ = 0;  // active_[0, sorted_) was sorted at the last sweep
+  std::vector<Sweep_key> visit_, late_;
+  Sweep_key current_{0, -1};
+  std::optional<Free_fall_group> group_;
+  double top_[2] = {0, 0};  // the two highest tops (y + r) at the start, and the id of the highest
+  int top_id_ = -1;
   std::int64_t sweep_ = 0;
   std::vector<Candidate> cand_;
-  std::vector<geo::Neighbor> nb_;
+  std::vector<geo::Neighbor> nb_, near_;
   bool moved_this_sweep_ = false;
   bool set_up_ = false;
   Deposition_stats stats_;
 };
 
+template <class Policy>
+Deposition_result run_engine(Packing& packing, const Deposition_options& options) {
+  Engine<Policy> engine(packing, options);
+  return engine.run();
+}
+
+std::unique_ptr<Engine_base> make_engine(Packing& packing, const Deposition_options& options) {
+  switch (options.numeric) {
+    case geo::Numeric_mode::plain_double: return std::make_unique<Engine<Plain_policy>>(packing, options);
+    case geo::Numeric_mode::extended: return std::make_unique<Engine<Extended_policy>>(packing, options);
+    default: return std::make_unique<Engine<Filtered_policy>>(packing, options);
+  }
+}
+
 }  // namespace detail
 
 Single_stepper::Single_stepper(Packing& packing, const Deposition_options& options) : options_(options) {
   options_.lazy_free_fall = false;
-  engine_ = std::make_unique<detail::Engine>(packing, options_);
+  engine_ = detail::make_engine(packing, options_);
 }
 Single_stepper::~Single_stepper() = default;
 void Single_stepper::step(int i) { engine_->single_step(i); }
-bool Single_stepper::is_removed(int i) const { return engine_->is_removed(i); }
 
 Deposition_result deposit(Packing& packing, const Deposition_options& options) {
   if (!(options.delta > 0) || !std::isfinite(options.delta)) throw Error("delta must be a positive number");
   if (packing.size() == 0) return {};
-  const auto previous = geo::numeric_mode();
-  geo::set_numeric_mode(options.numeric);
-  detail::Engine engine(packing, options);
-  Deposition_result result;
-  try {
-    result = engine.run();
-  } catch (...) {
-    geo::set_numeric_mode(previous);
-    throw;
+  switch (options.numeric) {
+    case geo::Numeric_mode::plain_double: return detail::run_engine<Plain_policy>(packing, options);
+    case geo::Numeric_mode::extended: return detail::run_engine<Extended_policy>(packing, options);
+    default: return detail::run_engine<Filtered_policy>(packing, options);
   }
-  geo::set_numeric_mode(previous);
-  return result;
 }
 
 }  // namespace silo

@@ -9,9 +9,10 @@
 //  - Contacts are topology recorded when made; the tolerance policy is in
 //    Tolerances (docs/tolerances.md). Decisions at the start of a step are by
 //    distance within that tolerance; sign decisions use exact predicates.
-//  - Free-falling disks far above everything else move lazily in lock-step
-//    (positions y0 - k delta, the same formula the eager move uses), so the lazy
-//    and eager runs give identical packings.
+//  - Free-falling disks move lazily in lock-step (positions y0 - k delta, the
+//    same formula the eager move uses) until something that does not fall in
+//    lock-step can reach them, so the lazy and eager runs give identical
+//    packings (docs/model.md has the argument).
 //  - The same options (seed included) give the same packing, on either index.
 //  - With an aperture, disks leaving through it are removed and reported.
 //  - A run that stops making progress throws silo::Error naming the disks.
@@ -42,10 +43,10 @@ struct Tolerances {
 
 struct Deposition_progress {
   std::int64_t sweeps = 0;
-  std::int64_t moves = 0;         // eager moves so far
-  std::int64_t lazy_moves = 0;    // lock-step free-fall moves so far
-  std::size_t unstable = 0;       // disks not yet stable
-  std::size_t total = 0;          // disks remaining
+  std::int64_t moves = 0;       // eager moves so far
+  std::int64_t lazy_moves = 0;  // lock-step free-fall moves so far
+  std::size_t unstable = 0;     // disks not yet stable
+  std::size_t total = 0;        // disks remaining
 };
 
 struct Deposition_options {
@@ -64,7 +65,7 @@ struct Deposition_options {
 
 struct Deposition_stats {
   std::int64_t sweeps = 0;
-  std::int64_t moves = 0;       // eager moves (falls + rolls, including blocked ones)
+  std::int64_t moves = 0;  // eager moves (falls + rolls, including blocked ones)
   std::int64_t falls = 0;
   std::int64_t rolls = 0;
   std::int64_t lazy_moves = 0;  // falls done in lock-step
@@ -84,27 +85,22 @@ struct Deposition_result {
 Deposition_result deposit(Packing& packing, const Deposition_options& options);
 
 namespace detail {
-class Engine;
+class Engine_base;
 }
 
 // Moves single disks one step at a time with the engine's rules (lazy free fall
-// off): for tests of individual moves and for diagnostics. The packing is
-// updated in place after every step; removed disks stay in it, flagged.
+// off; the numeric mode of the options is honoured): for tests of individual
+// moves and for diagnostics. The packing is updated in place after every step;
+// removed disks stay in it (and are never moved again).
 class Single_stepper {
  public:
   Single_stepper(Packing& packing, const Deposition_options& options);
   ~Single_stepper();
   void step(int i);  // no-op if i is stable or removed
-  bool is_removed(int i) const;
 
  private:
   Deposition_options options_;
-  std::unique_ptr<detail::Engine> engine_;
+  std::unique_ptr<detail::Engine_base> engine_;
 };
-
-// True if the disk's recorded supports make it stable (on the base, or two supports).
-inline bool has_stable_supports(const Packing& p, std::size_t i) {
-  return p.s1[i] == support_base || (p.s1[i] != support_none && p.s2[i] != support_none);
-}
 
 }  // namespace silo

@@ -19,7 +19,10 @@ struct Contact_normal {
   static Contact_normal axis(int fx, int fy) { return {false, {}, fx, fy}; }
 };
 
-// True iff (0, 1) lies in the closed cone {s a + t b : s, t >= 0}.
+// True iff (0, 1) lies in the closed cone {s a + t b : s, t >= 0}. `Exact`
+// chooses the predicates' exact fallback (geometry/predicates.h); instantiated
+// for true and false in equilibrium.cpp.
+template <bool Exact = true>
 bool is_in_equilibrium(Point c, const Contact_normal& a, const Contact_normal& b);
 
 }  // namespace silo::geo

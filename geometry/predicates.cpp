@@ -9,11 +9,9 @@ namespace silo::geo {
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 K::Point_2 to_cgal(Point p) { return {p.x, p.y}; }
-thread_local Numeric_mode current_mode = Numeric_mode::filtered;
 }  // namespace
 
 namespace detail {
-thread_local bool exact_fallback_enabled = true;
 
 int orientation_exact(Point p, Point q, Point r) {
   return static_cast<int>(CGAL::orientation(to_cgal(p), to_cgal(q), to_cgal(r)));
@@ -28,12 +26,5 @@ int dot_sign_exact(Point apex, Point p, Point q) {
   return static_cast<int>(CGAL::angle(to_cgal(p), to_cgal(apex), to_cgal(q)));
 }
 }  // namespace detail
-
-void set_numeric_mode(Numeric_mode mode) {
-  current_mode = mode;
-  detail::exact_fallback_enabled = mode != Numeric_mode::plain_double;
-}
-
-Numeric_mode numeric_mode() { return current_mode; }
 
 }  // namespace silo::geo

@@ -3,7 +3,10 @@
 // forward error bound (Shewchuk-style static filter); only when the result is
 // within that bound does it fall back to CGAL's exact evaluation (Epick), so the
 // sign returned is always the sign of the exact expression on the input doubles.
-// Numeric_mode::plain_double skips the fallback (for the speed/accuracy study).
+// The fallback is a compile-time choice (template parameter `Exact`, default
+// true): Numeric_mode::plain_double runs the engine with Exact = false, which
+// skips it (for the speed/accuracy study). No global state: the mode is a value
+// the caller passes down (core/deposition.cpp instantiates its engine per mode).
 #pragma once
 #include <cmath>
 
@@ -20,46 +23,43 @@ namespace detail {
 int orientation_exact(Point p, Point q, Point r);
 int compare_squared_distance_exact(Point p, Point q, double d2);
 int dot_sign_exact(Point apex, Point p, Point q);
-extern thread_local bool exact_fallback_enabled;
 inline int sign(double v) { return (v > 0) - (v < 0); }
 }  // namespace detail
-
-// Chooses the predicate mode for the calling thread (plain_double disables the
-// exact fallback; filtered and extended keep it).
-void set_numeric_mode(Numeric_mode mode);
-Numeric_mode numeric_mode();  // the calling thread's mode
 
 // Sign of x_p - x_q and y_p - y_q: exact in double already.
 inline int compare_x(Point p, Point q) { return detail::sign(p.x - q.x); }
 inline int compare_y(Point p, Point q) { return detail::sign(p.y - q.y); }
 
 // +1 if p, q, r turn counter-clockwise, -1 clockwise, 0 collinear (exact).
+template <bool Exact = true>
 inline int orientation(Point p, Point q, Point r) {
   const double detleft = (p.x - r.x) * (q.y - r.y);
   const double detright = (p.y - r.y) * (q.x - r.x);
   const double det = detleft - detright;
   const double errbound = 3.3306690738754716e-16 * (std::fabs(detleft) + std::fabs(detright));
-  if (det > errbound || -det > errbound || !detail::exact_fallback_enabled) return detail::sign(det);
+  if (det > errbound || -det > errbound || !Exact) return detail::sign(det);
   return detail::orientation_exact(p, q, r);
 }
 
 // Sign of |p - q|^2 - d2 (exact for the given doubles).
+template <bool Exact = true>
 inline int compare_squared_distance(Point p, Point q, double d2) {
   const double dx = p.x - q.x, dy = p.y - q.y;
   const double s = dx * dx + dy * dy;
   const double diff = s - d2;
   const double errbound = 8.9e-16 * (s + std::fabs(d2));
-  if (diff > errbound || -diff > errbound || !detail::exact_fallback_enabled) return detail::sign(diff);
+  if (diff > errbound || -diff > errbound || !Exact) return detail::sign(diff);
   return detail::compare_squared_distance_exact(p, q, d2);
 }
 
 // Sign of (p - apex) . (q - apex) (exact): +1 acute, 0 right angle, -1 obtuse.
+template <bool Exact = true>
 inline int dot_sign(Point apex, Point p, Point q) {
   const double a = (p.x - apex.x) * (q.x - apex.x);
   const double b = (p.y - apex.y) * (q.y - apex.y);
   const double d = a + b;
   const double errbound = 3.3306690738754716e-16 * (std::fabs(a) + std::fabs(b));
-  if (d > errbound || -d > errbound || !detail::exact_fallback_enabled) return detail::sign(d);
+  if (d > errbound || -d > errbound || !Exact) return detail::sign(d);
   return detail::dot_sign_exact(apex, p, q);
 }
 

@@ -1,0 +1,134 @@
+// The lock-step free fall (docs/model.md): lazy and eager runs give the same
+// bytes for deposits, taps at every reference amplitude and discharges, also
+// when falling disks are packed closer than two steps (lock-step clusters),
+// and a lone disk far above everything costs a handful of examinations, not
+// height / delta sweeps of work.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/deposition.h"
+#include "core/discharge.h"
+#include "core/filling.h"
+#include "core/io/packing_io.h"
+#include "core/scenes.h"
+#include "core/tapping.h"
+
+namespace silo {
+namespace {
+
+Deposition_options eager_options() {
+  Deposition_options o;
+  o.lazy_free_fall = false;
+  return o;
+}
+
+Packing deposit_of(std::size_t n, double width, std::uint64_t seed) {
+  Filling_spec spec;
+  spec.n = n;
+  spec.width = width;
+  spec.seed = seed;
+  Packing p = make_filling(spec);
+  deposit(p, {});
+  return p;
+}
+
+class Tap_equivalence : public ::testing::TestWithParam<double> {};
+
+// After the Monte Carlo shake most disks sit within two steps of another disk
+// that falls too: they fall as lock-step clusters in the lazy run.
+TEST_P(Tap_equivalence, LazyAndEagerTapsGiveIdenticalBytes) {
+  const double A = GetParam();
+  Packing lazy = deposit_of(300, 10, 3), eager = lazy;
+  Tap_options lo, eo;
+  lo.amplitude = eo.amplitude = A;
+  eo.deposition = eager_options();
+  Rng lr(11, 0), er(11, 0);
+  std::int64_t lazy_eager_moves = 0, eager_moves = 0;
+  for (int k = 0; k < 3; ++k) {
+    lazy_eager_moves += tap(lazy, lo, lr).deposition.moves;
+    eager_moves += tap(eager, eo, er).deposition.moves;
+    ASSERT_EQ(io::format_packing(lazy), io::format_packing(eager)) << "tap " << k << " at A = " << A;
+  }
+  // The group did the free falls: fewer moves made one by one.
+  EXPECT_LT(lazy_eager_moves, eager_moves);
+  EXPECT_TRUE(check_packing(lazy).valid());
+}
+
+INSTANTIATE_TEST_SUITE_P(Amplitudes, Tap_equivalence, ::testing::Values(1.05, 1.1, 1.5, 2.0));
+
+TEST(Lockstep, TapsOfAPolydispersePeriodicBedMatch) {
+  Filling_spec spec;
+  spec.n = 250;
+  spec.width = 9;
+  spec.periodic = true;
+  spec.distribution = Size_distribution::bidisperse;
+  spec.radius2 = 0.7;
+  spec.fraction2 = 0.3;
+  spec.seed = 5;
+  Packing lazy = make_filling(spec);
+  deposit(lazy, {});
+  Packing eager = lazy;
+  Tap_options lo, eo;
+  lo.amplitude = eo.amplitude = 1.3;
+  eo.deposition = eager_options();
+  Rng lr(2, 0), er(2, 0);
+  for (int k = 0; k < 2; ++k) {
+    tap(lazy, lo, lr);
+    tap(eager, eo, er);
+  }
+  EXPECT_EQ(io::format_packing(lazy), io::format_packing(eager));
+}
+
+// A block of disks in a triangular arrangement with gaps of 1e-3 (a sixth of a
+// step) falls onto a bed: every member is within two steps of others, so only
+// lock-step clusters keep them lazy; waking must follow the landing disk by disk.
+TEST(Lockstep, CloselyPackedFallingBlockMatchesEager) {
+  Packing bed = deposit_of(120, 8, 4);
+  double top = 0;
+  for (std::size_t i = 0; i < bed.size(); ++i) top = std::max(top, bed.y[i]);
+  const double spacing = 1.0 + 1e-3;
+  for (int row = 0; row < 6; ++row)
+    for (int c = 0; c < 7; ++c)
+      bed.add_disk(0.6 + c * spacing + (row % 2) * 0.5 * spacing, top + 3 + row * spacing * std::sqrt(0.75), 0.5);
+  Packing eager = bed;
+  const auto lazy_res = deposit(bed, {});
+  const auto eager_res = deposit(eager, eager_options());
+  EXPECT_EQ(io::format_packing(bed), io::format_packing(eager));
+  EXPECT_LT(lazy_res.stats.moves, eager_res.stats.moves / 2);
+  EXPECT_TRUE(check_packing(bed).valid());
+}
+
+TEST(Lockstep, DischargesMatchEagerAfterTaps) {
+  Packing p = deposit_of(300, 10, 6);
+  Tap_options o;
+  o.amplitude = 1.5;
+  Rng rng(3, 0);
+  tap(p, o, rng);
+  for (const double aperture : {2.0, 2.75}) {
+    Packing lazy = p, eager = p;
+    const auto lr = discharge(lazy, aperture, {});
+    const auto er = discharge(eager, aperture, eager_options());
+    EXPECT_EQ(lr.removed, er.removed) << aperture;
+    EXPECT_EQ(io::format_packing(lazy), io::format_packing(eager)) << aperture;
+  }
+}
+
+// SPEC section 8 (very tall packings): a lone disk at y = 1e13 over a small bed.
+// Its fall takes 1.6e15 sweeps; the lazy run examines it a few dozen times
+// (each examination halves its distance) instead of moving it.
+TEST(Lockstep, LoneDiskFarAboveCostsFewExaminations) {
+  Packing p = deposit_of(60, 6, 7);
+  p.add_disk(3.0, 1e13, 0.5);
+  const auto res = deposit(p, {});
+  EXPECT_LT(res.stats.moves, 20'000);  // the eager moves are the landing, not the fall
+  EXPECT_GT(res.stats.sweeps, 1e14);
+  const Check_report rep = check_packing(p);
+  EXPECT_TRUE(rep.unstable.empty());
+  EXPECT_LT(rep.max_overlap, 1e-9);
+  EXPECT_LT(p.y.back(), 30.0);
+}
+
+}  // namespace
+}  // namespace silo
