@@ -261,7 +261,6 @@ class Engine final : public Engine_base {
     p_.s2[i] = support_none;
     anchor_[i] = p_.y[i];
     steps_[i] = 0;
-    lockstep_[i] = 1;  // in lock-step with the falling frame from its next move on
   }
 
   // The disks unstable at the start of the sweep, lowest center first. Disks
@@ -344,6 +343,8 @@ class Engine final : public Engine_base {
       } else {
         index_->insert(id, center(id));
         if (!is_stable(id)) activate(id);
+        // Falling from the start: in lock-step with the frame until it meets something.
+        if (p_.s1[i] == support_none) lockstep_[i] = 1;
       }
     }
     sweep_ = 0;
