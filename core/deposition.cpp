@@ -11,9 +11,11 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/random.h"
+#include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
 
@@ -59,6 +61,35 @@ struct Sweep_key {
 };
 bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.id < b.id); }
 
+// The engine's view of an index backend: the grid is used directly (inline
+// queries); any other backend through the Spatial_index interface.
+class Generic_index {
+ public:
+  explicit Generic_index(std::unique_ptr<geo::Spatial_index> index) : index_(std::move(index)) {}
+  void insert(int id, Point p) { index_->insert(id, p); }
+  void move(int id, Point p) { index_->move(id, p); }
+  void remove(int id) { index_->remove(id); }
+  // Calls f(id, shift) for every stored point within radius of p (f must not query again).
+  template <class F>
+  void for_each_within(Point p, double radius, F&& f, int near_id = -1) const {
+    buffer_.clear();
+    index_->query(p, radius, near_id, buffer_);
+    for (const auto& nb : buffer_) f(nb.id, nb.shift_x);
+  }
+
+ private:
+  std::unique_ptr<geo::Spatial_index> index_;
+  mutable std::vector<geo::Neighbor> buffer_;
+};
+
+struct Grid_index_view : geo::Cell_grid {
+  using geo::Cell_grid::Cell_grid;
+  template <class F>
+  void for_each_within(Point p, double radius, F&& f, int /*near_id*/ = -1) const {
+    geo::Cell_grid::for_each_within(p, radius, f);
+  }
+};
+
 // The lock-step free-fall group: disks in free fall that the sweeps do not move.
 // A member that started its fall (anchor a, step count 0) at sweep `base` is at
 // a - (s - base) delta at the start of sweep s: the eager fall's own formula.
@@ -68,7 +99,7 @@ bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y
 class Free_fall_group {
  public:
   Free_fall_group(double width, bool periodic, double cell, std::size_t n)
-      : frame_(geo::make_grid_index(width, periodic, cell, n)), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
+      : frame_(width, periodic, cell, n), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
 
   bool contains(int g) const { return member_[g] != 0; }
   std::size_t size() const { return count_; }
@@ -79,12 +110,12 @@ class Free_fall_group {
     member_[g] = 1;
     base_[g] = base;
     scheduled_[g] = std::numeric_limits<std::int64_t>::max();
-    frame_->insert(g, frame_position);
+    frame_.insert(g, frame_position);
     ++count_;
   }
   void leave(int g) {
     member_[g] = 0;
-    frame_->remove(g);
+    frame_.remove(g);
     --count_;
   }
   // Examine member g at the start of `sweep` at the latest.
@@ -111,8 +142,11 @@ class Free_fall_group {
   std::int64_t next_due(std::int64_t sweep) const {
     return queue_.empty() ? sweep + 1 : std::max(sweep + 1, queue_.front().sweep);
   }
-  // Members whose frame position lies within `radius` of frame point p.
-  void near(Point p, double radius, std::vector<geo::Neighbor>& out) const { frame_->query(p, radius, -1, out); }
+  // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
+  template <class F>
+  void for_each_near(Point p, double radius, F&& f) const {
+    frame_.for_each_within(p, radius, f);
+  }
 
  private:
   struct Wake {
@@ -121,7 +155,7 @@ class Free_fall_group {
   };
   static bool later(const Wake& a, const Wake& b) { return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id); }
 
-  std::unique_ptr<geo::Spatial_index> frame_;
+  geo::Cell_grid frame_;
   std::vector<std::int64_t> base_, scheduled_;
   std::vector<char> member_;
   std::vector<Wake> queue_;
@@ -159,13 +193,14 @@ class Engine_base {
   virtual void single_step(int i) = 0;
 };
 
-template <class Policy>
+template <class Policy, class Index>
 class Engine final : public Engine_base {
   using Real = typename Policy::Real;
   static constexpr bool exact = Policy::exact;
 
  public:
-  Engine(Packing& p, const Deposition_options& o) : p_(p), o_(o), rng_(o.seed, 0x5e1f) {
+  Engine(Packing& p, const Deposition_options& o)
+      : p_(p), o_(o), rng_(o.seed, 0x5e1f), index_(make_engine_index(p, o)) {
     const std::size_t n = p_.size();
     width_ = p_.container.width;
     periodic_ = p_.container.periodic;
@@ -182,12 +217,22 @@ class Engine final : public Engine_base {
     slack_ = 16 * std::numeric_limits<double>::epsilon() * (y_max + r_max_ + width_);
     step_bound_ = o_.delta + slack_;
     margin_ = 2 * tol_ + 1e-9 + slack_;
-    index_ = geo::make_index(o_.index, width_, periodic_, r_max_ + reach_, n);
     anchor_.assign(n, 0.0);
     steps_.assign(n, 0);
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
+  }
+
+  // The engine's index, with cells as large as a candidate query's radius.
+  static Index make_engine_index(const Packing& p, const Deposition_options& o) {
+    double r_max = 0;
+    for (const double r : p.r) r_max = std::max(r_max, r);
+    const double cell = 2 * r_max + o.delta + 2 * o.tolerances.contact + 1e-9;
+    if constexpr (std::is_same_v<Index, Grid_index_view>)
+      return Index(p.container.width, p.container.periodic, cell, p.size());
+    else
+      return Index(geo::make_index(o.index, p.container.width, p.container.periodic, cell, p.size()));
   }
 
   void single_step(int i) override {
@@ -303,51 +348,77 @@ class Engine final : public Engine_base {
       if (is_wall(p_.s1[i]) && p_.s2[i] == support_none) p_.s1[i] = support_none;
       if (p_.s1[i] == support_none) start_fall(static_cast<int>(i));
     }
-    top_[0] = top_[1] = -std::numeric_limits<double>::infinity();
-    top_id_ = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double t = p_.y[i] + p_.r[i];
-      if (t > top_[0]) {
-        top_[1] = top_[0];
-        top_[0] = t;
-        top_id_ = static_cast<int>(i);
-      } else if (t > top_[1]) {
-        top_[1] = t;
-      }
-    }
     std::vector<char> member(n, 0);
     if (o_.lazy_free_fall) {
       group_.emplace(width_, periodic_, 2 * r_max_ + wake_reach, n);
-      auto all = geo::make_grid_index(width_, periodic_, 2 * r_max_ + margin_, n);
-      for (std::size_t i = 0; i < n; ++i) all->insert(static_cast<int>(i), center(static_cast<int>(i)));
+      geo::Cell_grid all(width_, periodic_, 2 * r_max_ + margin_, n);
+      for (std::size_t i = 0; i < n; ++i) all.insert(static_cast<int>(i), center(static_cast<int>(i)));
       for (std::size_t i = 0; i < n; ++i) {
         if (p_.s1[i] != support_none) continue;
-        nb_.clear();
-        all->query(center(static_cast<int>(i)), p_.r[i] + r_max_ + margin_, -1, nb_);
+        const int id = static_cast<int>(i);
         bool clear = true;
-        for (const auto& nb : nb_) {
-          if (nb.id == static_cast<int>(i)) continue;
-          if (gap_between(static_cast<int>(i), p_.x[i], p_.y[i], nb.id, p_.x[nb.id] + nb.shift_x, p_.y[nb.id]) <=
-              margin_)
-            clear = false;
-        }
+        all.for_each_within(center(id), p_.r[i] + r_max_ + margin_, [&](int k, double shift) {
+          if (k != id && gap_between(id, p_.x[i], p_.y[i], k, p_.x[k] + shift, p_.y[k]) <= margin_) clear = false;
+        });
         member[i] = clear;
       }
-      nb_.clear();
     }
+    if (group_) compute_far_tops(member);
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
       if (member[i]) {
         group_->join(id, 0, center(id));
         group_->schedule_by(id, 0);
       } else {
-        index_->insert(id, center(id));
+        index_.insert(id, center(id));
         if (!is_stable(id)) activate(id);
         // Falling from the start: in lock-step with the frame until it meets something.
         if (p_.s1[i] == support_none) lockstep_[i] = 1;
       }
     }
     sweep_ = 0;
+  }
+
+  // For each member m, the highest top (y + r) of the disks that are not
+  // entirely above it (bottom <= top of m). A disk entirely above m stays so (it
+  // falls at most delta per sweep, m exactly delta), and no top ever rises, so
+  // only disks with a top below far_top_[m] can ever reach m: the vertical gap
+  // bottom(m) - far_top_[m] bounds its gap to all of them, and closes by delta
+  // per sweep. O(n log n): disks sorted by bottom, prefix maxima of the tops.
+  void compute_far_tops(const std::vector<char>& member) {
+    const std::size_t n = p_.size();
+    std::vector<int> by_bottom(n);
+    for (std::size_t i = 0; i < n; ++i) by_bottom[i] = static_cast<int>(i);
+    auto bottom = [&](int i) { return p_.y[i] - p_.r[i]; };
+    std::sort(by_bottom.begin(), by_bottom.end(), [&](int a, int b) { return bottom(a) < bottom(b); });
+    struct Top2 {
+      double first, second;
+      int first_id;
+    };
+    std::vector<Top2> prefix(n);
+    Top2 t{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), -1};
+    for (std::size_t k = 0; k < n; ++k) {
+      const int i = by_bottom[k];
+      const double top = p_.y[i] + p_.r[i];
+      if (top > t.first)
+        t = {top, t.first, i};
+      else if (top > t.second)
+        t.second = top;
+      prefix[k] = t;
+    }
+    far_top_.assign(n, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!member[i]) continue;
+      const double limit = p_.y[i] + p_.r[i] + slack_;
+      const auto end =
+          std::upper_bound(by_bottom.begin(), by_bottom.end(), limit, [&](double v, int b) { return v < bottom(b); });
+      if (end == by_bottom.begin()) {
+        far_top_[i] = -std::numeric_limits<double>::infinity();
+        continue;
+      }
+      const Top2& q = prefix[static_cast<std::size_t>(end - by_bottom.begin() - 1)];
+      far_top_[i] = q.first_id == static_cast<int>(i) ? q.second : q.first;
+    }
   }
 
   static double gap_between_centers(double dx, double dy, double ra, double rb) {
@@ -388,16 +459,14 @@ class Engine final : public Engine_base {
     while (group_->pop_due(sweep_, g)) {
       const double y = member_y(g, sweep_), rg = p_.r[g];
       double c = wake_reach;
-      nb_.clear();
-      index_->query({p_.x[g], y}, rg + r_max_ + wake_reach, -1, nb_);
-      for (const auto& nb : nb_) {
-        const double gap = gap_between(g, p_.x[g], y, nb.id, p_.x[nb.id] + nb.shift_x, p_.y[nb.id]);
-        if (lockstep_[nb.id] && gap > margin_) continue;
-        c = std::min(c, gap);
-      }
-      nb_.clear();
-      if (c >= wake_reach) c = std::max(c, y - rg - (g == top_id_ ? top_[1] : top_[0]) - slack_);
-      const std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(c, 2 * step_bound_));
+      index_.for_each_within({p_.x[g], y}, rg + r_max_ + wake_reach, [&](int k, double shift) {
+        const double gap = gap_between(g, p_.x[g], y, k, p_.x[k] + shift, p_.y[k]);
+        if (!(lockstep_[k] && gap > margin_)) c = std::min(c, gap);
+      });
+      std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(c, 2 * step_bound_));
+      if (c >= wake_reach)  // nothing near: the vertical bound may go farther
+        safe = std::min(safe_sweeps(y - rg, step_bound_),
+                        std::max(safe, safe_sweeps(y - rg - far_top_[g] - slack_, step_bound_)));
       if (safe >= 1)
         group_->schedule_by(g, sweep_ + safe);
       else
@@ -412,7 +481,7 @@ class Engine final : public Engine_base {
     p_.y[g] = member_y(g, sweep_);
     steps_[g] = sweep_ - base;
     group_->leave(g);
-    index_->insert(g, center(g));
+    index_.insert(g, center(g));
     activate(g);
     lockstep_[g] = 1;
   }
@@ -431,12 +500,15 @@ class Engine final : public Engine_base {
     const double fy = p_.y[i] + static_cast<double>(sweep_) * o_.delta;
     const double pad = margin_ + 1e-9 + 8 * std::numeric_limits<double>::epsilon() * std::fabs(fy);
     near_.clear();
-    group_->near({p_.x[i], fy}, p_.r[i] + r_max_ + wake_reach + pad, near_);
+    group_->for_each_near({p_.x[i], fy}, p_.r[i] + r_max_ + wake_reach + pad, [&](int m, double shift) {
+      near_.push_back({m, shift});
+    });
+    // (Waking changes the group's frame index: collect first, then act.)
     for (const auto& nb : near_) {
       const int m = nb.id;
       const double ym = member_y(m, sweep_);
       const bool later_this_sweep = key_less(current_, {ym, m});
-      const double gap = gap_between(i, p_.x[i], p_.y[i], m, p_.x[m] + nb.shift_x, ym);
+      const double gap = gap_between(i, p_.x[i], p_.y[i], m, p_.x[m] + nb.shift, ym);
       if (later_this_sweep && gap <= 2 * step_bound_ + margin_) {
         wake(m);
         late_.push_back({ym, m});
@@ -445,7 +517,6 @@ class Engine final : public Engine_base {
         group_->schedule_by(m, sweep_ + 1 + safe_sweeps(gap - step_bound_, 2 * step_bound_));
       }
     }
-    near_.clear();
   }
   static bool later_key(const Sweep_key& a, const Sweep_key& b) { return key_less(b, a); }
 
@@ -471,10 +542,12 @@ class Engine final : public Engine_base {
 
   void gather(int i) {
     cand_.clear();
-    index_->query(center(i), p_.r[i] + reach_, i, nb_);
-    for (const auto& nb : nb_)
-      if (nb.id != i) cand_.push_back({nb.id, nb.shift_x});
-    nb_.clear();
+    index_.for_each_within(
+        center(i), p_.r[i] + reach_,
+        [&](int k, double shift) {
+          if (k != i) cand_.push_back({k, shift});
+        },
+        i);
   }
 
   void fall(int i) {
@@ -776,7 +849,7 @@ class Engine final : public Engine_base {
     if (dx * dx + dy * dy > 1e-24) moved_this_sweep_ = true;
     p_.x[i] = nx;
     p_.y[i] = ny;
-    index_->move(i, {nx, ny});
+    index_.move(i, {nx, ny});
     release_dependents(i);
   }
 
@@ -801,7 +874,7 @@ class Engine final : public Engine_base {
     lockstep_[i] = 0;
     moved_this_sweep_ = true;
     removed_order_.push_back(i);
-    index_->remove(i);
+    index_.remove(i);
     release_dependents(i);
   }
 
@@ -866,7 +939,7 @@ class Engine final : public Engine_base {
   Rng rng_;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0;
   bool periodic_ = false;
-  std::unique_ptr<geo::Spatial_index> index_;
+  Index index_;
   std::vector<double> anchor_;
   std::vector<std::int64_t> steps_;
   // removed_: left through the aperture; lockstep_: falling in lock-step since
@@ -877,27 +950,39 @@ class Engine final : public Engine_base {
   std::vector<Sweep_key> visit_, late_;
   Sweep_key current_{0, -1};
   std::optional<Free_fall_group> group_;
-  double top_[2] = {0, 0};  // the two highest tops (y + r) at the start, and the id of the highest
-  int top_id_ = -1;
+  std::vector<double> far_top_;  // per member: see compute_far_tops
   std::int64_t sweep_ = 0;
   std::vector<Candidate> cand_;
-  std::vector<geo::Neighbor> nb_, near_;
+  std::vector<Candidate> near_;
   bool moved_this_sweep_ = false;
   bool set_up_ = false;
   Deposition_stats stats_;
 };
 
+template <class Policy, class Index>
+Deposition_result run_engine(Packing& packing, const Deposition_options& options) {
+  Engine<Policy, Index> engine(packing, options);
+  return engine.run();
+}
+
 template <class Policy>
 Deposition_result run_engine(Packing& packing, const Deposition_options& options) {
-  Engine<Policy> engine(packing, options);
-  return engine.run();
+  if (options.index == geo::Index_kind::grid) return run_engine<Policy, Grid_index_view>(packing, options);
+  return run_engine<Policy, Generic_index>(packing, options);
+}
+
+template <class Policy>
+std::unique_ptr<Engine_base> make_engine(Packing& packing, const Deposition_options& options) {
+  if (options.index == geo::Index_kind::grid)
+    return std::make_unique<Engine<Policy, Grid_index_view>>(packing, options);
+  return std::make_unique<Engine<Policy, Generic_index>>(packing, options);
 }
 
 std::unique_ptr<Engine_base> make_engine(Packing& packing, const Deposition_options& options) {
   switch (options.numeric) {
-    case geo::Numeric_mode::plain_double: return std::make_unique<Engine<Plain_policy>>(packing, options);
-    case geo::Numeric_mode::extended: return std::make_unique<Engine<Extended_policy>>(packing, options);
-    default: return std::make_unique<Engine<Filtered_policy>>(packing, options);
+    case geo::Numeric_mode::plain_double: return make_engine<Plain_policy>(packing, options);
+    case geo::Numeric_mode::extended: return make_engine<Extended_policy>(packing, options);
+    default: return make_engine<Filtered_policy>(packing, options);
   }
 }
 

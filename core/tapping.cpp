@@ -7,12 +7,12 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/validate.h"
 
 namespace silo {
 
 void validate_tap_options(const Tap_options& o) {
-  if (!std::isfinite(o.amplitude) || !(o.amplitude > 1.0))
-    throw Error("amplitude " + io::format_double(o.amplitude) + " must be a finite number > 1");
+  require_amplitude(o.amplitude, "amplitude");
   if (o.mc_sweeps < 0) throw Error("mc_sweeps " + std::to_string(o.mc_sweeps) + " must be >= 0");
 }
 

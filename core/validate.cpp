@@ -42,6 +42,9 @@ double require_non_negative(double v, std::string_view name) {
 double require_amplitude(double a, std::string_view name) {
   require_finite(a, name);
   if (!(a > 1)) reject(name, value_text(a), "> 1 (a tap lifts every disk by the factor A)");
+  if (!(a <= max_tap_amplitude))
+    reject(name, value_text(a),
+           "<= " + value_text(max_tap_amplitude) + " (beyond, the bed is a dilute gas: a new deposit, not a tap)");
   return a;
 }
 

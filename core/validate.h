@@ -28,7 +28,11 @@ double require_finite(double v, std::string_view name);
 double require_positive(double v, std::string_view name);
 // v is finite and >= 0.
 double require_non_negative(double v, std::string_view name);
-// Tap amplitude: finite and A > 1 (SPEC section 3).
+// Tap amplitude: finite, A > 1 (SPEC section 3) and A <= max_tap_amplitude
+// (docs/tapping.md: expanded coordinates stay below ~1e4 diameters, where
+// rounding is far inside the contact tolerance; a larger dilation is a new
+// deposit from a dilute gas, not a tap).
+inline constexpr double max_tap_amplitude = 100;
 double require_amplitude(double a, std::string_view name);
 // Aperture: finite and 0 < D < width (SPEC section 4).
 double require_aperture(double d, double width, std::string_view name);

@@ -1,9 +1,10 @@
-// Uniform cell grid backend of Spatial_index. Rows are added on demand as points
-// go higher; a point stores its cell and slot so moves and removals are O(1).
+// Uniform cell grid backend of Spatial_index: the generic face of Cell_grid
+// (geometry/cell_grid.h), whose memory follows the number of points.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "geometry/cell_grid.h"
 #include "geometry/spatial_index.h"
 
 namespace silo::geo {
@@ -13,99 +14,19 @@ namespace {
 class Grid_index final : public Spatial_index {
  public:
   Grid_index(double width, bool periodic, double cell_size, std::size_t capacity)
-      : width_(width), periodic_(periodic), where_(capacity, -1), slot_(capacity, -1), points_(capacity) {
-    if (periodic_) {
-      cols_ = std::max(1, static_cast<int>(std::floor(width / cell_size)));
-      cell_ = width / cols_;
-    } else {
-      cell_ = cell_size;
-      cols_ = std::max(1, static_cast<int>(std::ceil(width / cell_size)));
-    }
-    inv_cell_ = 1.0 / cell_;
-  }
+      : grid_(width, periodic, cell_size, capacity) {}
 
-  void insert(int id, Point p) override {
-    points_[id] = p;
-    place(id, cell_of(p));
-    ++count_;
-  }
-  void move(int id, Point p) override {
-    points_[id] = p;
-    const int c = cell_of(p);
-    if (c != where_[id]) {
-      unplace(id);
-      place(id, c);
-    }
-  }
-  void remove(int id) override {
-    unplace(id);
-    where_[id] = -1;
-    --count_;
-  }
-  bool contains(int id) const override { return where_[id] >= 0; }
-  std::size_t size() const override { return count_; }
-
+  void insert(int id, Point p) override { grid_.insert(id, p); }
+  void move(int id, Point p) override { grid_.move(id, p); }
+  void remove(int id) override { grid_.remove(id); }
+  bool contains(int id) const override { return grid_.contains(id); }
+  std::size_t size() const override { return grid_.size(); }
   void query(Point p, double radius, int /*near_id*/, std::vector<Neighbor>& out) const override {
-    const double r2 = radius * radius;
-    const int rows = static_cast<int>(cells_.size()) / cols_;
-    const int row_lo = std::max(0, static_cast<int>(std::floor((p.y - radius) * inv_cell_)));
-    const int row_hi = std::min(rows - 1, static_cast<int>(std::floor((p.y + radius) * inv_cell_)));
-    int col_lo = static_cast<int>(std::floor((p.x - radius) * inv_cell_));
-    int col_hi = static_cast<int>(std::floor((p.x + radius) * inv_cell_));
-    if (!periodic_) {
-      col_lo = std::max(col_lo, 0);
-      col_hi = std::min(col_hi, cols_ - 1);
-    }
-    for (int col = col_lo; col <= col_hi; ++col) {
-      int c = col;
-      double shift = 0;
-      if (periodic_) {
-        const int k = static_cast<int>(std::floor(static_cast<double>(col) / cols_));
-        c = col - k * cols_;
-        shift = k * width_;
-      }
-      for (int row = row_lo; row <= row_hi; ++row) {
-        for (const int id : cells_[static_cast<std::size_t>(row) * cols_ + c]) {
-          const Point q = points_[id];
-          const double dx = q.x + shift - p.x, dy = q.y - p.y;
-          if (dx * dx + dy * dy <= r2) out.push_back({id, shift});
-        }
-      }
-    }
+    grid_.for_each_within(p, radius, [&](int id, double shift) { out.push_back({id, shift}); });
   }
 
  private:
-  int cell_of(Point p) {
-    int col = static_cast<int>(std::floor(p.x * inv_cell_));
-    if (periodic_) col = ((col % cols_) + cols_) % cols_;
-    col = std::clamp(col, 0, cols_ - 1);
-    const int row = std::max(0, static_cast<int>(std::floor(p.y * inv_cell_)));
-    const std::size_t needed = static_cast<std::size_t>(row + 1) * cols_;
-    if (cells_.size() < needed) cells_.resize(needed);
-    return row * cols_ + col;
-  }
-  void place(int id, int c) {
-    where_[id] = c;
-    slot_[id] = static_cast<int>(cells_[c].size());
-    cells_[c].push_back(id);
-  }
-  void unplace(int id) {
-    auto& v = cells_[where_[id]];
-    const int s = slot_[id];
-    const int last = v.back();
-    v[s] = last;
-    slot_[last] = s;
-    v.pop_back();
-  }
-
-  double width_;
-  bool periodic_;
-  double cell_ = 1, inv_cell_ = 1;
-  int cols_ = 1;
-  std::vector<std::vector<int>> cells_;
-  std::vector<int> where_, slot_;
-  std::vector<Point> points_;
-  std::size_t count_ = 0;
+  Cell_grid grid_;
 };
 
 }  // namespace

@@ -132,3 +132,20 @@ TEST(Lockstep, LoneDiskFarAboveCostsFewExaminations) {
 
 }  // namespace
 }  // namespace silo
+
+namespace silo {
+namespace {
+
+// Issue 14: memory follows the number of disks, not the container's area.
+TEST(Lockstep, HundredDisksInAContainerAThousandKilometresWide) {
+  Packing p;
+  p.container.width = 1e9;
+  for (int i = 0; i < 100; ++i) p.add_disk(1e7 * (i + 0.5), 3.0 + (i % 3), 0.5);
+  p.add_disk(1e7 * 0.5 + 0.3, 5.5, 0.5);  // lands on disk 0 and rolls off it
+  deposit(p, {});
+  EXPECT_TRUE(check_packing(p).valid());
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p.s1[i], support_base) << i;
+}
+
+}  // namespace
+}  // namespace silo

@@ -170,7 +170,7 @@ TEST(Tapping, BadAmplitudeIsRejectedWithItsValue) {
   Packing p = small_deposit(20, 5, 1);
   Rng rng(1, 0);
   for (const double A :
-       {1.0, 0.5, -2.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+       {1.0, 0.5, -2.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e15}) {
     Tap_options o;
     o.amplitude = A;
     const Packing before = p;

@@ -36,6 +36,9 @@ TEST(Validate, MessagesNameTheFlagAndTheValue) {
   EXPECT_EQ(error_message([] { require_positive(nan, "--delta"); }), "--delta = nan must be a finite number");
   EXPECT_EQ(error_message([] { require_finite(-inf, "--x"); }), "--x = -inf must be a finite number");
   EXPECT_THAT(error_message([] { require_amplitude(1.0, "--amplitude"); }), StartsWith("--amplitude = 1 must be > 1"));
+  EXPECT_EQ(require_amplitude(max_tap_amplitude, "--amplitude"), max_tap_amplitude);
+  EXPECT_THAT(error_message([] { require_amplitude(1e15, "--amplitude"); }),
+              StartsWith("--amplitude = 1e+15 must be <= 100"));
   EXPECT_THAT(error_message([] { require_amplitude(nan, "--amplitude"); }),
               StartsWith("--amplitude = nan must be a finite number"));
   EXPECT_THAT(error_message([] { require_aperture(24.78, 24.78, "--aperture"); }),

@@ -1,0 +1,229 @@
+// A uniform cell grid over moving points (disk centers), concrete and inline so
+// that hot loops (the deposition engine, the Monte Carlo moves) query it without
+// a virtual call or a result vector. Grid_index (spatial_index.h) wraps it for
+// the generic interface.
+//
+// Guarantees:
+//  - A query reports every stored point within the radius (each periodic image
+//    within reach once, with the x-shift of that image), in no particular order.
+//  - Memory follows the number of points, not the area they spread over: rows
+//    are stored densely only up to a budget proportional to the capacity; cells
+//    beyond it (a very wide container, a disk 1e13 above the others) go to a
+//    hash map. Cell indices are clamped, so absurd but finite coordinates only
+//    merge far-away cells (more candidates, never a lost one).
+//  - A query whose range covers more cells than there are points scans the
+//    points instead, so a huge radius costs O(points), not O(area).
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+#include "geometry/predicates.h"
+
+namespace silo::geo {
+
+class Cell_grid {
+ public:
+  // Square cells of side >= cell_size (periodic: the width is a whole number of
+  // cells) over x in [0, width) and y >= 0; ids are 0..capacity-1.
+  Cell_grid(double width, bool periodic, double cell_size, std::size_t capacity)
+      : width_(width), periodic_(periodic), where_(capacity), slot_(capacity, -1), all_slot_(capacity, -1) {
+    if (!(cell_size > 0) || !(width > 0) || !std::isfinite(width) || !std::isfinite(cell_size))
+      throw std::invalid_argument("grid index needs a positive finite width and cell size");
+    const double cols = periodic_ ? std::floor(width / cell_size) : std::ceil(width / cell_size);
+    cols_ = static_cast<std::int64_t>(std::clamp(cols, 1.0, static_cast<double>(max_cols)));
+    cell_ = periodic_ ? width / static_cast<double>(cols_) : std::max(cell_size, width / static_cast<double>(cols_));
+    inv_cell_ = 1.0 / cell_;
+    const std::size_t budget = 4 * capacity + 1024;
+    dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
+  }
+
+  std::size_t size() const { return all_.size(); }
+  bool contains(int id) const { return slot_[static_cast<std::size_t>(id)] >= 0; }
+
+  void insert(int id, Point p) {
+    const Cell_key k = key_of(p);
+    place(id, k, p);
+    all_slot_[static_cast<std::size_t>(id)] = static_cast<int>(all_.size());
+    all_.push_back(id);
+  }
+  void move(int id, Point p) {
+    const Cell_key k = key_of(p);
+    const Cell_key& w = where_[static_cast<std::size_t>(id)];
+    if (k.row == w.row && k.col == w.col) {
+      cell(w)[static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)])] = {p.x, p.y, id};
+      return;
+    }
+    unplace(id);
+    place(id, k, p);
+  }
+  void remove(int id) {
+    unplace(id);
+    slot_[static_cast<std::size_t>(id)] = -1;
+    const int s = all_slot_[static_cast<std::size_t>(id)];
+    const int last = all_.back();
+    all_[static_cast<std::size_t>(s)] = last;
+    all_slot_[static_cast<std::size_t>(last)] = s;
+    all_.pop_back();
+    all_slot_[static_cast<std::size_t>(id)] = -1;
+  }
+
+  // Calls f(id, shift_x) for every stored point within `radius` of p.
+  template <class F>
+  void for_each_within(Point p, double radius, F&& f) const {
+    const double r2 = radius * radius;
+    const std::int64_t row_lo = row_of(p.y - radius), row_hi = row_of(p.y + radius);
+    std::int64_t col_lo = col_index(p.x - radius), col_hi = col_index(p.x + radius);
+    if (!periodic_) {
+      col_lo = std::max<std::int64_t>(col_lo, 0);
+      col_hi = std::min<std::int64_t>(col_hi, cols_ - 1);
+    }
+    const double n_cells = static_cast<double>(row_hi - row_lo + 1) * static_cast<double>(col_hi - col_lo + 1);
+    if (n_cells > static_cast<double>(all_.size()) + 16) {
+      scan_all(p, radius, f);
+      return;
+    }
+    const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
+    for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+      const bool dense = row < dense_rows;
+      if (!dense && (sparse_.empty() || row < dense_rows_max_)) continue;
+      const std::vector<Entry>* row_cells = dense ? &dense_[static_cast<std::size_t>(row * cols_)] : nullptr;
+      for (std::int64_t col = col_lo; col <= col_hi; ++col) {
+        std::int64_t c = col;
+        double shift = 0;
+        if (periodic_) {
+          const std::int64_t k = floor_div(col, cols_);
+          c = col - k * cols_;
+          shift = static_cast<double>(k) * width_;
+        }
+        const std::vector<Entry>* v;
+        if (dense) {
+          v = &row_cells[c];
+        } else {
+          const auto it = sparse_.find({row, c});
+          if (it == sparse_.end()) continue;
+          v = &it->second;
+        }
+        for (const Entry& e : *v) {
+          const double dx = e.x + shift - p.x, dy = e.y - p.y;
+          if (dx * dx + dy * dy <= r2) f(e.id, shift);
+        }
+      }
+    }
+  }
+
+ private:
+  struct Entry {
+    double x, y;
+    int id;
+  };
+  struct Cell_key {
+    std::int64_t row = -1, col = -1;
+  };
+  struct Key_hash {
+    std::size_t operator()(const Cell_key& k) const {
+      return static_cast<std::size_t>(static_cast<std::uint64_t>(k.row) * 0x9E3779B97F4A7C15ull ^
+                                      static_cast<std::uint64_t>(k.col));
+    }
+  };
+  struct Key_equal {
+    bool operator()(const Cell_key& a, const Cell_key& b) const { return a.row == b.row && a.col == b.col; }
+  };
+  static constexpr std::int64_t max_cols = std::int64_t{1} << 24;
+  static constexpr double max_row = 4e18;
+
+  static std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    const std::int64_t q = a / b;
+    return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+  }
+  // floor(y / cell), clamped to [0, max_row] (NaN: 0).
+  std::int64_t row_of(double y) const {
+    const double v = y * inv_cell_;
+    if (!(v >= 1)) return 0;
+    return v < max_row ? static_cast<std::int64_t>(v) : static_cast<std::int64_t>(max_row);
+  }
+  // floor(x / cell), clamped; not wrapped (periodic queries wrap per column).
+  std::int64_t col_index(double x) const {
+    constexpr double lim = static_cast<double>(max_cols) * 4;
+    const double v = x * inv_cell_;
+    if (v >= 0) return v < lim ? static_cast<std::int64_t>(v) : static_cast<std::int64_t>(lim);
+    if (!(v > -lim)) return -static_cast<std::int64_t>(lim);
+    const auto t = static_cast<std::int64_t>(v);  // toward zero
+    return static_cast<double>(t) == v ? t : t - 1;
+  }
+  Cell_key key_of(Point p) const {
+    std::int64_t col = col_index(p.x);
+    if (periodic_) col = ((col % cols_) + cols_) % cols_;
+    col = std::clamp<std::int64_t>(col, 0, cols_ - 1);
+    return {row_of(p.y), col};
+  }
+
+  const std::vector<Entry>* find_cell(Cell_key k) const {
+    if (k.row < dense_rows_max_) {
+      const std::size_t i = static_cast<std::size_t>(k.row * cols_ + k.col);
+      return i < dense_.size() ? &dense_[i] : nullptr;
+    }
+    const auto it = sparse_.find(k);
+    return it == sparse_.end() ? nullptr : &it->second;
+  }
+  std::vector<Entry>& cell(Cell_key k) {
+    if (k.row < dense_rows_max_) {
+      const std::size_t i = static_cast<std::size_t>(k.row * cols_ + k.col);
+      if (i >= dense_.size()) dense_.resize(static_cast<std::size_t>((k.row + 1) * cols_));
+      return dense_[i];
+    }
+    return sparse_[k];
+  }
+  void place(int id, Cell_key k, Point p) {
+    auto& v = cell(k);
+    where_[static_cast<std::size_t>(id)] = k;
+    slot_[static_cast<std::size_t>(id)] = static_cast<int>(v.size());
+    v.push_back({p.x, p.y, id});
+  }
+  void unplace(int id) {
+    const Cell_key k = where_[static_cast<std::size_t>(id)];
+    auto& v = cell(k);
+    const int s = slot_[static_cast<std::size_t>(id)];
+    v[static_cast<std::size_t>(s)] = v.back();
+    slot_[static_cast<std::size_t>(v[static_cast<std::size_t>(s)].id)] = s;
+    v.pop_back();
+    if (v.empty() && k.row >= dense_rows_max_) sparse_.erase(k);
+  }
+  template <class F>
+  void scan_all(Point p, double radius, F& f) const {
+    const double r2 = radius * radius;
+    for (const int id : all_) {
+      const Cell_key k = where_[static_cast<std::size_t>(id)];
+      const Entry& e = (*find_cell(k))[static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)])];
+      if (!periodic_) {
+        const double dx = e.x - p.x, dy = e.y - p.y;
+        if (dx * dx + dy * dy <= r2) f(id, 0.0);
+        continue;
+      }
+      // Every image within reach: x + k W for the k near (p.x - x) / W.
+      const double dy = e.y - p.y;
+      if (dy * dy > r2) continue;
+      const double k_lo = std::ceil((p.x - radius - e.x) / width_), k_hi = std::floor((p.x + radius - e.x) / width_);
+      for (double k = k_lo; k <= k_hi; ++k) {
+        const double shift = k * width_;
+        const double dx = e.x + shift - p.x;
+        if (dx * dx + dy * dy <= r2) f(id, shift);
+      }
+    }
+  }
+
+  double width_;
+  bool periodic_;
+  double cell_ = 1, inv_cell_ = 1;
+  std::int64_t cols_ = 1, dense_rows_max_ = 0;
+  std::vector<std::vector<Entry>> dense_;
+  std::unordered_map<Cell_key, std::vector<Entry>, Key_hash, Key_equal> sparse_;
+  std::vector<Cell_key> where_;
+  std::vector<int> slot_, all_slot_, all_;
+};
+
+}  // namespace silo::geo
