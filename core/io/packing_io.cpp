@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/csv.h"
 
 namespace silo::io {
 
@@ -31,29 +32,6 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
     parts.push_back(s.substr(start, pos - start));
     start = pos + 1;
   }
-}
-
-// A decimal or hexadecimal ("0x1.8p+1", CONTRACT.md) floating-point number with
-// an optional sign; nothing else in the field (no spaces).
-bool parse_double(std::string_view field, double& out) {
-  bool negative = false;
-  if (!field.empty() && (field.front() == '+' || field.front() == '-')) {
-    negative = field.front() == '-';
-    field.remove_prefix(1);
-  }
-  // from_chars takes no '+' and a '-' only before the digits: after the sign we
-  // need a digit, a '.', or the letters of nan/inf (rejected later as not finite).
-  if (field.empty() || field.front() == '+' || field.front() == '-') return false;
-  auto format = std::chars_format::general;
-  if (field.size() > 2 && field[0] == '0' && (field[1] == 'x' || field[1] == 'X')) {
-    field.remove_prefix(2);
-    format = std::chars_format::hex;
-    if (field.front() == '+' || field.front() == '-') return false;
-  }
-  const auto res = std::from_chars(field.data(), field.data() + field.size(), out, format);
-  if (res.ec != std::errc() || res.ptr != field.data() + field.size()) return false;
-  if (negative) out = -out;
-  return true;
 }
 
 // A signed decimal integer.

@@ -1,0 +1,220 @@
+// `silo stats --in SERIES.csv --column NAME`: the statistics of one time series (one row
+// per tap or per stored deposit) as one JSON object on stdout (CONTRACT.md): n, t0, g,
+// n_eff, mean, sem (naive), sem_corrected, verdict ("stationary", "drifting", "frozen"),
+// with the tests behind the verdict; each warning is also one line on stderr.
+// Options: --tap-column (default "tap" when the file has one) gives t0 and change points
+// in taps; --from TAP fixes the production region instead of starting it at t0;
+// --select COL=VALUE keeps the rows of one chain of a multi-chain file; --deposits adds the
+// positions test of the stored deposits (a frozen bed). Estimators: docs/statistics.md.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analysis/statistics.h"
+#include "apps/commands.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/csv.h"
+#include "core/io/packing_io.h"
+
+namespace silo::app {
+
+namespace {
+
+constexpr std::size_t min_values = 10;
+
+struct Stats_options {
+  std::string input, column, tap_column, from;
+  std::vector<std::string> selections, deposits;
+  std::size_t acf_lags = 0;
+};
+
+struct Selection {
+  std::string column;
+  double value = 0;
+  std::size_t index = 0;
+};
+
+Selection parse_selection(const std::string& text) {
+  const auto eq = text.find('=');
+  Selection s;
+  if (eq == std::string::npos || eq == 0 || !io::parse_double(std::string_view(text).substr(eq + 1), s.value))
+    throw Error("--select '" + text + "': expected COLUMN=NUMBER");
+  s.column = text.substr(0, eq);
+  return s;
+}
+
+struct Series {
+  std::vector<double> values, taps;  // taps empty without a tap column
+  std::vector<std::string> columns;
+};
+
+std::size_t column_index(const std::vector<std::string>& columns, const std::string& name, const std::string& file) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it != columns.end()) return static_cast<std::size_t>(it - columns.begin());
+  std::string list;
+  for (const auto& c : columns) list += (list.empty() ? "" : ", ") + c;
+  throw Error(file + ": no column '" + name + "' (columns: " + list + ")");
+}
+
+// Header row (after any '#' comment lines), then one row per value; every row has the
+// header's number of fields and a finite number in each column used.
+Series read_series(const Stats_options& o) {
+  std::istringstream in(io::read_file(o.input));
+  std::string line;
+  std::size_t line_no = 0;
+  Series s;
+  bool header = false;
+  std::size_t value_col = 0, tap_col = 0;
+  bool has_tap = false;
+  std::vector<Selection> selections;
+  for (const auto& text : o.selections) selections.push_back(parse_selection(text));
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line.front() == '#') continue;
+    const auto fields = io::split_csv_line(line);
+    const std::string where = o.input + ":" + std::to_string(line_no);
+    if (!header) {
+      header = true;
+      s.columns = fields;
+      value_col = column_index(fields, o.column, o.input);
+      const std::string tap_name = o.tap_column.empty() ? "tap" : o.tap_column;
+      if (std::find(fields.begin(), fields.end(), tap_name) != fields.end()) {
+        tap_col = column_index(fields, tap_name, o.input);
+        has_tap = true;
+      } else if (!o.tap_column.empty()) {
+        column_index(fields, o.tap_column, o.input);  // throws, naming the columns
+      }
+      for (auto& sel : selections) sel.index = column_index(fields, sel.column, o.input);
+      continue;
+    }
+    if (fields.size() != s.columns.size())
+      throw Error(where + ": " + std::to_string(fields.size()) + " fields, the header has " +
+                  std::to_string(s.columns.size()));
+    const auto number = [&](std::size_t col) {
+      double v = 0;
+      if (!io::parse_double(fields[col], v) || !std::isfinite(v))
+        throw Error(where + ": column '" + s.columns[col] + "': '" + fields[col] + "' is not a finite number");
+      return v;
+    };
+    bool selected = true;
+    for (const auto& sel : selections) selected = selected && number(sel.index) == sel.value;
+    if (!selected) continue;
+    s.values.push_back(number(value_col));
+    if (has_tap) s.taps.push_back(number(tap_col));
+  }
+  if (!header) throw Error(o.input + ": empty file (expected a header row)");
+  if (s.values.size() < min_values)
+    throw Error(o.input + ": " + std::to_string(s.values.size()) + " values in column '" + o.column + "'" +
+                (selections.empty() ? "" : " after --select") + "; silo stats needs at least " +
+                std::to_string(min_values));
+  return s;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void run_stats(const Stats_options& o) {
+  const Series s = read_series(o);
+  const auto tap_of = [&](std::size_t i) { return s.taps.empty() ? static_cast<double>(i) : s.taps[i]; };
+  analysis::Series_options so;
+  if (!o.from.empty()) {
+    double from = 0;
+    if (!io::parse_double(o.from, from) || !std::isfinite(from)) throw Error("--from '" + o.from + "': not a number");
+    std::size_t start = 0;
+    while (start < s.values.size() && tap_of(start) < from) ++start;
+    if (start + min_values > s.values.size())
+      throw Error("--from " + o.from + ": leaves " + std::to_string(s.values.size() - start) + " values of " + o.input +
+                  "; silo stats needs at least " + std::to_string(min_values));
+    so.region_start = start;
+  }
+  std::unique_ptr<analysis::Cage_tracker> cages;
+  if (!o.deposits.empty()) {
+    cages = std::make_unique<analysis::Cage_tracker>();
+    for (const auto& file : o.deposits) {
+      const Packing p = io::read_packing(file);
+      try {
+        cages->add(p.x, p.y);
+      } catch (const std::invalid_argument&) {
+        throw Error(file + ": " + std::to_string(p.size()) + " disks, unlike the first deposit given");
+      }
+    }
+  }
+  const analysis::Series_analysis a = analysis::analyse_series(s.values, so);
+  const analysis::Verdict verdict = analysis::combined_verdict(a, cages.get());
+  const auto warnings = analysis::series_warnings(a, o.input, o.column, s.taps, cages.get());
+
+  nlohmann::json j;
+  j["file"] = o.input;
+  j["column"] = o.column;
+  j["n"] = a.n;
+  j["t0"] = tap_of(a.equilibration.t0);
+  j["t0_index"] = a.equilibration.t0;
+  j["region_start"] = tap_of(a.region_start);
+  j["region_n"] = a.region.n;
+  j["g"] = number_or_null(a.region.g);
+  j["tau_int"] = number_or_null(a.region.g / 2);
+  j["n_eff"] = number_or_null(a.region.n_eff);
+  j["mean"] = number_or_null(a.region.mean);
+  j["sem"] = number_or_null(a.region.sem);
+  j["sem_corrected"] = number_or_null(a.region.sem_corrected);
+  j["verdict"] = analysis::to_string(verdict);
+  j["verdict_values"] = analysis::to_string(a.verdict);
+  nlohmann::json changes = nlohmann::json::array();
+  for (const auto& c : a.changes)
+    changes.push_back({{"tap", tap_of(c.index)},
+                       {"index", c.index},
+                       {"mean_before", c.mean_before},
+                       {"mean_after", c.mean_after},
+                       {"p_value", number_or_null(c.p_value)}});
+  j["change_points"] = std::move(changes);
+  j["thirds_test"] = {
+      {"tested", a.thirds.tested},
+      {"means",
+       {number_or_null(a.thirds.means[0]), number_or_null(a.thirds.means[1]), number_or_null(a.thirds.means[2])}},
+      {"sem", number_or_null(a.thirds.sem)},
+      {"chi2", number_or_null(a.thirds.chi2)},
+      {"p_value", number_or_null(a.thirds.p_value)}};
+  j["repeat_fraction"] = a.repeats;
+  if (cages)
+    j["positions"] = {{"deposits", cages->deposits()},
+                      {"cage", cages->cage()},
+                      {"max_escaped_fraction", number_or_null(cages->max_escaped_fraction())},
+                      {"last_mean_displacement", number_or_null(cages->last_mean_displacement())},
+                      {"frozen", cages->is_frozen()}};
+  if (o.acf_lags > 0) {
+    const auto rho = analysis::autocorrelation(std::span(s.values).subspan(a.region_start), o.acf_lags);
+    nlohmann::json acf = nlohmann::json::array();
+    for (double r : rho) acf.push_back(number_or_null(r));
+    j["acf"] = std::move(acf);
+  }
+  j["warnings"] = warnings;
+  for (const auto& w : warnings) std::cerr << w << "\n";
+  std::cout << j.dump() << "\n";
+}
+
+void setup(CLI::App& app) {
+  auto o = std::make_shared<Stats_options>();
+  app.add_option("--in", o->input, "CSV file: a header row, then one row per tap or stored deposit")->required();
+  app.add_option("--column", o->column, "Column to analyse (e.g. phi_bulk)")->required();
+  app.add_option("--tap-column", o->tap_column,
+                 "Column of tap numbers for t0 and change points (default: 'tap' if present, else the row index)");
+  app.add_option("--from", o->from,
+                 "Production region: the rows from this tap on (default: from the detected equilibration point t0)");
+  app.add_option("--select", o->selections, "Keep only rows with COLUMN=NUMBER (repeatable), e.g. amplitude=1.1");
+  app.add_option("--deposits", o->deposits,
+                 "Stored deposits of the chain, in order: adds the positions test of a frozen bed")
+      ->check(CLI::ExistingFile);
+  app.add_option("--acf", o->acf_lags, "Also print the autocorrelation function of the region up to this lag");
+  app.callback([o] { run_stats(*o); });
+}
+
+Command_registration registration{
+    "stats", "Equilibration, correlation-corrected error and stationarity of one time series (JSON)", 75, setup};
+
+}  // namespace
+
+}  // namespace silo::app
