@@ -18,10 +18,7 @@ std::vector<double> ar1(double phi, std::size_t n) {
   std::vector<double> x(n);
   double v = 0;
   for (auto& xi : x) {
-    double u;
-    do u = rng.uniform();
-    while (u == 0);
-    v = phi * v + std::sqrt(-2 * std::log(u)) * std::cos(2 * std::numbers::pi * rng.uniform());
+    v = phi * v + rng.normal();
     xi = 0.85 + 0.001 * v;
   }
   return x;

@@ -20,19 +20,12 @@ namespace {
 using namespace silo::analysis;
 using silo::Rng;
 
-double gauss(Rng& rng) {
-  double u;
-  do u = rng.uniform();
-  while (u == 0);
-  return std::sqrt(-2 * std::log(u)) * std::cos(2 * std::numbers::pi * rng.uniform());
-}
-
 std::vector<double> ar1(Rng& rng, std::size_t n, double phi) {
   std::vector<double> x(n);
-  double v = gauss(rng) / std::sqrt(1 - phi * phi);
+  double v = rng.normal() / std::sqrt(1 - phi * phi);
   for (auto& xi : x) {
     xi = v;
-    v = phi * v + gauss(rng);
+    v = phi * v + rng.normal();
   }
   return x;
 }

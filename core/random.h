@@ -4,6 +4,7 @@
 // results depend on the standard library).
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace silo {
@@ -42,6 +43,13 @@ class Rng {
     return v % n;
   }
   bool coin() { return (next() >> 63) != 0; }
+  // Standard normal (Box-Muller, one value per call), for synthetic test series.
+  double normal() {
+    double u;
+    do u = uniform();
+    while (u == 0);
+    return std::sqrt(-2 * std::log(u)) * std::cos(6.283185307179586 * uniform());
+  }
 
   // The full generator state, for checkpoints: a generator given back this
   // state continues with exactly the same numbers.

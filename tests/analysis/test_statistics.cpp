@@ -12,28 +12,15 @@
 
 #include "analysis/statistics.h"
 #include "core/random.h"
+#include "support/synthetic_series.h"
 
 namespace {
 
 using namespace silo::analysis;
 using silo::Rng;
 
-double gauss(Rng& rng) {
-  double u;
-  do u = rng.uniform();
-  while (u == 0);
-  return std::sqrt(-2 * std::log(u)) * std::cos(2 * std::numbers::pi * rng.uniform());
-}
-
-// Stationary from the first value: x_0 is drawn from the stationary law N(0, 1 / (1 - phi^2)).
 std::vector<double> ar1(Rng& rng, std::size_t n, double phi, double mean = 0, double noise = 1) {
-  std::vector<double> x(n);
-  double v = gauss(rng) / std::sqrt(1 - phi * phi);
-  for (auto& xi : x) {
-    xi = mean + noise * v;
-    v = phi * v + gauss(rng);
-  }
-  return x;
+  return silo::test::ar1_series(rng, n, phi, mean, noise);
 }
 
 double g_exact(double phi) { return (1 + phi) / (1 - phi); }
@@ -124,8 +111,8 @@ TEST(Series_statistics, RepeatsWithinTheToleranceFreezeAChain) {
   std::vector<double> x;
   double level = 0.88;
   for (int i = 0; i < 300; ++i) {
-    if (rng.uniform() < 0.3) level = 0.88 + 0.001 * gauss(rng);
-    x.push_back(level * (1 + 1e-14 * gauss(rng)));
+    if (rng.uniform() < 0.3) level = 0.88 + 0.001 * rng.normal();
+    x.push_back(level * (1 + 1e-14 * rng.normal()));
   }
   EXPECT_GT(repeat_fraction(x), 0.6);
   EXPECT_LT(repeat_fraction(x, 0), 0.1);  // tolerance 0: exact repeats only

@@ -15,6 +15,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "core/random.h"
+#include "support/synthetic_series.h"
 #include "support/test_util.h"
 
 namespace {
@@ -23,23 +24,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using silo::test::run_silo;
 
-double gauss(silo::Rng& rng) {
-  double u;
-  do u = rng.uniform();
-  while (u == 0);
-  return std::sqrt(-2 * std::log(u)) * std::cos(2 * std::numbers::pi * rng.uniform());
-}
-
 // phi_bulk of a chain: AR(1) about `level` (phi = 0.8, marginal sd ~0.0017), taps from 0.
 std::vector<double> chain(std::uint64_t seed, std::size_t n, double level) {
   silo::Rng rng(seed, 0);
-  std::vector<double> x(n);
-  double v = gauss(rng) / 0.6;
-  for (auto& xi : x) {
-    xi = level + 0.001 * v;
-    v = 0.8 * v + gauss(rng);
-  }
-  return x;
+  return silo::test::ar1_series(rng, n, 0.8, level, 0.001);
 }
 
 std::string series_csv(const std::vector<double>& phi, std::size_t first_tap = 0) {
@@ -156,7 +144,7 @@ TEST_F(Stats_cli, FrozenBedFromTheStoredDeposits) {
   // their cages: frozen. The same values with rearranged deposits: stationary.
   silo::Rng rng(9, 0);
   std::vector<double> phi;
-  for (int i = 0; i < 100; ++i) phi.push_back(0.8796 + 0.0008 * gauss(rng));
+  for (int i = 0; i < 100; ++i) phi.push_back(0.8796 + 0.0008 * rng.normal());
   const auto f = write("phi.csv", series_csv(phi));
   std::string caged, moved;
   for (int k = 0; k < 4; ++k) {
