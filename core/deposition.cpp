@@ -655,6 +655,31 @@ class Engine final : public Engine_base {
     apply_roll(i, find_roll_event(i, j, xj));
   }
 
+  static Real sq(Real a) { return a * a; }
+  static Real dist0(Real a) { return std::min(a, Real(two_pi) - a); }
+
+  // The step's angle on a circle of radius R, with its sine and cosine and the
+  // chord thresholds of find_roll_event (memoized: monodisperse beds have one R).
+  struct Step_angle {
+    Real R = -1, angle = 0, sin_step = 0, cos_step = 1;
+    Real near_chord2 = 0, far_chord2 = 0;  // squared chords just below and well above the step's
+    bool filter = false;                   // thresholds usable (the step is well below a half turn)
+  };
+  const Step_angle& step_angle(Real R) {
+    if (R == step_angle_.R) return step_angle_;
+    using std::cos, std::sin;
+    Step_angle& a = step_angle_;
+    a.R = R;
+    a.angle = Real(o_.delta) / R;
+    a.sin_step = sin(a.angle);
+    a.cos_step = cos(a.angle);
+    const Real half = 2 * R * sin(a.angle / 2);  // the step's chord
+    a.near_chord2 = sq(half * Real(1 + 1e-7));
+    a.far_chord2 = sq(half * Real(1 + 1e-5));
+    a.filter = a.angle < Real(1);
+    return a;
+  }
+
   // The first event of a roll of i on j (at x image xj): obstacles touched at
   // the start that the motion goes into, else the first crossing along the arc
   // of length delta (ties: lowest candidate, then disk before wall before base).
@@ -676,12 +701,18 @@ class Engine final : public Engine_base {
     using std::atan2, std::sqrt;
     const Real vlen = sqrt(v.x * v.x + v.y * v.y);
     e.t = dir < 0 ? geo::Vec<Real>{v.y / vlen, -v.x / vlen} : geo::Vec<Real>{-v.y / vlen, v.x / vlen};
-    const Real a_end = dir < 0 ? atan2(v.y, v.x) : atan2(v.y, -v.x);
-    const Real a_step = Real(o_.delta) / e.R;
+    const Step_angle& sa = step_angle(e.R);
+    const Real a_step = sa.angle;
     e.angle = a_step;
-    if (a_end <= a_step) {
-      e.angle = a_end;
-      e.event = Event::support_end;
+    // The support's center height is reached within this step iff a_end <= a_step,
+    // a_end in (0, pi/2]: certainly not when sin(a_end) = v.y / |v| exceeds
+    // sin(a_step) by far more than rounding (then atan2 is not needed).
+    if (!(v.y > vlen * sa.sin_step * Real(1 + 1e-9)) || !sa.filter) {
+      const Real a_end = dir < 0 ? atan2(v.y, v.x) : atan2(v.y, -v.x);
+      if (a_end <= a_step) {
+        e.angle = a_end;
+        e.event = Event::support_end;
+      }
     }
     const Candidate* hit = nullptr;
     const Candidate* blocker = nullptr;
@@ -714,9 +745,34 @@ class Engine final : public Engine_base {
       const geo::Vec<Real> ck{Real(xk), Real(yk)};
       if (!geo::circle_intersections<Real>(e.cj, e.R, ck, Real(Rk), P, Q)) continue;
       const geo::Vec<Real> oP{P.x - e.cj.x, P.y - e.cj.y}, oQ{Q.x - e.cj.x, Q.y - e.cj.y};
-      const Real aP = geo::swept_angle<Real>(v, oP, dir), aQ = geo::swept_angle<Real>(v, oQ, dir);
-      auto dist0 = [](Real a) { return std::min(a, Real(two_pi) - a); };
-      const bool take_P = touching ? dist0(aP) > dist0(aQ) : aP <= aQ;
+      // A crossing whose chord from the start is longer than the step's (by far
+      // more than rounding) lies at an angle beyond a_step either way round: it
+      // cannot be the event, and its angle (an atan2) is not needed. The choice
+      // between the two crossings is then the same as with both angles known.
+      const Real chord_P = sq(P.x - Real(xi)) + sq(P.y - Real(yi)), chord_Q = sq(Q.x - Real(xi)) + sq(Q.y - Real(yi));
+      const bool far_P = sa.filter && chord_P > sa.far_chord2, far_Q = sa.filter && chord_Q > sa.far_chord2;
+      if (far_P && far_Q) continue;
+      Real aP, aQ;
+      bool take_P;
+      if (touching) {
+        // Only the crossing farther from the start (either way round) counts.
+        if ((far_P && chord_Q <= sa.near_chord2) || (far_Q && chord_P <= sa.near_chord2)) continue;
+        aP = geo::swept_angle<Real>(v, oP, dir);
+        aQ = geo::swept_angle<Real>(v, oQ, dir);
+        take_P = dist0(aP) > dist0(aQ);
+      } else if (far_P) {
+        aQ = geo::swept_angle<Real>(v, oQ, dir);
+        aP = aQ;
+        take_P = false;
+      } else if (far_Q) {
+        aP = geo::swept_angle<Real>(v, oP, dir);
+        aQ = aP;
+        take_P = true;
+      } else {
+        aP = geo::swept_angle<Real>(v, oP, dir);
+        aQ = geo::swept_angle<Real>(v, oQ, dir);
+        take_P = aP <= aQ;
+      }
       const Real a = take_P ? aP : aQ;
       if (touching && dist0(a) <= Real(o_.tolerances.tangent_angle)) continue;
       if (a < e.angle || (a == e.angle && e.event == Event::disk && precedes(c, *hit))) {
@@ -801,7 +857,8 @@ class Engine final : public Engine_base {
     double nx, ny;
     if (e.event == Event::step) {
       using std::sqrt;
-      const auto w = geo::rotate<Real>(e.v, e.angle, e.dir);
+      const Step_angle& sa = step_angle(e.R);
+      const auto w = geo::rotate<Real>(e.v, sa.cos_step, sa.sin_step, e.dir);
       const Real wl = sqrt(w.x * w.x + w.y * w.y);
       nx = static_cast<double>(e.cj.x + e.R * w.x / wl);
       ny = static_cast<double>(e.cj.y + e.R * w.y / wl);
@@ -951,6 +1008,7 @@ class Engine final : public Engine_base {
   Sweep_key current_{0, -1};
   std::optional<Free_fall_group> group_;
   std::vector<double> far_top_;  // per member: see compute_far_tops
+  Step_angle step_angle_;
   std::int64_t sweep_ = 0;
   std::vector<Candidate> cand_;
   std::vector<Candidate> near_;

@@ -29,12 +29,17 @@ Real fall_contact_y(Real xi, Real xj, Real yj, Real R) {
 // Rotation of a rolling center: the disk moves on the circle of radius R about
 // the support center; `dir` = -1 clockwise (moving right over the support's
 // top), +1 counter-clockwise (moving left). Angles are in radians along that
-// direction, measured from the current offset v = c_i - c_j.
+// direction, measured from the current offset v = c_i - c_j. The first form
+// takes the angle's cosine and sine (computed once for many rotations).
+template <class Real>
+Vec<Real> rotate(Vec<Real> v, Real cos_angle, Real sin_angle, int dir) {
+  const Real c = cos_angle, s = sin_angle * dir;
+  return {v.x * c - v.y * s, v.x * s + v.y * c};
+}
 template <class Real>
 Vec<Real> rotate(Vec<Real> v, Real angle, int dir) {
   using std::cos, std::sin;
-  const Real c = cos(angle), s = sin(angle) * dir;
-  return {v.x * c - v.y * s, v.x * s + v.y * c};
+  return rotate(v, Real(cos(angle)), Real(sin(angle)), dir);
 }
 
 // Angle in [0, 2 pi) swept in direction `dir` from offset v to offset w.
