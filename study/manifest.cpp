@@ -78,7 +78,7 @@ void Csv_table::bad_field(std::size_t row, std::size_t column, const char* what)
 
 double Csv_table::number(std::size_t row, std::size_t column) const {
   double v = 0;
-  if (!parse_exact(text(row, column), v)) bad_field(row, column, "a number");
+  if (!io::parse_double(text(row, column), v)) bad_field(row, column, "a number");
   return v;
 }
 
