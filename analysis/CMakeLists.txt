@@ -4,4 +4,6 @@ target_include_directories(silo_analysis PUBLIC $<BUILD_INTERFACE:${PROJECT_SOUR
 # Installed and exported as silo::analysis (see the top CMakeLists.txt).
 set_target_properties(silo_analysis PROPERTIES EXPORT_NAME analysis)
 add_library(silo::analysis ALIAS silo_analysis)
-target_link_libraries(silo_analysis PUBLIC silo_core PRIVATE CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX)
+# Eigen: the eigen-decomposition of the fabric tensor (structure.cpp).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(silo_analysis PUBLIC silo_core PRIVATE CGAL::CGAL Boost::boost Eigen3::Eigen OpenMP::OpenMP_CXX)
