@@ -233,6 +233,8 @@ TEST(Structure, DepositsMatchBruteForceContactsAndExactCells) {
       const test::Exact_cell e =
           test::exact_power_cell(s.cells.center_x, p.y, p.r, i, 0, s.region.x_hi, 0, s.region.y_hi, periodic);
       EXPECT_NEAR(s.cell_area[i], CGAL::to_double(e.area()), 1e-12) << i;
+      EXPECT_LE(test::hausdorff_vertices(s.cells, i, e), 1e-12) << i;
+      EXPECT_EQ(test::bounds_of(s.cells, i), test::bounds_of(e)) << i;
     }
     EXPECT_GT(surface, 3);
     EXPECT_GE(s.contacts.size(), disk_supports / 2);

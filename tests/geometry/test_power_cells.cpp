@@ -48,53 +48,6 @@ Disks random_bidisperse(std::size_t n, double w, double h, bool periodic, std::u
   return d;
 }
 
-double edge_length(const Power_cells& c, std::size_t v, std::size_t b, std::size_t e) {
-  const Point p = c.vertex[v], q = c.vertex[v + 1 < e ? v + 1 : b];
-  return std::hypot(q.x - p.x, q.y - p.y);
-}
-
-// What bounds the edges of cell k longer than `min_length`: (bound, shift) pairs.
-std::set<std::pair<int, double>> bounds_of(const Power_cells& c, std::size_t k, double min_length = 1e-9) {
-  std::set<std::pair<int, double>> out;
-  for (std::size_t v = c.offset[k]; v < c.offset[k + 1]; ++v)
-    if (edge_length(c, v, c.offset[k], c.offset[k + 1]) > min_length) out.emplace(c.edge_bound[v], c.edge_shift[v]);
-  return out;
-}
-
-std::set<std::pair<int, double>> bounds_of(const test::Exact_cell& c, double min_length = 1e-9) {
-  std::set<std::pair<int, double>> out;
-  for (std::size_t k = 0; k < c.v.size(); ++k) {
-    const auto& p = c.v[k];
-    const auto& q = c.v[(k + 1) % c.v.size()];
-    const double len = std::hypot(CGAL::to_double(q.x - p.x), CGAL::to_double(q.y - p.y));
-    if (len > min_length) out.emplace(c.edge[k].bound, c.edge[k].shift);
-  }
-  return out;
-}
-
-// Largest distance from a vertex of one polygon to the nearest vertex of the other, both ways.
-double hausdorff_vertices(const Power_cells& c, std::size_t k, const test::Exact_cell& e) {
-  double worst = 0;
-  auto nearest = [](double px, double py, auto begin, auto end, auto get) {
-    double best = INFINITY;
-    for (auto it = begin; it != end; ++it) {
-      const auto [qx, qy] = get(*it);
-      best = std::min(best, std::hypot(qx - px, qy - py));
-    }
-    return best;
-  };
-  auto exact_xy = [](const test::Exact_vertex& v) { return std::pair{CGAL::to_double(v.x), CGAL::to_double(v.y)}; };
-  auto double_xy = [](const Point& p) { return std::pair{p.x, p.y}; };
-  const auto vb = c.vertex.begin() + static_cast<std::ptrdiff_t>(c.offset[k]);
-  const auto ve = c.vertex.begin() + static_cast<std::ptrdiff_t>(c.offset[k + 1]);
-  for (auto it = vb; it != ve; ++it) worst = std::max(worst, nearest(it->x, it->y, e.v.begin(), e.v.end(), exact_xy));
-  for (const auto& v : e.v) {
-    const auto [px, py] = exact_xy(v);
-    worst = std::max(worst, nearest(px, py, vb, ve, double_xy));
-  }
-  return worst;
-}
-
 // Every cell agrees with the exact brute-force cell: area and vertices to 1e-12, and the same
 // disks and sides bound its edges; the exact areas tile the region exactly, the computed ones
 // to 1e-12 relative.
@@ -110,8 +63,8 @@ void expect_agrees_with_exact(const Disks& d, const Power_region& region) {
     exact_sum += area;
     sum += cells.area[k];
     EXPECT_NEAR(cells.area[k], CGAL::to_double(area), 1e-12) << "cell " << k;
-    EXPECT_LE(hausdorff_vertices(cells, k, e), 1e-12) << "cell " << k;
-    EXPECT_EQ(bounds_of(cells, k), bounds_of(e)) << "cell " << k;
+    EXPECT_LE(test::hausdorff_vertices(cells, k, e), 1e-12) << "cell " << k;
+    EXPECT_EQ(test::bounds_of(cells, k), test::bounds_of(e)) << "cell " << k;
   }
   const test::Exact region_area =
       (test::Exact(region.x_hi) - test::Exact(region.x_lo)) * (test::Exact(region.y_hi) - test::Exact(region.y_lo));
@@ -142,8 +95,8 @@ TEST(Power_cells, NarrowPeriodicColumnIsBoundedByItsOwnImages) {
   for (int k = 0; k < 6; ++k) d.add(0.3 + 0.02 * k, 0.5 + 1.0 * k, 0.5);
   expect_agrees_with_exact(d, {0, 1.05, 0, 6.0, true});
   const Power_cells c = power_cells(d.x, d.y, d.r, {0, 1.05, 0, 6.0, true});
-  EXPECT_TRUE(bounds_of(c, 2).count({2, 1.05}));
-  EXPECT_TRUE(bounds_of(c, 2).count({2, -1.05}));
+  EXPECT_TRUE(test::bounds_of(c, 2).count({2, 1.05}));
+  EXPECT_TRUE(test::bounds_of(c, 2).count({2, -1.05}));
 }
 
 TEST(Power_cells, MonodisperseCellsAreVoronoiCells) {
@@ -156,7 +109,7 @@ TEST(Power_cells, MonodisperseCellsAreVoronoiCells) {
   for (std::size_t k = 0; k < d.x.size(); ++k) {
     const test::Exact_cell voronoi = test::exact_power_cell(d.x, d.y, zero, k, 0, 8, 0, 8, false);
     EXPECT_NEAR(cells.area[k], CGAL::to_double(voronoi.area()), 1e-12);
-    EXPECT_LE(hausdorff_vertices(cells, k, voronoi), 1e-12);
+    EXPECT_LE(test::hausdorff_vertices(cells, k, voronoi), 1e-12);
   }
 }
 
@@ -171,7 +124,7 @@ TEST(Power_cells, TwoUnequalDisksSplitAtTheRadicalAxis) {
   EXPECT_NEAR(c.area[0], 0.5 * (x_at_0 + x_at_3) * 3, 1e-13);
   EXPECT_NEAR(c.area[0], 6.2925, 1e-13);
   EXPECT_NEAR(c.area[0] + c.area[1], 15, 1e-13);
-  EXPECT_EQ(bounds_of(c, 0),
+  EXPECT_EQ(test::bounds_of(c, 0),
             (std::set<std::pair<int, double>>{{1, 0.0}, {side_left, 0.0}, {side_bottom, 0.0}, {side_top, 0.0}}));
   ASSERT_EQ(c.neighbor_offset[1] - c.neighbor_offset[0], 1u);
   EXPECT_EQ(c.neighbor[0].id, 1);
@@ -185,7 +138,7 @@ TEST(Power_cells, CollinearRowGivesStrips) {
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(c.area[k], 2.0, 1e-14) << k;
   const Power_cells p = power_cells(d.x, d.y, d.r, {0, 5, 0, 2, true});
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(p.area[k], 2.0, 1e-14) << k;
-  EXPECT_EQ(bounds_of(p, 0),
+  EXPECT_EQ(test::bounds_of(p, 0),
             (std::set<std::pair<int, double>>{{4, -5.0}, {1, 0.0}, {side_bottom, 0.0}, {side_top, 0.0}}));
 }
 

@@ -7,8 +7,15 @@
 #pragma once
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
+#include <set>
+#include <utility>
 #include <vector>
+
+#include "geometry/power_cells.h"
 
 namespace silo::test {
 
@@ -108,6 +115,54 @@ inline Exact_cell exact_power_cell(const std::vector<double>& x, const std::vect
       cell = clip_exact(cell, h);
     }
   return cell;
+}
+
+// Comparison of a computed cell with an exact one.
+inline double edge_length(const geo::Power_cells& c, std::size_t v, std::size_t b, std::size_t e) {
+  const geo::Point p = c.vertex[v], q = c.vertex[v + 1 < e ? v + 1 : b];
+  return std::hypot(q.x - p.x, q.y - p.y);
+}
+
+// What bounds the edges of cell k longer than `min_length`: (bound, shift) pairs.
+inline std::set<std::pair<int, double>> bounds_of(const geo::Power_cells& c, std::size_t k, double min_length = 1e-9) {
+  std::set<std::pair<int, double>> out;
+  for (std::size_t v = c.offset[k]; v < c.offset[k + 1]; ++v)
+    if (edge_length(c, v, c.offset[k], c.offset[k + 1]) > min_length) out.emplace(c.edge_bound[v], c.edge_shift[v]);
+  return out;
+}
+
+inline std::set<std::pair<int, double>> bounds_of(const Exact_cell& c, double min_length = 1e-9) {
+  std::set<std::pair<int, double>> out;
+  for (std::size_t k = 0; k < c.v.size(); ++k) {
+    const auto& p = c.v[k];
+    const auto& q = c.v[(k + 1) % c.v.size()];
+    const double len = std::hypot(CGAL::to_double(q.x - p.x), CGAL::to_double(q.y - p.y));
+    if (len > min_length) out.emplace(c.edge[k].bound, c.edge[k].shift);
+  }
+  return out;
+}
+
+// Largest distance from a vertex of one polygon to the nearest vertex of the other, both ways.
+inline double hausdorff_vertices(const geo::Power_cells& c, std::size_t k, const Exact_cell& e) {
+  double worst = 0;
+  auto nearest = [](double px, double py, auto begin, auto end, auto get) {
+    double best = std::numeric_limits<double>::infinity();
+    for (auto it = begin; it != end; ++it) {
+      const auto [qx, qy] = get(*it);
+      best = std::min(best, std::hypot(qx - px, qy - py));
+    }
+    return best;
+  };
+  auto exact_xy = [](const Exact_vertex& v) { return std::pair{CGAL::to_double(v.x), CGAL::to_double(v.y)}; };
+  auto double_xy = [](const geo::Point& p) { return std::pair{p.x, p.y}; };
+  const auto vb = c.vertex.begin() + static_cast<std::ptrdiff_t>(c.offset[k]);
+  const auto ve = c.vertex.begin() + static_cast<std::ptrdiff_t>(c.offset[k + 1]);
+  for (auto it = vb; it != ve; ++it) worst = std::max(worst, nearest(it->x, it->y, e.v.begin(), e.v.end(), exact_xy));
+  for (const auto& v : e.v) {
+    const auto [px, py] = exact_xy(v);
+    worst = std::max(worst, nearest(px, py, vb, ve, double_xy));
+  }
+  return worst;
 }
 
 }  // namespace silo::test
