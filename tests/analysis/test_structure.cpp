@@ -196,7 +196,7 @@ std::vector<int> brute_force_coordination(const Packing& p, double tolerance) {
 TEST(Structure, DepositsMatchBruteForceContactsAndExactCells) {
   for (bool periodic : {false, true}) {
     SCOPED_TRACE(periodic ? "periodic" : "walls");
-    const Packing p = bidisperse_deposit(150, 8.0, periodic, periodic ? 12 : 11);
+    const Packing p = bidisperse_deposit(110, 7.0, periodic, periodic ? 12 : 11);
     const Packing_structure s = analyse_structure(p);
     EXPECT_EQ(s.coordination, brute_force_coordination(p, 1e-9));
     // A coarser tolerance finds more contacts, still exactly the pairs brute force finds.

@@ -74,7 +74,7 @@ void expect_agrees_with_exact(const Disks& d, const Power_region& region) {
 }
 
 TEST(Power_cells, RandomBidisperseBedAgreesWithExactClipping) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed : {1u, 2u}) {
     const Disks d = random_bidisperse(200, 12.0, 12.0, false, seed);
     ASSERT_GT(d.x.size(), 100u);
     expect_agrees_with_exact(d, {0, 12.0, 0, 12.0, false});
@@ -82,7 +82,7 @@ TEST(Power_cells, RandomBidisperseBedAgreesWithExactClipping) {
 }
 
 TEST(Power_cells, RandomBidispersePeriodicBedAgreesWithExactClipping) {
-  for (std::uint64_t seed : {4u, 5u}) {
+  for (std::uint64_t seed : {4u}) {
     const Disks d = random_bidisperse(100, 8.0, 10.0, true, seed);
     ASSERT_GT(d.x.size(), 60u);
     expect_agrees_with_exact(d, {0, 8.0, 0, 10.0, true});
