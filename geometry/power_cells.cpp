@@ -7,6 +7,7 @@
 #include <CGAL/Regular_triangulation_vertex_base_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -158,6 +159,15 @@ Power_cells power_cells(std::span<const double> x, std::span<const double> y, st
       if (b < n) add(b, a);
     }
   }
+  // The triangulation is unique (CGAL resolves degeneracies by symbolic perturbation), but the
+  // order in which it lists edges depends on the memory it was given. Clipping in a canonical
+  // order makes every output bit depend on the input alone (so on no thread count).
+  for (std::size_t k = 0; k < n; ++k)
+    std::sort(out.neighbor.begin() + static_cast<std::ptrdiff_t>(out.neighbor_offset[k]),
+              out.neighbor.begin() + static_cast<std::ptrdiff_t>(out.neighbor_offset[k + 1]),
+              [](const Power_neighbor& l, const Power_neighbor& r) {
+                return l.id != r.id ? l.id < r.id : l.shift_x < r.shift_x;
+              });
 
   // Each cell: the region (periodic: the strip of y, two periods wide around the center,
   // which the cell's own images cut down to one), clipped by every power neighbour.

@@ -16,7 +16,8 @@
 //
 // Guarantees: every edge of a cell is labelled by what bounds it (a disk and the x-shift of
 // its image, or a side of the rectangle); vertices are counter-clockwise; areas agree with
-// exact half-plane clipping to 1e-12 (tests/geometry/test_power_cells.cpp). Pure geometry:
+// exact half-plane clipping to 1e-12 (tests/geometry/test_power_cells.cpp); the output depends
+// on the input alone, bit for bit (not on memory layout or threads). Pure geometry:
 // knows nothing of packings. CGAL only in the .cpp.
 #pragma once
 #include <cstddef>
@@ -62,7 +63,7 @@ struct Power_cells {
   std::vector<double> area;  // area of each clipped cell
 
   // Power neighbours of disk k: neighbor[neighbor_offset[k] .. neighbor_offset[k + 1]),
-  // in no particular order, each (id, shift) once.
+  // each (id, shift) once, ordered by id and then shift.
   std::vector<std::size_t> neighbor_offset;
   std::vector<Power_neighbor> neighbor;
 };
