@@ -8,13 +8,12 @@
 
 namespace silo {
 
-namespace {
-double image_x(const Packing& p, int j, double x) {
-  if (!p.container.periodic) return p.x[j];
-  const double w = p.container.width;
-  return p.x[j] + w * std::round((x - p.x[j]) / w);
+geo::Contact_normal support_normal(const Packing& p, Support s, double xs) {
+  if (s == support_left) return geo::Contact_normal::axis(1, 0);
+  if (s == support_right) return geo::Contact_normal::axis(-1, 0);
+  if (s == support_base) return geo::Contact_normal::axis(0, 1);
+  return geo::Contact_normal::disk({xs, p.y[s]});
 }
-}  // namespace
 
 Check_report check_packing(const Packing& p, double tolerance) {
   Check_report rep;
@@ -53,11 +52,14 @@ Check_report check_packing(const Packing& p, double tolerance) {
     for (const Support s : {p.s1[i], p.s2[i]}) {
       double gap = 0;
       if (s == support_none) continue;
-      if (s == support_base) gap = std::fabs(y - r);
-      else if (s == support_left) gap = std::fabs(x - r);
-      else if (s == support_right) gap = std::fabs(W - r - x);
+      if (s == support_base)
+        gap = std::fabs(y - r);
+      else if (s == support_left)
+        gap = std::fabs(x - r);
+      else if (s == support_right)
+        gap = std::fabs(W - r - x);
       else {
-        const double dx = image_x(p, s, x) - x, dy = p.y[s] - y;
+        const double dx = p.container.nearest_image_x(p.x[s], x) - x, dy = p.y[s] - y;
         gap = std::fabs(std::sqrt(dx * dx + dy * dy) - r - p.r[s]);
       }
       if (gap > rep.max_support_gap) {
@@ -68,13 +70,11 @@ Check_report check_packing(const Packing& p, double tolerance) {
     // Stability.
     const Support a = p.s1[i], b = p.s2[i];
     bool stable = false;
-    if (a == support_base) stable = !p.container.is_over_aperture(x);
+    if (a == support_base)
+      stable = !p.container.is_over_aperture(x);
     else if (a != support_none && b != support_none) {
       auto normal = [&](Support s) {
-        if (s == support_left) return geo::Contact_normal::axis(1, 0);
-        if (s == support_right) return geo::Contact_normal::axis(-1, 0);
-        if (s == support_base) return geo::Contact_normal::axis(0, 1);
-        return geo::Contact_normal::disk({image_x(p, s, x), p.y[s]});
+        return support_normal(p, s, is_disk(s) ? p.container.nearest_image_x(p.x[s], x) : 0.0);
       };
       stable = geo::is_in_equilibrium({x, y}, normal(a), normal(b));
     }

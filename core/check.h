@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/packing.h"
+#include "geometry/equilibrium.h"
 
 namespace silo {
 
@@ -23,6 +24,12 @@ struct Check_report {
 // against the base and the walls, every recorded support and every disk's
 // stability; `tolerance` decides valid(). Read-only: reports, does not throw.
 Check_report check_packing(const Packing& packing, double tolerance = 1e-9);
+
+// The contact normal of support s on a disk (SPEC section 2: from the obstacle
+// toward the disk; (1, 0) left wall, (-1, 0) right wall, (0, 1) base). For a
+// disk support, `xs` is the x of the image of s that is meant (periodic beds).
+// The one definition for the engine and the checks.
+geo::Contact_normal support_normal(const Packing& packing, Support s, double xs);
 
 // Packing fraction of the whole bed: disk area / (width * highest top).
 double global_packing_fraction(const Packing& packing);

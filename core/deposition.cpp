@@ -13,6 +13,7 @@
 #include <string>
 #include <type_traits>
 
+#include "core/check.h"
 #include "core/error.h"
 #include "core/random.h"
 #include "geometry/cell_grid.h"
@@ -632,10 +633,7 @@ class Engine final : public Engine_base {
 
   // The contact normal of support s (a disk: its image shifted by `shift` in x).
   geo::Contact_normal normal_of(Support s, double shift) const {
-    if (s == support_left) return geo::Contact_normal::axis(1, 0);
-    if (s == support_right) return geo::Contact_normal::axis(-1, 0);
-    if (s == support_base) return geo::Contact_normal::axis(0, 1);
-    return geo::Contact_normal::disk({p_.x[s] + shift, p_.y[s]});
+    return support_normal(p_, s, is_disk(s) ? p_.x[s] + shift : 0.0);
   }
   // Shift of the image of disk j nearest to x.
   double image_shift(int j, double x) const { return p_.container.nearest_image_x(p_.x[j], x) - p_.x[j]; }

@@ -99,8 +99,7 @@ void require_inside_and_disjoint(const Packing& p, const std::string& source, do
         if (it == cells.end()) continue;
         for (const std::size_t j : it->second) {
           if (j <= i) continue;
-          double ddx = p.x[i] - p.x[j];
-          if (box.periodic) ddx -= box.width * std::round(ddx / box.width);
+          const double ddx = p.x[i] - box.nearest_image_x(p.x[j], p.x[i]);
           const double distance = std::hypot(ddx, p.y[i] - p.y[j]);
           const double overlap = p.r[i] + p.r[j] - distance;
           if (overlap > tolerance)

@@ -112,8 +112,7 @@ TEST(InsideAndDisjoint, AgreesWithAllPairsOnRandomPackings) {
     bool brute_overlap = false;
     for (std::size_t i = 0; i < p.size(); ++i)
       for (std::size_t j = i + 1; j < p.size(); ++j) {
-        double dx = p.x[i] - p.x[j];
-        if (p.container.periodic) dx -= 20.0 * std::round(dx / 20.0);
+        const double dx = p.x[i] - p.container.nearest_image_x(p.x[j], p.x[i]);
         if (p.r[i] + p.r[j] - std::hypot(dx, p.y[i] - p.y[j]) > 1e-9) brute_overlap = true;
       }
     const std::string msg = check_error(p);

@@ -15,9 +15,7 @@ namespace {
 
 // Distance between the centers of i and j, nearest x-images.
 double periodic_distance(const Packing& p, std::size_t i, std::size_t j) {
-  const double w = p.container.width;
-  double dx = p.x[i] - p.x[j];
-  dx -= w * std::round(dx / w);
+  const double dx = p.x[i] - p.container.nearest_image_x(p.x[j], p.x[i]);
   return std::hypot(dx, p.y[i] - p.y[j]);
 }
 

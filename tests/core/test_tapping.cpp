@@ -40,8 +40,7 @@ double max_penetration(const Packing& p) {
     worst = std::max(worst, p.r[i] - p.y[i]);
     if (!p.container.periodic) worst = std::max({worst, p.r[i] - p.x[i], p.x[i] + p.r[i] - W});
     for (std::size_t j = i + 1; j < p.size(); ++j) {
-      double dx = p.x[j] - p.x[i];
-      if (p.container.periodic) dx -= W * std::round(dx / W);
+      const double dx = p.container.nearest_image_x(p.x[j], p.x[i]) - p.x[i];
       const double dy = p.y[j] - p.y[i];
       worst = std::max(worst, p.r[i] + p.r[j] - std::sqrt(dx * dx + dy * dy));
     }
