@@ -21,16 +21,28 @@ double packing_fraction_in(const Packing& p, const Window& w) {
   return covered / area;
 }
 
-Window bulk_window(const Packing& p, double margin) {
+std::vector<double> column_tops(const Packing& p) {
   const double W = p.container.width;
-  // Free surface: per column of width 1, the highest disk top; the surface
-  // height is the lowest of those (so the window stays below every valley).
   const int cols = std::max(1, static_cast<int>(std::floor(W)));
   std::vector<double> top(static_cast<std::size_t>(cols), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const int c = std::clamp(static_cast<int>(p.x[i] / W * cols), 0, cols - 1);
     top[static_cast<std::size_t>(c)] = std::max(top[static_cast<std::size_t>(c)], p.y[i] + p.r[i]);
   }
+  return top;
+}
+
+double bed_height(const Packing& p) {
+  const std::vector<double> top = column_tops(p);
+  double s = 0;
+  for (double t : top) s += t;
+  return s / static_cast<double>(top.size());
+}
+
+Window bulk_window(const Packing& p, double margin) {
+  const double W = p.container.width;
+  // Free surface: the lowest of the column tops (so the window stays below every valley).
+  const std::vector<double> top = column_tops(p);
   const double surface = *std::min_element(top.begin(), top.end());
   Window w{margin, W - margin, margin, surface - margin};
   if (p.container.periodic) {

@@ -3,6 +3,8 @@
 // exact disk-rectangle intersection areas. The bulk window excludes a band next
 // to the base and the walls and below the free surface (docs/model.md).
 #pragma once
+#include <vector>
+
 #include "core/packing.h"
 
 namespace silo {
@@ -18,6 +20,14 @@ double packing_fraction_in(const Packing& p, const Window& w);
 // the base, and `margin` below the lowest disk top among the highest disks of
 // each column of width 1 (the free surface), so the window sees only bulk.
 Window bulk_window(const Packing& p, double margin = 2.0);
+
+// Highest disk top y + r in each of the floor(W) columns of equal width (about one
+// diameter; at least one column); 0 for an empty column.
+std::vector<double> column_tops(const Packing& p);
+
+// Height of the bed: the mean of column_tops, the level of the free surface averaged
+// over its hills and valleys (less noisy than the highest disk; docs/statistics.md).
+double bed_height(const Packing& p);
 
 // packing_fraction_in(p, bulk_window(p, margin)): the bulk packing fraction;
 // NaN when the bed is too small for a bulk window.

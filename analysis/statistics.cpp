@@ -564,6 +564,30 @@ Verdict combined_verdict(const Series_analysis& a, const Cage_tracker* positions
   return a.verdict;
 }
 
+Equilibration_check check_equilibration(std::span<const double> history, double min_n_eff) {
+  Equilibration_check c;
+  if (history.size() < 20) return c;
+  const Series_analysis a = analyse_series(history);
+  c.t0 = a.equilibration.t0;
+  c.n_eff = a.region.n_eff;
+  c.verdict = a.verdict;
+  c.equilibrated = a.verdict == Verdict::frozen || (a.verdict == Verdict::stationary && a.region.n_eff >= min_n_eff);
+  return c;
+}
+
+bool is_target_sem_reached(std::span<const double> production, double target, double min_n_eff) {
+  if (production.size() < 2) return false;
+  const Series_summary s = summarise_series(production);
+  return s.sem_corrected <= target && s.n_eff >= min_n_eff;
+}
+
+std::int64_t decorrelated_spacing(std::span<const double> values, std::int64_t floor) {
+  if (values.size() < 2) return floor;
+  const double g = statistical_inefficiency(values).g;
+  if (!std::isfinite(g)) return floor;
+  return std::max<std::int64_t>(floor, static_cast<std::int64_t>(std::ceil(g)));
+}
+
 std::string approximate_position(double tap) {
   if (!std::isfinite(tap)) return "?";
   const double magnitude = std::abs(tap);

@@ -15,6 +15,7 @@
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -192,6 +193,28 @@ Verdict combined_verdict(const Series_analysis& a, const Cage_tracker* positions
 std::vector<std::string> series_warnings(const Series_analysis& a, const std::string& label,
                                          const std::string& quantity, std::span<const double> taps = {},
                                          const Cage_tracker* positions = nullptr);
+
+// ---- Decisions of a running chain (the protocol options of docs/statistics.md) --------
+
+// equilibration = "auto": the chain has equilibrated once the t0 detected on its history
+// leaves a region [t0, n) that is stationary by analyse_series with at least `min_n_eff`
+// effective samples, or that is frozen (more taps would not change it).
+struct Equilibration_check {
+  bool equilibrated = false;
+  std::size_t t0 = 0;
+  double n_eff = NAN;
+  Verdict verdict = Verdict::stationary;
+};
+Equilibration_check check_equilibration(std::span<const double> history, double min_n_eff = 50);
+
+// target_sem: the production values have reached `target` when their corrected SEM is at
+// most `target` with at least `min_n_eff` effective samples (so that a lucky early
+// underestimate of g does not stop the chain).
+bool is_target_sem_reached(std::span<const double> production, double target, double min_n_eff = 20);
+
+// store = "decorrelated": taps between stored deposits, max(floor, ceil(g)) with g the
+// statistical inefficiency of `values` (per tap); `floor` for fewer than 2 values.
+std::int64_t decorrelated_spacing(std::span<const double> values, std::int64_t floor);
 
 // A tap or index rounded for a sentence: two significant digits from 100 on ("~4000").
 std::string approximate_position(double tap);

@@ -354,3 +354,58 @@ TEST(Series_statistics, FewEffectiveSamplesAreWarnedAbout) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace silo::analysis;
+using silo::Rng;
+
+TEST(Chain_decisions, EquilibrationIsDeclaredAfterTheTransientWithEnoughSamples) {
+  Rng rng(12, 0);
+  auto x = silo::test::ar1_series(rng, 3000, 0.8, 0.85, 0.001);  // g = 9
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] -= 0.08 * std::exp(-static_cast<double>(i) / 100);
+  // Scanning the growing history as a chain does, every 10 taps.
+  std::size_t declared = 0;
+  for (std::size_t n = 20; n <= x.size(); n += 10) {
+    const Equilibration_check c = check_equilibration(std::span(x).first(n));
+    if (c.equilibrated) {
+      declared = n;
+      EXPECT_GE(c.n_eff, 50);
+      EXPECT_GE(c.t0, 250u);
+      break;
+    }
+  }
+  // The transient lasts ~300-400 taps; 50 effective samples of g ~ 9 need ~450 more.
+  EXPECT_GE(declared, 600u);
+  EXPECT_LE(declared, 2000u);
+  EXPECT_FALSE(check_equilibration(std::span(x).first(19)).equilibrated);
+  // A frozen history is equilibrated at once: more taps would not change it.
+  EXPECT_TRUE(check_equilibration(std::vector<double>(40, 0.88)).equilibrated);
+}
+
+TEST(Chain_decisions, TargetSemNeedsTheErrorAndEnoughEffectiveSamples) {
+  Rng rng(13, 0);
+  const auto x = silo::test::ar1_series(rng, 4000, 0.8, 0.85, 0.001);  // sd 0.00167, g = 9
+  const Series_summary s = summarise_series(x);
+  EXPECT_TRUE(is_target_sem_reached(x, s.sem_corrected * 1.01));
+  EXPECT_FALSE(is_target_sem_reached(x, s.sem_corrected * 0.99));
+  // Few values: a generous target is not met before 20 effective samples.
+  const auto first = std::span(x).first(100);
+  EXPECT_LT(summarise_series(first).n_eff, 20);
+  EXPECT_FALSE(is_target_sem_reached(first, 1.0));
+  EXPECT_FALSE(is_target_sem_reached(std::vector<double>(500, 0.88), 1.0));  // frozen: no error at all
+}
+
+TEST(Chain_decisions, DecorrelatedSpacingIsAtLeastGAndTheFloor) {
+  Rng rng(14, 0);
+  const auto x = silo::test::ar1_series(rng, 20000, 0.95, 0, 1);  // g = 39
+  const auto spacing = decorrelated_spacing(x, 10);
+  EXPECT_GE(spacing, 35);
+  EXPECT_LE(spacing, 44);
+  EXPECT_EQ(spacing, static_cast<std::int64_t>(std::ceil(statistical_inefficiency(x).g)));
+  const auto white = silo::test::ar1_series(rng, 2000, 0.0);
+  EXPECT_EQ(decorrelated_spacing(white, 10), 10);
+  EXPECT_EQ(decorrelated_spacing(std::vector<double>{1.0}, 7), 7);
+}
+
+}  // namespace
