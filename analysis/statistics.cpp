@@ -564,6 +564,84 @@ Verdict combined_verdict(const Series_analysis& a, const Cage_tracker* positions
   return a.verdict;
 }
 
+Replica_analysis analyse_replicas(const std::vector<std::span<const double>>& chains,
+                                  const std::vector<Series_options>& options,
+                                  const std::vector<const Cage_tracker*>& positions) {
+  Replica_analysis r;
+  if (chains.empty()) return r;
+  if (options.size() > 1 && options.size() != chains.size())
+    throw std::invalid_argument("analyse_replicas: " + std::to_string(options.size()) + " options for " +
+                                std::to_string(chains.size()) + " chains");
+  const auto options_of = [&](std::size_t k) {
+    return options.empty() ? Series_options{} : options[std::min(k, options.size() - 1)];
+  };
+  std::vector<std::span<const double>> regions;
+  std::vector<double> pooled, means, sems;
+  double var_sum = 0, n_eff = 0;
+  bool frozen = false, drifting = false;
+  for (std::size_t k = 0; k < chains.size(); ++k) {
+    r.replicas.push_back(analyse_series(chains[k], options_of(k)));
+    const Series_analysis& a = r.replicas.back();
+    const auto region = chains[k].subspan(a.region_start);
+    regions.push_back(region);
+    pooled.insert(pooled.end(), region.begin(), region.end());
+    means.push_back(a.region.mean);
+    sems.push_back(a.region.sem_corrected);
+    n_eff += a.region.n_eff;
+    const Verdict v = combined_verdict(a, k < positions.size() ? positions[k] : nullptr);
+    frozen = frozen || v == Verdict::frozen;
+    drifting = drifting || v == Verdict::drifting;
+  }
+  const Mean_sem m = mean_sem(pooled);
+  r.n = pooled.size();
+  r.mean = m.mean;
+  r.sem = m.sem;
+  r.n_eff = n_eff;
+  r.g = static_cast<double>(r.n) / n_eff;
+  for (const Series_analysis& a : r.replicas) {
+    const double w = static_cast<double>(a.region.n) / static_cast<double>(r.n);
+    var_sum += w * w * a.region.sem_corrected * a.region.sem_corrected;
+  }
+  r.sem_corrected = std::sqrt(var_sum);
+  if (chains.size() >= 2) {
+    r.sem_between = mean_sem(means).sem;
+    r.rhat = split_rhat(regions);
+    r.heterogeneity = replica_heterogeneity(means, sems);
+    r.replicas_agree = !(r.heterogeneity.p_value < options_of(0).alpha);
+    if (!r.replicas_agree) r.sem_corrected = std::max(r.sem_corrected, r.sem_between);
+  }
+  r.verdict = frozen ? Verdict::frozen : drifting ? Verdict::drifting : Verdict::stationary;
+  return r;
+}
+
+std::vector<std::string> replica_warnings(const Replica_analysis& a, const std::string& label,
+                                          const std::string& quantity, const std::vector<std::span<const double>>& taps,
+                                          const std::vector<const Cage_tracker*>& positions) {
+  std::vector<std::string> out;
+  const bool several = a.replicas.size() > 1;
+  for (std::size_t k = 0; k < a.replicas.size(); ++k) {
+    const std::string name = several ? label + ", replica " + std::to_string(k) : label;
+    const auto w = series_warnings(a.replicas[k], name, quantity, k < taps.size() ? taps[k] : std::span<const double>{},
+                                   k < positions.size() ? positions[k] : nullptr);
+    out.insert(out.end(), w.begin(), w.end());
+  }
+  if (several && !a.replicas_agree) {
+    std::string list;
+    double lo = inf, hi = -inf;
+    for (const auto& r : a.replicas) {
+      lo = std::min(lo, r.region.mean);
+      hi = std::max(hi, r.region.mean);
+    }
+    const int dec = decimals_for(hi - lo);
+    for (std::size_t k = 0; k < a.replicas.size(); ++k) list += (k ? ", " : "") + fixed(a.replicas[k].region.mean, dec);
+    out.push_back(label + ": the replicas disagree on " + quantity + " (means " + list +
+                  "; Cochran's Q = " + general(a.heterogeneity.q, 3) + " for " + std::to_string(a.replicas.size() - 1) +
+                  " degrees of freedom, p = " + general(a.heterogeneity.p_value, 2) +
+                  "); the chains sit in different states and the error of the mean comes from their spread");
+  }
+  return out;
+}
+
 Equilibration_check check_equilibration(std::span<const double> history, double min_n_eff) {
   Equilibration_check c;
   if (history.size() < 20) return c;

@@ -162,7 +162,7 @@ const char* to_string(Verdict v);
 struct Series_options {
   // First index of the production region. Unset: the region starts at the detected t0.
   std::optional<std::size_t> region_start;
-  double alpha = 0.01;              // level of each stationarity test
+  double alpha = 0.01;              // level of each stationarity test (and of replica agreement)
   double repeat_tolerance = 1e-10;  // relative, see repeat_fraction
   double frozen_repeats = 0.5;      // frozen when at least this share of consecutive pairs repeat
 };
@@ -193,6 +193,40 @@ Verdict combined_verdict(const Series_analysis& a, const Cage_tracker* positions
 std::vector<std::string> series_warnings(const Series_analysis& a, const std::string& label,
                                          const std::string& quantity, std::span<const double> taps = {},
                                          const Cage_tracker* positions = nullptr);
+
+// ---- Several replicas of one chain ---------------------------------------------------
+
+// The chains of one amplitude (independent replicas of one protocol), each analysed by
+// analyse_series with the same options, and combined:
+//  - mean and naive sem over all region values pooled (every value counts once);
+//  - n_eff = sum of the replicas' n_eff, g = pooled n / n_eff;
+//  - sem_corrected = sqrt(sum_r (n_r / n)^2 sem_corrected_r^2) (independent replicas),
+//    raised to the spread of the replica means sd / sqrt(k) when the replicas disagree
+//    (Cochran's Q, p < alpha): chains in different states are k samples, not sum n_eff;
+//  - verdict: frozen if any replica is, else drifting if any replica drifts, else stationary;
+//  - split R-hat over the regions.
+struct Replica_analysis {
+  std::vector<Series_analysis> replicas;
+  std::size_t n = 0;  // pooled region values
+  double mean = NAN, sem = NAN, g = NAN, n_eff = NAN, sem_corrected = NAN;
+  double sem_between = NAN;  // sd of the replica means / sqrt(k) (k >= 2)
+  double rhat = NAN;
+  Heterogeneity heterogeneity;
+  bool replicas_agree = true;
+  Verdict verdict = Verdict::stationary;
+};
+// `options`: one per chain, or one for every chain (empty: defaults). `positions`: per
+// replica a Cage_tracker or nullptr (empty: none), folded into the verdicts.
+Replica_analysis analyse_replicas(const std::vector<std::span<const double>>& chains,
+                                  const std::vector<Series_options>& options = {},
+                                  const std::vector<const Cage_tracker*>& positions = {});
+
+// The sentences of every replica (labelled "<label>, replica <r>" when there are several)
+// and one for replicas that disagree.
+std::vector<std::string> replica_warnings(const Replica_analysis& a, const std::string& label,
+                                          const std::string& quantity,
+                                          const std::vector<std::span<const double>>& taps = {},
+                                          const std::vector<const Cage_tracker*>& positions = {});
 
 // ---- Decisions of a running chain (the protocol options of docs/statistics.md) --------
 

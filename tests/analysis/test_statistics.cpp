@@ -409,3 +409,87 @@ TEST(Chain_decisions, DecorrelatedSpacingIsAtLeastGAndTheFloor) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace silo::analysis;
+using silo::Rng;
+
+TEST(Replica_statistics, AgreeingReplicasCombineTheirEffectiveSamples) {
+  std::vector<std::vector<double>> chains;
+  for (std::uint64_t r = 0; r < 4; ++r) {
+    Rng rng(40 + r, 1);
+    chains.push_back(silo::test::ar1_series(rng, 2000, 0.8, 0.85, 0.001));
+  }
+  const std::vector<std::span<const double>> spans(chains.begin(), chains.end());
+  Series_options production;
+  production.region_start = 0;
+  const Replica_analysis a = analyse_replicas(spans, {production});
+  ASSERT_EQ(a.replicas.size(), 4u);
+  EXPECT_TRUE(a.replicas_agree);
+  EXPECT_EQ(a.verdict, Verdict::stationary);
+  EXPECT_EQ(a.n, 8000u);
+  double n_eff = 0, var = 0, sum = 0;
+  for (const auto& r : a.replicas) {
+    n_eff += r.region.n_eff;
+    var += r.region.sem_corrected * r.region.sem_corrected / 16;
+    sum += r.region.mean;
+  }
+  EXPECT_DOUBLE_EQ(a.n_eff, n_eff);
+  EXPECT_NEAR(a.mean, sum / 4, 1e-14);
+  EXPECT_NEAR(a.sem_corrected, std::sqrt(var), 1e-15);
+  EXPECT_NEAR(a.g, 8000 / n_eff, 1e-12);
+  EXPECT_LT(a.rhat, 1.05);
+  EXPECT_NEAR(a.sem_corrected, 0.0017 * 3 / std::sqrt(8000.0), 0.0017 * 3 / std::sqrt(8000.0) * 0.2);
+  EXPECT_TRUE(replica_warnings(a, "A = 2", "phi").empty());
+}
+
+TEST(Replica_statistics, ReplicasInDifferentStatesDisagree) {
+  // One chain ordered (0.880), three disordered (0.849): issue 19's A = 1.1 with replicas.
+  std::vector<std::vector<double>> chains;
+  for (std::uint64_t r = 0; r < 4; ++r) {
+    Rng rng(50 + r, 1);
+    chains.push_back(silo::test::ar1_series(rng, 2000, 0.8, r == 2 ? 0.880 : 0.849, 0.001));
+  }
+  const std::vector<std::span<const double>> spans(chains.begin(), chains.end());
+  Series_options production;
+  production.region_start = 0;
+  const Replica_analysis a = analyse_replicas(spans, {production});
+  EXPECT_FALSE(a.replicas_agree);
+  EXPECT_EQ(a.verdict, Verdict::stationary);  // each chain is stationary on its own
+  EXPECT_LT(a.heterogeneity.p_value, 1e-10);
+  EXPECT_GT(a.rhat, 1.5);
+  EXPECT_DOUBLE_EQ(a.sem_corrected, a.sem_between);
+  // sd of {0.849, 0.849, 0.880, 0.849} is 0.031 / 2; over sqrt(4) replicas, 0.031 / 4.
+  EXPECT_NEAR(a.sem_between, 0.031 / 4, 0.001);
+  const auto w = replica_warnings(a, "A = 1.1", "phi");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("A = 1.1: the replicas disagree on phi (means 0.849, 0.849, 0.880, 0.849;", 0), 0u) << w[0];
+}
+
+TEST(Replica_statistics, OneDriftingOrFrozenReplicaDecidesTheVerdict) {
+  std::vector<std::vector<double>> chains;
+  for (std::uint64_t r = 0; r < 3; ++r) {
+    Rng rng(60 + r, 1);
+    chains.push_back(silo::test::ar1_series(rng, 1000, 0.5, 0.85, 0.001));
+  }
+  for (std::size_t i = 600; i < 1000; ++i) chains[1][i] += 0.02;
+  const std::vector<std::span<const double>> spans(chains.begin(), chains.end());
+  Series_options production;
+  production.region_start = 0;
+  const Replica_analysis a = analyse_replicas(spans, {production});
+  EXPECT_EQ(a.verdict, Verdict::drifting);
+  const auto w = replica_warnings(a, "A = 1.1", "phi");
+  ASSERT_GE(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("A = 1.1, replica 1: phi jumps from", 0), 0u) << w[0];
+
+  Cage_tracker frozen;
+  const std::vector<double> x = {0.5, 1.5}, y = {0.5, 0.5};
+  frozen.add(x, y);
+  frozen.add(x, y);
+  chains[1] = chains[0];
+  const std::vector<std::span<const double>> calm(chains.begin(), chains.end());
+  EXPECT_EQ(analyse_replicas(calm, {production}, {nullptr, nullptr, &frozen}).verdict, Verdict::frozen);
+}
+
+}  // namespace

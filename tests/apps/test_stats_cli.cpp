@@ -139,6 +139,45 @@ TEST_F(Stats_cli, SelectKeepsOneChainOfAnEnsembleFile) {
             std::string::npos);
 }
 
+TEST_F(Stats_cli, ReplicasAreAnalysedAndCombined) {
+  // Three replicas of one amplitude; the third sits in another state.
+  std::string s = "amplitude,replica,tap,phi_bulk,phi_global\n";
+  const std::vector<std::vector<double>> chains = {chain(6, 800, 0.849), chain(7, 800, 0.849), chain(8, 800, 0.880)};
+  for (std::size_t r = 0; r < chains.size(); ++r)
+    for (std::size_t i = 0; i < chains[r].size(); ++i)
+      s +=
+          "1.1," + std::to_string(r) + "," + std::to_string(i) + "," + silo::io::format_double(chains[r][i]) + ",0.8\n";
+  const auto f = write("replicas.csv", s);
+  const auto r = run_silo("stats --in " + f.string() + " --column phi_bulk --replica-column replica --from 100");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["replicas"].size(), 3u);
+  EXPECT_EQ(j["replicas"][2]["replica"], 2);
+  EXPECT_EQ(j["replicas"][0]["region_start"], 100);
+  EXPECT_EQ(j["n"], 3 * 700);
+  EXPECT_FALSE(j["replicas_agree"].get<bool>());
+  EXPECT_GT(j["rhat"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["sem_corrected"].get<double>(), j["sem_between"].get<double>());
+  EXPECT_NEAR(j["mean"].get<double>(), (2 * 0.849 + 0.880) / 3, 0.001);
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("the replicas disagree on phi_bulk"), std::string::npos);
+  // The first two agree.
+  const json k =
+      stats("--in " + f.string() + " --column phi_bulk --replica-column replica --select replica=0 --select replica=0");
+  EXPECT_FALSE(k.contains("replicas"));  // one chain: the plain fields
+  std::string two = "replica,tap,phi_bulk\n";
+  for (std::size_t r2 = 0; r2 < 2; ++r2)
+    for (std::size_t i = 0; i < chains[r2].size(); ++i)
+      two += std::to_string(r2) + "," + std::to_string(i) + "," + silo::io::format_double(chains[r2][i]) + "\n";
+  const json a = stats("--in " + write("two.csv", two).string() + " --column phi_bulk --replica-column replica");
+  EXPECT_TRUE(a["replicas_agree"].get<bool>());
+  EXPECT_LT(a["rhat"].get<double>(), 1.1);
+  EXPECT_EQ(a["verdict"], "stationary");
+  EXPECT_NE(error_of("--in " + f.string() + " --column phi_bulk --replica-column replica --deposits " + f.string())
+                .find("--deposits: one chain's deposits"),
+            std::string::npos);
+}
+
 TEST_F(Stats_cli, FrozenBedFromTheStoredDeposits) {
   // Healthy-looking values (white noise) but stored deposits whose disks never leave
   // their cages: frozen. The same values with rearranged deposits: stationary.
