@@ -1,6 +1,7 @@
-// silo export: LAMMPS dump (+ contacts as dump local) and VTK PolyData of a packing.
+// silo export: LAMMPS dump (+ contacts as a dump local of BONDS) and VTK PolyData of a packing,
+// with supports and arches as per-disk columns (docs/viewers.md).
+#include "analysis/export.h"
 #include "apps/commands.h"
-#include "core/io/export.h"
 #include "core/io/packing_io.h"
 
 namespace silo::app {
@@ -11,11 +12,10 @@ void setup(CLI::App& cmd) {
   auto out = std::make_shared<std::string>();
   cmd.add_option("--in", *in, "packing file")->required();
   cmd.add_option("--out", *out, "output prefix: writes PREFIX.dump, PREFIX.contacts.dump and PREFIX.vtp")->required();
-  cmd.callback([in, out] { io::export_packing(io::read_packing(*in), *out); });
+  cmd.callback([in, out] { analysis::export_packing(io::read_packing(*in), *out); });
 }
 
-Command_registration reg{"export", "Export a packing as a LAMMPS dump (with contacts) and a VTK .vtp file", 70,
-                         setup};
+Command_registration reg{"export", "Export a packing as a LAMMPS dump (with contacts) and a VTK .vtp file", 70, setup};
 
 }  // namespace
 }  // namespace silo::app
