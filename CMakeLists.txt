@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(silo VERSION 0.1.0 LANGUAGES CXX)
 
 # silo: pseudo-dynamic packings of hard disks in a 2D silo.
-# Layers, dependencies pointing one way: geometry <- core <- analysis <- apps.
+# Layers, dependencies pointing one way: geometry <- core <- analysis <- viewer <- apps.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -42,22 +42,23 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_subdirectory(geometry)
 add_subdirectory(core)
 add_subdirectory(analysis)
+add_subdirectory(viewer)
 add_subdirectory(apps)
 
 # Installation: headers of the three library layers, the static libraries as
-# exported targets silo::geometry, silo::core, silo::analysis, the `silo` tool,
+# exported targets silo::geometry, silo::core, silo::analysis, silo::viewer, the `silo` tool,
 # and a package configuration so that find_package(silo) works (docs/library.md).
 # The libraries link CGAL, Boost and OpenMP privately; being static, the export
 # still names them ($<LINK_ONLY:...>), and siloConfig.cmake finds them again.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(SILO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/silo CACHE STRING "Where siloConfig.cmake is installed")
-install(TARGETS silo_geometry silo_core silo_analysis EXPORT siloTargets
+install(TARGETS silo_geometry silo_core silo_analysis silo_viewer EXPORT siloTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS silo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer geometry core analysis)
+foreach(layer geometry core analysis viewer)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${layer}
     FILES_MATCHING PATTERN "*.h")
 endforeach()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages silo needs to build, test and plot.
+# Installs the Debian packages silo needs to build, test and plot (the browser tests of the
+# viewer need chromium, chromium-driver, python3-selenium and python3-pil).
 # Idempotent: installs only what is missing; `apt-get update` runs only if something is.
 set -euo pipefail
 packages=(
@@ -8,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libcairo2-dev libomp-dev
+  chromium chromium-driver python3-selenium python3-pil
 )
 missing=()
 for p in "${packages[@]}"; do

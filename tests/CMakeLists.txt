@@ -1,12 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test executable per layer; every *.cpp in the layer's folder is part of it.
-foreach(layer geometry core analysis apps)
+foreach(layer geometry core analysis viewer apps)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(sources)
     add_executable(test_${layer} ${sources})
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(test_${layer} PRIVATE silo_analysis silo_core silo_geometry
+    target_link_libraries(test_${layer} PRIVATE silo_viewer silo_analysis silo_core silo_geometry
       GTest::gtest GTest::gtest_main CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
     target_compile_definitions(test_${layer} PRIVATE
       SILO_BINARY="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -34,3 +34,12 @@ endif()
 add_test(NAME install_example
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-install-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_example PROPERTIES LABELS "apps;install" TIMEOUT 300)
+
+# Browser tests (label `browser`): the viewer pages in Debian's headless Chromium, driven by
+# python3-selenium through chromium-driver (scripts/install-deps.sh installs all three). Pages,
+# screenshots and the measured timings stay in build/browser-artefacts/.
+set(SILO_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-selenium and python3-pil (Debian's)")
+add_test(NAME browser_view_page
+  COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_view_page.py
+          --silo $<TARGET_FILE:silo> --work ${PROJECT_BINARY_DIR}/browser-artefacts/view)
+set_tests_properties(browser_view_page PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_LOCK browser)

@@ -1,0 +1,344 @@
+#!/usr/bin/python3
+"""Browser test of `silo view` pages in Debian's headless Chromium (ctest label `browser`).
+
+    test_view_page.py --silo build/bin/silo --work DIR
+
+Makes a small deposit and its discharge, and a 6000-disk deposit, writes their pages with
+`silo view`, loads them from file:// and checks: no console errors, the viewer reaches
+data-silo-viewer="ready", the canvas is not blank, clicking a disk shows its id, every toggle
+changes what is drawn, the slider, colour and density menus work, a page with broken data
+says so, and a 6000-disk page stays responsive (time to first draw and pan frame times are
+measured and written to DIR/timings.json, not asserted: docs/figures.md quotes them).
+Screenshots stay in DIR.
+"""
+import argparse
+import io
+import json
+import os
+import statistics
+import sys
+import time
+import unittest
+
+from PIL import Image
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+from selenium.webdriver.support.ui import Select
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import viewer_browser as vb  # noqa: E402
+
+ARGS = None
+
+
+def read_packing(path):
+    """Rows of a packing file as (x, y, r, s1, s2) with supports as strings."""
+    rows = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#") or line.startswith("id,"):
+                continue
+            f_ = line.rstrip("\n").split(",")
+            rows.append((float(f_[1]), float(f_[2]), float(f_[3]), f_[4], f_[5]))
+    return rows
+
+
+def disk_contacts(rows):
+    return sum(1 for r in rows for s in (r[3], r[4]) if s.isdigit())
+
+
+def count_pixels(img, test):
+    return sum(1 for p in img.getdata() if test(p))
+
+
+def bluish(p):
+    return p[2] - p[0] > 70 and p[2] - p[1] > 40
+
+
+def reddish(p):
+    return p[0] - p[1] > 100 and p[0] - p[2] > 100
+
+
+def greenish(p):
+    return p[1] - p[0] > 50 and p[1] - p[2] > 30
+
+
+class ViewPage(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        w = ARGS.work
+        os.makedirs(w, exist_ok=True)
+        cls.deposit = os.path.join(w, "deposit.packing")
+        cls.discharged = os.path.join(w, "discharged.packing")
+        vb.run([ARGS.silo, "deposit", "--n", "220", "--width", "10", "--seed", "4", "--out", cls.deposit, "--quiet"])
+        out = vb.run([ARGS.silo, "discharge", "--in", cls.deposit, "--aperture", "2.3", "--out", cls.discharged,
+                      "--quiet"]).stdout
+        cls.discharge = json.loads(out)
+        cls.before, cls.after = read_packing(cls.deposit), read_packing(cls.discharged)
+        # A per-disk field, as `silo structure` writes them: id plus numeric columns.
+        cls.fields = os.path.join(w, "fields.csv")
+        with open(cls.fields, "w") as f:
+            f.write("id,height_rank\n")
+            order = sorted(range(len(cls.before)), key=lambda i: cls.before[i][1])
+            for rank, i in enumerate(order):
+                f.write("%d,%d\n" % (i, rank))
+        cls.page = os.path.join(w, "view.html")
+        vb.run([ARGS.silo, "view", cls.deposit, cls.discharged, "--fields", cls.fields, "--out", cls.page])
+        cls.big = os.path.join(w, "big.packing")
+        vb.run([ARGS.silo, "deposit", "--n", "6000", "--width", "60", "--seed", "2", "--out", cls.big, "--quiet"])
+        cls.big_page = os.path.join(w, "big.html")
+        vb.run([ARGS.silo, "view", cls.big, "--out", cls.big_page])
+        cls.driver, cls.profile = vb.start_browser()
+
+    @classmethod
+    def tearDownClass(cls):
+        vb.stop_browser(cls.driver, cls.profile)
+
+    # ----- helpers ---------------------------------------------------------------------------
+    def js(self, script, *args):
+        return self.driver.execute_script("const v = document.querySelector('.silo-viewer').siloViewer;" + script,
+                                          *args)
+
+    def settle(self):
+        """Waits for the next two animation frames (a pending redraw has been painted)."""
+        self.driver.execute_async_script("const done = arguments[0];"
+                                         "requestAnimationFrame(() => requestAnimationFrame(() => done()));")
+
+    def canvas_image(self):
+        self.settle()
+        canvas = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
+        return Image.open(io.BytesIO(canvas.screenshot_as_png)).convert("RGB")
+
+    def toggle(self, layer):
+        self.driver.find_element(By.CSS_SELECTOR, "input.sv-toggle[data-layer='%s']" % layer).click()
+        self.settle()
+
+    def choose(self, css, text):
+        Select(self.driver.find_element(By.CSS_SELECTOR, css)).select_by_visible_text(text)
+        self.settle()
+
+    def load_small(self):
+        vb.open_page(self.driver, self.page)
+        self.assertEqual(vb.console_errors(self.driver), [])
+
+    # ----- tests -----------------------------------------------------------------------------
+    def test_discharge_fixture(self):
+        # The fixture must have something to show: removed disks and a blocking arch.
+        self.assertTrue(self.discharge["clogged"])
+        self.assertGreater(self.discharge["removed"], 0)
+        self.assertEqual(len(self.after), len(self.before) - self.discharge["removed"])
+
+    def test_page_loads_from_file_without_errors_and_is_ready(self):
+        t = vb.open_page(self.driver, self.page)
+        self.assertEqual(vb.console_errors(self.driver), [])
+        el = vb.viewers(self.driver)
+        self.assertEqual(len(el), 1)
+        self.assertEqual(el[0].get_attribute("data-silo-viewer"), "ready")
+        self.assertLess(t, vb.WAIT_SECONDS)
+        # Everything came from the file itself: no other resource was loaded.
+        urls = self.driver.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+        self.assertEqual(urls, [])
+
+    def test_canvas_is_not_blank(self):
+        self.load_small()
+        img = self.canvas_image()
+        img.save(os.path.join(ARGS.work, "view_small.png"))
+        background = (252, 252, 253)
+        drawn = count_pixels(img, lambda p: max(abs(a - b) for a, b in zip(p, background)) > 12)
+        self.assertGreater(drawn, 0.05 * img.width * img.height)
+        self.assertGreater(len(set(img.getdata())), 20)
+        # Every disk is drawn at the fitted view, and every recorded disk-disk support as a contact.
+        drawn = self.js("return v.drawn")
+        self.assertEqual(drawn["disks"], len(self.before))
+        self.assertEqual(drawn["contacts"], disk_contacts(self.before))
+
+    def test_clicking_a_disk_shows_its_id(self):
+        self.load_small()
+        canvas = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
+        # A disk in the middle of the bed, clicked at its center.
+        ids = sorted(range(len(self.before)), key=lambda i: abs(self.before[i][0] - 5) + abs(self.before[i][1] - 6))
+        for i in ids[:3]:
+            x, y = self.before[i][0], self.before[i][1]
+            at = self.js("return v.toClient(arguments[0], arguments[1])", x, y)
+            rect = self.driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
+            dx = at["x"] - (rect["left"] + rect["width"] / 2)
+            dy = at["y"] - (rect["top"] + rect["height"] / 2)
+            ActionChains(self.driver).move_to_element_with_offset(canvas, dx, dy).click().perform()
+            self.settle()
+            text = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-info").text
+            self.assertIn("disk %d" % i, text)
+            self.assertIn("(pinned)", text)
+            self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), str(i))
+        # Clicking empty space above the bed unpins.
+        at = self.js("return v.toClient(5, v.groupTop + 0.4)")
+        rect = self.driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
+        ActionChains(self.driver).move_to_element_with_offset(
+            canvas, at["x"] - (rect["left"] + rect["width"] / 2), at["y"] - (rect["top"] + rect["height"] / 2)) \
+            .click().perform()
+        self.settle()
+        self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), "-1")
+        self.assertEqual(vb.console_errors(self.driver), [])
+
+    def test_toggles_change_what_is_drawn(self):
+        self.load_small()
+        plain = self.canvas_image()
+        # Contacts off: the blue lines go; on again: the very same picture.
+        self.toggle("contacts")
+        no_contacts = self.canvas_image()
+        self.assertEqual(self.js("return v.drawn.contacts"), 0)
+        self.assertLess(count_pixels(no_contacts, bluish), count_pixels(plain, bluish) / 5)
+        self.toggle("contacts")
+        self.assertEqual(list(self.canvas_image().getdata()), list(plain.getdata()))
+        # Arches off: the red lines go.
+        self.assertGreater(self.js("return v.drawn.arches"), 0)
+        self.toggle("arches")
+        no_arches = self.canvas_image()
+        self.assertEqual(self.js("return v.drawn.arches"), 0)
+        self.assertLess(count_pixels(no_arches, reddish), count_pixels(plain, reddish) / 5)
+        self.toggle("arches")
+        # Support arrows on: green arrows, one per support (disks, base and walls).
+        self.assertEqual(count_pixels(plain, greenish), 0)
+        self.toggle("arrows")
+        self.assertGreater(count_pixels(self.canvas_image(), greenish), 200)
+        supports = sum(1 for r in self.before for s in (r[3], r[4]) if s)
+        self.assertEqual(self.js("return v.drawn.arrows"), supports)
+        self.toggle("arrows")
+        # After the discharge: ghosts of the removed disks, and the blocking arch.
+        self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer input.sv-range").send_keys(Keys.END)
+        self.settle()
+        self.assertEqual(self.js("return v.index"), 1)
+        self.assertEqual(self.js("return v.drawn.ghosts"), self.discharge["removed"])
+        self.assertEqual(self.js("return v.drawn.blocking"), 1)
+        with_ghosts = self.canvas_image()
+        self.toggle("removed")
+        self.assertEqual(self.js("return v.drawn.ghosts"), 0)
+        self.assertNotEqual(list(self.canvas_image().getdata()), list(with_ghosts.getdata()))
+        self.toggle("removed")
+        self.assertEqual(vb.console_errors(self.driver), [])
+
+    def test_slider_shows_the_discharge(self):
+        self.load_small()
+        label = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-snapshot-label")
+        self.assertEqual(label.text, "deposit.packing")
+        self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer input.sv-range").send_keys(Keys.RIGHT)
+        self.settle()
+        self.assertEqual(label.text, "discharged.packing")
+        self.assertEqual(self.js("return v.drawn.disks"), len(self.after))
+        caption = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-caption").text
+        self.assertIn("%d disks" % len(self.after), caption)
+        self.assertIn("%d disks removed since the previous snapshot" % self.discharge["removed"], caption)
+        self.assertIn("blocking arch", caption)
+        self.canvas_image().save(os.path.join(ARGS.work, "view_small_after.png"))
+
+    def test_colour_menus_and_density_overlay(self):
+        self.load_small()
+        plain = self.canvas_image()
+        options = [o.text for o in Select(self.driver.find_element(By.CSS_SELECTOR, ".sv-colour")).options]
+        self.assertEqual(options, ["plain", "height y", "arch membership", "displacement", "height_rank"])
+        for text in options[1:]:
+            self.choose(".sv-colour", text)
+            img = self.canvas_image()
+            self.assertNotEqual(list(img.getdata()), list(plain.getdata()), text)
+        legend = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-legend").text
+        self.assertIn("height_rank", legend)
+        self.choose(".sv-colour", "plain")
+        families = [o.text for o in Select(self.driver.find_element(By.CSS_SELECTOR, ".sv-density")).options]
+        self.assertEqual(families[0], "none")
+        self.assertEqual([f.split(" ")[0] for f in families[1:]],
+                         ["rings", "sectors", "cone-rings", "semicircle-sectors", "column"])
+        for family in families[1:]:
+            self.choose(".sv-density", family)
+            self.assertGreater(self.js("return v.drawn.cells"), 0, family)
+            values = [o.text for o in Select(self.driver.find_element(By.CSS_SELECTOR, ".sv-density-value")).options]
+            self.assertEqual(values, ["deposit.packing", "discharged.packing", "ratio after / before"])
+            before = self.canvas_image()
+            self.assertNotEqual(list(before.getdata()), list(plain.getdata()), family)
+        self.choose(".sv-density", families[1])
+        self.choose(".sv-density-value", "ratio after / before")
+        self.canvas_image().save(os.path.join(ARGS.work, "view_small_rings_ratio.png"))
+        self.choose(".sv-density", "none")
+        self.assertEqual(self.js("return v.drawn.cells"), 0)
+        self.assertEqual(list(self.canvas_image().getdata()), list(plain.getdata()))
+        self.assertEqual(vb.console_errors(self.driver), [])
+
+    def test_broken_data_is_reported(self):
+        with open(self.page) as f:
+            html = f.read()
+        marker = 'class="silo-viewer-data">'
+        start = html.index(marker, html.index("<body>")) + len(marker)
+        broken = os.path.join(ARGS.work, "broken.html")
+        with open(broken, "w") as f:
+            f.write(html[:start] + '{"groups": [' + html[html.index("</script>", start):])
+        self.driver.get("file://" + os.path.abspath(broken))
+        self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-viewer"), "error")
+        self.assertIn("silo viewer:", self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-error").text)
+        self.assertGreater(len(vb.console_errors(self.driver)), 0)
+
+    def test_6000_disks_stay_responsive(self):
+        d = self.driver
+        cpu0 = vb.browser_cpu_seconds(d)
+        ready = vb.open_page(d, self.big_page)
+        cpu_load = vb.browser_cpu_seconds(d) - cpu0
+        self.assertEqual(vb.console_errors(d), [])
+        first_draw = float(vb.viewers(d)[0].get_attribute("data-silo-first-draw-ms"))
+        self.assertEqual(self.js("return v.drawn.disks"), 6000)
+        # Pan frames: 90 frames of a steady drag (12 px per frame, leaving the cached margin a few
+        # times), timed by the browser's own animation frames.
+        cpu1 = vb.browser_cpu_seconds(d)
+        frames = d.execute_async_script("""
+            const done = arguments[arguments.length - 1];
+            const v = document.querySelector('.silo-viewer').siloViewer;
+            const draws0 = v.sceneDraws, times = [];
+            let last = null, k = 0;
+            function step(ts) {
+              if (last !== null) times.push(ts - last);
+              last = ts;
+              if (k++ < 90) { v.panBy(k < 45 ? 12 : -12, k < 45 ? 5 : -5); requestAnimationFrame(step); }
+              else done({times: times, draws: v.sceneDraws - draws0});
+            }
+            requestAnimationFrame(step);""")
+        cpu_pan = vb.browser_cpu_seconds(d) - cpu1
+        times = sorted(frames["times"])
+        self.assertEqual(len(times), 90)
+        # A real drag with the mouse pans too.
+        before = self.js("return [v.view.tx, v.view.ty]")
+        canvas = d.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
+        ActionChains(d).move_to_element(canvas).click_and_hold().move_by_offset(40, 10).move_by_offset(40, 10) \
+            .release().perform()
+        self.settle()
+        after = self.js("return [v.view.tx, v.view.ty]")
+        self.assertAlmostEqual(after[0] - before[0], 80, delta=1)
+        self.assertAlmostEqual(after[1] - before[1], 20, delta=1)
+        self.canvas_image().save(os.path.join(ARGS.work, "view_6000.png"))
+        d.save_screenshot(os.path.join(ARGS.work, "view_6000_page.png"))
+        timings = {
+            "disks": 6000,
+            "load_to_ready_s": round(ready, 3),
+            "first_draw_ms_since_navigation": first_draw,
+            "browser_cpu_during_load_s": round(cpu_load, 3),
+            "pan_frames": len(times),
+            "pan_frame_ms_median": round(statistics.median(times), 1),
+            "pan_frame_ms_p90": round(times[int(0.9 * len(times))], 1),
+            "pan_frame_ms_max": round(times[-1], 1),
+            "pan_browser_cpu_ms_per_frame": round(1000 * cpu_pan / len(times), 1),
+            "pan_scene_redraws": frames["draws"],
+            "load_average": os.getloadavg()[0],
+        }
+        vb.write_json(os.path.join(ARGS.work, "timings.json"), timings)
+        print("6000-disk page: " + json.dumps(timings), file=sys.stderr)
+        self.assertEqual(vb.console_errors(d), [])
+
+
+def main():
+    global ARGS
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--silo", required=True)
+    p.add_argument("--work", required=True, help="folder for the pages, screenshots and timings")
+    ARGS, rest = p.parse_known_args()
+    ARGS.work = os.path.abspath(ARGS.work)
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+
+
+if __name__ == "__main__":
+    main()

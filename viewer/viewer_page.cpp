@@ -1,0 +1,314 @@
+#include "viewer/viewer_page.h"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analysis/arches.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/csv.h"
+#include "viewer/viewer_assets.h"  // generated from viewer/web by viewer/embed_assets.cmake
+
+namespace silo::viewer {
+
+namespace {
+
+using nlohmann::json;
+
+// Header key with the discharge's removed disks (docs/viewer.md); not shown as metadata.
+constexpr const char* removed_ids_key = "removed_ids";
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+bool parse_index(std::string_view s, long long& out) {
+  if (s.empty() || s.front() < '0' || s.front() > '9') return false;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), out);
+  return res.ec == std::errc() && res.ptr == s.data() + s.size();
+}
+
+bool same_radii(const Packing& a, const Packing& b, const std::vector<int>& ids) {
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    if (a.r[static_cast<std::size_t>(ids[i])] != b.r[i]) return false;
+  return true;
+}
+
+json snapshot_json(const Snapshot& s, const Packing* previous) {
+  const Packing& p = s.packing;
+  const std::size_t n = p.size();
+  json j;
+  j["label"] = s.label;
+  j["width"] = p.container.width;
+  j["aperture"] = p.container.aperture;
+  j["periodic"] = p.container.periodic;
+  j["x"] = p.x;
+  j["y"] = p.y;
+  j["r"] = p.r;
+  j["s1"] = p.s1;
+  j["s2"] = p.s2;
+  const analysis::Arch_report arches = analysis::analyse_arches(p);
+  json ja = json::array();
+  for (const auto& a : arches.arches) ja.push_back(a.disks);
+  j["arches"] = ja;
+  j["blocking"] = arches.blocking ? json(*arches.blocking) : json(nullptr);
+  json fields = json::object();
+  for (const auto& f : s.fields) {
+    if (f.values.size() != n)
+      throw Error("viewer: field '" + f.name + "' of snapshot '" + s.label + "' has " +
+                  std::to_string(f.values.size()) + " values for " + std::to_string(n) + " disks");
+    json v = json::array();
+    for (double x : f.values) v.push_back(number_or_null(x));
+    fields[f.name] = std::move(v);
+  }
+  j["fields"] = fields;
+  if (s.previous_ids) {
+    if (!previous) throw Error("viewer: snapshot '" + s.label + "' has previous ids but no previous snapshot");
+    if (s.previous_ids->size() != n)
+      throw Error("viewer: previous ids of snapshot '" + s.label + "' do not match its disks");
+    for (int id : *s.previous_ids)
+      if (id < -1 || id >= static_cast<int>(previous->size()))
+        throw Error("viewer: snapshot '" + s.label + "' names disk " + std::to_string(id) +
+                    " of the previous snapshot, which has " + std::to_string(previous->size()) + " disks");
+    j["previous"] = *s.previous_ids;
+  } else {
+    j["previous"] = nullptr;
+  }
+  json meta = json::object();
+  for (const auto& [k, v] : p.metadata)
+    if (k != removed_ids_key) meta[k] = v;
+  j["meta"] = meta;
+  return j;
+}
+
+json density_json(const Density_overlay& d) {
+  const auto& m = d.before;
+  json cells = json::array(), area = json::array(), before = json::array();
+  for (std::size_t k = 0; k < m.cells.size(); ++k) {
+    const auto& c = m.cells[k].shape;
+    cells.push_back({c.r_in, number_or_null(c.r_out), c.theta_lo, c.theta_hi, c.x_lo, c.x_hi, c.y_lo, c.y_hi});
+    area.push_back(m.cells[k].area);
+    before.push_back(number_or_null(m.stats[k].density));
+  }
+  json j;
+  j["name"] = d.name;
+  j["family"] = std::string(analysis::family_name(m.params.family));
+  const double ox = m.cells.empty() ? m.container.center_x() : m.cells.front().shape.ox;
+  const double oy = m.cells.empty() ? 0.0 : m.cells.front().shape.oy;
+  j["origin"] = {ox, oy};
+  j["cells"] = cells;
+  j["area"] = area;
+  j["before"] = before;
+  j["before_label"] = d.before_label;
+  if (d.after) {
+    if (d.after->cells.size() != m.cells.size())
+      throw Error("viewer: density overlay '" + d.name + "': before and after have different cells");
+    json after = json::array();
+    for (const auto& st : d.after->stats) after.push_back(number_or_null(st.density));
+    j["after"] = after;
+    j["after_label"] = d.after_label;
+  } else {
+    j["after"] = nullptr;
+  }
+  return j;
+}
+
+// "</" inside a <script> element could end it: written as "<\/", the same JSON string.
+std::string script_safe(std::string text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    out += text[i];
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::vector<int>> match_disks(const Packing& previous, const Packing& current) {
+  const std::string removed = current.meta(removed_ids_key, "\x01");
+  if (removed != "\x01") {
+    if (previous.size() < current.size()) return std::nullopt;
+    std::vector<char> gone(previous.size(), 0);
+    std::size_t count = 0;
+    std::string_view rest = removed;
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      long long id = -1;
+      if (!parse_index(rest.substr(0, comma), id) || id >= static_cast<long long>(previous.size()) || gone[id])
+        return std::nullopt;
+      gone[static_cast<std::size_t>(id)] = 1;
+      ++count;
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    if (count != previous.size() - current.size()) return std::nullopt;
+    std::vector<int> ids;
+    ids.reserve(current.size());
+    for (std::size_t j = 0; j < previous.size(); ++j)
+      if (!gone[j]) ids.push_back(static_cast<int>(j));
+    if (!same_radii(previous, current, ids)) return std::nullopt;
+    return ids;
+  }
+  if (previous.size() != current.size()) return std::nullopt;
+  std::vector<int> ids(current.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+  if (!same_radii(previous, current, ids)) return std::nullopt;
+  return ids;
+}
+
+std::string density_overlay_name(const analysis::Density_parameters& params) {
+  using analysis::Density_family;
+  std::string name(analysis::family_name(params.family));
+  switch (params.family) {
+    case Density_family::rings:
+    case Density_family::cone_rings: return name + " (rho = " + io::format_double(params.rho) + ")";
+    case Density_family::sectors:
+    case Density_family::semicircle_sectors: return name + " (dtheta = " + io::format_double(params.dtheta) + ")";
+    case Density_family::column:
+      return name + " (D = " + io::format_double(params.aperture) + ", rho = " + io::format_double(params.rho) + ")";
+  }
+  return name;
+}
+
+Density_overlay make_density_overlay(const Packing& before, const Packing* after,
+                                     const analysis::Density_parameters& params) {
+  Density_overlay d;
+  d.name = density_overlay_name(params);
+  if (after) {
+    auto maps = analysis::compute_density_before_after(std::span(&before, 1), std::span(after, 1), params);
+    d.before = std::move(maps.before);
+    d.after = std::move(maps.after);
+  } else {
+    d.before = analysis::compute_density_map(std::span(&before, 1), params);
+  }
+  return d;
+}
+
+std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::size_t n_disks) {
+  const std::string text = io::read_file(csv);
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  const auto fail = [&](const std::string& what) {
+    throw Error(csv.string() + ":" + std::to_string(line_no) + ": " + what);
+  };
+  ++line_no;
+  if (!std::getline(in, line)) fail("empty file: expected a header row with an id column");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const auto header = io::split_csv_line(line);
+  std::size_t id_column = header.size();
+  for (std::size_t c = 0; c < header.size(); ++c)
+    if (header[c] == "id") id_column = c;
+  if (id_column == header.size()) fail("no 'id' column in the header");
+  std::vector<Disk_field> fields;
+  std::vector<std::size_t> columns;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (c == id_column) continue;
+    if (header[c].empty()) fail("column " + std::to_string(c + 1) + " has no name");
+    for (const auto& f : fields)
+      if (f.name == header[c]) fail("column '" + header[c] + "' given twice");
+    fields.push_back({header[c], std::vector<double>(n_disks, std::numeric_limits<double>::quiet_NaN())});
+    columns.push_back(c);
+  }
+  std::vector<char> seen(n_disks, 0);
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto f = io::split_csv_line(line);
+    if (f.size() != header.size())
+      fail(std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
+    long long id = -1;
+    if (!parse_index(f[id_column], id)) fail("id '" + f[id_column] + "' is not a disk id");
+    if (id >= static_cast<long long>(n_disks))
+      fail("id " + f[id_column] + " but the packing has " + std::to_string(n_disks) + " disks");
+    if (seen[static_cast<std::size_t>(id)]) fail("id " + f[id_column] + " given twice");
+    seen[static_cast<std::size_t>(id)] = 1;
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const std::string& v = f[columns[k]];
+      if (v.empty() || v == "nan" || v == "NaN" || v == "NA") continue;
+      double x = 0;
+      const auto res = std::from_chars(v.data(), v.data() + v.size(), x);
+      if (res.ec != std::errc() || res.ptr != v.data() + v.size())
+        fail("column '" + fields[k].name + "': '" + v + "' is not a number");
+      fields[k].values[static_cast<std::size_t>(id)] = x;
+    }
+  }
+  return fields;
+}
+
+std::string viewer_json(const Viewer_data& data) {
+  json j;
+  j["version"] = 1;
+  j["title"] = data.title;
+  json groups = json::array();
+  for (const auto& g : data.groups) {
+    json jg;
+    jg["label"] = g.label;
+    json snaps = json::array();
+    for (std::size_t k = 0; k < g.snapshots.size(); ++k)
+      snaps.push_back(snapshot_json(g.snapshots[k], k > 0 ? &g.snapshots[k - 1].packing : nullptr));
+    jg["snapshots"] = snaps;
+    json dens = json::array();
+    for (const auto& d : g.density) dens.push_back(density_json(d));
+    jg["density"] = dens;
+    groups.push_back(jg);
+  }
+  j["groups"] = groups;
+  return j.dump();
+}
+
+std::string html_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string viewer_assets() {
+  return std::string("<style>\n") + assets::viewer_css + "</style>\n<script>\n" + assets::viewer_js + "</script>\n";
+}
+
+std::string viewer_element(const Viewer_data& data) {
+  for (const auto& g : data.groups)
+    if (g.snapshots.empty()) throw Error("viewer: group '" + g.label + "' has no snapshots");
+  if (data.groups.empty()) throw Error("viewer: nothing to show (no snapshots)");
+  return "<div class=\"silo-viewer\" data-silo-viewer=\"loading\">\n<script type=\"application/json\" "
+         "class=\"silo-viewer-data\">" +
+         script_safe(viewer_json(data)) +
+         "</script>\n<noscript>The packing viewer needs JavaScript.</noscript>\n</div>\n";
+}
+
+std::string format_viewer_page(const Viewer_data& data) {
+  const std::string title = data.title.empty() ? "silo viewer" : data.title;
+  std::size_t snapshots = 0;
+  for (const auto& g : data.groups) snapshots += g.snapshots.size();
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<meta name=\"viewport\" "
+      "content=\"width=device-width, initial-scale=1\">\n<title>" +
+      html_escape(title) +
+      "</title>\n<link rel=\"icon\" href=\"data:,\">\n"
+      "<style>body{font-family:system-ui,sans-serif;max-width:1400px;margin:1em auto;padding:0 1em}"
+      "h1{font-size:1.4em}</style>\n" +
+      viewer_assets() + "</head><body>\n<h1>" + html_escape(title) + "</h1>\n";
+  h += viewer_element(data);
+  h += "<p>" + std::to_string(snapshots) + (snapshots == 1 ? " packing" : " packings") +
+       ". Lengths in disk diameters, x from the left wall, y from the base. Written by silo.</p>\n</body></html>\n";
+  return h;
+}
+
+void write_viewer_page(const std::filesystem::path& path, const Viewer_data& data) {
+  io::write_file_atomically(path, format_viewer_page(data));
+}
+
+}  // namespace silo::viewer
