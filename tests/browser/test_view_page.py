@@ -312,6 +312,17 @@ class ViewPage(unittest.TestCase):
         cpu_pan = vb.browser_cpu_seconds(d) - cpu1
         times = sorted(frames["times"])
         self.assertEqual(len(times), 90)
+        # The cost of drawing the whole scene (what a redraw of the cached view costs), best of 5.
+        scene_ms = self.js("""
+            const t = [];
+            for (let k = 0; k < 5; ++k) {
+              const a = performance.now();
+              v.cache.valid = false;
+              v.render();
+              v.ctx.getImageData(0, 0, 1, 1);  // wait until the drawing is done
+              t.push(performance.now() - a);
+            }
+            return Math.min(...t);""")
         # A real drag with the mouse pans too.
         before = self.js("return [v.view.tx, v.view.ty]")
         canvas = d.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
@@ -334,6 +345,7 @@ class ViewPage(unittest.TestCase):
             "pan_frame_ms_max": round(times[-1], 1),
             "pan_browser_cpu_ms_per_frame": round(1000 * cpu_pan / len(times), 1),
             "pan_scene_redraws": frames["draws"],
+            "scene_draw_ms_best_of_5": round(scene_ms, 1),
             "load_average": os.getloadavg()[0],
         }
         vb.write_json(os.path.join(ARGS.work, "timings.json"), timings)
