@@ -601,6 +601,12 @@
         ctx.fill();
         if (outline) ctx.stroke();
         ++drawn.disks;
+        // Periodic in x: a disk across x = 0 or x = W shows on the other side too.
+        if (s.periodic && (s.x[i] - s.r[i] < 0 || s.x[i] + s.r[i] > s.width)) {
+          circle(s.x[i] + (s.x[i] - s.r[i] < 0 ? s.width : -s.width), s.y[i], s.r[i]);
+          ctx.fill();
+          if (outline) ctx.stroke();
+        }
       }
     }
     // Density cells: annular sectors clipped to their rectangles, translucent, white edges.
