@@ -49,25 +49,21 @@ def disk_contacts(rows):
     return sum(1 for r in rows for s in (r[3], r[4]) if s.isdigit())
 
 
-# Pixel tests on an (height, width, 3) array of int16 colours: how many pixels are of a kind.
-def count_pixels(img, test):
-    return int(np.count_nonzero(test(img[..., 0], img[..., 1], img[..., 2])))
-
-
-def bluish(r, g, b):  # the contacts' blue, also where antialiased over a disk
-    return (b - r > 70) & (b - g > 40)
-
-
-def reddish(r, g, b):  # the arches' red
-    return (r - g > 100) & (r - b > 100)
-
-
-def greenish(r, g, b):  # the support arrows' green
-    return (g - r > 50) & (g - b > 30)
-
-
-def same(a, b):
-    return a.shape == b.shape and bool(np.array_equal(a, b))
+# What the canvas holds, read in the page (getImageData): a hash of every pixel and the number
+# of pixels of the colours the tests look for, counted with the same thresholds as below.
+PIXELS_JS = """
+const c = document.querySelector('.silo-viewer canvas');
+const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+let h = 2166136261 >>> 0, blue = 0, red = 0, green = 0;
+for (let k = 0; k < d.length; k += 4) {
+  const r = d[k], g = d[k + 1], b = d[k + 2];
+  h = Math.imul(h ^ (r | (g << 8) | (b << 16)), 16777619) >>> 0;
+  if (b - r > 70 && b - g > 40) ++blue;          // the contacts' blue, also antialiased over a disk
+  if (r - g > 100 && r - b > 100) ++red;         // the arches' red
+  if (g - r > 50 && g - b > 30) ++green;         // the support arrows' green
+}
+return {hash: h, blue: blue, red: red, green: green, width: c.width, height: c.height};
+"""
 
 
 class ViewPage(unittest.TestCase):
@@ -119,6 +115,11 @@ class ViewPage(unittest.TestCase):
         if save_as:
             img.save(os.path.join(ARGS.work, save_as))
         return np.asarray(img, dtype=np.int16)
+
+    def canvas_pixels(self):
+        """Hash and colour counts of the canvas, after any pending redraw."""
+        self.settle()
+        return self.driver.execute_script(PIXELS_JS)
 
     def toggle(self, layer):
         self.driver.find_element(By.CSS_SELECTOR, "input.sv-toggle[data-layer='%s']" % layer).click()
@@ -191,25 +192,27 @@ class ViewPage(unittest.TestCase):
 
     def test_toggles_change_what_is_drawn(self):
         self.load_small()
-        plain = self.canvas_image()
+        plain = self.canvas_pixels()
         # Contacts off: the blue lines go; on again: the very same picture.
         self.toggle("contacts")
-        no_contacts = self.canvas_image()
+        no_contacts = self.canvas_pixels()
         self.assertEqual(self.js("return v.drawn.contacts"), 0)
-        self.assertLess(count_pixels(no_contacts, bluish), count_pixels(plain, bluish) / 5)
+        self.assertGreater(plain["blue"], 1000)
+        self.assertLess(no_contacts["blue"], plain["blue"] / 5)
         self.toggle("contacts")
-        self.assertTrue(same(self.canvas_image(), plain))
+        self.assertEqual(self.canvas_pixels()["hash"], plain["hash"])
         # Arches off: the red lines go.
         self.assertGreater(self.js("return v.drawn.arches"), 0)
         self.toggle("arches")
-        no_arches = self.canvas_image()
+        no_arches = self.canvas_pixels()
         self.assertEqual(self.js("return v.drawn.arches"), 0)
-        self.assertLess(count_pixels(no_arches, reddish), count_pixels(plain, reddish) / 5)
+        self.assertGreater(plain["red"], 200)
+        self.assertLess(no_arches["red"], plain["red"] / 5)
         self.toggle("arches")
         # Support arrows on: green arrows, one per support (disks, base and walls).
-        self.assertEqual(count_pixels(plain, greenish), 0)
+        self.assertEqual(plain["green"], 0)
         self.toggle("arrows")
-        self.assertGreater(count_pixels(self.canvas_image(), greenish), 200)
+        self.assertGreater(self.canvas_pixels()["green"], 200)
         supports = sum(1 for r in self.before for s in (r[3], r[4]) if s)
         self.assertEqual(self.js("return v.drawn.arrows"), supports)
         self.toggle("arrows")
@@ -219,10 +222,10 @@ class ViewPage(unittest.TestCase):
         self.assertEqual(self.js("return v.index"), 1)
         self.assertEqual(self.js("return v.drawn.ghosts"), self.discharge["removed"])
         self.assertEqual(self.js("return v.drawn.blocking"), 1)
-        with_ghosts = self.canvas_image()
+        with_ghosts = self.canvas_pixels()
         self.toggle("removed")
         self.assertEqual(self.js("return v.drawn.ghosts"), 0)
-        self.assertFalse(same(self.canvas_image(), with_ghosts))
+        self.assertNotEqual(self.canvas_pixels()["hash"], with_ghosts["hash"])
         self.toggle("removed")
         self.assertEqual(vb.console_errors(self.driver), [])
 
@@ -242,13 +245,12 @@ class ViewPage(unittest.TestCase):
 
     def test_colour_menus_and_density_overlay(self):
         self.load_small()
-        plain = self.canvas_image()
+        plain = self.canvas_pixels()["hash"]
         options = [o.text for o in Select(self.driver.find_element(By.CSS_SELECTOR, ".sv-colour")).options]
         self.assertEqual(options, ["plain", "height y", "arch membership", "displacement", "height_rank"])
         for text in options[1:]:
             self.choose(".sv-colour", text)
-            img = self.canvas_image()
-            self.assertFalse(same(img, plain), text)
+            self.assertNotEqual(self.canvas_pixels()["hash"], plain, text)
         legend = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-legend").text
         self.assertIn("height_rank", legend)
         self.choose(".sv-colour", "plain")
@@ -263,14 +265,14 @@ class ViewPage(unittest.TestCase):
             self.assertLessEqual(self.js("return v.drawn.cells"), cells, family)
             values = [o.text for o in Select(self.driver.find_element(By.CSS_SELECTOR, ".sv-density-value")).options]
             self.assertEqual(values, ["deposit.packing", "discharged.packing", "ratio after / before"])
-            if k < 2:  # what the counts say is seen: the picture changes
-                self.assertFalse(same(self.canvas_image(), plain), family)
+            # What the counts say is seen: the picture changes.
+            self.assertNotEqual(self.canvas_pixels()["hash"], plain, family)
         self.choose(".sv-density", families[1])
         self.choose(".sv-density-value", "ratio after / before")
         self.canvas_image("view_small_rings_ratio.png")
         self.choose(".sv-density", "none")
         self.assertEqual(self.js("return v.drawn.cells"), 0)
-        self.assertTrue(same(self.canvas_image(), plain))
+        self.assertEqual(self.canvas_pixels()["hash"], plain)
         self.assertEqual(vb.console_errors(self.driver), [])
 
     def test_broken_data_is_reported(self):
