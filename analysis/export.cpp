@@ -37,16 +37,16 @@ std::vector<int> arch_of_disks(const Packing& p) {
   return arch;
 }
 
-std::vector<Contact> packing_contacts(const Packing& p) {
+std::vector<Support_bond> support_bonds(const Packing& p) {
   const Arch_report report = analyse_arches(p);
-  std::map<std::pair<int, int>, Contact_type> arch_pairs;  // (low id, high id)
+  std::map<std::pair<int, int>, Bond_type> arch_pairs;  // (low id, high id)
   for (std::size_t k = 0; k < report.arches.size(); ++k) {
     const auto& d = report.arches[k].disks;
-    const auto type = report.blocking && *report.blocking == k ? Contact_type::blocking_arch : Contact_type::arch;
+    const auto type = report.blocking && *report.blocking == k ? Bond_type::blocking_arch : Bond_type::arch;
     for (std::size_t m = 0; m + 1 < d.size(); ++m)
       arch_pairs[{static_cast<int>(std::min(d[m], d[m + 1])), static_cast<int>(std::max(d[m], d[m + 1]))}] = type;
   }
-  std::vector<Contact> out;
+  std::vector<Support_bond> out;
   std::map<std::pair<int, int>, bool> seen;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (const Support s : {p.s1[i], p.s2[i]}) {
@@ -56,10 +56,10 @@ std::vector<Contact> packing_contacts(const Packing& p) {
       if (seen[key]) continue;
       seen[key] = true;
       const auto it = arch_pairs.find(key);
-      out.push_back({a, b, it == arch_pairs.end() ? Contact_type::support : it->second});
+      out.push_back({a, b, it == arch_pairs.end() ? Bond_type::support : it->second});
     }
   std::sort(out.begin(), out.end(),
-            [](const Contact& x, const Contact& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
+            [](const Support_bond& x, const Support_bond& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
   return out;
 }
 
@@ -75,7 +75,7 @@ std::string format_lammps_dump(const Packing& p) {
 }
 
 std::string format_lammps_contacts(const Packing& p) {
-  const auto contacts = packing_contacts(p);
+  const auto contacts = support_bonds(p);
   std::string out =
       "ITEM: TIMESTEP\n0\nITEM: NUMBER OF BONDS\n" + std::to_string(contacts.size()) + "\n" + box_bounds(p);
   out += "ITEM: BONDS index ParticleIdentifiers.A ParticleIdentifiers.B BondType\n";
@@ -86,7 +86,7 @@ std::string format_lammps_contacts(const Packing& p) {
 }
 
 std::string format_vtp(const Packing& p) {
-  const auto contacts = packing_contacts(p);
+  const auto contacts = support_bonds(p);
   const auto arch = arch_of_disks(p);
   const std::size_t n = p.size();
   std::string out =

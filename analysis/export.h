@@ -22,16 +22,16 @@
 
 namespace silo::analysis {
 
-enum class Contact_type : int { support = 1, arch = 2, blocking_arch = 3 };
+enum class Bond_type : int { support = 1, arch = 2, blocking_arch = 3 };
 
-struct Contact {
+struct Support_bond {
   int a = 0, b = 0;  // disk ids (from 0): a is supported by b (or the pair is mutually stable)
-  Contact_type type = Contact_type::support;
+  Bond_type type = Bond_type::support;
 };
 
 // Disk-disk contacts recorded as supports, each unordered pair once, ordered by (a, b); a
 // mutually stable pair is typed arch (blocking_arch in the blocking arch).
-std::vector<Contact> packing_contacts(const Packing& p);
+std::vector<Support_bond> support_bonds(const Packing& p);
 
 // Index of each disk's arch (analyse_arches order), or -1.
 std::vector<int> arch_of_disks(const Packing& p);

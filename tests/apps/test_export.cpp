@@ -138,7 +138,7 @@ TEST(Export, BlockingArchBondsAndWallSupportsByHand) {
 TEST(Export, VtpHoldsEveryDiskAndContact) {
   const Packing p = small_deposit();
   const std::string vtp = analysis::format_vtp(p);
-  const auto contacts = analysis::packing_contacts(p);
+  const auto contacts = analysis::support_bonds(p);
   EXPECT_NE(vtp.find("NumberOfPoints=\"" + std::to_string(p.size()) + "\""), std::string::npos);
   EXPECT_NE(vtp.find("NumberOfLines=\"" + std::to_string(contacts.size()) + "\""), std::string::npos);
   std::istringstream in(vtp.substr(vtp.find("format=\"ascii\">\n") + 16));
