@@ -3,7 +3,7 @@ project(silo VERSION 0.1.0 LANGUAGES CXX)
 
 # silo: pseudo-dynamic packings of hard disks in a 2D silo.
 # Layers, dependencies pointing one way (docs/ARCHITECTURE.md):
-#   geometry <- core <- analysis <- plot, study <- apps (and the Python bindings).
+#   geometry <- core <- analysis <- {plot, viewer} <- study <- apps (and the Python bindings).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,7 +39,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # CGAL's configuration forces -frounding-math on its users; only geometry/
 # includes CGAL, and links it privately (the others see only its libraries).
-set(SILO_LAYERS geometry core analysis plot study)
+set(SILO_LAYERS geometry core analysis plot viewer study)
 foreach(layer ${SILO_LAYERS})
   add_subdirectory(${layer})
 endforeach()
@@ -47,7 +47,7 @@ add_subdirectory(apps)
 
 # Installation: headers of the library layers under include/silo/<layer>/, the
 # static libraries as exported targets silo::geometry, silo::core,
-# silo::analysis, silo::plot, silo::study, the `silo` tool, and a package
+# silo::analysis, silo::plot, silo::viewer, silo::study, the `silo` tool, and a package
 # configuration so that find_package(silo) works (docs/library.md). The
 # libraries link CGAL, Boost, OpenMP, cairo, toml++ and nlohmann_json
 # privately; being static, the export still names them ($<LINK_ONLY:...>), and

@@ -7,9 +7,10 @@ set(test_links_geometry silo_geometry CGAL::CGAL Boost::boost)
 set(test_links_core silo_core)
 set(test_links_analysis silo_analysis)
 set(test_links_plot silo_plot PkgConfig::CAIRO)
+set(test_links_viewer silo_viewer)
 set(test_links_study silo_study)
-set(test_links_apps silo_study PkgConfig::CAIRO)
-foreach(layer geometry core analysis plot study apps)
+set(test_links_apps silo_study silo_viewer PkgConfig::CAIRO)
+foreach(layer geometry core analysis plot viewer study apps)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(sources)
     add_executable(test_${layer} ${sources})
@@ -37,3 +38,12 @@ endforeach()
 add_test(NAME install_example
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-install-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_example PROPERTIES LABELS "apps;install" TIMEOUT 300)
+
+# Browser tests (label `browser`): the viewer pages in Debian's headless Chromium, driven by
+# python3-selenium through chromium-driver (scripts/install-deps.sh installs all three). Pages,
+# screenshots and the measured timings stay in build/browser-artefacts/.
+set(SILO_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-selenium and python3-pil (Debian's)")
+add_test(NAME browser_view_page
+  COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_view_page.py
+          --silo $<TARGET_FILE:silo> --work ${PROJECT_BINARY_DIR}/browser-artefacts/view)
+set_tests_properties(browser_view_page PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_LOCK browser)
