@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/validate.h"
 
 namespace silo::analysis {
 
@@ -67,6 +68,15 @@ double length_scale_of_unit(std::string_view unit) {
   throw Error("--unit: unknown unit \"" + std::string(unit) + "\" (expected d or au)");
 }
 
+double require_sector_opening(double dtheta, std::string_view name) {
+  require_positive(dtheta, name);
+  const double n = 180.0 / dtheta;
+  if (n > 1e6 || std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
+    throw Error(std::string(name) + " = " + number(dtheta) +
+                " must divide 180 degrees into a whole number of sectors (at most 1000000)");
+  return dtheta;
+}
+
 void check_density_parameters(const Density_parameters& params, const Container& container, double height) {
   if (!(container.width > 0.0) || !std::isfinite(container.width))
     throw Error("width " + number(container.width) + " is not a positive number");
@@ -76,13 +86,7 @@ void check_density_parameters(const Density_parameters& params, const Container&
     if (!(params.rho > 0.0) || !std::isfinite(params.rho))
       throw Error("--rho: " + number(params.rho) + " is not a positive number");
   }
-  if (is_sector_family(params.family)) {
-    if (!(params.dtheta > 0.0) || !std::isfinite(params.dtheta))
-      throw Error("--dtheta: " + number(params.dtheta) + " is not a positive number");
-    const double n = 180.0 / params.dtheta;
-    if (n > 1e6 || std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
-      throw Error("--dtheta: " + number(params.dtheta) + " does not divide 180 degrees");
-  }
+  if (is_sector_family(params.family)) require_sector_opening(params.dtheta, "--dtheta");
   if (params.family == Density_family::column) {
     if (!(params.aperture > 0.0) || !std::isfinite(params.aperture))
       throw Error("--aperture: column width " + number(params.aperture) + " is not a positive number");

@@ -44,12 +44,18 @@ struct Density_parameters {
 };
 
 struct Density_cell {
-  int index = 0;               // position in the family, from O outwards / from theta = 0 / from y = 0
+  int index = 0;          // position in the family, from O outwards / from theta = 0 / from y = 0
   geo::Cell_shape shape;  // the cell, in disk diameters
-  double area = 0.0;           // exact area of `shape`
+  double area = 0.0;      // exact area of `shape`
 };
 
-// Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
+// Sector opening in degrees: finite, > 0, and 180 / dtheta a whole number of
+// sectors (at most a million), so that the sectors partition 0..180. Returns it,
+// or throws silo::Error "NAME = VALUE must ...". The one check of dtheta, for the
+// scene's analysis.dtheta and `silo analyze --dtheta` alike.
+double require_sector_opening(double dtheta, std::string_view name);
+
+// Checks the parameters (rho > 0, dtheta > 0 dividing 180 (require_sector_opening), D > 0 for the column, finite
 // width and height > 0); throws silo::Error naming the offending value.
 void check_density_parameters(const Density_parameters& params, const Container& container, double height);
 

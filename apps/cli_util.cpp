@@ -4,7 +4,6 @@
 
 #include "core/error.h"
 #include "core/validate.h"
-#include "core/io/atomic_file.h"
 
 namespace silo::app {
 
@@ -23,14 +22,41 @@ geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string&
   throw Error(what + " '" + name + "' is not one of filtered, double, extended");
 }
 
+void require_plain_numbers(CLI::App& cmd) {
+  for (CLI::Option* opt : cmd.get_options()) {
+    const std::string type = opt->get_type_name();
+    const std::string name = opt->get_name();
+    if (type == "INT" || type == "UINT") {
+      const bool is_unsigned = type == "UINT";
+      opt->transform(
+          [name, is_unsigned](std::string text) {
+            const std::int64_t v = parse_decimal_integer(text, name);
+            if (is_unsigned && v < 0) throw Error(name + " = " + text + " must be an integer >= 0");
+            return std::to_string(v);
+          },
+          "", "decimal");
+    } else if (type == "FLOAT") {
+      opt->check(
+          [name](const std::string& text) {
+            double v = 0;
+            if (CLI::detail::lexical_cast(text, v)) require_finite(v, name);
+            return std::string();
+          },
+          "", "finite");
+    }
+  }
+}
+
 Deposition_options Engine_flags::options(std::uint64_t seed) const {
-  require_positive(delta, "--delta");
-  if (delta > 1) throw Error("--delta " + io::format_double(delta) + " must be at most 1 diameter");
+  require_delta(delta, "--delta");
   Deposition_options o;
   o.delta = delta;
-  if (index == "grid") o.index = geo::Index_kind::grid;
-  else if (index == "delaunay") o.index = geo::Index_kind::delaunay;
-  else throw Error("--index '" + index + "' is not one of grid, delaunay");
+  if (index == "grid")
+    o.index = geo::Index_kind::grid;
+  else if (index == "delaunay")
+    o.index = geo::Index_kind::delaunay;
+  else
+    throw Error("--index '" + index + "' is not one of grid, delaunay");
   o.numeric = parse_numeric_mode(numeric, "--numeric");
   o.lazy_free_fall = !eager;
   o.seed = seed;

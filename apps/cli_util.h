@@ -18,6 +18,13 @@ struct Engine_flags {
   Deposition_options options(std::uint64_t seed) const;
 };
 
+// Every integer option of `cmd` reads decimal digits only, within int64 (and >= 0
+// for unsigned ones): "010" is ten, never octal eight; "-1" is refused for a seed
+// instead of wrapping to 2^64 - 1; "0x10" and 2^64 are refused. Every floating-point
+// option must be finite (nan and inf are refused). Violations throw silo::Error
+// "--flag = VALUE must be ...". The bounds of each value are the validate.h helpers.
+void require_plain_numbers(CLI::App& cmd);
+
 geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string& what);
 
 }  // namespace silo::app

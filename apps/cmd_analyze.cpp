@@ -33,8 +33,6 @@ void run_analyze(const Analyze_options& o) {
   const double scale = length_scale_of_unit(o.unit);
   if (o.packings.empty()) throw Error("no packing files given");
   if (o.rho && !(*o.rho > 0.0)) throw Error("--rho: " + io::format_double(*o.rho) + " is not a positive number");
-  if (o.dtheta && !(*o.dtheta > 0.0))
-    throw Error("--dtheta: " + io::format_double(*o.dtheta) + " is not a positive number");
   if (o.height && !(*o.height > 0.0))
     throw Error("--height: " + io::format_double(*o.height) + " is not a positive number");
   if (o.aperture && !(*o.aperture > 0.0))

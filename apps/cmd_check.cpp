@@ -6,11 +6,13 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/packing_io.h"
+#include "core/validate.h"
 
 namespace silo::app {
 namespace {
 
 void run_check(const std::string& in, double tolerance) {
+  require_check_tolerance(tolerance, "--tolerance");
   const Packing p = io::read_packing(in);
   const Check_report rep = check_packing(p, tolerance);
   nlohmann::json j;
@@ -28,9 +30,12 @@ void run_check(const std::string& in, double tolerance) {
   std::cout << j.dump() << "\n";
   if (!rep.valid()) {
     std::string why;
-    if (rep.max_overlap > tolerance) why = "overlap " + std::to_string(rep.max_overlap);
-    else if (rep.max_support_gap > tolerance) why = "support gap " + std::to_string(rep.max_support_gap);
-    else why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
+    if (rep.max_overlap > tolerance)
+      why = "overlap " + std::to_string(rep.max_overlap);
+    else if (rep.max_support_gap > tolerance)
+      why = "support gap " + std::to_string(rep.max_support_gap);
+    else
+      why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
     throw Error(in + ": invalid packing: " + why);
   }
 }
@@ -39,9 +44,7 @@ void setup(CLI::App& cmd) {
   auto in = std::make_shared<std::string>();
   auto tol = std::make_shared<double>(1e-9);
   cmd.add_option("--in", *in, "packing file")->required();
-  cmd.add_option("--tolerance", *tol, "largest overlap or support gap accepted, in diameters")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1e-3));
+  cmd.add_option("--tolerance", *tol, "largest overlap or support gap accepted, in diameters")->capture_default_str();
   cmd.callback([in, tol] { run_check(*in, *tol); });
 }
 

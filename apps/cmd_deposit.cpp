@@ -7,10 +7,10 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "core/error.h"
-#include "core/validate.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
+#include "core/validate.h"
 
 namespace silo::app {
 namespace {
@@ -34,36 +34,16 @@ struct Deposit_args {
 };
 
 void run_deposit(const Deposit_args& a) {
-  require_disk_count(a.n, "--n");
-  require_positive(a.width, "--width");
-  require_positive(a.radius, "--radius");
   Size_distribution dist = a.fraction2 > 0 ? Size_distribution::bidisperse : Size_distribution::mono;
   if (!a.distribution.empty()) dist = parse_size_distribution(a.distribution, "--distribution");
-  require_fraction(a.fraction2, "--fraction2");
+  // Flags of another distribution are an error, not silently ignored.
   const bool continuous = dist == Size_distribution::uniform || dist == Size_distribution::gaussian;
-  if (dist != Size_distribution::bidisperse && (a.fraction2 > 0 || a.radius2 > 0))
+  if (dist != Size_distribution::bidisperse && (a.fraction2 != 0 || a.radius2 != 0))
     throw Error("--fraction2 and --radius2 need --distribution bidisperse");
-  if (dist == Size_distribution::bidisperse && !(a.radius2 > 0 && std::isfinite(a.radius2)))
-    throw Error("--distribution bidisperse needs --radius2 > 0");
-  if (!continuous && (a.radius_min > 0 || a.radius_max > 0))
+  if (!continuous && (a.radius_min != 0 || a.radius_max != 0))
     throw Error("--radius-min and --radius-max need --distribution uniform or gaussian");
-  if (dist != Size_distribution::gaussian && a.sigma > 0) throw Error("--sigma needs --distribution gaussian");
-  if (continuous) {
-    if (!(a.radius_min > 0 && std::isfinite(a.radius_min)))
-      throw Error("--radius-min " + io::format_double(a.radius_min) + " must be > 0 (needed by --distribution " +
-                  a.distribution + ")");
-    if (!(a.radius_max >= a.radius_min && std::isfinite(a.radius_max)))
-      throw Error("--radius-max " + io::format_double(a.radius_max) + " must be >= --radius-min " +
-                  io::format_double(a.radius_min));
-  }
-  if (dist == Size_distribution::gaussian) {
-    if (!(a.sigma > 0 && std::isfinite(a.sigma)))
-      throw Error("--sigma " + io::format_double(a.sigma) + " must be > 0 (needed by --distribution gaussian)");
-    if (!(a.radius_max > a.radius_min))
-      throw Error("--radius-max " + io::format_double(a.radius_max) + " must be > --radius-min " +
-                  io::format_double(a.radius_min) + " for --distribution gaussian");
-  }
-  require_fill_fraction(a.fill_fraction, "--fill-fraction");
+  if (dist != Size_distribution::gaussian && a.sigma != 0) throw Error("--sigma needs --distribution gaussian");
+  require_disk_count(a.n, "--n");
   Filling_spec spec;
   spec.n = static_cast<std::size_t>(a.n);
   spec.width = a.width;
@@ -77,10 +57,9 @@ void run_deposit(const Deposit_args& a) {
   spec.periodic = a.periodic;
   spec.fill_fraction = a.fill_fraction;
   spec.seed = a.seed;
-  const double rmax = max_radius(spec);
-  if (!a.periodic && a.width <= 2 * rmax)
-    throw Error("--width " + io::format_double(a.width) + " must exceed the largest diameter " +
-                io::format_double(2 * rmax));
+  const Filling_names names{"--n",          "--width",      "--radius", "--radius2",      "--fraction2",
+                            "--radius-min", "--radius-max", "--sigma",  "--fill-fraction"};
+  validate_filling(spec, names);
   const Deposition_options options = a.engine.options(a.seed);
   spec.delta = options.delta;
   Packing p = make_filling(spec);

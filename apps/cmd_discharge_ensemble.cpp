@@ -11,7 +11,7 @@
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/validate.h"
 #include "study/discharge_folder.h"
 
 namespace silo::app {
@@ -22,7 +22,7 @@ struct Ensemble_args {
   std::vector<std::string> in;
   double aperture = 2.5;
   std::uint64_t seed = 1;
-  int threads = 0;
+  long long threads = 0;
   std::size_t bin_width = 1;
   std::string out;
   bool quiet = false;
@@ -38,10 +38,9 @@ nlohmann::json to_json(const Avalanche_statistics& s) {
 
 void run_ensemble(const Ensemble_args& a) {
   if (a.manifest.empty() == a.in.empty()) throw Error("give exactly one of --manifest or --in");
-  if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
-  if (a.bin_width < 1) throw Error("--bin-width must be >= 1");
-  if (!std::isfinite(a.aperture) || !(a.aperture > 0))
-    throw Error("--aperture " + io::format_double(a.aperture) + " must be a finite number > 0");
+  require_thread_count(a.threads, "--threads");
+  require_count(static_cast<std::int64_t>(a.bin_width), "--bin-width");
+  require_positive(a.aperture, "--aperture");
   std::vector<std::filesystem::path> deposits;
   if (!a.manifest.empty())
     deposits = study::read_deposit_list(a.manifest);
@@ -52,7 +51,7 @@ void run_ensemble(const Ensemble_args& a) {
   o.engine = a.engine.options(a.seed);
   o.seed = a.seed;
   study::Run_control control;
-  control.threads = a.threads;
+  control.threads = static_cast<int>(a.threads);
   install_stop_on_sigint();
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);

@@ -11,6 +11,8 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "core/scenes.h"
+#include "core/validate.h"
 #include "study/ensemble_folder.h"
 
 namespace silo::app {
@@ -25,10 +27,10 @@ struct Ensemble_args {
   bool periodic = false;
   std::vector<double> amplitudes;
   long long equilibration = 1000, production = 5000, save_every = 10, checkpoint_every = 0;
-  int replicas = 1;
-  int mc_sweeps = 20;
+  long long replicas = 1;
+  long long mc_sweeps = 20;
   std::uint64_t seed = 1;
-  int threads = 0;
+  long long threads = 0;
   double bulk_margin = 2.0;
   std::string out;
   bool quiet = false;
@@ -44,31 +46,32 @@ std::uint64_t fnv1a(const std::string& s) {
 
 void run(const Ensemble_args& a) {
   if (a.in.empty() == (a.n == 0)) throw Error("give either --in PACKING or --n N (with --width)");
-  if (a.n < 0 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
-  if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
-  if (!std::isfinite(a.radius) || a.radius <= 0)
-    throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
-  if (a.in.empty() && !a.periodic && a.width <= 2 * a.radius)
-    throw Error("--width " + io::format_double(a.width) + " must exceed the diameter " +
-                io::format_double(2 * a.radius));
-  if (!(a.fill_fraction > 0 && a.fill_fraction < 0.5))
-    throw Error("--fill-fraction " + io::format_double(a.fill_fraction) + " must be in (0, 0.5)");
-  for (double A : a.amplitudes)
-    if (!std::isfinite(A) || !(A > 1))
-      throw Error("--amplitude " + io::format_double(A) + " must be a finite number > 1");
-  if (a.equilibration < 0) throw Error("--equilibration " + std::to_string(a.equilibration) + " must be >= 0");
-  if (a.production < 0) throw Error("--production " + std::to_string(a.production) + " must be >= 0");
-  if (a.save_every < 1) throw Error("--save-every " + std::to_string(a.save_every) + " must be >= 1");
-  if (a.checkpoint_every < 0) throw Error("--checkpoint-every " + std::to_string(a.checkpoint_every) + " must be >= 0");
-  if (a.replicas < 1) throw Error("--replicas " + std::to_string(a.replicas) + " must be >= 1");
-  if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
-  if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
+  Filling_spec filling;  // the random start of --n
+  filling.n = static_cast<std::size_t>(std::max<long long>(0, a.n));
+  filling.width = a.width;
+  filling.radius = a.radius;
+  filling.fill_fraction = a.fill_fraction;
+  filling.periodic = a.periodic;
+  if (a.in.empty()) {
+    require_disk_count(a.n, "--n");
+    Filling_names names;
+    names.n = "--n", names.width = "--width", names.radius = "--radius", names.fill_fraction = "--fill-fraction";
+    validate_filling(filling, names);
+  }
+  for (double A : a.amplitudes) require_amplitude(A, "--amplitude");
+  require_non_negative_count(a.equilibration, "--equilibration");
+  require_stored_deposits(a.production, a.save_every, "--production", "--save-every");
+  require_non_negative_count(a.checkpoint_every, "--checkpoint-every");
+  require_replicas(a.replicas, "--replicas");
+  require_non_negative_count(a.mc_sweeps, "--mc-sweeps");
+  require_thread_count(a.threads, "--threads");
+  require_non_negative(a.bulk_margin, "--bulk-margin");
 
   study::Ensemble_folder_options o;
   o.out = a.out;
   o.amplitudes = a.amplitudes;
-  o.replicas = a.replicas;
-  o.protocol.tap.mc_sweeps = a.mc_sweeps;
+  o.replicas = static_cast<int>(a.replicas);
+  o.protocol.tap.mc_sweeps = static_cast<int>(a.mc_sweeps);
   o.protocol.tap.amplitude = a.amplitudes.front();
   o.protocol.tap.deposition = a.engine.options(a.seed);
   o.protocol.equilibration_taps = a.equilibration;
@@ -88,16 +91,16 @@ void run(const Ensemble_args& a) {
     o.start_description = "file fnv1a=" + std::string(hash);
     o.start.packing = std::move(p);
   } else {
-    o.start.n = static_cast<std::size_t>(a.n);
-    o.start.container.width = a.width;
-    o.start.container.periodic = a.periodic;
-    o.start.radius = a.radius;
-    o.start.fill_fraction = a.fill_fraction;
+    o.start.n = filling.n;
+    o.start.container.width = filling.width;
+    o.start.container.periodic = filling.periodic;
+    o.start.radius = filling.radius;
+    o.start.fill_fraction = filling.fill_fraction;
     o.start_description = "random filling";
   }
   install_stop_on_sigint();
   study::Run_control control;
-  control.threads = a.threads;
+  control.threads = static_cast<int>(a.threads);
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
   o.stop_after_taps = a.stop_after_taps;

@@ -5,6 +5,7 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
+#include "core/validate.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
 
@@ -14,17 +15,18 @@ namespace {
 struct Run_args {
   std::string scene;
   std::string out;
-  int threads = 0;
+  long long threads = 0;
   bool quiet = false;
 };
 
 void run(const Run_args& a) {
+  require_thread_count(a.threads, "--threads");
   study::Study st;
   st.scene = study::load_scene(a.scene);
   st.out = a.out.empty() ? std::filesystem::path("out") / st.scene.run.name : std::filesystem::path(a.out);
   install_stop_on_sigint();
   study::Run_control control;
-  control.threads = a.threads;
+  control.threads = static_cast<int>(a.threads);
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
@@ -39,8 +41,7 @@ void setup(CLI::App& cmd) {
   auto a = std::make_shared<Run_args>();
   cmd.add_option("scene", a->scene, "scene file (TOML)")->required();
   cmd.add_option("--out", a->out, "output folder (default out/<scene name>)");
-  cmd.add_option("--threads", a->threads, "threads (default: the scene's run.threads; 0 = all cores)")
-      ->check(CLI::Range(0, 1024));
+  cmd.add_option("--threads", a->threads, "threads (default: the scene's run.threads; 0 = all cores)");
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd.callback([a] { run(*a); });
 }

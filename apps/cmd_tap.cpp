@@ -13,6 +13,7 @@
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/tapping.h"
+#include "core/validate.h"
 #include "study/ensemble.h"
 
 namespace silo::app {
@@ -22,7 +23,7 @@ struct Tap_args {
   std::string in, out;
   double amplitude = NAN;
   long long taps = 0;
-  int mc_sweeps = 20;
+  long long mc_sweeps = 20;
   std::uint64_t seed = 1;
   double bulk_margin = 2.0;
   bool quiet = false;
@@ -32,13 +33,11 @@ struct Tap_args {
 void run_tap(const Tap_args& a) {
   Tap_options options;
   options.amplitude = a.amplitude;
-  options.mc_sweeps = a.mc_sweeps;
-  if (!std::isfinite(a.amplitude) || !(a.amplitude > 1))
-    throw Error("--amplitude " + io::format_double(a.amplitude) + " must be a finite number > 1");
-  if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
-  if (a.taps < 0) throw Error("--taps " + std::to_string(a.taps) + " must be >= 0");
-  if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
-    throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
+  options.mc_sweeps = static_cast<int>(a.mc_sweeps);
+  require_amplitude(a.amplitude, "--amplitude");
+  require_non_negative_count(a.mc_sweeps, "--mc-sweeps");
+  require_non_negative_count(a.taps, "--taps");
+  require_non_negative(a.bulk_margin, "--bulk-margin");
   options.deposition = a.engine.options(a.seed);
   Packing p = io::read_admissible_packing(a.in);
   if (p.size() == 0) throw Error(a.in + ": has no disks");

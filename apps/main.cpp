@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   for (auto& cmd : registry) {
     CLI::App* sub = app.add_subcommand(cmd.name, cmd.description);
     cmd.setup(*sub);
+    require_plain_numbers(*sub);
   }
   try {
     app.parse(argc, argv);

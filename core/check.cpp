@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/validate.h"
 #include "geometry/equilibrium.h"
 #include "geometry/spatial_index.h"
 
@@ -16,6 +17,7 @@ geo::Contact_normal support_normal(const Packing& p, Support s, double xs) {
 }
 
 Check_report check_packing(const Packing& p, double tolerance) {
+  require_check_tolerance(tolerance, "tolerance");
   Check_report rep;
   rep.tolerance = tolerance;
   const std::size_t n = p.size();

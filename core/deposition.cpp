@@ -16,6 +16,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "core/random.h"
+#include "core/validate.h"
 #include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
@@ -1052,7 +1053,7 @@ Single_stepper::~Single_stepper() = default;
 void Single_stepper::step(int i) { engine_->single_step(i); }
 
 Deposition_result deposit(Packing& packing, const Deposition_options& options) {
-  if (!(options.delta > 0) || !std::isfinite(options.delta)) throw Error("delta must be a positive number");
+  require_delta(options.delta, "delta");
   if (packing.size() == 0) return {};
   switch (options.numeric) {
     case geo::Numeric_mode::plain_double: return detail::run_engine<Plain_policy>(packing, options);

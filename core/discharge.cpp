@@ -4,17 +4,13 @@
 #include <string>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
 #include "core/parallel.h"
 #include "core/random.h"
+#include "core/validate.h"
 
 namespace silo {
 
-void validate_aperture(double aperture, double width) {
-  if (!std::isfinite(aperture) || !(aperture > 0) || !(aperture < width))
-    throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0 and < the container width " +
-                io::format_double(width));
-}
+void validate_aperture(double aperture, double width) { require_aperture(aperture, width, "aperture"); }
 
 std::vector<int> disks_over_aperture(const Packing& p) {
   std::vector<int> ids;

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
 
 #include "core/error.h"
+#include "core/validate.h"
 
 namespace silo {
 
@@ -13,14 +14,6 @@ namespace {
 bool is_bidisperse(const Filling_spec& spec) {
   return spec.distribution == Size_distribution::bidisperse ||
          (spec.distribution == Size_distribution::mono && spec.fraction2 > 0);
-}
-
-bool positive(double v) { return std::isfinite(v) && v > 0; }
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 // One radius of the truncated gaussian: uniform proposal, accepted with the
@@ -58,25 +51,37 @@ const char* to_string(Size_distribution kind) {
   return "?";
 }
 
-void validate_size_distribution(const Filling_spec& spec) {
-  if (!positive(spec.radius)) throw Error("radius " + num(spec.radius) + " must be > 0");
+void validate_size_distribution(const Filling_spec& spec, const Filling_names& names) {
+  require_positive(spec.radius, names.radius);
   if (is_bidisperse(spec)) {
-    if (!(spec.fraction2 >= 0 && spec.fraction2 <= 1))
-      throw Error("fraction2 " + num(spec.fraction2) + " must be in [0, 1]");
-    if (!positive(spec.radius2)) throw Error("radius2 " + num(spec.radius2) + " must be > 0 for a bidisperse filling");
+    require_fraction(spec.fraction2, names.fraction2);
+    require_positive(spec.radius2, names.radius2);
   }
-  if (spec.distribution == Size_distribution::uniform || spec.distribution == Size_distribution::gaussian) {
-    if (!positive(spec.radius_min)) throw Error("radius_min " + num(spec.radius_min) + " must be > 0");
-    if (!positive(spec.radius_max)) throw Error("radius_max " + num(spec.radius_max) + " must be > 0");
-    if (spec.radius_max < spec.radius_min)
-      throw Error("radius_max " + num(spec.radius_max) + " must be >= radius_min " + num(spec.radius_min));
+  const bool gaussian = spec.distribution == Size_distribution::gaussian;
+  if (spec.distribution == Size_distribution::uniform || gaussian) {
+    require_positive(spec.radius_min, names.radius_min);
+    require_positive(spec.radius_max, names.radius_max);
+    if (!(spec.radius_min <= spec.radius_max) || (gaussian && !(spec.radius_min < spec.radius_max)))
+      throw Error(names.radius_min + " = " + value_text(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") + " " +
+                  std::string(bare_name(names.radius_max)) + " = " + value_text(spec.radius_max));
   }
-  if (spec.distribution == Size_distribution::gaussian) {
-    if (!positive(spec.sigma)) throw Error("sigma " + num(spec.sigma) + " must be > 0");
-    if (!(spec.radius_max > spec.radius_min))
-      throw Error("radius_max " + num(spec.radius_max) + " must be > radius_min " + num(spec.radius_min) +
-                  " for a gaussian");
+  if (gaussian) {
+    if (!(spec.radius >= spec.radius_min && spec.radius <= spec.radius_max))
+      throw Error(names.radius + " = " + value_text(spec.radius) + " must be in [" + value_text(spec.radius_min) +
+                  ", " + value_text(spec.radius_max) + "] (the truncation " + std::string(bare_name(names.radius_min)) +
+                  ".." + std::string(bare_name(names.radius_max)) + " must hold the mean)");
+    if (!(spec.sigma > 0))
+      throw Error(names.sigma + " = " + value_text(spec.sigma) +
+                  " must be > 0 (a gaussian of zero width is distribution mono with radius = the mean)");
+    require_positive(spec.sigma, names.sigma);
   }
+}
+
+void validate_filling(const Filling_spec& spec, const Filling_names& names) {
+  validate_size_distribution(spec, names);
+  require_fill_fraction(spec.fill_fraction, names.fill_fraction);
+  require_fillable(static_cast<std::int64_t>(std::min<std::size_t>(spec.n, INT64_MAX)), spec.width, max_radius(spec),
+                   names.n, names.width);
 }
 
 double max_radius(const Filling_spec& spec) {
@@ -105,6 +110,7 @@ std::vector<double> filling_radii(const Filling_spec& spec, Rng& rng) {
 }
 
 Packing make_filling(const Filling_spec& spec) {
+  validate_filling(spec);
   Rng rng(spec.seed, 1);
   Container c;
   c.width = spec.width;

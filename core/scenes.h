@@ -43,10 +43,26 @@ struct Filling_spec {
   std::uint64_t seed = 1;
 };
 
-// Throws silo::Error (one line naming the field) unless the spec's distribution
-// parameters are usable: positive radii, fraction2 in [0, 1], 0 < radius_min <=
-// radius_max (strictly below for gaussian), sigma > 0.
-void validate_size_distribution(const Filling_spec& spec);
+// How the fields of a Filling_spec are named in messages: the command-line flags
+// ("--sigma") or the scene keys ("scene.toml: particles.sigma"). The defaults are
+// the field names.
+struct Filling_names {
+  std::string n = "n", width = "width", radius = "radius", radius2 = "radius2", fraction2 = "fraction2",
+              radius_min = "radius_min", radius_max = "radius_max", sigma = "sigma", fill_fraction = "fill_fraction";
+};
+
+// The one check of a size distribution, for the command line, the scene loader
+// and the engine alike. Throws silo::Error (one line "NAME = VALUE must be ...")
+// unless: radius > 0; bidisperse: radius2 > 0, fraction2 in [0, 1]; uniform:
+// 0 < radius_min <= radius_max; gaussian: 0 < radius_min < radius_max,
+// radius_min <= radius (the mean) <= radius_max and sigma > 0 (a gaussian of zero
+// width is the monodisperse filling: refused, so that one scene has one meaning).
+void validate_size_distribution(const Filling_spec& spec, const Filling_names& names = {});
+
+// validate_size_distribution, and the filling itself is possible: n is a disk
+// count, fill_fraction a packing fraction random placement reaches, and the
+// largest disk fits (require_fillable: width >= 2 max_radius).
+void validate_filling(const Filling_spec& spec, const Filling_names& names = {});
 
 // Largest radius the spec can produce (for container and index sizing).
 double max_radius(const Filling_spec& spec);
@@ -56,11 +72,12 @@ double max_radius(const Filling_spec& spec);
 // disks get radius2, spread at random through the ids. Gaussian: rejection
 // sampling from a uniform proposal over [radius_min, radius_max] clipped to
 // 9 sigma around the mode (the density beyond is below 1e-17 of its peak).
-// Throws silo::Error if the spec is invalid (validate_size_distribution).
+// Throws silo::Error if the distribution is invalid (validate_size_distribution).
 std::vector<double> filling_radii(const Filling_spec& spec, Rng& rng);
 
 // The random initial filling of the spec (stream 1 of its seed): radii from
-// filling_radii, placed by random_filling; supports empty.
+// filling_radii, placed by random_filling; supports empty. Throws silo::Error
+// if the spec is invalid (validate_filling).
 Packing make_filling(const Filling_spec& spec);
 
 }  // namespace silo

@@ -6,14 +6,14 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
 #include "core/validate.h"
 
 namespace silo {
 
 void validate_tap_options(const Tap_options& o) {
   require_amplitude(o.amplitude, "amplitude");
-  if (o.mc_sweeps < 0) throw Error("mc_sweeps " + std::to_string(o.mc_sweeps) + " must be >= 0");
+  require_non_negative_count(o.mc_sweeps, "mc_sweeps");
+  require_delta(o.deposition.delta, "delta");
 }
 
 void expand_vertically(Packing& p, double amplitude) {
@@ -83,7 +83,7 @@ std::int64_t monte_carlo_sweep(Packing& p, geo::Spatial_index& index, double r_m
 Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
   validate_tap_options(options);
   if (p.container.aperture > 0)
-    throw Error("tapping needs a closed base, but the packing has aperture " + io::format_double(p.container.aperture));
+    throw Error("tapping needs a closed base, but the packing has aperture " + value_text(p.container.aperture));
   Tap_stats stats;
   expand_vertically(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {

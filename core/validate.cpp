@@ -1,7 +1,9 @@
 // Validation helpers shared by the command-line front ends and the scene loader.
 #include "core/validate.h"
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
@@ -15,6 +17,11 @@ namespace {
 }
 
 }  // namespace
+
+std::string_view bare_name(std::string_view name) {
+  const std::size_t colon = name.rfind(": ");
+  return colon == std::string_view::npos ? name : name.substr(colon + 2);
+}
 
 std::string value_text(double value) {
   if (std::isnan(value)) return "nan";
@@ -62,12 +69,74 @@ double require_fraction(double f, std::string_view name) {
 
 std::int64_t require_count(std::int64_t n, std::string_view name) {
   if (n < 1) reject(name, std::to_string(n), "an integer >= 1");
+  if (n > max_count) reject(name, std::to_string(n), "<= " + std::to_string(max_count));
   return n;
 }
 
 std::int64_t require_non_negative_count(std::int64_t n, std::string_view name) {
   if (n < 0) reject(name, std::to_string(n), "an integer >= 0");
+  if (n > max_count) reject(name, std::to_string(n), "<= " + std::to_string(max_count));
   return n;
+}
+
+void require_stored_deposits(std::int64_t production, std::int64_t save_every, std::string_view production_name,
+                             std::string_view save_every_name) {
+  require_count(production, production_name);
+  require_count(save_every, save_every_name);
+  if (save_every > production)
+    reject(save_every_name, std::to_string(save_every),
+           "<= " + std::string(bare_name(production_name)) + " = " + std::to_string(production) +
+               " (no deposit would be stored)");
+}
+
+std::int64_t require_replicas(std::int64_t n, std::string_view name) {
+  require_count(n, name);
+  if (n > max_replicas) reject(name, std::to_string(n), "<= " + std::to_string(max_replicas));
+  return n;
+}
+
+std::int64_t require_thread_count(std::int64_t n, std::string_view name) {
+  if (n < 0 || n > max_threads)
+    reject(name, std::to_string(n), "an integer in [0, " + std::to_string(max_threads) + "] (0 = all cores)");
+  return n;
+}
+
+std::int64_t require_seed(std::int64_t seed, std::string_view name) {
+  if (seed < 0) reject(name, std::to_string(seed), "an integer >= 0");
+  return seed;
+}
+
+double require_delta(double delta, std::string_view name) {
+  require_positive(delta, name);
+  if (!(delta <= max_delta)) reject(name, value_text(delta), "<= " + value_text(max_delta) + " (diameter)");
+  return delta;
+}
+
+double require_check_tolerance(double tolerance, std::string_view name) {
+  require_finite(tolerance, name);
+  if (!(tolerance >= 0 && tolerance <= max_check_tolerance))
+    reject(name, value_text(tolerance), "in [0, " + value_text(max_check_tolerance) + "] (diameters)");
+  return tolerance;
+}
+
+std::int64_t parse_decimal_integer(std::string_view text, std::string_view name) {
+  std::string shown(text.substr(0, 40));
+  if (text.size() > 40) shown += "...";
+  std::string_view digits = text;
+  const bool negative = !digits.empty() && digits[0] == '-';
+  if (!digits.empty() && (digits[0] == '-' || digits[0] == '+')) digits.remove_prefix(1);
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string_view::npos)
+    reject(name, "'" + shown + "'", "an integer written in decimal digits");
+  while (digits.size() > 1 && digits[0] == '0') digits.remove_prefix(1);  // 010 is ten, not octal eight
+  // Accumulate towards the sign so that INT64_MIN is representable.
+  std::int64_t v = 0;
+  for (const char c : digits) {
+    const int d = c - '0';
+    if (negative ? v < (INT64_MIN + d) / 10 : v > (INT64_MAX - d) / 10)
+      reject(name, shown, "within [" + std::to_string(INT64_MIN) + ", " + std::to_string(INT64_MAX) + "]");
+    v = v * 10 + (negative ? -d : d);
+  }
+  return v;
 }
 
 std::int64_t require_disk_count(std::int64_t n, std::string_view name) {
@@ -82,10 +151,6 @@ double require_fill_fraction(double phi, std::string_view name) {
     reject(name, value_text(phi),
            "> 0 and <= " + value_text(max_fill_fraction) + " (random non-overlapping placement jams near 0.547)");
   return phi;
-}
-
-double filling_height(std::int64_t count, double width, double mean_disk_area, double fill_fraction) {
-  return static_cast<double>(count) * mean_disk_area / (fill_fraction * width);
 }
 
 void require_fillable(std::int64_t count, double width, double max_radius, std::string_view count_name,

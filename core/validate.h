@@ -19,8 +19,35 @@ inline constexpr std::int64_t max_disk_count = 10'000'000;
 // this bound the non-overlapping random placement would not terminate quickly.
 inline constexpr double max_fill_fraction = 0.5;
 
+// A name without its source: "scene.toml: tapping.save_every" -> "tapping.save_every",
+// for a second name in one message.
+std::string_view bare_name(std::string_view name);
+
 // The value as it appears in messages: shortest round-trip decimal, "nan", "inf".
 std::string value_text(double value);
+
+// Largest repetition count (taps, Monte Carlo sweeps, replicas, checkpoints):
+// a billion taps of the smallest bed take decades, so a larger count is a typo;
+// the bound also keeps every sum and product of counts far from int64 overflow
+// (counts near 2^63 used to wrap into "0 taps").
+inline constexpr std::int64_t max_count = 1'000'000'000;
+
+// Most threads any command or scene may ask for (0 means all hardware threads);
+// beyond it OpenMP runtimes abort while creating the team.
+inline constexpr std::int64_t max_threads = 1024;
+
+// Longest step of falls and rolls, in diameters (SPEC section 2: delta << d).
+inline constexpr double max_delta = 1.0;
+
+// Most independent chains per amplitude (each holds a packing in memory).
+inline constexpr std::int64_t max_replicas = 100'000;
+
+// Largest overlap or support gap `silo check` accepts as a tolerance, in diameters.
+inline constexpr double max_check_tolerance = 1e-3;
+
+// Largest seed: the range of a TOML integer, so that every seed a command takes
+// can be written into a scene and back.
+inline constexpr std::int64_t max_seed = INT64_MAX;
 
 // v is finite (not nan, not +-inf).
 double require_finite(double v, std::string_view name);
@@ -38,21 +65,36 @@ double require_amplitude(double a, std::string_view name);
 double require_aperture(double d, double width, std::string_view name);
 // Fraction in the closed interval [0, 1].
 double require_fraction(double f, std::string_view name);
-// Integer count >= 1.
+// Integer count: 1 <= n <= max_count.
 std::int64_t require_count(std::int64_t n, std::string_view name);
-// Integer count >= 0 (e.g. equilibration taps, Monte Carlo sweeps).
+// Integer count: 0 <= n <= max_count (e.g. equilibration taps, Monte Carlo sweeps).
 std::int64_t require_non_negative_count(std::int64_t n, std::string_view name);
+// A production that stores deposits: 1 <= save_every <= production (both counts),
+// else a chain would run and store nothing.
+void require_stored_deposits(std::int64_t production, std::int64_t save_every, std::string_view production_name,
+                             std::string_view save_every_name);
+// Replicas per amplitude: 1 <= n <= max_replicas.
+std::int64_t require_replicas(std::int64_t n, std::string_view name);
+// Thread count: 0 <= n <= max_threads (0 = all hardware threads).
+std::int64_t require_thread_count(std::int64_t n, std::string_view name);
+// Seed: 0 <= seed <= max_seed.
+std::int64_t require_seed(std::int64_t seed, std::string_view name);
+// Step length of falls and rolls: finite, 0 < delta <= max_delta.
+double require_delta(double delta, std::string_view name);
+// Tolerance of the packing check: finite, 0 <= tolerance <= max_check_tolerance.
+double require_check_tolerance(double tolerance, std::string_view name);
+// Integer written in decimal, as typed on a command line: optional sign, digits
+// (leading zeros are decimal, never octal; no "0x"), within int64. Returns the
+// value or throws "NAME = TEXT must be ...".
+std::int64_t parse_decimal_integer(std::string_view text, std::string_view name);
 // Disk count: 1 <= n <= max_disk_count.
 std::int64_t require_disk_count(std::int64_t n, std::string_view name);
 // Packing fraction of the initial random filling: 0 < phi <= max_fill_fraction.
 double require_fill_fraction(double phi, std::string_view name);
 
-// Height of the box the initial filling needs to hold `count` disks of mean area
-// `mean_disk_area` at packing fraction `fill_fraction` in a container of `width`.
-double filling_height(std::int64_t count, double width, double mean_disk_area, double fill_fraction);
-
-// The initial filling is possible: the largest disk fits between the walls
-// (width >= 2 * max_radius) and count is a sane disk count. `width_name` and
+// The initial filling is possible: the largest disk fits between the walls, or in
+// one period (width >= 2 * max_radius: equality is a single column of disks
+// touching both walls), and count is a sane disk count. `width_name` and
 // `count_name` name the two values in the message.
 void require_fillable(std::int64_t count, double width, double max_radius, std::string_view count_name,
                       std::string_view width_name);

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/filling.h"
 #include "core/io/atomic_file.h"
+#include "core/validate.h"
 
 namespace silo::study {
 
@@ -39,12 +40,10 @@ bool Ensemble_protocol::is_stored_tap(std::int64_t t) const {
 
 void Ensemble_protocol::validate() const {
   validate_tap_options(tap);
-  if (equilibration_taps < 0) throw Error("equilibration taps " + std::to_string(equilibration_taps) + " must be >= 0");
-  if (production_taps < 0) throw Error("production taps " + std::to_string(production_taps) + " must be >= 0");
-  if (save_every < 1) throw Error("save_every " + std::to_string(save_every) + " must be >= 1");
-  if (checkpoint_every < 0) throw Error("checkpoint_every " + std::to_string(checkpoint_every) + " must be >= 0");
-  if (!std::isfinite(bulk_margin) || bulk_margin < 0)
-    throw Error("bulk margin " + io::format_double(bulk_margin) + " must be >= 0");
+  require_non_negative_count(equilibration_taps, "equilibration_taps");
+  require_stored_deposits(production_taps, save_every, "production_taps", "save_every");
+  require_non_negative_count(checkpoint_every, "checkpoint_every");
+  require_non_negative(bulk_margin, "bulk_margin");
 }
 
 static void label(Packing& p, const Chain_id& c, const Ensemble_protocol& protocol, std::int64_t tap) {

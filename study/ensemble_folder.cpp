@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "core/validate.h"
 #include "study/manifest.h"
 
 namespace silo::study {
@@ -181,7 +182,7 @@ std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
 Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
   o.protocol.validate();
   if (o.amplitudes.empty()) throw Error("no amplitude given");
-  if (o.replicas < 1) throw Error("replicas " + std::to_string(o.replicas) + " must be >= 1");
+  require_replicas(o.replicas, "replicas");
   for (std::size_t a = 0; a < o.amplitudes.size(); ++a) {
     Tap_options t = o.protocol.tap;
     t.amplitude = o.amplitudes[a];
@@ -190,7 +191,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
       if (o.amplitudes[b] == o.amplitudes[a])
         throw Error("amplitude " + io::format_double(o.amplitudes[a]) + " is given twice");
   }
-  if (control.threads < 0) throw Error("threads " + std::to_string(control.threads) + " must be >= 0");
+  require_thread_count(control.threads, "threads");
   const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
   std::vector<Chain_id> selected;
   for (const std::size_t k : o.chains) {

@@ -36,52 +36,6 @@ namespace {
 
 std::string num(double v) { return io::format_double(v); }
 
-Deposition_options engine_options(const Scene& sc) {
-  Deposition_options o;
-  o.delta = sc.deposition.delta;
-  o.index =
-      sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
-  switch (sc.deposition.numeric) {
-    case Scene_deposition::Numeric::filtered: o.numeric = geo::Numeric_mode::filtered; break;
-    case Scene_deposition::Numeric::plain_double: o.numeric = geo::Numeric_mode::plain_double; break;
-    case Scene_deposition::Numeric::extended: o.numeric = geo::Numeric_mode::extended; break;
-  }
-  o.seed = sc.run.seed;
-  return o;
-}
-
-Filling_spec filling_of(const Scene& sc) {
-  Filling_spec f;
-  f.n = static_cast<std::size_t>(sc.particles.count);
-  f.width = sc.container.width;
-  f.periodic = sc.container.periodic;
-  f.radius = sc.particles.radius;
-  switch (sc.particles.distribution) {
-    case Scene_particles::Distribution::mono: f.distribution = Size_distribution::mono; break;
-    case Scene_particles::Distribution::bidisperse:
-      f.distribution = Size_distribution::bidisperse;
-      f.radius2 = sc.particles.radius2;
-      f.fraction2 = sc.particles.fraction2;
-      break;
-    case Scene_particles::Distribution::uniform:
-      f.distribution = Size_distribution::uniform;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-    case Scene_particles::Distribution::gaussian:
-      f.distribution = Size_distribution::gaussian;
-      f.radius = sc.particles.mean;
-      f.sigma = sc.particles.sigma;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-  }
-  f.fill_fraction = sc.deposition.fill_fraction;
-  f.delta = sc.deposition.delta;
-  f.seed = sc.run.seed;
-  return f;
-}
-
 // Rows of ensembles/manifest.csv grouped by amplitude, in file order.
 void read_tapping_manifest(const fs::path& dir, Study& st) {
   const Csv_table t = Csv_table::read(dir / "manifest.csv");
@@ -109,7 +63,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.amplitudes = sc.tapping.amplitudes;
   eo.replicas = static_cast<int>(sc.tapping.replicas);
   eo.protocol.tap.mc_sweeps = static_cast<int>(sc.tapping.mc_sweeps);
-  eo.protocol.tap.deposition = engine_options(sc);
+  eo.protocol.tap.deposition = deposition_options(sc);
   eo.protocol.equilibration_taps = sc.tapping.equilibration_taps;
   eo.protocol.production_taps = sc.tapping.production_taps;
   eo.protocol.save_every = sc.tapping.save_every;
@@ -119,7 +73,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.start.container.periodic = sc.container.periodic;
   eo.start.radius = sc.particles.radius;
   eo.start.fill_fraction = sc.deposition.fill_fraction;
-  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_of(sc);
+  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_spec(sc);
   eo.start_description = "random filling";
   return eo;
 }
@@ -150,10 +104,10 @@ void run_plain_deposits(Study& st, const Run_control& control) {
       return;
     }
     if (!fs::exists(res.deposit_files[k])) {
-      Filling_spec f = filling_of(sc);
+      Filling_spec f = filling_spec(sc);
       f.seed = sc.run.seed * 1000003 + k;
       Packing p = make_filling(f);
-      Deposition_options o = engine_options(sc);
+      Deposition_options o = deposition_options(sc);
       o.seed = f.seed;
       deposit(p, o);
       p.set_meta("seed", std::to_string(f.seed));
@@ -175,7 +129,7 @@ std::string amplitude_label(double a) { return a > 0 ? "A" + num(a) : "deposits"
 Ensemble_discharge_options discharge_options(const Study& st, double aperture, double amplitude) {
   Ensemble_discharge_options o;
   o.aperture = aperture;
-  o.engine = engine_options(st.scene);
+  o.engine = deposition_options(st.scene);
   o.seed = st.scene.run.seed;
   o.task = "discharge " + amplitude_label(amplitude) + " D=" + num(aperture);
   return o;
@@ -282,6 +236,7 @@ int study_threads(const Study& st, const Run_control& control) {
 }
 
 void prepare_folder(const Study& st) {
+  validate_scene(st.scene, st.scene.run.name.empty() ? "scene" : st.scene.run.name);
   fs::create_directories(st.out);
   record_scene(st);
 }

@@ -1,40 +1,52 @@
 // Derived quantities and enumeration names of a scene.
 #include "study/scene.h"
 
-#include <algorithm>
-#include <cmath>
-#include <numbers>
-
 namespace silo::study {
 
-double Scene_particles::max_radius() const {
-  switch (distribution) {
-    case Distribution::mono: return radius;
-    case Distribution::bidisperse:
-      if (fraction2 <= 0) return radius;
-      if (fraction2 >= 1) return radius2;
-      return std::max(radius, radius2);
-    case Distribution::uniform:
-    case Distribution::gaussian: return radius_max;
+Filling_spec filling_spec(const Scene& sc) {
+  Filling_spec f;
+  f.n = static_cast<std::size_t>(sc.particles.count);
+  f.width = sc.container.width;
+  f.periodic = sc.container.periodic;
+  f.radius = sc.particles.radius;
+  switch (sc.particles.distribution) {
+    case Scene_particles::Distribution::mono: f.distribution = Size_distribution::mono; break;
+    case Scene_particles::Distribution::bidisperse:
+      f.distribution = Size_distribution::bidisperse;
+      f.radius2 = sc.particles.radius2;
+      f.fraction2 = sc.particles.fraction2;
+      break;
+    case Scene_particles::Distribution::uniform:
+      f.distribution = Size_distribution::uniform;
+      f.radius_min = sc.particles.radius_min;
+      f.radius_max = sc.particles.radius_max;
+      break;
+    case Scene_particles::Distribution::gaussian:
+      f.distribution = Size_distribution::gaussian;
+      f.radius = sc.particles.mean;
+      f.sigma = sc.particles.sigma;
+      f.radius_min = sc.particles.radius_min;
+      f.radius_max = sc.particles.radius_max;
+      break;
   }
-  return radius;
+  f.fill_fraction = sc.deposition.fill_fraction;
+  f.delta = sc.deposition.delta;
+  f.seed = sc.run.seed;
+  return f;
 }
 
-double Scene_particles::mean_area() const {
-  const double pi = std::numbers::pi;
-  switch (distribution) {
-    case Distribution::mono: return pi * radius * radius;
-    case Distribution::bidisperse: return pi * ((1 - fraction2) * radius * radius + fraction2 * radius2 * radius2);
-    case Distribution::uniform: {
-      // E[r^2] of the uniform law on [a, b].
-      const double a = radius_min, b = radius_max;
-      return pi * (a * a + a * b + b * b) / 3.0;
-    }
-    case Distribution::gaussian:
-      // Bounded by the truncation; the filling height only needs an upper estimate.
-      return pi * radius_max * radius_max;
+Deposition_options deposition_options(const Scene& sc) {
+  Deposition_options o;
+  o.delta = sc.deposition.delta;
+  o.index =
+      sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
+  switch (sc.deposition.numeric) {
+    case Scene_deposition::Numeric::filtered: o.numeric = geo::Numeric_mode::filtered; break;
+    case Scene_deposition::Numeric::plain_double: o.numeric = geo::Numeric_mode::plain_double; break;
+    case Scene_deposition::Numeric::extended: o.numeric = geo::Numeric_mode::extended; break;
   }
-  return pi * radius * radius;
+  o.seed = sc.run.seed;
+  return o;
 }
 
 const char* to_string(Scene_particles::Distribution d) {

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/density.h"
+#include "core/deposition.h"
+#include "core/scenes.h"
+
 namespace silo::study {
 
 struct Scene_container {
@@ -29,11 +33,6 @@ struct Scene_particles {
   double radius_max = 0.0;
   double mean = 0.0;   // gaussian: mean radius before truncation
   double sigma = 0.0;  // gaussian: standard deviation before truncation
-
-  // Largest radius the distribution can draw (what must fit between the walls).
-  double max_radius() const;
-  // Mean disk area, for the height of the initial filling.
-  double mean_area() const;
   bool operator==(const Scene_particles&) const = default;
 };
 
@@ -59,7 +58,7 @@ struct Scene_tapping {
 
 struct Scene_analysis {
   enum class Unit { d, au };
-  static constexpr double au_per_d = 1.61;  // SPEC section 1: d = 1.61 a.u.
+  static constexpr double au_per_d = analysis::au_per_diameter;  // SPEC section 1: d = 1.61 a.u.
   static constexpr const char* all_families[5] = {"rings", "sectors", "cone-rings", "semicircle-sectors", "column"};
   Unit unit = Unit::d;
   // Lengths below are in `unit`; to_d() converts to disk diameters.
@@ -96,6 +95,12 @@ struct Scene {
   Scene_figures figures;
   bool operator==(const Scene&) const = default;
 };
+
+// The engine's own settings of a scene (the conversions every stage uses):
+// the random initial filling (n, width, sizes, fill fraction, delta, seed) and
+// the deposition options (delta, index, numeric mode, seed).
+Filling_spec filling_spec(const Scene& scene);
+Deposition_options deposition_options(const Scene& scene);
 
 // TOML spellings of the enumerations.
 const char* to_string(Scene_particles::Distribution d);

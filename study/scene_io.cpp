@@ -160,6 +160,83 @@ class Scene_reader {
   const std::string& source_;
 };
 
+// Where a scene came from, for the key names of validate_scene's messages.
+struct Scene_keys {
+  std::string aperture = "container.aperture";  // a trailing '!' marks a single number (no [i])
+};
+
+void validate(const Scene& s, const std::string& source, const Scene_keys& keys) {
+  auto name = [&](std::string_view key) { return source + ": " + std::string(key); };
+  auto indexed = [](std::string_view key, std::size_t i) { return std::string(key) + "[" + std::to_string(i) + "]"; };
+  auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
+
+  require_positive(s.container.width, name("container.width"));
+  const bool single_aperture = keys.aperture.ends_with('!');
+  const std::string aperture_key = single_aperture ? keys.aperture.substr(0, keys.aperture.size() - 1) : keys.aperture;
+  for (std::size_t i = 0; i < s.container.apertures.size(); ++i)
+    require_aperture(s.container.apertures[i], s.container.width,
+                     name(single_aperture ? aperture_key : indexed(aperture_key, i)));
+
+  // Particles: the engine's own check of the filling, under the scene's key names.
+  const bool gaussian = s.particles.distribution == Scene_particles::Distribution::gaussian;
+  Filling_names fn;
+  fn.n = name("particles.count");
+  fn.width = name("container.width");
+  fn.radius = name(gaussian ? "particles.mean" : "particles.radius");
+  fn.radius2 = name("particles.radius2");
+  fn.fraction2 = name("particles.fraction2");
+  fn.radius_min = name("particles.radius_min");
+  fn.radius_max = name("particles.radius_max");
+  fn.sigma = name("particles.sigma");
+  fn.fill_fraction = name("deposition.fill_fraction");
+  require_disk_count(s.particles.count, fn.n);
+  validate_filling(filling_spec(s), fn);
+  require_delta(s.deposition.delta, name("deposition.delta"));
+
+  const auto& tap = s.tapping;
+  for (std::size_t i = 0; i < tap.amplitudes.size(); ++i) {
+    require_amplitude(tap.amplitudes[i], name(indexed("tapping.amplitudes", i)));
+    if (std::find(tap.amplitudes.begin(), tap.amplitudes.begin() + static_cast<std::ptrdiff_t>(i), tap.amplitudes[i]) !=
+        tap.amplitudes.begin() + static_cast<std::ptrdiff_t>(i))
+      fail(indexed("tapping.amplitudes", i) + " = " + value_text(tap.amplitudes[i]) + " is listed twice");
+  }
+  require_non_negative_count(tap.mc_sweeps, name("tapping.mc_sweeps"));
+  require_non_negative_count(tap.equilibration_taps, name("tapping.equilibration_taps"));
+  require_stored_deposits(tap.production_taps, tap.save_every, name("tapping.production_taps"),
+                          name("tapping.save_every"));
+  require_replicas(tap.replicas, name("tapping.replicas"));
+
+  if (s.analysis) {
+    const Scene_analysis& a = *s.analysis;
+    require_positive(a.rho, name("analysis.rho"));
+    require_positive(a.cone_rho, name("analysis.cone_rho"));
+    require_positive(a.column_rho, name("analysis.column_rho"));
+    for (std::size_t i = 0; i < a.dtheta.size(); ++i)
+      analysis::require_sector_opening(a.dtheta[i], name(indexed("analysis.dtheta", i)));
+    for (std::size_t i = 0; i < a.families.size(); ++i) {
+      const std::string key = indexed("analysis.families", i);
+      const auto& f = a.families[i];
+      const auto* all_end = std::end(Scene_analysis::all_families);
+      if (std::find(std::begin(Scene_analysis::all_families), all_end, f) == all_end)
+        fail(key + " = \"" + one_line(f) +
+             "\" must be one of \"rings\", \"sectors\", \"cone-rings\", \"semicircle-sectors\", \"column\"");
+      if (std::find(a.families.begin(), a.families.begin() + static_cast<std::ptrdiff_t>(i), f) !=
+          a.families.begin() + static_cast<std::ptrdiff_t>(i))
+        fail(key + " = \"" + f + "\" is listed twice");
+      if (f == "column" && s.container.apertures.empty())
+        fail(key + " = \"column\" needs an aperture (container.aperture), and the scene has none");
+    }
+    if (a.height) require_positive(*a.height, name("analysis.height"));
+  }
+
+  require_seed(static_cast<std::int64_t>(std::min<std::uint64_t>(s.run.seed, max_seed)), name("run.seed"));
+  if (s.run.seed > static_cast<std::uint64_t>(max_seed))
+    fail("run.seed = " + std::to_string(s.run.seed) + " must be <= " + std::to_string(max_seed));
+  require_thread_count(s.run.threads, name("run.threads"));
+  if (s.run.name.find_first_of("/\\\n\r") != std::string::npos || s.run.name == "." || s.run.name == "..")
+    fail("run.name = \"" + one_line(s.run.name) + "\" must be usable as a file name (no '/', '\\', newline)");
+}
+
 bool is_key_start(char c) {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
          c == '"' || c == '\'';
@@ -240,11 +317,10 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
   }
 }
 
-void read_container(const Scene_reader& in, const toml::table& root, Scene& s) {
+void read_container(const Scene_reader& in, const toml::table& root, Scene& s, Scene_keys& keys) {
   const toml::table* t = in.section(root, "container", true);
   in.require_known_keys(*t, "container", {"width", "aperture", "periodic"});
-  s.container.width =
-      require_positive(in.number(in.required(t, "container", "width"), "container.width"), in.name("container.width"));
+  s.container.width = in.number(in.required(t, "container", "width"), "container.width");
   s.container.periodic = in.boolean_or(t, "container", "periodic", false);
 
   // The apertures come from [container] aperture or [discharge] aperture; a
@@ -261,9 +337,8 @@ void read_container(const Scene_reader& in, const toml::table& root, Scene& s) {
   const bool is_list = node->is_array();
   auto apertures = in.numbers(*node, key, true);
   if (!is_list && apertures.size() == 1 && apertures[0] == 0.0) return;
-  for (std::size_t i = 0; i < apertures.size(); ++i)
-    require_aperture(apertures[i], s.container.width, in.name(is_list ? key + "[" + std::to_string(i) + "]" : key));
   s.container.apertures = std::move(apertures);
+  keys.aperture = is_list ? key : key + "!";
 }
 
 void read_particles(const Scene_reader& in, const toml::table& root, Scene& s) {
@@ -274,7 +349,6 @@ void read_particles(const Scene_reader& in, const toml::table& root, Scene& s) {
       {"count", "distribution", "radius", "radius2", "fraction2", "radius_min", "radius_max", "mean", "sigma"});
   auto& p = s.particles;
   p.count = in.integer(in.required(t, "particles", "count"), "particles.count");
-  require_disk_count(p.count, in.name("particles.count"));
   p.distribution = static_cast<Distribution>(
       in.choice(t, "particles", "distribution", {"mono", "bidisperse", "uniform", "gaussian"}, 0));
 
@@ -285,46 +359,33 @@ void read_particles(const Scene_reader& in, const toml::table& root, Scene& s) {
         in.fail("key 'particles." + std::string(k) + "' is not used by distribution = \"" + to_string(p.distribution) +
                 "\"");
   };
-  auto positive = [&](std::string_view key) {
-    return require_positive(in.number(in.required(t, "particles", key), "particles." + std::string(key)),
-                            in.name("particles." + std::string(key)));
-  };
-  auto require_ordered = [&](std::string_view lo_key, double lo, std::string_view hi_key, double hi) {
-    if (!(lo <= hi))
-      in.fail("particles." + std::string(lo_key) + " = " + value_text(lo) + " must be <= particles." +
-              std::string(hi_key) + " = " + value_text(hi));
+  auto number = [&](std::string_view key) {
+    return in.number(in.required(t, "particles", key), "particles." + std::string(key));
   };
   switch (p.distribution) {
     case Distribution::mono:
       uses({"radius"});
-      p.radius = require_positive(in.number_or(t, "particles", "radius", 0.5), in.name("particles.radius"));
+      p.radius = in.number_or(t, "particles", "radius", 0.5);
       break;
     case Distribution::bidisperse:
       uses({"radius", "radius2", "fraction2"});
-      p.radius = require_positive(in.number_or(t, "particles", "radius", 0.5), in.name("particles.radius"));
-      p.radius2 = positive("radius2");
-      p.fraction2 = require_fraction(in.number(in.required(t, "particles", "fraction2"), "particles.fraction2"),
-                                     in.name("particles.fraction2"));
+      p.radius = in.number_or(t, "particles", "radius", 0.5);
+      p.radius2 = number("radius2");
+      p.fraction2 = number("fraction2");
       break;
     case Distribution::uniform:
       uses({"radius_min", "radius_max"});
-      p.radius_min = positive("radius_min");
-      p.radius_max = positive("radius_max");
-      require_ordered("radius_min", p.radius_min, "radius_max", p.radius_max);
+      p.radius_min = number("radius_min");
+      p.radius_max = number("radius_max");
       break;
     case Distribution::gaussian:
       uses({"mean", "sigma", "radius_min", "radius_max"});
-      p.mean = positive("mean");
-      p.sigma = require_non_negative(in.number(in.required(t, "particles", "sigma"), "particles.sigma"),
-                                     in.name("particles.sigma"));
-      p.radius_min = positive("radius_min");
-      p.radius_max = positive("radius_max");
-      // Truncation must contain the mean, or drawing radii by rejection would stall.
-      require_ordered("radius_min", p.radius_min, "mean", p.mean);
-      require_ordered("mean", p.mean, "radius_max", p.radius_max);
+      p.mean = number("mean");
+      p.sigma = number("sigma");
+      p.radius_min = number("radius_min");
+      p.radius_max = number("radius_max");
       break;
   }
-  require_fillable(p.count, s.container.width, p.max_radius(), in.name("particles.count"), in.name("container.width"));
 }
 
 void read_deposition(const Scene_reader& in, const toml::table& root, Scene& s) {
@@ -333,9 +394,8 @@ void read_deposition(const Scene_reader& in, const toml::table& root, Scene& s) 
   const toml::table* t = in.section(root, "deposition", false);
   if (t) in.require_known_keys(*t, "deposition", {"delta", "fill_fraction", "index", "numeric"});
   auto& dep = s.deposition;
-  dep.delta = require_positive(in.number_or(t, "deposition", "delta", dep.delta), in.name("deposition.delta"));
-  dep.fill_fraction = require_fill_fraction(in.number_or(t, "deposition", "fill_fraction", dep.fill_fraction),
-                                            in.name("deposition.fill_fraction"));
+  dep.delta = in.number_or(t, "deposition", "delta", dep.delta);
+  dep.fill_fraction = in.number_or(t, "deposition", "fill_fraction", dep.fill_fraction);
   dep.index = static_cast<Index>(in.choice(t, "deposition", "index", {"grid", "delaunay"}, 0));
   dep.numeric = static_cast<Numeric>(in.choice(t, "deposition", "numeric", {"filtered", "double", "extended"}, 0));
 }
@@ -347,21 +407,11 @@ void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
   auto& tap = s.tapping;
   tap.amplitudes = in.numbers(in.required(t, "tapping", "amplitudes"), "tapping.amplitudes", false);
   if (tap.amplitudes.empty()) in.fail("tapping.amplitudes must list at least one amplitude");
-  for (std::size_t i = 0; i < tap.amplitudes.size(); ++i)
-    require_amplitude(tap.amplitudes[i], in.name("tapping.amplitudes[" + std::to_string(i) + "]"));
-  auto count = [&](std::string_view key, std::int64_t fallback, bool zero_allowed) {
-    const std::int64_t v = in.integer_or(t, "tapping", key, fallback);
-    const std::string n = in.name("tapping." + std::string(key));
-    return zero_allowed ? require_non_negative_count(v, n) : require_count(v, n);
-  };
-  tap.mc_sweeps = count("mc_sweeps", tap.mc_sweeps, true);
-  tap.equilibration_taps = count("equilibration_taps", tap.equilibration_taps, true);
-  tap.production_taps = count("production_taps", tap.production_taps, false);
-  tap.save_every = count("save_every", tap.save_every, false);
-  tap.replicas = count("replicas", tap.replicas, false);
-  if (tap.save_every > tap.production_taps)
-    in.fail("tapping.save_every = " + std::to_string(tap.save_every) + " must be <= tapping.production_taps = " +
-            std::to_string(tap.production_taps) + " (no deposit would be stored)");
+  tap.mc_sweeps = in.integer_or(t, "tapping", "mc_sweeps", tap.mc_sweeps);
+  tap.equilibration_taps = in.integer_or(t, "tapping", "equilibration_taps", tap.equilibration_taps);
+  tap.production_taps = in.integer_or(t, "tapping", "production_taps", tap.production_taps);
+  tap.save_every = in.integer_or(t, "tapping", "save_every", tap.save_every);
+  tap.replicas = in.integer_or(t, "tapping", "replicas", tap.replicas);
 }
 
 void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
@@ -374,8 +424,7 @@ void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
   // Defaults are physical lengths (rho = 1 d, cone/column rho = 2 a.u.), expressed in the chosen unit.
   const double per_d = a.unit == Unit::au ? Scene_analysis::au_per_d : 1.0;
   auto length = [&](std::string_view key, double default_in_d) {
-    return require_positive(in.number_or(t, "analysis", key, default_in_d * per_d),
-                            in.name("analysis." + std::string(key)));
+    return in.number_or(t, "analysis", key, default_in_d * per_d);
   };
   a.rho = length("rho", 1.0);
   a.cone_rho = length("cone_rho", 2.0 / Scene_analysis::au_per_d);
@@ -383,46 +432,24 @@ void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
   if (const toml::node* n = in.find(t, "dtheta")) {
     a.dtheta = in.numbers(*n, "analysis.dtheta", true);
     if (a.dtheta.empty()) in.fail("analysis.dtheta must list at least one angle");
-    for (std::size_t i = 0; i < a.dtheta.size(); ++i) {
-      const std::string key = "analysis.dtheta[" + std::to_string(i) + "]";
-      require_positive(a.dtheta[i], in.name(key));
-      if (a.dtheta[i] > 180) in.fail(key + " = " + value_text(a.dtheta[i]) + " must be <= 180 (degrees)");
-    }
   }
-  const bool has_aperture = !s.container.apertures.empty();
   if (const toml::node* n = in.find(t, "families")) {
     a.families = in.strings(*n, "analysis.families");
     if (a.families.empty()) in.fail("analysis.families must list at least one family");
-    for (std::size_t i = 0; i < a.families.size(); ++i) {
-      const std::string key = "analysis.families[" + std::to_string(i) + "]";
-      const auto& f = a.families[i];
-      const auto* all_end = std::end(Scene_analysis::all_families);
-      if (std::find(std::begin(Scene_analysis::all_families), all_end, f) == all_end)
-        in.fail(key + " = \"" + one_line(f) +
-                "\" must be one of \"rings\", \"sectors\", \"cone-rings\", \"semicircle-sectors\", \"column\"");
-      if (std::find(a.families.begin(), a.families.begin() + i, f) != a.families.begin() + i)
-        in.fail(key + " = \"" + f + "\" is listed twice");
-      if (f == "column" && !has_aperture)
-        in.fail(key + " = \"column\" needs an aperture (container.aperture), and the scene has none");
-    }
-  } else if (!has_aperture) {
+  } else if (s.container.apertures.empty()) {
     a.families.pop_back();  // the column family is defined over the aperture
   }
-  if (const toml::node* n = in.find(t, "height"))
-    a.height = require_positive(in.number(*n, "analysis.height"), in.name("analysis.height"));
+  if (const toml::node* n = in.find(t, "height")) a.height = in.number(*n, "analysis.height");
   s.analysis = std::move(a);
 }
 
 void read_run(const Scene_reader& in, const toml::table& root, Scene& s) {
   const toml::table* t = in.section(root, "run", false);
   if (t) in.require_known_keys(*t, "run", {"seed", "threads", "name"});
-  s.run.seed =
-      static_cast<std::uint64_t>(require_non_negative_count(in.integer_or(t, "run", "seed", 1), in.name("run.seed")));
-  s.run.threads = require_non_negative_count(in.integer_or(t, "run", "threads", 0), in.name("run.threads"));
+  s.run.seed = static_cast<std::uint64_t>(require_seed(in.integer_or(t, "run", "seed", 1), in.name("run.seed")));
+  s.run.threads = in.integer_or(t, "run", "threads", 0);
   if (const toml::node* n = in.find(t, "name")) {
     s.run.name = in.string(*n, "run.name");
-    if (s.run.name.find_first_of("/\\\n\r") != std::string::npos || s.run.name == "." || s.run.name == "..")
-      in.fail("run.name = \"" + one_line(s.run.name) + "\" must be usable as a file name (no '/', '\\', newline)");
   }
 }
 
@@ -471,15 +498,19 @@ Scene parse_scene(std::string_view text, const std::string& source) {
   in.require_known_keys(root, "",
                         {"container", "particles", "deposition", "tapping", "discharge", "analysis", "run", "figures"});
   Scene s;
-  read_container(in, root, s);
+  Scene_keys keys;
+  read_container(in, root, s, keys);
   read_particles(in, root, s);
   read_deposition(in, root, s);
   read_tapping(in, root, s);
   read_analysis(in, root, s);
   read_run(in, root, s);
   read_figures(in, root, s);
+  validate(s, source, keys);
   return s;
 }
+
+void validate_scene(const Scene& scene, const std::string& source) { validate(scene, source, Scene_keys{}); }
 
 Scene load_scene(const std::filesystem::path& path) {
   Scene s = parse_scene(io::read_file(path), path.string());

@@ -15,6 +15,14 @@
 
 namespace silo::study {
 
+// The one check of a whole scene, before any work: every value against the
+// bounds of core/validate.h and the engine's own checks (the filling, the tap
+// amplitudes, the sector openings of the analysis), so that a scene that loads
+// runs to its end. Messages "SOURCE: section.key = VALUE must be ...". Throws
+// silo::Error. parse_scene and load_scene call it; run_study calls it again for
+// scenes built in code.
+void validate_scene(const Scene& scene, const std::string& source);
+
 // Parses scene text; `source` names it in messages. Throws silo::Error.
 Scene parse_scene(std::string_view text, const std::string& source);
 

@@ -190,6 +190,60 @@ TEST(SceneErrors, OtherRangeRules) {
   EXPECT_THAT(parse_error(minimal + "[run]\nseed = -3\n"), HasSubstr("run.seed = -3 must be an integer >= 0"));
 }
 
+// The whole scene is checked when it loads, with the engine's own rules, so that a
+// scene that loads runs to its end (issues #13 and #14: sigma = 0 used to load and
+// die after ensembles/ was written; dtheta = 7 after all of tapping).
+TEST(SceneErrors, WholeSceneIsValidatedAtLoad) {
+  const std::string gaussian =
+      "count = 50\ndistribution = \"gaussian\"\nsigma = 0.0\nmean = 0.5\nradius_min = 0.4\nradius_max = 0.6";
+  EXPECT_THAT(parse_error(replaced(minimal, "count = 50", gaussian)),
+              StartsWith("bad.toml: particles.sigma = 0 must be > 0"));
+  EXPECT_THAT(parse_error(replaced(minimal, "count = 50", replaced(gaussian, "sigma = 0.0", "sigma = nan"))),
+              StartsWith("bad.toml: particles.sigma = nan must be > 0"));
+  EXPECT_THAT(parse_error(replaced(
+                  minimal, "count = 50",
+                  replaced(replaced(gaussian, "sigma = 0.0", "sigma = 0.05"), "radius_min = 0.4", "radius_min = 0.6"))),
+              StartsWith("bad.toml: particles.radius_min = 0.6 must be < particles.radius_max = 0.6"));
+  EXPECT_THAT(
+      parse_error(replaced(minimal, "count = 50",
+                           replaced(replaced(gaussian, "sigma = 0.0", "sigma = 0.05"), "mean = 0.5", "mean = 0.7"))),
+      StartsWith("bad.toml: particles.mean = 0.7 must be in [0.4, 0.6] (the truncation particles.radius_min.."));
+  EXPECT_NO_THROW(
+      parse_scene(replaced(minimal, "count = 50", replaced(gaussian, "sigma = 0.0", "sigma = 0.05")), "ok.toml"));
+  EXPECT_THAT(parse_error(minimal + "[analysis]\ndtheta = [7.0]\n"),
+              StartsWith("bad.toml: analysis.dtheta[0] = 7 must divide 180 degrees"));
+  EXPECT_THAT(parse_error(minimal + "[run]\nthreads = 100000\n"),
+              StartsWith("bad.toml: run.threads = 100000 must be an integer in [0, 1024]"));
+  EXPECT_EQ(parse_error(minimal + "[deposition]\ndelta = 2.0\n"),
+            "bad.toml: deposition.delta = 2 must be <= 1 (diameter)");
+  EXPECT_EQ(parse_error(replaced(minimal, "production_taps = 20", "production_taps = 9223372036854775807")),
+            "bad.toml: tapping.production_taps = 9223372036854775807 must be <= 1000000000");
+  EXPECT_EQ(parse_error(replaced(minimal, "production_taps = 20",
+                                 "production_taps = 20\nequilibration_taps = "
+                                 "9223372036854775806")),
+            "bad.toml: tapping.equilibration_taps = 9223372036854775806 must be <= 1000000000");
+  EXPECT_EQ(parse_error(replaced(minimal, "production_taps = 20", "production_taps = 20\nmc_sweeps = 4294967316")),
+            "bad.toml: tapping.mc_sweeps = 4294967316 must be <= 1000000000");
+  EXPECT_EQ(parse_error(replaced(minimal, "production_taps = 20", "production_taps = 20\nreplicas = 1000000")),
+            "bad.toml: tapping.replicas = 1000000 must be <= 100000");
+  EXPECT_EQ(parse_error(replaced(minimal, "amplitudes = [1.5]", "amplitudes = [1.5, 2.0, 1.5]")),
+            "bad.toml: tapping.amplitudes[2] = 1.5 is listed twice");
+  EXPECT_THAT(parse_error(replaced(minimal, "amplitudes = [1.5]", "amplitudes = [1e15]")),
+              StartsWith("bad.toml: tapping.amplitudes[0] = 1e+15 must be <= 100"));
+  // One rule for the width, as the engine's: the largest disk fits, equality is one column.
+  EXPECT_NO_THROW(parse_scene(replaced(replaced(minimal, "width = 10.0", "width = 1.0"), "aperture = 2.5", ""), "ok"));
+  // Scenes built in code go through the same check (run_study calls it before writing).
+  Scene s = parse_scene(minimal, "ok.toml");
+  EXPECT_NO_THROW(silo::study::validate_scene(s, "code"));
+  s.particles.distribution = silo::study::Scene_particles::Distribution::gaussian;
+  s.particles.mean = 0.5, s.particles.radius_min = 0.4, s.particles.radius_max = 0.6, s.particles.sigma = 0;
+  EXPECT_THAT(error_message([&] { silo::study::validate_scene(s, "code"); }),
+              StartsWith("code: particles.sigma = 0 must be > 0"));
+  s.particles.sigma = 0.05;
+  s.run.threads = 5000;
+  EXPECT_THAT(error_message([&] { silo::study::validate_scene(s, "code"); }), StartsWith("code: run.threads = 5000"));
+}
+
 TEST(SceneErrors, MalformedTomlGivesTheLine) {
   const std::string text = "[container]\nwidth = 10.0\n\n[particles\ncount = 4\n";
   const std::string msg = parse_error(text);
