@@ -19,7 +19,31 @@ option(SILO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SILO_WERROR "Treat the project's warnings as errors (scripts/test.sh turns it on)" OFF)
 
+option(SILO_FUZZ "Build the fuzz targets of fuzz/ (libFuzzer under clang, else corpus replay drivers)" OFF)
+
 # Instrumentation applies to every translation unit, the libraries included.
+# SILO_FUZZ under clang: libFuzzer's coverage instrumentation and ASan/UBSan
+# everywhere, so that the fuzzers see the branches of the libraries they drive
+# (build it in its own folder: docs/reliability.md, "Fuzzing").
+set(SILO_FUZZ_LIBFUZZER OFF)
+if(SILO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=fuzzer)
+  check_cxx_source_compiles("#include <cstddef>
+    #include <cstdint>
+    extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }" SILO_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(SILO_HAVE_LIBFUZZER)
+    set(SILO_FUZZ_LIBFUZZER ON)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
+endif()
+if(SILO_FUZZ AND NOT SILO_FUZZ_LIBFUZZER)
+  message(STATUS "SILO_FUZZ: libFuzzer not available with ${CMAKE_CXX_COMPILER_ID}; fuzz_* replay the corpus")
+endif()
+
 if(SILO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -74,6 +98,9 @@ install(FILES ${PROJECT_BINARY_DIR}/siloConfig.cmake ${PROJECT_BINARY_DIR}/siloC
 if(SILO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SILO_BUILD_TESTS OR SILO_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(SILO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
