@@ -66,10 +66,6 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
                   std::string(bare_name(names.radius_max)) + " = " + value_text(spec.radius_max));
   }
   if (gaussian) {
-    if (!(spec.radius >= spec.radius_min && spec.radius <= spec.radius_max))
-      throw Error(names.radius + " = " + value_text(spec.radius) + " must be in [" + value_text(spec.radius_min) +
-                  ", " + value_text(spec.radius_max) + "] (the truncation " + std::string(bare_name(names.radius_min)) +
-                  ".." + std::string(bare_name(names.radius_max)) + " must hold the mean)");
     if (!(spec.sigma > 0))
       throw Error(names.sigma + " = " + value_text(spec.sigma) +
                   " must be > 0 (a gaussian of zero width is distribution mono with radius = the mean)");

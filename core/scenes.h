@@ -54,9 +54,10 @@ struct Filling_names {
 // The one check of a size distribution, for the command line, the scene loader
 // and the engine alike. Throws silo::Error (one line "NAME = VALUE must be ...")
 // unless: radius > 0; bidisperse: radius2 > 0, fraction2 in [0, 1]; uniform:
-// 0 < radius_min <= radius_max; gaussian: 0 < radius_min < radius_max,
-// radius_min <= radius (the mean) <= radius_max and sigma > 0 (a gaussian of zero
-// width is the monodisperse filling: refused, so that one scene has one meaning).
+// 0 < radius_min <= radius_max; gaussian: 0 < radius_min < radius_max and
+// sigma > 0 (a gaussian of zero width is the monodisperse filling: refused, so
+// that one scene has one meaning). The gaussian's mean may lie outside its
+// truncation (the mass then piles up at the nearer end; filling_radii samples it).
 void validate_size_distribution(const Filling_spec& spec, const Filling_names& names = {});
 
 // validate_size_distribution, and the filling itself is possible: n is a disk

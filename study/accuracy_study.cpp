@@ -20,7 +20,9 @@
 #include "core/io/atomic_file.h"
 #include "core/parallel.h"
 #include "core/random.h"
+#include "core/scenes.h"
 #include "core/tapping.h"
+#include "core/validate.h"
 
 namespace silo::study {
 namespace {
@@ -125,16 +127,22 @@ std::string setting_label(const Deposition_options& e) {
 }
 
 void Accuracy_study_options::validate() const {
-  if (n < 1) throw Error("--n " + std::to_string(n) + " must be >= 1");
-  if (!std::isfinite(width) || !(width > 1)) throw Error("--width " + number(width) + " must exceed one diameter");
+  Filling_spec filling;
+  filling.n = n;
+  filling.width = width;
+  filling.fill_fraction = fill_fraction;
+  Filling_names names;
+  names.n = "--n", names.width = "--width", names.fill_fraction = "fill_fraction";
+  require_disk_count(static_cast<std::int64_t>(std::min<std::size_t>(n, INT64_MAX)), "--n");
+  validate_filling(filling, names);
   if (chains < 2) throw Error("--deposits " + std::to_string(chains) + " must be >= 2 (a standard error needs two)");
-  if (taps < 0) throw Error("--taps " + std::to_string(taps) + " must be >= 0");
+  require_non_negative_count(taps, "--taps");
   if (skip_taps < 0 || skip_taps >= taps)
     throw Error("--skip-taps " + std::to_string(skip_taps) + " must be in [0, --taps)");
-  if (!std::isfinite(amplitude) || !(amplitude > 1)) throw Error("--amplitude " + number(amplitude) + " must be > 1");
-  if (!std::isfinite(aperture) || !(aperture > 0) || !(aperture < width))
-    throw Error("--aperture " + number(aperture) + " must be in (0, width)");
-  if (mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(mc_sweeps) + " must be >= 0");
+  require_amplitude(amplitude, "--amplitude");
+  require_aperture(aperture, width, "--aperture");
+  require_non_negative_count(mc_sweeps, "--mc-sweeps");
+  require_thread_count(threads < 0 ? 0 : threads, "--threads");
 }
 
 Chain_measurement run_accuracy_chain(const Deposition_options& engine, const Accuracy_study_options& o, std::size_t k) {

@@ -99,7 +99,7 @@ TEST(ValidationCli, FlagsGoThroughTheSameBounds) {
            Case{"run " + tiny + " --threads 2000 --out " + (dir / "run").string(), "silo: --threads = 2000"},
        }) {
     SCOPED_TRACE(c.args);
-    const auto r = test::run_silo(c.args + " --quiet");
+    const auto r = test::run_silo(c.args + (c.args.starts_with("check") ? "" : " --quiet"));
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_THAT(r.err, StartsWith(c.message));
     EXPECT_EQ(test::count_lines(r.err), 1) << r.err;

@@ -204,10 +204,11 @@ TEST(SceneErrors, WholeSceneIsValidatedAtLoad) {
                   minimal, "count = 50",
                   replaced(replaced(gaussian, "sigma = 0.0", "sigma = 0.05"), "radius_min = 0.4", "radius_min = 0.6"))),
               StartsWith("bad.toml: particles.radius_min = 0.6 must be < particles.radius_max = 0.6"));
-  EXPECT_THAT(
-      parse_error(replaced(minimal, "count = 50",
-                           replaced(replaced(gaussian, "sigma = 0.0", "sigma = 0.05"), "mean = 0.5", "mean = 0.7"))),
-      StartsWith("bad.toml: particles.mean = 0.7 must be in [0.4, 0.6] (the truncation particles.radius_min.."));
+  // The mean may lie outside the truncation, as in the engine (the mass piles up at radius_max).
+  EXPECT_NO_THROW(
+      parse_scene(replaced(minimal, "count = 50",
+                           replaced(replaced(gaussian, "sigma = 0.0", "sigma = 0.05"), "mean = 0.5", "mean = 0.7")),
+                  "ok.toml"));
   EXPECT_NO_THROW(
       parse_scene(replaced(minimal, "count = 50", replaced(gaussian, "sigma = 0.0", "sigma = 0.05")), "ok.toml"));
   EXPECT_THAT(parse_error(minimal + "[analysis]\ndtheta = [7.0]\n"),
