@@ -118,6 +118,18 @@ TEST_F(Structure_cli, ATallerRegionIsHonoured) {
   EXPECT_NEAR(json["cell_area_sum"].get<double>(), 8.0 * 40.0, 1e-9 * 320);
 }
 
+TEST_F(Structure_cli, TheViewerColoursByTheStructureFields) {
+  const fs::path out = *dir_ / "for-view";
+  ASSERT_EQ(test::run_silo("structure --in " + packing().string() + " --out " + out.string()).exit_code, 0);
+  const fs::path page = *dir_ / "view.html";
+  const auto run =
+      test::run_silo("view " + packing().string() + " --fields " + out.string() + " --out " + page.string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string html = test::slurp(page);
+  for (const char* field : {"\"local_phi\"", "\"coordination\"", "\"psi6\"", "\"cell_area\""})
+    EXPECT_NE(html.find(field), std::string::npos) << field;
+}
+
 void expect_one_line_error(const std::string& args, const std::string& needle, const fs::path& out) {
   const auto run = test::run_silo(args);
   EXPECT_NE(run.exit_code, 0) << args;
