@@ -10,11 +10,8 @@ add_custom_command(OUTPUT ${SILO_VIEWER_ASSETS_HEADER}
   DEPENDS ${SILO_VIEWER_JS} ${SILO_VIEWER_CSS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
   COMMENT "Embedding the viewer's JavaScript and CSS"
   VERBATIM)
-file(GLOB SILO_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(silo_viewer STATIC ${SILO_VIEWER_SOURCES} ${SILO_VIEWER_ASSETS_HEADER})
-target_include_directories(silo_viewer PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>
-  PRIVATE ${SILO_VIEWER_GENERATED})
-# Installed and exported as silo::viewer (see the top CMakeLists.txt).
-set_target_properties(silo_viewer PROPERTIES EXPORT_NAME viewer)
-add_library(silo::viewer ALIAS silo_viewer)
+# silo::viewer (see cmake/SiloTarget.cmake); the generated header is private.
+silo_add_layer(viewer)
+target_sources(silo_viewer PRIVATE ${SILO_VIEWER_ASSETS_HEADER})
+target_include_directories(silo_viewer PRIVATE ${SILO_VIEWER_GENERATED})
 target_link_libraries(silo_viewer PUBLIC silo_analysis PRIVATE nlohmann_json::nlohmann_json)
