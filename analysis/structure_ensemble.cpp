@@ -1,5 +1,6 @@
 #include "analysis/structure_ensemble.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -74,14 +75,13 @@ void add_configuration(Structure_ensemble& e, const Packing& p, const Packing_st
   }
 }
 
-Structure_ensemble structure_ensemble(std::span<const Packing> packings, const Structure_ensemble_options& o,
-                                      std::span<const Arch_report> arches, int threads) {
+void for_each_structure(std::span<const Packing> packings, const Structure_options& options,
+                        std::span<const Arch_report> arches, int threads,
+                        const std::function<void(std::size_t, const Packing_structure&)>& use) {
   if (!arches.empty() && arches.size() != packings.size())
     throw Error("structure: " + std::to_string(arches.size()) + " arch reports for " + std::to_string(packings.size()) +
                 " packings");
-  Structure_ensemble e = empty_structure_ensemble(o);
-  // Analyse in parallel, aggregate in configuration order (the same result on any team).
-  // Configurations are done in blocks so that only a block's cells are held at once.
+  // Analyse in parallel, hand out in configuration order (the same result on any team).
   constexpr std::size_t block = 64;
   std::vector<Packing_structure> done(std::min(block, packings.size()));
   for (std::size_t first = 0; first < packings.size(); first += block) {
@@ -89,14 +89,21 @@ Structure_ensemble structure_ensemble(std::span<const Packing> packings, const S
     run_jobs_in_parallel(count, threads, [&](std::size_t k) {
       const std::size_t c = first + k;
       try {
-        done[k] = arches.empty() ? analyse_structure(packings[c], o.structure)
-                                 : analyse_structure(packings[c], arches[c], o.structure);
+        done[k] = arches.empty() ? analyse_structure(packings[c], options)
+                                 : analyse_structure(packings[c], arches[c], options);
       } catch (const Error& err) {
         throw Error("configuration " + std::to_string(c) + ": " + err.what());
       }
     });
-    for (std::size_t k = 0; k < count; ++k) add_configuration(e, packings[first + k], done[k]);
+    for (std::size_t k = 0; k < count; ++k) use(first + k, done[k]);
   }
+}
+
+Structure_ensemble structure_ensemble(std::span<const Packing> packings, const Structure_ensemble_options& o,
+                                      std::span<const Arch_report> arches, int threads) {
+  Structure_ensemble e = empty_structure_ensemble(o);
+  for_each_structure(packings, o.structure, arches, threads,
+                     [&](std::size_t k, const Packing_structure& s) { add_configuration(e, packings[k], s); });
   return e;
 }
 

@@ -12,6 +12,7 @@
 // each mean carries its own count. Read-only, no I/O.
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -65,6 +66,15 @@ void add_configuration(Structure_ensemble& e, const Packing& packing, const Pack
 // Throws silo::Error naming the configuration (its index) if one cannot be analysed.
 Structure_ensemble structure_ensemble(std::span<const Packing> packings, const Structure_ensemble_options& options = {},
                                       std::span<const Arch_report> arches = {}, int threads = 0);
+
+// Analyses every packing (in parallel on `threads`, <= 0: all cores, a block of
+// configurations at a time so that only a block's cells are held at once) and hands each
+// result to `use(k, structure_of_packing_k)` on the calling thread, in configuration order.
+// `arches` as for structure_ensemble. Throws silo::Error naming the configuration (its
+// index) if one cannot be analysed.
+void for_each_structure(std::span<const Packing> packings, const Structure_options& options,
+                        std::span<const Arch_report> arches, int threads,
+                        const std::function<void(std::size_t, const Packing_structure&)>& use);
 
 // An empty ensemble with the histogram bins of `options` (then add_configuration).
 Structure_ensemble empty_structure_ensemble(const Structure_ensemble_options& options);

@@ -583,8 +583,28 @@ void write_histogram(const std::string& title, const std::string& xlabel, const 
   write_plot(plot, png, svg);
 }
 
+Rgb palette_color(std::size_t k) { return palette[k % palette_size]; }
+
+Rgb viridis(double t) {
+  // viridis sampled at 9 points (the viewer's VIRIDIS, viewer/web/viewer.js), linearly interpolated.
+  static constexpr double stops[9][3] = {{68, 1, 84},    {71, 44, 122}, {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
+                                         {39, 173, 129}, {92, 200, 99}, {170, 220, 50}, {253, 231, 37}};
+  if (!(t > 0)) t = 0;
+  if (t > 1) t = 1;
+  const double u = t * 8;
+  const int k = std::min(7, static_cast<int>(u));
+  const double f = u - k;
+  auto mix = [&](int c) { return ((1 - f) * stops[k][c] + f * stops[k + 1][c]) / 255.0; };
+  return {mix(0), mix(1), mix(2)};
+}
+
 void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, const Snapshot_options& options) {
   const double W = p.container.width;
+  if (options.colour_by && options.colour_by->values.size() != p.size())
+    throw Error(png.string() + ": " + std::to_string(options.colour_by->values.size()) + " colour values for " +
+                std::to_string(p.size()) + " disks");
+  if (options.colour_by && !(options.colour_by->hi > options.colour_by->lo))
+    throw Error(png.string() + ": colour range needs lo < hi");
   double top = 1.0;
   for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + p.r[i]);
   const double below = 0.4;  // room under the base for the aperture marks, in d
@@ -602,7 +622,8 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
     text_w = std::max(text_width(m.cr, options.title, title_size, true), text_width(m.cr, caption, caption_size));
   }
   const double title_h = options.title.empty() ? 0 : title_size + 12;
-  const double caption_h = caption_size + 12;
+  const double bar_h = options.colour_by ? 52 : 0;  // colour bar, its ticks and its title
+  const double caption_h = caption_size + 12 + bar_h;
   const double scale = std::min((options.max_width - 2 * margin) / W,
                                 (options.max_height - 2 * margin - title_h - caption_h) / (top + below));
   if (!(scale > 0))
@@ -619,12 +640,26 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     // Disks.
     const double outline = std::clamp(0.04 * scale, 0.4, 1.2);
+    if (options.colour_by) {
+      const Snapshot_colouring& c = *options.colour_by;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, px(p.x[i]), py(p.y[i]), p.r[i] * scale, 0, 2 * M_PI);
+        if (std::isnan(c.values[i]))
+          cairo_set_source_rgb(cr, 0.87, 0.89, 0.92);
+        else
+          set_color(cr, viridis((c.values[i] - c.lo) / (c.hi - c.lo)));
+        cairo_fill(cr);
+      }
+    }
     for (std::size_t i = 0; i < p.size(); ++i) {
       cairo_new_sub_path(cr);
       cairo_arc(cr, px(p.x[i]), py(p.y[i]), p.r[i] * scale, 0, 2 * M_PI);
     }
-    cairo_set_source_rgb(cr, 0.87, 0.89, 0.92);
-    cairo_fill_preserve(cr);
+    if (!options.colour_by) {
+      cairo_set_source_rgb(cr, 0.87, 0.89, 0.92);
+      cairo_fill_preserve(cr);
+    }
     cairo_set_source_rgb(cr, 0.45, 0.45, 0.5);
     cairo_set_line_width(cr, outline);
     cairo_stroke(cr);
@@ -697,7 +732,32 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
     }
     if (!options.title.empty()) draw_text(cr, options.title, title_size, 0.5 * width, margin + title_size, 0.5, true);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    draw_text(cr, caption, caption_size, 0.5 * width, height - margin, 0.5);
+    draw_text(cr, caption, caption_size, 0.5 * width, height - margin - bar_h, 0.5);
+    if (options.colour_by) {  // colour bar: 64 steps, ticks, title
+      const Snapshot_colouring& c = *options.colour_by;
+      const double bw = std::min(360.0, width - 2 * margin), bx = 0.5 * (width - bw);
+      const double by = height - margin - bar_h + 10, bh = 12;
+      constexpr int steps = 64;
+      for (int k = 0; k < steps; ++k) {
+        set_color(cr, viridis((k + 0.5) / steps));
+        cairo_rectangle(cr, bx + bw * k / steps, by, bw / steps + 0.5, bh);
+        cairo_fill(cr);
+      }
+      cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+      cairo_set_line_width(cr, 1);
+      cairo_rectangle(cr, bx, by, bw, bh);
+      cairo_stroke(cr);
+      for (const double t : linear_ticks(c.lo, c.hi, 5)) {
+        const double x = bx + bw * (t - c.lo) / (c.hi - c.lo);
+        cairo_move_to(cr, x, by + bh);
+        cairo_line_to(cr, x, by + bh + 4);
+        cairo_stroke(cr);
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", t);
+        draw_text(cr, text, 10, x, by + bh + 15, 0.5);
+      }
+      draw_text(cr, c.label, 11, 0.5 * width, by + bh + 30, 0.5);
+    }
   };
   render(width, height, draw, png, svg);
 }

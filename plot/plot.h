@@ -72,8 +72,25 @@ void write_histogram(const std::string& title, const std::string& xlabel, const 
                      const std::vector<Bar_series>& bars, const std::filesystem::path& png,
                      const std::filesystem::path* svg = nullptr, bool logy = false);
 
+// Disks filled by a value each (e.g. local_phi): the viridis map from `lo` (dark
+// violet) to `hi` (yellow), values outside clamped, NaN in the plain fill; a colour
+// bar titled `label` under the picture.
+struct Snapshot_colouring {
+  std::vector<double> values;  // one per disk, by id
+  double lo = 0, hi = 1;
+  std::string label;
+};
+
+// The k-th colour of the palette that series take by default (k modulo its size), to give
+// related series of one figure the same colour.
+Rgb palette_color(std::size_t k);
+
+// The viridis colour of t in [0, 1] (clamped), as the viewer's scale.
+Rgb viridis(double t);
+
 struct Snapshot_options {
   std::string title;
+  std::optional<Snapshot_colouring> colour_by;
   int max_width = 1000, max_height = 1400;  // the picture fits in this box, aspect ratio kept
   bool contacts = true;                     // thin blue lines to recorded disk supports
   bool arches = true;                       // thick red lines between mutually stable disks

@@ -5,6 +5,7 @@
 //   ensembles/          tapping ensembles (study/ensemble_folder.h layout); or deposits/ without tapping
 //   discharges/A<A>/    discharged states and manifests per aperture (study/discharge_folder.h)
 //   density/            density CSVs, clogged runs, before and after (CONTRACT columns + stage)
+//   structure/          per-configuration structure and its distributions ([structure] only)
 //   figures/            PNG and SVG figures of SPEC section 7
 //   summary.json        per amplitude and aperture
 //   index.html          the report
@@ -339,6 +340,7 @@ void run_study(Study& st, const Run_control& control) {
   load_deposits(st);
   run_discharges(st, control);
   run_density(st);
+  run_structure(st, control);
   if (st.scene.figures.enabled) write_study_figures(st);
   write_study_summary(st);
   write_study_report(st);

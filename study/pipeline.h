@@ -18,12 +18,14 @@
 #pragma once
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/arches.h"
 #include "analysis/density.h"
 #include "analysis/discharge_stats.h"
+#include "analysis/structure_ensemble.h"
 #include "core/packing.h"
 #include "study/discharge_folder.h"
 #include "study/ensemble.h"
@@ -47,9 +49,12 @@ struct Amplitude_results {
     Discharge_statistics stats;
     std::vector<std::string> density_csvs;                          // file names inside density/
     std::map<std::string, analysis::Density_before_after> density;  // by CSV stem
+    // [structure] only: the clogged runs, before (their deposits) and after the discharge.
+    std::optional<analysis::Structure_ensemble> structure_before, structure_after;
   };
   std::vector<Aperture_results> apertures;
   std::vector<analysis::Arch_report> arches_before;
+  std::optional<analysis::Structure_ensemble> structure;  // [structure] only: every stored deposit
 };
 
 struct Study {
@@ -83,6 +88,15 @@ void run_discharges(Study& study, const Run_control& control = {});
 // 5. Density maps of the clogged runs, before and after (density/); nothing
 //    without an [analysis] section.
 void run_density(Study& study);
+
+// 5b. Per-grain structure (only with a [structure] section; docs/structure.md):
+//    of every stored deposit, and of the clogged runs before and after each
+//    discharge; fills the structure ensembles and writes structure/configurations.csv
+//    (one row per configuration and region) and structure/distributions.csv.
+void run_structure(Study& study, const Run_control& control = {});
+
+// The options of analysis::analyse_structure that a [structure] section gives.
+analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& structure);
 
 // 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures.
 void write_study_figures(Study& study);

@@ -8,6 +8,7 @@
 
 #include "analysis/arches.h"
 #include "analysis/statistics.h"
+#include "analysis/structure_ensemble.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "plot/plot.h"
@@ -26,12 +27,7 @@ std::string label_of(double a) { return a > 0 ? "A = " + num(a) : "deposits"; }
 std::string file_label(double a) { return a > 0 ? "A" + num(a) : "deposits"; }
 
 // Mean and SEM over the finite values (a bulk window can be empty: NaN).
-analysis::Mean_sem mean_sem(const std::vector<double>& v) {
-  std::vector<double> x;
-  for (double d : v)
-    if (std::isfinite(d)) x.push_back(d);
-  return analysis::mean_sem(x);
-}
+analysis::Mean_sem mean_sem(const std::vector<double>& v) { return analysis::finite_mean_sem(v); }
 
 nlohmann::json to_json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -173,6 +169,216 @@ void density_figures(Figure_writer& fw, double aperture_index_value, std::size_t
   }
 }
 
+// The run whose snapshots are drawn: the first clogged one (the first one if none clogged).
+std::size_t snapshot_run(const Amplitude_results::Aperture_results& r) {
+  std::size_t k = 0;
+  while (k < r.outcomes.size() && !r.outcomes[k].clogged) ++k;
+  return k == r.outcomes.size() ? 0 : k;
+}
+
+// ----- structure figures ([structure] only) ----------------------------------
+
+using analysis::Structure_region;
+
+// local_phi of every disk of `p`, NaN for the cells that reach the free surface (their
+// local_phi depends on the top of the region).
+std::vector<double> local_phi_values(const Packing& p, const analysis::Structure_options& o) {
+  const analysis::Packing_structure s = analysis::analyse_structure(p, o);
+  std::vector<double> v = s.local_phi;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (s.free_surface[i]) v[i] = NAN;
+  return v;
+}
+
+// Colour range of the local_phi maps: the 2% and 98% quantiles of the values of all the
+// maps drawn together, widened to multiples of 0.01 (a few extreme wall cells would
+// otherwise flatten the picture).
+std::pair<double, double> local_phi_range(const std::vector<std::vector<double>>& maps) {
+  std::vector<double> all;
+  for (const auto& m : maps)
+    for (double v : m)
+      if (std::isfinite(v)) all.push_back(v);
+  if (all.empty()) return {0, 1};
+  std::sort(all.begin(), all.end());
+  const auto at = [&](double q) { return all[static_cast<std::size_t>(q * static_cast<double>(all.size() - 1))]; };
+  double lo = std::floor(at(0.02) * 100) / 100, hi = std::ceil(at(0.98) * 100) / 100;
+  if (!(hi > lo)) hi = lo + 0.01;
+  return {lo, hi};
+}
+
+// One ensemble drawn in the structure figures.
+struct Structure_curve {
+  std::string label;
+  const analysis::Structure_ensemble* ensemble = nullptr;
+  bool after = false;      // after a discharge: points only
+  std::size_t colour = 0;  // one colour per amplitude
+};
+
+std::vector<Structure_curve> structure_curves(const Study& st) {
+  std::vector<Structure_curve> curves;
+  for (std::size_t ai = 0; ai < st.amplitudes.size(); ++ai) {
+    const auto& a = st.amplitudes[ai];
+    if (a.structure) curves.push_back({label_of(a.amplitude) + " deposits", &*a.structure, false, ai});
+    for (const auto& r : a.apertures)
+      if (r.structure_after && r.structure_after->configurations > 0)
+        curves.push_back(
+            {label_of(a.amplitude) + " after discharge D = " + num(r.aperture), &*r.structure_after, true, ai});
+  }
+  return curves;
+}
+
+void structure_figures(Figure_writer& fw) {
+  const Study& st = fw.st;
+  if (!st.scene.structure) return;
+  const analysis::Structure_options o = structure_ensemble_options(*st.scene.structure).structure;
+  // Local packing fraction maps, before and after the discharge of the snapshot run.
+  for (const auto& a : st.amplitudes) {
+    if (a.deposits.empty()) continue;
+    const bool discharged = !a.apertures.empty() && !a.apertures[0].outcomes.empty();
+    const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
+    std::vector<const Packing*> packings{&a.deposits[k]};
+    if (discharged) packings.push_back(&a.apertures[0].discharged[k]);
+    std::vector<std::vector<double>> maps;
+    for (const Packing* p : packings) maps.push_back(local_phi_values(*p, o));
+    const auto [lo, hi] = local_phi_range(maps);
+    const std::string stem =
+        "local_phi_map_" + file_label(a.amplitude) + (discharged ? "_D" + num(a.apertures[0].aperture) : "");
+    for (std::size_t m = 0; m < packings.size(); ++m) {
+      const bool after = m == 1;
+      const std::string s = stem + (discharged ? (after ? "_after" : "_before") : "");
+      plot::Snapshot_options so;
+      so.title = "Local packing fraction, " + label_of(a.amplitude) +
+                 (discharged ? (after ? ", after" : ", before") + std::string(" the discharge (D = ") +
+                                   num(a.apertures[0].aperture) + ")"
+                             : ", deposit " + std::to_string(k));
+      so.contacts = false;
+      so.colour_by =
+          plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
+      const fs::path svg = fw.dir / (s + ".svg");
+      plot::write_snapshot(*packings[m], fw.dir / (s + ".png"), &svg, so);
+      fw.add(s, "Local packing fraction (disk area over its power cell) of " +
+                    std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
+                    label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
+                    "); grey: cells reaching the free surface; red lines: arches.");
+    }
+  }
+  const std::vector<Structure_curve> curves = structure_curves(st);
+  // Distribution of local_phi over the cells below the free surface.
+  {
+    plot::Plot p;
+    p.title = "Distribution of the local packing fraction";
+    p.xlabel = "local packing fraction";
+    p.ylabel = "probability density";
+    for (const auto& c : curves) {
+      const analysis::Histogram& h = c.ensemble->region(Structure_region::all).local_phi;
+      const double total = static_cast<double>(h.total());
+      if (!(total > 0)) continue;
+      plot::Series s;
+      s.label = c.label;
+      s.points = c.after;
+      s.lines = !c.after;
+      s.color = plot::palette_color(c.colour);
+      // The range of the occupied bins only, so the peak is not squeezed against an empty [0, 1].
+      for (std::size_t k = 0; k < h.counts.size(); ++k) {
+        if (h.counts[k] == 0 && (s.x.empty() || k + 1 == h.counts.size())) continue;
+        s.x.push_back(h.lo + h.bin_width() * (static_cast<double>(k) + 0.5));
+        s.y.push_back(static_cast<double>(h.counts[k]) / (total * h.bin_width()));
+      }
+      while (!s.y.empty() && s.y.back() == 0) {
+        s.x.pop_back();
+        s.y.pop_back();
+      }
+      if (!s.x.empty()) p.series.push_back(std::move(s));
+    }
+    if (!p.series.empty())
+      fw.plot(p, "local_phi_distribution",
+              "Distribution of the local packing fraction (disk area over its power cell) over every cell below the "
+              "free surface, stored deposits and clogged discharged states.");
+  }
+  // Distribution of the coordination number.
+  {
+    plot::Plot p;
+    p.title = "Distribution of the coordination number";
+    p.xlabel = "disk-disk contacts Z";
+    p.ylabel = "fraction of disks";
+    p.integer_xticks = true;
+    for (const auto& c : curves) {
+      const auto& counts = c.ensemble->region(Structure_region::all).coordination_counts;
+      double disks = 0;
+      for (std::size_t n : counts) disks += static_cast<double>(n);
+      if (!(disks > 0)) continue;
+      plot::Series s;
+      s.label = c.label;
+      s.lines = !c.after;
+      s.color = plot::palette_color(c.colour);
+      for (std::size_t z = 0; z < counts.size(); ++z) {
+        s.x.push_back(static_cast<double>(z));
+        s.y.push_back(static_cast<double>(counts[z]) / disks);
+      }
+      p.series.push_back(std::move(s));
+    }
+    if (!p.series.empty())
+      fw.plot(p, "coordination_distribution",
+              "Fraction of disks with Z disk-disk contacts (surfaces within the contact tolerance), stored deposits "
+              "and clogged discharged states.");
+  }
+  // Mean Z, <|psi6|> and the fabric anisotropy against A.
+  struct Quantity {
+    std::string stem, title, ylabel, caption;
+    std::vector<double> analysis::Structure_region_statistics::*series;
+  };
+  const Quantity quantities[] = {
+      {"coordination_vs_amplitude", "Mean coordination number", "mean Z (disk-disk contacts)",
+       "Mean coordination number against the tap amplitude", &analysis::Structure_region_statistics::mean_coordination},
+      {"psi6_vs_amplitude", "Bond-orientational order", "<|\u03c8\u2086|>",
+       "Mean magnitude of the bond-orientational order psi6 against the tap amplitude",
+       &analysis::Structure_region_statistics::psi6_mean},
+      {"fabric_anisotropy_vs_amplitude", "Fabric anisotropy", "anisotropy 2 (\u03bb\u2081 - \u03bb\u2082)",
+       "Anisotropy of the contact fabric tensor <n n> against the tap amplitude",
+       &analysis::Structure_region_statistics::anisotropy},
+  };
+  const std::pair<Structure_region, const char*> regions[] = {
+      {Structure_region::all, "whole bed"}, {Structure_region::bulk, "bulk"}, {Structure_region::cone, "cone"}};
+  for (const auto& q : quantities) {
+    plot::Plot p;
+    p.title = q.title;
+    p.xlabel = "tap amplitude A";
+    p.ylabel = q.ylabel;
+    auto add = [&](const std::string& label, bool after, auto ensemble_of) {
+      for (std::size_t ri = 0; ri < std::size(regions); ++ri) {
+        const auto& [region, name] = regions[ri];
+        plot::Series s;
+        s.label = label + ", " + name;
+        s.lines = !after;
+        s.color = plot::palette_color(ri);  // one colour per region, before (lines) and after (points)
+        for (const auto& a : st.amplitudes) {
+          const analysis::Structure_ensemble* e = ensemble_of(a);
+          if (a.amplitude <= 0 || !e || e->configurations == 0) continue;
+          const analysis::Mean_sem m = analysis::finite_mean_sem(e->region(region).*q.series);
+          if (!std::isfinite(m.mean)) continue;
+          s.x.push_back(a.amplitude);
+          s.y.push_back(m.mean);
+          s.err.push_back(std::isfinite(m.sem) ? m.sem : 0);
+        }
+        if (!s.x.empty()) p.series.push_back(std::move(s));
+      }
+    };
+    add("deposits", false, [](const Amplitude_results& a) { return a.structure ? &*a.structure : nullptr; });
+    for (std::size_t ai = 0; ai < st.scene.container.apertures.size(); ++ai)
+      add("after D = " + num(st.scene.container.apertures[ai]), true,
+          [ai](const Amplitude_results& a) -> const analysis::Structure_ensemble* {
+            return ai < a.apertures.size() && a.apertures[ai].structure_after ? &*a.apertures[ai].structure_after
+                                                                              : nullptr;
+          });
+    if (!p.series.empty())
+      fw.plot(p, q.stem,
+              q.caption +
+                  ": stored deposits (lines) and clogged discharged states (points), in the whole bed, the "
+                  "bulk window and the 60-120\u00b0 cone above the outlet; error bars one standard error "
+                  "over the configurations.");
+  }
+}
+
 }  // namespace
 
 void write_study_figures(Study& st) {
@@ -183,9 +389,7 @@ void write_study_figures(Study& st) {
   for (const auto& a : st.amplitudes) {
     if (a.apertures.empty() || a.apertures[0].outcomes.empty()) continue;
     const auto& r = a.apertures[0];
-    std::size_t k = 0;
-    while (k < r.outcomes.size() && !r.outcomes[k].clogged) ++k;
-    if (k == r.outcomes.size()) k = 0;
+    const std::size_t k = snapshot_run(r);
     const std::string stem = "snapshot_" + file_label(a.amplitude) + "_D" + num(r.aperture);
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
@@ -316,7 +520,55 @@ void write_study_figures(Study& st) {
   // Density maps.
   if (n_apertures == 0) density_figures(fw, 0, 0);
   for (std::size_t ai = 0; ai < n_apertures; ++ai) density_figures(fw, st.scene.container.apertures[ai], ai);
+  structure_figures(fw);
 }
+
+namespace {
+
+// summary.json's view of a structure ensemble: per region the means over the configurations
+// (with their standard errors and the number of configurations where the region had
+// disks), the pooled counts and the coordination distribution; the distributions of
+// local_phi are in structure/distributions.csv.
+nlohmann::json structure_json(const analysis::Structure_ensemble& e) {
+  nlohmann::json j;
+  j["configurations"] = e.configurations;
+  const auto g = analysis::finite_mean_sem(e.psi6_global);
+  j["psi6_global"] = to_json_or_null(g.mean);
+  j["psi6_global_sem"] = to_json_or_null(g.sem);
+  nlohmann::json regions;
+  for (const Structure_region r : analysis::structure_regions) {
+    const auto& rs = e.region(r);
+    nlohmann::json jr;
+    jr["disks"] = rs.disks;
+    jr["contacts"] = rs.contacts;
+    jr["configurations"] = analysis::finite_mean_sem(rs.mean_coordination).n;
+    const std::pair<const char*, const std::vector<double>*> series[] = {{"mean_coordination", &rs.mean_coordination},
+                                                                         {"psi6_mean", &rs.psi6_mean},
+                                                                         {"mean_local_phi", &rs.mean_local_phi},
+                                                                         {"phi", &rs.phi},
+                                                                         {"anisotropy", &rs.anisotropy},
+                                                                         {"fabric_major", &rs.fabric_major}};
+    for (const auto& [name, values] : series) {
+      const auto m = analysis::finite_mean_sem(*values);
+      jr[name] = to_json_or_null(m.mean);
+      jr[std::string(name) + "_sem"] = to_json_or_null(m.sem);
+    }
+    double disks = 0;
+    for (std::size_t n : rs.coordination_counts) disks += static_cast<double>(n);
+    nlohmann::json z = nlohmann::json::array();
+    for (std::size_t n : rs.coordination_counts) z.push_back(static_cast<double>(n) / disks);
+    jr["coordination_distribution"] = z;
+    regions[std::string(analysis::region_name(r))] = jr;
+  }
+  j["regions"] = regions;
+  return j;
+}
+
+nlohmann::json structure_json_or_null(const std::optional<analysis::Structure_ensemble>& e) {
+  return e && e->configurations > 0 ? structure_json(*e) : nlohmann::json(nullptr);
+}
+
+}  // namespace
 
 void write_study_summary(const Study& st) {
   nlohmann::json j;
@@ -338,6 +590,7 @@ void write_study_summary(const Study& st) {
     ja["packing_fraction_global_mean"] = to_json_or_null(g.mean);
     ja["packing_fraction_global_sem"] = to_json_or_null(g.sem);
     ja["fraction_in_arches"] = to_json_or_null(fa.mean);
+    if (sc.structure) ja["structure"] = structure_json_or_null(a.structure);
     nlohmann::json jd = nlohmann::json::array();
     for (const auto& r : a.apertures) {
       if (r.outcomes.empty()) continue;
@@ -362,6 +615,10 @@ void write_study_summary(const Study& st) {
       e["fraction_in_arches_after"] = to_json_or_null(fafter.mean);
       e["blocking_arch_mean_size"] = to_json_or_null(mean_sem(blocking).mean);
       e["density_csvs"] = r.density_csvs;
+      if (sc.structure) {
+        e["structure_before"] = structure_json_or_null(r.structure_before);
+        e["structure_after"] = structure_json_or_null(r.structure_after);
+      }
       jd.push_back(e);
       results.push_back(e);
     }
@@ -396,6 +653,42 @@ std::string cell(double v, int digits = 4) {
   s << v;
   return s.str();
 }
+
+// The structure summary: one row per ensemble (the stored deposits of each amplitude,
+// and the clogged runs of each aperture before and after the discharge).
+void write_structure_table(std::ostringstream& h, const Study& st) {
+  h << "<h2>Structure</h2>\n<p>Per-grain structure (power cells, docs/structure.md): means over the "
+       "configurations of the whole-bed values (&plusmn; one standard error); local &phi; over the cells below "
+       "the free surface; per-configuration values in <a href=\"structure/configurations.csv\">"
+       "structure/configurations.csv</a>, distributions in <a href=\"structure/distributions.csv\">"
+       "structure/distributions.csv</a>.</p>\n"
+       "<table><tr><th>A</th><th>ensemble</th><th>configurations</th><th>mean Z</th><th>&plusmn;</th>"
+       "<th>Z bulk</th><th>&lt;|&psi;<sub>6</sub>|&gt;</th><th>&plusmn;</th><th>local &phi;</th><th>&phi; bulk "
+       "cells</th><th>fabric anisotropy</th><th>&plusmn;</th></tr>\n";
+  auto row = [&](double amplitude, const std::string& what, const analysis::Structure_ensemble& e) {
+    const auto& all = e.region(Structure_region::all);
+    const auto& bulk = e.region(Structure_region::bulk);
+    const auto z = analysis::finite_mean_sem(all.mean_coordination), psi = analysis::finite_mean_sem(all.psi6_mean),
+               an = analysis::finite_mean_sem(all.anisotropy);
+    h << "<tr><td>" << (amplitude > 0 ? num(amplitude) : "&ndash;") << "</td><td>" << html_escape(what) << "</td><td>"
+      << e.configurations << "</td><td>" << cell(z.mean) << "</td><td>" << cell(z.sem, 2) << "</td><td>"
+      << cell(analysis::finite_mean_sem(bulk.mean_coordination).mean) << "</td><td>" << cell(psi.mean) << "</td><td>"
+      << cell(psi.sem, 2) << "</td><td>" << cell(analysis::finite_mean_sem(all.mean_local_phi).mean) << "</td><td>"
+      << cell(analysis::finite_mean_sem(bulk.phi).mean) << "</td><td>" << cell(an.mean) << "</td><td>"
+      << cell(an.sem, 2) << "</td></tr>\n";
+  };
+  for (const auto& a : st.amplitudes) {
+    if (a.structure) row(a.amplitude, "stored deposits", *a.structure);
+    for (const auto& r : a.apertures) {
+      if (r.structure_before && r.structure_before->configurations > 0)
+        row(a.amplitude, "clogged at D = " + num(r.aperture) + ", before", *r.structure_before);
+      if (r.structure_after && r.structure_after->configurations > 0)
+        row(a.amplitude, "clogged at D = " + num(r.aperture) + ", after", *r.structure_after);
+    }
+  }
+  h << "</table>\n";
+}
+
 }  // namespace
 
 void write_study_report(const Study& st) {
@@ -431,7 +724,9 @@ void write_study_report(const Study& st) {
         << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
     }
   }
-  h << "</table>\n<h2>Figures</h2>\n";
+  h << "</table>\n";
+  if (st.scene.structure) write_structure_table(h, st);
+  h << "<h2>Figures</h2>\n";
   for (const auto& f : st.figures) {
     const auto it = st.captions.find(f);
     const std::string stem = f.substr(0, f.size() - 4);

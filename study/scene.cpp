@@ -60,4 +60,13 @@ const char* to_string(Scene_deposition::Numeric n) {
 
 const char* to_string(Scene_analysis::Unit u) { return u == Scene_analysis::Unit::d ? "d" : "au"; }
 
+const char* to_string(Scene_structure::Psi6 p) {
+  switch (p) {
+    case Scene_structure::Psi6::cell_edges: return "cell-edges";
+    case Scene_structure::Psi6::cell_neighbors: return "cell-neighbors";
+    case Scene_structure::Psi6::contacts: return "contacts";
+  }
+  return "cell-edges";
+}
+
 }  // namespace silo::study

@@ -1,5 +1,6 @@
 // A scene: everything `silo run` needs to reproduce a study (container, particles,
-// deposition, tapping protocol, discharges, density analysis, run settings).
+// deposition, tapping protocol, discharges, density analysis, per-grain structure,
+// run settings).
 // Pure data with the defaults of shared/CONTRACT.md and SPEC.md; loading and
 // writing TOML lives in study/scene_io.h. Lengths are in disk diameters except
 // the [analysis] lengths, which are in `Scene_analysis::unit`.
@@ -74,6 +75,21 @@ struct Scene_analysis {
   bool operator==(const Scene_analysis&) const = default;
 };
 
+// [structure]: the per-grain structure (power cells, local packing fraction,
+// coordination, psi6, fabric; docs/structure.md) of every stored deposit and of
+// every clogged discharged state, aggregated per amplitude and aperture. The
+// keys are the options of `silo structure`; lengths in disk diameters.
+struct Scene_structure {
+  enum class Psi6 { cell_edges, cell_neighbors, contacts };  // TOML: "cell-edges", "cell-neighbors", "contacts"
+  Psi6 psi6 = Psi6::cell_edges;
+  double contact_tolerance = 1e-9;    // largest surface gap that is a contact
+  double wall_band = 2.0;             // width of the near-wall regions
+  double bulk_margin = 2.0;           // margin of the bulk window
+  std::int64_t local_phi_bins = 100;  // bins of the local_phi distributions over [0, 1]
+  static constexpr std::int64_t max_local_phi_bins = 10000;
+  bool operator==(const Scene_structure&) const = default;
+};
+
 struct Scene_run {
   std::uint64_t seed = 1;
   std::int64_t threads = 0;  // 0 = all hardware threads
@@ -91,7 +107,8 @@ struct Scene {
   Scene_particles particles;
   Scene_deposition deposition;
   Scene_tapping tapping;
-  std::optional<Scene_analysis> analysis;  // absent = no density maps
+  std::optional<Scene_analysis> analysis;    // absent = no density maps
+  std::optional<Scene_structure> structure;  // absent = no structure (and no cost)
   Scene_run run;
   Scene_figures figures;
   bool operator==(const Scene&) const = default;
@@ -102,5 +119,6 @@ const char* to_string(Scene_particles::Distribution d);
 const char* to_string(Scene_deposition::Index i);
 const char* to_string(Scene_deposition::Numeric n);
 const char* to_string(Scene_analysis::Unit u);
+const char* to_string(Scene_structure::Psi6 p);
 
 }  // namespace silo::study

@@ -413,6 +413,28 @@ void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
   s.analysis = std::move(a);
 }
 
+void read_structure(const Scene_reader& in, const toml::table& root, Scene& s) {
+  using Psi6 = Scene_structure::Psi6;
+  const toml::table* t = in.section(root, "structure", false);
+  if (!t) return;
+  in.require_known_keys(*t, "structure", {"psi6", "contact_tolerance", "wall_band", "bulk_margin", "local_phi_bins"});
+  Scene_structure st;
+  st.psi6 = static_cast<Psi6>(in.choice(t, "structure", "psi6", {"cell-edges", "cell-neighbors", "contacts"}, 0));
+  // The same checks as the flags of `silo structure`.
+  auto length = [&](std::string_view key, double fallback) {
+    return require_non_negative(in.number_or(t, "structure", key, fallback), in.name("structure." + std::string(key)));
+  };
+  st.contact_tolerance = length("contact_tolerance", st.contact_tolerance);
+  st.wall_band = length("wall_band", st.wall_band);
+  st.bulk_margin = length("bulk_margin", st.bulk_margin);
+  st.local_phi_bins = require_count(in.integer_or(t, "structure", "local_phi_bins", st.local_phi_bins),
+                                    in.name("structure.local_phi_bins"));
+  if (st.local_phi_bins > Scene_structure::max_local_phi_bins)
+    in.fail("structure.local_phi_bins = " + std::to_string(st.local_phi_bins) +
+            " must be <= " + std::to_string(Scene_structure::max_local_phi_bins));
+  s.structure = st;
+}
+
 void read_run(const Scene_reader& in, const toml::table& root, Scene& s) {
   const toml::table* t = in.section(root, "run", false);
   if (t) in.require_known_keys(*t, "run", {"seed", "threads", "name"});
@@ -468,14 +490,16 @@ std::string toml_string(std::string_view value) {
 Scene parse_scene(std::string_view text, const std::string& source) {
   const toml::table root = parse_toml(text, source);
   const Scene_reader in(source);
-  in.require_known_keys(root, "",
-                        {"container", "particles", "deposition", "tapping", "discharge", "analysis", "run", "figures"});
+  in.require_known_keys(
+      root, "",
+      {"container", "particles", "deposition", "tapping", "discharge", "analysis", "structure", "run", "figures"});
   Scene s;
   read_container(in, root, s);
   read_particles(in, root, s);
   read_deposition(in, root, s);
   read_tapping(in, root, s);
   read_analysis(in, root, s);
+  read_structure(in, root, s);
   read_run(in, root, s);
   read_figures(in, root, s);
   return s;
@@ -546,6 +570,16 @@ std::string scene_to_toml(const Scene& s) {
     for (std::size_t i = 0; i < a.families.size(); ++i) families += (i ? ", " : "") + toml_string(a.families[i]);
     line("families", families + "]");
     if (a.height) line("height", toml_number(*a.height));
+  }
+
+  if (s.structure) {
+    const auto& st = *s.structure;
+    out += "\n[structure]\n";
+    line("psi6", toml_string(to_string(st.psi6)));
+    line("contact_tolerance", toml_number(st.contact_tolerance));
+    line("wall_band", toml_number(st.wall_band));
+    line("bulk_margin", toml_number(st.bulk_margin));
+    line("local_phi_bins", std::to_string(st.local_phi_bins));
   }
 
   out += "\n[run]\n";

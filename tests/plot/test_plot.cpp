@@ -212,6 +212,58 @@ TEST(Snapshot, NoRedWithoutArchesAndNoBlueWithoutContacts) {
   EXPECT_GT(summary.colours, 4u);
 }
 
+// Pixels within 3 of the colour c in every channel.
+std::size_t pixels_near(const fs::path& png, const Rgb& c) {
+  cairo_surface_t* surface = cairo_image_surface_create_from_png(png.c_str());
+  EXPECT_EQ(cairo_surface_status(surface), CAIRO_STATUS_SUCCESS);
+  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  std::size_t n = 0;
+  for (int row = 0; row < h; ++row)
+    for (int col = 0; col < w; ++col) {
+      std::uint32_t pixel;
+      std::memcpy(&pixel, data + row * stride + 4 * col, 4);
+      const int r = (pixel >> 16) & 0xff, g = (pixel >> 8) & 0xff, b = pixel & 0xff;
+      n += std::abs(r - c.r * 255) <= 3 && std::abs(g - c.g * 255) <= 3 && std::abs(b - c.b * 255) <= 3;
+    }
+  cairo_surface_destroy(surface);
+  return n;
+}
+
+TEST(Snapshot, ViridisEndsAndClamping) {
+  const Rgb lo = viridis(0), hi = viridis(1), mid = viridis(0.5);
+  EXPECT_NEAR(lo.r * 255, 68, 1e-9);
+  EXPECT_NEAR(lo.b * 255, 84, 1e-9);
+  EXPECT_NEAR(hi.r * 255, 253, 1e-9);
+  EXPECT_NEAR(hi.g * 255, 231, 1e-9);
+  EXPECT_NEAR(mid.g * 255, 144, 1e-9);  // the middle stop
+  EXPECT_EQ(viridis(-3).r, lo.r);
+  EXPECT_EQ(viridis(7).g, hi.g);
+  EXPECT_EQ(viridis(std::nan("")).b, lo.b);
+}
+
+TEST(Snapshot, ColourByFillsEachDiskWithItsValue) {
+  Packing p;
+  p.container.width = 3;
+  for (double x : {0.5, 1.5, 2.5}) p.add_disk(x, 0.5, 0.5, support_base);
+  Snapshot_options o;
+  o.colour_by = Snapshot_colouring{{0.2, std::nan(""), 0.8}, 0.2, 0.8, "local phi"};
+  const fs::path png = output_dir() / "snapshot_colour_by.png";
+  write_snapshot(p, png, nullptr, o);
+  // A disk is about (330 px)^2 pi / 4; the colour bar's end steps are a few dozen pixels.
+  const std::size_t disk = 40000;
+  EXPECT_GT(pixels_near(png, viridis(0)), disk);
+  EXPECT_GT(pixels_near(png, viridis(1)), disk);
+  EXPECT_GT(pixels_near(png, {222 / 255.0, 227 / 255.0, 235 / 255.0}), disk);  // NaN: the plain fill
+  EXPECT_LT(pixels_near(png, viridis(0.5)), disk / 10);                        // only in the colour bar
+  // A wrong number of values, or an empty range, is refused.
+  o.colour_by->values.pop_back();
+  EXPECT_THROW(write_snapshot(p, png, nullptr, o), Error);
+  o.colour_by = Snapshot_colouring{{0.2, 0.3, 0.4}, 0.5, 0.5, ""};
+  EXPECT_THROW(write_snapshot(p, png, nullptr, o), Error);
+}
+
 TEST(Snapshot, KeepsTheAspectRatio) {
   // One disk in a tall, narrow picture box: its fill must be as wide as it is tall.
   Packing one;

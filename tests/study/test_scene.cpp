@@ -237,6 +237,44 @@ TEST(SceneErrors, FuzzRegressionArrayValueTerminator) {
   EXPECT_THAT(parse_error(minimal + "[analysis]\nfamilies = [\"rings\", }sectors\"]\n"), StartsWith("bad.toml:11: "));
 }
 
+TEST(Scene, StructureSectionIsOptionalWithTheDefaultsOfSiloStructure) {
+  EXPECT_FALSE(parse_scene(minimal, "a").structure.has_value());
+  const Scene s = parse_scene(minimal + "[structure]\n", "a");
+  ASSERT_TRUE(s.structure.has_value());
+  EXPECT_EQ(s.structure->psi6, silo::study::Scene_structure::Psi6::cell_edges);
+  EXPECT_EQ(s.structure->contact_tolerance, 1e-9);
+  EXPECT_EQ(s.structure->wall_band, 2.0);
+  EXPECT_EQ(s.structure->bulk_margin, 2.0);
+  EXPECT_EQ(s.structure->local_phi_bins, 100);
+  const Scene t = parse_scene(minimal +
+                                  "[structure]\npsi6 = \"contacts\"\ncontact_tolerance = 0.05\nwall_band = 0\n"
+                                  "bulk_margin = 3\nlocal_phi_bins = 40\n",
+                              "a");
+  EXPECT_EQ(t.structure->psi6, silo::study::Scene_structure::Psi6::contacts);
+  EXPECT_EQ(t.structure->contact_tolerance, 0.05);
+  EXPECT_EQ(t.structure->wall_band, 0.0);
+  EXPECT_EQ(t.structure->bulk_margin, 3.0);
+  EXPECT_EQ(t.structure->local_phi_bins, 40);
+}
+
+TEST(SceneErrors, StructureKeysNameFileAndKey) {
+  const std::string s = minimal + "[structure]\n";
+  EXPECT_EQ(parse_error(s + "psi_6 = \"contacts\"\n"), "bad.toml: unknown key 'structure.psi_6'");
+  EXPECT_EQ(parse_error(s + "psi6 = \"hexatic\"\n"),
+            "bad.toml: structure.psi6 = \"hexatic\" must be one of \"cell-edges\", \"cell-neighbors\", \"contacts\"");
+  EXPECT_EQ(parse_error(s + "contact_tolerance = \"tight\"\n"),
+            "bad.toml: key 'structure.contact_tolerance' must be a number (got string)");
+  EXPECT_THAT(parse_error(s + "contact_tolerance = -1e-9\n"), StartsWith("bad.toml: structure.contact_tolerance = "));
+  EXPECT_THAT(parse_error(s + "wall_band = -2\n"), StartsWith("bad.toml: structure.wall_band = -2"));
+  EXPECT_THAT(parse_error(s + "bulk_margin = nan\n"), StartsWith("bad.toml: structure.bulk_margin = nan"));
+  EXPECT_THAT(parse_error(s + "local_phi_bins = 0\n"), StartsWith("bad.toml: structure.local_phi_bins = 0"));
+  EXPECT_EQ(parse_error(s + "local_phi_bins = 100000000\n"),
+            "bad.toml: structure.local_phi_bins = 100000000 must be <= 10000");
+  EXPECT_EQ(parse_error(s + "local_phi_bins = 2.5\n"),
+            "bad.toml: key 'structure.local_phi_bins' must be an integer (got floating-point)");
+  EXPECT_EQ(parse_error("structure = true\n" + minimal), "bad.toml: key 'structure' must be a table (got boolean)");
+}
+
 TEST(SceneErrors, EveryMessageIsOneLine) {
   for (const std::string& bad :
        {minimal + "[x]\n", minimal + "[deposition]\ndelta = -1\n", std::string("a = \"\n"), std::string("= 3")}) {
@@ -276,6 +314,7 @@ TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
   a.height = 33.3;
   a.families = {"column", "rings"};
   s.analysis = a;
+  s.structure = silo::study::Scene_structure{silo::study::Scene_structure::Psi6::cell_neighbors, 0.0625, 1.5, 0, 7};
   using D = silo::study::Scene_particles::Distribution;
   for (D d : {D::mono, D::bidisperse, D::uniform, D::gaussian}) {
     s.particles = silo::study::Scene_particles{};

@@ -1,0 +1,153 @@
+// The structure stage of `silo run` (pipeline.h, docs/structure.md "In silo run"):
+// every stored deposit is analysed once; its result goes into the amplitude's
+// ensemble and, for every aperture whose discharge of it clogged, into that
+// aperture's "before" ensemble; the clogged discharged states make the "after"
+// ensembles. Files:
+//   structure/configurations.csv  amplitude,aperture,stage,configuration,region,disks,contacts,
+//                                 mean_coordination,psi6_mean,mean_local_phi,phi,anisotropy,
+//                                 fabric_major,direction_deg,psi6_global
+//   structure/distributions.csv   amplitude,aperture,stage,region,quantity,bin_lo,bin_hi,count,fraction
+// stage: "deposit" (every stored deposit, aperture empty), "before" / "after" (the
+// clogged runs of that aperture). Both files are rewritten from the packings on every
+// run (a few milliseconds per configuration), so they always match the scene.
+#include <filesystem>
+#include <string>
+
+#include "analysis/structure_ensemble.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "study/pipeline.h"
+
+namespace silo::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string num(double v) { return io::format_double(v); }
+
+std::string amplitude_text(double a) { return a > 0 ? num(a) : ""; }
+std::string label(double a) { return a > 0 ? " of A = " + num(a) : ""; }
+
+const char* const configuration_header =
+    "amplitude,aperture,stage,configuration,region,disks,contacts,mean_coordination,psi6_mean,mean_local_phi,phi,"
+    "anisotropy,fabric_major,direction_deg,psi6_global\n";
+
+void append_configuration_rows(std::string& csv, const std::string& prefix, std::size_t configuration,
+                               const analysis::Packing_structure& s) {
+  for (analysis::Structure_region r : analysis::structure_regions) {
+    const analysis::Region_summary& sum = s.summary(r);
+    csv += prefix + std::to_string(configuration) + "," + std::string(analysis::region_name(r)) + "," +
+           std::to_string(sum.disks) + "," + std::to_string(sum.fabric.contacts) + "," + num(sum.mean_coordination) +
+           "," + num(sum.psi6_mean) + "," + num(sum.mean_local_phi) + "," + num(sum.phi) + "," +
+           num(sum.fabric.anisotropy) + "," + num(sum.fabric.major) + "," + num(sum.fabric.direction_deg) + "," +
+           num(s.psi6_global) + "\n";
+  }
+}
+
+void append_distribution_rows(std::string& csv, const std::string& prefix, const analysis::Structure_ensemble& e) {
+  for (analysis::Structure_region r : analysis::structure_regions) {
+    const auto& st = e.region(r);
+    const std::string head = prefix + std::string(analysis::region_name(r)) + ",";
+    std::size_t disks = 0;
+    for (std::size_t c : st.coordination_counts) disks += c;
+    for (std::size_t z = 0; z < st.coordination_counts.size(); ++z)
+      csv += head + "coordination," + std::to_string(z) + "," + std::to_string(z) + "," +
+             std::to_string(st.coordination_counts[z]) + "," +
+             num(static_cast<double>(st.coordination_counts[z]) / static_cast<double>(disks)) + "\n";
+    const auto& h = st.local_phi;
+    const double cells = static_cast<double>(h.total());
+    for (std::size_t k = 0; k < h.counts.size(); ++k) {
+      const double lo = h.lo + h.bin_width() * static_cast<double>(k);
+      const double hi = k + 1 == h.counts.size() ? h.hi : h.lo + h.bin_width() * static_cast<double>(k + 1);
+      csv += head + "local_phi," + num(lo) + "," + num(hi) + "," + std::to_string(h.counts[k]) + "," +
+             num(static_cast<double>(h.counts[k]) / cells) + "\n";
+    }
+  }
+}
+
+}  // namespace
+
+analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& sc) {
+  analysis::Structure_ensemble_options o;
+  switch (sc.psi6) {
+    case Scene_structure::Psi6::cell_edges: o.structure.psi6 = analysis::Psi6_weighting::cell_edges; break;
+    case Scene_structure::Psi6::cell_neighbors: o.structure.psi6 = analysis::Psi6_weighting::cell_neighbors; break;
+    case Scene_structure::Psi6::contacts: o.structure.psi6 = analysis::Psi6_weighting::contacts; break;
+  }
+  o.structure.contact_tolerance = sc.contact_tolerance;
+  o.structure.wall_band = sc.wall_band;
+  o.structure.bulk_margin = sc.bulk_margin;
+  o.phi_lo = 0.0;  // the power cell of a disk contains it: 0 < local_phi <= 1
+  o.phi_hi = 1.0;
+  o.phi_bins = static_cast<std::size_t>(sc.local_phi_bins);
+  return o;
+}
+
+void run_structure(Study& st, const Run_control& control) {
+  if (!st.scene.structure) return;
+  const analysis::Structure_ensemble_options o = structure_ensemble_options(*st.scene.structure);
+  const int threads = study_threads(st, control);
+  std::string configurations = configuration_header;
+  std::string distributions = "amplitude,aperture,stage,region,quantity,bin_lo,bin_hi,count,fraction\n";
+  Progress_task bar(control, "structure", "amplitudes", static_cast<double>(st.amplitudes.size()));
+  std::size_t done = 0;
+  for (auto& a : st.amplitudes) {
+    const std::string amp = amplitude_text(a.amplitude) + ",";
+    a.structure = analysis::empty_structure_ensemble(o);
+    std::vector<Amplitude_results::Aperture_results*> discharged;  // apertures with discharges
+    for (auto& r : a.apertures) {
+      r.structure_before.reset();
+      r.structure_after.reset();
+      if (r.outcomes.empty()) continue;
+      r.structure_before = analysis::empty_structure_ensemble(o);
+      r.structure_after = analysis::empty_structure_ensemble(o);
+      discharged.push_back(&r);
+    }
+    try {
+      analysis::for_each_structure(a.deposits, o.structure, a.arches_before, threads,
+                                   [&](std::size_t k, const analysis::Packing_structure& s) {
+                                     analysis::add_configuration(*a.structure, a.deposits[k], s);
+                                     append_configuration_rows(configurations, amp + ",deposit,", k, s);
+                                     for (auto* r : discharged)
+                                       if (r->outcomes[k].clogged)
+                                         analysis::add_configuration(*r->structure_before, a.deposits[k], s);
+                                   });
+    } catch (const Error& e) {
+      throw Error("structure of the stored deposits" + label(a.amplitude) + ": " + e.what());
+    }
+    append_distribution_rows(distributions, amp + ",deposit,", *a.structure);
+    for (auto* r : discharged) {
+      std::vector<std::size_t> clogged;
+      for (std::size_t k = 0; k < r->outcomes.size(); ++k)
+        if (r->outcomes[k].clogged) clogged.push_back(k);
+      std::vector<Packing> after;
+      std::vector<analysis::Arch_report> arches;
+      for (std::size_t k : clogged) {
+        after.push_back(r->discharged[k]);
+        arches.push_back(r->arches_after[k]);
+      }
+      const std::string prefix = amp + num(r->aperture) + ",after,";
+      try {
+        analysis::for_each_structure(after, o.structure, arches, threads,
+                                     [&](std::size_t c, const analysis::Packing_structure& s) {
+                                       analysis::add_configuration(*r->structure_after, after[c], s);
+                                       append_configuration_rows(configurations, prefix, clogged[c], s);
+                                     });
+      } catch (const Error& e) {
+        throw Error("structure of the clogged discharges" + label(a.amplitude) + " through D = " + num(r->aperture) +
+                    " (configurations counted among the clogged runs): " + e.what());
+      }
+      append_distribution_rows(distributions, amp + num(r->aperture) + ",before,", *r->structure_before);
+      append_distribution_rows(distributions, prefix, *r->structure_after);
+    }
+    bar.advance(static_cast<double>(++done));
+  }
+  bar.finish();
+  const fs::path dir = st.out / "structure";
+  fs::create_directories(dir);
+  io::write_file_atomically(dir / "configurations.csv", configurations);
+  io::write_file_atomically(dir / "distributions.csv", distributions);
+}
+
+}  // namespace silo::study
