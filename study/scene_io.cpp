@@ -229,6 +229,17 @@ void validate(const Scene& s, const std::string& source, const Scene_keys& keys)
     if (a.height) require_positive(*a.height, name("analysis.height"));
   }
 
+  if (s.structure) {  // the same checks as the flags of `silo structure`
+    const Scene_structure& st = *s.structure;
+    require_non_negative(st.contact_tolerance, name("structure.contact_tolerance"));
+    require_non_negative(st.wall_band, name("structure.wall_band"));
+    require_non_negative(st.bulk_margin, name("structure.bulk_margin"));
+    require_count(st.local_phi_bins, name("structure.local_phi_bins"));
+    if (st.local_phi_bins > Scene_structure::max_local_phi_bins)
+      fail("structure.local_phi_bins = " + std::to_string(st.local_phi_bins) +
+           " must be <= " + std::to_string(Scene_structure::max_local_phi_bins));
+  }
+
   require_seed(static_cast<std::int64_t>(std::min<std::uint64_t>(s.run.seed, max_seed)), name("run.seed"));
   if (s.run.seed > static_cast<std::uint64_t>(max_seed))
     fail("run.seed = " + std::to_string(s.run.seed) + " must be <= " + std::to_string(max_seed));
@@ -450,18 +461,10 @@ void read_structure(const Scene_reader& in, const toml::table& root, Scene& s) {
   in.require_known_keys(*t, "structure", {"psi6", "contact_tolerance", "wall_band", "bulk_margin", "local_phi_bins"});
   Scene_structure st;
   st.psi6 = static_cast<Psi6>(in.choice(t, "structure", "psi6", {"cell-edges", "cell-neighbors", "contacts"}, 0));
-  // The same checks as the flags of `silo structure`.
-  auto length = [&](std::string_view key, double fallback) {
-    return require_non_negative(in.number_or(t, "structure", key, fallback), in.name("structure." + std::string(key)));
-  };
-  st.contact_tolerance = length("contact_tolerance", st.contact_tolerance);
-  st.wall_band = length("wall_band", st.wall_band);
-  st.bulk_margin = length("bulk_margin", st.bulk_margin);
-  st.local_phi_bins = require_count(in.integer_or(t, "structure", "local_phi_bins", st.local_phi_bins),
-                                    in.name("structure.local_phi_bins"));
-  if (st.local_phi_bins > Scene_structure::max_local_phi_bins)
-    in.fail("structure.local_phi_bins = " + std::to_string(st.local_phi_bins) +
-            " must be <= " + std::to_string(Scene_structure::max_local_phi_bins));
+  st.contact_tolerance = in.number_or(t, "structure", "contact_tolerance", st.contact_tolerance);
+  st.wall_band = in.number_or(t, "structure", "wall_band", st.wall_band);
+  st.bulk_margin = in.number_or(t, "structure", "bulk_margin", st.bulk_margin);
+  st.local_phi_bins = in.integer_or(t, "structure", "local_phi_bins", st.local_phi_bins);
   s.structure = st;
 }
 
