@@ -252,6 +252,7 @@ void structure_figures(Figure_writer& fw) {
                                    num(a.apertures[0].aperture) + ")"
                              : ", deposit " + std::to_string(k));
       so.contacts = false;
+      so.arches = false;  // most disks of a deposit are in some arch: the lines would hide the colours
       so.colour_by =
           plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
       const fs::path svg = fw.dir / (s + ".svg");
@@ -259,7 +260,7 @@ void structure_figures(Figure_writer& fw) {
       fw.add(s, "Local packing fraction (disk area over its power cell) of " +
                     std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
                     label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
-                    "); grey: cells reaching the free surface; red lines: arches.");
+                    "); grey: cells reaching the free surface.");
     }
   }
   const std::vector<Structure_curve> curves = structure_curves(st);
