@@ -122,6 +122,9 @@ TEST(RunCli, SceneErrorsGiveOneLineMessages) {
       {with("amplitudes = [1.5]", "amplitudes = [0.9]"), "amplitude"},
       {with("aperture = 2.5", "aperture = 11"), "aperture"},
       {with("[container]", "[container"), "bad.toml"},
+      {with("[run]", "[structure]\npsi6 = \"hexatic\"\n[run]"), "structure.psi6"},
+      {with("[run]", "[structure]\nwall_band = -1\n[run]"), "structure.wall_band"},
+      {with("[run]", "[structure]\nlocal_phi_bins = 0\n[run]"), "structure.local_phi_bins"},
   };
   for (const auto& c : cases) {
     std::ofstream(dir / "bad.toml") << c.text;
