@@ -228,6 +228,9 @@ void record_scene(const Study& st) {
     const Scene previous = load_scene(file);
     Scene mine = st.scene;
     mine.run.threads = previous.run.threads;  // the thread count does not change results
+    // The structure stage reruns from the stored packings on every run: a finished study
+    // may gain (or drop) its [structure] section.
+    mine.structure = previous.structure;
     if (!(previous == mine))
       throw Error(st.out.string() + ": holds a run of another scene (" + file.string() +
                   "); choose another --out or remove it");

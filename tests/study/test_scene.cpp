@@ -68,6 +68,8 @@ TEST(Scene, ReferenceSceneIsTheStudyProtocol) {
   EXPECT_DOUBLE_EQ(s.analysis->cone_rho * silo::study::Scene_analysis::au_per_d, 2.0);
   EXPECT_DOUBLE_EQ(s.analysis->column_rho * silo::study::Scene_analysis::au_per_d, 2.0);
   EXPECT_EQ(s.analysis->families.size(), 5u);
+  ASSERT_TRUE(s.structure.has_value());  // the study explains its maps by order: it computes the structure
+  EXPECT_EQ(s.structure->psi6, silo::study::Scene_structure::Psi6::cell_edges);
 }
 
 TEST(Scene, DefaultsOfAMinimalScene) {

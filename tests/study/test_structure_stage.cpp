@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/io/csv.h"
 #include "core/io/packing_io.h"
 #include "study/pipeline.h"
@@ -185,6 +186,27 @@ TEST(StructureStage, SceneWithoutStructureGetsNone) {
   EXPECT_FALSE(summary["amplitudes"][0].contains("structure"));
   EXPECT_FALSE(summary["results"][0].contains("structure_after"));
   EXPECT_EQ(test::slurp(st.out / "index.html").find("<h2>Structure</h2>"), std::string::npos);
+
+  // The finished study may gain its [structure] section: the same folder, the stored packings
+  // reused (not one rewritten), the structure computed.
+  const auto deposit_time = fs::last_write_time(st.amplitudes[0].deposit_files[0]);
+  Study with;
+  with.scene = tiny_scene(true);
+  with.scene.figures.enabled = false;
+  with.out = st.out;
+  run_study(with);
+  EXPECT_EQ(fs::last_write_time(with.amplitudes[0].deposit_files[0]), deposit_time);
+  EXPECT_TRUE(fs::exists(st.out / "structure" / "configurations.csv"));
+  const auto gained = nlohmann::json::parse(test::slurp(st.out / "summary.json"));
+  EXPECT_EQ(gained["amplitudes"][0]["structure"]["configurations"].get<std::size_t>(),
+            with.amplitudes[0].deposit_files.size());
+  EXPECT_EQ(load_scene(st.out / "scene.toml").structure, with.scene.structure);
+  // Any other change is still refused.
+  Study other;
+  other.scene = tiny_scene(true);
+  other.scene.run.seed = 8;
+  other.out = st.out;
+  EXPECT_THROW(run_study(other), Error);
   fs::remove_all(dir);
 }
 
