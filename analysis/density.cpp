@@ -87,6 +87,17 @@ void check_density_parameters(const Density_parameters& params, const Container&
     if (!(params.aperture > 0.0) || !std::isfinite(params.aperture))
       throw Error("--aperture: column width " + number(params.aperture) + " is not a positive number");
   }
+  // The work and memory of a map follow its cell count: bound it before building anything.
+  if (is_ring_family(params.family) || params.family == Density_family::column) {
+    const double range = params.family == Density_family::rings        ? 5.0 * container.width
+                         : params.family == Density_family::cone_rings ? 0.5 * container.width
+                                                                       : height;
+    const double cells = std::ceil(range / params.rho);
+    if (!(cells <= static_cast<double>(max_density_cells)))
+      throw Error("--rho: " + number(params.rho) + " gives " + number(cells) + " cells over " + number(range) +
+                  " (at most " + std::to_string(max_density_cells) +
+                  "); use --rho >= " + number(range / static_cast<double>(max_density_cells)));
+  }
 }
 
 std::vector<Density_cell> make_density_cells(const Density_parameters& params, const Container& container,

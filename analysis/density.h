@@ -44,13 +44,18 @@ struct Density_parameters {
 };
 
 struct Density_cell {
-  int index = 0;               // position in the family, from O outwards / from theta = 0 / from y = 0
+  int index = 0;          // position in the family, from O outwards / from theta = 0 / from y = 0
   geo::Cell_shape shape;  // the cell, in disk diameters
-  double area = 0.0;           // exact area of `shape`
+  double area = 0.0;      // exact area of `shape`
 };
 
+// Largest number of cells of one map (docs/reliability.md): a ring or column map
+// whose rho would give more is refused (`analyze --rho 1e-9` would build 10^11 cells).
+constexpr std::int64_t max_density_cells = 100000;
+
 // Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
-// width and height > 0); throws silo::Error naming the offending value.
+// width and height > 0, at most max_density_cells cells); throws silo::Error naming the
+// offending value.
 void check_density_parameters(const Density_parameters& params, const Container& container, double height);
 
 // The cells of one family for a container of width W and sampling height H (S = [0,W] x [0,H]):

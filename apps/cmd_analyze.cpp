@@ -13,6 +13,7 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 
 namespace silo::app {
@@ -45,11 +46,18 @@ void run_analyze(const Analyze_options& o) {
   std::vector<Packing> packings;
   packings.reserve(o.packings.size());
   for (const auto& path : o.packings) {
-    packings.push_back(io::read_packing(path));
+    packings.push_back(io::read_analysable_packing(path));
     if (packings.back().size() == 0) throw Error(path + ": packing has no disks");
-    if (packings.back().container.width != packings.front().container.width)
-      throw Error(path + ": width " + io::format_double(packings.back().container.width) + " differs from " +
-                  io::format_double(packings.front().container.width) + " of " + o.packings.front());
+    // One ensemble, one container: every packing must have the first one's.
+    const Container &c = packings.back().container, &c0 = packings.front().container;
+    if (c.width != c0.width)
+      throw Error(path + ": width " + io::format_double(c.width) + " differs from " + io::format_double(c0.width) +
+                  " of " + o.packings.front());
+    if (c.aperture != c0.aperture)
+      throw Error(path + ": aperture " + io::format_double(c.aperture) + " differs from " +
+                  io::format_double(c0.aperture) + " of " + o.packings.front() + " (average one aperture at a time)");
+    if (c.periodic != c0.periodic)
+      throw Error(path + ": periodic=" + (c.periodic ? "1" : "0") + " differs from " + o.packings.front());
   }
   if (params.family == Density_family::column) {
     params.aperture = o.aperture ? *o.aperture / scale : packings.front().container.aperture;

@@ -8,6 +8,7 @@
 
 #include "analysis/arches.h"
 #include "apps/commands.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 
 namespace silo::app {
@@ -42,7 +43,7 @@ void setup(CLI::App& app) {
   auto input = std::make_shared<std::string>();
   app.add_option("--in", *input, "Packing file to analyse")->required();
   app.callback([input] {
-    const Packing packing = io::read_packing(*input);
+    const Packing packing = io::read_analysable_packing(*input);
     const auto report = analysis::analyse_arches(packing);
     std::cout << arches_to_json(packing, report).dump() << "\n";
   });

@@ -12,6 +12,7 @@
 #include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "study/discharge_folder.h"
 
 namespace silo::app {
@@ -56,6 +57,7 @@ void run_ensemble(const Ensemble_args& a) {
   install_stop_on_sigint();
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
+  const io::Folder_lock lock(a.out);  // one writer per folder
   const auto records = study::discharge_ensemble(deposits, a.out, o, control);
   std::size_t resumed = 0;
   std::vector<Discharge_outcome> outcomes;

@@ -10,6 +10,8 @@
 #include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "study/ensemble_folder.h"
 
@@ -35,12 +37,6 @@ struct Ensemble_args {
   long long stop_after_taps = -1, abort_after_taps = -1;
   Engine_flags engine;
 };
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
-  return h;
-}
 
 void run(const Ensemble_args& a) {
   if (a.in.empty() == (a.n == 0)) throw Error("give either --in PACKING or --n N (with --width)");
@@ -81,11 +77,10 @@ void run(const Ensemble_args& a) {
     const std::string text = io::read_file(a.in);
     Packing p = io::parse_packing(text, a.in);
     if (p.size() == 0) throw Error(a.in + ": has no disks");
+    io::require_inside_and_disjoint(p, a.in);  // the chains move these disks: the strict tolerance
     if (p.container.aperture > 0)
       throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
-    char hash[17];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
-    o.start_description = "file fnv1a=" + std::string(hash);
+    o.start_description = "file fnv1a=" + io::content_hash(text);
     o.start.packing = std::move(p);
   } else {
     o.start.n = static_cast<std::size_t>(a.n);
@@ -103,6 +98,7 @@ void run(const Ensemble_args& a) {
   o.stop_after_taps = a.stop_after_taps;
   o.abort_after_taps = a.abort_after_taps;
 
+  const io::Folder_lock lock(a.out);  // one writer per folder
   const study::Ensemble_folder_result r = study::run_ensemble_folder(o, control);
   if (!r.complete)
     throw study::Stopped("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +

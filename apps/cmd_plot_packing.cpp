@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "plot/plot.h"
 
@@ -32,7 +33,7 @@ void setup(CLI::App& app) {
   app.add_flag("--no-contacts", o->no_contacts, "Do not draw the contact lines");
   app.add_flag("--no-arches", o->no_arches, "Do not draw the arches");
   app.callback([o] {
-    const Packing packing = io::read_packing(o->input);
+    const Packing packing = io::read_analysable_packing(o->input);
     plot::Snapshot_options snapshot = o->snapshot;
     if (snapshot.title.empty()) snapshot.title = std::filesystem::path(o->input).filename().string();
     snapshot.contacts = !o->no_contacts;

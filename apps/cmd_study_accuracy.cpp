@@ -1,6 +1,7 @@
 // silo study-accuracy: speed against accuracy (SPEC section 8). Runs the same
 // small ensemble under every engine setting of study/accuracy_study.h and
-// writes a Markdown report (default docs/speed-accuracy.md) and a CSV.
+// writes a Markdown report and a CSV. Existing files are never replaced unless
+// --update is given (which keeps the report's hand-written "## Conclusion").
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +9,7 @@
 
 #include "apps/commands.h"
 #include "apps/progress.h"
+#include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "study/accuracy_study.h"
 
@@ -18,8 +20,9 @@ using study::Accuracy_row;
 
 struct Study_args {
   study::Accuracy_study_options study;
-  std::string out = "docs/speed-accuracy.md";
+  std::string out;
   std::string csv;
+  bool update = false;
   bool quiet = false;
 };
 
@@ -31,11 +34,16 @@ std::string command_line(const Study_args& a) {
     << " --aperture " << io::format_double(s.aperture) << " --seed " << s.seed << " --threads " << s.threads
     << " --out " << a.out;
   if (!a.csv.empty()) c << " --csv " << a.csv;
+  if (a.update) c << " --update";
   return c.str();
 }
 
 void run_study_accuracy(const Study_args& a) {
   a.study.validate();
+  // Refused before the (long) study runs, so a typo costs nothing.
+  for (const std::string& file : {a.out, a.csv})
+    if (!file.empty() && !a.update && std::filesystem::exists(std::filesystem::symlink_status(file)))
+      throw Error(file + ": exists; give --update to replace it (a \"## Conclusion\" section is kept) or another path");
   const auto settings = study::default_accuracy_settings();
   Progress bar("study-accuracy", "settings", static_cast<double>(settings.size()), a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
@@ -71,8 +79,9 @@ void setup(CLI::App& cmd) {
   cmd.add_option("--aperture", s.aperture, "aperture D of the final discharge")->capture_default_str();
   cmd.add_option("--seed", s.seed, "random seed")->capture_default_str();
   cmd.add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str();
-  cmd.add_option("--out", a->out, "Markdown report to write")->capture_default_str();
+  cmd.add_option("--out", a->out, "Markdown report to write (e.g. docs/speed-accuracy.md)")->required();
   cmd.add_option("--csv", a->csv, "CSV of the results to write");
+  cmd.add_flag("--update", a->update, "replace existing --out and --csv files (keeps the report's ## Conclusion)");
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd.callback([a] { run_study_accuracy(*a); });
 }

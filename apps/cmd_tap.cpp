@@ -46,6 +46,7 @@ void run_tap(const Tap_args& a) {
     throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
 
   install_stop_on_sigint();
+  options.deposition.stop = &stop_flag();  // a long tap (many MC sweeps, many disks) stops within a sweep
   Rng rng(a.seed, 0);
   Progress bar("tap", "taps", static_cast<double>(a.taps), a.quiet);
   std::int64_t trials = 0, accepted = 0;
@@ -53,7 +54,13 @@ void run_tap(const Tap_args& a) {
     if (stop_flag().load())
       throw study::Stopped("interrupted after " + std::to_string(k) + " of " + std::to_string(a.taps) +
                            " taps; nothing written");
-    const Tap_stats s = tap(p, options, rng);
+    Tap_stats s;
+    try {
+      s = tap(p, options, rng);
+    } catch (const Interrupted&) {
+      throw study::Stopped("interrupted during tap " + std::to_string(k + 1) + " of " + std::to_string(a.taps) +
+                           "; nothing written");
+    }
     trials += s.mc_trials;
     accepted += s.mc_accepted;
     bar.update(static_cast<double>(k + 1));

@@ -15,6 +15,7 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "viewer/viewer_page.h"
 
@@ -82,7 +83,7 @@ void run_view(const View_options& o) {
   for (std::size_t k = 0; k < o.packings.size(); ++k) {
     viewer::Snapshot s;
     s.label = labels[k];
-    s.packing = io::read_packing(o.packings[k]);
+    s.packing = io::read_analysable_packing(o.packings[k]);
     if (k < o.fields.size()) {
       fs::path f = o.fields[k];
       if (fs::is_directory(f)) f /= "disks.csv";  // the folder of `silo structure`

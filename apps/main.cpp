@@ -2,11 +2,14 @@
 // and turns any silo::Error into one line on stderr and a non-zero exit.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <string_view>
 
 #include "apps/commands.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "study/run_control.h"
 
 namespace silo::app {
@@ -15,6 +18,31 @@ std::vector<Command>& command_registry() {
   return registry;
 }
 }  // namespace silo::app
+
+namespace {
+
+// One line on stderr, whatever the message holds: every word (a run without
+// spaces) longer than 200 characters is cut to its start and end, so a field of
+// millions of characters echoed by a parser does not flood the terminal.
+std::string one_line(std::string_view message) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < message.size()) {
+    const std::size_t end = std::min(message.find_first_of(" \n\r\t", i), message.size());
+    const std::string_view word = message.substr(i, end - i);
+    out += word.size() > 200 ? silo::io::excerpt(word, 120) : silo::io::excerpt(word, word.size() + 24);
+    if (end < message.size()) out += ' ';
+    i = end + 1;
+  }
+  return out;
+}
+
+int report(std::string_view message, int status) {
+  std::cerr << "silo: " << one_line(message) << "\n";
+  return status;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace silo::app;
@@ -33,17 +61,21 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "silo: " << e.what() << "\n";
-    return 2;
+    return report(e.what(), 2);
   } catch (const silo::study::Stopped& e) {
-    std::cerr << "silo: " << e.what() << "\n";
-    return e.status();
+    return report(e.what(), e.status());
+  } catch (const silo::Interrupted&) {
+    return report("stopped on request; run the same command again to resume", 130);
   } catch (const silo::Error& e) {
-    std::cerr << "silo: " << e.what() << "\n";
-    return 1;
+    return report(e.what(), 1);
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the system refuses is a user error, not an internal one.
+    const std::string path = e.path1().empty() ? std::string("a file") : e.path1().string();
+    return report(path + ": " + e.code().message(), 1);
+  } catch (const std::bad_alloc&) {
+    return report("out of memory (the input asks for more than this machine has)", 1);
   } catch (const std::exception& e) {
-    std::cerr << "silo: internal error: " << e.what() << "\n";
-    return 3;
+    return report(std::string("internal error: ") + e.what(), 3);
   }
   return 0;
 }

@@ -12,7 +12,7 @@ std::atomic<bool> stop_requested{false};
 extern "C" void on_sigint(int) {
   if (stop_requested.exchange(true)) _exit(130);
   constexpr char note[] =
-      "\nsilo: interrupt: finishing the current tap and writing a checkpoint (^C again to quit now)\n";
+      "\nsilo: interrupt: stopping at the next safe point (finished work is kept; ^C again to quit now)\n";
   [[maybe_unused]] const auto n = ::write(2, note, sizeof note - 1);
 }
 }  // namespace

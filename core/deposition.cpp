@@ -281,6 +281,7 @@ class Engine final : public Engine_base {
       idle = moved_this_sweep_ ? 0 : idle + 1;
       if (idle > o_.max_idle_sweeps) report_stall();
       if (o_.progress && stats_.sweeps % o_.progress_every == 0) o_.progress(progress());
+      if (o_.stop && o_.stop->load(std::memory_order_relaxed)) throw Interrupted();
     }
     if (o_.progress) o_.progress(progress());
     result.stats = stats_;

@@ -17,6 +17,7 @@
 //  - With an aperture, disks leaving through it are removed and reported.
 //  - A run that stops making progress throws silo::Error naming the disks.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -61,6 +62,10 @@ struct Deposition_options {
   // Called every `progress_every` sweeps (never from numeric kernels' inner loops).
   std::function<void(const Deposition_progress&)> progress;
   std::int64_t progress_every = 2000;
+  // If set, checked once per sweep: when true, deposit() throws silo::Interrupted
+  // (core/error.h) and the packing is left in an unspecified state. A long
+  // discharge stops within a sweep of a Ctrl-C this way.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct Deposition_stats {

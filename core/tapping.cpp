@@ -91,6 +91,7 @@ Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
     auto index = make_mc_index(p);
     const double max_step = options.amplitude - 1.0;
     for (int s = 0; s < options.mc_sweeps; ++s) {
+      if (options.deposition.stop && options.deposition.stop->load(std::memory_order_relaxed)) throw Interrupted();
       stats.mc_accepted += monte_carlo_sweep(p, *index, r_max, max_step, rng);
       stats.mc_trials += static_cast<std::int64_t>(p.size());
     }

@@ -34,4 +34,29 @@ for target in packing_reader scene_loader; do
   fi
   grep -E "stat::number_of_executed_units|Done [0-9]+ runs|ERROR|SUMMARY" "$out/fuzz_$target.log" >&2 || true
 done
+
+# The option parsing of the commands that move disks: their cmd_*.cpp files are compiled
+# instrumented; the layers below them are linked from the normal build (build/, run the README
+# build first), since the target only parses (the commands' callbacks are replaced by no-ops).
+target=cli_options
+lib=${SILO_BUILD:-build}
+if [[ -f "$lib/study/libsilo_study.a" ]]; then
+  echo "== building fuzz_$target" >&2
+  "$cxx" "${flags[@]}" -fopenmp=libgomp fuzz/fuzz_cli_options.cpp apps/cmd_deposit.cpp apps/cmd_tap.cpp \
+    apps/cmd_discharge.cpp apps/cmd_ensemble.cpp apps/cmd_discharge_ensemble.cpp apps/cli_util.cpp apps/progress.cpp \
+    apps/stop_signal.cpp "$lib/study/libsilo_study.a" "$lib/plot/libsilo_plot.a" "$lib/analysis/libsilo_analysis.a" \
+    "$lib/core/libsilo_core.a" "$lib/geometry/libsilo_geometry.a" $(pkg-config --libs cairo) -lgmp -lmpfr \
+    -ltomlplusplus -lgomp -o "$out/fuzz_$target"
+  mkdir -p "$out/corpus/$target" "$out/artifacts/$target"
+  echo "== running fuzz_$target for ${seconds}s" >&2
+  if ! "$out/fuzz_$target" "$out/corpus/$target" "fuzz/corpus/$target" -dict=fuzz/cli.dict \
+      -max_total_time="$seconds" -max_len=1024 -artifact_prefix="$out/artifacts/$target/" \
+      -print_final_stats=1 2>"$out/fuzz_$target.log"; then
+    echo "fuzz_$target FAILED; see $out/fuzz_$target.log and $out/artifacts/$target/" >&2
+    status=1
+  fi
+  grep -E "stat::number_of_executed_units|Done [0-9]+ runs|ERROR|SUMMARY" "$out/fuzz_$target.log" >&2 || true
+else
+  echo "== fuzz_$target skipped: no $lib/study/libsilo_study.a (build silo first)" >&2
+fi
 exit $status

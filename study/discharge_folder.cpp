@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
@@ -22,8 +23,36 @@ bool parse_size(const std::string& s, std::size_t& out) {
   return !s.empty() && res.ec == std::errc() && res.ptr == s.data() + s.size();
 }
 
-// Row of a discharge already on disk, from its header.
-Discharge_record read_back(const std::filesystem::path& output, const std::string& deposit_file, double aperture) {
+const char* numeric_name(geo::Numeric_mode m) {
+  return m == geo::Numeric_mode::filtered ? "filtered" : m == geo::Numeric_mode::plain_double ? "double" : "extended";
+}
+
+// What the result of discharge `index` depends on besides the engine's fixed
+// rules, as header keys of its output: a resume must find the same values.
+std::vector<std::pair<std::string, std::string>> inputs_of(const std::string& deposit_text,
+                                                           const Ensemble_discharge_options& options,
+                                                           std::size_t index) {
+  return {{"discharge_source", io::content_hash(deposit_text)},
+          {"discharge_base_seed", std::to_string(options.seed)},
+          {"discharge_index", std::to_string(index)},
+          {"discharge_delta", io::format_double(options.engine.delta)},
+          {"discharge_numeric", numeric_name(options.engine.numeric)}};
+}
+
+// What each key means to a user, for the message naming the difference.
+std::string described(const std::string& key) {
+  if (key == "discharge_source") return "the deposit file's content (hash)";
+  if (key == "discharge_base_seed") return "the seed";
+  if (key == "discharge_index") return "the deposit's position in the list";
+  if (key == "discharge_delta") return "delta";
+  if (key == "discharge_numeric") return "the numeric mode";
+  return key;
+}
+
+// Row of a discharge already on disk, from its header; refuses an output made
+// from other inputs, naming what differs.
+Discharge_record read_back(const std::filesystem::path& output, const std::string& deposit_file, double aperture,
+                           const std::vector<std::pair<std::string, std::string>>& inputs) {
   const Packing p = io::read_packing(output);
   Discharge_record rec;
   rec.deposit_file = deposit_file;
@@ -38,7 +67,25 @@ Discharge_record read_back(const std::filesystem::path& output, const std::strin
   if (rec.aperture != aperture)
     throw Error(output.string() + ": existing output has aperture=" + io::format_double(rec.aperture) +
                 ", not the requested " + io::format_double(aperture));
+  for (const auto& [key, value] : inputs) {
+    const std::string was = p.meta(key);
+    if (was != value)
+      throw Error(output.string() + ": existing output was made with other inputs: " + described(key) + " was " +
+                  (was.empty() ? "not recorded" : "'" + io::excerpt(was) + "'") + ", now '" + value + "' (key " + key +
+                  "); remove the output folder or choose another --out");
+  }
   return rec;
+}
+
+// `file` as the manifest in `dir` names it: relative to that folder when both
+// are on one tree, so the manifest does not depend on how --out was typed.
+std::string relative_to(const std::filesystem::path& file, const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto f = std::filesystem::weakly_canonical(std::filesystem::absolute(file, ec), ec);
+  const auto d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
+  if (ec) return file.string();
+  const auto rel = f.lexically_relative(d);
+  return rel.empty() ? f.string() : rel.string();
 }
 
 }  // namespace
@@ -59,10 +106,15 @@ std::string discharge_manifest_name(double aperture) { return "discharge-D" + io
 Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
                                const Ensemble_discharge_options& options, std::size_t index) {
   const std::string source = deposit.string();
+  const std::string listed = relative_to(deposit, out_dir);
   const std::filesystem::path output = out_dir / discharge_output_name(deposit, options.aperture);
-  if (std::filesystem::exists(output)) return read_back(output, source, options.aperture);
-  Packing p = io::read_admissible_packing(deposit);
-  const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, index);
+  const std::string text = io::read_file(deposit);
+  const auto inputs = inputs_of(text, options, index);
+  if (std::filesystem::exists(output)) return read_back(output, listed, options.aperture, inputs);
+  Packing p = io::parse_packing(text, source);
+  io::require_inside_and_disjoint(p, source);
+  Deposition_options o = ensemble_discharge_options(options.engine, options.seed, index);
+  o.stop = options.stop;
   Discharge_result res;
   try {
     res = discharge(p, options.aperture, o);
@@ -70,8 +122,9 @@ Discharge_record discharge_one(const std::filesystem::path& deposit, const std::
     throw Error(source + ": " + e.what());
   }
   record_discharge(p, res, o.seed);
+  for (const auto& [key, value] : inputs) p.set_meta(key, value);
   io::write_packing(output, p);
-  return {source, options.aperture, res.avalanche(), res.clogged, res.remaining(), output.filename().string(), false};
+  return {listed, options.aperture, res.avalanche(), res.clogged, res.remaining(), output.filename().string(), false};
 }
 
 std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesystem::path>& deposits,
@@ -89,9 +142,10 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
     const auto [it, fresh] = owner.emplace(name, d.string());
     if (!fresh) throw Error(d.string() + ": same file name as " + it->second + " (outputs would collide)");
   }
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw Error(out_dir.string() + ": cannot create folder: " + ec.message());
+  io::create_folder(out_dir);
+  io::remove_stale_temporaries(out_dir);
+  Ensemble_discharge_options opts = options;
+  if (!opts.stop) opts.stop = control.stop;
 
   std::vector<Discharge_record> records(deposits.size());
   std::atomic<bool> skipped{false};
@@ -102,7 +156,12 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
       skipped = true;
       return;
     }
-    records[k] = discharge_one(deposits[k], out_dir, options, k);
+    try {
+      records[k] = discharge_one(deposits[k], out_dir, opts, k);
+    } catch (const Interrupted&) {
+      skipped = true;  // stopped inside the discharge: nothing of it is kept
+      return;
+    }
 #pragma omp critical(silo_discharge_progress)
     bar.advance(static_cast<double>(++done));
   });

@@ -7,7 +7,10 @@
 // manifest OUT_DIR/discharge-D<aperture>.csv with one row per deposit, in input
 // order. A deposit whose output already exists is not discharged again: its row
 // is read back from that file's header, so an interrupted run resumes where it
-// stopped and gives the same files as an uninterrupted one.
+// stopped and gives the same files as an uninterrupted one. An output records
+// what it was made from (the deposit's content hash, the seed, the deposit's
+// index, delta, the numeric mode); a resume with other inputs is refused with
+// a message naming the first difference.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -28,7 +31,7 @@ void record_discharge(Packing& discharged, const Discharge_result& result, std::
 
 // One row of the manifest.
 struct Discharge_record {
-  std::string deposit_file;  // as given
+  std::string deposit_file;  // relative to the output folder (absolute if on another tree)
   double aperture = 0;
   std::size_t removed = 0;
   bool clogged = false;
@@ -42,6 +45,9 @@ struct Ensemble_discharge_options {
   Deposition_options engine;                // its seed and progress are replaced per discharge
   std::uint64_t seed = 1;                   // discharge k uses discharge_seed(seed, k)
   std::string task = "discharge-ensemble";  // the name of the progress task (unit "discharges")
+  // Checked during each discharge (Deposition_options::stop); discharge_ensemble
+  // takes control.stop when this is unset. discharge_one throws silo::Interrupted.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Output file name of a deposit's discharge: "<stem>.discharge-D<aperture>.packing".

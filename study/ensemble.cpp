@@ -42,6 +42,10 @@ void Ensemble_protocol::validate() const {
   if (equilibration_taps < 0) throw Error("equilibration taps " + std::to_string(equilibration_taps) + " must be >= 0");
   if (production_taps < 0) throw Error("production taps " + std::to_string(production_taps) + " must be >= 0");
   if (save_every < 1) throw Error("save_every " + std::to_string(save_every) + " must be >= 1");
+  // As the scene loader: a protocol that stores no deposit is a mistake, not an empty result.
+  if (save_every > production_taps)
+    throw Error("save_every " + std::to_string(save_every) + " must be <= production taps " +
+                std::to_string(production_taps) + " (otherwise no deposit is stored)");
   if (checkpoint_every < 0) throw Error("checkpoint_every " + std::to_string(checkpoint_every) + " must be >= 0");
   if (!std::isfinite(bulk_margin) || bulk_margin < 0)
     throw Error("bulk margin " + io::format_double(bulk_margin) + " must be >= 0");

@@ -12,6 +12,7 @@
 #include "analysis/statistics.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "study/manifest.h"
 
@@ -93,24 +94,9 @@ void prepare_folder(const Ensemble_folder_options& o, const json& params) {
                     (old.contains(it.key()) ? old[it.key()].dump() : "missing") + ", now " + it.value().dump() +
                     "); use another --out folder");
   } else {
-    std::error_code ec;
-    fs::create_directories(o.out, ec);
-    if (ec) throw Error(o.out.string() + ": cannot create folder: " + ec.message());
+    io::create_folder(o.out);
     io::write_file_atomically(file, params.dump(2) + "\n");
   }
-}
-
-// Temporary files left by a killed run (write_file_atomically names them
-// ".NAME.tmp.PID.K") are removed so the folder ends as an uninterrupted run's.
-void remove_stale_temporaries(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  std::vector<fs::path> stale;
-  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) stale.push_back(e.path());
-  }
-  for (const auto& p : stale) fs::remove(p, ec);
 }
 
 std::string hex_state(const Rng::State& s) {
@@ -202,7 +188,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   if (o.chains.empty()) selected = chains;
   const json params = parameters(o);
   prepare_folder(o, params);
-  remove_stale_temporaries(o.out);
+  io::remove_stale_temporaries(o.out);
 
   std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
   std::int64_t already = 0;
@@ -226,9 +212,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   };
   cb.checkpoint = [&](const Chain_id& c, const Chain_state& s) {
     const fs::path dir = o.out / chain_folder_name(c);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw Error(dir.string() + ": cannot create folder: " + ec.message());
+    io::create_folder(dir);
     // The records first, the checkpoint last: the checkpoint is the commit point.
     io::write_file_atomically(dir / chain_phi_file, format_records(s.history));
     Packing p = s.packing;

@@ -21,6 +21,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
 #include "core/scenes.h"
@@ -132,7 +133,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
 void run_plain_deposits(Study& st, const Run_control& control) {
   const Scene& sc = st.scene;
   const fs::path dir = st.out / "deposits";
-  fs::create_directories(dir);
+  io::create_folder(dir);
   const auto count = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
   Amplitude_results res;
   res.deposit_files.resize(count);
@@ -220,6 +221,39 @@ std::vector<Family_job> family_jobs(const Scene_analysis& an, double aperture) {
   return jobs;
 }
 
+// "section.key" -> value of every line of a scene_to_toml text, in order.
+std::vector<std::pair<std::string, std::string>> scene_keys(const std::string& toml) {
+  std::vector<std::pair<std::string, std::string>> keys;
+  std::istringstream in(toml);
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(line.find_first_not_of('['));
+      section = section.substr(0, section.find(']'));
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    keys.emplace_back(section + "." + line.substr(0, eq), line.substr(eq + 3));
+  }
+  return keys;
+}
+
+// The first key whose value differs between two scenes, as "key 'K' was V, now W".
+std::string first_difference(const Scene& was, const Scene& now) {
+  const auto a = scene_keys(scene_to_toml(was)), b = scene_keys(scene_to_toml(now));
+  for (const auto& [key, value] : b) {
+    const auto it = std::find_if(a.begin(), a.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it == a.end()) return "key '" + key + "' was not set, now " + io::excerpt(value);
+    if (it->second != value) return "key '" + key + "' was " + io::excerpt(it->second) + ", now " + io::excerpt(value);
+  }
+  for (const auto& [key, value] : a)
+    if (std::none_of(b.begin(), b.end(), [&](const auto& kv) { return kv.first == key; }))
+      return "key '" + key + "' was " + io::excerpt(value) + ", now not set";
+  return "the scenes differ";
+}
+
 void record_scene(const Study& st) {
   const fs::path file = st.out / "scene.toml";
   const std::string text = scene_to_toml(st.scene);
@@ -228,8 +262,8 @@ void record_scene(const Study& st) {
     Scene mine = st.scene;
     mine.run.threads = previous.run.threads;  // the thread count does not change results
     if (!(previous == mine))
-      throw Error(st.out.string() + ": holds a run of another scene (" + file.string() +
-                  "); choose another --out or remove it");
+      throw Error(st.out.string() + ": holds a run of another scene (" + first_difference(previous, mine) + " in " +
+                  file.string() + "); choose another --out or remove it");
   }
   io::write_file_atomically(file, text);
 }
@@ -242,7 +276,7 @@ void run_density(Study& st) {
   const Scene_analysis& an = *sc.analysis;
   const double scale = an.unit == Scene_analysis::Unit::au ? Scene_analysis::au_per_d : 1.0;
   const fs::path dir = st.out / "density";
-  fs::create_directories(dir);
+  io::create_folder(dir);
   for (auto& a : st.amplitudes) {
     const double H = an.height ? an.to_d(*an.height) : analysis::default_sampling_height(a.deposits);
     if (a.apertures.empty()) {
@@ -282,7 +316,7 @@ int study_threads(const Study& st, const Run_control& control) {
 }
 
 void prepare_folder(const Study& st) {
-  fs::create_directories(st.out);
+  io::create_folder(st.out);
   record_scene(st);
 }
 
@@ -333,13 +367,24 @@ void run_discharges(Study& st, const Run_control& control) {
 }
 
 void run_study(Study& st, const Run_control& control) {
+  // One run per folder: a second `silo run` on it is refused here, before it
+  // touches anything, and temporary files of a killed run are cleared.
+  const io::Folder_lock lock(st.out);
+  io::remove_stale_temporaries(st.out);
   prepare_folder(st);
+  const auto check_stop = [&] {
+    if (control.stop_requested()) stopped(st);
+  };
   run_deposits(st, control);
-  if (control.stop_requested()) stopped(st);
+  check_stop();
   load_deposits(st);
+  check_stop();
   run_discharges(st, control);
+  check_stop();
   run_density(st);
+  check_stop();
   if (st.scene.figures.enabled) write_study_figures(st);
+  check_stop();
   write_study_summary(st);
   write_study_report(st);
 }
@@ -370,7 +415,7 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   if (deposit >= a.deposit_files.size()) throw Error("deposit index " + std::to_string(deposit) + " out of range");
   const double D = st.scene.container.apertures[aperture];
   const fs::path dir = discharge_dir(st, a.amplitude);
-  fs::create_directories(dir);
+  io::create_folder(dir);
   return discharge_one(a.deposit_files[deposit], dir, discharge_options(st, D, a.amplitude), deposit);
 }
 

@@ -10,6 +10,7 @@
 #include "analysis/statistics.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
@@ -177,7 +178,7 @@ void density_figures(Figure_writer& fw, double aperture_index_value, std::size_t
 
 void write_study_figures(Study& st) {
   Figure_writer fw{st, st.out / "figures"};
-  fs::create_directories(fw.dir);
+  io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
   for (const auto& a : st.amplitudes) {

@@ -1,28 +1,124 @@
 #include "core/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 
 namespace silo::io {
 
+namespace fs = std::filesystem;
+
 namespace {
+
 std::atomic<unsigned> temp_counter{0};
+
+const std::string& host_name() {
+  static const std::string name = [] {
+    char buf[256] = {};
+    if (::gethostname(buf, sizeof buf - 1) != 0) return std::string("localhost");
+    std::string h(buf);
+    for (char& c : h)
+      if (c == '/' || static_cast<unsigned char>(c) < 0x20) c = '_';
+    if (h.size() > 64) h.resize(64);
+    return h.empty() ? std::string("localhost") : h;
+  }();
+  return name;
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
-  const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  const auto temp = dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                           std::to_string(temp_counter++));
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+const char* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "folder";
+  if (S_ISCHR(mode)) return "character device";
+  if (S_ISBLK(mode)) return "block device";
+  if (S_ISFIFO(mode)) return "FIFO";
+  if (S_ISSOCK(mode)) return "socket";
+  return "special file";
+}
+
+// The temporary file next to `target`; its name stays within NAME_MAX even for
+// a target name near the limit (the target's own name is shortened, not the suffix).
+fs::path temp_path_for(const fs::path& target) {
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string suffix =
+      ".tmp." + host_name() + "." + std::to_string(::getpid()) + "." + std::to_string(temp_counter++);
+  std::string name = target.filename().string();
+  const std::size_t room = 255 - 1 - suffix.size();
+  if (name.size() > room) name.resize(room);
+  return dir / ("." + name + suffix);
+}
+
+bool all_digits(std::string_view s) {
+  if (s.empty()) return false;
+  for (const char c : s)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
+// True for ".NAME.tmp.HOST.PID.K" (or the older ".NAME.tmp.PID.K") of a
+// process of this host that no longer runs.
+bool is_stale_temporary(const std::string& name) {
+  if (name.size() < 2 || name[0] != '.') return false;
+  const auto t = name.rfind(".tmp.");
+  if (t == std::string::npos || t == 0) return false;
+  const std::string rest = name.substr(t + 5);
+  const auto last = rest.rfind('.');
+  if (last == std::string::npos) return false;
+  const auto before = last == 0 ? std::string::npos : rest.rfind('.', last - 1);
+  const std::string k = rest.substr(last + 1);
+  const std::string pid_text =
+      before == std::string::npos ? rest.substr(0, last) : rest.substr(before + 1, last - before - 1);
+  const std::string host = before == std::string::npos ? "" : rest.substr(0, before);
+  if (!all_digits(k) || !all_digits(pid_text) || pid_text.size() > 9) return false;
+  if (!host.empty() && host != host_name()) return false;
+  const long pid = std::stol(pid_text);
+  if (pid <= 0 || pid == ::getpid()) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+}  // namespace
+
+fs::path output_target(const fs::path& path) {
+  fs::path p = path;
+  for (int hops = 0;; ++hops) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) {
+      // A new file (or a path whose folder is missing: the write reports that).
+      if (errno == ENOENT || errno == ENOTDIR) return p;
+      throw Error(path.string() + ": cannot write: " + std::strerror(errno));
+    }
+    if (S_ISREG(st.st_mode)) return p;
+    if (!S_ISLNK(st.st_mode))
+      throw Error(path.string() + (p == path ? "" : " (link to " + p.string() + ")") + ": is a " + kind_of(st.st_mode) +
+                  ", not a regular file; refusing to replace it (write to a regular file or a new path)");
+    if (hops >= 40) throw Error(path.string() + ": cannot write: too many levels of symbolic links");
+    std::error_code ec;
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec) throw Error(path.string() + ": cannot write: " + ec.message());
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+}
+
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  const fs::path target = output_target(path);
+  fs::path temp = temp_path_for(target);
+  int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  // A leftover of a killed process whose id this process now has: take the next name.
+  for (int tries = 0; fd < 0 && errno == EEXIST && tries < 100; ++tries) {
+    temp = temp_path_for(target);
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  }
   if (fd < 0) throw Error(path.string() + ": cannot write: " + std::strerror(errno));
   std::size_t done = 0;
   while (done < content.size()) {
@@ -40,14 +136,30 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     ::unlink(temp.c_str());
     throw Error(path.string() + ": cannot write: " + std::strerror(errno));
   }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
+  if (::rename(temp.c_str(), target.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     ::unlink(temp.c_str());
     throw Error(path.string() + ": cannot write: " + why);
   }
 }
 
-std::string read_file(const std::filesystem::path& path) {
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_symlink(ec)) continue;
+    if (is_stale_temporary(it->path().filename().string()) && it->is_regular_file(ec)) stale.push_back(it->path());
+  }
+  std::size_t removed = 0;
+  for (const auto& p : stale) removed += fs::remove(p, ec);
+  return removed;
+}
+
+std::string read_file(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open file");
   std::ostringstream buffer;
@@ -60,6 +172,36 @@ std::string format_double(double value) {
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof buf, value);
   return std::string(buf, result.ptr);
+}
+
+std::string content_hash(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string excerpt(std::string_view text, std::size_t max) {
+  auto escape = [](std::string_view s) {
+    std::string out;
+    for (const char c : s) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02x", u);
+        out += buf;
+      } else {
+        out += c;
+      }
+    }
+    return out;
+  };
+  if (max < 24) max = 24;
+  if (text.size() <= max) return escape(text);
+  const std::size_t head = max * 2 / 3, tail = max / 6;
+  return escape(text.substr(0, head)) + "...[" + std::to_string(text.size()) + " characters]..." +
+         escape(text.substr(text.size() - tail));
 }
 
 }  // namespace silo::io

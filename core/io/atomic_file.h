@@ -1,6 +1,11 @@
 // Crash-safe output: content is written to a temporary file in the same folder,
 // flushed to disk, then renamed over the target, so a reader (or a resumed run)
 // sees either the previous file or the complete new one, never a partial one.
+//
+// Output targets (docs/reliability.md): only a regular file or a new path is
+// written. A symbolic link is written through: the file it points to (after
+// every link in the chain) is replaced atomically and the link stays. A device,
+// a FIFO, a socket or a folder is refused, never replaced.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -11,10 +16,28 @@ namespace silo::io {
 // Writes `content` to `path` atomically; throws silo::Error naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+// The file write_file_atomically(path) replaces: `path` itself, or the end of
+// its chain of symbolic links. Throws silo::Error naming `path` if that is an
+// existing device, FIFO, socket or folder, or the chain does not end.
+std::filesystem::path output_target(const std::filesystem::path& path);
+
+// Temporary files of write_file_atomically are named ".NAME.tmp.HOST.PID.K".
+// Removes those under `dir` (recursively) that a process of this host which no
+// longer runs left behind (a kill -9); the temporary files of a live process, or
+// of another host sharing the folder, are kept. Returns how many were removed.
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
 // Reads a whole file; throws silo::Error naming the path if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
 // Shortest decimal text that reads back as exactly the same double.
 std::string format_double(double value);
+
+// 64-bit FNV-1a hash of a text, as 16 hex digits: identifies an input file's content.
+std::string content_hash(std::string_view text);
+
+// `text` for a one-line message: at most `max` characters (longer text keeps its
+// start and end around "...[N characters]..."), control characters as \xNN.
+std::string excerpt(std::string_view text, std::size_t max = 80);
 
 }  // namespace silo::io

@@ -1,8 +1,6 @@
 // Wall, base and overlap checks on a uniform hashed cell grid.
 #include "core/io/packing_checks.h"
 
-#include "core/io/packing_io.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/packing_io.h"
 
 namespace silo::io {
 
@@ -44,10 +43,15 @@ void require_inside_and_disjoint(const Packing& p, const std::string& source, do
   auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
   auto disk = [](std::size_t i) { return "disk " + std::to_string(i); };
 
+  if (!(box.width <= max_coordinate))
+    fail("width " + amount(box.width) + " exceeds " + amount(max_coordinate) + " diameters");
   double max_radius = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.r[i]) || !(p.r[i] > 0))
       fail(disk(i) + " has a non-finite position or a radius <= 0");
+    if (std::abs(p.x[i]) > max_coordinate || std::abs(p.y[i]) > max_coordinate || p.r[i] > max_coordinate)
+      fail(disk(i) + " at (" + amount(p.x[i]) + ", " + amount(p.y[i]) + ") radius " + amount(p.r[i]) + " lies beyond " +
+           amount(max_coordinate) + " diameters (no geometry is resolved there)");
     max_radius = std::max(max_radius, p.r[i]);
     if (p.y[i] - p.r[i] < -tolerance)
       fail(disk(i) + " crosses the base by " + amount(p.r[i] - p.y[i]) + " (tolerance " + amount(tolerance) + ")");
@@ -113,7 +117,13 @@ void require_inside_and_disjoint(const Packing& p, const std::string& source, do
 
 Packing read_admissible_packing(const std::filesystem::path& path) {
   Packing p = read_packing(path);
-  require_inside_and_disjoint(p, path.string());
+  require_inside_and_disjoint(p, path.string(), strict_tolerance);
+  return p;
+}
+
+Packing read_analysable_packing(const std::filesystem::path& path) {
+  Packing p = read_packing(path);
+  require_inside_and_disjoint(p, path.string(), analysis_tolerance);
   return p;
 }
 

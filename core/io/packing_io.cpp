@@ -47,22 +47,9 @@ bool parse_id(std::string_view field, long long& out) {
   return parse_int(field, out);
 }
 
-// The field in quotes, with control characters escaped so messages stay on one line.
-std::string quote_field(std::string_view s) {
-  std::string out = "'";
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      static constexpr char hex[] = "0123456789abcdef";
-      out += "\\x";
-      out += hex[u >> 4];
-      out += hex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
+// A field in an error message: quoted, control characters escaped, and at most
+// 80 characters (a field of millions of characters is not echoed whole).
+std::string quote_field(std::string_view s) { return "'" + excerpt(s, 80) + "'"; }
 
 bool is_reserved_header_key(std::string_view key) {
   return key == "width" || key == "aperture" || key == "periodic" || key == "n" || key == "base_x" || key == "base_y";

@@ -31,7 +31,13 @@ TEST(StudyAccuracyCli, WritesReportAndCsvAndKeepsTheConclusion) {
   EXPECT_NE(report.find("Command (Release build): `silo study-accuracy --n 40"), std::string::npos);
 
   std::ofstream(md, std::ios::app) << "\n## Conclusion\n\nHand-written.\n";
+  // Never replaced by default: the existing report is refused, untouched.
+  const std::string before = test::slurp(md);
   r = test::run_silo(args);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find(md.string() + ": exists; give --update"), std::string::npos) << r.err;
+  EXPECT_EQ(test::slurp(md), before);
+  r = test::run_silo(args + " --update");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   report = test::slurp(md);
   EXPECT_NE(report.find("\n## Conclusion\n\nHand-written.\n"), std::string::npos);
@@ -41,6 +47,10 @@ TEST(StudyAccuracyCli, WritesReportAndCsvAndKeepsTheConclusion) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--aperture"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "bad.md"));
+  // No default output path: nothing is written relative to the current folder.
+  r = test::run_silo("study-accuracy --n 40 --width 5 --deposits 2 --taps 2 --skip-taps 1 --aperture 2 --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
   fs::remove_all(dir);
 }
 

@@ -3,8 +3,8 @@
 #include <sys/wait.h>
 
 #include <array>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -33,15 +33,23 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-// Runs `silo ARGS` capturing stdout and stderr.
-inline Run_result run_silo(const std::string& args) {
+// Runs `PREFIX silo ARGS` capturing stdout and stderr.
+inline Run_result run_silo_with_prefix(const std::string& prefix, const std::string& args) {
   const auto dir = temp_dir("run");
   const auto out = dir / "stdout", err = dir / "stderr";
-  const std::string cmd = std::string(SILO_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd = prefix + std::string(SILO_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   Run_result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   std::filesystem::remove_all(dir);
   return r;
+}
+
+// Runs `silo ARGS` capturing stdout and stderr.
+inline Run_result run_silo(const std::string& args) { return run_silo_with_prefix("", args); }
+
+// Runs `silo ARGS` under `timeout -s KILL SECONDS`, so a hang ends as exit 137.
+inline Run_result run_silo_limited(const std::string& args, int seconds) {
+  return run_silo_with_prefix("timeout -s KILL " + std::to_string(seconds) + " ", args);
 }
 
 inline std::uint64_t fnv1a(const std::string& s) {

@@ -1,0 +1,32 @@
+// One writer per output folder: a run holds an exclusive lock on DIR/.silo.lock
+// (flock) for as long as it writes there, so a second run on the same folder is
+// refused at once with a message naming the holder, and the first finishes
+// intact. The kernel drops the lock when the holder exits, however it exits
+// (kill -9 included), so a stale lock file never blocks a resume.
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace silo::io {
+
+class Folder_lock {
+ public:
+  // Creates `dir` if needed and takes its lock; throws silo::Error
+  // "DIR: in use by another silo process (...)" if another process holds it.
+  explicit Folder_lock(const std::filesystem::path& dir);
+  ~Folder_lock();
+  Folder_lock(const Folder_lock&) = delete;
+  Folder_lock& operator=(const Folder_lock&) = delete;
+
+  static constexpr const char* file_name = ".silo.lock";
+
+ private:
+  int fd_ = -1;
+};
+
+// Creates `dir` and its parents; throws silo::Error naming `dir` and the reason
+// (an existing file in the way, no permission, a name too long) instead of a
+// std::filesystem error.
+void create_folder(const std::filesystem::path& dir);
+
+}  // namespace silo::io
