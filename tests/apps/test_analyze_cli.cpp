@@ -34,7 +34,8 @@ class AnalyzeCli : public ::testing::Test {
       p.container.width = 24.78;
       p.container.aperture = 2.5;
       for (int i = 0; i < 24; ++i)
-        for (int j = 0; j < 20 + k; ++j) p.add_disk(0.5 + i + 0.25 * (j % 2), 0.5 + 0.9 * j, 0.5);
+        // Disjoint (analyze refuses overlaps beyond 1e-2 d): rows 0.87 apart, shifted by a radius.
+        for (int j = 0; j < 20 + k; ++j) p.add_disk(0.5 + i + 0.5 * (j % 2), 0.5 + 0.87 * j, 0.5);
       silo::io::write_packing(dir_ / ("p" + std::to_string(k) + ".txt"), p);
     }
     silo::Packing closed;

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "support/test_util.h"
@@ -109,7 +110,7 @@ TEST_F(Reliability, EveryReaderRefusesADiskFarOutsideTheContainer) {
   const std::string f = far.string(), o = (dir / "o").string();
   for (const std::string& cmd :
        {"analyze --family rings --out " + o + ".csv " + f, "arches --in " + f, "export --in " + f + " --out " + o,
-        "plot-packing --in " + f + " --png " + o + ".png", "view " + f + " --out " + o + ".html",
+        "plot-packing --in " + f + " --out " + o + ".png", "view " + f + " --out " + o + ".html",
         "tap --in " + f + " --amplitude 1.5 --taps 1 --quiet --out " + o + ".csv",
         "ensemble --in " + f + " --amplitude 1.5 --equilibration 1 --production 2 --save-every 1 --quiet --out " + o}) {
     const auto r = silo(cmd);
@@ -226,7 +227,7 @@ TEST_F(Reliability, DischargeEnsembleResumeChecksWhatItsResultsDependOn) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("\"resumed\":2"));
   // The same files named another way: the same manifest.
-  r = silo("discharge-ensemble --in " + (dir / "." / "d1.csv").string() + " " + (dir / "x" / ".." / "d2.csv").string() +
+  r = silo("discharge-ensemble --in " + (dir / "." / "d1.csv").string() + " " + (dir.string() + "//d2.csv") +
            " --aperture 2 --quiet --out " + out.string() + "/");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::slurp(out / "discharge-D2.csv"), manifest);
@@ -250,25 +251,29 @@ TEST_F(Reliability, DischargeEnsembleResumeChecksWhatItsResultsDependOn) {
 // ---- Class 6: Ctrl-C in the discharge phase --------------------------------------
 
 TEST_F(Reliability, CtrlCDuringTheDischargesStopsNonZeroAndResumes) {
-  // No tapping (one plain deposit), then a long discharge through a wide aperture.
+  // One short tap, then a discharge through a wide aperture that takes seconds.
   write_text(dir / "drain.toml",
-             "[container]\nwidth = 30.0\naperture = 12.0\n[particles]\ncount = 2500\n[deposition]\ndelta = 0.01\n"
-             "[tapping]\namplitudes = []\nreplicas = 1\n[run]\nseed = 3\nthreads = 1\nname = \"drain\"\n"
-             "[figures]\nenabled = false\n");
+             "[container]\nwidth = 16.0\naperture = 7.0\n[particles]\ncount = 500\n[deposition]\ndelta = 0.01\n"
+             "[tapping]\namplitudes = [1.1]\nmc_sweeps = 0\nequilibration_taps = 0\nproduction_taps = 1\n"
+             "save_every = 1\n[run]\nseed = 3\nthreads = 1\nname = \"drain\"\n[figures]\nenabled = false\n");
   const fs::path out = dir / "drain", err = dir / "err.txt", rc = dir / "rc.txt";
-  // Progress goes to a file (not a terminal); SIGINT once the deposits are done (the discharge follows).
+  // Progress goes to a file (not a terminal); SIGINT once the tapping is done (the discharge follows).
   const std::string script =
       "timeout -s KILL 120 " + std::string(SILO_BINARY) + " run " + (dir / "drain.toml").string() + " --out " +
-      out.string() + " 2>" + err.string() + " & p=$!\nfor i in $(seq 1200); do grep -q '^deposits: done' " +
+      out.string() + " 2>" + err.string() + " & p=$!\nfor i in $(seq 1200); do grep -q '^ensemble: done' " +
       err.string() + " && break; sleep 0.05; done\nsleep 0.3\nkill -INT $p\nwait $p\necho $? >" + rc.string() + "\n";
   write_text(dir / "script.sh", script);
   ASSERT_EQ(std::system(("bash " + (dir / "script.sh").string()).c_str()), 0);
   const std::string log = test::slurp(err);
-  ASSERT_THAT(log, HasSubstr("deposits: done")) << log;
+  ASSERT_THAT(log, HasSubstr("ensemble: done")) << log;
   EXPECT_EQ(std::stoi(test::slurp(rc)), 130) << log;
   EXPECT_THAT(log, HasSubstr("run the same command again to resume")) << log;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
-  EXPECT_FALSE(fs::exists(out / "discharges" / "deposits" / "deposit_000000.discharge-D12.packing"));
+  for (const auto& e : fs::recursive_directory_iterator(out / "discharges"))
+    EXPECT_NE(e.path().extension(), ".packing") << "a discharge cut by the stop was written: " << e.path();
+  const auto resumed = silo("run " + (dir / "drain.toml").string() + " --quiet --out " + out.string());
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
 // ---- Class 7: user errors are not internal errors --------------------------------
@@ -300,10 +305,11 @@ TEST_F(Reliability, HugeFieldsAreNotEchoedWhole) {
   const fs::path p = packing_file(dir / "huge.csv", 6, 0, {std::string(5'000'000, '7') + "x,0.5,0.5"});
   auto r = silo("check --in " + p.string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, HasSubstr("[5000002 characters]"));
+  EXPECT_THAT(r.err, HasSubstr("[5000001 characters]"));
   EXPECT_LT(r.err.size(), 400u);
-  r = silo("deposit --width 5 --out " + (dir / "x.csv").string() + " --n " + std::string(100'000, '9'));
-  EXPECT_EQ(r.exit_code, 2);
+  r = silo("deposit --n 10 --width 5 --out " + (dir / "x.csv").string() + " --index " + std::string(100'000, 'z'));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("[100002 characters]"));
   EXPECT_LT(r.err.size(), 400u) << r.err.substr(0, 400);
 }
 

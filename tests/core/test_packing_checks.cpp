@@ -123,12 +123,14 @@ TEST(InsideAndDisjoint, AgreesWithAllPairsOnRandomPackings) {
   EXPECT_GT(without_overlap, 20);
 }
 
-TEST(InsideAndDisjoint, AbsurdCoordinatesDoNotBreakTheGrid) {
+TEST(InsideAndDisjoint, FarButResolvableCoordinatesDoNotBreakTheGrid) {
   Packing p = box(10.0);
-  p.add_disk(5.0, 1e300, 0.5);
+  p.add_disk(5.0, 9e14, 0.5);
   p.add_disk(5.0, 0.5, 1e-300);
-  p.add_disk(5.0, 1e300 + 0.0, 0.5);  // same center as disk 0
+  p.add_disk(5.0, 9e14 + 0.0, 0.5);  // same center as disk 0
   EXPECT_THAT(check_error(p), HasSubstr("disks 0 and 2 overlap"));
+  p.y[0] = p.y[2] = 1e300;  // beyond io::max_coordinate: refused before any grid is built
+  EXPECT_THAT(check_error(p), HasSubstr("disk 0 at (5, 1e+300) radius 0.5 lies beyond 1e+15 diameters"));
 }
 
 }  // namespace
