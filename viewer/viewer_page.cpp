@@ -275,6 +275,44 @@ std::string html_escape(std::string_view text) {
   return out;
 }
 
+std::string inline_svg(std::string_view svg, std::string_view id_prefix) {
+  const auto root = svg.find("<svg");
+  if (root == std::string_view::npos) throw Error("inline_svg: no <svg element in the figure");
+  std::string_view text = svg.substr(root);
+  const std::string prefix(id_prefix);
+  std::string out;
+  out.reserve(text.size() + 1024);
+  // The root element: width and height attributes dropped (the viewBox gives the aspect ratio).
+  const auto root_end = text.find('>');
+  if (root_end == std::string_view::npos) throw Error("inline_svg: the <svg element is not closed");
+  std::string head(text.substr(0, root_end));
+  for (const char* attr : {" width=\"", " height=\""}) {
+    const auto at = head.find(attr);
+    if (at == std::string::npos) continue;
+    const auto close = head.find('"', at + std::string_view(attr).size());
+    if (close != std::string::npos) head.erase(at, close + 1 - at);
+  }
+  out += head + " style=\"max-width:100%;height:auto\"";
+  text.remove_prefix(root_end);
+  // Ids and references to them.
+  static constexpr std::string_view patterns[] = {"id=\"", "href=\"#", "url(#"};
+  std::size_t i = 0;
+  while (i < text.size()) {
+    bool matched = false;
+    for (const auto pattern : patterns)
+      if (text.compare(i, pattern.size(), pattern) == 0 &&
+          (pattern != "id=\"" || i == 0 || text[i - 1] == ' ' || text[i - 1] == '\n' || text[i - 1] == '\t')) {
+        out += pattern;
+        out += prefix;
+        i += pattern.size();
+        matched = true;
+        break;
+      }
+    if (!matched) out += text[i++];
+  }
+  return out;
+}
+
 std::string viewer_assets() {
   return std::string("<style>\n") + assets::viewer_css + "</style>\n<script>\n" + assets::viewer_js + "</script>\n";
 }

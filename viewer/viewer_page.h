@@ -86,6 +86,13 @@ std::string viewer_json(const Viewer_data& data);
 // Text with &, <, > and " escaped for HTML element content and attribute values.
 std::string html_escape(std::string_view text);
 
+// An SVG file (e.g. a cairo figure) made fit to sit inside an HTML page: the XML declaration
+// and doctype dropped, every id and every reference to one (href="#...", url(#...)) prefixed
+// with `id_prefix` (several figures in one page would otherwise share their glyph ids and draw
+// each other's letters), and the root <svg> scaled to the width of its container, aspect ratio
+// kept. Throws silo::Error if the text has no <svg element.
+std::string inline_svg(std::string_view svg, std::string_view id_prefix);
+
 // <style> and <script> of the viewer: once per page, anywhere (the script waits for the page).
 std::string viewer_assets();
 

@@ -249,6 +249,40 @@ TEST(Viewer_page, WritesAtomicallyOrNamesThePath) {
   std::filesystem::remove_all(dir);
 }
 
+// Ids defined and referenced in an SVG text.
+std::vector<std::string> attribute_values(const std::string& text, const std::string& start, char end) {
+  std::vector<std::string> out;
+  for (auto at = text.find(start); at != std::string::npos; at = text.find(start, at + 1))
+    out.push_back(text.substr(at + start.size(), text.find(end, at + start.size()) - at - start.size()));
+  return out;
+}
+
+TEST(Viewer_inline_svg, PrefixesIdsSoThatFiguresDoNotShareThem) {
+  // The shape of cairo's SVG output: glyphs defined once, used by reference.
+  const std::string svg =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+      "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"606pt\" height=\"400pt\" viewBox=\"0 0 606 400\" "
+      "version=\"1.1\">\n<defs>\n<g>\n<symbol overflow=\"visible\" id=\"glyph0-1\">\n<path d=\"M 0 0 L 1 1\"/>\n"
+      "</symbol>\n</g>\n<clipPath id=\"clip1\">\n<rect x=\"0\" y=\"0\" width=\"606\" height=\"400\"/>\n"
+      "</clipPath>\n</defs>\n<g clip-path=\"url(#clip1)\">\n<use xlink:href=\"#glyph0-1\" x=\"3\" y=\"4\"/>\n"
+      "</g>\n</svg>\n";
+  const std::string a = viewer::inline_svg(svg, "fig1-"), b = viewer::inline_svg(svg, "fig2-");
+  for (const auto& t : {a, b}) {
+    EXPECT_EQ(t.find("<?xml"), std::string::npos);
+    EXPECT_EQ(t.rfind("<svg ", 0), 0u);
+    EXPECT_EQ(t.find("606pt"), std::string::npos);  // the root's size goes, the viewBox stays
+    EXPECT_NE(t.find("viewBox=\"0 0 606 400\""), std::string::npos);
+    EXPECT_NE(t.find("<rect x=\"0\" y=\"0\" width=\"606\" height=\"400\"/>"), std::string::npos);
+    EXPECT_NE(t.find("style=\"max-width:100%;height:auto\""), std::string::npos);
+  }
+  const auto ids_a = attribute_values(a, " id=\"", '"'), ids_b = attribute_values(b, " id=\"", '"');
+  EXPECT_EQ(ids_a, (std::vector<std::string>{"fig1-glyph0-1", "fig1-clip1"}));
+  EXPECT_EQ(ids_b, (std::vector<std::string>{"fig2-glyph0-1", "fig2-clip1"}));
+  EXPECT_EQ(attribute_values(a, "href=\"#", '"'), std::vector<std::string>{"fig1-glyph0-1"});
+  EXPECT_EQ(attribute_values(b, "url(#", ')'), std::vector<std::string>{"fig2-clip1"});
+  EXPECT_THROW(viewer::inline_svg("<html></html>", "x"), Error);
+}
+
 TEST(Viewer_fields, ReadsNamedColumnsById) {
   const auto dir = test::temp_dir("viewer-fields");
   const auto path = dir / "disks.csv";
