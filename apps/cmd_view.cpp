@@ -28,7 +28,7 @@ struct View_options {
   std::vector<std::string> fields;
   std::string out, title;
   double rho = 1.0, dtheta = 10.0;
-  bool no_density = false;
+  bool no_density = false, structure = false;
 };
 
 // Snapshot labels: file names, or the paths as given when two files share a name.
@@ -88,6 +88,13 @@ void run_view(const View_options& o) {
       if (fs::is_directory(f)) f /= "disks.csv";  // the folder of `silo structure`
       s.fields = viewer::read_disk_fields(f, s.packing.size());
     }
+    if (o.structure) {
+      try {
+        for (auto& f : viewer::structure_fields(s.packing)) s.fields.push_back(std::move(f));
+      } catch (const Error& e) {
+        throw Error(o.packings[k] + ": " + e.what());
+      }
+    }
     if (k > 0) s.previous_ids = viewer::match_disks(group.snapshots.back().packing, s.packing);
     group.snapshots.push_back(std::move(s));
   }
@@ -114,6 +121,8 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--dtheta", o->dtheta, "sector opening of the density overlays, in degrees (divides 180)")
       ->capture_default_str();
+  app.add_flag("--structure", o->structure,
+               "also colour by the per-disk structure of `silo structure`: local_phi, coordination, psi6, cell_area");
   app.add_flag("--no-density", o->no_density, "no density-cell overlays");
   app.callback([o] { run_view(*o); });
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "analysis/arches.h"
+#include "analysis/structure.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
@@ -55,6 +56,8 @@ json snapshot_json(const Snapshot& s, const Packing* previous) {
   j["blocking"] = arches.blocking ? json(*arches.blocking) : json(nullptr);
   json fields = json::object();
   for (const auto& f : s.fields) {
+    if (fields.contains(f.name))
+      throw Error("viewer: field '" + f.name + "' given twice for snapshot '" + s.label + "'");
     if (f.values.size() != n)
       throw Error("viewer: field '" + f.name + "' of snapshot '" + s.label + "' has " +
                   std::to_string(f.values.size()) + " values for " + std::to_string(n) + " disks");
@@ -184,6 +187,18 @@ Density_overlay make_density_overlay(const Packing& before, const Packing* after
     d.before = analysis::compute_density_map(std::span(&before, 1), params);
   }
   return d;
+}
+
+std::vector<Disk_field> structure_fields(const Packing& packing) {
+  const analysis::Packing_structure st = analysis::analyse_structure(packing);
+  const std::size_t n = packing.size();
+  Disk_field local_phi{"local_phi", st.local_phi}, coordination{"coordination", std::vector<double>(n)},
+      psi6{"psi6", st.psi6}, cell_area{"cell_area", st.cell_area};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (st.free_surface[i]) local_phi.values[i] = std::numeric_limits<double>::quiet_NaN();
+    coordination.values[i] = st.coordination[i];
+  }
+  return {std::move(local_phi), std::move(coordination), std::move(psi6), std::move(cell_area)};
 }
 
 std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::size_t n_disks) {

@@ -74,13 +74,18 @@ Density_overlay make_density_overlay(const Packing& before, const Packing* after
 // Menu name of a family with its parameters, e.g. "rings (rho = 1)", "column (D = 2.5, rho = 1.242)".
 std::string density_overlay_name(const analysis::Density_parameters& params);
 
+// Per-disk fields of analysis::analyse_structure (docs/structure.md): local_phi (NaN for the
+// cells that reach the top of the region: their area depends on where the region ends),
+// coordination, psi6 and cell_area. Throws silo::Error as analyse_structure does.
+std::vector<Disk_field> structure_fields(const Packing& packing);
+
 // Per-disk fields from a CSV file with a header row: a column `id` (0..n-1, each at most once)
 // and numeric columns (empty, "nan" or "NA" for no value), e.g. DIR/disks.csv of
 // `silo structure`. Disks without a row get NaN. Throws silo::Error naming the file and line.
 std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::size_t n_disks);
 
 // The data model as JSON text (docs/viewer.md). Throws silo::Error if a field has the wrong
-// number of values or previous_ids names a disk that does not exist.
+// number of values or comes twice, or previous_ids names a disk that does not exist.
 std::string viewer_json(const Viewer_data& data);
 
 // Text with &, <, > and " escaped for HTML element content and attribute values.

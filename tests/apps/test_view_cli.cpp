@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/io/packing_io.h"
 #include "support/test_util.h"
@@ -93,6 +94,45 @@ TEST_F(View_cli, FieldsAndOptions) {
   EXPECT_TRUE(dens[0]["after"].is_null());
   ASSERT_EQ(test::run_silo("view " + deposit + " --no-density --out " + page.string()).exit_code, 0);
   EXPECT_TRUE(page_data(page)["groups"][0]["density"].empty());
+}
+
+TEST_F(View_cli, StructureFieldsAreThoseOfSiloStructure) {
+  const auto page = dir / "v.html", st = dir / "structure";
+  ASSERT_EQ(test::run_silo("structure --in " + deposit + " --out " + st.string()).exit_code, 0);
+  const auto r = test::run_silo("view " + deposit + " --structure --out " + page.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json fields = page_data(page)["groups"][0]["snapshots"][0]["fields"];
+  std::vector<std::string> names;
+  for (const auto& [name, values] : fields.items()) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"cell_area", "coordination", "local_phi", "psi6"}));
+  // disks.csv: id,x,y,r,cell_area,local_phi,free_surface,coordination,wall_contacts,base_contacts,psi6,...
+  std::istringstream csv(test::slurp(st / "disks.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::size_t rows = 0, free_surface = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::istringstream in(line);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    const std::size_t id = std::stoul(f[0]);
+    EXPECT_EQ(fields["cell_area"][id].get<double>(), std::stod(f[4]));
+    if (f[6] == "1") {
+      EXPECT_TRUE(fields["local_phi"][id].is_null());  // a free-surface cell: no local_phi
+      ++free_surface;
+    } else {
+      EXPECT_EQ(fields["local_phi"][id].get<double>(), std::stod(f[5]));
+    }
+    EXPECT_EQ(fields["coordination"][id].get<double>(), std::stod(f[7]));
+    EXPECT_EQ(fields["psi6"][id].get<double>(), std::stod(f[10]));
+    ++rows;
+  }
+  EXPECT_EQ(rows, fields["psi6"].size());
+  EXPECT_GT(free_surface, 0u);
+  // The same names from a CSV and from --structure are refused, naming the field.
+  const auto again =
+      test::run_silo("view " + deposit + " --fields " + st.string() + " --structure --out " + page.string());
+  EXPECT_NE(again.exit_code, 0);
+  EXPECT_NE(again.err.find("given twice"), std::string::npos) << again.err;
 }
 
 TEST_F(View_cli, BadInputNamesTheFileAndWritesNothing) {

@@ -198,6 +198,8 @@ TEST(Viewer_json, RefusesFieldsAndCorrespondencesThatDoNotFit) {
   viewer::Snapshot s{"p", p, {{"short", std::vector<double>(p.size() - 1, 1.0)}}, std::nullopt};
   g.snapshots = {s};
   EXPECT_THROW(viewer::viewer_json({"", {g}}), Error);
+  g.snapshots[0].fields = {{"a", std::vector<double>(p.size(), 1.0)}, {"a", std::vector<double>(p.size(), 2.0)}};
+  EXPECT_THROW(viewer::viewer_json({"", {g}}), Error);
   g.snapshots[0].fields.clear();
   viewer::Snapshot t{"q", p, {}, std::vector<int>(p.size(), 0)};
   t.previous_ids->back() = static_cast<int>(p.size());  // no such disk in the previous snapshot
