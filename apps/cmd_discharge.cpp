@@ -45,11 +45,6 @@ void run_discharge(const Discharge_args& a) {
   bar.finish("(" + std::to_string(res.avalanche()) + " removed, " + std::to_string(res.stats.total_moves()) +
              " moves, " + std::to_string(secs) + " s)");
   study::record_discharge(p, res, a.seed);
-  // Ids (in the deposit) of the disks that left, in order of leaving: the viewer matches the
-  // survivors with the deposit's disks through them (viewer::match_disks).
-  std::string removed_ids;
-  for (const int id : res.removed) removed_ids += (removed_ids.empty() ? "" : ",") + std::to_string(id);
-  p.set_meta("removed_ids", removed_ids);
   io::write_packing(a.out, p);
   nlohmann::json j;
   j["in"] = a.in;

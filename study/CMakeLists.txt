@@ -2,4 +2,4 @@
 # the report and figures, the accuracy study (docs/ARCHITECTURE.md).
 silo_add_layer(study)
 target_link_libraries(silo_study PUBLIC silo_analysis
-  PRIVATE silo_plot tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  PRIVATE silo_plot silo_viewer tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -48,6 +48,11 @@ void record_discharge(Packing& discharged, const Discharge_result& result, std::
   discharged.set_meta("clogged", result.clogged ? "1" : "0");
   discharged.set_meta("initial", std::to_string(result.initial));
   discharged.set_meta("discharge_seed", std::to_string(seed));
+  // Ids (in the deposit) of the disks that left, in order of leaving: the viewer matches the
+  // survivors with the deposit's disks through them (viewer::match_disks).
+  std::string removed_ids;
+  for (const int id : result.removed) removed_ids += (removed_ids.empty() ? "" : ",") + std::to_string(id);
+  discharged.set_meta("removed_ids", removed_ids);
 }
 
 std::string discharge_output_name(const std::filesystem::path& deposit, double aperture) {

@@ -23,7 +23,8 @@
 namespace silo::study {
 
 // Header keys of a discharged packing: removed=, clogged= (0|1), initial=,
-// discharge_seed=; the aperture is the container's own header field.
+// discharge_seed=, removed_ids= (the deposit's ids of the disks that left, in order of
+// leaving); the aperture is the container's own header field.
 void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed);
 
 // One row of the manifest.

@@ -14,6 +14,7 @@
 #include "study/manifest.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
+#include "viewer/viewer_page.h"
 
 namespace silo::study {
 
@@ -375,26 +376,95 @@ void write_study_summary(const Study& st) {
 }
 
 namespace {
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
-  }
-  return o;
-}
+using viewer::html_escape;
+
 std::string cell(double v, int digits = 4) {
   if (!std::isfinite(v)) return "&ndash;";
   std::ostringstream s;
   s.precision(digits);
   s << v;
   return s.str();
+}
+
+// Disk-snapshots (disks summed over the snapshots) the viewer of the report holds at most: keeps
+// index.html a few tens of MB for large studies (about 200 bytes of JSON per disk with its
+// structure fields). Every group gets an equal share and at least one deposit.
+constexpr std::size_t report_viewer_budget = 150000;
+
+std::string count_of(std::size_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+// The structure fields of a snapshot; none for an emptied silo (no disks, no cells).
+std::vector<viewer::Disk_field> structure_fields(const Packing& p) {
+  return p.size() == 0 ? std::vector<viewer::Disk_field>{} : viewer::structure_fields(p);
+}
+
+// The viewer's data (docs/viewer.md): one group per amplitude and aperture (per amplitude when
+// nothing was discharged), the stored deposits in order, each followed by its discharged state;
+// colour by the structure fields; the density overlays are the study's ensemble means.
+viewer::Viewer_data report_viewer_data(const Study& st) {
+  std::vector<std::pair<const Amplitude_results*, const Amplitude_results::Aperture_results*>> groups;
+  for (const auto& a : st.amplitudes) {
+    if (a.deposits.empty()) continue;
+    bool any = false;
+    for (const auto& r : a.apertures)
+      if (!r.discharged.empty()) {
+        groups.emplace_back(&a, &r);
+        any = true;
+      }
+    if (!any) groups.emplace_back(&a, a.apertures.empty() ? nullptr : &a.apertures.front());
+  }
+  viewer::Viewer_data data;
+  data.title = st.scene.run.name;
+  if (groups.empty()) return data;
+  const std::size_t share = report_viewer_budget / groups.size();
+  for (const auto& [a, r] : groups) {
+    const bool discharged = r && !r->discharged.empty();
+    viewer::Group g;
+    std::size_t disks = 0, shown = 0;
+    for (std::size_t k = 0; k < a->deposits.size(); ++k) {
+      const std::size_t cost = a->deposits[k].size() + (discharged ? r->discharged[k].size() : 0);
+      if (shown > 0 && disks + cost > share) break;
+      disks += cost;
+      ++shown;
+      const std::string name = "deposit " + std::to_string(k) + " (" + a->deposit_files[k].filename().string() + ")";
+      g.snapshots.push_back({name, a->deposits[k], structure_fields(a->deposits[k]), std::nullopt});
+      if (!discharged) continue;
+      const Packing& after = r->discharged[k];
+      const auto& o = r->outcomes[k];
+      g.snapshots.push_back({name + " after the discharge (" + (o.clogged ? "clogged, " : "not clogged, ") +
+                                 std::to_string(o.removed) + " out)",
+                             after, structure_fields(after), viewer::match_disks(a->deposits[k], after)});
+    }
+    g.label = label_of(a->amplitude) + (discharged ? ", D = " + num(r->aperture) : "") + ": " +
+              (shown < a->deposits.size() ? "first " + std::to_string(shown) + " of " : "") +
+              count_of(a->deposits.size(), "deposit");
+    if (r) {
+      const std::size_t clogged = discharged ? r->stats.clogged : a->deposits.size();
+      const std::string runs = discharged ? count_of(clogged, "clogged run") : count_of(clogged, "deposit");
+      // In the order of the density CSVs (the scene's), a file name ending in _<stem>.csv.
+      for (const std::string& file : r->density_csvs) {
+        const auto it = std::find_if(r->density.begin(), r->density.end(), [&](const auto& e) {
+          const std::string tail = "_" + e.first + ".csv";
+          return file.size() >= tail.size() && file.compare(file.size() - tail.size(), tail.size(), tail) == 0;
+        });
+        if (it == r->density.end()) continue;
+        const analysis::Density_before_after& maps = it->second;
+        viewer::Density_overlay d;
+        d.name = viewer::density_overlay_name(maps.before.params);
+        d.before = maps.before;
+        d.before_label = (discharged ? "mean before, " : "mean of ") + runs;
+        if (discharged) {
+          d.after = maps.after;
+          d.after_label = "mean after, " + runs;
+        }
+        g.density.push_back(std::move(d));
+      }
+    }
+    data.groups.push_back(std::move(g));
+  }
+  return data;
 }
 }  // namespace
 
@@ -403,7 +473,8 @@ void write_study_report(const Study& st) {
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>silo: " << html_escape(st.scene.run.name)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
        "td,th{border:1px solid #aaa;padding:3px 8px;text-align:right}figure{margin:1.5em 0}img{max-width:100%}"
-       "pre{background:#f4f4f4;padding:1em;overflow:auto}</style></head><body>\n";
+       "pre{background:#f4f4f4;padding:1em;overflow:auto}</style>\n<link rel=\"icon\" href=\"data:,\">\n"
+    << viewer::viewer_assets() << "</head><body>\n";
   h << "<h1>silo study: " << html_escape(st.scene.run.name) << "</h1>\n";
   h << "<p>" << st.scene.particles.count << " disks in a box " << num(st.scene.container.width)
     << " diameters wide, step &delta; = " << num(st.scene.deposition.delta)
@@ -431,12 +502,28 @@ void write_study_report(const Study& st) {
         << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
     }
   }
-  h << "</table>\n<h2>Figures</h2>\n";
-  for (const auto& f : st.figures) {
+  h << "</table>\n";
+  if (st.scene.figures.enabled) {
+    const viewer::Viewer_data data = report_viewer_data(st);
+    if (!data.groups.empty())
+      h << "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
+           "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
+           "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n"
+        << viewer::viewer_element(data);
+  }
+  h << "<h2>Figures</h2>\n";
+  for (std::size_t k = 0; k < st.figures.size(); ++k) {
+    const std::string& f = st.figures[k];
     const auto it = st.captions.find(f);
     const std::string stem = f.substr(0, f.size() - 4);
-    h << "<figure><a href=\"figures/" << stem << ".svg\"><img src=\"figures/" << f << "\" alt=\"" << stem
-      << "\"></a><figcaption>" << html_escape(it != st.captions.end() ? it->second : stem)
+    const fs::path svg = st.out / "figures" / (stem + ".svg");
+    h << "<figure id=\"" << html_escape(stem) << "\">";
+    if (fs::exists(svg))
+      h << viewer::inline_svg(io::read_file(svg), "f" + std::to_string(k) + "-");
+    else
+      h << "<img src=\"figures/" << f << "\" alt=\"" << html_escape(stem) << "\">";
+    h << "<figcaption>" << html_escape(it != st.captions.end() ? it->second : stem) << " <a href=\"figures/" << f
+      << "\">PNG</a>" << (fs::exists(svg) ? " <a href=\"figures/" + stem + ".svg\">SVG</a>" : std::string())
       << "</figcaption></figure>\n";
   }
   h << "<h2>Scene</h2>\n<pre>" << html_escape(scene_to_toml(st.scene)) << "</pre>\n</body></html>\n";

@@ -74,6 +74,33 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
     EXPECT_TRUE(fs::exists(out / "figures" / (name.substr(0, name.size() - 4) + ".svg"))) << name;
     EXPECT_NE(html.find("figures/" + name), std::string::npos) << name;
   }
+  // Every figure inline, its glyph ids prefixed with its own rank.
+  std::size_t svgs = 0;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, summary["figures"].size());
+  EXPECT_NE(html.find("id=\"f0-"), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  // The viewer: one set per amplitude and aperture, every deposit and its discharged state, the
+  // structure fields, and the density CSVs as overlays.
+  const std::string marker = "class=\"silo-viewer-data\">";
+  const auto from = html.find(marker);
+  ASSERT_NE(from, std::string::npos);
+  const auto to = html.find("</script>", from);
+  const auto view = nlohmann::json::parse(html.substr(from + marker.size(), to - from - marker.size()));
+  ASSERT_EQ(view["groups"].size(), summary["results"].size());
+  for (std::size_t g = 0; g < view["groups"].size(); ++g) {
+    const auto& res = summary["results"][g];
+    const auto& group = view["groups"][g];
+    EXPECT_EQ(group["snapshots"].size(), 2 * res["deposits"].get<std::size_t>());
+    EXPECT_EQ(group["density"].size(), res["density_csvs"].size());
+    for (std::size_t k = 1; k < group["snapshots"].size(); k += 2) {
+      const auto& after = group["snapshots"][k];
+      EXPECT_FALSE(after["previous"].is_null());  // matched to its deposit through removed_ids
+      EXPECT_EQ(after["fields"]["psi6"].size(), after["x"].size());
+      EXPECT_EQ(group["snapshots"][k - 1]["x"].size(),
+                after["x"].size() + std::stoul(after["meta"]["removed"].get<std::string>()));
+    }
+  }
   // Running again resumes: nothing changes.
   const std::string before = test::slurp(out / "summary.json");
   r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");

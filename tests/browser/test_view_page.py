@@ -11,13 +11,11 @@ says so, and a 6000-disk page stays responsive (time to first draw and pan frame
 measured and written to DIR/timings.json, not asserted: docs/figures.md quotes them).
 Screenshots stay in DIR.
 """
-import argparse
 import io
 import json
 import os
 import statistics
 import sys
-import time
 import unittest
 
 import numpy as np
@@ -47,23 +45,6 @@ def read_packing(path):
 
 def disk_contacts(rows):
     return sum(1 for r in rows for s in (r[3], r[4]) if s.isdigit())
-
-
-# What the canvas holds, read in the page (getImageData): a hash of every pixel and the number
-# of pixels of the colours the tests look for, counted with the same thresholds as below.
-PIXELS_JS = """
-const c = document.querySelector('.silo-viewer canvas');
-const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-let h = 2166136261 >>> 0, blue = 0, red = 0, green = 0;
-for (let k = 0; k < d.length; k += 4) {
-  const r = d[k], g = d[k + 1], b = d[k + 2];
-  h = Math.imul(h ^ (r | (g << 8) | (b << 16)), 16777619) >>> 0;
-  if (b - r > 70 && b - g > 40) ++blue;          // the contacts' blue, also antialiased over a disk
-  if (r - g > 100 && r - b > 100) ++red;         // the arches' red
-  if (g - r > 50 && g - b > 30) ++green;         // the support arrows' green
-}
-return {hash: h, blue: blue, red: red, green: green, width: c.width, height: c.height};
-"""
 
 
 class ViewPage(unittest.TestCase):
@@ -104,8 +85,7 @@ class ViewPage(unittest.TestCase):
 
     def settle(self):
         """Waits for the next two animation frames (a pending redraw has been painted)."""
-        self.driver.execute_async_script("const done = arguments[0];"
-                                         "requestAnimationFrame(() => requestAnimationFrame(() => done()));")
+        vb.settle(self.driver)
 
     def canvas_image(self, save_as=None):
         """The canvas as shown on the screen, as an array of int16 RGB values."""
@@ -118,8 +98,7 @@ class ViewPage(unittest.TestCase):
 
     def canvas_pixels(self):
         """Hash and colour counts of the canvas, after any pending redraw."""
-        self.settle()
-        return self.driver.execute_script(PIXELS_JS)
+        return vb.canvas_pixels(self.driver)
 
     def toggle(self, layer):
         self.driver.find_element(By.CSS_SELECTOR, "input.sv-toggle[data-layer='%s']" % layer).click()
@@ -357,12 +336,8 @@ class ViewPage(unittest.TestCase):
 
 def main():
     global ARGS
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--silo", required=True)
-    p.add_argument("--work", required=True, help="folder for the pages, screenshots and timings")
-    ARGS, rest = p.parse_known_args()
-    ARGS.work = os.path.abspath(ARGS.work)
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+    ARGS, argv = vb.parse_arguments(__doc__)
+    unittest.main(argv=argv, verbosity=2)
 
 
 if __name__ == "__main__":

@@ -3,11 +3,13 @@
 The browser starts with a fresh profile and every network feature off (the pages are
 self-contained and load from file://), so the tests run the same on a closed machine.
 """
+import argparse
 import contextlib
 import json
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 
@@ -20,6 +22,16 @@ from selenium.webdriver.support.ui import WebDriverWait
 CHROMIUM = os.environ.get("SILO_CHROMIUM", "/usr/bin/chromium")
 CHROMEDRIVER = os.environ.get("SILO_CHROMEDRIVER", "/usr/bin/chromedriver")
 WAIT_SECONDS = 60  # generous: the machine may be busy building
+
+
+def parse_arguments(doc):
+    """--silo SILO --work DIR of a browser test (DIR made absolute), and the argv left for unittest."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--silo", required=True)
+    p.add_argument("--work", required=True, help="folder for the pages, screenshots and timings")
+    args, rest = p.parse_known_args()
+    args.work = os.path.abspath(args.work)
+    return args, [sys.argv[0]] + rest
 
 
 def start_browser(width=1400, height=1000):
@@ -70,6 +82,35 @@ def open_page(driver, path):
     if any(s != "ready" for s in states):
         raise AssertionError("%s: viewer states %s, console: %s" % (path, states, console_errors(driver)))
     return time.perf_counter() - t0
+
+
+# What the canvas holds, read in the page (getImageData): a hash of every pixel and the number
+# of pixels of the colours the tests look for, counted with the same thresholds as below.
+PIXELS_JS = """
+const c = document.querySelector('.silo-viewer canvas');
+const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+let h = 2166136261 >>> 0, blue = 0, red = 0, green = 0;
+for (let k = 0; k < d.length; k += 4) {
+  const r = d[k], g = d[k + 1], b = d[k + 2];
+  h = Math.imul(h ^ (r | (g << 8) | (b << 16)), 16777619) >>> 0;
+  if (b - r > 70 && b - g > 40) ++blue;          // the contacts' blue, also antialiased over a disk
+  if (r - g > 100 && r - b > 100) ++red;         // the arches' red
+  if (g - r > 50 && g - b > 30) ++green;         // the support arrows' green
+}
+return {hash: h, blue: blue, red: red, green: green, width: c.width, height: c.height};
+"""
+
+
+def settle(driver):
+    """Waits for the next two animation frames (a pending redraw has been painted)."""
+    driver.execute_async_script("const done = arguments[0];"
+                                "requestAnimationFrame(() => requestAnimationFrame(() => done()));")
+
+
+def canvas_pixels(driver):
+    """Hash and colour counts of the (first) viewer's canvas, after any pending redraw."""
+    settle(driver)
+    return driver.execute_script(PIXELS_JS)
 
 
 def viewers(driver):
