@@ -387,7 +387,7 @@ std::string cell(double v, int digits = 4) {
 }
 
 // Disk-snapshots (disks summed over the snapshots) the viewer of the report holds at most: keeps
-// index.html a few tens of MB for large studies (about 200 bytes of JSON per disk with its
+// index.html under about 20 MB for large studies (about 110 bytes of JSON per disk with its
 // structure fields). Every group gets an equal share and at least one deposit.
 constexpr std::size_t report_viewer_budget = 150000;
 

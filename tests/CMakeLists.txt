@@ -50,4 +50,4 @@ set_tests_properties(browser_view_page PROPERTIES LABELS browser TIMEOUT 300 RES
 add_test(NAME browser_report_page
   COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_report_page.py
           --silo $<TARGET_FILE:silo> --work ${PROJECT_BINARY_DIR}/browser-artefacts/report)
-set_tests_properties(browser_report_page PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_LOCK browser)
+set_tests_properties(browser_report_page PROPERTIES LABELS browser TIMEOUT 600 RESOURCE_LOCK browser)

@@ -83,7 +83,7 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
   // The viewer: one set per amplitude and aperture, every deposit and its discharged state, the
   // structure fields, and the density CSVs as overlays.
   const std::string marker = "class=\"silo-viewer-data\">";
-  const auto from = html.find(marker);
+  const auto from = html.find(marker, html.find("<body>"));  // the viewer's script names it too
   ASSERT_NE(from, std::string::npos);
   const auto to = html.find("</script>", from);
   const auto view = nlohmann::json::parse(html.substr(from + marker.size(), to - from - marker.size()));
