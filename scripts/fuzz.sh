@@ -13,11 +13,13 @@ out=build-fuzz
 cxx=${CXX_FUZZ:-clang++}
 cmake -S . -B "$out" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILO_FUZZ=ON \
   -DSILO_BUILD_TESTS=OFF -DSILO_BUILD_BENCHMARKS=OFF >"$out.configure.log"
-cmake --build "$out" -j2 --target fuzz_packing_reader fuzz_scene_loader
+cmake --build "$out" -j2 --target fuzz_packing_reader
+cmake --build "$out" -j2 --target fuzz_scene_loader
+cmake --build "$out" -j2 --target fuzz_cli_options
 
-declare -A dict=([packing_reader]=fuzz/packing.dict [scene_loader]=fuzz/scene.dict)
+declare -A dict=([packing_reader]=fuzz/packing.dict [scene_loader]=fuzz/scene.dict [cli_options]=fuzz/cli.dict)
 status=0
-for target in packing_reader scene_loader; do
+for target in packing_reader scene_loader cli_options; do
   mkdir -p "$out/corpus/$target" "$out/artifacts/$target"
   echo "== running fuzz_$target for ${seconds}s" >&2
   if ! "$out/bin/fuzz_$target" "$out/corpus/$target" "fuzz/corpus/$target" -dict="${dict[$target]}" \
@@ -28,4 +30,5 @@ for target in packing_reader scene_loader; do
   fi
   grep -E "stat::number_of_executed_units|Done [0-9]+ runs|replayed|ERROR|SUMMARY" "$out/fuzz_$target.log" >&2 || true
 done
+
 exit $status

@@ -7,6 +7,7 @@
 
 #include "analysis/density.h"
 #include "core/error.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/validate.h"
 
@@ -69,11 +70,18 @@ Viewer_data view_of_files(const Files_view_options& o) {
   for (std::size_t k = 0; k < o.packings.size(); ++k) {
     Snapshot s;
     s.label = labels[k];
-    s.packing = io::read_packing(o.packings[k]);
+    s.packing = io::read_analysable_packing(o.packings[k]);
     if (k < o.fields.size()) {
       fs::path f = o.fields[k];
       if (fs::is_directory(f)) f /= "disks.csv";  // the folder of `silo structure`
       s.fields = read_disk_fields(f, s.packing.size());
+    }
+    if (o.structure) {
+      try {
+        for (auto& f : structure_fields(s.packing)) s.fields.push_back(std::move(f));
+      } catch (const Error& e) {
+        throw Error(o.packings[k] + ": " + e.what());
+      }
     }
     if (k > 0) s.previous_ids = match_disks(group.snapshots.back().packing, s.packing);
     group.snapshots.push_back(std::move(s));

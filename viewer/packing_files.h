@@ -18,6 +18,7 @@ struct Files_view_options {
   std::string title;                  // empty: from the file names
   double rho = 1.0, dtheta = 10.0;    // density overlays: ring thickness (d), sector opening (degrees)
   bool density = true;
+  bool structure = false;  // also the per-disk structure fields (structure_fields)
 };
 
 // Throws silo::Error naming the file or option.

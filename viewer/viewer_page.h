@@ -74,17 +74,29 @@ Density_overlay make_density_overlay(const Packing& before, const Packing* after
 // Menu name of a family with its parameters, e.g. "rings (rho = 1)", "column (D = 2.5, rho = 1.242)".
 std::string density_overlay_name(const analysis::Density_parameters& params);
 
+// Per-disk fields of analysis::analyse_structure (docs/structure.md): local_phi (NaN for the
+// cells that reach the top of the region: their area depends on where the region ends),
+// coordination, psi6 and cell_area. Throws silo::Error as analyse_structure does.
+std::vector<Disk_field> structure_fields(const Packing& packing);
+
 // Per-disk fields from a CSV file with a header row: a column `id` (0..n-1, each at most once)
 // and numeric columns (empty, "nan" or "NA" for no value), e.g. DIR/disks.csv of
 // `silo structure`. Disks without a row get NaN. Throws silo::Error naming the file and line.
 std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::size_t n_disks);
 
 // The data model as JSON text (docs/viewer.md). Throws silo::Error if a field has the wrong
-// number of values or previous_ids names a disk that does not exist.
+// number of values or comes twice, or previous_ids names a disk that does not exist.
 std::string viewer_json(const Viewer_data& data);
 
 // Text with &, <, > and " escaped for HTML element content and attribute values.
 std::string html_escape(std::string_view text);
+
+// An SVG file (e.g. a cairo figure) made fit to sit inside an HTML page: the XML declaration
+// and doctype dropped, every id and every reference to one (href="#...", url(#...)) prefixed
+// with `id_prefix` (several figures in one page would otherwise share their glyph ids and draw
+// each other's letters), and the root <svg> scaled to the width of its container, aspect ratio
+// kept. Throws silo::Error if the text has no <svg element.
+std::string inline_svg(std::string_view svg, std::string_view id_prefix);
 
 // <style> and <script> of the viewer: once per page, anywhere (the script waits for the page).
 std::string viewer_assets();
