@@ -40,8 +40,6 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--dtheta", o->files.dtheta, "sector opening of the density overlays, in degrees (divides 180)")
       ->capture_default_str();
-  app.add_flag("--structure", o->structure,
-               "also colour by the per-disk structure of `silo structure`: local_phi, coordination, psi6, cell_area");
   app.add_flag("--structure", o->files.structure,
                "also colour by the per-disk structure of `silo structure`: local_phi, coordination, psi6, cell_area");
   app.add_flag("--no-density", o->no_density, "no density-cell overlays");
