@@ -184,6 +184,23 @@ class ReportPage(unittest.TestCase):
         self.go_to(0)
         self.assertEqual(vb.console_errors(self.driver), [])
 
+    def test_clicking_a_disk_shows_its_id_supports_and_arch(self):
+        self.select_group(0)
+        self.go_to(1)  # a discharged state: the blocking arch, if clogged
+        s = self.js("const s = v.snap(); return {x: s.x, y: s.y, arches: s.arches, blocking: s.blocking}")
+        arch = s["blocking"] if s["blocking"] is not None else 0
+        i = s["arches"][arch][0]
+        vb.click_at(self.driver, s["x"][i], s["y"][i])
+        text = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-info").text
+        self.assertIn("disk %d" % i, text)
+        self.assertIn("(pinned)", text)
+        self.assertIn("s1", text)
+        self.assertIn("arch %d" % arch, text)
+        if s["blocking"] is not None:
+            self.assertIn("blocking", text)
+        self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), str(i))
+        self.assertEqual(vb.console_errors(self.driver), [])
+
     def test_colour_by_structure_fields(self):
         self.select_group(0)
         self.go_to(0)

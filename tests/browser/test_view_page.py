@@ -144,28 +144,16 @@ class ViewPage(unittest.TestCase):
 
     def test_clicking_a_disk_shows_its_id(self):
         self.load_small()
-        canvas = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
         # A disk in the middle of the bed, clicked at its center.
         ids = sorted(range(len(self.before)), key=lambda i: abs(self.before[i][0] - 5) + abs(self.before[i][1] - 6))
         for i in ids[:3]:
-            x, y = self.before[i][0], self.before[i][1]
-            at = self.js("return v.toClient(arguments[0], arguments[1])", x, y)
-            rect = self.driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
-            dx = at["x"] - (rect["left"] + rect["width"] / 2)
-            dy = at["y"] - (rect["top"] + rect["height"] / 2)
-            ActionChains(self.driver).move_to_element_with_offset(canvas, dx, dy).click().perform()
-            self.settle()
+            vb.click_at(self.driver, self.before[i][0], self.before[i][1])
             text = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-info").text
             self.assertIn("disk %d" % i, text)
             self.assertIn("(pinned)", text)
             self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), str(i))
         # Clicking empty space above the bed unpins.
-        at = self.js("return v.toClient(5, v.groupTop + 0.4)")
-        rect = self.driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
-        ActionChains(self.driver).move_to_element_with_offset(
-            canvas, at["x"] - (rect["left"] + rect["width"] / 2), at["y"] - (rect["top"] + rect["height"] / 2)) \
-            .click().perform()
-        self.settle()
+        vb.click_at(self.driver, 5, self.js("return v.groupTop + 0.4"))
         self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), "-1")
         self.assertEqual(vb.console_errors(self.driver), [])
 

@@ -113,6 +113,27 @@ def canvas_pixels(driver):
     return driver.execute_script(PIXELS_JS)
 
 
+def click_at(driver, x, y):
+    """Clicks the (first) viewer's canvas at the point (x, y) of the packing, in disk diameters.
+
+    The pointer goes there first: pointing at a disk fills the details panel, which may move the
+    canvas; the click then goes to the point where it is now."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    canvas = driver.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
+    # The point in the middle of the window (a long page may have it below the fold).
+    driver.execute_script("const p = document.querySelector('.silo-viewer').siloViewer"
+                          ".toClient(arguments[0], arguments[1]); window.scrollBy(0, p.y - innerHeight / 2)", x, y)
+    settle(driver)
+    for click in (False, True):
+        at = driver.execute_script("return document.querySelector('.silo-viewer').siloViewer"
+                                   ".toClient(arguments[0], arguments[1])", x, y)
+        rect = driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
+        chain = ActionChains(driver).move_to_element_with_offset(
+            canvas, at["x"] - (rect["left"] + rect["width"] / 2), at["y"] - (rect["top"] + rect["height"] / 2))
+        (chain.click() if click else chain).perform()
+        settle(driver)
+
+
 def viewers(driver):
     return driver.find_elements(By.CSS_SELECTOR, "[data-silo-viewer]")
 
