@@ -11,6 +11,7 @@
 #include "analysis/structure_ensemble.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
@@ -385,7 +386,7 @@ void structure_figures(Figure_writer& fw) {
 
 void write_study_figures(Study& st) {
   Figure_writer fw{st, st.out / "figures"};
-  fs::create_directories(fw.dir);
+  io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
   for (const auto& a : st.amplitudes) {
