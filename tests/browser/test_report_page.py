@@ -15,6 +15,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import sys
 import unittest
 
@@ -69,6 +70,7 @@ class ReportPage(unittest.TestCase):
         with open(scene, "w") as f:
             f.write(SCENE)
         cls.out = os.path.join(w, "study")
+        shutil.rmtree(cls.out, ignore_errors=True)  # a fresh study, not a resumed one of another build
         vb.run([ARGS.silo, "run", scene, "--out", cls.out, "--quiet"])
         with open(os.path.join(cls.out, "summary.json")) as f:
             cls.summary = json.load(f)
