@@ -202,38 +202,39 @@ double default_sampling_height(std::span<const Packing> packings) {
   return lowest_top;
 }
 
-Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
-                                         const Container& container, double height, std::vector<Density_cell> cells) {
-  if (packings.empty()) throw Error("no packings given");
-  for (std::size_t p = 0; p < packings.size(); ++p)
-    if (packings[p].container.width != container.width)
-      throw Error("packing " + std::to_string(p) + ": width " + number(packings[p].container.width) + " differs from " +
-                  number(container.width));
-  Density_map map;
-  map.params = params;
-  map.container = container;
-  map.height = height;
-  map.cells = std::move(cells);
-  const std::size_t m = map.cells.size();
+Density_accumulator::Density_accumulator(const Density_parameters& params, const Container& container, double height,
+                                         std::vector<Density_cell> cells) {
+  map_.params = params;
+  map_.container = container;
+  map_.height = height;
+  map_.cells = std::move(cells);
+  mean_.assign(map_.cells.size(), 0.0);
+  m2_.assign(map_.cells.size(), 0.0);
+}
+
+void Density_accumulator::add(const Packing& packing) {
+  if (packing.container.width != map_.container.width)
+    throw Error("packing " + std::to_string(n_) + ": width " + number(packing.container.width) + " differs from " +
+                number(map_.container.width));
+  const auto counts = count_centers(map_.params, map_.cells, packing);
+  ++n_;
   // Welford's running mean and variance of each cell's density over configurations.
-  std::vector<double> mean(m, 0.0), m2(m, 0.0);
-  double disk_area_sum = 0.0;
-  std::size_t disk_count = 0;
-  std::size_t n = 0;
-  for (const Packing& packing : packings) {
-    const auto counts = count_centers(params, map.cells, packing);
-    ++n;
-    for (std::size_t c = 0; c < m; ++c) {
-      if (!(map.cells[c].area > 0.0)) continue;
-      const double density = static_cast<double>(counts[c]) / map.cells[c].area;
-      const double delta = density - mean[c];
-      mean[c] += delta / static_cast<double>(n);
-      m2[c] += delta * (density - mean[c]);
-    }
-    for (double r : packing.r) disk_area_sum += pi * r * r;
-    disk_count += packing.size();
+  for (std::size_t c = 0; c < map_.cells.size(); ++c) {
+    if (!(map_.cells[c].area > 0.0)) continue;
+    const double density = static_cast<double>(counts[c]) / map_.cells[c].area;
+    const double delta = density - mean_[c];
+    mean_[c] += delta / static_cast<double>(n_);
+    m2_[c] += delta * (density - mean_[c]);
   }
-  map.mean_disk_area = disk_count > 0 ? disk_area_sum / static_cast<double>(disk_count) : 0.0;
+  for (double r : packing.r) disk_area_sum_ += pi * r * r;
+  disk_count_ += packing.size();
+}
+
+Density_map Density_accumulator::map() const {
+  if (n_ == 0) throw Error("no packings given");
+  Density_map map = map_;
+  const std::size_t m = map.cells.size(), n = n_;
+  map.mean_disk_area = disk_count_ > 0 ? disk_area_sum_ / static_cast<double>(disk_count_) : 0.0;
   map.stats.resize(m);
   for (std::size_t c = 0; c < m; ++c) {
     Cell_statistics& s = map.stats[c];
@@ -242,11 +243,19 @@ Density_map compute_density_map_on_cells(std::span<const Packing> packings, cons
       s.density = s.density_sem = s.phi = nan;
       continue;
     }
-    s.density = mean[c];
-    s.density_sem = n >= 2 ? std::sqrt(m2[c] / static_cast<double>(n - 1) / static_cast<double>(n)) : nan;
+    s.density = mean_[c];
+    s.density_sem = n >= 2 ? std::sqrt(m2_[c] / static_cast<double>(n - 1) / static_cast<double>(n)) : nan;
     s.phi = s.density * map.mean_disk_area;
   }
   return map;
+}
+
+Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
+                                         const Container& container, double height, std::vector<Density_cell> cells) {
+  if (packings.empty()) throw Error("no packings given");
+  Density_accumulator acc(params, container, height, std::move(cells));
+  for (const Packing& packing : packings) acc.add(packing);
+  return acc.map();
 }
 
 Density_map compute_density_map(std::span<const Packing> packings, const Density_parameters& params,

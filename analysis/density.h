@@ -44,9 +44,9 @@ struct Density_parameters {
 };
 
 struct Density_cell {
-  int index = 0;               // position in the family, from O outwards / from theta = 0 / from y = 0
+  int index = 0;          // position in the family, from O outwards / from theta = 0 / from y = 0
   geo::Cell_shape shape;  // the cell, in disk diameters
-  double area = 0.0;           // exact area of `shape`
+  double area = 0.0;      // exact area of `shape`
 };
 
 // Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
@@ -95,6 +95,26 @@ Density_map compute_density_map(std::span<const Packing> packings, const Density
 // Same, on given cells (used to evaluate two ensembles on the very same cells).
 Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
                                          const Container& container, double height, std::vector<Density_cell> cells);
+
+// The same averages over packings given one at a time, none of them kept (for
+// ensembles streamed from disk): add() every packing, then map(). Adding the
+// packings of compute_density_map_on_cells in order gives its map bit for bit.
+class Density_accumulator {
+ public:
+  Density_accumulator(const Density_parameters& params, const Container& container, double height,
+                      std::vector<Density_cell> cells);
+  // Throws silo::Error if the packing's width differs from the container's.
+  void add(const Packing& packing);
+  std::size_t count() const { return n_; }
+  // Throws silo::Error if no packing was added.
+  Density_map map() const;
+
+ private:
+  Density_map map_;  // parameters, container, height and cells; stats filled by map()
+  std::vector<double> mean_, m2_;
+  double disk_area_sum_ = 0.0;
+  std::size_t disk_count_ = 0, n_ = 0;
+};
 
 // CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi

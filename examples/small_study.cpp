@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     for (const auto& a : study.amplitudes)
       for (const auto& r : a.apertures)
         std::printf("A %g D %g: %zu deposits, %zu clogged, mean avalanche %.2f\n", a.amplitude, r.aperture,
-                    a.deposits.size(), r.stats.clogged, r.stats.all.mean);
+                    a.deposit_files.size(), r.stats.clogged, r.stats.all.mean);
     std::printf("summary: %s\n", (study.out / "summary.json").c_str());
   } catch (const silo::Error& e) {
     std::fprintf(stderr, "small_study: %s\n", e.what());

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <span>
 #include <sstream>
 
 #include "analysis/packing_fraction.h"
@@ -243,35 +245,61 @@ void run_density(Study& st) {
   const double scale = an.unit == Scene_analysis::Unit::au ? Scene_analysis::au_per_d : 1.0;
   const fs::path dir = st.out / "density";
   fs::create_directories(dir);
+  // Every family's accumulators are fed in one pass over the packings, read
+  // one at a time from the folder (the maps are those of the packings in order).
+  struct Family_maps {
+    Family_job job;
+    analysis::Density_accumulator before, after;
+  };
+  auto make_maps = [&](const Container& container, double H, double aperture) {
+    std::vector<Family_maps> maps;
+    for (auto& job : family_jobs(an, aperture)) {
+      auto cells = analysis::make_density_cells(job.params, container, H);
+      analysis::Density_accumulator before(job.params, container, H, cells);
+      analysis::Density_accumulator after(job.params, container, H, std::move(cells));
+      maps.push_back({std::move(job), std::move(before), std::move(after)});
+    }
+    return maps;
+  };
   for (auto& a : st.amplitudes) {
-    const double H = an.height ? an.to_d(*an.height) : analysis::default_sampling_height(a.deposits);
+    if (a.deposit_files.empty()) continue;
+    const double H = an.height ? an.to_d(*an.height) : a.sampling_height;
+    const Container container = io::read_packing(a.deposit_files.front()).container;
     if (a.apertures.empty()) {
       // No discharge: the maps of the deposits alone.
+      auto maps = make_maps(container, H, 0);
+      for (const auto& file : a.deposit_files) {
+        const Packing p = io::read_packing(file);
+        for (auto& m : maps) m.before.add(p);
+      }
       Amplitude_results::Aperture_results r;
-      for (const auto& job : family_jobs(an, 0)) {
-        const auto map = analysis::compute_density_map(a.deposits, job.params, H);
-        const std::string file = amplitude_label(a.amplitude) + "_" + job.stem + ".csv";
+      for (auto& m : maps) {
+        const auto map = m.before.map();
+        const std::string file = amplitude_label(a.amplitude) + "_" + m.job.stem + ".csv";
         analysis::write_density_csv(dir / file, map, scale);
         r.density_csvs.push_back(file);
-        r.density[job.stem] = {map, map};
+        r.density[m.job.stem] = {map, map};
       }
       a.apertures.push_back(std::move(r));
       continue;
     }
     for (auto& r : a.apertures) {
-      std::vector<Packing> before, after;
-      for (std::size_t k = 0; k < r.outcomes.size(); ++k)
-        if (r.outcomes[k].clogged) {
-          before.push_back(a.deposits[k]);
-          after.push_back(r.discharged[k]);
+      auto maps = make_maps(container, H, r.aperture);
+      for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+        if (!r.outcomes[k].clogged) continue;
+        const Packing before = io::read_packing(a.deposit_files[k]), after = io::read_packing(r.discharged_files[k]);
+        for (auto& m : maps) {
+          m.before.add(before);
+          m.after.add(after);
         }
-      if (before.empty()) continue;
-      for (const auto& job : family_jobs(an, r.aperture)) {
-        auto maps = analysis::compute_density_before_after(before, after, job.params, H);
-        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + job.stem + ".csv";
-        analysis::write_density_csv(dir / file, maps, scale);
+      }
+      if (maps.empty() || maps.front().before.count() == 0) continue;
+      for (auto& m : maps) {
+        analysis::Density_before_after both{m.before.map(), m.after.map()};
+        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + m.job.stem + ".csv";
+        analysis::write_density_csv(dir / file, both, scale);
         r.density_csvs.push_back(file);
-        r.density[job.stem] = std::move(maps);
+        r.density[m.job.stem] = std::move(both);
       }
     }
   }
@@ -298,16 +326,19 @@ void run_deposits(Study& st, const Run_control& control) {
 
 void load_deposits(Study& st) {
   for (auto& a : st.amplitudes) {
-    a.deposits.resize(a.deposit_files.size());
-    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.deposits[k] = io::read_packing(a.deposit_files[k]);
-    if (a.phi_bulk.empty()) {
-      for (const auto& p : a.deposits) {
+    const bool measure = a.phi_bulk.empty();
+    a.arches_before.clear();
+    a.sampling_height = std::numeric_limits<double>::infinity();
+    for (const auto& file : a.deposit_files) {
+      const Packing p = io::read_packing(file);
+      if (measure) {
         a.phi_bulk.push_back(bulk_packing_fraction(p));
         a.phi_global.push_back(global_packing_fraction(p));
       }
+      a.arches_before.push_back(analysis::analyse_arches(p));
+      // The lowest top over the deposits, as default_sampling_height of them all.
+      a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
     }
-    a.arches_before.clear();
-    for (const auto& p : a.deposits) a.arches_before.push_back(analysis::analyse_arches(p));
   }
 }
 
@@ -322,9 +353,9 @@ void run_discharges(Study& st, const Run_control& control) {
       const fs::path dir = discharge_dir(st, a.amplitude);
       const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
       for (const auto& rec : records) {
-        r.discharged.push_back(io::read_packing(dir / rec.output_file));
+        r.discharged_files.push_back(dir / rec.output_file);
         r.outcomes.push_back({rec.removed, rec.clogged});
-        r.arches_after.push_back(analysis::analyse_arches(r.discharged.back()));
+        r.arches_after.push_back(analysis::analyse_arches(io::read_packing(r.discharged_files.back())));
       }
       r.stats = discharge_statistics(r.outcomes);
       a.apertures.push_back(std::move(r));

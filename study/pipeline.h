@@ -33,15 +33,18 @@
 namespace silo::study {
 
 // One amplitude's stored deposits ("before") and, per aperture, their discharged
-// states ("after"), in the same order.
+// states ("after"), in the same order. The packings themselves stay on disk
+// (memory does not grow with the ensemble): the stages read them one at a time
+// and keep only what is derived from them.
 struct Amplitude_results {
   double amplitude = 0;  // 0 when the scene has no tapping (plain deposits)
   std::vector<std::filesystem::path> deposit_files;
-  std::vector<Packing> deposits;
   std::vector<double> phi_bulk, phi_global;
+  // analysis::default_sampling_height of the deposits (set by load_deposits).
+  double sampling_height = 0;
   struct Aperture_results {
     double aperture = 0;
-    std::vector<Packing> discharged;
+    std::vector<std::filesystem::path> discharged_files;  // same order as deposit_files
     std::vector<Discharge_outcome> outcomes;
     std::vector<analysis::Arch_report> arches_after;
     Discharge_statistics stats;
@@ -73,7 +76,8 @@ void prepare_folder(const Study& study);
 //    stop request (checkpoints written).
 void run_deposits(Study& study, const Run_control& control = {});
 
-// 3. Reads the stored deposits and their arches.
+// 3. Reads the stored deposits one at a time: their arches, their packing
+//    fractions (if the manifest had none) and the sampling height.
 void load_deposits(Study& study);
 
 // 4. Discharges every stored deposit through every aperture (discharges/A<A>/),

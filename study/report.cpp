@@ -10,6 +10,7 @@
 #include "analysis/statistics.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/packing_io.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
@@ -190,7 +191,8 @@ void write_study_figures(Study& st) {
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(after ? r.discharged[k] : a.deposits[k], fw.dir / (s + ".png"), &svg,
+      plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]), fw.dir / (s + ".png"),
+                           &svg,
                            label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
                                " (D = " + num(r.aperture) + ")");
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
@@ -304,7 +306,8 @@ void write_study_figures(Study& st) {
       for (std::size_t k = 2; k < h.size(); ++k)
         if (h[k] > 0) {
           s.x.push_back(static_cast<double>(k));
-          s.y.push_back(static_cast<double>(h[k]) / static_cast<double>(std::max<std::size_t>(1, a.deposits.size())));
+          s.y.push_back(static_cast<double>(h[k]) /
+                        static_cast<double>(std::max<std::size_t>(1, a.deposit_files.size())));
         }
       if (!s.x.empty()) p.series.push_back(std::move(s));
     }
@@ -332,7 +335,7 @@ void write_study_summary(const Study& st) {
     const auto b = mean_sem(a.phi_bulk), g = mean_sem(a.phi_global), fa = mean_sem(fractions(a.arches_before));
     nlohmann::json ja;
     ja["amplitude"] = a.amplitude > 0 ? nlohmann::json(a.amplitude) : nlohmann::json(nullptr);
-    ja["deposits"] = a.deposits.size();
+    ja["deposits"] = a.deposit_files.size();
     ja["packing_fraction_mean"] = to_json_or_null(b.mean);
     ja["packing_fraction_sem"] = to_json_or_null(b.sem);
     ja["packing_fraction_global_mean"] = to_json_or_null(g.mean);
@@ -349,7 +352,7 @@ void write_study_summary(const Study& st) {
       nlohmann::json e;
       e["amplitude"] = ja["amplitude"];
       e["aperture"] = r.aperture;
-      e["deposits"] = a.deposits.size();
+      e["deposits"] = a.deposit_files.size();
       e["discharges"] = r.stats.runs;
       e["clogged"] = r.stats.clogged;
       e["clogging_fraction"] = to_json_or_null(r.stats.clogging_fraction);
@@ -420,15 +423,16 @@ void write_study_report(const Study& st) {
       if (r.outcomes.empty()) continue;
       any = true;
       row_start();
-      h << "<td>" << num(r.aperture) << "</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>"
-        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs << "</td><td>"
-        << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>" << cell(r.stats.all.sem, 2)
-        << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3) << "</td></tr>\n";
+      h << "<td>" << num(r.aperture) << "</td><td>" << a.deposit_files.size() << "</td><td>" << cell(b.mean)
+        << "</td><td>" << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs
+        << "</td><td>" << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>"
+        << cell(r.stats.all.sem, 2) << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3)
+        << "</td></tr>\n";
     }
     if (!any) {
       row_start();
-      h << "<td>&ndash;</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>" << cell(b.sem, 2)
-        << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
+      h << "<td>&ndash;</td><td>" << a.deposit_files.size() << "</td><td>" << cell(b.mean) << "</td><td>"
+        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
     }
   }
   h << "</table>\n<h2>Figures</h2>\n";

@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "analysis/density.h"
 #include "core/container.h"
 #include "core/io/packing_io.h"
+#include "study/discharge_folder.h"
 #include "support/test_util.h"
 
 namespace silo {
@@ -79,6 +81,35 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
   r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::slurp(out / "summary.json"), before);
+  fs::remove_all(dir);
+}
+
+// The density maps are computed streaming the packings from the folder, one at a
+// time: they equal the maps of the clogged runs' packings held in memory, on the
+// sampling height of all the deposits.
+TEST(RunCli, StreamedDensityMapsEqualTheInMemoryMaps) {
+  const auto dir = test::temp_dir("run-density");
+  const auto out = dir / "tiny";
+  const auto r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<Packing> deposits, before, after;
+  for (const auto& f : study::read_deposit_list(out / "ensembles" / "manifest.csv"))
+    deposits.push_back(io::read_packing(f));
+  const auto records =
+      study::read_discharge_manifest(out / "discharges" / "A1.5" / study::discharge_manifest_name(2.5));
+  ASSERT_EQ(records.size(), deposits.size());
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!records[k].clogged) continue;
+    before.push_back(deposits[k]);
+    after.push_back(io::read_packing(out / "discharges" / "A1.5" / records[k].output_file));
+  }
+  ASSERT_FALSE(before.empty());
+  analysis::Density_parameters rings;
+  rings.family = analysis::Density_family::rings;
+  rings.rho = 1.0;
+  const auto maps =
+      analysis::compute_density_before_after(before, after, rings, analysis::default_sampling_height(deposits));
+  EXPECT_EQ(test::slurp(out / "density" / "A1.5_D2.5_rings.csv"), analysis::format_density_csv(maps));
   fs::remove_all(dir);
 }
 
