@@ -26,14 +26,15 @@ double max_radius(const Packing& p) {
   return r_max;
 }
 
-std::unique_ptr<geo::Spatial_index> make_mc_index(const Packing& p) {
+std::unique_ptr<geo::Cell_grid> make_mc_index(const Packing& p) {
   const double r_max = max_radius(p);
-  auto index = geo::make_grid_index(p.container.width, p.container.periodic, std::max(2 * r_max, 1e-6), p.size());
+  auto index =
+      std::make_unique<geo::Cell_grid>(p.container.width, p.container.periodic, std::max(2 * r_max, 1e-6), p.size());
   for (std::size_t i = 0; i < p.size(); ++i) index->insert(static_cast<int>(i), {p.x[i], p.y[i]});
   return index;
 }
 
-bool try_displacement(Packing& p, geo::Spatial_index& index, double r_max, std::size_t i, double dx, double dy) {
+bool try_displacement(Packing& p, geo::Cell_grid& index, double r_max, std::size_t i, double dx, double dy) {
   const double r = p.r[i];
   const double W = p.container.width;
   double x = p.x[i] + dx;
@@ -45,23 +46,23 @@ bool try_displacement(Packing& p, geo::Spatial_index& index, double r_max, std::
   } else if (x - r < 0 || x + r > W) {
     return false;
   }
-  thread_local std::vector<geo::Neighbor> near;
-  near.clear();
-  index.query({x, y}, r + r_max, static_cast<int>(i), near);
-  for (const geo::Neighbor& n : near) {
-    if (static_cast<std::size_t>(n.id) == i) continue;
-    const double ex = p.x[static_cast<std::size_t>(n.id)] + n.shift_x - x;
-    const double ey = p.y[static_cast<std::size_t>(n.id)] - y;
-    const double contact = r + p.r[static_cast<std::size_t>(n.id)];
-    if (ex * ex + ey * ey < contact * contact) return false;
-  }
+  bool overlap = false;
+  index.for_each_within({x, y}, r + r_max, [&](int id, double shift) {
+    const auto k = static_cast<std::size_t>(id);
+    if (k == i || overlap) return;
+    const double ex = p.x[k] + shift - x;
+    const double ey = p.y[k] - y;
+    const double contact = r + p.r[k];
+    if (ex * ex + ey * ey < contact * contact) overlap = true;
+  });
+  if (overlap) return false;
   p.x[i] = x;
   p.y[i] = y;
   index.move(static_cast<int>(i), {x, y});
   return true;
 }
 
-std::int64_t monte_carlo_sweep(Packing& p, geo::Spatial_index& index, double r_max, double max_step, Rng& rng) {
+std::int64_t monte_carlo_sweep(Packing& p, geo::Cell_grid& index, double r_max, double max_step, Rng& rng) {
   const std::size_t n = p.size();
   thread_local std::vector<std::size_t> order;
   order.resize(n);
