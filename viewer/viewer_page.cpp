@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "analysis/arches.h"
+#include "analysis/structure.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
@@ -55,6 +56,8 @@ json snapshot_json(const Snapshot& s, const Packing* previous) {
   j["blocking"] = arches.blocking ? json(*arches.blocking) : json(nullptr);
   json fields = json::object();
   for (const auto& f : s.fields) {
+    if (fields.contains(f.name))
+      throw Error("viewer: field '" + f.name + "' given twice for snapshot '" + s.label + "'");
     if (f.values.size() != n)
       throw Error("viewer: field '" + f.name + "' of snapshot '" + s.label + "' has " +
                   std::to_string(f.values.size()) + " values for " + std::to_string(n) + " disks");
@@ -186,6 +189,18 @@ Density_overlay make_density_overlay(const Packing& before, const Packing* after
   return d;
 }
 
+std::vector<Disk_field> structure_fields(const Packing& packing) {
+  const analysis::Packing_structure st = analysis::analyse_structure(packing);
+  const std::size_t n = packing.size();
+  Disk_field local_phi{"local_phi", st.local_phi}, coordination{"coordination", std::vector<double>(n)},
+      psi6{"psi6", st.psi6}, cell_area{"cell_area", st.cell_area};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (st.free_surface[i]) local_phi.values[i] = std::numeric_limits<double>::quiet_NaN();
+    coordination.values[i] = st.coordination[i];
+  }
+  return {std::move(local_phi), std::move(coordination), std::move(psi6), std::move(cell_area)};
+}
+
 std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::size_t n_disks) {
   const std::string text = io::read_file(csv);
   std::istringstream in(text);
@@ -271,6 +286,44 @@ std::string html_escape(std::string_view text) {
       case '"': out += "&quot;"; break;
       default: out += c;
     }
+  }
+  return out;
+}
+
+std::string inline_svg(std::string_view svg, std::string_view id_prefix) {
+  const auto root = svg.find("<svg");
+  if (root == std::string_view::npos) throw Error("inline_svg: no <svg element in the figure");
+  std::string_view text = svg.substr(root);
+  const std::string prefix(id_prefix);
+  std::string out;
+  out.reserve(text.size() + 1024);
+  // The root element: width and height attributes dropped (the viewBox gives the aspect ratio).
+  const auto root_end = text.find('>');
+  if (root_end == std::string_view::npos) throw Error("inline_svg: the <svg element is not closed");
+  std::string head(text.substr(0, root_end));
+  for (const char* attr : {" width=\"", " height=\""}) {
+    const auto at = head.find(attr);
+    if (at == std::string::npos) continue;
+    const auto close = head.find('"', at + std::string_view(attr).size());
+    if (close != std::string::npos) head.erase(at, close + 1 - at);
+  }
+  out += head + " style=\"max-width:100%;height:auto\"";
+  text.remove_prefix(root_end);
+  // Ids and references to them.
+  static constexpr std::string_view patterns[] = {"id=\"", "href=\"#", "url(#"};
+  std::size_t i = 0;
+  while (i < text.size()) {
+    bool matched = false;
+    for (const auto pattern : patterns)
+      if (text.compare(i, pattern.size(), pattern) == 0 &&
+          (pattern != "id=\"" || i == 0 || text[i - 1] == ' ' || text[i - 1] == '\n' || text[i - 1] == '\t')) {
+        out += pattern;
+        out += prefix;
+        i += pattern.size();
+        matched = true;
+        break;
+      }
+    if (!matched) out += text[i++];
   }
   return out;
 }
