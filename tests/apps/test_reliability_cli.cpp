@@ -157,7 +157,7 @@ TEST_F(Reliability, EnsembleThatWouldStoreNothingIsRefused) {
       "--quiet --out " +
       (dir / "e").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, HasSubstr("save_every"));
+  EXPECT_THAT(r.err, HasSubstr("save-every"));
   EXPECT_THAT(r.err, HasSubstr("3"));
   EXPECT_FALSE(fs::exists(dir / "e" / "ensemble.json"));
 }
@@ -253,7 +253,7 @@ TEST_F(Reliability, DischargeEnsembleResumeChecksWhatItsResultsDependOn) {
 TEST_F(Reliability, CtrlCDuringTheDischargesStopsNonZeroAndResumes) {
   // One short tap, then a discharge through a wide aperture that takes seconds.
   write_text(dir / "drain.toml",
-             "[container]\nwidth = 16.0\naperture = 7.0\n[particles]\ncount = 500\n[deposition]\ndelta = 0.01\n"
+             "[container]\nwidth = 20.0\naperture = 7.0\n[particles]\ncount = 1500\n[deposition]\ndelta = 0.01\n"
              "[tapping]\namplitudes = [1.1]\nmc_sweeps = 0\nequilibration_taps = 0\nproduction_taps = 1\n"
              "save_every = 1\n[run]\nseed = 3\nthreads = 1\nname = \"drain\"\n[figures]\nenabled = false\n");
   const fs::path out = dir / "drain", err = dir / "err.txt", rc = dir / "rc.txt";
