@@ -14,6 +14,7 @@
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
 #include "core/tapping.h"
+#include "support/deposits.h"
 
 namespace silo {
 namespace {
@@ -24,15 +25,7 @@ Deposition_options eager_options() {
   return o;
 }
 
-Packing deposit_of(std::size_t n, double width, std::uint64_t seed) {
-  Filling_spec spec;
-  spec.n = n;
-  spec.width = width;
-  spec.seed = seed;
-  Packing p = make_filling(spec);
-  deposit(p, {});
-  return p;
-}
+using test::deposit_of;
 
 class Tap_equivalence : public ::testing::TestWithParam<double> {};
 

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/scenes.h"
+#include "support/deposits.h"
 #include "support/test_util.h"
 #include "viewer/viewer_page.h"
 
@@ -23,15 +24,7 @@ namespace {
 
 using nlohmann::json;
 
-Packing deposit_of(std::size_t n, double width, std::uint64_t seed) {
-  Filling_spec spec;
-  spec.n = n;
-  spec.width = width;
-  spec.seed = seed;
-  Packing p = make_filling(spec);
-  deposit(p, {});
-  return p;
-}
+using test::deposit_of;
 
 // The JSON inside the viewer element of a page.
 json page_data(const std::string& html) {
