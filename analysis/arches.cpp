@@ -169,6 +169,23 @@ std::vector<std::size_t> arch_size_histogram(std::span<const Arch_report> report
   return counts;
 }
 
+Arch_summary summarize_arches(const Arch_report& report) {
+  Arch_summary s;
+  s.fraction_in_arches = report.fraction_in_arches;
+  s.size_counts = arch_size_histogram(std::span(&report, 1));
+  if (report.blocking) s.blocking_size = report.arches[*report.blocking].size();
+  return s;
+}
+
+std::vector<std::size_t> arch_size_histogram(std::span<const Arch_summary> summaries) {
+  std::vector<std::size_t> counts;
+  for (const auto& s : summaries) {
+    if (counts.size() < s.size_counts.size()) counts.resize(s.size_counts.size(), 0);
+    for (std::size_t k = 0; k < s.size_counts.size(); ++k) counts[k] += s.size_counts[k];
+  }
+  return counts;
+}
+
 double mean_fraction_in_arches(std::span<const Arch_report> reports) {
   if (reports.empty()) return 0.0;
   double sum = 0;

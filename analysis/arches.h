@@ -93,4 +93,17 @@ std::vector<std::size_t> arch_size_histogram(std::span<const Arch_report> report
 // Mean fraction of disks in arches over the reports (0 for none).
 double mean_fraction_in_arches(std::span<const Arch_report> reports);
 
+// What the ensemble summaries of a study keep of one packing's arches: the report
+// without the disk ids and extents of every arch (a few numbers instead of every
+// arch, so thousands of packings fit in little memory).
+struct Arch_summary {
+  double fraction_in_arches = 0;
+  std::vector<std::size_t> size_counts;      // size_counts[s] = number of arches of s disks
+  std::optional<std::size_t> blocking_size;  // disks in the blocking arch, if any
+};
+Arch_summary summarize_arches(const Arch_report& report);
+
+// Arch size histogram summed over the summaries (as arch_size_histogram of the reports).
+std::vector<std::size_t> arch_size_histogram(std::span<const Arch_summary> summaries);
+
 }  // namespace silo::analysis

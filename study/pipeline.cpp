@@ -328,7 +328,7 @@ void load_deposits(Study& st) {
         a.phi_bulk.push_back(bulk_packing_fraction(p));
         a.phi_global.push_back(global_packing_fraction(p));
       }
-      a.arches_before.push_back(analysis::analyse_arches(p));
+      a.arches_before.push_back(analysis::summarize_arches(analysis::analyse_arches(p)));
       // The lowest top over the deposits, as default_sampling_height of them all.
       a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
     }
@@ -348,7 +348,8 @@ void run_discharges(Study& st, const Run_control& control) {
       for (const auto& rec : records) {
         r.discharged_files.push_back(dir / rec.output_file);
         r.outcomes.push_back({rec.removed, rec.clogged});
-        r.arches_after.push_back(analysis::analyse_arches(io::read_packing(r.discharged_files.back())));
+        r.arches_after.push_back(
+            analysis::summarize_arches(analysis::analyse_arches(io::read_packing(r.discharged_files.back()))));
       }
       r.stats = discharge_statistics(r.outcomes);
       a.apertures.push_back(std::move(r));

@@ -48,7 +48,7 @@ struct Amplitude_results {
     double aperture = 0;
     std::vector<std::filesystem::path> discharged_files;  // same order as deposit_files
     std::vector<Discharge_outcome> outcomes;
-    std::vector<analysis::Arch_report> arches_after;
+    std::vector<analysis::Arch_summary> arches_after;  // summaries only: the structure stage re-reads the files
     Discharge_statistics stats;
     std::vector<std::string> density_csvs;                          // file names inside density/
     std::map<std::string, analysis::Density_before_after> density;  // by CSV stem
@@ -56,7 +56,7 @@ struct Amplitude_results {
     std::optional<analysis::Structure_ensemble> structure_before, structure_after;
   };
   std::vector<Aperture_results> apertures;
-  std::vector<analysis::Arch_report> arches_before;
+  std::vector<analysis::Arch_summary> arches_before;
   std::optional<analysis::Structure_ensemble> structure;  // [structure] only: every stored deposit
 };
 

@@ -34,7 +34,7 @@ analysis::Mean_sem mean_sem(const std::vector<double>& v) { return analysis::fin
 
 nlohmann::json to_json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-std::vector<double> fractions(const std::vector<analysis::Arch_report>& reps) {
+std::vector<double> fractions(const std::vector<analysis::Arch_summary>& reps) {
   std::vector<double> f;
   for (const auto& r : reps) f.push_back(r.fraction_in_arches);
   return f;
@@ -603,8 +603,8 @@ void write_study_summary(const Study& st) {
       const auto fafter = mean_sem(fractions(r.arches_after));
       std::vector<double> blocking;
       for (std::size_t k = 0; k < r.arches_after.size(); ++k)
-        if (r.outcomes[k].clogged && r.arches_after[k].blocking)
-          blocking.push_back(static_cast<double>(r.arches_after[k].arches[*r.arches_after[k].blocking].size()));
+        if (r.outcomes[k].clogged && r.arches_after[k].blocking_size)
+          blocking.push_back(static_cast<double>(*r.arches_after[k].blocking_size));
       nlohmann::json e;
       e["amplitude"] = ja["amplitude"];
       e["aperture"] = r.aperture;

@@ -107,10 +107,11 @@ void run_structure(Study& st, const Run_control& control) {
       discharged.push_back(&r);
     }
     // The stage needs one amplitude's deposits at a time: read here, dropped after.
+    // Their arches are analysed again here (the study keeps only arch summaries).
     std::vector<Packing> deposits;
     for (const auto& file : a.deposit_files) deposits.push_back(io::read_packing(file));
     try {
-      analysis::for_each_structure(deposits, o.structure, a.arches_before, threads,
+      analysis::for_each_structure(deposits, o.structure, {}, threads,
                                    [&](std::size_t k, const analysis::Packing_structure& s) {
                                      analysis::add_configuration(*a.structure, deposits[k], s);
                                      append_configuration_rows(configurations, amp + ",deposit,", k, s);
@@ -127,14 +128,10 @@ void run_structure(Study& st, const Run_control& control) {
       for (std::size_t k = 0; k < r->outcomes.size(); ++k)
         if (r->outcomes[k].clogged) clogged.push_back(k);
       std::vector<Packing> after;
-      std::vector<analysis::Arch_report> arches;
-      for (std::size_t k : clogged) {
-        after.push_back(io::read_packing(r->discharged_files[k]));
-        arches.push_back(r->arches_after[k]);
-      }
+      for (std::size_t k : clogged) after.push_back(io::read_packing(r->discharged_files[k]));
       const std::string prefix = amp + num(r->aperture) + ",after,";
       try {
-        analysis::for_each_structure(after, o.structure, arches, threads,
+        analysis::for_each_structure(after, o.structure, {}, threads,
                                      [&](std::size_t c, const analysis::Packing_structure& s) {
                                        analysis::add_configuration(*r->structure_after, after[c], s);
                                        append_configuration_rows(configurations, prefix, clogged[c], s);

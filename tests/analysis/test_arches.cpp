@@ -309,5 +309,23 @@ TEST(Statistics, HistogramAndMeanFraction) {
   EXPECT_DOUBLE_EQ(arch_statistics({}).mean_fraction_in_arches, 0.0);
 }
 
+TEST(Statistics, SummariesKeepWhatTheStudyNeeds) {
+  Packing one;
+  one.container.width = 12;
+  add_two_disk_arch(one, 2.5);
+  add_two_disk_arch(one, 7.5);
+  const auto three = three_disk_arch(1.5);
+  const std::vector<Arch_report> reports{analyse_arches(one), analyse_arches(three.packing)};
+  const std::vector<Arch_summary> summaries{summarize_arches(reports[0]), summarize_arches(reports[1])};
+  EXPECT_EQ(arch_size_histogram(summaries), arch_size_histogram(reports));
+  EXPECT_EQ(summaries[0].size_counts, (std::vector<std::size_t>{0, 0, 2}));
+  EXPECT_DOUBLE_EQ(summaries[0].fraction_in_arches, 0.5);
+  EXPECT_DOUBLE_EQ(summaries[1].fraction_in_arches, 0.6);
+  EXPECT_FALSE(summaries[0].blocking_size.has_value());  // no aperture
+  ASSERT_TRUE(reports[1].blocking.has_value());
+  EXPECT_EQ(summaries[1].blocking_size, std::optional<std::size_t>(3));
+  EXPECT_TRUE(arch_size_histogram(std::span<const Arch_summary>{}).empty());
+}
+
 }  // namespace
 }  // namespace silo::analysis
