@@ -140,9 +140,9 @@ class Free_fall_group {
     }
     return false;
   }
-  // Earliest scheduled examination (the next sweep if none is queued).
-  std::int64_t next_due(std::int64_t sweep) const {
-    return queue_.empty() ? sweep + 1 : std::max(sweep + 1, queue_.front().sweep);
+  // Earliest scheduled examination (the largest sweep if none is queued).
+  std::int64_t next_due() const {
+    return queue_.empty() ? std::numeric_limits<std::int64_t>::max() : queue_.front().sweep;
   }
   // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
   template <class F>
@@ -343,7 +343,7 @@ class Engine final : public Engine_base {
   // ----- setup and the lock-step group ---------------------------------------
   // Members: free-falling disks clear of every other disk by more than margin_
   // (so no move of the eager run can make them touch a disk falling with them).
-  // Every member is examined at the first sweep.
+  // Every member starts dormant (wake_dormant).
   void setup() {
     const std::size_t n = p_.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -367,19 +367,52 @@ class Engine final : public Engine_base {
       }
     }
     if (group_) compute_far_tops(member);
+    front_ = 0;  // the base
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
       if (member[i]) {
         group_->join(id, 0, center(id));
-        group_->schedule_by(id, 0);
+        dormant_.push_back({p_.y[i] - p_.r[i], id});
       } else {
         index_.insert(id, center(id));
         if (!is_stable(id)) activate(id);
         // Falling from the start: in lock-step with the frame until it meets something.
-        if (p_.s1[i] == support_none) lockstep_[i] = 1;
+        if (p_.s1[i] == support_none)
+          lockstep_[i] = 1;
+        else
+          front_ = std::max(front_, p_.y[i] + p_.r[i]);
       }
     }
+    std::sort(dormant_.begin(), dormant_.end(), key_less);
+    next_dormant_ = 0;
     sweep_ = 0;
+  }
+
+  // Dormant members: every member starts dormant, never examined while its
+  // bottom is more than zone_reach above front_, the highest top any disk not
+  // falling in lock-step (or the base) has had. No disk moves up, so front_
+  // bounds every such disk's top; it grows only when a lock-step disk stops
+  // falling in lock-step (on_deviation, which also reschedules the members near
+  // that disk). A dormant member is so at least zone_reach from every obstacle
+  // but lock-step disks (which report themselves), and zone_reach exceeds what
+  // a sweep can close (2 step_bound_ + margin_), so it is safe for the sweep; at
+  // the start of each sweep the members that have come within zone_reach of
+  // front_ (lowest first, dormant_ is sorted by initial bottom) are examined.
+  // Ids in dormant_ that left the group meanwhile are skipped.
+  void wake_dormant() {
+    const double shift = static_cast<double>(sweep_) * o_.delta;
+    const double limit = front_ + zone_reach + slack_;
+    for (; next_dormant_ < dormant_.size(); ++next_dormant_) {
+      const Sweep_key& d = dormant_[next_dormant_];
+      if (d.y - shift > limit) break;
+      if (group_->contains(d.id)) group_->schedule_by(d.id, sweep_);
+    }
+  }
+  // The first sweep at which the next dormant member comes within zone_reach of front_.
+  std::int64_t next_dormant_due() const {
+    if (next_dormant_ >= dormant_.size()) return std::numeric_limits<std::int64_t>::max();
+    const double k = std::floor((dormant_[next_dormant_].y - front_ - zone_reach - slack_) / o_.delta);
+    return k >= 9e15 ? static_cast<std::int64_t>(9e15) : std::max<std::int64_t>(0, static_cast<std::int64_t>(k));
   }
 
   // For each member m, the highest top (y + r) of the disks that are not
@@ -458,6 +491,7 @@ class Engine final : public Engine_base {
   // up, so that bound only grows slower than the member falls).
   void examine_due_members() {
     if (!group_) return;
+    wake_dormant();
     int g;
     while (group_->pop_due(sweep_, g)) {
       const double y = member_y(g, sweep_), rg = p_.r[g];
@@ -499,6 +533,7 @@ class Engine final : public Engine_base {
   // moves no more in it) and from the next sweep on as scheduled.
   void on_deviation(int i) {
     lockstep_[i] = 0;
+    front_ = std::max(front_, p_.y[i] + p_.r[i]);
     if (!group_ || group_->empty()) return;
     const double fy = p_.y[i] + static_cast<double>(sweep_) * o_.delta;
     const double pad = margin_ + 1e-9 + 8 * std::numeric_limits<double>::epsilon() * std::fabs(fy);
@@ -525,7 +560,9 @@ class Engine final : public Engine_base {
 
   // Nothing is active: jump the group ahead to the next scheduled examination.
   void skip_to_next_examination() {
-    const std::int64_t next = group_->next_due(sweep_);
+    // (Every member is dormant or queued, so the minimum is finite.)
+    const std::int64_t due = std::min(group_->next_due(), next_dormant_due());
+    const std::int64_t next = due == std::numeric_limits<std::int64_t>::max() ? sweep_ + 1 : std::max(sweep_ + 1, due);
     stats_.lazy_moves += (next - sweep_) * static_cast<std::int64_t>(group_->size());
     stats_.sweeps += next - sweep_;
     sweep_ = next;
@@ -990,6 +1027,8 @@ class Engine final : public Engine_base {
 
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 2.0;
+  // How close to front_ a dormant member comes before it is examined (diameters).
+  static constexpr double zone_reach = 0.5;
 
   Packing& p_;
   const Deposition_options& o_;
@@ -1007,7 +1046,10 @@ class Engine final : public Engine_base {
   std::vector<Sweep_key> visit_, late_;
   Sweep_key current_{0, -1};
   std::optional<Free_fall_group> group_;
-  std::vector<double> far_top_;  // per member: see compute_far_tops
+  std::vector<double> far_top_;     // per member: see compute_far_tops
+  double front_ = 0;                // see wake_dormant
+  std::vector<Sweep_key> dormant_;  // members by initial bottom (y - r), then id
+  std::size_t next_dormant_ = 0;    // dormant_[0, next_dormant_) are no longer dormant
   Step_angle step_angle_;
   std::int64_t sweep_ = 0;
   std::vector<Candidate> cand_;
