@@ -17,6 +17,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SILO_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(SILO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(SILO_MPI AUTO CACHE STRING "MPI for `mpirun -n K silo run` (docs/cluster.md): AUTO (if found), ON (required), OFF")
+set_property(CACHE SILO_MPI PROPERTY STRINGS AUTO ON OFF)
 option(SILO_WERROR "Treat the project's warnings as errors (scripts/test.sh turns it on)" OFF)
 
 # Instrumentation applies to every translation unit, the libraries included.
@@ -36,6 +38,16 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+set(SILO_HAVE_MPI OFF)
+if(NOT SILO_MPI STREQUAL "OFF")
+  if(SILO_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI COMPONENTS CXX)
+  endif()
+  set(SILO_HAVE_MPI ${MPI_CXX_FOUND})
+endif()
+message(STATUS "silo: MPI ${SILO_HAVE_MPI}")
 
 # CGAL's configuration forces -frounding-math on its users; only geometry/
 # includes CGAL, and links it privately (the others see only its libraries).

@@ -28,9 +28,12 @@ void run_check(const std::string& in, double tolerance) {
   std::cout << j.dump() << "\n";
   if (!rep.valid()) {
     std::string why;
-    if (rep.max_overlap > tolerance) why = "overlap " + std::to_string(rep.max_overlap);
-    else if (rep.max_support_gap > tolerance) why = "support gap " + std::to_string(rep.max_support_gap);
-    else why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
+    if (rep.max_overlap > tolerance)
+      why = "overlap " + std::to_string(rep.max_overlap);
+    else if (rep.max_support_gap > tolerance)
+      why = "support gap " + std::to_string(rep.max_support_gap);
+    else
+      why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
     throw Error(in + ": invalid packing: " + why);
   }
 }

@@ -7,10 +7,10 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "core/error.h"
-#include "core/validate.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
+#include "core/validate.h"
 
 namespace silo::app {
 namespace {

@@ -13,6 +13,8 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "study/discharge_folder.h"
+#include "study/mpi/mpi_runner.h"
+#include "study/work_job.h"
 
 namespace silo::app {
 namespace {
@@ -36,7 +38,12 @@ nlohmann::json to_json(const Avalanche_statistics& s) {
           {"max", s.max},   {"bin_width", s.bin_width},       {"histogram", s.histogram}};
 }
 
-void run_ensemble(const Ensemble_args& a) {
+struct Discharge_inputs {
+  std::vector<std::filesystem::path> deposits;
+  study::Ensemble_discharge_options options;
+};
+
+Discharge_inputs inputs(const Ensemble_args& a) {
   if (a.manifest.empty() == a.in.empty()) throw Error("give exactly one of --manifest or --in");
   if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
   if (a.bin_width < 1) throw Error("--bin-width must be >= 1");
@@ -51,12 +58,30 @@ void run_ensemble(const Ensemble_args& a) {
   o.aperture = a.aperture;
   o.engine = a.engine.options(a.seed);
   o.seed = a.seed;
+  return {std::move(deposits), o};
+}
+
+void run_ensemble(const Ensemble_args& a) {
+  study::mpi::require_mpi_if_launched("silo discharge-ensemble");
   study::Run_control control;
   control.threads = a.threads;
   install_stop_on_sigint();
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
-  const auto records = study::discharge_ensemble(deposits, a.out, o, control);
+  std::vector<study::Discharge_record> records;
+  if (study::mpi::launched_by_mpi()) {
+    const bool coordinator = study::mpi::run_job_under_mpi(
+        [&] {
+          const Discharge_inputs in = inputs(a);
+          study::Work_job job = study::discharge_work_job(in.deposits, a.out, in.options, &records);
+          return job;
+        },
+        control);
+    if (!coordinator) return;  // the statistics are printed once, by rank 0
+  } else {
+    const Discharge_inputs in = inputs(a);
+    records = study::discharge_ensemble(in.deposits, a.out, in.options, control);
+  }
   std::size_t resumed = 0;
   std::vector<Discharge_outcome> outcomes;
   for (const auto& r : records) {

@@ -12,6 +12,8 @@
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "study/ensemble_folder.h"
+#include "study/mpi/mpi_runner.h"
+#include "study/work_job.h"
 
 namespace silo::app {
 namespace {
@@ -42,7 +44,7 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
-void run(const Ensemble_args& a) {
+study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
   if (a.in.empty() == (a.n == 0)) throw Error("give either --in PACKING or --n N (with --width)");
   if (a.n < 0 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
   if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
@@ -95,15 +97,30 @@ void run(const Ensemble_args& a) {
     o.start.fill_fraction = a.fill_fraction;
     o.start_description = "random filling";
   }
+  o.stop_after_taps = a.stop_after_taps;
+  o.abort_after_taps = a.abort_after_taps;
+  return o;
+}
+
+void run(const Ensemble_args& a) {
+  study::mpi::require_mpi_if_launched("silo ensemble");
   install_stop_on_sigint();
   study::Run_control control;
   control.threads = a.threads;
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
-  o.stop_after_taps = a.stop_after_taps;
-  o.abort_after_taps = a.abort_after_taps;
-
-  const study::Ensemble_folder_result r = study::run_ensemble_folder(o, control);
+  study::Ensemble_folder_result r;
+  if (study::mpi::launched_by_mpi()) {
+    const bool coordinator = study::mpi::run_job_under_mpi(
+        [&] {
+          study::Work_job job = study::ensemble_work_job(folder_options(a), &r);
+          return job;
+        },
+        control);
+    if (!coordinator) return;  // the result is printed once, by rank 0
+  } else {
+    r = study::run_ensemble_folder(folder_options(a), control);
+  }
   if (!r.complete)
     throw study::Stopped("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +
                          "; run the same command again to continue");

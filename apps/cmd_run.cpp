@@ -5,8 +5,10 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
+#include "study/mpi/mpi_runner.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
+#include "study/work_job.h"
 
 namespace silo::app {
 namespace {
@@ -18,19 +20,39 @@ struct Run_args {
   bool quiet = false;
 };
 
-void run(const Run_args& a) {
+study::Study load(const Run_args& a) {
   study::Study st;
   st.scene = study::load_scene(a.scene);
   st.out = a.out.empty() ? std::filesystem::path("out") / st.scene.run.name : std::filesystem::path(a.out);
+  return st;
+}
+
+void run(const Run_args& a) {
+  study::mpi::require_mpi_if_launched("silo run");
   install_stop_on_sigint();
   study::Run_control control;
   control.threads = a.threads;
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  study::run_study(st, control);
+  study::Study st;
+  bool coordinator = true;
+  if (study::mpi::launched_by_mpi()) {
+    // Each rank loads the scene; rank 0 reports any rank's error (docs/cluster.md).
+    coordinator = study::mpi::run_job_under_mpi(
+        [&] {
+          st = load(a);
+          study::Work_job job = study::study_work_job(st);
+          job.threads = study::study_threads(st, control);
+          return job;
+        },
+        control);
+  } else {
+    st = load(a);
+    study::run_study(st, control);
+  }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!a.quiet)
+  if (!a.quiet && coordinator)
     std::fprintf(stderr, "silo run: %s done in %.1f s; report %s\n", st.scene.run.name.c_str(), secs,
                  (st.out / "index.html").c_str());
 }

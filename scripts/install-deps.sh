@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libcairo2-dev libomp-dev
+  libopenmpi-dev openmpi-bin
   chromium chromium-driver python3-selenium python3-pil
 )
 missing=()

@@ -3,3 +3,4 @@
 silo_add_layer(study)
 target_link_libraries(silo_study PUBLIC silo_analysis
   PRIVATE silo_plot tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+add_subdirectory(mpi)

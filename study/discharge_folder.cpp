@@ -56,10 +56,34 @@ std::string discharge_output_name(const std::filesystem::path& deposit, double a
 
 std::string discharge_manifest_name(double aperture) { return "discharge-D" + io::format_double(aperture) + ".csv"; }
 
+std::vector<std::string> discharge_output_names(const std::vector<std::filesystem::path>& deposits, double aperture) {
+  std::vector<std::string> names;
+  std::map<std::string, std::size_t> seen;
+  bool unique = true;
+  for (const auto& d : deposits) {
+    if (d.string().find_first_of(",\n\r") != std::string::npos)
+      throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
+    names.push_back(discharge_output_name(d, aperture));
+    unique = seen.emplace(names.back(), names.size() - 1).second && unique;
+  }
+  if (unique) return names;
+  seen.clear();
+  for (std::size_t k = 0; k < deposits.size(); ++k) {
+    const std::string folder = deposits[k].parent_path().filename().string();
+    if (!folder.empty()) names[k] = folder + "_" + names[k];
+    const auto [it, fresh] = seen.emplace(names[k], k);
+    if (!fresh)
+      throw Error(deposits[k].string() + ": same file name as " + deposits[it->second].string() +
+                  " (outputs would collide)");
+  }
+  return names;
+}
+
 Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
-                               const Ensemble_discharge_options& options, std::size_t index) {
+                               const std::string& output_name, const Ensemble_discharge_options& options,
+                               std::size_t index) {
   const std::string source = deposit.string();
-  const std::filesystem::path output = out_dir / discharge_output_name(deposit, options.aperture);
+  const std::filesystem::path output = out_dir / output_name;
   if (std::filesystem::exists(output)) return read_back(output, source, options.aperture);
   Packing p = io::read_admissible_packing(deposit);
   const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, index);
@@ -81,14 +105,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
   const double aperture = options.aperture;
   if (!std::isfinite(aperture) || !(aperture > 0))
     throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0");
-  std::map<std::string, std::string> owner;
-  for (const auto& d : deposits) {
-    if (d.string().find_first_of(",\n\r") != std::string::npos)
-      throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
-    const std::string name = discharge_output_name(d, aperture);
-    const auto [it, fresh] = owner.emplace(name, d.string());
-    if (!fresh) throw Error(d.string() + ": same file name as " + it->second + " (outputs would collide)");
-  }
+  const std::vector<std::string> names = discharge_output_names(deposits, aperture);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw Error(out_dir.string() + ": cannot create folder: " + ec.message());
@@ -102,7 +119,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
       skipped = true;
       return;
     }
-    records[k] = discharge_one(deposits[k], out_dir, options, k);
+    records[k] = discharge_one(deposits[k], out_dir, names[k], options, k);
 #pragma omp critical(silo_discharge_progress)
     bar.advance(static_cast<double>(++done));
   });

@@ -47,14 +47,25 @@ struct Ensemble_discharge_options {
 // Output file name of a deposit's discharge: "<stem>.discharge-D<aperture>.packing".
 std::string discharge_output_name(const std::filesystem::path& deposit, double aperture);
 
+// Output file names of an ensemble's discharges, one per deposit in order:
+// discharge_output_name() when the deposits' stems are all different; else
+// (e.g. the replicas A1.1_r0/deposit_000012.csv, A1.1_r1/deposit_000012.csv)
+// every name is prefixed with its deposit's folder name and "_"
+// ("A1.1_r1_deposit_000012.discharge-D2.5.packing"). Throws silo::Error naming
+// both deposits if two names still collide, or a path holds a comma or a line
+// break (the manifest is a CSV).
+std::vector<std::string> discharge_output_names(const std::vector<std::filesystem::path>& deposits, double aperture);
+
 // Manifest file name for an aperture: "discharge-D<aperture>.csv".
 std::string discharge_manifest_name(double aperture);
 
 // One unit of work: discharge number `index` of an ensemble, deposit `deposit`
-// into out_dir (which must exist), or its row read back if the output exists.
-// Any process may run it; the output file is written atomically.
+// into out_dir/output_name (out_dir must exist; the name from
+// discharge_output_names), or its row read back if the output exists. Any
+// process may run it; the output file is written atomically.
 Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
-                               const Ensemble_discharge_options& options, std::size_t index);
+                               const std::string& output_name, const Ensemble_discharge_options& options,
+                               std::size_t index);
 
 // Discharges every deposit once into out_dir (created if missing), in parallel
 // over control.threads, skipping those whose output exists; writes the manifest;

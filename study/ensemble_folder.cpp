@@ -178,7 +178,9 @@ std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
 
 }  // namespace
 
-Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
+namespace {
+
+std::vector<Chain_id> validate_options(const Ensemble_folder_options& o, const Run_control& control) {
   o.protocol.validate();
   if (o.amplitudes.empty()) throw Error("no amplitude given");
   if (o.replicas < 1) throw Error("replicas " + std::to_string(o.replicas) + " must be >= 1");
@@ -192,17 +194,39 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   }
   if (control.threads < 0) throw Error("threads " + std::to_string(control.threads) + " must be >= 0");
   const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
-  std::vector<Chain_id> selected;
-  for (const std::size_t k : o.chains) {
+  for (const std::size_t k : o.chains)
     if (k >= chains.size())
       throw Error("chain " + std::to_string(k) + " does not exist (the ensemble has " + std::to_string(chains.size()) +
                   ")");
-    selected.push_back(chains[k]);
-  }
+  return chains;
+}
+
+}  // namespace
+
+std::int64_t prepare_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
+  Ensemble_folder_options all = o;
+  all.chains.clear();
+  const std::vector<Chain_id> chains = validate_options(all, control);
+  prepare_folder(all, parameters(all));
+  remove_stale_temporaries(all.out);
+  std::int64_t taps = 0;
+  for (const Chain_id& c : chains)
+    if (const auto s = read_checkpoint(all.out / chain_folder_name(c))) taps += s->taps_done;
+  return taps;
+}
+
+Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
+  const std::vector<Chain_id> chains = validate_options(o, control);
+  std::vector<Chain_id> selected;
+  for (const std::size_t k : o.chains) selected.push_back(chains[k]);
   if (o.chains.empty()) selected = chains;
-  const json params = parameters(o);
-  prepare_folder(o, params);
-  remove_stale_temporaries(o.out);
+  prepare_folder(o, parameters(o));
+  // Other processes may be writing the other chains' folders: only a call that
+  // runs every chain cleans the whole folder.
+  if (o.chains.empty())
+    remove_stale_temporaries(o.out);
+  else
+    for (const Chain_id& c : selected) remove_stale_temporaries(o.out / chain_folder_name(c));
 
   std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
   std::int64_t already = 0;

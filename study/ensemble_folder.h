@@ -10,8 +10,10 @@
 //  - Started on a folder made with other parameters, it refuses (silo::Error
 //    naming the folder and the first differing key) and writes nothing.
 //  - Chains are independent units of work: a call may run only some of them
-//    (`chains`), e.g. one process per chain on a shared folder; the folder's
-//    manifest is written by whichever call finds every chain finished.
+//    (`chains`), e.g. one process per chain on a shared folder; such a call
+//    touches only its chains' folders (it removes stale temporaries there
+//    alone), and the folder's manifest is written by whichever call finds
+//    every chain finished.
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -57,6 +59,14 @@ struct Ensemble_folder_result {
 // Progress: one task "ensemble" counting taps. A stop request ends every chain
 // after its current tap (checkpoint written); the result is then incomplete.
 Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& options, const Run_control& control = {});
+
+// What run_ensemble_folder does before any chain: validates the options,
+// creates the folder and its parameter file or refuses one made with other
+// parameters (silo::Error naming the first differing key), and removes the
+// temporary files a killed run left. A coordinator calls it once before
+// handing the chains out to other processes. Returns the taps the chains'
+// checkpoints already hold (what a run then adds is the rest).
+std::int64_t prepare_ensemble_folder(const Ensemble_folder_options& options, const Run_control& control = {});
 
 // Folder of a chain inside the ensemble folder, e.g. "A1.1_r0".
 std::string chain_folder_name(const Chain_id& chain);

@@ -128,19 +128,36 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   throw Stopped("stopped; finished work is kept in " + st.out.string() + " (run the same command again to resume)");
 }
 
+std::size_t plain_deposit_count(const Scene& sc) {
+  return static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
+}
+
+fs::path plain_deposit_file(const Study& st, std::size_t k) {
+  char name[64];
+  std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
+  return st.out / "deposits" / name;
+}
+
+void make_plain_deposit(const Study& st, std::size_t k) {
+  const fs::path file = plain_deposit_file(st, k);
+  if (fs::exists(file)) return;
+  const Scene& sc = st.scene;
+  Filling_spec f = filling_of(sc);
+  f.seed = sc.run.seed * 1000003 + k;
+  Packing p = make_filling(f);
+  Deposition_options o = engine_options(sc);
+  o.seed = f.seed;
+  deposit(p, o);
+  p.set_meta("seed", std::to_string(f.seed));
+  io::write_packing(file, p);
+}
+
 // Without tapping: `replicas` deposits from independent random fillings.
 void run_plain_deposits(Study& st, const Run_control& control) {
-  const Scene& sc = st.scene;
-  const fs::path dir = st.out / "deposits";
-  fs::create_directories(dir);
-  const auto count = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
+  fs::create_directories(st.out / "deposits");
+  const std::size_t count = plain_deposit_count(st.scene);
   Amplitude_results res;
-  res.deposit_files.resize(count);
-  for (std::size_t k = 0; k < count; ++k) {
-    char name[64];
-    std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
-    res.deposit_files[k] = dir / name;
-  }
+  for (std::size_t k = 0; k < count; ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
   Progress_task bar(control, "deposits", "deposits", static_cast<double>(count));
   std::atomic<bool> skipped{false};
   std::size_t done = 0;
@@ -149,16 +166,7 @@ void run_plain_deposits(Study& st, const Run_control& control) {
       skipped = true;
       return;
     }
-    if (!fs::exists(res.deposit_files[k])) {
-      Filling_spec f = filling_of(sc);
-      f.seed = sc.run.seed * 1000003 + k;
-      Packing p = make_filling(f);
-      Deposition_options o = engine_options(sc);
-      o.seed = f.seed;
-      deposit(p, o);
-      p.set_meta("seed", std::to_string(f.seed));
-      io::write_packing(res.deposit_files[k], p);
-    }
+    make_plain_deposit(st, k);
 #pragma omp critical(silo_plain_deposit_progress)
     bar.advance(static_cast<double>(++done));
   });
@@ -371,7 +379,37 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   const double D = st.scene.container.apertures[aperture];
   const fs::path dir = discharge_dir(st, a.amplitude);
   fs::create_directories(dir);
-  return discharge_one(a.deposit_files[deposit], dir, discharge_options(st, D, a.amplitude), deposit);
+  const std::vector<std::string> names = discharge_output_names(a.deposit_files, D);
+  return discharge_one(a.deposit_files[deposit], dir, names[deposit], discharge_options(st, D, a.amplitude), deposit);
+}
+
+void run_one_plain_deposit(const Study& st, std::size_t deposit) {
+  if (!st.scene.tapping.amplitudes.empty()) throw Error(st.scene.run.name + ": the scene's deposits come from tapping");
+  if (deposit >= plain_deposit_count(st.scene))
+    throw Error("deposit index " + std::to_string(deposit) + " out of range");
+  fs::create_directories(st.out / "deposits");
+  make_plain_deposit(st, deposit);
+}
+
+void plan_deposits(Study& st) {
+  const Scene& sc = st.scene;
+  st.amplitudes.clear();
+  if (sc.tapping.amplitudes.empty()) {
+    Amplitude_results res;
+    for (std::size_t k = 0; k < plain_deposit_count(sc); ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
+    st.amplitudes.push_back(std::move(res));
+    return;
+  }
+  const Ensemble_protocol protocol = tapping_folder(st).protocol;
+  for (const double a : sc.tapping.amplitudes) {
+    Amplitude_results res;
+    res.amplitude = a;
+    for (const Chain_id& c : ensemble_chains({a}, static_cast<int>(sc.tapping.replicas)))
+      for (std::int64_t t = 0; t <= protocol.total_taps(); ++t)
+        if (protocol.is_stored_tap(t))
+          res.deposit_files.push_back(st.out / "ensembles" / (chain_folder_name(c) + "/" + deposit_file_name(t)));
+    st.amplitudes.push_back(std::move(res));
+  }
 }
 
 }  // namespace silo::study

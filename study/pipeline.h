@@ -14,7 +14,8 @@
 // A front end runs the whole study with run_study(), or the stages one by one
 // in the order below (each needs the ones before it, run here or elsewhere on
 // the same folder), or single units of work: run_tapping_chains() for some
-// chains, run_one_discharge() for one stored deposit.
+// chains, run_one_discharge() for one stored deposit (study/work_job.h spreads
+// them over processes).
 #pragma once
 #include <filesystem>
 #include <map>
@@ -106,5 +107,12 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // run_discharges reads; returns its manifest row.
 Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture,
                                    std::size_t deposit);
+// Without amplitudes: plain deposit number `deposit` (0..replicas-1) into
+// deposits/, unless it exists.
+void run_one_plain_deposit(const Study& study, std::size_t deposit);
+// Fills study.amplitudes with the deposit files the scene's deposits stage
+// will store (names and order of its manifest), without running or reading
+// anything: what run_one_discharge needs before the deposits stage ended.
+void plan_deposits(Study& study);
 
 }  // namespace silo::study

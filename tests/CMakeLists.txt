@@ -47,3 +47,14 @@ add_test(NAME browser_view_page
   COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_view_page.py
           --silo $<TARGET_FILE:silo> --work ${PROJECT_BINARY_DIR}/browser-artefacts/view)
 set_tests_properties(browser_view_page PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_LOCK browser)
+
+# MPI (label `mpi`, docs/cluster.md): `mpirun -n 3 silo run` against a one-process run, a rank
+# killed mid-run, a failing unit. Only in builds with MPI.
+if(SILO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  foreach(case identity kill failure)
+    add_test(NAME mpi_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_run.sh ${case} $<TARGET_FILE:silo>
+              ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/mpi-test/${case})
+    set_tests_properties(mpi_${case} PROPERTIES LABELS "apps;mpi" TIMEOUT 300)
+  endforeach()
+endif()

@@ -37,7 +37,8 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
   const auto out = dir / "tiny";
   auto r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"summary.json", "index.html", "scene.toml", "ensembles/manifest.csv", "ensembles/phi_vs_tap.csv"})
+  for (const char* f :
+       {"summary.json", "index.html", "scene.toml", "ensembles/manifest.csv", "ensembles/phi_vs_tap.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
   ASSERT_FALSE(summary["results"].empty());
@@ -85,7 +86,8 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
 TEST(RunCli, BidisperseSceneRunsTheWholePipeline) {
   const auto dir = test::temp_dir("run-bi");
   std::string text = test::slurp(tiny);
-  text.replace(text.find("count = 40"), 10, "count = 40\ndistribution = \"bidisperse\"\nradius2 = 0.7\nfraction2 = 0.25");
+  text.replace(text.find("count = 40"), 10,
+               "count = 40\ndistribution = \"bidisperse\"\nradius2 = 0.7\nfraction2 = 0.25");
   std::ofstream(dir / "bi.toml") << text;
   const auto r = test::run_silo("run " + (dir / "bi.toml").string() + " --out " + (dir / "o").string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -100,6 +102,41 @@ TEST(RunCli, BidisperseSceneRunsTheWholePipeline) {
   }
   ASSERT_GT(files, 0);
   EXPECT_EQ(big, 10 * files);  // the fraction of each size is conserved through the taps
+  fs::remove_all(dir);
+}
+
+// Replicas store deposits of the same names in different chain folders
+// (A1.5_r0/deposit_000004.csv, A1.5_r1/deposit_000004.csv, ...); their
+// discharged states must not collide, and each replica's discharge is its own.
+TEST(RunCli, ReplicasDischargeEveryDepositOfEveryReplica) {
+  const auto dir = test::temp_dir("run-replicas");
+  std::string text = test::slurp(tiny);
+  text.replace(text.find("save_every = 2"), 14, "save_every = 2\nreplicas = 3");
+  std::ofstream(dir / "rep.toml") << text;
+  const auto out = dir / "o";
+  const auto r = test::run_silo("run " + (dir / "rep.toml").string() + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
+  ASSERT_EQ(summary["results"].size(), 1u);
+  EXPECT_EQ(summary["results"][0]["deposits"].get<int>(), 3 * 2);  // 3 replicas x 4/2 stored deposits
+  EXPECT_EQ(summary["results"][0]["discharges"].get<int>(), 3 * 2);
+  std::set<std::string> initial_states;
+  for (int rep = 0; rep < 3; ++rep)
+    for (const char* tap : {"000004", "000006"}) {
+      const std::string name = "A1.5_r" + std::to_string(rep) + "_deposit_" + tap + ".discharge-D2.5.packing";
+      const fs::path file = out / "discharges" / "A1.5" / name;
+      ASSERT_TRUE(fs::exists(file)) << name;
+      const Packing after = io::read_packing(file);
+      EXPECT_EQ(std::stoi(after.meta("initial")), 40) << name;
+      const Packing before = io::read_packing(out / "ensembles" / ("A1.5_r" + std::to_string(rep)) /
+                                              (std::string("deposit_") + tap + ".csv"));
+      EXPECT_EQ(before.meta("replica"), std::to_string(rep));
+      initial_states.insert(
+          test::slurp(out / "ensembles" / ("A1.5_r" + std::to_string(rep)) / (std::string("deposit_") + tap + ".csv")));
+    }
+  EXPECT_EQ(initial_states.size(), 6u);  // the replicas are different chains
+  const std::string manifest = test::slurp(out / "discharges" / "A1.5" / "discharge-D2.5.csv");
+  EXPECT_NE(manifest.find("A1.5_r2_deposit_000006.discharge-D2.5.packing"), std::string::npos) << manifest;
   fs::remove_all(dir);
 }
 

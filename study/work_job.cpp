@@ -1,0 +1,183 @@
+#include "study/work_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+
+namespace silo::study {
+
+namespace fs = std::filesystem;
+
+Unit_scheduler::Unit_scheduler(std::vector<std::vector<std::size_t>> needs)
+    : needs_(std::move(needs)), state_(needs_.size(), State::waiting) {
+  for (std::size_t u = 0; u < needs_.size(); ++u)
+    for (const std::size_t n : needs_[u])
+      if (n >= needs_.size() || n == u)
+        throw Error("unit " + std::to_string(u) + " needs unit " + std::to_string(n) + ", which it cannot");
+}
+
+std::optional<std::size_t> Unit_scheduler::next() {
+  while (first_waiting_ < state_.size() && state_[first_waiting_] != State::waiting) ++first_waiting_;
+  for (std::size_t u = first_waiting_; u < state_.size(); ++u) {
+    if (state_[u] != State::waiting) continue;
+    const bool ready =
+        std::all_of(needs_[u].begin(), needs_[u].end(), [&](std::size_t n) { return state_[n] == State::done; });
+    if (ready) {
+      state_[u] = State::running;
+      return u;
+    }
+  }
+  return std::nullopt;
+}
+
+void Unit_scheduler::done(std::size_t unit) {
+  if (unit >= state_.size() || state_[unit] != State::running)
+    throw Error("unit " + std::to_string(unit) + " reported done but was not running");
+  state_[unit] = State::done;
+  ++finished_;
+}
+
+namespace {
+
+std::string num(double v) { return io::format_double(v); }
+
+[[noreturn]] void stopped_in(const fs::path& out) {
+  throw Stopped("stopped; finished work is kept in " + out.string() + " (run the same command again to resume)");
+}
+
+}  // namespace
+
+Work_job study_work_job(const Study& study) {
+  auto st = std::make_shared<Study>();
+  st->scene = study.scene;
+  st->out = study.out;
+  plan_deposits(*st);  // the files the deposits stage will store, for the discharge units
+  const Scene& sc = st->scene;
+  const bool tapping = !sc.tapping.amplitudes.empty();
+  const auto replicas = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
+
+  Work_job job;
+  struct Unit {
+    enum class Kind { chain, plain_deposit, discharge } kind;
+    std::size_t index = 0, amplitude = 0, aperture = 0;
+  };
+  auto units = std::make_shared<std::vector<Unit>>();
+  std::vector<std::size_t> source_unit;  // per amplitude and replica, the unit storing its deposits
+  if (tapping) {
+    // Longest first: a tap costs more at a larger amplitude (docs/performance-tapping.md), so
+    // the chains of the largest amplitude are handed out first and the cheap ones fill the end.
+    std::vector<Chain_id> chains = tapping_chains(sc);
+    std::stable_sort(chains.begin(), chains.end(),
+                     [](const Chain_id& a, const Chain_id& b) { return a.amplitude > b.amplitude; });
+    std::vector<std::size_t> unit_of_chain(chains.size());
+    for (const Chain_id& c : chains) {
+      unit_of_chain[c.index] = units->size();
+      units->push_back({Unit::Kind::chain, c.index, 0, 0});
+      job.units.push_back("chain " + chain_folder_name(c));
+      job.needs.emplace_back();
+    }
+    source_unit = unit_of_chain;  // chain index = amplitude * replicas + replica
+  } else {
+    for (std::size_t k = 0; k < replicas; ++k) {
+      source_unit.push_back(k);
+      units->push_back({Unit::Kind::plain_deposit, k, 0, 0});
+      job.units.push_back("deposit " + std::to_string(k));
+      job.needs.emplace_back();
+    }
+  }
+  for (std::size_t a = 0; a < st->amplitudes.size(); ++a) {
+    const std::size_t count = st->amplitudes[a].deposit_files.size();
+    const std::size_t per_source = tapping ? count / replicas : 1;  // stored deposits per chain
+    for (std::size_t d = 0; d < sc.container.apertures.size(); ++d)
+      for (std::size_t k = 0; k < count; ++k) {
+        units->push_back({Unit::Kind::discharge, k, a, d});
+        job.units.push_back("discharge " +
+                            (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
+                            " D=" + num(sc.container.apertures[d]) + " #" + std::to_string(k));
+        job.needs.push_back({tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]});
+      }
+  }
+  job.prepare = [st] { prepare_folder(*st); };
+  job.run_unit = [st, units](std::size_t u, const Run_control& control) {
+    const Unit& unit = units->at(u);
+    switch (unit.kind) {
+      case Unit::Kind::chain:
+        run_tapping_chains(*st, {unit.index}, control);
+        if (control.stop_requested()) stopped_in(st->out);
+        break;
+      case Unit::Kind::plain_deposit: run_one_plain_deposit(*st, unit.index); break;
+      case Unit::Kind::discharge: run_one_discharge(*st, unit.amplitude, unit.aperture, unit.index); break;
+    }
+  };
+  job.finish = [st](const Run_control& control) {
+    Study whole;
+    whole.scene = st->scene;
+    whole.out = st->out;
+    run_study(whole, control);
+  };
+  return job;
+}
+
+Work_job ensemble_work_job(const Ensemble_folder_options& options, Ensemble_folder_result* result) {
+  auto o = std::make_shared<Ensemble_folder_options>(options);
+  o->chains.clear();
+  Work_job job;
+  for (const Chain_id& c : ensemble_chains(o->amplitudes, o->replicas)) {
+    job.units.push_back("chain " + chain_folder_name(c));
+    job.needs.emplace_back();
+  }
+  auto taps_before = std::make_shared<std::int64_t>(0);
+  job.prepare = [o, taps_before] { *taps_before = prepare_ensemble_folder(*o); };
+  job.run_unit = [o](std::size_t u, const Run_control& control) {
+    Ensemble_folder_options one = *o;
+    one.chains = {u};
+    run_ensemble_folder(one, control);
+    if (control.stop_requested()) stopped_in(o->out);
+  };
+  job.finish = [o, result, taps_before](const Run_control& control) {
+    *result = run_ensemble_folder(*o, control);
+    std::int64_t taps = 0;
+    for (const Chain_summary& c : result->chains) taps += c.taps_done;
+    result->taps_this_run = taps - *taps_before;  // what the units of this job tapped
+  };
+  return job;
+}
+
+Work_job discharge_work_job(const std::vector<fs::path>& deposits, const fs::path& out_dir,
+                            const Ensemble_discharge_options& options, std::vector<Discharge_record>* records) {
+  if (!std::isfinite(options.aperture) || !(options.aperture > 0))
+    throw Error("aperture " + num(options.aperture) + " must be a finite number > 0");
+  struct Shared {
+    std::vector<fs::path> deposits;
+    fs::path out;
+    Ensemble_discharge_options options;
+    std::vector<std::string> names;
+    std::vector<bool> existed;
+  };
+  auto s = std::make_shared<Shared>(Shared{deposits, out_dir, options, {}, {}});
+  s->names = discharge_output_names(deposits, options.aperture);
+  Work_job job;
+  for (std::size_t k = 0; k < deposits.size(); ++k) {
+    job.units.push_back("discharge " + deposits[k].string());
+    job.needs.emplace_back();
+  }
+  job.prepare = [s] {
+    std::error_code ec;
+    fs::create_directories(s->out, ec);
+    if (ec) throw Error(s->out.string() + ": cannot create folder: " + ec.message());
+    for (const auto& name : s->names) s->existed.push_back(fs::exists(s->out / name));
+  };
+  job.run_unit = [s](std::size_t k, const Run_control&) {
+    discharge_one(s->deposits[k], s->out, s->names[k], s->options, k);
+  };
+  job.finish = [s, records](const Run_control& control) {
+    *records = discharge_ensemble(s->deposits, s->out, s->options, control);
+    for (std::size_t k = 0; k < records->size(); ++k) (*records)[k].resumed = s->existed[k];
+  };
+  return job;
+}
+
+}  // namespace silo::study

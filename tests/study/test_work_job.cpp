@@ -1,0 +1,96 @@
+// The pieces of multi-process jobs that need no MPI: the dynamic scheduler
+// (dependencies, list order), the discharge names of replicas, the planned
+// deposit files against the ones a run stores.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "study/discharge_folder.h"
+#include "study/work_job.h"
+
+namespace silo::study {
+namespace {
+
+TEST(UnitScheduler, HandsOutReadyUnitsInListOrderAndWaitsForNeeds) {
+  // 0, 1: chains; 2, 3 need 0; 4 needs 1.
+  Unit_scheduler s(std::vector<std::vector<std::size_t>>{{}, {}, {0}, {0}, {1}});
+  EXPECT_EQ(s.next(), 0u);
+  EXPECT_EQ(s.next(), 1u);
+  EXPECT_EQ(s.next(), std::nullopt);  // 2..4 wait for the chains
+  s.done(1);
+  EXPECT_EQ(s.next(), 4u);  // 4's chain finished first
+  EXPECT_EQ(s.next(), std::nullopt);
+  s.done(0);
+  EXPECT_EQ(s.next(), 2u);
+  EXPECT_EQ(s.next(), 3u);
+  EXPECT_FALSE(s.all_done());
+  for (std::size_t u : {2u, 3u, 4u}) s.done(u);
+  EXPECT_TRUE(s.all_done());
+  EXPECT_EQ(s.finished(), 5u);
+  EXPECT_EQ(s.next(), std::nullopt);
+  EXPECT_THROW(s.done(2), Error);  // reported twice
+}
+
+TEST(UnitScheduler, RefusesImpossibleNeeds) {
+  using Needs = std::vector<std::vector<std::size_t>>;
+  EXPECT_THROW(Unit_scheduler(Needs{{1}, {5}}), Error);  // no unit 5
+  EXPECT_THROW(Unit_scheduler(Needs{{0}}), Error);       // a unit needing itself
+}
+
+TEST(DischargeOutputNames, PlainStemsUnlessTheyCollideThenTheChainFolder) {
+  EXPECT_EQ(
+      discharge_output_names({"e/A1.1_r0/deposit_000010.csv", "e/A1.1_r0/deposit_000020.csv"}, 2.5),
+      (std::vector<std::string>{"deposit_000010.discharge-D2.5.packing", "deposit_000020.discharge-D2.5.packing"}));
+  EXPECT_EQ(discharge_output_names({"e/A1.1_r0/deposit_000010.csv", "e/A1.1_r1/deposit_000010.csv"}, 2.5),
+            (std::vector<std::string>{"A1.1_r0_deposit_000010.discharge-D2.5.packing",
+                                      "A1.1_r1_deposit_000010.discharge-D2.5.packing"}));
+  EXPECT_THROW(discharge_output_names({"e/a/d.csv", "e/a/d.csv"}, 2.5), Error);  // the same file twice
+  EXPECT_THROW(discharge_output_names({"e/a,b/d.csv"}, 2.5), Error);             // a comma in the CSV
+}
+
+TEST(StudyWorkJob, DischargesNeedTheChainThatStoresTheirDeposit) {
+  Study st;
+  st.scene.tapping.amplitudes = {1.5, 2.0};
+  st.scene.tapping.replicas = 2;
+  st.scene.tapping.equilibration_taps = 2;
+  st.scene.tapping.production_taps = 4;
+  st.scene.tapping.save_every = 2;
+  st.scene.container.apertures = {2.5, 3.0};
+  st.out = "unused";
+  const Work_job job = study_work_job(st);
+  // 4 chains, then 2 amplitudes x 2 apertures x (2 replicas x 2 stored deposits).
+  ASSERT_EQ(job.units.size(), 4u + 2 * 2 * 4);
+  // The chains of the larger (costlier) amplitude first.
+  EXPECT_EQ(job.units[0], "chain A2_r0");
+  EXPECT_EQ(job.units[1], "chain A2_r1");
+  EXPECT_EQ(job.units[3], "chain A1.5_r1");
+  for (std::size_t u = 0; u < 4; ++u) EXPECT_TRUE(job.needs[u].empty());
+  // Amplitude 2.0, aperture 3.0: deposits 0, 1 of replica 0 (unit 0), 2, 3 of replica 1 (unit 1).
+  const std::size_t first = 4 + 8 + 4;
+  EXPECT_EQ(job.units[first], "discharge A2 D=3 #0");
+  EXPECT_EQ(job.needs[first], std::vector<std::size_t>{0});
+  EXPECT_EQ(job.needs[first + 1], std::vector<std::size_t>{0});
+  EXPECT_EQ(job.needs[first + 2], std::vector<std::size_t>{1});
+  EXPECT_EQ(job.needs[first + 3], std::vector<std::size_t>{1});
+  // Amplitude 1.5, aperture 2.5, replica 1: unit 3.
+  EXPECT_EQ(job.units[4 + 2], "discharge A1.5 D=2.5 #2");
+  EXPECT_EQ(job.needs[4 + 2], std::vector<std::size_t>{3});
+}
+
+TEST(PlanDeposits, NamesTheFilesOfTheManifestInItsOrder) {
+  Study st;
+  st.scene.tapping.amplitudes = {1.5};
+  st.scene.tapping.replicas = 2;
+  st.scene.tapping.equilibration_taps = 1;
+  st.scene.tapping.production_taps = 4;
+  st.scene.tapping.save_every = 2;
+  st.out = "o";
+  plan_deposits(st);
+  ASSERT_EQ(st.amplitudes.size(), 1u);
+  const std::vector<std::filesystem::path> expect{
+      "o/ensembles/A1.5_r0/deposit_000003.csv", "o/ensembles/A1.5_r0/deposit_000005.csv",
+      "o/ensembles/A1.5_r1/deposit_000003.csv", "o/ensembles/A1.5_r1/deposit_000005.csv"};
+  EXPECT_EQ(st.amplitudes[0].deposit_files, expect);
+}
+
+}  // namespace
+}  // namespace silo::study
