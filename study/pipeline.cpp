@@ -5,6 +5,7 @@
 //   ensembles/          tapping ensembles (study/ensemble_folder.h layout); or deposits/ without tapping
 //   discharges/A<A>/    discharged states and manifests per aperture (study/discharge_folder.h)
 //   density/            density CSVs, clogged runs, before and after (CONTRACT columns + stage)
+//   structure/          per-configuration structure and its distributions ([structure] only)
 //   figures/            PNG and SVG figures of SPEC section 7
 //   summary.json        per amplitude and aperture
 //   index.html          the report
@@ -235,6 +236,9 @@ void record_scene(const Study& st) {
     const Scene previous = load_scene(file);
     Scene mine = st.scene;
     mine.run.threads = previous.run.threads;  // the thread count does not change results
+    // The structure stage reruns from the stored packings on every run: a finished study
+    // may gain (or drop) its [structure] section.
+    mine.structure = previous.structure;
     if (!(previous == mine))
       throw Error(st.out.string() + ": holds a run of another scene (" + file.string() +
                   "); choose another --out or remove it");
@@ -347,6 +351,7 @@ void run_study(Study& st, const Run_control& control) {
   load_deposits(st);
   run_discharges(st, control);
   run_density(st);
+  run_structure(st, control);
   if (st.scene.figures.enabled) write_study_figures(st);
   write_study_summary(st);
   write_study_report(st);
