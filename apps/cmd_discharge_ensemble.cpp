@@ -12,6 +12,8 @@
 #include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
+#include "core/validate.h"
 #include "study/discharge_folder.h"
 #include "study/mpi/mpi_runner.h"
 #include "study/work_job.h"
@@ -24,7 +26,7 @@ struct Ensemble_args {
   std::vector<std::string> in;
   double aperture = 2.5;
   std::uint64_t seed = 1;
-  int threads = 0;
+  long long threads = 0;
   std::size_t bin_width = 1;
   std::string out;
   bool quiet = false;
@@ -45,10 +47,9 @@ struct Discharge_inputs {
 
 Discharge_inputs inputs(const Ensemble_args& a) {
   if (a.manifest.empty() == a.in.empty()) throw Error("give exactly one of --manifest or --in");
-  if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
-  if (a.bin_width < 1) throw Error("--bin-width must be >= 1");
-  if (!std::isfinite(a.aperture) || !(a.aperture > 0))
-    throw Error("--aperture " + io::format_double(a.aperture) + " must be a finite number > 0");
+  require_thread_count(a.threads, "--threads");
+  require_count(static_cast<std::int64_t>(a.bin_width), "--bin-width");
+  require_positive(a.aperture, "--aperture");
   std::vector<std::filesystem::path> deposits;
   if (!a.manifest.empty())
     deposits = study::read_deposit_list(a.manifest);
@@ -64,12 +65,12 @@ Discharge_inputs inputs(const Ensemble_args& a) {
 void run_ensemble(const Ensemble_args& a) {
   study::mpi::require_mpi_if_launched("silo discharge-ensemble");
   study::Run_control control;
-  control.threads = a.threads;
+  control.threads = static_cast<int>(a.threads);
   install_stop_on_sigint();
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
   std::vector<study::Discharge_record> records;
-  if (study::mpi::launched_by_mpi()) {
+  if (study::mpi::launched_by_mpi()) {  // rank 0 locks the folder (docs/cluster.md)
     const bool coordinator = study::mpi::run_job_under_mpi(
         [&] {
           const Discharge_inputs in = inputs(a);
@@ -80,6 +81,7 @@ void run_ensemble(const Ensemble_args& a) {
     if (!coordinator) return;  // the statistics are printed once, by rank 0
   } else {
     const Discharge_inputs in = inputs(a);
+    const io::Folder_lock lock(a.out);  // one writer per folder
     records = study::discharge_ensemble(in.deposits, a.out, in.options, control);
   }
   std::size_t resumed = 0;

@@ -10,7 +10,11 @@
 #include "apps/stop_signal.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "core/scenes.h"
+#include "core/validate.h"
 #include "study/ensemble_folder.h"
 #include "study/mpi/mpi_runner.h"
 #include "study/work_job.h"
@@ -27,10 +31,10 @@ struct Ensemble_args {
   bool periodic = false;
   std::vector<double> amplitudes;
   long long equilibration = 1000, production = 5000, save_every = 10, checkpoint_every = 0;
-  int replicas = 1;
-  int mc_sweeps = 20;
+  long long replicas = 1;
+  long long mc_sweeps = 20;
   std::uint64_t seed = 1;
-  int threads = 0;
+  long long threads = 0;
   double bulk_margin = 2.0;
   std::string out;
   bool quiet = false;
@@ -38,39 +42,34 @@ struct Ensemble_args {
   Engine_flags engine;
 };
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
-  return h;
-}
-
 study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
   if (a.in.empty() == (a.n == 0)) throw Error("give either --in PACKING or --n N (with --width)");
-  if (a.n < 0 || a.n > 10'000'000) throw Error("--n " + std::to_string(a.n) + " must be between 1 and 10000000");
-  if (!std::isfinite(a.width) || a.width <= 0) throw Error("--width " + io::format_double(a.width) + " must be > 0");
-  if (!std::isfinite(a.radius) || a.radius <= 0)
-    throw Error("--radius " + io::format_double(a.radius) + " must be > 0");
-  if (a.in.empty() && !a.periodic && a.width <= 2 * a.radius)
-    throw Error("--width " + io::format_double(a.width) + " must exceed the diameter " +
-                io::format_double(2 * a.radius));
-  if (!(a.fill_fraction > 0 && a.fill_fraction < 0.5))
-    throw Error("--fill-fraction " + io::format_double(a.fill_fraction) + " must be in (0, 0.5)");
-  for (double A : a.amplitudes)
-    if (!std::isfinite(A) || !(A > 1))
-      throw Error("--amplitude " + io::format_double(A) + " must be a finite number > 1");
-  if (a.equilibration < 0) throw Error("--equilibration " + std::to_string(a.equilibration) + " must be >= 0");
-  if (a.production < 0) throw Error("--production " + std::to_string(a.production) + " must be >= 0");
-  if (a.save_every < 1) throw Error("--save-every " + std::to_string(a.save_every) + " must be >= 1");
-  if (a.checkpoint_every < 0) throw Error("--checkpoint-every " + std::to_string(a.checkpoint_every) + " must be >= 0");
-  if (a.replicas < 1) throw Error("--replicas " + std::to_string(a.replicas) + " must be >= 1");
-  if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
-  if (a.threads < 0) throw Error("--threads " + std::to_string(a.threads) + " must be >= 0");
+  Filling_spec filling;  // the random start of --n
+  filling.n = static_cast<std::size_t>(std::max<long long>(0, a.n));
+  filling.width = a.width;
+  filling.radius = a.radius;
+  filling.fill_fraction = a.fill_fraction;
+  filling.periodic = a.periodic;
+  if (a.in.empty()) {
+    require_disk_count(a.n, "--n");
+    Filling_names names;
+    names.n = "--n", names.width = "--width", names.radius = "--radius", names.fill_fraction = "--fill-fraction";
+    validate_filling(filling, names);
+  }
+  for (double A : a.amplitudes) require_amplitude(A, "--amplitude");
+  require_non_negative_count(a.equilibration, "--equilibration");
+  require_stored_deposits(a.production, a.save_every, "--production", "--save-every");
+  require_non_negative_count(a.checkpoint_every, "--checkpoint-every");
+  require_replicas(a.replicas, "--replicas");
+  require_non_negative_count(a.mc_sweeps, "--mc-sweeps");
+  require_thread_count(a.threads, "--threads");
+  require_non_negative(a.bulk_margin, "--bulk-margin");
 
   study::Ensemble_folder_options o;
   o.out = a.out;
   o.amplitudes = a.amplitudes;
-  o.replicas = a.replicas;
-  o.protocol.tap.mc_sweeps = a.mc_sweeps;
+  o.replicas = static_cast<int>(a.replicas);
+  o.protocol.tap.mc_sweeps = static_cast<int>(a.mc_sweeps);
   o.protocol.tap.amplitude = a.amplitudes.front();
   o.protocol.tap.deposition = a.engine.options(a.seed);
   o.protocol.equilibration_taps = a.equilibration;
@@ -83,18 +82,17 @@ study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
     const std::string text = io::read_file(a.in);
     Packing p = io::parse_packing(text, a.in);
     if (p.size() == 0) throw Error(a.in + ": has no disks");
+    io::require_inside_and_disjoint(p, a.in);  // the chains move these disks: the strict tolerance
     if (p.container.aperture > 0)
       throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
-    char hash[17];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
-    o.start_description = "file fnv1a=" + std::string(hash);
+    o.start_description = "file fnv1a=" + io::content_hash(text);
     o.start.packing = std::move(p);
   } else {
-    o.start.n = static_cast<std::size_t>(a.n);
-    o.start.container.width = a.width;
-    o.start.container.periodic = a.periodic;
-    o.start.radius = a.radius;
-    o.start.fill_fraction = a.fill_fraction;
+    o.start.n = filling.n;
+    o.start.container.width = filling.width;
+    o.start.container.periodic = filling.periodic;
+    o.start.radius = filling.radius;
+    o.start.fill_fraction = filling.fill_fraction;
     o.start_description = "random filling";
   }
   o.stop_after_taps = a.stop_after_taps;
@@ -106,11 +104,11 @@ void run(const Ensemble_args& a) {
   study::mpi::require_mpi_if_launched("silo ensemble");
   install_stop_on_sigint();
   study::Run_control control;
-  control.threads = a.threads;
+  control.threads = static_cast<int>(a.threads);
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
   study::Ensemble_folder_result r;
-  if (study::mpi::launched_by_mpi()) {
+  if (study::mpi::launched_by_mpi()) {  // rank 0 locks the folder (docs/cluster.md)
     const bool coordinator = study::mpi::run_job_under_mpi(
         [&] {
           study::Work_job job = study::ensemble_work_job(folder_options(a), &r);
@@ -119,7 +117,9 @@ void run(const Ensemble_args& a) {
         control);
     if (!coordinator) return;  // the result is printed once, by rank 0
   } else {
-    r = study::run_ensemble_folder(folder_options(a), control);
+    const study::Ensemble_folder_options o = folder_options(a);
+    const io::Folder_lock lock(a.out);  // one writer per folder
+    r = study::run_ensemble_folder(o, control);
   }
   if (!r.complete)
     throw study::Stopped("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +

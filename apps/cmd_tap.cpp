@@ -13,6 +13,7 @@
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/tapping.h"
+#include "core/validate.h"
 #include "study/ensemble.h"
 
 namespace silo::app {
@@ -22,7 +23,7 @@ struct Tap_args {
   std::string in, out;
   double amplitude = NAN;
   long long taps = 0;
-  int mc_sweeps = 20;
+  long long mc_sweeps = 20;
   std::uint64_t seed = 1;
   double bulk_margin = 2.0;
   bool quiet = false;
@@ -32,13 +33,11 @@ struct Tap_args {
 void run_tap(const Tap_args& a) {
   Tap_options options;
   options.amplitude = a.amplitude;
-  options.mc_sweeps = a.mc_sweeps;
-  if (!std::isfinite(a.amplitude) || !(a.amplitude > 1))
-    throw Error("--amplitude " + io::format_double(a.amplitude) + " must be a finite number > 1");
-  if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
-  if (a.taps < 0) throw Error("--taps " + std::to_string(a.taps) + " must be >= 0");
-  if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
-    throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
+  options.mc_sweeps = static_cast<int>(a.mc_sweeps);
+  require_amplitude(a.amplitude, "--amplitude");
+  require_non_negative_count(a.mc_sweeps, "--mc-sweeps");
+  require_non_negative_count(a.taps, "--taps");
+  require_non_negative(a.bulk_margin, "--bulk-margin");
   options.deposition = a.engine.options(a.seed);
   Packing p = io::read_admissible_packing(a.in);
   if (p.size() == 0) throw Error(a.in + ": has no disks");
@@ -46,6 +45,7 @@ void run_tap(const Tap_args& a) {
     throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
 
   install_stop_on_sigint();
+  options.deposition.stop = &stop_flag();  // a long tap (many MC sweeps, many disks) stops within a sweep
   Rng rng(a.seed, 0);
   Progress bar("tap", "taps", static_cast<double>(a.taps), a.quiet);
   std::int64_t trials = 0, accepted = 0;
@@ -53,7 +53,13 @@ void run_tap(const Tap_args& a) {
     if (stop_flag().load())
       throw study::Stopped("interrupted after " + std::to_string(k) + " of " + std::to_string(a.taps) +
                            " taps; nothing written");
-    const Tap_stats s = tap(p, options, rng);
+    Tap_stats s;
+    try {
+      s = tap(p, options, rng);
+    } catch (const Interrupted&) {
+      throw study::Stopped("interrupted during tap " + std::to_string(k + 1) + " of " + std::to_string(a.taps) +
+                           "; nothing written");
+    }
     trials += s.mc_trials;
     accepted += s.mc_accepted;
     bar.update(static_cast<double>(k + 1));

@@ -16,6 +16,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "core/random.h"
+#include "core/validate.h"
 #include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
@@ -281,6 +282,7 @@ class Engine final : public Engine_base {
       idle = moved_this_sweep_ ? 0 : idle + 1;
       if (idle > o_.max_idle_sweeps) report_stall();
       if (o_.progress && stats_.sweeps % o_.progress_every == 0) o_.progress(progress());
+      if (o_.stop && o_.stop->load(std::memory_order_relaxed)) throw Interrupted();
     }
     if (o_.progress) o_.progress(progress());
     result.stats = stats_;
@@ -1052,7 +1054,7 @@ Single_stepper::~Single_stepper() = default;
 void Single_stepper::step(int i) { engine_->single_step(i); }
 
 Deposition_result deposit(Packing& packing, const Deposition_options& options) {
-  if (!(options.delta > 0) || !std::isfinite(options.delta)) throw Error("delta must be a positive number");
+  require_delta(options.delta, "delta");
   if (packing.size() == 0) return {};
   switch (options.numeric) {
     case geo::Numeric_mode::plain_double: return detail::run_engine<Plain_policy>(packing, options);

@@ -12,7 +12,9 @@
 #include "analysis/statistics.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
+#include "core/validate.h"
 #include "study/manifest.h"
 
 namespace silo::study {
@@ -93,24 +95,9 @@ void prepare_folder(const Ensemble_folder_options& o, const json& params) {
                     (old.contains(it.key()) ? old[it.key()].dump() : "missing") + ", now " + it.value().dump() +
                     "); use another --out folder");
   } else {
-    std::error_code ec;
-    fs::create_directories(o.out, ec);
-    if (ec) throw Error(o.out.string() + ": cannot create folder: " + ec.message());
+    io::create_folder(o.out);
     io::write_file_atomically(file, params.dump(2) + "\n");
   }
-}
-
-// Temporary files left by a killed run (write_file_atomically names them
-// ".NAME.tmp.PID.K") are removed so the folder ends as an uninterrupted run's.
-void remove_stale_temporaries(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  std::vector<fs::path> stale;
-  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) stale.push_back(e.path());
-  }
-  for (const auto& p : stale) fs::remove(p, ec);
 }
 
 std::string hex_state(const Rng::State& s) {
@@ -183,7 +170,7 @@ namespace {
 std::vector<Chain_id> validate_options(const Ensemble_folder_options& o, const Run_control& control) {
   o.protocol.validate();
   if (o.amplitudes.empty()) throw Error("no amplitude given");
-  if (o.replicas < 1) throw Error("replicas " + std::to_string(o.replicas) + " must be >= 1");
+  require_replicas(o.replicas, "replicas");
   for (std::size_t a = 0; a < o.amplitudes.size(); ++a) {
     Tap_options t = o.protocol.tap;
     t.amplitude = o.amplitudes[a];
@@ -192,7 +179,7 @@ std::vector<Chain_id> validate_options(const Ensemble_folder_options& o, const R
       if (o.amplitudes[b] == o.amplitudes[a])
         throw Error("amplitude " + io::format_double(o.amplitudes[a]) + " is given twice");
   }
-  if (control.threads < 0) throw Error("threads " + std::to_string(control.threads) + " must be >= 0");
+  require_thread_count(control.threads, "threads");
   const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
   for (const std::size_t k : o.chains)
     if (k >= chains.size())
@@ -208,7 +195,7 @@ std::int64_t prepare_ensemble_folder(const Ensemble_folder_options& o, const Run
   all.chains.clear();
   const std::vector<Chain_id> chains = validate_options(all, control);
   prepare_folder(all, parameters(all));
-  remove_stale_temporaries(all.out);
+  io::remove_stale_temporaries(all.out);
   std::int64_t taps = 0;
   for (const Chain_id& c : chains)
     if (const auto s = read_checkpoint(all.out / chain_folder_name(c))) taps += s->taps_done;
@@ -224,9 +211,9 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   // Other processes may be writing the other chains' folders: only a call that
   // runs every chain cleans the whole folder.
   if (o.chains.empty())
-    remove_stale_temporaries(o.out);
+    io::remove_stale_temporaries(o.out);
   else
-    for (const Chain_id& c : selected) remove_stale_temporaries(o.out / chain_folder_name(c));
+    for (const Chain_id& c : selected) io::remove_stale_temporaries(o.out / chain_folder_name(c));
 
   std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
   std::int64_t already = 0;
@@ -250,9 +237,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   };
   cb.checkpoint = [&](const Chain_id& c, const Chain_state& s) {
     const fs::path dir = o.out / chain_folder_name(c);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw Error(dir.string() + ": cannot create folder: " + ec.message());
+    io::create_folder(dir);
     // The records first, the checkpoint last: the checkpoint is the commit point.
     io::write_file_atomically(dir / chain_phi_file, format_records(s.history));
     Packing p = s.packing;

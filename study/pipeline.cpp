@@ -16,12 +16,15 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <span>
 #include <sstream>
 
 #include "analysis/packing_fraction.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
 #include "core/scenes.h"
@@ -36,52 +39,6 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string num(double v) { return io::format_double(v); }
-
-Deposition_options engine_options(const Scene& sc) {
-  Deposition_options o;
-  o.delta = sc.deposition.delta;
-  o.index =
-      sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
-  switch (sc.deposition.numeric) {
-    case Scene_deposition::Numeric::filtered: o.numeric = geo::Numeric_mode::filtered; break;
-    case Scene_deposition::Numeric::plain_double: o.numeric = geo::Numeric_mode::plain_double; break;
-    case Scene_deposition::Numeric::extended: o.numeric = geo::Numeric_mode::extended; break;
-  }
-  o.seed = sc.run.seed;
-  return o;
-}
-
-Filling_spec filling_of(const Scene& sc) {
-  Filling_spec f;
-  f.n = static_cast<std::size_t>(sc.particles.count);
-  f.width = sc.container.width;
-  f.periodic = sc.container.periodic;
-  f.radius = sc.particles.radius;
-  switch (sc.particles.distribution) {
-    case Scene_particles::Distribution::mono: f.distribution = Size_distribution::mono; break;
-    case Scene_particles::Distribution::bidisperse:
-      f.distribution = Size_distribution::bidisperse;
-      f.radius2 = sc.particles.radius2;
-      f.fraction2 = sc.particles.fraction2;
-      break;
-    case Scene_particles::Distribution::uniform:
-      f.distribution = Size_distribution::uniform;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-    case Scene_particles::Distribution::gaussian:
-      f.distribution = Size_distribution::gaussian;
-      f.radius = sc.particles.mean;
-      f.sigma = sc.particles.sigma;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-  }
-  f.fill_fraction = sc.deposition.fill_fraction;
-  f.delta = sc.deposition.delta;
-  f.seed = sc.run.seed;
-  return f;
-}
 
 // Rows of ensembles/manifest.csv grouped by amplitude, in file order.
 void read_tapping_manifest(const fs::path& dir, Study& st) {
@@ -110,7 +67,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.amplitudes = sc.tapping.amplitudes;
   eo.replicas = static_cast<int>(sc.tapping.replicas);
   eo.protocol.tap.mc_sweeps = static_cast<int>(sc.tapping.mc_sweeps);
-  eo.protocol.tap.deposition = engine_options(sc);
+  eo.protocol.tap.deposition = deposition_options(sc);
   eo.protocol.equilibration_taps = sc.tapping.equilibration_taps;
   eo.protocol.production_taps = sc.tapping.production_taps;
   eo.protocol.save_every = sc.tapping.save_every;
@@ -120,7 +77,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.start.container.periodic = sc.container.periodic;
   eo.start.radius = sc.particles.radius;
   eo.start.fill_fraction = sc.deposition.fill_fraction;
-  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_of(sc);
+  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_spec(sc);
   eo.start_description = "random filling";
   return eo;
 }
@@ -143,10 +100,10 @@ void make_plain_deposit(const Study& st, std::size_t k) {
   const fs::path file = plain_deposit_file(st, k);
   if (fs::exists(file)) return;
   const Scene& sc = st.scene;
-  Filling_spec f = filling_of(sc);
+  Filling_spec f = filling_spec(sc);
   f.seed = sc.run.seed * 1000003 + k;
   Packing p = make_filling(f);
-  Deposition_options o = engine_options(sc);
+  Deposition_options o = deposition_options(sc);
   o.seed = f.seed;
   deposit(p, o);
   p.set_meta("seed", std::to_string(f.seed));
@@ -155,7 +112,7 @@ void make_plain_deposit(const Study& st, std::size_t k) {
 
 // Without tapping: `replicas` deposits from independent random fillings.
 void run_plain_deposits(Study& st, const Run_control& control) {
-  fs::create_directories(st.out / "deposits");
+  io::create_folder(st.out / "deposits");
   const std::size_t count = plain_deposit_count(st.scene);
   Amplitude_results res;
   for (std::size_t k = 0; k < count; ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
@@ -184,7 +141,7 @@ std::string amplitude_label(double a) { return a > 0 ? "A" + num(a) : "deposits"
 Ensemble_discharge_options discharge_options(const Study& st, double aperture, double amplitude) {
   Ensemble_discharge_options o;
   o.aperture = aperture;
-  o.engine = engine_options(st.scene);
+  o.engine = deposition_options(st.scene);
   o.seed = st.scene.run.seed;
   o.task = "discharge " + amplitude_label(amplitude) + " D=" + num(aperture);
   return o;
@@ -229,6 +186,39 @@ std::vector<Family_job> family_jobs(const Scene_analysis& an, double aperture) {
   return jobs;
 }
 
+// "section.key" -> value of every line of a scene_to_toml text, in order.
+std::vector<std::pair<std::string, std::string>> scene_keys(const std::string& toml) {
+  std::vector<std::pair<std::string, std::string>> keys;
+  std::istringstream in(toml);
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(line.find_first_not_of('['));
+      section = section.substr(0, section.find(']'));
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    keys.emplace_back(section + "." + line.substr(0, eq), line.substr(eq + 3));
+  }
+  return keys;
+}
+
+// The first key whose value differs between two scenes, as "key 'K' was V, now W".
+std::string first_difference(const Scene& was, const Scene& now) {
+  const auto a = scene_keys(scene_to_toml(was)), b = scene_keys(scene_to_toml(now));
+  for (const auto& [key, value] : b) {
+    const auto it = std::find_if(a.begin(), a.end(), [&](const auto& kv) { return kv.first == key; });
+    if (it == a.end()) return "key '" + key + "' was not set, now " + io::excerpt(value);
+    if (it->second != value) return "key '" + key + "' was " + io::excerpt(it->second) + ", now " + io::excerpt(value);
+  }
+  for (const auto& [key, value] : a)
+    if (std::none_of(b.begin(), b.end(), [&](const auto& kv) { return kv.first == key; }))
+      return "key '" + key + "' was " + io::excerpt(value) + ", now not set";
+  return "the scenes differ";
+}
+
 void record_scene(const Study& st) {
   const fs::path file = st.out / "scene.toml";
   const std::string text = scene_to_toml(st.scene);
@@ -240,8 +230,8 @@ void record_scene(const Study& st) {
     // may gain (or drop) its [structure] section.
     mine.structure = previous.structure;
     if (!(previous == mine))
-      throw Error(st.out.string() + ": holds a run of another scene (" + file.string() +
-                  "); choose another --out or remove it");
+      throw Error(st.out.string() + ": holds a run of another scene (" + first_difference(previous, mine) + " in " +
+                  file.string() + "); choose another --out or remove it");
   }
   io::write_file_atomically(file, text);
 }
@@ -254,36 +244,62 @@ void run_density(Study& st) {
   const Scene_analysis& an = *sc.analysis;
   const double scale = an.unit == Scene_analysis::Unit::au ? Scene_analysis::au_per_d : 1.0;
   const fs::path dir = st.out / "density";
-  fs::create_directories(dir);
+  io::create_folder(dir);
+  // Every family's accumulators are fed in one pass over the packings, read
+  // one at a time from the folder (the maps are those of the packings in order).
+  struct Family_maps {
+    Family_job job;
+    analysis::Density_accumulator before, after;
+  };
+  auto make_maps = [&](const Container& container, double H, double aperture) {
+    std::vector<Family_maps> maps;
+    for (auto& job : family_jobs(an, aperture)) {
+      auto cells = analysis::make_density_cells(job.params, container, H);
+      analysis::Density_accumulator before(job.params, container, H, cells);
+      analysis::Density_accumulator after(job.params, container, H, std::move(cells));
+      maps.push_back({std::move(job), std::move(before), std::move(after)});
+    }
+    return maps;
+  };
   for (auto& a : st.amplitudes) {
-    const double H = an.height ? an.to_d(*an.height) : analysis::default_sampling_height(a.deposits);
+    if (a.deposit_files.empty()) continue;
+    const double H = an.height ? an.to_d(*an.height) : a.sampling_height;
+    const Container container = io::read_packing(a.deposit_files.front()).container;
     if (a.apertures.empty()) {
       // No discharge: the maps of the deposits alone.
+      auto maps = make_maps(container, H, 0);
+      for (const auto& file : a.deposit_files) {
+        const Packing p = io::read_packing(file);
+        for (auto& m : maps) m.before.add(p);
+      }
       Amplitude_results::Aperture_results r;
-      for (const auto& job : family_jobs(an, 0)) {
-        const auto map = analysis::compute_density_map(a.deposits, job.params, H);
-        const std::string file = amplitude_label(a.amplitude) + "_" + job.stem + ".csv";
+      for (auto& m : maps) {
+        const auto map = m.before.map();
+        const std::string file = amplitude_label(a.amplitude) + "_" + m.job.stem + ".csv";
         analysis::write_density_csv(dir / file, map, scale);
         r.density_csvs.push_back(file);
-        r.density[job.stem] = {map, map};
+        r.density[m.job.stem] = {map, map};
       }
       a.apertures.push_back(std::move(r));
       continue;
     }
     for (auto& r : a.apertures) {
-      std::vector<Packing> before, after;
-      for (std::size_t k = 0; k < r.outcomes.size(); ++k)
-        if (r.outcomes[k].clogged) {
-          before.push_back(a.deposits[k]);
-          after.push_back(r.discharged[k]);
+      auto maps = make_maps(container, H, r.aperture);
+      for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+        if (!r.outcomes[k].clogged) continue;
+        const Packing before = io::read_packing(a.deposit_files[k]), after = io::read_packing(r.discharged_files[k]);
+        for (auto& m : maps) {
+          m.before.add(before);
+          m.after.add(after);
         }
-      if (before.empty()) continue;
-      for (const auto& job : family_jobs(an, r.aperture)) {
-        auto maps = analysis::compute_density_before_after(before, after, job.params, H);
-        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + job.stem + ".csv";
-        analysis::write_density_csv(dir / file, maps, scale);
+      }
+      if (maps.empty() || maps.front().before.count() == 0) continue;
+      for (auto& m : maps) {
+        analysis::Density_before_after both{m.before.map(), m.after.map()};
+        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + m.job.stem + ".csv";
+        analysis::write_density_csv(dir / file, both, scale);
         r.density_csvs.push_back(file);
-        r.density[job.stem] = std::move(maps);
+        r.density[m.job.stem] = std::move(both);
       }
     }
   }
@@ -294,7 +310,8 @@ int study_threads(const Study& st, const Run_control& control) {
 }
 
 void prepare_folder(const Study& st) {
-  fs::create_directories(st.out);
+  validate_scene(st.scene, st.scene.run.name.empty() ? "scene" : st.scene.run.name);
+  io::create_folder(st.out);
   record_scene(st);
 }
 
@@ -310,16 +327,19 @@ void run_deposits(Study& st, const Run_control& control) {
 
 void load_deposits(Study& st) {
   for (auto& a : st.amplitudes) {
-    a.deposits.resize(a.deposit_files.size());
-    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.deposits[k] = io::read_packing(a.deposit_files[k]);
-    if (a.phi_bulk.empty()) {
-      for (const auto& p : a.deposits) {
+    const bool measure = a.phi_bulk.empty();
+    a.arches_before.clear();
+    a.sampling_height = std::numeric_limits<double>::infinity();
+    for (const auto& file : a.deposit_files) {
+      const Packing p = io::read_packing(file);
+      if (measure) {
         a.phi_bulk.push_back(bulk_packing_fraction(p));
         a.phi_global.push_back(global_packing_fraction(p));
       }
+      a.arches_before.push_back(analysis::analyse_arches(p));
+      // The lowest top over the deposits, as default_sampling_height of them all.
+      a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
     }
-    a.arches_before.clear();
-    for (const auto& p : a.deposits) a.arches_before.push_back(analysis::analyse_arches(p));
   }
 }
 
@@ -334,9 +354,9 @@ void run_discharges(Study& st, const Run_control& control) {
       const fs::path dir = discharge_dir(st, a.amplitude);
       const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
       for (const auto& rec : records) {
-        r.discharged.push_back(io::read_packing(dir / rec.output_file));
+        r.discharged_files.push_back(dir / rec.output_file);
         r.outcomes.push_back({rec.removed, rec.clogged});
-        r.arches_after.push_back(analysis::analyse_arches(r.discharged.back()));
+        r.arches_after.push_back(analysis::analyse_arches(io::read_packing(r.discharged_files.back())));
       }
       r.stats = discharge_statistics(r.outcomes);
       a.apertures.push_back(std::move(r));
@@ -345,14 +365,30 @@ void run_discharges(Study& st, const Run_control& control) {
 }
 
 void run_study(Study& st, const Run_control& control) {
+  // One run per folder: a second `silo run` on it is refused here, before it
+  // touches anything, and temporary files of a killed run are cleared.
+  const io::Folder_lock lock(st.out);
+  io::remove_stale_temporaries(st.out);
+  run_study_stages(st, control);
+}
+
+void run_study_stages(Study& st, const Run_control& control) {
   prepare_folder(st);
+  const auto check_stop = [&] {
+    if (control.stop_requested()) stopped(st);
+  };
   run_deposits(st, control);
-  if (control.stop_requested()) stopped(st);
+  check_stop();
   load_deposits(st);
+  check_stop();
   run_discharges(st, control);
+  check_stop();
   run_density(st);
+  check_stop();
   run_structure(st, control);
+  check_stop();
   if (st.scene.figures.enabled) write_study_figures(st);
+  check_stop();
   write_study_summary(st);
   write_study_report(st);
 }
@@ -374,7 +410,8 @@ bool run_tapping_chains(const Study& st, const std::vector<std::size_t>& chains,
   return res.complete;
 }
 
-Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit) {
+Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                                   const std::atomic<bool>* stop) {
   if (amplitude >= st.amplitudes.size())
     throw Error("amplitude index " + std::to_string(amplitude) + " out of range (run_deposits first)");
   if (aperture >= st.scene.container.apertures.size())
@@ -383,16 +420,18 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   if (deposit >= a.deposit_files.size()) throw Error("deposit index " + std::to_string(deposit) + " out of range");
   const double D = st.scene.container.apertures[aperture];
   const fs::path dir = discharge_dir(st, a.amplitude);
-  fs::create_directories(dir);
+  io::create_folder(dir);
   const std::vector<std::string> names = discharge_output_names(a.deposit_files, D);
-  return discharge_one(a.deposit_files[deposit], dir, names[deposit], discharge_options(st, D, a.amplitude), deposit);
+  Ensemble_discharge_options o = discharge_options(st, D, a.amplitude);
+  o.stop = stop;
+  return discharge_one(a.deposit_files[deposit], dir, names[deposit], o, deposit);
 }
 
 void run_one_plain_deposit(const Study& st, std::size_t deposit) {
   if (!st.scene.tapping.amplitudes.empty()) throw Error(st.scene.run.name + ": the scene's deposits come from tapping");
   if (deposit >= plain_deposit_count(st.scene))
     throw Error("deposit index " + std::to_string(deposit) + " out of range");
-  fs::create_directories(st.out / "deposits");
+  io::create_folder(st.out / "deposits");
   make_plain_deposit(st, deposit);
 }
 

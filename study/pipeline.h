@@ -17,6 +17,7 @@
 // chains, run_one_discharge() for one stored deposit (study/work_job.h spreads
 // them over processes).
 #pragma once
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -36,15 +37,18 @@
 namespace silo::study {
 
 // One amplitude's stored deposits ("before") and, per aperture, their discharged
-// states ("after"), in the same order.
+// states ("after"), in the same order. The packings themselves stay on disk
+// (memory does not grow with the ensemble): the stages read them one at a time
+// and keep only what is derived from them.
 struct Amplitude_results {
   double amplitude = 0;  // 0 when the scene has no tapping (plain deposits)
   std::vector<std::filesystem::path> deposit_files;
-  std::vector<Packing> deposits;
   std::vector<double> phi_bulk, phi_global;
+  // analysis::default_sampling_height of the deposits (set by load_deposits).
+  double sampling_height = 0;
   struct Aperture_results {
     double aperture = 0;
-    std::vector<Packing> discharged;
+    std::vector<std::filesystem::path> discharged_files;  // same order as deposit_files
     std::vector<Discharge_outcome> outcomes;
     std::vector<analysis::Arch_report> arches_after;
     Discharge_statistics stats;
@@ -79,7 +83,8 @@ void prepare_folder(const Study& study);
 //    stop request (checkpoints written).
 void run_deposits(Study& study, const Run_control& control = {});
 
-// 3. Reads the stored deposits and their arches.
+// 3. Reads the stored deposits one at a time: their arches, their packing
+//    fractions (if the manifest had none) and the sampling height.
 void load_deposits(Study& study);
 
 // 4. Discharges every stored deposit through every aperture (discharges/A<A>/),
@@ -106,8 +111,14 @@ void write_study_figures(Study& study);
 void write_study_summary(const Study& study);
 void write_study_report(const Study& study);
 
-// All stages in order (figures only if scene.figures.enabled).
+// All stages in order (figures only if scene.figures.enabled), holding the
+// folder's lock (io::Folder_lock: a second run on the folder is refused) after
+// removing the temporary files a killed run left.
 void run_study(Study& study, const Run_control& control = {});
+
+// The stages of run_study without the lock and the clean-up: for a caller that
+// holds the folder's lock itself (the coordinator of an MPI job, study/work_job.h).
+void run_study_stages(Study& study, const Run_control& control = {});
 
 // Units of work. The tapping chains of the scene (empty without amplitudes):
 std::vector<Chain_id> tapping_chains(const Scene& scene);
@@ -118,9 +129,10 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // Discharge of stored deposit `deposit` of amplitude `amplitude` (indices into
 // study.amplitudes and its deposit_files, after run_deposits) through aperture
 // `aperture` (an index into scene.container.apertures), written into the folder
-// run_discharges reads; returns its manifest row.
-Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture,
-                                   std::size_t deposit);
+// run_discharges reads; returns its manifest row. With `stop`, it is checked
+// during the discharge (silo::Interrupted is thrown, nothing written).
+Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                                   const std::atomic<bool>* stop = nullptr);
 // Without amplitudes: plain deposit number `deposit` (0..replicas-1) into
 // deposits/, unless it exists.
 void run_one_plain_deposit(const Study& study, std::size_t deposit);

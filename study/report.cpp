@@ -11,10 +11,13 @@
 #include "analysis/structure_ensemble.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
+#include "core/io/packing_io.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
+#include "viewer/viewer_page.h"
 
 namespace silo::study {
 
@@ -233,13 +236,13 @@ void structure_figures(Figure_writer& fw) {
   const analysis::Structure_options o = structure_ensemble_options(*st.scene.structure).structure;
   // Local packing fraction maps, before and after the discharge of the snapshot run.
   for (const auto& a : st.amplitudes) {
-    if (a.deposits.empty()) continue;
+    if (a.deposit_files.empty()) continue;
     const bool discharged = !a.apertures.empty() && !a.apertures[0].outcomes.empty();
     const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
-    std::vector<const Packing*> packings{&a.deposits[k]};
-    if (discharged) packings.push_back(&a.apertures[0].discharged[k]);
+    std::vector<Packing> packings{io::read_packing(a.deposit_files[k])};
+    if (discharged) packings.push_back(io::read_packing(a.apertures[0].discharged_files[k]));
     std::vector<std::vector<double>> maps;
-    for (const Packing* p : packings) maps.push_back(local_phi_values(*p, o));
+    for (const Packing& p : packings) maps.push_back(local_phi_values(p, o));
     const auto [lo, hi] = local_phi_range(maps);
     const std::string stem =
         "local_phi_map_" + file_label(a.amplitude) + (discharged ? "_D" + num(a.apertures[0].aperture) : "");
@@ -256,7 +259,7 @@ void structure_figures(Figure_writer& fw) {
       so.colour_by =
           plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(*packings[m], fw.dir / (s + ".png"), &svg, so);
+      plot::write_snapshot(packings[m], fw.dir / (s + ".png"), &svg, so);
       fw.add(s, "Local packing fraction (disk area over its power cell) of " +
                     std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
                     label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
@@ -384,7 +387,7 @@ void structure_figures(Figure_writer& fw) {
 
 void write_study_figures(Study& st) {
   Figure_writer fw{st, st.out / "figures"};
-  fs::create_directories(fw.dir);
+  io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
   for (const auto& a : st.amplitudes) {
@@ -395,7 +398,8 @@ void write_study_figures(Study& st) {
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(after ? r.discharged[k] : a.deposits[k], fw.dir / (s + ".png"), &svg,
+      plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]), fw.dir / (s + ".png"),
+                           &svg,
                            label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
                                " (D = " + num(r.aperture) + ")");
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
@@ -509,7 +513,8 @@ void write_study_figures(Study& st) {
       for (std::size_t k = 2; k < h.size(); ++k)
         if (h[k] > 0) {
           s.x.push_back(static_cast<double>(k));
-          s.y.push_back(static_cast<double>(h[k]) / static_cast<double>(std::max<std::size_t>(1, a.deposits.size())));
+          s.y.push_back(static_cast<double>(h[k]) /
+                        static_cast<double>(std::max<std::size_t>(1, a.deposit_files.size())));
         }
       if (!s.x.empty()) p.series.push_back(std::move(s));
     }
@@ -585,7 +590,7 @@ void write_study_summary(const Study& st) {
     const auto b = mean_sem(a.phi_bulk), g = mean_sem(a.phi_global), fa = mean_sem(fractions(a.arches_before));
     nlohmann::json ja;
     ja["amplitude"] = a.amplitude > 0 ? nlohmann::json(a.amplitude) : nlohmann::json(nullptr);
-    ja["deposits"] = a.deposits.size();
+    ja["deposits"] = a.deposit_files.size();
     ja["packing_fraction_mean"] = to_json_or_null(b.mean);
     ja["packing_fraction_sem"] = to_json_or_null(b.sem);
     ja["packing_fraction_global_mean"] = to_json_or_null(g.mean);
@@ -603,7 +608,7 @@ void write_study_summary(const Study& st) {
       nlohmann::json e;
       e["amplitude"] = ja["amplitude"];
       e["aperture"] = r.aperture;
-      e["deposits"] = a.deposits.size();
+      e["deposits"] = a.deposit_files.size();
       e["discharges"] = r.stats.runs;
       e["clogged"] = r.stats.clogged;
       e["clogging_fraction"] = to_json_or_null(r.stats.clogging_fraction);
@@ -633,26 +638,102 @@ void write_study_summary(const Study& st) {
 }
 
 namespace {
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
-  }
-  return o;
-}
+using viewer::html_escape;
+
 std::string cell(double v, int digits = 4) {
   if (!std::isfinite(v)) return "&ndash;";
   std::ostringstream s;
   s.precision(digits);
   s << v;
   return s.str();
+}
+
+// Disk-snapshots (disks summed over the snapshots) the viewer of the report holds at most: keeps
+// index.html under about 20 MB for large studies (about 110 bytes of JSON per disk with its
+// structure fields). Every group gets an equal share and at least one deposit.
+constexpr std::size_t report_viewer_budget = 150000;
+
+std::string count_of(std::size_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+// The structure fields of a snapshot; none for an emptied silo (no disks, no cells).
+std::vector<viewer::Disk_field> structure_fields(const Packing& p) {
+  return p.size() == 0 ? std::vector<viewer::Disk_field>{} : viewer::structure_fields(p);
+}
+
+// The viewer's data (docs/viewer.md): one group per amplitude and aperture (per amplitude when
+// nothing was discharged), the stored deposits in order, each followed by its discharged state;
+// colour by the structure fields; the density overlays are the study's ensemble means.
+viewer::Viewer_data report_viewer_data(const Study& st) {
+  std::vector<std::pair<const Amplitude_results*, const Amplitude_results::Aperture_results*>> groups;
+  for (const auto& a : st.amplitudes) {
+    if (a.deposit_files.empty()) continue;
+    bool any = false;
+    for (const auto& r : a.apertures)
+      if (!r.discharged_files.empty()) {
+        groups.emplace_back(&a, &r);
+        any = true;
+      }
+    if (!any) groups.emplace_back(&a, a.apertures.empty() ? nullptr : &a.apertures.front());
+  }
+  viewer::Viewer_data data;
+  data.title = st.scene.run.name;
+  if (groups.empty()) return data;
+  const std::size_t share = report_viewer_budget / groups.size();
+  for (const auto& [a, r] : groups) {
+    const bool discharged = r && !r->discharged_files.empty();
+    viewer::Group g;
+    std::size_t disks = 0, shown = 0;
+    for (std::size_t k = 0; k < a->deposit_files.size(); ++k) {
+      // Read from the folder: only the snapshots shown are held, inside the viewer's budget.
+      Packing before = io::read_packing(a->deposit_files[k]);
+      Packing after = discharged ? io::read_packing(r->discharged_files[k]) : Packing{};
+      const std::size_t cost = before.size() + after.size();
+      if (shown > 0 && disks + cost > share) break;
+      disks += cost;
+      ++shown;
+      const std::string name = "deposit " + std::to_string(k) + " (" + a->deposit_files[k].filename().string() + ")";
+      auto fields = structure_fields(before);
+      if (!discharged) {
+        g.snapshots.push_back({name, std::move(before), std::move(fields), std::nullopt});
+        continue;
+      }
+      auto match = viewer::match_disks(before, after);
+      g.snapshots.push_back({name, std::move(before), std::move(fields), std::nullopt});
+      const auto& o = r->outcomes[k];
+      g.snapshots.push_back({name + " after the discharge (" + (o.clogged ? "clogged, " : "not clogged, ") +
+                                 std::to_string(o.removed) + " out)",
+                             after, structure_fields(after), std::move(match)});
+    }
+    g.label = label_of(a->amplitude) + (discharged ? ", D = " + num(r->aperture) : "") + ": " +
+              (shown < a->deposit_files.size() ? "first " + std::to_string(shown) + " of " : "") +
+              count_of(a->deposit_files.size(), "deposit");
+    if (r) {
+      const std::size_t clogged = discharged ? r->stats.clogged : a->deposit_files.size();
+      const std::string runs = discharged ? count_of(clogged, "clogged run") : count_of(clogged, "deposit");
+      // In the order of the density CSVs (the scene's), a file name ending in _<stem>.csv.
+      for (const std::string& file : r->density_csvs) {
+        const auto it = std::find_if(r->density.begin(), r->density.end(), [&](const auto& e) {
+          const std::string tail = "_" + e.first + ".csv";
+          return file.size() >= tail.size() && file.compare(file.size() - tail.size(), tail.size(), tail) == 0;
+        });
+        if (it == r->density.end()) continue;
+        const analysis::Density_before_after& maps = it->second;
+        viewer::Density_overlay d;
+        d.name = viewer::density_overlay_name(maps.before.params);
+        d.before = maps.before;
+        d.before_label = (discharged ? "mean before, " : "mean of ") + runs;
+        if (discharged) {
+          d.after = maps.after;
+          d.after_label = "mean after, " + runs;
+        }
+        g.density.push_back(std::move(d));
+      }
+    }
+    data.groups.push_back(std::move(g));
+  }
+  return data;
 }
 
 // The structure summary: one row per ensemble (the stored deposits of each amplitude,
@@ -697,7 +778,8 @@ void write_study_report(const Study& st) {
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>silo: " << html_escape(st.scene.run.name)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
        "td,th{border:1px solid #aaa;padding:3px 8px;text-align:right}figure{margin:1.5em 0}img{max-width:100%}"
-       "pre{background:#f4f4f4;padding:1em;overflow:auto}</style></head><body>\n";
+       "pre{background:#f4f4f4;padding:1em;overflow:auto}</style>\n<link rel=\"icon\" href=\"data:,\">\n"
+    << viewer::viewer_assets() << "</head><body>\n";
   h << "<h1>silo study: " << html_escape(st.scene.run.name) << "</h1>\n";
   h << "<p>" << st.scene.particles.count << " disks in a box " << num(st.scene.container.width)
     << " diameters wide, step &delta; = " << num(st.scene.deposition.delta)
@@ -714,25 +796,41 @@ void write_study_report(const Study& st) {
       if (r.outcomes.empty()) continue;
       any = true;
       row_start();
-      h << "<td>" << num(r.aperture) << "</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>"
-        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs << "</td><td>"
-        << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>" << cell(r.stats.all.sem, 2)
-        << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3) << "</td></tr>\n";
+      h << "<td>" << num(r.aperture) << "</td><td>" << a.deposit_files.size() << "</td><td>" << cell(b.mean)
+        << "</td><td>" << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs
+        << "</td><td>" << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>"
+        << cell(r.stats.all.sem, 2) << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3)
+        << "</td></tr>\n";
     }
     if (!any) {
       row_start();
-      h << "<td>&ndash;</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>" << cell(b.sem, 2)
-        << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
+      h << "<td>&ndash;</td><td>" << a.deposit_files.size() << "</td><td>" << cell(b.mean) << "</td><td>"
+        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
     }
   }
   h << "</table>\n";
   if (st.scene.structure) write_structure_table(h, st);
+  if (st.scene.figures.enabled) {
+    const viewer::Viewer_data data = report_viewer_data(st);
+    if (!data.groups.empty())
+      h << "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
+           "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
+           "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n"
+        << viewer::viewer_element(data);
+  }
   h << "<h2>Figures</h2>\n";
-  for (const auto& f : st.figures) {
+  for (std::size_t k = 0; k < st.figures.size(); ++k) {
+    const std::string& f = st.figures[k];
     const auto it = st.captions.find(f);
     const std::string stem = f.substr(0, f.size() - 4);
-    h << "<figure><a href=\"figures/" << stem << ".svg\"><img src=\"figures/" << f << "\" alt=\"" << stem
-      << "\"></a><figcaption>" << html_escape(it != st.captions.end() ? it->second : stem)
+    const fs::path svg = st.out / "figures" / (stem + ".svg");
+    h << "<figure id=\"" << html_escape(stem) << "\">";
+    if (fs::exists(svg))
+      h << viewer::inline_svg(io::read_file(svg), "f" + std::to_string(k) + "-");
+    else
+      h << "<img src=\"figures/" << f << "\" alt=\"" << html_escape(stem) << "\">";
+    h << "<figcaption>" << html_escape(it != st.captions.end() ? it->second : stem) << " <a href=\"figures/" << f
+      << "\">PNG</a>" << (fs::exists(svg) ? " <a href=\"figures/" + stem + ".svg\">SVG</a>" : std::string())
       << "</figcaption></figure>\n";
   }
   h << "<h2>Scene</h2>\n<pre>" << html_escape(scene_to_toml(st.scene)) << "</pre>\n</body></html>\n";

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 
 namespace silo::study {
 
@@ -46,6 +47,18 @@ std::string num(double v) { return io::format_double(v); }
 
 [[noreturn]] void stopped_in(const fs::path& out) {
   throw Stopped("stopped; finished work is kept in " + out.string() + " (run the same command again to resume)");
+}
+
+// One discharge of a stored deposit; false if it stopped on request inside the
+// discharge (then nothing of it is kept).
+bool run_discharge_unit(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                        const Run_control& control) {
+  try {
+    run_one_discharge(st, amplitude, aperture, deposit, control.stop);
+    return true;
+  } catch (const Interrupted&) {
+    return false;
+  }
 }
 
 }  // namespace
@@ -100,7 +113,11 @@ Work_job study_work_job(const Study& study) {
         job.needs.push_back({tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]});
       }
   }
-  job.prepare = [st] { prepare_folder(*st); };
+  job.lock_folder = st->out;
+  job.prepare = [st] {
+    io::remove_stale_temporaries(st->out);
+    prepare_folder(*st);
+  };
   job.run_unit = [st, units](std::size_t u, const Run_control& control) {
     const Unit& unit = units->at(u);
     switch (unit.kind) {
@@ -109,14 +126,16 @@ Work_job study_work_job(const Study& study) {
         if (control.stop_requested()) stopped_in(st->out);
         break;
       case Unit::Kind::plain_deposit: run_one_plain_deposit(*st, unit.index); break;
-      case Unit::Kind::discharge: run_one_discharge(*st, unit.amplitude, unit.aperture, unit.index); break;
+      case Unit::Kind::discharge:
+        if (!run_discharge_unit(*st, unit.amplitude, unit.aperture, unit.index, control)) stopped_in(st->out);
+        break;
     }
   };
   job.finish = [st](const Run_control& control) {
     Study whole;
     whole.scene = st->scene;
     whole.out = st->out;
-    run_study(whole, control);
+    run_study_stages(whole, control);
   };
   return job;
 }
@@ -130,6 +149,7 @@ Work_job ensemble_work_job(const Ensemble_folder_options& options, Ensemble_fold
     job.needs.emplace_back();
   }
   auto taps_before = std::make_shared<std::int64_t>(0);
+  job.lock_folder = o->out;
   job.prepare = [o, taps_before] { *taps_before = prepare_ensemble_folder(*o); };
   job.run_unit = [o](std::size_t u, const Run_control& control) {
     Ensemble_folder_options one = *o;
@@ -164,14 +184,20 @@ Work_job discharge_work_job(const std::vector<fs::path>& deposits, const fs::pat
     job.units.push_back("discharge " + deposits[k].string());
     job.needs.emplace_back();
   }
+  job.lock_folder = out_dir;
   job.prepare = [s] {
-    std::error_code ec;
-    fs::create_directories(s->out, ec);
-    if (ec) throw Error(s->out.string() + ": cannot create folder: " + ec.message());
+    io::create_folder(s->out);
+    io::remove_stale_temporaries(s->out);
     for (const auto& name : s->names) s->existed.push_back(fs::exists(s->out / name));
   };
-  job.run_unit = [s](std::size_t k, const Run_control&) {
-    discharge_one(s->deposits[k], s->out, s->names[k], s->options, k);
+  job.run_unit = [s](std::size_t k, const Run_control& control) {
+    Ensemble_discharge_options o = s->options;
+    if (!o.stop) o.stop = control.stop;
+    try {
+      discharge_one(s->deposits[k], s->out, s->names[k], o, k);
+    } catch (const Interrupted&) {
+      stopped_in(s->out);  // stopped inside the discharge: nothing of it is kept
+    }
   };
   job.finish = [s, records](const Run_control& control) {
     *records = discharge_ensemble(s->deposits, s->out, s->options, control);

@@ -30,7 +30,12 @@ namespace silo::study {
 struct Work_job {
   std::vector<std::string> units;               // one name per unit, for messages ("chain A1.1_r0")
   std::vector<std::vector<std::size_t>> needs;  // needs[u]: units that must finish before u starts
-  std::function<void()> prepare;                // coordinator, before any unit (checks and creates the folder)
+  // The folder the coordinator locks (io::Folder_lock, DIR/.silo.lock) before
+  // `prepare` and holds until `finish` returned: one job per folder. The other
+  // processes never take the lock; their units write only their own files
+  // (atomically) and remove only the temporary files of dead processes.
+  std::filesystem::path lock_folder;
+  std::function<void()> prepare;  // coordinator, before any unit (checks and creates the folder)
   std::function<void(std::size_t unit, const Run_control&)> run_unit;  // any process; throws Stopped on a stop
   std::function<void(const Run_control&)> finish;                      // coordinator, after every unit
   // Threads of each process, i.e. units it runs at once (one thread each);
@@ -62,8 +67,9 @@ class Unit_scheduler {
 
 // The job of `silo run`: one unit per tapping chain (or plain deposit without
 // amplitudes), then one per discharge of a stored deposit through an aperture,
-// each needing the chain that stores its deposit; prepare = prepare_folder,
-// finish = run_study (everything found done; density, figures, summary, report).
+// each needing the chain that stores its deposit; prepare = the clean-up of
+// run_study and prepare_folder, finish = run_study_stages (everything found
+// done; density, figures, summary, report).
 Work_job study_work_job(const Study& study);
 
 // The job of `silo ensemble`: one unit per chain; finish runs the whole folder

@@ -47,6 +47,10 @@ add_test(NAME browser_view_page
   COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_view_page.py
           --silo $<TARGET_FILE:silo> --work ${PROJECT_BINARY_DIR}/browser-artefacts/view)
 set_tests_properties(browser_view_page PROPERTIES LABELS browser TIMEOUT 300 RESOURCE_LOCK browser)
+add_test(NAME browser_report_page
+  COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_report_page.py
+          --silo $<TARGET_FILE:silo> --work ${PROJECT_BINARY_DIR}/browser-artefacts/report)
+set_tests_properties(browser_report_page PROPERTIES LABELS browser TIMEOUT 600 RESOURCE_LOCK browser)
 
 # MPI (label `mpi`, docs/cluster.md): `mpirun -n 3 silo run` against a one-process run, a rank
 # killed mid-run, a failing unit. Only in builds with MPI.

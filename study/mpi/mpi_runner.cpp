@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/folder_lock.h"
 
 #ifdef SILO_HAVE_MPI
 #include <mpi.h>
@@ -253,8 +254,10 @@ void coordinate(const Mpi_session& mpi, const std::function<Work_job()>& make_jo
   std::string error;      // the first failure, as the message rank 0 throws
   std::string stop_note;  // a stop request's message
   std::optional<Work_job> job;
+  std::optional<io::Folder_lock> lock;  // held until every rank is told the final status
   try {
     job = make_job();
+    if (!job->lock_folder.empty()) lock.emplace(job->lock_folder);
     job->prepare();
   } catch (const Stopped& e) {
     stop_note = e.what();

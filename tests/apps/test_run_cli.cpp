@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "analysis/density.h"
 #include "core/container.h"
 #include "core/io/packing_io.h"
+#include "study/discharge_folder.h"
 #include "support/test_util.h"
 
 namespace silo {
@@ -75,11 +77,67 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
     EXPECT_TRUE(fs::exists(out / "figures" / (name.substr(0, name.size() - 4) + ".svg"))) << name;
     EXPECT_NE(html.find("figures/" + name), std::string::npos) << name;
   }
+  // Every figure inline, its glyph ids prefixed with its own rank.
+  std::size_t svgs = 0;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, summary["figures"].size());
+  EXPECT_NE(html.find("id=\"f0-"), std::string::npos);
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  // The viewer: one set per amplitude and aperture, every deposit and its discharged state, the
+  // structure fields, and the density CSVs as overlays.
+  const std::string marker = "class=\"silo-viewer-data\">";
+  const auto from = html.find(marker, html.find("<body>"));  // the viewer's script names it too
+  ASSERT_NE(from, std::string::npos);
+  const auto to = html.find("</script>", from);
+  const auto view = nlohmann::json::parse(html.substr(from + marker.size(), to - from - marker.size()));
+  ASSERT_EQ(view["groups"].size(), summary["results"].size());
+  for (std::size_t g = 0; g < view["groups"].size(); ++g) {
+    const auto& res = summary["results"][g];
+    const auto& group = view["groups"][g];
+    EXPECT_EQ(group["snapshots"].size(), 2 * res["deposits"].get<std::size_t>());
+    EXPECT_EQ(group["density"].size(), res["density_csvs"].size());
+    for (std::size_t k = 1; k < group["snapshots"].size(); k += 2) {
+      const auto& after = group["snapshots"][k];
+      EXPECT_FALSE(after["previous"].is_null());  // matched to its deposit through removed_ids
+      EXPECT_EQ(after["fields"]["psi6"].size(), after["x"].size());
+      EXPECT_EQ(group["snapshots"][k - 1]["x"].size(),
+                after["x"].size() + std::stoul(after["meta"]["removed"].get<std::string>()));
+    }
+  }
   // Running again resumes: nothing changes.
   const std::string before = test::slurp(out / "summary.json");
   r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::slurp(out / "summary.json"), before);
+  fs::remove_all(dir);
+}
+
+// The density maps are computed streaming the packings from the folder, one at a
+// time: they equal the maps of the clogged runs' packings held in memory, on the
+// sampling height of all the deposits.
+TEST(RunCli, StreamedDensityMapsEqualTheInMemoryMaps) {
+  const auto dir = test::temp_dir("run-density");
+  const auto out = dir / "tiny";
+  const auto r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<Packing> deposits, before, after;
+  for (const auto& f : study::read_deposit_list(out / "ensembles" / "manifest.csv"))
+    deposits.push_back(io::read_packing(f));
+  const auto records =
+      study::read_discharge_manifest(out / "discharges" / "A1.5" / study::discharge_manifest_name(2.5));
+  ASSERT_EQ(records.size(), deposits.size());
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!records[k].clogged) continue;
+    before.push_back(deposits[k]);
+    after.push_back(io::read_packing(out / "discharges" / "A1.5" / records[k].output_file));
+  }
+  ASSERT_FALSE(before.empty());
+  analysis::Density_parameters rings;
+  rings.family = analysis::Density_family::rings;
+  rings.rho = 1.0;
+  const auto maps =
+      analysis::compute_density_before_after(before, after, rings, analysis::default_sampling_height(deposits));
+  EXPECT_EQ(test::slurp(out / "density" / "A1.5_D2.5_rings.csv"), analysis::format_density_csv(maps));
   fs::remove_all(dir);
 }
 

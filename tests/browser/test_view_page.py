@@ -11,13 +11,11 @@ says so, and a 6000-disk page stays responsive (time to first draw and pan frame
 measured and written to DIR/timings.json, not asserted: docs/figures.md quotes them).
 Screenshots stay in DIR.
 """
-import argparse
 import io
 import json
 import os
 import statistics
 import sys
-import time
 import unittest
 
 import numpy as np
@@ -47,23 +45,6 @@ def read_packing(path):
 
 def disk_contacts(rows):
     return sum(1 for r in rows for s in (r[3], r[4]) if s.isdigit())
-
-
-# What the canvas holds, read in the page (getImageData): a hash of every pixel and the number
-# of pixels of the colours the tests look for, counted with the same thresholds as below.
-PIXELS_JS = """
-const c = document.querySelector('.silo-viewer canvas');
-const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-let h = 2166136261 >>> 0, blue = 0, red = 0, green = 0;
-for (let k = 0; k < d.length; k += 4) {
-  const r = d[k], g = d[k + 1], b = d[k + 2];
-  h = Math.imul(h ^ (r | (g << 8) | (b << 16)), 16777619) >>> 0;
-  if (b - r > 70 && b - g > 40) ++blue;          // the contacts' blue, also antialiased over a disk
-  if (r - g > 100 && r - b > 100) ++red;         // the arches' red
-  if (g - r > 50 && g - b > 30) ++green;         // the support arrows' green
-}
-return {hash: h, blue: blue, red: red, green: green, width: c.width, height: c.height};
-"""
 
 
 class ViewPage(unittest.TestCase):
@@ -104,8 +85,7 @@ class ViewPage(unittest.TestCase):
 
     def settle(self):
         """Waits for the next two animation frames (a pending redraw has been painted)."""
-        self.driver.execute_async_script("const done = arguments[0];"
-                                         "requestAnimationFrame(() => requestAnimationFrame(() => done()));")
+        vb.settle(self.driver)
 
     def canvas_image(self, save_as=None):
         """The canvas as shown on the screen, as an array of int16 RGB values."""
@@ -118,8 +98,7 @@ class ViewPage(unittest.TestCase):
 
     def canvas_pixels(self):
         """Hash and colour counts of the canvas, after any pending redraw."""
-        self.settle()
-        return self.driver.execute_script(PIXELS_JS)
+        return vb.canvas_pixels(self.driver)
 
     def toggle(self, layer):
         self.driver.find_element(By.CSS_SELECTOR, "input.sv-toggle[data-layer='%s']" % layer).click()
@@ -165,28 +144,16 @@ class ViewPage(unittest.TestCase):
 
     def test_clicking_a_disk_shows_its_id(self):
         self.load_small()
-        canvas = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer canvas")
         # A disk in the middle of the bed, clicked at its center.
         ids = sorted(range(len(self.before)), key=lambda i: abs(self.before[i][0] - 5) + abs(self.before[i][1] - 6))
         for i in ids[:3]:
-            x, y = self.before[i][0], self.before[i][1]
-            at = self.js("return v.toClient(arguments[0], arguments[1])", x, y)
-            rect = self.driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
-            dx = at["x"] - (rect["left"] + rect["width"] / 2)
-            dy = at["y"] - (rect["top"] + rect["height"] / 2)
-            ActionChains(self.driver).move_to_element_with_offset(canvas, dx, dy).click().perform()
-            self.settle()
+            vb.click_at(self.driver, self.before[i][0], self.before[i][1])
             text = self.driver.find_element(By.CSS_SELECTOR, ".silo-viewer .sv-info").text
             self.assertIn("disk %d" % i, text)
             self.assertIn("(pinned)", text)
             self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), str(i))
         # Clicking empty space above the bed unpins.
-        at = self.js("return v.toClient(5, v.groupTop + 0.4)")
-        rect = self.driver.execute_script("return arguments[0].getBoundingClientRect()", canvas)
-        ActionChains(self.driver).move_to_element_with_offset(
-            canvas, at["x"] - (rect["left"] + rect["width"] / 2), at["y"] - (rect["top"] + rect["height"] / 2)) \
-            .click().perform()
-        self.settle()
+        vb.click_at(self.driver, 5, self.js("return v.groupTop + 0.4"))
         self.assertEqual(vb.viewers(self.driver)[0].get_attribute("data-silo-selected"), "-1")
         self.assertEqual(vb.console_errors(self.driver), [])
 
@@ -357,12 +324,8 @@ class ViewPage(unittest.TestCase):
 
 def main():
     global ARGS
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--silo", required=True)
-    p.add_argument("--work", required=True, help="folder for the pages, screenshots and timings")
-    ARGS, rest = p.parse_known_args()
-    ARGS.work = os.path.abspath(ARGS.work)
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+    ARGS, argv = vb.parse_arguments(__doc__)
+    unittest.main(argv=argv, verbosity=2)
 
 
 if __name__ == "__main__":

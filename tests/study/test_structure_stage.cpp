@@ -81,7 +81,7 @@ TEST(StructureStage, SummaryAgreesWithBruteForceOverTheRunsPackings) {
     z_deposits.push_back(brute_force_mean_coordination(p));
     if (r.outcomes[k].clogged) {
       z_before.push_back(z_deposits.back());
-      z_after.push_back(brute_force_mean_coordination(r.discharged[k]));
+      z_after.push_back(brute_force_mean_coordination(io::read_packing(r.discharged_files[k])));
     }
   }
   const auto summary = nlohmann::json::parse(test::slurp(st.out / "summary.json"));
@@ -96,7 +96,8 @@ TEST(StructureStage, SummaryAgreesWithBruteForceOverTheRunsPackings) {
   // The discharge removed disks: the "after" ensemble counts only what is left.
   std::size_t left = 0, deposited = 0;
   for (std::size_t k = 0; k < r.outcomes.size(); ++k)
-    if (r.outcomes[k].clogged) left += r.discharged[k].size(), deposited += a.deposits[k].size();
+    if (r.outcomes[k].clogged)
+      left += io::read_packing(r.discharged_files[k]).size(), deposited += io::read_packing(a.deposit_files[k]).size();
   EXPECT_EQ(res["structure_after"]["regions"]["all"]["disks"].get<std::size_t>(), left);
   EXPECT_EQ(res["structure_before"]["regions"]["all"]["disks"].get<std::size_t>(), deposited);
   EXPECT_LT(left, deposited);
@@ -126,7 +127,7 @@ TEST(StructureStage, SummaryAgreesWithBruteForceOverTheRunsPackings) {
     const std::size_t k = std::stoul(rows[i][cc]);
     const bool after = rows[i][cs] == "after";
     ASSERT_TRUE(after || rows[i][cs] == "deposit") << rows[i][cs];
-    const Packing& p = after ? r.discharged[k] : a.deposits[k];
+    const Packing p = io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]);
     EXPECT_EQ(std::stoul(rows[i][cd]), p.size());
     EXPECT_NEAR(std::stod(rows[i][cz]), brute_force_mean_coordination(p), 1e-12);
   }
@@ -144,7 +145,7 @@ TEST(StructureStage, SummaryAgreesWithBruteForceOverTheRunsPackings) {
     if (row[dq] == "local_phi" && row[df] != "nan") phi_fraction[row[ds] + row[dr]] += std::stod(row[df]);
     if (row[ds] == "deposit" && row[dr] == "all" && row[dq] == "local_phi") ++phi_bins;
   }
-  EXPECT_EQ(counted, a.deposit_files.size() * a.deposits[0].size());
+  EXPECT_EQ(counted, a.deposit_files.size() * io::read_packing(a.deposit_files[0]).size());
   EXPECT_EQ(phi_bins, 20u);
   ASSERT_TRUE(phi_fraction.count("depositall") && phi_fraction.count("afterall") && phi_fraction.count("beforeall"));
   for (const auto& [key, sum] : phi_fraction) EXPECT_NEAR(sum, 1.0, 1e-12) << key;
