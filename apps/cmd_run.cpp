@@ -1,6 +1,7 @@
 // silo run SCENE.toml: the whole study of a scene (study/pipeline.h).
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "apps/commands.h"
 #include "apps/progress.h"
@@ -30,6 +31,17 @@ void run(const Run_args& a) {
   const auto t0 = std::chrono::steady_clock::now();
   study::run_study(st, control);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // One line per amplitude whose chains drift, freeze or say too little (also with --quiet):
+  // its most serious warning; the others are in the report.
+  for (const auto& amp : st.amplitudes) {
+    const auto& w = amp.statistics.warnings;
+    if (w.empty()) continue;
+    std::string more;
+    if (w.size() > 1)
+      more = " (" + std::to_string(w.size() - 1) + " more warning" + (w.size() > 2 ? "s" : "") + " in " +
+             (st.out / "index.html").string() + ")";
+    std::fprintf(stderr, "silo run: warning: %s%s\n", w.front().c_str(), more.c_str());
+  }
   if (!a.quiet)
     std::fprintf(stderr, "silo run: %s done in %.1f s; report %s\n", st.scene.run.name.c_str(), secs,
                  (st.out / "index.html").c_str());

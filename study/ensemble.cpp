@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "analysis/packing_fraction.h"
+#include "analysis/statistics.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/filling.h"
@@ -45,6 +46,57 @@ void Ensemble_protocol::validate() const {
   if (checkpoint_every < 0) throw Error("checkpoint_every " + std::to_string(checkpoint_every) + " must be >= 0");
   if (!std::isfinite(bulk_margin) || bulk_margin < 0)
     throw Error("bulk margin " + io::format_double(bulk_margin) + " must be >= 0");
+  if (!std::isfinite(target_sem) || target_sem < 0)
+    throw Error("target_sem " + io::format_double(target_sem) + " must be >= 0 (0 = no target)");
+  if (equilibration == Equilibration::automatic && equilibration_taps < min_auto_equilibration_taps)
+    throw Error("equilibration taps " + std::to_string(equilibration_taps) +
+                " must be >= " + std::to_string(min_auto_equilibration_taps) +
+                " with automatic equilibration (they are the cap of the detection)");
+}
+
+namespace {
+
+// phi_bulk of the history from tap `from` on (finite values: an empty bulk window is NaN).
+std::vector<double> phi_history(const Chain_state& s, std::int64_t from) {
+  std::vector<double> v;
+  for (const Tap_record& r : s.history)
+    if (r.tap >= from && std::isfinite(r.phi_bulk)) v.push_back(r.phi_bulk);
+  return v;
+}
+
+// Taps to the next stored deposit after tap t.
+std::int64_t store_spacing(const Chain_state& s, const Ensemble_protocol& p) {
+  if (p.store == Ensemble_protocol::Store::every) return p.save_every;
+  return analysis::decorrelated_spacing(phi_history(s, s.stats_start), p.save_every);
+}
+
+// Production starts at the tap after the last one done: the start of the
+// equilibrated history is the t0 detected on it (docs/statistics.md).
+void begin_production(Chain_state& s, const Ensemble_protocol& p) {
+  const std::int64_t t = s.taps_done;
+  s.production_start = t + 1;
+  std::vector<double> phi;
+  std::vector<std::int64_t> taps;
+  for (const Tap_record& r : s.history)
+    if (std::isfinite(r.phi_bulk)) {
+      phi.push_back(r.phi_bulk);
+      taps.push_back(r.tap);
+    }
+  s.stats_start = phi.empty() ? 0 : taps[analysis::detect_equilibration(phi).t0];
+  s.next_store = t + store_spacing(s, p);
+}
+
+}  // namespace
+
+void fixed_schedule_decisions(Chain_state& s, const Ensemble_protocol& p) {
+  if (!p.is_fixed_schedule())
+    throw Error("a chain without recorded protocol decisions can only resume the fixed schedule");
+  s.production_start = s.taps_done >= p.equilibration_taps ? p.equilibration_taps + 1 : 0;
+  s.stats_start = 0;
+  s.stored.clear();
+  for (std::int64_t t = p.equilibration_taps + p.save_every; t <= s.taps_done; t += p.save_every) s.stored.push_back(t);
+  s.next_store = p.equilibration_taps + p.save_every * static_cast<std::int64_t>(s.stored.size() + 1);
+  s.ended = s.taps_done >= p.total_taps();
 }
 
 static void label(Packing& p, const Chain_id& c, const Ensemble_protocol& protocol, std::int64_t tap) {
@@ -79,6 +131,9 @@ Chain_state initial_chain_state(const Chain_id& chain, const Ensemble_protocol& 
   s.rng = rng.state();
   s.taps_done = 0;
   s.history.push_back(measure_deposit(s.packing, 0, protocol.bulk_margin));
+  if (protocol.equilibration == Ensemble_protocol::Equilibration::fixed && protocol.equilibration_taps == 0)
+    begin_production(s, protocol);
+  s.ended = protocol.total_taps() == 0;
   return s;
 }
 
@@ -90,7 +145,8 @@ Chain_status run_chain(const Chain_id& chain, Chain_state& state, const Ensemble
   Rng rng;
   rng.set_state(state.rng);
   std::int64_t done_here = 0;
-  while (state.taps_done < protocol.total_taps()) {
+  using Eq = Ensemble_protocol::Equilibration;
+  while (!state.ended) {
     if ((cb.stop_requested && cb.stop_requested()) || (max_taps >= 0 && done_here >= max_taps)) {
       if (cb.checkpoint) cb.checkpoint(chain, state);
       return Chain_status::stopped;
@@ -103,10 +159,37 @@ Chain_status run_chain(const Chain_id& chain, Chain_state& state, const Ensemble
     const Tap_record rec = measure_deposit(state.packing, t, protocol.bulk_margin);
     state.history.push_back(rec);
     if (cb.tap_done) cb.tap_done(chain, rec);
-    const bool stored = protocol.is_stored_tap(t);
-    if (stored && cb.deposit_stored) cb.deposit_stored(chain, state.packing, rec);
-    const bool due =
-        stored || (t <= protocol.equilibration_taps && t % checkpoint_every == 0) || t == protocol.total_taps();
+    const bool equilibrating = state.production_start == 0;
+    bool stored = false;
+    if (equilibrating) {
+      if (protocol.equilibration == Eq::fixed) {
+        if (t >= protocol.equilibration_taps) begin_production(state, protocol);
+      } else if (t >= protocol.equilibration_taps ||
+                 (t % protocol.save_every == 0 &&
+                  analysis::check_equilibration(phi_history(state, 0), auto_equilibration_n_eff).equilibrated)) {
+        begin_production(state, protocol);
+      }
+    } else {
+      if (t == state.next_store) {
+        stored = true;
+        state.stored.push_back(t);
+        if (cb.deposit_stored) cb.deposit_stored(chain, state.packing, rec);
+        if (protocol.target_sem > 0) {
+          std::vector<double> phi;
+          std::size_t k = 0;
+          for (const Tap_record& r : state.history)
+            if (k < state.stored.size() && r.tap == state.stored[k]) {
+              ++k;
+              if (std::isfinite(r.phi_bulk)) phi.push_back(r.phi_bulk);
+            }
+          state.ended = analysis::is_target_sem_reached(phi, protocol.target_sem, target_sem_n_eff);
+        }
+        state.next_store = t + store_spacing(state, protocol);
+      }
+      if (t >= state.production_start - 1 + protocol.production_taps) state.ended = true;
+    }
+    if (t >= protocol.total_taps()) state.ended = true;
+    const bool due = stored || (equilibrating && t % checkpoint_every == 0) || state.ended;
     if (due && cb.checkpoint) cb.checkpoint(chain, state);
   }
   return Chain_status::finished;

@@ -49,19 +49,52 @@ struct Tap_record {
 
 Tap_record measure_deposit(const Packing& packing, std::int64_t tap, double bulk_margin);
 
+// How long a chain equilibrates, which deposits it stores and when it stops
+// (docs/statistics.md, "Protocol options"):
+//  - equilibration fixed: production starts at tap equilibration_taps + 1;
+//    automatic: every save_every taps the chain checks its history
+//    (analysis::check_equilibration: the region from the detected t0 is
+//    stationary with enough effective samples, or frozen) and starts production
+//    at the next tap; equilibration_taps is then the cap;
+//  - store every: deposits production_start - 1 + k save_every; decorrelated:
+//    the next deposit max(save_every, ceil(g)) taps after the last one, g the
+//    statistical inefficiency per tap of phi_bulk since the equilibrated start;
+//  - target_sem > 0: production stops at the first stored deposit where the
+//    corrected SEM of the stored phi_bulk is at most target_sem (with at least
+//    20 effective samples); production_taps is then the cap.
+// Every decision depends only on the chain's own history, so it is the same
+// whatever the thread count and after a resume.
+// Equilibration "auto": effective samples the region from t0 needs, and the
+// least cap of the detection; target_sem: effective samples before stopping.
+inline constexpr double auto_equilibration_n_eff = 50;
+inline constexpr std::int64_t min_auto_equilibration_taps = 20;
+inline constexpr double target_sem_n_eff = 20;
+
 struct Ensemble_protocol {
+  enum class Equilibration { fixed, automatic };
+  enum class Store { every, decorrelated };
   Tap_options tap;  // amplitude is set per chain
   std::int64_t equilibration_taps = 1000;
   std::int64_t production_taps = 5000;
   std::int64_t save_every = 10;
+  Equilibration equilibration = Equilibration::fixed;
+  Store store = Store::every;
+  double target_sem = 0;  // 0 = no target
   // Taps between checkpoints during equilibration (production checkpoints at
   // every stored deposit); 0 means save_every.
   std::int64_t checkpoint_every = 0;
   double bulk_margin = 2.0;
   std::uint64_t seed = 1;
 
+  // The most taps a chain makes (equilibration and production at their caps).
   std::int64_t total_taps() const { return equilibration_taps + production_taps; }
-  // Production taps E+1..E+P; stored if (tap - E) is a multiple of save_every.
+  // Whether every chain follows the fixed schedule (fixed equilibration, every
+  // save_every-th deposit stored, no target): then the stored taps are known in advance.
+  bool is_fixed_schedule() const {
+    return equilibration == Equilibration::fixed && store == Store::every && !(target_sem > 0);
+  }
+  // The fixed schedule: production taps E+1..E+P; stored if (tap - E) is a
+  // multiple of save_every. (Any schedule: Chain_state::stored.)
   bool is_stored_tap(std::int64_t tap) const;
   // Throws silo::Error naming the offending value.
   void validate() const;
@@ -86,7 +119,17 @@ struct Chain_state {
   Rng::State rng{};
   std::int64_t taps_done = 0;
   std::vector<Tap_record> history;  // records of taps 0..taps_done
+  // The protocol's decisions so far (Ensemble_protocol):
+  std::int64_t production_start = 0;  // first production tap; 0 while equilibrating
+  std::int64_t stats_start = 0;       // first tap of the equilibrated history (detected t0)
+  std::int64_t next_store = 0;        // the next tap to store (production only)
+  std::vector<std::int64_t> stored;   // taps of the deposits stored so far
+  bool ended = false;                 // production is over (its cap, or target_sem reached)
 };
+
+// The decisions of a chain that followed the fixed schedule up to taps_done
+// (for checkpoints written before the decisions were recorded).
+void fixed_schedule_decisions(Chain_state& state, const Ensemble_protocol& protocol);
 
 // The initial deposit (tap 0) of a chain, with its record in the history.
 Chain_state initial_chain_state(const Chain_id& chain, const Ensemble_protocol& protocol, const Chain_start& start);
@@ -105,7 +148,7 @@ struct Chain_callbacks {
 
 enum class Chain_status { finished, stopped };
 
-// Continues `state` until the protocol's last tap, or until stop_requested, or
+// Continues `state` until its production ends, or until stop_requested, or
 // until `max_taps` taps were done in this call (if >= 0; a test hook that
 // behaves as a stop request).
 Chain_status run_chain(const Chain_id& chain, Chain_state& state, const Ensemble_protocol& protocol,

@@ -1,5 +1,6 @@
 #include "study/ensemble_folder.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cinttypes>
 #include <cmath>
@@ -57,6 +58,11 @@ json parameters(const Ensemble_folder_options& o) {
                  : d.numeric == geo::Numeric_mode::plain_double ? "double"
                                                                 : "extended";
   j["lazy_free_fall"] = d.lazy_free_fall;
+  // The protocol options of docs/statistics.md, recorded only when used, so that
+  // folders of the fixed schedule made before them still resume.
+  if (p.equilibration != Ensemble_protocol::Equilibration::fixed) j["equilibration"] = "auto";
+  if (p.store != Ensemble_protocol::Store::every) j["store"] = "decorrelated";
+  if (p.target_sem > 0) j["target_sem"] = p.target_sem;
   j["start"] = o.start_description;
   if (!o.start.packing) {
     j["n"] = o.start.n;
@@ -92,6 +98,10 @@ void prepare_folder(const Ensemble_folder_options& o, const json& params) {
         throw Error(o.out.string() + ": holds an ensemble with other parameters (key '" + it.key() + "' was " +
                     (old.contains(it.key()) ? old[it.key()].dump() : "missing") + ", now " + it.value().dump() +
                     "); use another --out folder");
+    for (auto it = old.begin(); it != old.end(); ++it)
+      if (!params.contains(it.key()))
+        throw Error(o.out.string() + ": holds an ensemble with other parameters (key '" + it.key() + "' was " +
+                    it.value().dump() + ", now missing); use another --out folder");
   } else {
     std::error_code ec;
     fs::create_directories(o.out, ec);
@@ -160,7 +170,7 @@ void erase_meta(Packing& p, const std::string& key) {
   std::erase_if(p.metadata, [&](const auto& kv) { return kv.first == key; });
 }
 
-std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
+std::optional<Chain_state> read_checkpoint(const fs::path& dir, const Ensemble_protocol& protocol) {
   const fs::path file = dir / checkpoint_file;
   if (!fs::exists(file)) return std::nullopt;
   Chain_state s;
@@ -173,7 +183,44 @@ std::optional<Chain_state> read_checkpoint(const fs::path& dir) {
   erase_meta(s.packing, "taps_done");
   erase_meta(s.packing, "rng");
   s.history = read_records(dir / chain_phi_file, s.taps_done);
+  if (s.packing.meta("production_start").empty()) {
+    fixed_schedule_decisions(s, protocol);  // a checkpoint written before the decisions were recorded
+    return s;
+  }
+  const auto tap_count = [&](const std::string& key, std::string_view text) {
+    std::int64_t v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < 0)
+      throw Error(file.string() + ": " + key + " '" + std::string(text) + "' is not a tap count");
+    return v;
+  };
+  s.production_start = tap_count("production_start", s.packing.meta("production_start"));
+  s.stats_start = tap_count("stats_start", s.packing.meta("stats_start"));
+  s.next_store = tap_count("next_store", s.packing.meta("next_store"));
+  s.ended = tap_count("ended", s.packing.meta("ended")) != 0;
+  const std::string stored = s.packing.meta("stored");
+  for (std::size_t pos = 0; pos < stored.size();) {
+    const std::size_t end = std::min(stored.find(';', pos), stored.size());
+    s.stored.push_back(tap_count("stored", std::string_view(stored).substr(pos, end - pos)));
+    pos = end + 1;
+  }
+  for (const char* key : {"production_start", "stats_start", "next_store", "ended", "stored"})
+    erase_meta(s.packing, key);
   return s;
+}
+
+void write_decisions(Packing& p, const Chain_state& s) {
+  p.set_meta("production_start", std::to_string(s.production_start));
+  p.set_meta("stats_start", std::to_string(s.stats_start));
+  p.set_meta("next_store", std::to_string(s.next_store));
+  p.set_meta("ended", s.ended ? "1" : "0");
+  std::string stored;
+  for (const std::int64_t t : s.stored) stored += (stored.empty() ? "" : ";") + std::to_string(t);
+  p.set_meta("stored", stored);
+}
+
+bool contains(const std::vector<std::int64_t>& sorted, std::int64_t t) {
+  return std::binary_search(sorted.begin(), sorted.end(), t);
 }
 
 }  // namespace
@@ -207,7 +254,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
   std::int64_t already = 0;
   std::vector<std::optional<Chain_state>> resumed(chains.size());
-  for (const Chain_id& c : chains) resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c));
+  for (const Chain_id& c : chains) resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c), o.protocol);
   for (const Chain_id& c : selected)
     if (resumed[c.index]) already += resumed[c.index]->taps_done;
   const std::int64_t total = static_cast<std::int64_t>(selected.size()) * o.protocol.total_taps();
@@ -234,6 +281,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
     Packing p = s.packing;
     p.set_meta("taps_done", std::to_string(s.taps_done));
     p.set_meta("rng", hex_state(s.rng));
+    write_decisions(p, s);
     io::write_packing(dir / checkpoint_file, p);
     last[c.index] = s;
   };
@@ -244,7 +292,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   for (const Chain_id& c : chains)
     if (resumed[c.index]) {
       last[c.index] = *resumed[c.index];
-      finished[c.index] = resumed[c.index]->taps_done >= o.protocol.total_taps();
+      finished[c.index] = resumed[c.index]->ended;
     }
   auto resume = [&](const Chain_id& c) -> std::optional<Chain_state> { return std::move(resumed[c.index]); };
   const std::vector<Chain_status> status =
@@ -261,8 +309,9 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
     const Chain_state& s = last[c.index];
     sum.taps_done = s.taps_done;
     std::vector<double> bulk, global;
+    sum.production_start = s.production_start;
     for (const Tap_record& r : s.history)
-      if (o.protocol.is_stored_tap(r.tap)) {
+      if (contains(s.stored, r.tap)) {
         bulk.push_back(r.phi_bulk);
         global.push_back(r.phi_global);
       }
@@ -280,18 +329,23 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   }
   std::string manifest = "amplitude,replica,tap,file,phi_bulk,phi_global,seed\n";
   std::string phi = "amplitude,replica,tap,phi_bulk,phi_global\n";
+  std::string schedule = "amplitude,replica,taps,production_start,stats_start,stored\n";
   const std::string seed = std::to_string(o.protocol.seed);
   for (const Chain_id& c : chains) {
     const std::string a = io::format_double(c.amplitude), rep = std::to_string(c.replica);
-    for (const Tap_record& r : last[c.index].history) {
+    const Chain_state& s = last[c.index];
+    schedule += a + "," + rep + "," + std::to_string(s.taps_done) + "," + std::to_string(s.production_start) + "," +
+                std::to_string(s.stats_start) + "," + std::to_string(s.stored.size()) + "\n";
+    for (const Tap_record& r : s.history) {
       const std::string values = io::format_double(r.phi_bulk) + "," + io::format_double(r.phi_global);
       phi += a + "," + rep + "," + std::to_string(r.tap) + "," + values + "\n";
-      if (o.protocol.is_stored_tap(r.tap))
+      if (contains(s.stored, r.tap))
         manifest += a + "," + rep + "," + std::to_string(r.tap) + "," + chain_folder_name(c) + "/" +
                     deposit_file_name(r.tap) + "," + values + "," + seed + "\n";
     }
   }
   io::write_file_atomically(o.out / "phi_vs_tap.csv", phi);
+  io::write_file_atomically(o.out / "chains.csv", schedule);
   io::write_file_atomically(o.out / "manifest.csv", manifest);
   bar.finish();
   return result;

@@ -42,13 +42,14 @@ struct Ensemble_folder_options {
 struct Chain_summary {
   Chain_id chain;
   std::int64_t taps_done = 0;
-  std::int64_t deposits = 0;  // stored deposits
+  std::int64_t deposits = 0;          // stored deposits
+  std::int64_t production_start = 0;  // first production tap (0: still equilibrating)
   double phi_bulk_mean = 0, phi_bulk_sem = 0;
   double phi_global_mean = 0, phi_global_sem = 0;
 };
 
 struct Ensemble_folder_result {
-  bool complete = false;  // every chain of the ensemble finished; manifest.csv and phi_vs_tap.csv written
+  bool complete = false;  // every chain finished; manifest.csv, phi_vs_tap.csv and chains.csv written
   std::int64_t taps_this_run = 0;
   std::vector<Chain_summary> chains;  // one per chain, in ensemble order
 };

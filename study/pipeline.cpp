@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "analysis/packing_fraction.h"
@@ -86,7 +87,7 @@ Filling_spec filling_of(const Scene& sc) {
 void read_tapping_manifest(const fs::path& dir, Study& st) {
   const Csv_table t = Csv_table::read(dir / "manifest.csv");
   const std::size_t ca = t.column("amplitude"), cf = t.column("file"), cb = t.column("phi_bulk"),
-                    cg = t.column("phi_global");
+                    cg = t.column("phi_global"), cr = t.column("replica"), ct = t.column("tap");
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double a = t.number(i, ca);
     auto it = std::find_if(st.amplitudes.begin(), st.amplitudes.end(),
@@ -99,6 +100,8 @@ void read_tapping_manifest(const fs::path& dir, Study& st) {
     it->deposit_files.push_back(dir / t.text(i, cf));
     it->phi_bulk.push_back(t.number(i, cb));
     it->phi_global.push_back(t.number(i, cg));
+    it->replicas.push_back(static_cast<int>(t.integer(i, cr)));
+    it->taps.push_back(t.integer(i, ct));
   }
 }
 
@@ -113,6 +116,11 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.protocol.equilibration_taps = sc.tapping.equilibration_taps;
   eo.protocol.production_taps = sc.tapping.production_taps;
   eo.protocol.save_every = sc.tapping.save_every;
+  using Protocol = Ensemble_protocol;
+  eo.protocol.equilibration =
+      sc.tapping.auto_equilibration ? Protocol::Equilibration::automatic : Protocol::Equilibration::fixed;
+  eo.protocol.store = sc.tapping.decorrelated_store ? Protocol::Store::decorrelated : Protocol::Store::every;
+  eo.protocol.target_sem = sc.tapping.target_sem;
   eo.protocol.seed = sc.run.seed;
   eo.start.n = static_cast<std::size_t>(sc.particles.count);
   eo.start.container.width = sc.container.width;
@@ -136,7 +144,9 @@ void run_plain_deposits(Study& st, const Run_control& control) {
   const auto count = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
   Amplitude_results res;
   res.deposit_files.resize(count);
+  res.replicas.assign(count, 0);
   for (std::size_t k = 0; k < count; ++k) {
+    res.taps.push_back(static_cast<std::int64_t>(k));
     char name[64];
     std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
     res.deposit_files[k] = dir / name;
@@ -332,12 +342,77 @@ void run_discharges(Study& st, const Run_control& control) {
   }
 }
 
+void analyse_chains(Study& st) {
+  const fs::path phi_csv = st.out / "ensembles" / "phi_vs_tap.csv";
+  std::optional<Csv_table> history;
+  for (auto& a : st.amplitudes) {
+    a.statistics = {};
+    if (a.amplitude <= 0) continue;  // plain deposits: independent by construction
+    if (!history) history = Csv_table::read(phi_csv);
+    const Csv_table& t = *history;
+    const std::size_t ca = t.column("amplitude"), cr = t.column("replica"), ct = t.column("tap"),
+                      cb = t.column("phi_bulk");
+    Amplitude_input in;
+    in.amplitude = a.amplitude;
+    const auto replicas = static_cast<int>(st.scene.tapping.replicas);
+    in.chains.resize(static_cast<std::size_t>(replicas));
+    for (int r = 0; r < replicas; ++r) {
+      in.chains[static_cast<std::size_t>(r)].replica = r;
+      in.chains[static_cast<std::size_t>(r)].production_start = st.scene.tapping.equilibration_taps + 1;
+    }
+    // The production start each chain decided (equilibration = "auto"); ensembles
+    // made before chains.csv followed the fixed schedule.
+    const fs::path schedule = st.out / "ensembles" / "chains.csv";
+    if (fs::exists(schedule)) {
+      const Csv_table c = Csv_table::read(schedule);
+      const std::size_t sa = c.column("amplitude"), sr = c.column("replica"), sp = c.column("production_start");
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        if (c.number(i, sa) != a.amplitude) continue;
+        const std::int64_t r = c.integer(i, sr);
+        if (r < 0 || r >= replicas) throw Error(c.where(i) + ": replica " + c.text(i, sr) + " is not in the scene");
+        in.chains[static_cast<std::size_t>(r)].production_start = c.integer(i, sp);
+      }
+    }
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t.number(i, ca) != a.amplitude) continue;
+      const std::int64_t r = t.integer(i, cr);
+      if (r < 0 || r >= replicas) throw Error(t.where(i) + ": replica " + t.text(i, cr) + " is not in the scene");
+      Chain_input& c = in.chains[static_cast<std::size_t>(r)];
+      c.taps.push_back(static_cast<double>(t.integer(i, ct)));
+      c.phi_bulk.push_back(t.number(i, cb));
+    }
+    in.names = {"phi_bulk", "phi_global", "bed_height", "fraction_in_arches"};
+    in.stored.assign(in.names.size(), std::vector<std::vector<double>>(in.chains.size()));
+    in.avalanches.assign(a.apertures.size(), std::vector<std::vector<double>>(in.chains.size()));
+    for (std::size_t k = 0; k < a.deposits.size(); ++k) {
+      const auto r = static_cast<std::size_t>(a.replicas.at(k));
+      if (r >= in.chains.size()) throw Error(a.deposit_files[k].string() + ": replica out of range");
+      in.chains[r].deposits.push_back(&a.deposits[k]);
+      in.stored[0][r].push_back(a.phi_bulk[k]);
+      in.stored[1][r].push_back(a.phi_global[k]);
+      in.stored[2][r].push_back(bed_height(a.deposits[k]));
+      in.stored[3][r].push_back(k < a.arches_before.size() ? a.arches_before[k].fraction_in_arches : NAN);
+      for (std::size_t ap = 0; ap < a.apertures.size(); ++ap)
+        if (k < a.apertures[ap].outcomes.size())
+          in.avalanches[ap][r].push_back(static_cast<double>(a.apertures[ap].outcomes[k].removed));
+    }
+    a.statistics = amplitude_statistics(in);
+  }
+}
+
+std::vector<std::string> study_warnings(const Study& st) {
+  std::vector<std::string> out;
+  for (const auto& a : st.amplitudes) out.insert(out.end(), a.statistics.warnings.begin(), a.statistics.warnings.end());
+  return out;
+}
+
 void run_study(Study& st, const Run_control& control) {
   prepare_folder(st);
   run_deposits(st, control);
   if (control.stop_requested()) stopped(st);
   load_deposits(st);
   run_discharges(st, control);
+  analyse_chains(st);
   run_density(st);
   if (st.scene.figures.enabled) write_study_figures(st);
   write_study_summary(st);

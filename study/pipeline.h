@@ -25,6 +25,7 @@
 #include "analysis/density.h"
 #include "analysis/discharge_stats.h"
 #include "core/packing.h"
+#include "study/chain_statistics.h"
 #include "study/discharge_folder.h"
 #include "study/ensemble.h"
 #include "study/run_control.h"
@@ -39,6 +40,9 @@ struct Amplitude_results {
   std::vector<std::filesystem::path> deposit_files;
   std::vector<Packing> deposits;
   std::vector<double> phi_bulk, phi_global;
+  // Per stored deposit: its chain (replica) and tap (0 and the index for plain deposits).
+  std::vector<int> replicas;
+  std::vector<std::int64_t> taps;
   struct Aperture_results {
     double aperture = 0;
     std::vector<Packing> discharged;
@@ -50,6 +54,9 @@ struct Amplitude_results {
   };
   std::vector<Aperture_results> apertures;
   std::vector<analysis::Arch_report> arches_before;
+  // Equilibration, correlation-corrected errors, verdict and warnings of the
+  // chains (analyse_chains; not computed for plain deposits, which are independent).
+  Amplitude_statistics statistics;
 };
 
 struct Study {
@@ -79,6 +86,14 @@ void load_deposits(Study& study);
 // 4. Discharges every stored deposit through every aperture (discharges/A<A>/),
 //    with the arches of the discharged states. Throws Stopped on a stop request.
 void run_discharges(Study& study, const Run_control& control = {});
+
+// 4b. The statistics of the tapping chains (study/chain_statistics.h): fills
+//    every amplitude's `statistics` from the per-tap histories (ensembles/),
+//    the stored deposits and their discharges. Needs stages 2-4.
+void analyse_chains(Study& study);
+
+// Warnings of every amplitude, in order (empty for healthy chains).
+std::vector<std::string> study_warnings(const Study& study);
 
 // 5. Density maps of the clogged runs, before and after (density/); nothing
 //    without an [analysis] section.

@@ -35,6 +35,28 @@ analysis::Mean_sem mean_sem(const std::vector<double>& v) {
 
 nlohmann::json to_json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
+  }
+  return o;
+}
+std::string cell(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "&ndash;";
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
 std::vector<double> fractions(const std::vector<analysis::Arch_report>& reps) {
   std::vector<double> f;
   for (const auto& r : reps) f.push_back(r.fraction_in_arches);
@@ -173,6 +195,239 @@ void density_figures(Figure_writer& fw, double aperture_index_value, std::size_t
   }
 }
 
+// ----- statistics of the chains ------------------------------------------------
+
+// The fields of silo stats (CONTRACT.md) for one observable of the stored deposits.
+nlohmann::json observable_json(const Observable_statistics& o) {
+  nlohmann::json j;
+  const auto& r = o.stats;
+  j["analysed"] = o.analysed;
+  j["n"] = r.n;
+  j["mean"] = to_json_or_null(r.mean);
+  j["sem"] = to_json_or_null(r.sem);
+  j["g"] = to_json_or_null(r.g);
+  j["tau_int"] = to_json_or_null(r.g / 2);
+  j["n_eff"] = to_json_or_null(r.n_eff);
+  j["sem_corrected"] = to_json_or_null(r.sem_corrected);
+  j["verdict"] = o.analysed ? nlohmann::json(analysis::to_string(r.verdict)) : nlohmann::json(nullptr);
+  if (r.replicas.size() >= 2) {
+    j["rhat"] = to_json_or_null(r.rhat);
+    j["replicas_agree"] = r.replicas_agree;
+  }
+  return j;
+}
+
+// Plain deposits are independent by construction: g = 1 exactly.
+nlohmann::json independent_json(const std::vector<double>& v) {
+  const auto m = mean_sem(v);
+  nlohmann::json j;
+  j["analysed"] = m.n >= 2;
+  j["n"] = m.n;
+  j["mean"] = to_json_or_null(m.mean);
+  j["sem"] = to_json_or_null(m.sem);
+  j["g"] = 1.0;
+  j["tau_int"] = 0.5;
+  j["n_eff"] = m.n;
+  j["sem_corrected"] = to_json_or_null(m.sem);
+  j["verdict"] = "stationary";
+  return j;
+}
+
+// The per-amplitude fields of summary.json: phi_bulk of the stored deposits with the
+// contract's names, the chains' equilibration and verdict, every observable.
+void statistics_json(nlohmann::json& ja, const Amplitude_results& a) {
+  const Amplitude_statistics& s = a.statistics;
+  nlohmann::json stats;
+  if (!s.computed) {
+    stats["phi_bulk"] = independent_json(a.phi_bulk);
+    stats["phi_global"] = independent_json(a.phi_global);
+    stats["fraction_in_arches"] = independent_json(fractions(a.arches_before));
+    for (const char* k : {"n", "mean", "sem", "g", "tau_int", "n_eff", "sem_corrected", "verdict"})
+      ja[k] = stats["phi_bulk"][k];
+    ja["t0"] = 0;
+    ja["independent"] = true;
+    ja["warnings"] = nlohmann::json::array();
+    ja["statistics"] = stats;
+    return;
+  }
+  for (const auto& o : s.observables) stats[o.name] = observable_json(o);
+  const nlohmann::json& phi = stats["phi_bulk"];
+  for (const char* k : {"n", "mean", "sem", "g", "tau_int", "n_eff", "sem_corrected"}) ja[k] = phi[k];
+  ja["packing_fraction_sem_corrected"] = phi["sem_corrected"];
+  // t0 and the verdict come from the per-tap histories (taps, not stored deposits).
+  double t0 = NAN;
+  for (const auto& c : s.chains)
+    if (c.analysed) t0 = std::isfinite(t0) ? std::max(t0, c.t0_tap) : c.t0_tap;
+  ja["t0"] = to_json_or_null(t0);
+  ja["production_start"] = s.chains.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.chains[0].production_start);
+  ja["g_per_tap"] = to_json_or_null(s.g_per_tap);
+  ja["tau_int_taps"] = to_json_or_null(s.g_per_tap / 2);
+  ja["verdict"] = s.analysed ? nlohmann::json(analysis::to_string(s.verdict)) : nlohmann::json(nullptr);
+  nlohmann::json chains = nlohmann::json::array();
+  for (const auto& c : s.chains) {
+    nlohmann::json jc;
+    jc["replica"] = c.replica;
+    jc["production_start"] = c.production_start;
+    jc["analysed"] = c.analysed;
+    if (c.analysed) {
+      const auto& p = c.production;
+      jc["t0"] = c.t0_tap;
+      jc["production_taps"] = p.region.n;
+      jc["mean"] = to_json_or_null(p.region.mean);
+      jc["g_per_tap"] = to_json_or_null(p.region.g);
+      jc["n_eff"] = to_json_or_null(p.region.n_eff);
+      jc["sem_corrected"] = to_json_or_null(p.region.sem_corrected);
+      jc["verdict"] = analysis::to_string(c.verdict);
+      jc["verdict_values"] = analysis::to_string(p.verdict);
+      nlohmann::json changes = nlohmann::json::array();
+      for (std::size_t q = 0; q < p.changes.size(); ++q) {
+        const auto& ch = p.changes[q];
+        changes.push_back({{"tap", c.change_taps[q]},
+                           {"mean_before", ch.mean_before},
+                           {"mean_after", ch.mean_after},
+                           {"p_value", to_json_or_null(ch.p_value)}});
+      }
+      jc["change_points"] = changes;
+      jc["thirds_p_value"] = to_json_or_null(p.thirds.p_value);
+      jc["repeat_fraction"] = p.repeats;
+    }
+    if (c.positions)
+      jc["positions"] = {{"deposits", c.positions->deposits()},
+                         {"max_escaped_fraction", to_json_or_null(c.positions->max_escaped_fraction())},
+                         {"last_mean_displacement", to_json_or_null(c.positions->last_mean_displacement())},
+                         {"frozen", c.positions->is_frozen()}};
+    chains.push_back(jc);
+  }
+  ja["chains"] = chains;
+  if (s.chains.size() >= 2) {
+    ja["rhat"] = to_json_or_null(s.production.rhat);
+    ja["replicas_agree"] = s.production.replicas_agree;
+  }
+  ja["warnings"] = s.warnings;
+  ja["statistics"] = stats;
+}
+
+// The corrected SEM of observable `k` of the stored deposits, `naive` without chains.
+double corrected_sem(const Amplitude_results& a, std::size_t k, double naive) {
+  if (!a.statistics.computed) return naive;
+  if (k >= a.statistics.observables.size() || !a.statistics.observables[k].analysed) return NAN;
+  return a.statistics.observables[k].stats.sem_corrected;
+}
+
+// A vertical marker from y_lo to y_hi at x (a two-point series without points).
+plot::Series vertical(double x, double y_lo, double y_hi, const std::string& label, plot::Rgb color) {
+  plot::Series s;
+  s.label = label;
+  s.color = color;
+  s.points = false;
+  s.x = {x, x};
+  s.y = {y_lo, y_hi};
+  return s;
+}
+
+// Per amplitude: phi_bulk against tap of every chain with the detected t0, the start
+// of production, the change points and the levels between them; and the
+// autocorrelation of the per-tap production region of every amplitude.
+void chain_figures(Figure_writer& fw, const Csv_table& t) {
+  const std::size_t ca = t.column("amplitude"), cr = t.column("replica"), ct = t.column("tap"),
+                    cb = t.column("phi_bulk");
+  plot::Plot acf;
+  acf.title = "Autocorrelation of the packing fraction (production taps)";
+  acf.xlabel = "lag (taps)";
+  acf.ylabel = "autocorrelation of bulk packing fraction";
+  for (const auto& a : fw.st.amplitudes) {
+    const Amplitude_statistics& s = a.statistics;
+    if (!s.computed) continue;
+    plot::Plot p;
+    p.title = "Packing fraction of the chains, " + label_of(a.amplitude) +
+              (s.analysed ? std::string(" (") + analysis::to_string(s.verdict) + ")" : "");
+    p.xlabel = "tap number";
+    p.ylabel = "bulk packing fraction";
+    std::vector<plot::Series> markers;
+    double lo = INFINITY, hi = -INFINITY;
+    const bool several = s.chains.size() > 1;
+    for (const auto& c : s.chains) {
+      plot::Series line;
+      line.label = several ? "replica " + std::to_string(c.replica) : "phi (bulk)";
+      line.points = false;
+      for (std::size_t i = 0; i < t.size(); ++i)
+        if (t.number(i, ca) == a.amplitude && t.integer(i, cr) == c.replica && std::isfinite(t.number(i, cb))) {
+          line.x.push_back(t.number(i, ct));
+          line.y.push_back(t.number(i, cb));
+          lo = std::min(lo, line.y.back());
+          hi = std::max(hi, line.y.back());
+        }
+      if (line.x.empty()) continue;
+      const std::string tag = several ? "r" + std::to_string(c.replica) + ": " : "";
+      if (c.analysed) {
+        const auto& pr = c.production;
+        // Levels: the production mean, or the segments between change points.
+        std::vector<std::size_t> cuts{pr.region_start};
+        for (const auto& ch : pr.changes) cuts.push_back(ch.index);
+        cuts.push_back(pr.n);
+        const std::vector<double>& finite_taps = line.x;  // the finite values, as analysed
+        for (std::size_t q = 0; q + 1 < cuts.size(); ++q) {
+          if (cuts[q + 1] <= cuts[q]) continue;
+          double sum = 0;
+          for (std::size_t i = cuts[q]; i < cuts[q + 1]; ++i) sum += line.y[i];
+          plot::Series level;
+          level.label = q == 0 ? tag + (pr.changes.empty() ? "production mean" : "levels between change points") : "";
+          level.points = false;
+          level.color = plot::Rgb{0, 0, 0};
+          level.x = {finite_taps[cuts[q]], finite_taps[cuts[q + 1] - 1]};
+          const double m = sum / static_cast<double>(cuts[q + 1] - cuts[q]);
+          level.y = {m, m};
+          markers.push_back(level);
+        }
+        markers.push_back(
+            vertical(c.t0_tap, 0, 0, tag + "detected t0 = tap " + num(c.t0_tap), plot::Rgb{0.1, 0.6, 0.1}));
+        markers.push_back(vertical(static_cast<double>(c.production_start), 0, 0,
+                                   tag + "production from tap " + std::to_string(c.production_start),
+                                   plot::Rgb{0.5, 0.5, 0.5}));
+        for (const double tap : c.change_taps)
+          markers.push_back(vertical(tap, 0, 0, tag + "change at tap ~" + analysis::approximate_position(tap),
+                                     plot::Rgb{0.85, 0.1, 0.1}));
+        // Autocorrelation of the production region (replica 0 of each amplitude).
+        if (c.replica == 0 && !pr.frozen_values) {
+          const std::span<const double> region = std::span(line.y).subspan(pr.region_start);
+          const double g = std::isfinite(pr.region.g) ? pr.region.g : 1;
+          const auto lags =
+              static_cast<std::size_t>(std::min<double>(static_cast<double>(region.size()) / 2, std::max(20.0, 5 * g)));
+          const auto rho = analysis::autocorrelation(region, std::min<std::size_t>(lags, 2000));
+          plot::Series r;
+          r.label = label_of(a.amplitude) + " (tau_int = " + cell(g / 2, 3) + " taps)";
+          r.points = false;
+          for (std::size_t k = 0; k < rho.size(); ++k)
+            if (std::isfinite(rho[k])) {
+              r.x.push_back(static_cast<double>(k));
+              r.y.push_back(rho[k]);
+            }
+          if (r.x.size() >= 2) acf.series.push_back(std::move(r));
+        }
+      }
+      p.series.push_back(std::move(line));
+    }
+    if (p.series.empty()) continue;
+    const double pad = hi > lo ? 0.02 * (hi - lo) : 1e-4;
+    for (auto& m : markers) {
+      if (m.x.size() == 2 && m.x[0] == m.x[1] && m.y[0] == 0 && m.y[1] == 0) m.y = {lo - pad, hi + pad};
+      p.series.push_back(std::move(m));
+    }
+    fw.plot(p, "chain_" + file_label(a.amplitude),
+            "Bulk packing fraction against the tap number at " + label_of(a.amplitude) +
+                ", with the equilibration point t0 detected on the whole history (largest effective sample size), "
+                "the start of production, the detected change points and the mean level between them. Verdict: " +
+                (s.analysed ? analysis::to_string(s.verdict) : "not assessed") + ".");
+  }
+  if (!acf.series.empty()) {
+    acf.hlines.push_back({0.0, "zero"});
+    fw.plot(acf, "autocorrelation",
+            "Autocorrelation function of the bulk packing fraction over the production taps (replica 0), up to "
+            "five integrated autocorrelation times; g = 1 + 2 sum rho = 2 tau_int is the number of taps per "
+            "independent sample.");
+  }
+}
+
 }  // namespace
 
 void write_study_figures(Study& st) {
@@ -200,6 +455,7 @@ void write_study_figures(Study& st) {
   }
   // Packing fraction against tap number.
   const fs::path phi_csv = st.out / "ensembles" / "phi_vs_tap.csv";
+  if (fs::exists(phi_csv)) chain_figures(fw, Csv_table::read(phi_csv));
   if (fs::exists(phi_csv)) {
     plot::Plot p;
     p.title = "Packing fraction during tapping";
@@ -234,16 +490,19 @@ void write_study_figures(Study& st) {
     for (const auto& a : st.amplitudes) {
       if (a.amplitude <= 0) continue;
       const auto b = mean_sem(a.phi_bulk), g = mean_sem(a.phi_global);
+      const double eb = corrected_sem(a, 0, b.sem), eg = corrected_sem(a, 1, g.sem);
       bulk.x.push_back(a.amplitude);
       bulk.y.push_back(b.mean);
-      bulk.err.push_back(std::isfinite(b.sem) ? b.sem : 0);
+      bulk.err.push_back(std::isfinite(eb) ? eb : 0);
       global.x.push_back(a.amplitude);
       global.y.push_back(g.mean);
-      global.err.push_back(std::isfinite(g.sem) ? g.sem : 0);
+      global.err.push_back(std::isfinite(eg) ? eg : 0);
     }
     if (bulk.x.size() >= 1) {
       p.series = {bulk, global};
-      fw.plot(p, "phi_vs_amplitude", "Mean packing fraction of the stored deposits against the tap amplitude.");
+      fw.plot(p, "phi_vs_amplitude",
+              "Mean packing fraction of the stored deposits against the tap amplitude; error bars one standard "
+              "error corrected for the correlation of the deposits of a chain (docs/statistics.md).");
     }
   }
   // Avalanche sizes.
@@ -283,12 +542,17 @@ void write_study_figures(Study& st) {
         if (ai >= a.apertures.size() || a.amplitude <= 0) continue;
         s.x.push_back(a.amplitude);
         s.y.push_back(a.apertures[ai].stats.all.mean);
-        s.err.push_back(std::isfinite(a.apertures[ai].stats.all.sem) ? a.apertures[ai].stats.all.sem : 0);
+        const double e = ai < a.statistics.avalanches.size() && a.statistics.avalanches[ai].analysed
+                             ? a.statistics.avalanches[ai].stats.sem_corrected
+                             : a.apertures[ai].stats.all.sem;
+        s.err.push_back(std::isfinite(e) ? e : 0);
       }
       if (!s.x.empty()) p.series.push_back(std::move(s));
     }
     if (!p.series.empty())
-      fw.plot(p, "mean_avalanche", "Mean avalanche size against the tap amplitude, one curve per aperture.");
+      fw.plot(p, "mean_avalanche",
+              "Mean avalanche size against the tap amplitude, one curve per aperture; error bars one standard "
+              "error corrected for the correlation of the deposits of a chain.");
   }
   // Arch sizes before (and after) the discharge.
   {
@@ -338,8 +602,10 @@ void write_study_summary(const Study& st) {
     ja["packing_fraction_global_mean"] = to_json_or_null(g.mean);
     ja["packing_fraction_global_sem"] = to_json_or_null(g.sem);
     ja["fraction_in_arches"] = to_json_or_null(fa.mean);
+    statistics_json(ja, a);
     nlohmann::json jd = nlohmann::json::array();
-    for (const auto& r : a.apertures) {
+    for (std::size_t ai = 0; ai < a.apertures.size(); ++ai) {
+      const auto& r = a.apertures[ai];
       if (r.outcomes.empty()) continue;
       const auto fafter = mean_sem(fractions(r.arches_after));
       std::vector<double> blocking;
@@ -361,6 +627,15 @@ void write_study_summary(const Study& st) {
       e["fraction_in_arches"] = ja["fraction_in_arches"];
       e["fraction_in_arches_after"] = to_json_or_null(fafter.mean);
       e["blocking_arch_mean_size"] = to_json_or_null(mean_sem(blocking).mean);
+      e["packing_fraction_sem_corrected"] = ja["sem_corrected"];
+      e["verdict"] = ja["verdict"];
+      std::vector<double> sizes;
+      for (const auto& o : r.outcomes) sizes.push_back(static_cast<double>(o.removed));
+      const nlohmann::json av =
+          ai < a.statistics.avalanches.size() ? observable_json(a.statistics.avalanches[ai]) : independent_json(sizes);
+      e["avalanche_sem_corrected"] = av["sem_corrected"];
+      e["avalanche_n_eff"] = av["n_eff"];
+      e["avalanche_statistics"] = av;
       e["density_csvs"] = r.density_csvs;
       jd.push_back(e);
       results.push_back(e);
@@ -375,26 +650,48 @@ void write_study_summary(const Study& st) {
 }
 
 namespace {
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
+// Equilibration, correlation and verdict of the chains, and the warnings.
+void write_chain_section(std::ostringstream& h, const Study& st) {
+  bool any = false;
+  for (const auto& a : st.amplitudes) any = any || a.statistics.computed;
+  if (!any) return;
+  h << "<h2>Chains: equilibration, correlation, stationarity</h2>\n"
+       "<p>Per amplitude: t0 is the equilibration point detected on the whole per-tap history (the start with the "
+       "largest effective sample size); g is the statistical inefficiency (samples per independent sample), per "
+       "tap over the production taps and per stored deposit; the corrected error is the naive one times "
+       "&radic;g. The verdict tests the production taps for steps and drifts and the stored deposits for a "
+       "frozen bed (docs/statistics.md).</p>\n";
+  h << "<table><tr><th>A</th><th>replica</th><th>t0 (tap)</th><th>production from</th><th>g per tap</th>"
+       "<th>&phi; production</th><th>stored</th><th>g per deposit</th><th>n<sub>eff</sub></th><th>&plusmn; naive</th>"
+       "<th>&plusmn; corrected</th><th>verdict</th></tr>\n";
+  for (const auto& a : st.amplitudes) {
+    const Amplitude_statistics& s = a.statistics;
+    if (!s.computed) continue;
+    const Observable_statistics* phi = s.observables.empty() ? nullptr : &s.observables[0];
+    for (std::size_t k = 0; k < s.chains.size(); ++k) {
+      const Chain_statistics& c = s.chains[k];
+      const analysis::Series_analysis* sr =
+          phi && phi->analysed && k < phi->stats.replicas.size() ? &phi->stats.replicas[k] : nullptr;
+      h << "<tr><td>" << num(a.amplitude) << "</td><td>" << c.replica << "</td><td>"
+        << (c.analysed ? num(c.t0_tap) : "&ndash;") << "</td><td>" << c.production_start << "</td><td>"
+        << (c.analysed ? cell(c.production.region.g, 3) : "&ndash;") << "</td><td>"
+        << (c.analysed ? cell(c.production.region.mean) : "&ndash;") << "</td><td>"
+        << (sr ? std::to_string(sr->region.n) : "&ndash;") << "</td><td>" << (sr ? cell(sr->region.g, 3) : "&ndash;")
+        << "</td><td>" << (sr ? cell(sr->region.n_eff, 3) : "&ndash;") << "</td><td>"
+        << (sr ? cell(sr->region.sem, 2) : "&ndash;") << "</td><td>"
+        << (sr ? cell(sr->region.sem_corrected, 2) : "&ndash;") << "</td><td>"
+        << (c.analysed ? analysis::to_string(c.verdict) : "&ndash;") << "</td></tr>\n";
+    }
   }
-  return o;
-}
-std::string cell(double v, int digits = 4) {
-  if (!std::isfinite(v)) return "&ndash;";
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
+  h << "</table>\n";
+  const auto warnings = study_warnings(st);
+  if (warnings.empty()) {
+    h << "<p>No warning: every chain is stationary over its production taps.</p>\n";
+  } else {
+    h << "<h3>Warnings</h3>\n<ul class=\"warnings\">\n";
+    for (const auto& w : warnings) h << "<li>" << html_escape(w) << "</li>\n";
+    h << "</ul>\n";
+  }
 }
 }  // namespace
 
@@ -410,28 +707,38 @@ void write_study_report(const Study& st) {
     << ". Files: <a href=\"summary.json\">summary.json</a>, "
     << "<a href=\"scene.toml\">scene.toml</a>, density CSVs in <a href=\"density/\">density/</a>.</p>\n";
   h << "<h2>Summary</h2>\n<table><tr><th>A</th><th>D</th><th>deposits</th><th>&phi; (bulk)</th><th>&plusmn;</th>"
-       "<th>in arches</th><th>discharges</th><th>clogged</th><th>mean avalanche</th><th>&plusmn;</th>"
+       "<th>&plusmn; corrected</th><th>n<sub>eff</sub></th><th>verdict</th><th>in "
+       "arches</th><th>discharges</th><th>clogged</th><th>mean avalanche</th><th>&plusmn;</th>"
        "<th>in arches after</th></tr>\n";
   for (const auto& a : st.amplitudes) {
     const auto b = mean_sem(a.phi_bulk), fa = mean_sem(fractions(a.arches_before));
     auto row_start = [&] { h << "<tr><td>" << (a.amplitude > 0 ? num(a.amplitude) : "&ndash;") << "</td>"; };
+    const Amplitude_statistics& s = a.statistics;
+    const bool phi_ok = s.computed && !s.observables.empty() && s.observables[0].analysed;
+    const double n_eff = !s.computed ? static_cast<double>(b.n) : phi_ok ? s.observables[0].stats.n_eff : NAN;
+    const std::string verdict = !s.computed ? "independent" : s.analysed ? analysis::to_string(s.verdict) : "&ndash;";
+    const std::string stats_cells =
+        "<td>" + cell(corrected_sem(a, 0, b.sem), 2) + "</td><td>" + cell(n_eff, 3) + "</td><td>" + verdict + "</td>";
     bool any = false;
     for (const auto& r : a.apertures) {
       if (r.outcomes.empty()) continue;
       any = true;
       row_start();
       h << "<td>" << num(r.aperture) << "</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>"
-        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs << "</td><td>"
-        << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>" << cell(r.stats.all.sem, 2)
-        << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3) << "</td></tr>\n";
+        << cell(b.sem, 2) << "</td>" << stats_cells << "<td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs
+        << "</td><td>" << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>"
+        << cell(r.stats.all.sem, 2) << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3)
+        << "</td></tr>\n";
     }
     if (!any) {
       row_start();
       h << "<td>&ndash;</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>" << cell(b.sem, 2)
-        << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
+        << "</td>" << stats_cells << "<td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
     }
   }
-  h << "</table>\n<h2>Figures</h2>\n";
+  h << "</table>\n";
+  write_chain_section(h, st);
+  h << "<h2>Figures</h2>\n";
   for (const auto& f : st.figures) {
     const auto it = st.captions.find(f);
     const std::string stem = f.substr(0, f.size() - 4);

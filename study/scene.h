@@ -54,6 +54,11 @@ struct Scene_tapping {
   std::int64_t production_taps = 5000;
   std::int64_t save_every = 10;
   std::int64_t replicas = 1;  // independent runs (own initial deposit) per amplitude
+  // Protocol options (docs/statistics.md). auto_equilibration: equilibration_taps
+  // is the cap of the detection; target_sem > 0: production_taps is the cap.
+  bool auto_equilibration = false;  // TOML equilibration = "fixed" | "auto"
+  bool decorrelated_store = false;  // TOML store = "every" | "decorrelated"
+  double target_sem = 0;            // 0 = absent
   bool operator==(const Scene_tapping&) const = default;
 };
 

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/validate.h"
+#include "study/ensemble.h"
 
 namespace silo::study {
 
@@ -343,7 +344,8 @@ void read_deposition(const Scene_reader& in, const toml::table& root, Scene& s) 
 void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
   const toml::table* t = in.section(root, "tapping", true);
   in.require_known_keys(*t, "tapping",
-                        {"amplitudes", "mc_sweeps", "equilibration_taps", "production_taps", "save_every", "replicas"});
+                        {"amplitudes", "mc_sweeps", "equilibration_taps", "production_taps", "save_every", "replicas",
+                         "equilibration", "store", "target_sem"});
   auto& tap = s.tapping;
   tap.amplitudes = in.numbers(in.required(t, "tapping", "amplitudes"), "tapping.amplitudes", false);
   if (tap.amplitudes.empty()) in.fail("tapping.amplitudes must list at least one amplitude");
@@ -362,6 +364,15 @@ void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
   if (tap.save_every > tap.production_taps)
     in.fail("tapping.save_every = " + std::to_string(tap.save_every) + " must be <= tapping.production_taps = " +
             std::to_string(tap.production_taps) + " (no deposit would be stored)");
+  tap.auto_equilibration = in.choice(t, "tapping", "equilibration", {"fixed", "auto"}, 0) == 1;
+  tap.decorrelated_store = in.choice(t, "tapping", "store", {"every", "decorrelated"}, 0) == 1;
+  if (in.find(t, "target_sem"))
+    tap.target_sem =
+        require_positive(in.number(*in.find(t, "target_sem"), "tapping.target_sem"), in.name("tapping.target_sem"));
+  if (tap.auto_equilibration && tap.equilibration_taps < min_auto_equilibration_taps)
+    in.fail("tapping.equilibration_taps = " + std::to_string(tap.equilibration_taps) +
+            " must be >= " + std::to_string(min_auto_equilibration_taps) +
+            " with tapping.equilibration = \"auto\" (it is the cap of the detection)");
 }
 
 void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
@@ -533,6 +544,9 @@ std::string scene_to_toml(const Scene& s) {
   line("production_taps", std::to_string(t.production_taps));
   line("save_every", std::to_string(t.save_every));
   line("replicas", std::to_string(t.replicas));
+  line("equilibration", toml_string(t.auto_equilibration ? "auto" : "fixed"));
+  line("store", toml_string(t.decorrelated_store ? "decorrelated" : "every"));
+  if (t.target_sem > 0) line("target_sem", toml_number(t.target_sem));
 
   if (s.analysis) {
     const auto& a = *s.analysis;

@@ -37,11 +37,23 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
   const auto out = dir / "tiny";
   auto r = test::run_silo("run " + tiny + " --out " + out.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"summary.json", "index.html", "scene.toml", "ensembles/manifest.csv", "ensembles/phi_vs_tap.csv"})
+  for (const char* f :
+       {"summary.json", "index.html", "scene.toml", "ensembles/manifest.csv", "ensembles/phi_vs_tap.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
   ASSERT_FALSE(summary["results"].empty());
+  // The chain statistics of every amplitude (CONTRACT: the fields of silo stats).
+  for (const auto& a : summary["amplitudes"]) {
+    for (const char* k : {"n", "t0", "g", "tau_int", "n_eff", "mean", "sem", "sem_corrected", "verdict", "warnings",
+                          "statistics", "chains", "production_start"})
+      EXPECT_TRUE(a.contains(k)) << k;
+    EXPECT_LE(a["n"].get<int>(), a["deposits"].get<int>());
+    EXPECT_EQ(a["production_start"], 3);  // equilibration_taps + 1
+    EXPECT_TRUE(a["statistics"].contains("fraction_in_arches"));
+  }
+  EXPECT_TRUE(fs::exists(out / "ensembles" / "chains.csv"));
   const std::string html = test::slurp(out / "index.html");
+  EXPECT_NE(html.find("Chains: equilibration, correlation, stationarity"), std::string::npos);
   for (const auto& res : summary["results"]) {
     const double D = res["aperture"].get<double>();
     const int deposits = res["deposits"].get<int>();
@@ -85,7 +97,8 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
 TEST(RunCli, BidisperseSceneRunsTheWholePipeline) {
   const auto dir = test::temp_dir("run-bi");
   std::string text = test::slurp(tiny);
-  text.replace(text.find("count = 40"), 10, "count = 40\ndistribution = \"bidisperse\"\nradius2 = 0.7\nfraction2 = 0.25");
+  text.replace(text.find("count = 40"), 10,
+               "count = 40\ndistribution = \"bidisperse\"\nradius2 = 0.7\nfraction2 = 0.25");
   std::ofstream(dir / "bi.toml") << text;
   const auto r = test::run_silo("run " + (dir / "bi.toml").string() + " --out " + (dir / "o").string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -122,6 +135,10 @@ TEST(RunCli, SceneErrorsGiveOneLineMessages) {
       {with("amplitudes = [1.5]", "amplitudes = [0.9]"), "amplitude"},
       {with("aperture = 2.5", "aperture = 11"), "aperture"},
       {with("[container]", "[container"), "bad.toml"},
+      {with("save_every = 2", "save_every = 2\nequilibration = \"sometimes\""), "tapping.equilibration"},
+      {with("save_every = 2", "save_every = 2\nstore = \"all\""), "tapping.store"},
+      {with("save_every = 2", "save_every = 2\ntarget_sem = -1"), "tapping.target_sem"},
+      {with("save_every = 2", "save_every = 2\nequilibration = \"auto\""), "tapping.equilibration_taps = 2"},
   };
   for (const auto& c : cases) {
     std::ofstream(dir / "bad.toml") << c.text;

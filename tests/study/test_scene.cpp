@@ -292,3 +292,42 @@ TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
 }
 
 }  // namespace
+
+namespace {
+
+// [tapping] equilibration, store and target_sem (docs/statistics.md): loaded, written
+// back, and rejected with the file and the key before any output.
+TEST(SceneProtocolOptions, LoadAndRoundTrip) {
+  const Scene plain = parse_scene(minimal, "a");
+  EXPECT_FALSE(plain.tapping.auto_equilibration);
+  EXPECT_FALSE(plain.tapping.decorrelated_store);
+  EXPECT_EQ(plain.tapping.target_sem, 0);
+  const Scene s = parse_scene(
+      replaced(minimal, "production_taps = 20",
+               "production_taps = 20\nequilibration = \"auto\"\nstore = \"decorrelated\"\ntarget_sem = 2e-4"),
+      "a");
+  EXPECT_TRUE(s.tapping.auto_equilibration);
+  EXPECT_TRUE(s.tapping.decorrelated_store);
+  EXPECT_EQ(s.tapping.target_sem, 2e-4);
+  EXPECT_EQ(parse_scene(scene_to_toml(s), "roundtrip.toml"), s);
+  EXPECT_EQ(parse_scene(scene_to_toml(plain), "roundtrip.toml"), plain);
+}
+
+TEST(SceneProtocolOptions, BadValuesNameTheFileAndTheKey) {
+  const auto with = [](const std::string& lines) {
+    return parse_error(replaced(minimal, "production_taps = 20", "production_taps = 20\n" + lines));
+  };
+  EXPECT_THAT(with("equilibration = \"sometimes\""),
+              StartsWith("bad.toml: tapping.equilibration = \"sometimes\" must be one of \"fixed\", \"auto\""));
+  EXPECT_THAT(with("equilibration = 1000"), HasSubstr("key 'tapping.equilibration' must be a string"));
+  EXPECT_THAT(with("store = \"all\""),
+              StartsWith("bad.toml: tapping.store = \"all\" must be one of \"every\", \"decorrelated\""));
+  EXPECT_THAT(with("target_sem = -1e-4"), StartsWith("bad.toml: tapping.target_sem"));
+  EXPECT_THAT(with("target_sem = 0"), StartsWith("bad.toml: tapping.target_sem"));
+  EXPECT_THAT(with("target_sem = \"small\""), HasSubstr("key 'tapping.target_sem' must be a number"));
+  EXPECT_THAT(with("equilibration = \"auto\"\nequilibration_taps = 10"),
+              StartsWith("bad.toml: tapping.equilibration_taps = 10 must be >= 20 with tapping.equilibration = "
+                         "\"auto\""));
+}
+
+}  // namespace
