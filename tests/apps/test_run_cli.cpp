@@ -139,6 +139,9 @@ TEST(RunCli, SceneErrorsGiveOneLineMessages) {
       {with("save_every = 2", "save_every = 2\nstore = \"all\""), "tapping.store"},
       {with("save_every = 2", "save_every = 2\ntarget_sem = -1"), "tapping.target_sem"},
       {with("save_every = 2", "save_every = 2\nequilibration = \"auto\""), "tapping.equilibration_taps = 2"},
+      {with("[run]", "[structure]\npsi6 = \"hexatic\"\n[run]"), "structure.psi6"},
+      {with("[run]", "[structure]\nwall_band = -1\n[run]"), "structure.wall_band"},
+      {with("[run]", "[structure]\nlocal_phi_bins = 0\n[run]"), "structure.local_phi_bins"},
   };
   for (const auto& c : cases) {
     std::ofstream(dir / "bad.toml") << c.text;
