@@ -16,6 +16,7 @@
 #include "analysis/structure_ensemble.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/folder_lock.h"
 #include "study/pipeline.h"
 
 namespace silo::study {
@@ -145,7 +146,7 @@ void run_structure(Study& st, const Run_control& control) {
   }
   bar.finish();
   const fs::path dir = st.out / "structure";
-  fs::create_directories(dir);
+  io::create_folder(dir);
   io::write_file_atomically(dir / "configurations.csv", configurations);
   io::write_file_atomically(dir / "distributions.csv", distributions);
 }
