@@ -7,11 +7,13 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "core/validate.h"
 
 namespace silo::app {
 namespace {
 
 void run_check(const std::string& in, double tolerance) {
+  require_check_tolerance(tolerance, "--tolerance");
   const Packing p = io::read_packing(in);
   const Check_report rep = check_packing(p, tolerance);
   nlohmann::json j;
@@ -51,9 +53,7 @@ void setup(CLI::App& cmd) {
   auto in = std::make_shared<std::string>();
   auto tol = std::make_shared<double>(1e-9);
   cmd.add_option("--in", *in, "packing file")->required();
-  cmd.add_option("--tolerance", *tol, "largest overlap or support gap accepted, in diameters")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1e-3));
+  cmd.add_option("--tolerance", *tol, "largest overlap or support gap accepted, in diameters")->capture_default_str();
   cmd.callback([in, tol] { run_check(*in, *tol); });
 }
 

@@ -78,10 +78,7 @@ Amplitude_statistics amplitude_statistics(const Amplitude_input& in) {
       values[k].push_back(c.phi_bulk[i]);
       taps[k].push_back(c.taps[i]);
     }
-    if (c.deposits.size() >= 2) {
-      cs.positions.emplace();
-      for (const Packing* p : c.deposits) cs.positions->add(p->x, p->y);
-    }
+    if (c.positions.deposits() >= 2) cs.positions = c.positions;
     if (values[k].size() < start + 2) continue;
     cs.analysed = true;
     analysed_chains.push_back(k);

@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "analysis/statistics.h"
-#include "core/packing.h"
 
 namespace silo::study {
 
@@ -36,9 +35,11 @@ struct Observable_statistics {
 // One tapping chain (replica) of one amplitude.
 struct Chain_input {
   int replica = 0;
-  std::int64_t production_start = 0;     // first production tap
-  std::vector<double> taps, phi_bulk;    // the whole per-tap history (tap 0 = the initial deposit)
-  std::vector<const Packing*> deposits;  // its stored deposits, in tap order (positions test)
+  std::int64_t production_start = 0;   // first production tap
+  std::vector<double> taps, phi_bulk;  // the whole per-tap history (tap 0 = the initial deposit)
+  // The positions of its stored deposits, added in tap order by the caller (the
+  // deposits stay on disk: the tracker keeps only the first one's centers).
+  analysis::Cage_tracker positions;
 };
 
 struct Chain_statistics {

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/filling.h"
 #include "core/io/atomic_file.h"
+#include "core/validate.h"
 
 namespace silo::study {
 
@@ -40,22 +41,15 @@ bool Ensemble_protocol::is_stored_tap(std::int64_t t) const {
 
 void Ensemble_protocol::validate() const {
   validate_tap_options(tap);
-  if (equilibration_taps < 0) throw Error("equilibration taps " + std::to_string(equilibration_taps) + " must be >= 0");
-  if (production_taps < 0) throw Error("production taps " + std::to_string(production_taps) + " must be >= 0");
-  if (save_every < 1) throw Error("save_every " + std::to_string(save_every) + " must be >= 1");
-  // As the scene loader: a protocol that stores no deposit is a mistake, not an empty result.
-  if (save_every > production_taps)
-    throw Error("save_every " + std::to_string(save_every) + " must be <= production taps " +
-                std::to_string(production_taps) + " (otherwise no deposit is stored)");
-  if (checkpoint_every < 0) throw Error("checkpoint_every " + std::to_string(checkpoint_every) + " must be >= 0");
-  if (!std::isfinite(bulk_margin) || bulk_margin < 0)
-    throw Error("bulk margin " + io::format_double(bulk_margin) + " must be >= 0");
-  if (!std::isfinite(target_sem) || target_sem < 0)
-    throw Error("target_sem " + io::format_double(target_sem) + " must be >= 0 (0 = no target)");
+  require_non_negative_count(equilibration_taps, "equilibration_taps");
+  require_stored_deposits(production_taps, save_every, "production_taps", "save_every");
+  require_non_negative_count(checkpoint_every, "checkpoint_every");
+  require_non_negative(bulk_margin, "bulk_margin");
+  require_non_negative(target_sem, "target_sem");  // 0 = no target
   if (equilibration == Equilibration::automatic && equilibration_taps < min_auto_equilibration_taps)
-    throw Error("equilibration taps " + std::to_string(equilibration_taps) +
+    throw Error("equilibration_taps = " + std::to_string(equilibration_taps) +
                 " must be >= " + std::to_string(min_auto_equilibration_taps) +
-                " with automatic equilibration (they are the cap of the detection)");
+                " with equilibration = \"auto\" (they are the cap of the detection)");
 }
 
 namespace {

@@ -16,8 +16,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <optional>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 
 #include "analysis/packing_fraction.h"
 #include "core/check.h"
@@ -38,52 +41,6 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string num(double v) { return io::format_double(v); }
-
-Deposition_options engine_options(const Scene& sc) {
-  Deposition_options o;
-  o.delta = sc.deposition.delta;
-  o.index =
-      sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
-  switch (sc.deposition.numeric) {
-    case Scene_deposition::Numeric::filtered: o.numeric = geo::Numeric_mode::filtered; break;
-    case Scene_deposition::Numeric::plain_double: o.numeric = geo::Numeric_mode::plain_double; break;
-    case Scene_deposition::Numeric::extended: o.numeric = geo::Numeric_mode::extended; break;
-  }
-  o.seed = sc.run.seed;
-  return o;
-}
-
-Filling_spec filling_of(const Scene& sc) {
-  Filling_spec f;
-  f.n = static_cast<std::size_t>(sc.particles.count);
-  f.width = sc.container.width;
-  f.periodic = sc.container.periodic;
-  f.radius = sc.particles.radius;
-  switch (sc.particles.distribution) {
-    case Scene_particles::Distribution::mono: f.distribution = Size_distribution::mono; break;
-    case Scene_particles::Distribution::bidisperse:
-      f.distribution = Size_distribution::bidisperse;
-      f.radius2 = sc.particles.radius2;
-      f.fraction2 = sc.particles.fraction2;
-      break;
-    case Scene_particles::Distribution::uniform:
-      f.distribution = Size_distribution::uniform;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-    case Scene_particles::Distribution::gaussian:
-      f.distribution = Size_distribution::gaussian;
-      f.radius = sc.particles.mean;
-      f.sigma = sc.particles.sigma;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-  }
-  f.fill_fraction = sc.deposition.fill_fraction;
-  f.delta = sc.deposition.delta;
-  f.seed = sc.run.seed;
-  return f;
-}
 
 // Rows of ensembles/manifest.csv grouped by amplitude, in file order.
 void read_tapping_manifest(const fs::path& dir, Study& st) {
@@ -114,7 +71,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.amplitudes = sc.tapping.amplitudes;
   eo.replicas = static_cast<int>(sc.tapping.replicas);
   eo.protocol.tap.mc_sweeps = static_cast<int>(sc.tapping.mc_sweeps);
-  eo.protocol.tap.deposition = engine_options(sc);
+  eo.protocol.tap.deposition = deposition_options(sc);
   eo.protocol.equilibration_taps = sc.tapping.equilibration_taps;
   eo.protocol.production_taps = sc.tapping.production_taps;
   eo.protocol.save_every = sc.tapping.save_every;
@@ -129,7 +86,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.start.container.periodic = sc.container.periodic;
   eo.start.radius = sc.particles.radius;
   eo.start.fill_fraction = sc.deposition.fill_fraction;
-  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_of(sc);
+  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_spec(sc);
   eo.start_description = "random filling";
   return eo;
 }
@@ -162,10 +119,10 @@ void run_plain_deposits(Study& st, const Run_control& control) {
       return;
     }
     if (!fs::exists(res.deposit_files[k])) {
-      Filling_spec f = filling_of(sc);
+      Filling_spec f = filling_spec(sc);
       f.seed = sc.run.seed * 1000003 + k;
       Packing p = make_filling(f);
-      Deposition_options o = engine_options(sc);
+      Deposition_options o = deposition_options(sc);
       o.seed = f.seed;
       deposit(p, o);
       p.set_meta("seed", std::to_string(f.seed));
@@ -187,7 +144,7 @@ std::string amplitude_label(double a) { return a > 0 ? "A" + num(a) : "deposits"
 Ensemble_discharge_options discharge_options(const Study& st, double aperture, double amplitude) {
   Ensemble_discharge_options o;
   o.aperture = aperture;
-  o.engine = engine_options(st.scene);
+  o.engine = deposition_options(st.scene);
   o.seed = st.scene.run.seed;
   o.task = "discharge " + amplitude_label(amplitude) + " D=" + num(aperture);
   return o;
@@ -291,35 +248,61 @@ void run_density(Study& st) {
   const double scale = an.unit == Scene_analysis::Unit::au ? Scene_analysis::au_per_d : 1.0;
   const fs::path dir = st.out / "density";
   io::create_folder(dir);
+  // Every family's accumulators are fed in one pass over the packings, read
+  // one at a time from the folder (the maps are those of the packings in order).
+  struct Family_maps {
+    Family_job job;
+    analysis::Density_accumulator before, after;
+  };
+  auto make_maps = [&](const Container& container, double H, double aperture) {
+    std::vector<Family_maps> maps;
+    for (auto& job : family_jobs(an, aperture)) {
+      auto cells = analysis::make_density_cells(job.params, container, H);
+      analysis::Density_accumulator before(job.params, container, H, cells);
+      analysis::Density_accumulator after(job.params, container, H, std::move(cells));
+      maps.push_back({std::move(job), std::move(before), std::move(after)});
+    }
+    return maps;
+  };
   for (auto& a : st.amplitudes) {
-    const double H = an.height ? an.to_d(*an.height) : analysis::default_sampling_height(a.deposits);
+    if (a.deposit_files.empty()) continue;
+    const double H = an.height ? an.to_d(*an.height) : a.sampling_height;
+    const Container container = io::read_packing(a.deposit_files.front()).container;
     if (a.apertures.empty()) {
       // No discharge: the maps of the deposits alone.
+      auto maps = make_maps(container, H, 0);
+      for (const auto& file : a.deposit_files) {
+        const Packing p = io::read_packing(file);
+        for (auto& m : maps) m.before.add(p);
+      }
       Amplitude_results::Aperture_results r;
-      for (const auto& job : family_jobs(an, 0)) {
-        const auto map = analysis::compute_density_map(a.deposits, job.params, H);
-        const std::string file = amplitude_label(a.amplitude) + "_" + job.stem + ".csv";
+      for (auto& m : maps) {
+        const auto map = m.before.map();
+        const std::string file = amplitude_label(a.amplitude) + "_" + m.job.stem + ".csv";
         analysis::write_density_csv(dir / file, map, scale);
         r.density_csvs.push_back(file);
-        r.density[job.stem] = {map, map};
+        r.density[m.job.stem] = {map, map};
       }
       a.apertures.push_back(std::move(r));
       continue;
     }
     for (auto& r : a.apertures) {
-      std::vector<Packing> before, after;
-      for (std::size_t k = 0; k < r.outcomes.size(); ++k)
-        if (r.outcomes[k].clogged) {
-          before.push_back(a.deposits[k]);
-          after.push_back(r.discharged[k]);
+      auto maps = make_maps(container, H, r.aperture);
+      for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+        if (!r.outcomes[k].clogged) continue;
+        const Packing before = io::read_packing(a.deposit_files[k]), after = io::read_packing(r.discharged_files[k]);
+        for (auto& m : maps) {
+          m.before.add(before);
+          m.after.add(after);
         }
-      if (before.empty()) continue;
-      for (const auto& job : family_jobs(an, r.aperture)) {
-        auto maps = analysis::compute_density_before_after(before, after, job.params, H);
-        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + job.stem + ".csv";
-        analysis::write_density_csv(dir / file, maps, scale);
+      }
+      if (maps.empty() || maps.front().before.count() == 0) continue;
+      for (auto& m : maps) {
+        analysis::Density_before_after both{m.before.map(), m.after.map()};
+        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + m.job.stem + ".csv";
+        analysis::write_density_csv(dir / file, both, scale);
         r.density_csvs.push_back(file);
-        r.density[job.stem] = std::move(maps);
+        r.density[m.job.stem] = std::move(both);
       }
     }
   }
@@ -330,6 +313,7 @@ int study_threads(const Study& st, const Run_control& control) {
 }
 
 void prepare_folder(const Study& st) {
+  validate_scene(st.scene, st.scene.run.name.empty() ? "scene" : st.scene.run.name);
   io::create_folder(st.out);
   record_scene(st);
 }
@@ -346,16 +330,31 @@ void run_deposits(Study& st, const Run_control& control) {
 
 void load_deposits(Study& st) {
   for (auto& a : st.amplitudes) {
-    a.deposits.resize(a.deposit_files.size());
-    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.deposits[k] = io::read_packing(a.deposit_files[k]);
-    if (a.phi_bulk.empty()) {
-      for (const auto& p : a.deposits) {
+    const bool measure = a.phi_bulk.empty();
+    a.arches_before.clear();
+    a.sampling_height = std::numeric_limits<double>::infinity();
+    a.bed_heights.clear();
+    a.chain_positions.clear();
+    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
+      const auto& file = a.deposit_files[k];
+      const Packing p = io::read_packing(file);
+      if (measure) {
         a.phi_bulk.push_back(bulk_packing_fraction(p));
         a.phi_global.push_back(global_packing_fraction(p));
       }
+      a.arches_before.push_back(analysis::analyse_arches(p));
+      a.bed_heights.push_back(bed_height(p));
+      // The lowest top over the deposits, as default_sampling_height of them all.
+      a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
+      if (a.amplitude <= 0) continue;  // plain deposits: no chains
+      const auto r = static_cast<std::size_t>(a.replicas.at(k));
+      if (r >= a.chain_positions.size()) a.chain_positions.resize(r + 1);
+      try {
+        a.chain_positions[r].add(p.x, p.y);
+      } catch (const std::invalid_argument&) {
+        throw Error(file.string() + ": " + std::to_string(p.size()) + " disks, unlike the chain's first deposit");
+      }
     }
-    a.arches_before.clear();
-    for (const auto& p : a.deposits) a.arches_before.push_back(analysis::analyse_arches(p));
   }
 }
 
@@ -370,9 +369,9 @@ void run_discharges(Study& st, const Run_control& control) {
       const fs::path dir = discharge_dir(st, a.amplitude);
       const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
       for (const auto& rec : records) {
-        r.discharged.push_back(io::read_packing(dir / rec.output_file));
+        r.discharged_files.push_back(dir / rec.output_file);
         r.outcomes.push_back({rec.removed, rec.clogged});
-        r.arches_after.push_back(analysis::analyse_arches(r.discharged.back()));
+        r.arches_after.push_back(analysis::analyse_arches(io::read_packing(r.discharged_files.back())));
       }
       r.stats = discharge_statistics(r.outcomes);
       a.apertures.push_back(std::move(r));
@@ -422,18 +421,19 @@ void analyse_chains(Study& st) {
     in.names = {"phi_bulk", "phi_global", "bed_height", "fraction_in_arches"};
     in.stored.assign(in.names.size(), std::vector<std::vector<double>>(in.chains.size()));
     in.avalanches.assign(a.apertures.size(), std::vector<std::vector<double>>(in.chains.size()));
-    for (std::size_t k = 0; k < a.deposits.size(); ++k) {
+    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
       const auto r = static_cast<std::size_t>(a.replicas.at(k));
       if (r >= in.chains.size()) throw Error(a.deposit_files[k].string() + ": replica out of range");
-      in.chains[r].deposits.push_back(&a.deposits[k]);
       in.stored[0][r].push_back(a.phi_bulk[k]);
       in.stored[1][r].push_back(a.phi_global[k]);
-      in.stored[2][r].push_back(bed_height(a.deposits[k]));
+      in.stored[2][r].push_back(a.bed_heights.at(k));
       in.stored[3][r].push_back(k < a.arches_before.size() ? a.arches_before[k].fraction_in_arches : NAN);
       for (std::size_t ap = 0; ap < a.apertures.size(); ++ap)
         if (k < a.apertures[ap].outcomes.size())
           in.avalanches[ap][r].push_back(static_cast<double>(a.apertures[ap].outcomes[k].removed));
     }
+    for (std::size_t r = 0; r < in.chains.size() && r < a.chain_positions.size(); ++r)
+      in.chains[r].positions = a.chain_positions[r];
     a.statistics = amplitude_statistics(in);
   }
 }

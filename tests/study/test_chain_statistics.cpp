@@ -5,6 +5,7 @@
 // frozen; replicas in different states disagree.
 #include <gtest/gtest.h>
 
+#include "core/packing.h"
 #include "study/chain_statistics.h"
 #include "support/synthetic_series.h"
 
@@ -91,7 +92,11 @@ TEST(ChainStatistics, AFrozenBedIsFrozenWhateverItsValuesSay) {
   std::vector<Packing> beds(20);
   for (std::size_t k = 0; k < beds.size(); ++k)
     for (int i = 0; i < 50; ++i) beds[k].add_disk(0.5 + i + 0.01 * rng.uniform(), 0.5 + 0.01 * rng.uniform(), 0.5);
-  for (const auto& b : beds) in.chains[0].deposits.push_back(&b);
+  const auto track = [&] {
+    in.chains[0].positions = analysis::Cage_tracker();
+    for (const auto& b : beds) in.chains[0].positions.add(b.x, b.y);
+  };
+  track();
   const auto s = amplitude_statistics(in);
   EXPECT_EQ(s.chains[0].production.verdict, analysis::Verdict::stationary);  // the values alone
   EXPECT_EQ(s.verdict, analysis::Verdict::frozen);
@@ -104,6 +109,7 @@ TEST(ChainStatistics, AFrozenBedIsFrozenWhateverItsValuesSay) {
   EXPECT_TRUE(std::isfinite(s.observables[0].stats.sem));
   // A bed that rearranges is not frozen.
   for (std::size_t k = 1; k < beds.size(); k += 2) beds[k].x[static_cast<std::size_t>(k)] += 1.0;
+  track();
   const auto moving = amplitude_statistics(in);
   EXPECT_EQ(moving.verdict, analysis::Verdict::stationary);
   EXPECT_GT(moving.observables[0].stats.n_eff, 50);
