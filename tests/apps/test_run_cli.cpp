@@ -52,6 +52,11 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
     EXPECT_LE(a["n"].get<int>(), a["deposits"].get<int>());
     EXPECT_EQ(a["production_start"], 3);  // equilibration_taps + 1
     EXPECT_TRUE(a["statistics"].contains("fraction_in_arches"));
+    // The positions test saw every stored deposit of the chains (read one at a time).
+    int tracked = 0;
+    for (const auto& c : a["chains"])
+      if (c.contains("positions")) tracked += c["positions"]["deposits"].get<int>();
+    EXPECT_EQ(tracked, a["deposits"].get<int>());
   }
   EXPECT_TRUE(fs::exists(out / "ensembles" / "chains.csv"));
   const std::string html = test::slurp(out / "index.html");
