@@ -29,6 +29,7 @@
 #include "analysis/discharge_stats.h"
 #include "analysis/structure_ensemble.h"
 #include "core/packing.h"
+#include "study/chain_statistics.h"
 #include "study/discharge_folder.h"
 #include "study/ensemble.h"
 #include "study/run_control.h"
@@ -44,8 +45,15 @@ struct Amplitude_results {
   double amplitude = 0;  // 0 when the scene has no tapping (plain deposits)
   std::vector<std::filesystem::path> deposit_files;
   std::vector<double> phi_bulk, phi_global;
+  // Per stored deposit: its chain (replica) and tap (0 and the index for plain deposits).
+  std::vector<int> replicas;
+  std::vector<std::int64_t> taps;
   // analysis::default_sampling_height of the deposits (set by load_deposits).
   double sampling_height = 0;
+  // Set by load_deposits as the deposits stream by: the height of each bed, and
+  // per replica the positions test of its stored deposits (chain statistics).
+  std::vector<double> bed_heights;
+  std::vector<analysis::Cage_tracker> chain_positions;
   struct Aperture_results {
     double aperture = 0;
     std::vector<std::filesystem::path> discharged_files;  // same order as deposit_files
@@ -59,6 +67,9 @@ struct Amplitude_results {
   };
   std::vector<Aperture_results> apertures;
   std::vector<analysis::Arch_report> arches_before;
+  // Equilibration, correlation-corrected errors, verdict and warnings of the
+  // chains (analyse_chains; not computed for plain deposits, which are independent).
+  Amplitude_statistics statistics;
   std::optional<analysis::Structure_ensemble> structure;  // [structure] only: every stored deposit
 };
 
@@ -90,6 +101,14 @@ void load_deposits(Study& study);
 // 4. Discharges every stored deposit through every aperture (discharges/A<A>/),
 //    with the arches of the discharged states. Throws Stopped on a stop request.
 void run_discharges(Study& study, const Run_control& control = {});
+
+// 4b. The statistics of the tapping chains (study/chain_statistics.h): fills
+//    every amplitude's `statistics` from the per-tap histories (ensembles/),
+//    the stored deposits and their discharges. Needs stages 2-4.
+void analyse_chains(Study& study);
+
+// Warnings of every amplitude, in order (empty for healthy chains).
+std::vector<std::string> study_warnings(const Study& study);
 
 // 5. Density maps of the clogged runs, before and after (density/); nothing
 //    without an [analysis] section.
@@ -139,6 +158,9 @@ void run_one_plain_deposit(const Study& study, std::size_t deposit);
 // Fills study.amplitudes with the deposit files the scene's deposits stage
 // will store (names and order of its manifest), without running or reading
 // anything: what run_one_discharge needs before the deposits stage ended.
+// When the chains decide what they store (equilibration "auto", storing
+// "decorrelated", a target_sem), nothing is known in advance and the
+// amplitudes' deposit_files stay empty.
 void plan_deposits(Study& study);
 
 }  // namespace silo::study

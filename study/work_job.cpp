@@ -63,7 +63,7 @@ bool run_discharge_unit(const Study& st, std::size_t amplitude, std::size_t aper
 
 }  // namespace
 
-Work_job study_work_job(const Study& study) {
+Work_job study_work_job(const Study& study, Study* finished) {
   auto st = std::make_shared<Study>();
   st->scene = study.scene;
   st->out = study.out;
@@ -131,11 +131,12 @@ Work_job study_work_job(const Study& study) {
         break;
     }
   };
-  job.finish = [st](const Run_control& control) {
+  job.finish = [st, finished](const Run_control& control) {
     Study whole;
     whole.scene = st->scene;
     whole.out = st->out;
     run_study_stages(whole, control);
+    if (finished) *finished = std::move(whole);
   };
   return job;
 }

@@ -67,10 +67,13 @@ class Unit_scheduler {
 
 // The job of `silo run`: one unit per tapping chain (or plain deposit without
 // amplitudes), then one per discharge of a stored deposit through an aperture,
-// each needing the chain that stores its deposit; prepare = the clean-up of
+// each needing the chain that stores its deposit (when the chains decide what
+// they store, plan_deposits() knows no deposit in advance: the discharges then
+// run in `finish`, on the coordinator's threads); prepare = the clean-up of
 // run_study and prepare_folder, finish = run_study_stages (everything found
-// done; density, figures, summary, report).
-Work_job study_work_job(const Study& study);
+// done; density, figures, summary, report), which then stores the finished
+// study (its amplitudes, statistics and figures) in *finished if given.
+Work_job study_work_job(const Study& study, Study* finished = nullptr);
 
 // The job of `silo ensemble`: one unit per chain; finish runs the whole folder
 // (every chain found finished) and stores its result in *result (its

@@ -44,7 +44,23 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
   ASSERT_FALSE(summary["results"].empty());
+  // The chain statistics of every amplitude (CONTRACT: the fields of silo stats).
+  for (const auto& a : summary["amplitudes"]) {
+    for (const char* k : {"n", "t0", "g", "tau_int", "n_eff", "mean", "sem", "sem_corrected", "verdict", "warnings",
+                          "statistics", "chains", "production_start"})
+      EXPECT_TRUE(a.contains(k)) << k;
+    EXPECT_LE(a["n"].get<int>(), a["deposits"].get<int>());
+    EXPECT_EQ(a["production_start"], 3);  // equilibration_taps + 1
+    EXPECT_TRUE(a["statistics"].contains("fraction_in_arches"));
+    // The positions test saw every stored deposit of the chains (read one at a time).
+    int tracked = 0;
+    for (const auto& c : a["chains"])
+      if (c.contains("positions")) tracked += c["positions"]["deposits"].get<int>();
+    EXPECT_EQ(tracked, a["deposits"].get<int>());
+  }
+  EXPECT_TRUE(fs::exists(out / "ensembles" / "chains.csv"));
   const std::string html = test::slurp(out / "index.html");
+  EXPECT_NE(html.find("Chains: equilibration, correlation, stationarity"), std::string::npos);
   for (const auto& res : summary["results"]) {
     const double D = res["aperture"].get<double>();
     const int deposits = res["deposits"].get<int>();
@@ -217,6 +233,10 @@ TEST(RunCli, SceneErrorsGiveOneLineMessages) {
       {with("amplitudes = [1.5]", "amplitudes = [0.9]"), "amplitude"},
       {with("aperture = 2.5", "aperture = 11"), "aperture"},
       {with("[container]", "[container"), "bad.toml"},
+      {with("save_every = 2", "save_every = 2\nequilibration = \"sometimes\""), "tapping.equilibration"},
+      {with("save_every = 2", "save_every = 2\nstore = \"all\""), "tapping.store"},
+      {with("save_every = 2", "save_every = 2\ntarget_sem = -1"), "tapping.target_sem"},
+      {with("save_every = 2", "save_every = 2\nequilibration = \"auto\""), "tapping.equilibration_taps = 2"},
       {with("[run]", "[structure]\npsi6 = \"hexatic\"\n[run]"), "structure.psi6"},
       {with("[run]", "[structure]\nwall_band = -1\n[run]"), "structure.wall_band"},
       {with("[run]", "[structure]\nlocal_phi_bins = 0\n[run]"), "structure.local_phi_bins"},

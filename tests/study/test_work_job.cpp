@@ -92,5 +92,28 @@ TEST(PlanDeposits, NamesTheFilesOfTheManifestInItsOrder) {
   EXPECT_EQ(st.amplitudes[0].deposit_files, expect);
 }
 
+TEST(StudyWorkJob, ChainsThatDecideWhatTheyStoreLeaveTheDischargesToTheEnd) {
+  for (int variant = 0; variant < 3; ++variant) {
+    Study st;
+    st.scene.tapping.amplitudes = {1.5, 2.0};
+    st.scene.tapping.replicas = 2;
+    st.scene.tapping.equilibration_taps = 40;
+    st.scene.tapping.production_taps = 40;
+    st.scene.tapping.save_every = 2;
+    st.scene.tapping.auto_equilibration = variant == 0;
+    st.scene.tapping.decorrelated_store = variant == 1;
+    st.scene.tapping.target_sem = variant == 2 ? 1e-3 : 0;
+    st.scene.container.apertures = {2.5};
+    st.out = "unused";
+    plan_deposits(st);
+    ASSERT_EQ(st.amplitudes.size(), 2u);
+    for (const auto& a : st.amplitudes) EXPECT_TRUE(a.deposit_files.empty());
+    // Only the 4 chains are units; the final stage discharges what they stored.
+    const Work_job job = study_work_job(st);
+    ASSERT_EQ(job.units.size(), 4u) << "variant " << variant;
+    for (const auto& u : job.units) EXPECT_EQ(u.rfind("chain ", 0), 0u) << u;
+  }
+}
+
 }  // namespace
 }  // namespace silo::study
