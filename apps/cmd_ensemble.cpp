@@ -16,6 +16,8 @@
 #include "core/scenes.h"
 #include "core/validate.h"
 #include "study/ensemble_folder.h"
+#include "study/mpi/mpi_runner.h"
+#include "study/work_job.h"
 
 namespace silo::app {
 namespace {
@@ -40,7 +42,7 @@ struct Ensemble_args {
   Engine_flags engine;
 };
 
-void run(const Ensemble_args& a) {
+study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
   if (a.in.empty() == (a.n == 0)) throw Error("give either --in PACKING or --n N (with --width)");
   Filling_spec filling;  // the random start of --n
   filling.n = static_cast<std::size_t>(std::max<long long>(0, a.n));
@@ -93,16 +95,32 @@ void run(const Ensemble_args& a) {
     o.start.fill_fraction = filling.fill_fraction;
     o.start_description = "random filling";
   }
+  o.stop_after_taps = a.stop_after_taps;
+  o.abort_after_taps = a.abort_after_taps;
+  return o;
+}
+
+void run(const Ensemble_args& a) {
+  study::mpi::require_mpi_if_launched("silo ensemble");
   install_stop_on_sigint();
   study::Run_control control;
   control.threads = static_cast<int>(a.threads);
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
-  o.stop_after_taps = a.stop_after_taps;
-  o.abort_after_taps = a.abort_after_taps;
-
-  const io::Folder_lock lock(a.out);  // one writer per folder
-  const study::Ensemble_folder_result r = study::run_ensemble_folder(o, control);
+  study::Ensemble_folder_result r;
+  if (study::mpi::launched_by_mpi()) {  // rank 0 locks the folder (docs/cluster.md)
+    const bool coordinator = study::mpi::run_job_under_mpi(
+        [&] {
+          study::Work_job job = study::ensemble_work_job(folder_options(a), &r);
+          return job;
+        },
+        control);
+    if (!coordinator) return;  // the result is printed once, by rank 0
+  } else {
+    const study::Ensemble_folder_options o = folder_options(a);
+    const io::Folder_lock lock(a.out);  // one writer per folder
+    r = study::run_ensemble_folder(o, control);
+  }
   if (!r.complete)
     throw study::Stopped("stopped after " + std::to_string(r.taps_this_run) + " taps; checkpoints written in " + a.out +
                          "; run the same command again to continue");

@@ -14,7 +14,7 @@ set(SILO_FUZZ_SOURCES_cli_options
   ${PROJECT_SOURCE_DIR}/apps/cmd_discharge.cpp ${PROJECT_SOURCE_DIR}/apps/cmd_ensemble.cpp
   ${PROJECT_SOURCE_DIR}/apps/cmd_discharge_ensemble.cpp ${PROJECT_SOURCE_DIR}/apps/cli_util.cpp
   ${PROJECT_SOURCE_DIR}/apps/progress.cpp ${PROJECT_SOURCE_DIR}/apps/stop_signal.cpp)
-set(SILO_FUZZ_LINKS_cli_options silo_study CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+set(SILO_FUZZ_LINKS_cli_options silo_study silo_study_mpi CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 foreach(name ${SILO_FUZZ_TARGETS})
   if(SILO_FUZZ AND SILO_FUZZ_LIBFUZZER)

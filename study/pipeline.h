@@ -14,8 +14,10 @@
 // A front end runs the whole study with run_study(), or the stages one by one
 // in the order below (each needs the ones before it, run here or elsewhere on
 // the same folder), or single units of work: run_tapping_chains() for some
-// chains, run_one_discharge() for one stored deposit.
+// chains, run_one_discharge() for one stored deposit (study/work_job.h spreads
+// them over processes).
 #pragma once
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -27,6 +29,7 @@
 #include "analysis/discharge_stats.h"
 #include "analysis/structure_ensemble.h"
 #include "core/packing.h"
+#include "study/chain_statistics.h"
 #include "study/discharge_folder.h"
 #include "study/ensemble.h"
 #include "study/run_control.h"
@@ -42,8 +45,15 @@ struct Amplitude_results {
   double amplitude = 0;  // 0 when the scene has no tapping (plain deposits)
   std::vector<std::filesystem::path> deposit_files;
   std::vector<double> phi_bulk, phi_global;
+  // Per stored deposit: its chain (replica) and tap (0 and the index for plain deposits).
+  std::vector<int> replicas;
+  std::vector<std::int64_t> taps;
   // analysis::default_sampling_height of the deposits (set by load_deposits).
   double sampling_height = 0;
+  // Set by load_deposits as the deposits stream by: the height of each bed, and
+  // per replica the positions test of its stored deposits (chain statistics).
+  std::vector<double> bed_heights;
+  std::vector<analysis::Cage_tracker> chain_positions;
   struct Aperture_results {
     double aperture = 0;
     std::vector<std::filesystem::path> discharged_files;  // same order as deposit_files
@@ -57,6 +67,9 @@ struct Amplitude_results {
   };
   std::vector<Aperture_results> apertures;
   std::vector<analysis::Arch_summary> arches_before;
+  // Equilibration, correlation-corrected errors, verdict and warnings of the
+  // chains (analyse_chains; not computed for plain deposits, which are independent).
+  Amplitude_statistics statistics;
   std::optional<analysis::Structure_ensemble> structure;  // [structure] only: every stored deposit
 };
 
@@ -89,6 +102,14 @@ void load_deposits(Study& study);
 //    with the arches of the discharged states. Throws Stopped on a stop request.
 void run_discharges(Study& study, const Run_control& control = {});
 
+// 4b. The statistics of the tapping chains (study/chain_statistics.h): fills
+//    every amplitude's `statistics` from the per-tap histories (ensembles/),
+//    the stored deposits and their discharges. Needs stages 2-4.
+void analyse_chains(Study& study);
+
+// Warnings of every amplitude, in order (empty for healthy chains).
+std::vector<std::string> study_warnings(const Study& study);
+
 // 5. Density maps of the clogged runs, before and after (density/); nothing
 //    without an [analysis] section.
 void run_density(Study& study);
@@ -109,8 +130,14 @@ void write_study_figures(Study& study);
 void write_study_summary(const Study& study);
 void write_study_report(const Study& study);
 
-// All stages in order (figures only if scene.figures.enabled).
+// All stages in order (figures only if scene.figures.enabled), holding the
+// folder's lock (io::Folder_lock: a second run on the folder is refused) after
+// removing the temporary files a killed run left.
 void run_study(Study& study, const Run_control& control = {});
+
+// The stages of run_study without the lock and the clean-up: for a caller that
+// holds the folder's lock itself (the coordinator of an MPI job, study/work_job.h).
+void run_study_stages(Study& study, const Run_control& control = {});
 
 // Units of work. The tapping chains of the scene (empty without amplitudes):
 std::vector<Chain_id> tapping_chains(const Scene& scene);
@@ -121,8 +148,19 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // Discharge of stored deposit `deposit` of amplitude `amplitude` (indices into
 // study.amplitudes and its deposit_files, after run_deposits) through aperture
 // `aperture` (an index into scene.container.apertures), written into the folder
-// run_discharges reads; returns its manifest row.
-Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture,
-                                   std::size_t deposit);
+// run_discharges reads; returns its manifest row. With `stop`, it is checked
+// during the discharge (silo::Interrupted is thrown, nothing written).
+Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                                   const std::atomic<bool>* stop = nullptr);
+// Without amplitudes: plain deposit number `deposit` (0..replicas-1) into
+// deposits/, unless it exists.
+void run_one_plain_deposit(const Study& study, std::size_t deposit);
+// Fills study.amplitudes with the deposit files the scene's deposits stage
+// will store (names and order of its manifest), without running or reading
+// anything: what run_one_discharge needs before the deposits stage ended.
+// When the chains decide what they store (equilibration "auto", storing
+// "decorrelated", a target_sem), nothing is known in advance and the
+// amplitudes' deposit_files stay empty.
+void plan_deposits(Study& study);
 
 }  // namespace silo::study
