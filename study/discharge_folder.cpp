@@ -108,11 +108,35 @@ std::string discharge_output_name(const std::filesystem::path& deposit, double a
 
 std::string discharge_manifest_name(double aperture) { return "discharge-D" + io::format_double(aperture) + ".csv"; }
 
+std::vector<std::string> discharge_output_names(const std::vector<std::filesystem::path>& deposits, double aperture) {
+  std::vector<std::string> names;
+  std::map<std::string, std::size_t> seen;
+  bool unique = true;
+  for (const auto& d : deposits) {
+    if (d.string().find_first_of(",\n\r") != std::string::npos)
+      throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
+    names.push_back(discharge_output_name(d, aperture));
+    unique = seen.emplace(names.back(), names.size() - 1).second && unique;
+  }
+  if (unique) return names;
+  seen.clear();
+  for (std::size_t k = 0; k < deposits.size(); ++k) {
+    const std::string folder = deposits[k].parent_path().filename().string();
+    if (!folder.empty()) names[k] = folder + "_" + names[k];
+    const auto [it, fresh] = seen.emplace(names[k], k);
+    if (!fresh)
+      throw Error(deposits[k].string() + ": same file name as " + deposits[it->second].string() +
+                  " (outputs would collide)");
+  }
+  return names;
+}
+
 Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
-                               const Ensemble_discharge_options& options, std::size_t index) {
+                               const std::string& output_name, const Ensemble_discharge_options& options,
+                               std::size_t index) {
   const std::string source = deposit.string();
   const std::string listed = relative_to(deposit, out_dir);
-  const std::filesystem::path output = out_dir / discharge_output_name(deposit, options.aperture);
+  const std::filesystem::path output = out_dir / output_name;
   const std::string text = io::read_file(deposit);
   const auto inputs = inputs_of(text, options, index);
   if (std::filesystem::exists(output)) return read_back(output, listed, options.aperture, inputs);
@@ -139,14 +163,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
   const double aperture = options.aperture;
   if (!std::isfinite(aperture) || !(aperture > 0))
     throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0");
-  std::map<std::string, std::string> owner;
-  for (const auto& d : deposits) {
-    if (d.string().find_first_of(",\n\r") != std::string::npos)
-      throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
-    const std::string name = discharge_output_name(d, aperture);
-    const auto [it, fresh] = owner.emplace(name, d.string());
-    if (!fresh) throw Error(d.string() + ": same file name as " + it->second + " (outputs would collide)");
-  }
+  const std::vector<std::string> names = discharge_output_names(deposits, aperture);
   io::create_folder(out_dir);
   io::remove_stale_temporaries(out_dir);
   Ensemble_discharge_options opts = options;
@@ -162,7 +179,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
       return;
     }
     try {
-      records[k] = discharge_one(deposits[k], out_dir, opts, k);
+      records[k] = discharge_one(deposits[k], out_dir, names[k], opts, k);
     } catch (const Interrupted&) {
       skipped = true;  // stopped inside the discharge: nothing of it is kept
       return;

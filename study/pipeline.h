@@ -14,8 +14,10 @@
 // A front end runs the whole study with run_study(), or the stages one by one
 // in the order below (each needs the ones before it, run here or elsewhere on
 // the same folder), or single units of work: run_tapping_chains() for some
-// chains, run_one_discharge() for one stored deposit.
+// chains, run_one_discharge() for one stored deposit (study/work_job.h spreads
+// them over processes).
 #pragma once
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -128,8 +130,14 @@ void write_study_figures(Study& study);
 void write_study_summary(const Study& study);
 void write_study_report(const Study& study);
 
-// All stages in order (figures only if scene.figures.enabled).
+// All stages in order (figures only if scene.figures.enabled), holding the
+// folder's lock (io::Folder_lock: a second run on the folder is refused) after
+// removing the temporary files a killed run left.
 void run_study(Study& study, const Run_control& control = {});
+
+// The stages of run_study without the lock and the clean-up: for a caller that
+// holds the folder's lock itself (the coordinator of an MPI job, study/work_job.h).
+void run_study_stages(Study& study, const Run_control& control = {});
 
 // Units of work. The tapping chains of the scene (empty without amplitudes):
 std::vector<Chain_id> tapping_chains(const Scene& scene);
@@ -140,8 +148,19 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // Discharge of stored deposit `deposit` of amplitude `amplitude` (indices into
 // study.amplitudes and its deposit_files, after run_deposits) through aperture
 // `aperture` (an index into scene.container.apertures), written into the folder
-// run_discharges reads; returns its manifest row.
-Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture,
-                                   std::size_t deposit);
+// run_discharges reads; returns its manifest row. With `stop`, it is checked
+// during the discharge (silo::Interrupted is thrown, nothing written).
+Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                                   const std::atomic<bool>* stop = nullptr);
+// Without amplitudes: plain deposit number `deposit` (0..replicas-1) into
+// deposits/, unless it exists.
+void run_one_plain_deposit(const Study& study, std::size_t deposit);
+// Fills study.amplitudes with the deposit files the scene's deposits stage
+// will store (names and order of its manifest), without running or reading
+// anything: what run_one_discharge needs before the deposits stage ended.
+// When the chains decide what they store (equilibration "auto", storing
+// "decorrelated", a target_sem), nothing is known in advance and the
+// amplitudes' deposit_files stay empty.
+void plan_deposits(Study& study);
 
 }  // namespace silo::study
