@@ -184,6 +184,17 @@ void density_figures(Figure_writer& fw, double aperture_index_value, std::size_t
 
 // ----- statistics of the chains ------------------------------------------------
 
+// Replicas combined (k >= 2), the fields of `silo stats --replica-column`: split R-hat,
+// Cochran's test of the replica means, the error from their spread, and whether they agree.
+void replica_json(nlohmann::json& j, const analysis::Replica_analysis& r) {
+  j["rhat"] = to_json_or_null(r.rhat);
+  j["replicas_agree"] = r.replicas_agree;
+  j["sem_between"] = to_json_or_null(r.sem_between);
+  j["heterogeneity"] = {{"q", to_json_or_null(r.heterogeneity.q)},
+                        {"p_value", to_json_or_null(r.heterogeneity.p_value)},
+                        {"i2", to_json_or_null(r.heterogeneity.i2)}};
+}
+
 // The fields of silo stats (CONTRACT.md) for one observable of the stored deposits.
 nlohmann::json observable_json(const Observable_statistics& o) {
   nlohmann::json j;
@@ -197,10 +208,7 @@ nlohmann::json observable_json(const Observable_statistics& o) {
   j["n_eff"] = to_json_or_null(r.n_eff);
   j["sem_corrected"] = to_json_or_null(r.sem_corrected);
   j["verdict"] = o.analysed ? nlohmann::json(analysis::to_string(r.verdict)) : nlohmann::json(nullptr);
-  if (r.replicas.size() >= 2) {
-    j["rhat"] = to_json_or_null(r.rhat);
-    j["replicas_agree"] = r.replicas_agree;
-  }
+  if (r.replicas.size() >= 2) replica_json(j, r);
   return j;
 }
 
@@ -286,10 +294,7 @@ void statistics_json(nlohmann::json& ja, const Amplitude_results& a) {
     chains.push_back(jc);
   }
   ja["chains"] = chains;
-  if (s.chains.size() >= 2) {
-    ja["rhat"] = to_json_or_null(s.production.rhat);
-    ja["replicas_agree"] = s.production.replicas_agree;
-  }
+  if (s.chains.size() >= 2) replica_json(ja, s.production);
   ja["warnings"] = s.warnings;
   ja["statistics"] = stats;
 }
@@ -935,6 +940,26 @@ void write_chain_section(std::ostringstream& h, const Study& st) {
     }
   }
   h << "</table>\n";
+  // Replicas of one amplitude: do the chains sit in one state?
+  bool replicas = false;
+  for (const auto& a : st.amplitudes) replicas = replicas || a.statistics.production.replicas.size() >= 2;
+  if (replicas) {
+    h << "<p>Replicas: split R-hat of the per-tap production regions (near 1 when the chains sample one "
+         "state), Cochran's Q of the replica means against their corrected errors (k &minus; 1 degrees of "
+         "freedom; p &lt; 0.01: the replicas disagree and the error of the mean is the spread of their means, "
+         "&plusmn; between).</p>\n"
+         "<table><tr><th>A</th><th>replicas</th><th>R-hat</th><th>Q</th><th>p</th><th>I<sup>2</sup></th>"
+         "<th>&plusmn; between</th><th>agree</th></tr>\n";
+    for (const auto& a : st.amplitudes) {
+      const analysis::Replica_analysis& r = a.statistics.production;
+      if (r.replicas.size() < 2) continue;
+      h << "<tr><td>" << num(a.amplitude) << "</td><td>" << r.replicas.size() << "</td><td>" << cell(r.rhat)
+        << "</td><td>" << cell(r.heterogeneity.q, 3) << "</td><td>" << cell(r.heterogeneity.p_value, 2) << "</td><td>"
+        << cell(r.heterogeneity.i2, 2) << "</td><td>" << cell(r.sem_between, 2) << "</td><td>"
+        << (r.replicas_agree ? "yes" : "no") << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
   const auto warnings = study_warnings(st);
   if (warnings.empty()) {
     h << "<p>No warning: every chain is stationary over its production taps.</p>\n";

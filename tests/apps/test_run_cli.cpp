@@ -194,6 +194,13 @@ TEST(RunCli, ReplicasDischargeEveryDepositOfEveryReplica) {
   ASSERT_EQ(summary["results"].size(), 1u);
   EXPECT_EQ(summary["results"][0]["deposits"].get<int>(), 3 * 2);  // 3 replicas x 4/2 stored deposits
   EXPECT_EQ(summary["results"][0]["discharges"].get<int>(), 3 * 2);
+  // The replicas compared (docs/statistics.md): R-hat and Cochran's test, in the summary and the report.
+  const auto& amp = summary["amplitudes"][0];
+  EXPECT_EQ(amp["chains"].size(), 3u);
+  for (const char* k : {"rhat", "replicas_agree", "sem_between", "heterogeneity"}) EXPECT_TRUE(amp.contains(k)) << k;
+  for (const char* k : {"q", "p_value", "i2"}) EXPECT_TRUE(amp["heterogeneity"].contains(k)) << k;
+  EXPECT_TRUE(amp["statistics"]["phi_bulk"].contains("heterogeneity"));
+  EXPECT_NE(test::slurp(out / "index.html").find("Replicas: split R-hat"), std::string::npos);
   std::set<std::string> initial_states;
   for (int rep = 0; rep < 3; ++rep)
     for (const char* tap : {"000004", "000006"}) {
