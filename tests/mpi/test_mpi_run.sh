@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end tests of `mpirun -n K silo ...` (docs/cluster.md), run by ctest:
-#   identity  a small scene (2 amplitudes x 3 replicas) on 3 ranks gives the files of a
+#   identity  a small scene (2 amplitudes x 3 replicas) on 2, 3, 4 ranks gives the files of a
 #             one-process run, byte for byte (timing fields aside), for other thread counts too;
 #             `silo ensemble` and `silo discharge-ensemble` likewise.
 #   kill      one rank is killed (SIGKILL) mid-run: the job exits non-zero without hanging;
@@ -21,8 +21,7 @@ grep -q '^replicas = 3' "$scene" || fail "could not make the test scene"
 
 # Every file of two folders, byte for byte; index.html and summary.json carry no
 # timing fields (the run's time goes to stderr only), so nothing is excluded. The
-# discharge manifests name the deposits by their path as the run saw it (--out
-# included), so each run goes to `run` inside its own folder.
+# manifests name files relative to their folder, so folders of other names compare.
 same_tree() {
   local a=$1 b=$2
   diff -r -q "$a" "$b" > "$work/diff.txt" || { cat "$work/diff.txt" >&2; fail "$a and $b differ"; }
@@ -38,6 +37,8 @@ identity)
   same_tree "$work/one/run" "$work/three/run"
   (cd "$work/two" && mpirun -n 2 "$silo" run "$scene" --out run --quiet --threads 2)
   same_tree "$work/one/run" "$work/two/run"
+  mpirun -n 4 "$silo" run "$scene" --out "$work/four-ranks" --quiet --threads 1  # another name, absolute
+  same_tree "$work/one/run" "$work/four-ranks"
   # A rerun on a finished folder changes nothing; another scene is refused.
   (cd "$work/three" && mpirun -n 3 "$silo" run "$scene" --out run --quiet --threads 1)
   same_tree "$work/one/run" "$work/three/run"
