@@ -265,7 +265,22 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   std::vector<Chain_state> last(chains.size());  // last checkpoint of each chain (own slot per chain)
   std::int64_t already = 0;
   std::vector<std::optional<Chain_state>> resumed(chains.size());
-  for (const Chain_id& c : chains) resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c), o.protocol);
+  std::vector<bool> is_selected(chains.size(), false);
+  for (const Chain_id& c : selected) is_selected[c.index] = true;
+  for (const Chain_id& c : chains) {
+    if (is_selected[c.index]) {
+      resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c), o.protocol);
+      continue;
+    }
+    // Another call's chain: its checkpoint only says whether the ensemble is complete. One that
+    // cannot be read (damaged) counts as unfinished, and the call
+    // that runs that chain reports it.
+    try {
+      resumed[c.index] = read_checkpoint(o.out / chain_folder_name(c), o.protocol);
+    } catch (const Error&) {
+      resumed[c.index].reset();
+    }
+  }
   for (const Chain_id& c : selected)
     if (resumed[c.index]) already += resumed[c.index]->taps_done;
   const std::int64_t total = static_cast<std::int64_t>(selected.size()) * o.protocol.total_taps();

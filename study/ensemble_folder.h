@@ -12,8 +12,9 @@
 //  - Chains are independent units of work: a call may run only some of them
 //    (`chains`), e.g. one process per chain on a shared folder; such a call
 //    touches only its chains' folders (it removes stale temporaries there
-//    alone), and the folder's manifest is written by whichever call finds
-//    every chain finished.
+//    alone), errors in the other chains' checkpoints are left to the calls
+//    that run them (such a chain counts as unfinished), and the folder's
+//    manifest is written by whichever call finds every chain finished.
 #pragma once
 #include <atomic>
 #include <cstdint>

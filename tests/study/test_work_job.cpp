@@ -3,9 +3,14 @@
 // deposit files against the ones a run stores.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "core/error.h"
 #include "study/discharge_folder.h"
+#include "study/ensemble_folder.h"
 #include "study/work_job.h"
+#include "support/test_util.h"
 
 namespace silo::study {
 namespace {
@@ -112,6 +117,39 @@ TEST(StudyWorkJob, ChainsThatDecideWhatTheyStoreLeaveTheDischargesToTheEnd) {
     const Work_job job = study_work_job(st);
     ASSERT_EQ(job.units.size(), 4u) << "variant " << variant;
     for (const auto& u : job.units) EXPECT_EQ(u.rfind("chain ", 0), 0u) << u;
+  }
+}
+
+TEST(ChainUnits, ADamagedCheckpointIsReportedByItsOwnChainsUnit) {
+  namespace fs = std::filesystem;
+  Ensemble_folder_options o;
+  o.out = test::temp_dir("chain_units") / "ens";
+  o.amplitudes = {1.5};
+  o.replicas = 2;
+  o.protocol.equilibration_taps = 1;
+  o.protocol.production_taps = 2;
+  o.protocol.save_every = 1;
+  o.protocol.tap.mc_sweeps = 2;
+  o.start.n = 30;
+  o.start.container.width = 6;
+  o.start_description = "random filling";
+  o.chains = {0};
+  EXPECT_FALSE(run_ensemble_folder(o).complete);  // chain 1 not run yet
+  o.chains = {1};
+  EXPECT_TRUE(run_ensemble_folder(o).complete);  // the last chain's unit writes the manifest
+  fs::remove(o.out / "manifest.csv");
+  std::ofstream(o.out / "A1.5_r1" / "checkpoint.csv") << "damaged\n";
+  // Chain 0's unit is not blamed: chain 1 counts as unfinished, no manifest.
+  o.chains = {0};
+  EXPECT_FALSE(run_ensemble_folder(o).complete);
+  EXPECT_FALSE(fs::exists(o.out / "manifest.csv"));
+  // Chain 1's unit reports its file.
+  o.chains = {1};
+  try {
+    run_ensemble_folder(o);
+    FAIL() << "a damaged checkpoint was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("A1.5_r1/checkpoint.csv"), std::string::npos) << e.what();
   }
 }
 
