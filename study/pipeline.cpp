@@ -201,12 +201,12 @@ std::vector<std::pair<std::string, std::string>> scene_keys(const std::string& t
 std::string first_difference(const Scene& was, const Scene& now) {
   const auto a = scene_keys(scene_to_toml(was)), b = scene_keys(scene_to_toml(now));
   for (const auto& [key, value] : b) {
-    const auto it = std::find_if(a.begin(), a.end(), [&](const auto& kv) { return kv.first == key; });
+    const auto it = std::find_if(a.begin(), a.end(), [&k = key](const auto& kv) { return kv.first == k; });
     if (it == a.end()) return "key '" + key + "' was not set, now " + io::excerpt(value);
     if (it->second != value) return "key '" + key + "' was " + io::excerpt(it->second) + ", now " + io::excerpt(value);
   }
   for (const auto& [key, value] : a)
-    if (std::none_of(b.begin(), b.end(), [&](const auto& kv) { return kv.first == key; }))
+    if (std::none_of(b.begin(), b.end(), [&k = key](const auto& kv) { return kv.first == k; }))
       return "key '" + key + "' was " + io::excerpt(value) + ", now not set";
   return "the scenes differ";
 }
