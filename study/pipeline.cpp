@@ -17,8 +17,10 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <span>
 #include <sstream>
+#include <stdexcept>
 
 #include "analysis/packing_fraction.h"
 #include "core/check.h"
@@ -44,7 +46,7 @@ std::string num(double v) { return io::format_double(v); }
 void read_tapping_manifest(const fs::path& dir, Study& st) {
   const Csv_table t = Csv_table::read(dir / "manifest.csv");
   const std::size_t ca = t.column("amplitude"), cf = t.column("file"), cb = t.column("phi_bulk"),
-                    cg = t.column("phi_global");
+                    cg = t.column("phi_global"), cr = t.column("replica"), ct = t.column("tap");
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double a = t.number(i, ca);
     auto it = std::find_if(st.amplitudes.begin(), st.amplitudes.end(),
@@ -57,6 +59,8 @@ void read_tapping_manifest(const fs::path& dir, Study& st) {
     it->deposit_files.push_back(dir / t.text(i, cf));
     it->phi_bulk.push_back(t.number(i, cb));
     it->phi_global.push_back(t.number(i, cg));
+    it->replicas.push_back(static_cast<int>(t.integer(i, cr)));
+    it->taps.push_back(t.integer(i, ct));
   }
 }
 
@@ -71,6 +75,11 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   eo.protocol.equilibration_taps = sc.tapping.equilibration_taps;
   eo.protocol.production_taps = sc.tapping.production_taps;
   eo.protocol.save_every = sc.tapping.save_every;
+  using Protocol = Ensemble_protocol;
+  eo.protocol.equilibration =
+      sc.tapping.auto_equilibration ? Protocol::Equilibration::automatic : Protocol::Equilibration::fixed;
+  eo.protocol.store = sc.tapping.decorrelated_store ? Protocol::Store::decorrelated : Protocol::Store::every;
+  eo.protocol.target_sem = sc.tapping.target_sem;
   eo.protocol.seed = sc.run.seed;
   eo.start.n = static_cast<std::size_t>(sc.particles.count);
   eo.start.container.width = sc.container.width;
@@ -94,7 +103,9 @@ void run_plain_deposits(Study& st, const Run_control& control) {
   const auto count = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
   Amplitude_results res;
   res.deposit_files.resize(count);
+  res.replicas.assign(count, 0);
   for (std::size_t k = 0; k < count; ++k) {
+    res.taps.push_back(static_cast<std::int64_t>(k));
     char name[64];
     std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
     res.deposit_files[k] = dir / name;
@@ -322,15 +333,27 @@ void load_deposits(Study& st) {
     const bool measure = a.phi_bulk.empty();
     a.arches_before.clear();
     a.sampling_height = std::numeric_limits<double>::infinity();
-    for (const auto& file : a.deposit_files) {
+    a.bed_heights.clear();
+    a.chain_positions.clear();
+    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
+      const auto& file = a.deposit_files[k];
       const Packing p = io::read_packing(file);
       if (measure) {
         a.phi_bulk.push_back(bulk_packing_fraction(p));
         a.phi_global.push_back(global_packing_fraction(p));
       }
       a.arches_before.push_back(analysis::analyse_arches(p));
+      a.bed_heights.push_back(bed_height(p));
       // The lowest top over the deposits, as default_sampling_height of them all.
       a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
+      if (a.amplitude <= 0) continue;  // plain deposits: no chains
+      const auto r = static_cast<std::size_t>(a.replicas.at(k));
+      if (r >= a.chain_positions.size()) a.chain_positions.resize(r + 1);
+      try {
+        a.chain_positions[r].add(p.x, p.y);
+      } catch (const std::invalid_argument&) {
+        throw Error(file.string() + ": " + std::to_string(p.size()) + " disks, unlike the chain's first deposit");
+      }
     }
   }
 }
@@ -356,6 +379,71 @@ void run_discharges(Study& st, const Run_control& control) {
   }
 }
 
+void analyse_chains(Study& st) {
+  const fs::path phi_csv = st.out / "ensembles" / "phi_vs_tap.csv";
+  std::optional<Csv_table> history;
+  for (auto& a : st.amplitudes) {
+    a.statistics = {};
+    if (a.amplitude <= 0) continue;  // plain deposits: independent by construction
+    if (!history) history = Csv_table::read(phi_csv);
+    const Csv_table& t = *history;
+    const std::size_t ca = t.column("amplitude"), cr = t.column("replica"), ct = t.column("tap"),
+                      cb = t.column("phi_bulk");
+    Amplitude_input in;
+    in.amplitude = a.amplitude;
+    const auto replicas = static_cast<int>(st.scene.tapping.replicas);
+    in.chains.resize(static_cast<std::size_t>(replicas));
+    for (int r = 0; r < replicas; ++r) {
+      in.chains[static_cast<std::size_t>(r)].replica = r;
+      in.chains[static_cast<std::size_t>(r)].production_start = st.scene.tapping.equilibration_taps + 1;
+    }
+    // The production start each chain decided (equilibration = "auto"); ensembles
+    // made before chains.csv followed the fixed schedule.
+    const fs::path schedule = st.out / "ensembles" / "chains.csv";
+    if (fs::exists(schedule)) {
+      const Csv_table c = Csv_table::read(schedule);
+      const std::size_t sa = c.column("amplitude"), sr = c.column("replica"), sp = c.column("production_start");
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        if (c.number(i, sa) != a.amplitude) continue;
+        const std::int64_t r = c.integer(i, sr);
+        if (r < 0 || r >= replicas) throw Error(c.where(i) + ": replica " + c.text(i, sr) + " is not in the scene");
+        in.chains[static_cast<std::size_t>(r)].production_start = c.integer(i, sp);
+      }
+    }
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t.number(i, ca) != a.amplitude) continue;
+      const std::int64_t r = t.integer(i, cr);
+      if (r < 0 || r >= replicas) throw Error(t.where(i) + ": replica " + t.text(i, cr) + " is not in the scene");
+      Chain_input& c = in.chains[static_cast<std::size_t>(r)];
+      c.taps.push_back(static_cast<double>(t.integer(i, ct)));
+      c.phi_bulk.push_back(t.number(i, cb));
+    }
+    in.names = {"phi_bulk", "phi_global", "bed_height", "fraction_in_arches"};
+    in.stored.assign(in.names.size(), std::vector<std::vector<double>>(in.chains.size()));
+    in.avalanches.assign(a.apertures.size(), std::vector<std::vector<double>>(in.chains.size()));
+    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
+      const auto r = static_cast<std::size_t>(a.replicas.at(k));
+      if (r >= in.chains.size()) throw Error(a.deposit_files[k].string() + ": replica out of range");
+      in.stored[0][r].push_back(a.phi_bulk[k]);
+      in.stored[1][r].push_back(a.phi_global[k]);
+      in.stored[2][r].push_back(a.bed_heights.at(k));
+      in.stored[3][r].push_back(k < a.arches_before.size() ? a.arches_before[k].fraction_in_arches : NAN);
+      for (std::size_t ap = 0; ap < a.apertures.size(); ++ap)
+        if (k < a.apertures[ap].outcomes.size())
+          in.avalanches[ap][r].push_back(static_cast<double>(a.apertures[ap].outcomes[k].removed));
+    }
+    for (std::size_t r = 0; r < in.chains.size() && r < a.chain_positions.size(); ++r)
+      in.chains[r].positions = a.chain_positions[r];
+    a.statistics = amplitude_statistics(in);
+  }
+}
+
+std::vector<std::string> study_warnings(const Study& st) {
+  std::vector<std::string> out;
+  for (const auto& a : st.amplitudes) out.insert(out.end(), a.statistics.warnings.begin(), a.statistics.warnings.end());
+  return out;
+}
+
 void run_study(Study& st, const Run_control& control) {
   // One run per folder: a second `silo run` on it is refused here, before it
   // touches anything, and temporary files of a killed run are cleared.
@@ -371,6 +459,7 @@ void run_study(Study& st, const Run_control& control) {
   check_stop();
   run_discharges(st, control);
   check_stop();
+  analyse_chains(st);
   run_density(st);
   check_stop();
   run_structure(st, control);

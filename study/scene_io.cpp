@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/validate.h"
+#include "study/ensemble.h"
 
 namespace silo::study {
 
@@ -205,6 +206,11 @@ void validate(const Scene& s, const std::string& source, const Scene_keys& keys)
   require_stored_deposits(tap.production_taps, tap.save_every, name("tapping.production_taps"),
                           name("tapping.save_every"));
   require_replicas(tap.replicas, name("tapping.replicas"));
+  require_non_negative(tap.target_sem, name("tapping.target_sem"));  // 0 = no target
+  if (tap.auto_equilibration && tap.equilibration_taps < min_auto_equilibration_taps)
+    fail("tapping.equilibration_taps = " + std::to_string(tap.equilibration_taps) +
+         " must be >= " + std::to_string(min_auto_equilibration_taps) +
+         " with tapping.equilibration = \"auto\" (it is the cap of the detection)");
 
   if (s.analysis) {
     const Scene_analysis& a = *s.analysis;
@@ -414,7 +420,8 @@ void read_deposition(const Scene_reader& in, const toml::table& root, Scene& s) 
 void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
   const toml::table* t = in.section(root, "tapping", true);
   in.require_known_keys(*t, "tapping",
-                        {"amplitudes", "mc_sweeps", "equilibration_taps", "production_taps", "save_every", "replicas"});
+                        {"amplitudes", "mc_sweeps", "equilibration_taps", "production_taps", "save_every", "replicas",
+                         "equilibration", "store", "target_sem"});
   auto& tap = s.tapping;
   tap.amplitudes = in.numbers(in.required(t, "tapping", "amplitudes"), "tapping.amplitudes", false);
   if (tap.amplitudes.empty()) in.fail("tapping.amplitudes must list at least one amplitude");
@@ -423,6 +430,13 @@ void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
   tap.production_taps = in.integer_or(t, "tapping", "production_taps", tap.production_taps);
   tap.save_every = in.integer_or(t, "tapping", "save_every", tap.save_every);
   tap.replicas = in.integer_or(t, "tapping", "replicas", tap.replicas);
+  tap.auto_equilibration = in.choice(t, "tapping", "equilibration", {"fixed", "auto"}, 0) == 1;
+  tap.decorrelated_store = in.choice(t, "tapping", "store", {"every", "decorrelated"}, 0) == 1;
+  tap.target_sem = in.number_or(t, "tapping", "target_sem", tap.target_sem);
+  // 0 means "no target" in the scene; written in the file it is a mistake (validate
+  // checks the rest).
+  if (in.find(t, "target_sem") && tap.target_sem == 0)
+    in.fail("tapping.target_sem = 0 must be > 0 (leave the key out for no target)");
 }
 
 void read_analysis(const Scene_reader& in, const toml::table& root, Scene& s) {
@@ -591,6 +605,9 @@ std::string scene_to_toml(const Scene& s) {
   line("production_taps", std::to_string(t.production_taps));
   line("save_every", std::to_string(t.save_every));
   line("replicas", std::to_string(t.replicas));
+  line("equilibration", toml_string(t.auto_equilibration ? "auto" : "fixed"));
+  line("store", toml_string(t.decorrelated_store ? "decorrelated" : "every"));
+  if (t.target_sem > 0) line("target_sem", toml_number(t.target_sem));
 
   if (s.analysis) {
     const auto& a = *s.analysis;
