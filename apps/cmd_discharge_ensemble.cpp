@@ -15,6 +15,8 @@
 #include "core/io/folder_lock.h"
 #include "core/validate.h"
 #include "study/discharge_folder.h"
+#include "study/mpi/mpi_runner.h"
+#include "study/work_job.h"
 
 namespace silo::app {
 namespace {
@@ -38,7 +40,12 @@ nlohmann::json to_json(const Avalanche_statistics& s) {
           {"max", s.max},   {"bin_width", s.bin_width},       {"histogram", s.histogram}};
 }
 
-void run_ensemble(const Ensemble_args& a) {
+struct Discharge_inputs {
+  std::vector<std::filesystem::path> deposits;
+  study::Ensemble_discharge_options options;
+};
+
+Discharge_inputs inputs(const Ensemble_args& a) {
   if (a.manifest.empty() == a.in.empty()) throw Error("give exactly one of --manifest or --in");
   require_thread_count(a.threads, "--threads");
   require_count(static_cast<std::int64_t>(a.bin_width), "--bin-width");
@@ -52,13 +59,31 @@ void run_ensemble(const Ensemble_args& a) {
   o.aperture = a.aperture;
   o.engine = a.engine.options(a.seed);
   o.seed = a.seed;
+  return {std::move(deposits), o};
+}
+
+void run_ensemble(const Ensemble_args& a) {
+  study::mpi::require_mpi_if_launched("silo discharge-ensemble");
   study::Run_control control;
   control.threads = static_cast<int>(a.threads);
   install_stop_on_sigint();
   control.stop = &stop_flag();
   control.progress = progress_printer(a.quiet);
-  const io::Folder_lock lock(a.out);  // one writer per folder
-  const auto records = study::discharge_ensemble(deposits, a.out, o, control);
+  std::vector<study::Discharge_record> records;
+  if (study::mpi::launched_by_mpi()) {  // rank 0 locks the folder (docs/cluster.md)
+    const bool coordinator = study::mpi::run_job_under_mpi(
+        [&] {
+          const Discharge_inputs in = inputs(a);
+          study::Work_job job = study::discharge_work_job(in.deposits, a.out, in.options, &records);
+          return job;
+        },
+        control);
+    if (!coordinator) return;  // the statistics are printed once, by rank 0
+  } else {
+    const Discharge_inputs in = inputs(a);
+    const io::Folder_lock lock(a.out);  // one writer per folder
+    records = study::discharge_ensemble(in.deposits, a.out, in.options, control);
+  }
   std::size_t resumed = 0;
   std::vector<Discharge_outcome> outcomes;
   for (const auto& r : records) {

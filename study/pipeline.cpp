@@ -95,20 +95,39 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   throw Stopped("stopped; finished work is kept in " + st.out.string() + " (run the same command again to resume)");
 }
 
+std::size_t plain_deposit_count(const Scene& sc) {
+  return static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
+}
+
+fs::path plain_deposit_file(const Study& st, std::size_t k) {
+  char name[64];
+  std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
+  return st.out / "deposits" / name;
+}
+
+void make_plain_deposit(const Study& st, std::size_t k) {
+  const fs::path file = plain_deposit_file(st, k);
+  if (fs::exists(file)) return;
+  const Scene& sc = st.scene;
+  Filling_spec f = filling_spec(sc);
+  f.seed = sc.run.seed * 1000003 + k;
+  Packing p = make_filling(f);
+  Deposition_options o = deposition_options(sc);
+  o.seed = f.seed;
+  deposit(p, o);
+  p.set_meta("seed", std::to_string(f.seed));
+  io::write_packing(file, p);
+}
+
 // Without tapping: `replicas` deposits from independent random fillings.
 void run_plain_deposits(Study& st, const Run_control& control) {
-  const Scene& sc = st.scene;
-  const fs::path dir = st.out / "deposits";
-  io::create_folder(dir);
-  const auto count = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
+  io::create_folder(st.out / "deposits");
+  const std::size_t count = plain_deposit_count(st.scene);
   Amplitude_results res;
-  res.deposit_files.resize(count);
   res.replicas.assign(count, 0);
   for (std::size_t k = 0; k < count; ++k) {
     res.taps.push_back(static_cast<std::int64_t>(k));
-    char name[64];
-    std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
-    res.deposit_files[k] = dir / name;
+    res.deposit_files.push_back(plain_deposit_file(st, k));
   }
   Progress_task bar(control, "deposits", "deposits", static_cast<double>(count));
   std::atomic<bool> skipped{false};
@@ -118,16 +137,7 @@ void run_plain_deposits(Study& st, const Run_control& control) {
       skipped = true;
       return;
     }
-    if (!fs::exists(res.deposit_files[k])) {
-      Filling_spec f = filling_spec(sc);
-      f.seed = sc.run.seed * 1000003 + k;
-      Packing p = make_filling(f);
-      Deposition_options o = deposition_options(sc);
-      o.seed = f.seed;
-      deposit(p, o);
-      p.set_meta("seed", std::to_string(f.seed));
-      io::write_packing(res.deposit_files[k], p);
-    }
+    make_plain_deposit(st, k);
 #pragma omp critical(silo_plain_deposit_progress)
     bar.advance(static_cast<double>(++done));
   });
@@ -449,6 +459,10 @@ void run_study(Study& st, const Run_control& control) {
   // touches anything, and temporary files of a killed run are cleared.
   const io::Folder_lock lock(st.out);
   io::remove_stale_temporaries(st.out);
+  run_study_stages(st, control);
+}
+
+void run_study_stages(Study& st, const Run_control& control) {
   prepare_folder(st);
   const auto check_stop = [&] {
     if (control.stop_requested()) stopped(st);
@@ -487,7 +501,8 @@ bool run_tapping_chains(const Study& st, const std::vector<std::size_t>& chains,
   return res.complete;
 }
 
-Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit) {
+Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                                   const std::atomic<bool>* stop) {
   if (amplitude >= st.amplitudes.size())
     throw Error("amplitude index " + std::to_string(amplitude) + " out of range (run_deposits first)");
   if (aperture >= st.scene.container.apertures.size())
@@ -497,7 +512,43 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   const double D = st.scene.container.apertures[aperture];
   const fs::path dir = discharge_dir(st, a.amplitude);
   io::create_folder(dir);
-  return discharge_one(a.deposit_files[deposit], dir, discharge_options(st, D, a.amplitude), deposit);
+  const std::vector<std::string> names = discharge_output_names(a.deposit_files, D);
+  Ensemble_discharge_options o = discharge_options(st, D, a.amplitude);
+  o.stop = stop;
+  return discharge_one(a.deposit_files[deposit], dir, names[deposit], o, deposit);
+}
+
+void run_one_plain_deposit(const Study& st, std::size_t deposit) {
+  if (!st.scene.tapping.amplitudes.empty()) throw Error(st.scene.run.name + ": the scene's deposits come from tapping");
+  if (deposit >= plain_deposit_count(st.scene))
+    throw Error("deposit index " + std::to_string(deposit) + " out of range");
+  io::create_folder(st.out / "deposits");
+  make_plain_deposit(st, deposit);
+}
+
+void plan_deposits(Study& st) {
+  const Scene& sc = st.scene;
+  st.amplitudes.clear();
+  if (sc.tapping.amplitudes.empty()) {
+    Amplitude_results res;
+    for (std::size_t k = 0; k < plain_deposit_count(sc); ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
+    st.amplitudes.push_back(std::move(res));
+    return;
+  }
+  const Ensemble_protocol protocol = tapping_folder(st).protocol;
+  for (const double a : sc.tapping.amplitudes) {
+    Amplitude_results res;
+    res.amplitude = a;
+    if (!protocol.is_fixed_schedule()) {  // the chains decide what they store: nothing known yet
+      st.amplitudes.push_back(std::move(res));
+      continue;
+    }
+    for (const Chain_id& c : ensemble_chains({a}, static_cast<int>(sc.tapping.replicas)))
+      for (std::int64_t t = 0; t <= protocol.total_taps(); ++t)
+        if (protocol.is_stored_tap(t))
+          res.deposit_files.push_back(st.out / "ensembles" / (chain_folder_name(c) + "/" + deposit_file_name(t)));
+    st.amplitudes.push_back(std::move(res));
+  }
 }
 
 }  // namespace silo::study
