@@ -3,21 +3,16 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "core/deposition.h"
+#include "core/commands.h"
 
 namespace silo::app {
 
-// Engine settings common to every command that deposits.
+// Engine settings common to every command that deposits (core/commands.h).
 struct Engine_flags {
-  double delta = 0.0062;
-  std::string index = "grid";
-  std::string numeric = "filtered";
-  bool eager = false;
+  Engine_settings settings;
   void add_to(CLI::App& cmd);
   // Validated options (throws silo::Error naming the flag).
-  Deposition_options options(std::uint64_t seed) const;
+  Deposition_options options(std::uint64_t seed) const { return engine_options(settings, seed, Parameter_style::flag); }
 };
-
-geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string& what);
 
 }  // namespace silo::app

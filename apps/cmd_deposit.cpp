@@ -1,124 +1,56 @@
 // silo deposit: random filling of N disks, then deposition (SPEC section 2).
 #include <chrono>
-#include <cmath>
-#include <iostream>
 
 #include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "core/error.h"
-#include "core/validate.h"
-#include "core/io/atomic_file.h"
+#include "core/commands.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
 
 namespace silo::app {
 namespace {
 
 struct Deposit_args {
-  long long n = 1500;
-  double width = 24.78;
-  double radius = 0.5;
-  std::string distribution;  // empty: mono, or bidisperse if --fraction2 > 0
-  double radius2 = 0;
-  double fraction2 = 0;
-  double radius_min = 0;
-  double radius_max = 0;
-  double sigma = 0;
-  double fill_fraction = 0.3;
-  bool periodic = false;
-  std::uint64_t seed = 1;
+  Deposit_parameters parameters;
   std::string out;
   bool quiet = false;
   Engine_flags engine;
 };
 
 void run_deposit(const Deposit_args& a) {
-  require_disk_count(a.n, "--n");
-  require_positive(a.width, "--width");
-  require_positive(a.radius, "--radius");
-  Size_distribution dist = a.fraction2 > 0 ? Size_distribution::bidisperse : Size_distribution::mono;
-  if (!a.distribution.empty()) dist = parse_size_distribution(a.distribution, "--distribution");
-  require_fraction(a.fraction2, "--fraction2");
-  const bool continuous = dist == Size_distribution::uniform || dist == Size_distribution::gaussian;
-  if (dist != Size_distribution::bidisperse && (a.fraction2 > 0 || a.radius2 > 0))
-    throw Error("--fraction2 and --radius2 need --distribution bidisperse");
-  if (dist == Size_distribution::bidisperse && !(a.radius2 > 0 && std::isfinite(a.radius2)))
-    throw Error("--distribution bidisperse needs --radius2 > 0");
-  if (!continuous && (a.radius_min > 0 || a.radius_max > 0))
-    throw Error("--radius-min and --radius-max need --distribution uniform or gaussian");
-  if (dist != Size_distribution::gaussian && a.sigma > 0) throw Error("--sigma needs --distribution gaussian");
-  if (continuous) {
-    if (!(a.radius_min > 0 && std::isfinite(a.radius_min)))
-      throw Error("--radius-min " + io::format_double(a.radius_min) + " must be > 0 (needed by --distribution " +
-                  a.distribution + ")");
-    if (!(a.radius_max >= a.radius_min && std::isfinite(a.radius_max)))
-      throw Error("--radius-max " + io::format_double(a.radius_max) + " must be >= --radius-min " +
-                  io::format_double(a.radius_min));
-  }
-  if (dist == Size_distribution::gaussian) {
-    if (!(a.sigma > 0 && std::isfinite(a.sigma)))
-      throw Error("--sigma " + io::format_double(a.sigma) + " must be > 0 (needed by --distribution gaussian)");
-    if (!(a.radius_max > a.radius_min))
-      throw Error("--radius-max " + io::format_double(a.radius_max) + " must be > --radius-min " +
-                  io::format_double(a.radius_min) + " for --distribution gaussian");
-  }
-  require_fill_fraction(a.fill_fraction, "--fill-fraction");
-  Filling_spec spec;
-  spec.n = static_cast<std::size_t>(a.n);
-  spec.width = a.width;
-  spec.distribution = dist;
-  spec.radius = a.radius;
-  spec.radius2 = a.radius2;
-  spec.fraction2 = a.fraction2;
-  spec.radius_min = a.radius_min;
-  spec.radius_max = a.radius_max;
-  spec.sigma = a.sigma;
-  spec.periodic = a.periodic;
-  spec.fill_fraction = a.fill_fraction;
-  spec.seed = a.seed;
-  const double rmax = max_radius(spec);
-  if (!a.periodic && a.width <= 2 * rmax)
-    throw Error("--width " + io::format_double(a.width) + " must exceed the largest diameter " +
-                io::format_double(2 * rmax));
-  const Deposition_options options = a.engine.options(a.seed);
-  spec.delta = options.delta;
-  Packing p = make_filling(spec);
-  Progress bar("deposit", "disks stable", static_cast<double>(a.n), a.quiet);
-  Deposition_options o = options;
-  o.progress = [&](const Deposition_progress& pr) {
-    bar.update(static_cast<double>(pr.total - pr.unstable), std::to_string(pr.sweeps) + " sweeps");
-  };
+  Deposit_parameters parameters = a.parameters;
+  parameters.engine = a.engine.settings;
+  Progress bar("deposit", "disks stable", static_cast<double>(parameters.n), a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const Deposition_result res = deposit(p, o);
+  const Deposit_outcome res = deposit_filling(parameters, Parameter_style::flag, [&](const Deposition_progress& pr) {
+    bar.update(static_cast<double>(pr.total - pr.unstable), std::to_string(pr.sweeps) + " sweeps");
+  });
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.finish("(" + std::to_string(res.stats.total_moves()) + " moves, " + std::to_string(res.stats.sweeps) +
-             " sweeps, " + std::to_string(secs) + " s)");
-  p.set_meta("seed", std::to_string(a.seed));
-  p.set_meta("delta", io::format_double(options.delta));
-  p.set_meta("fill_fraction", io::format_double(a.fill_fraction));
-  io::write_packing(a.out, p);
+  bar.finish("(" + std::to_string(res.result.stats.total_moves()) + " moves, " +
+             std::to_string(res.result.stats.sweeps) + " sweeps, " + std::to_string(secs) + " s)");
+  io::write_packing(a.out, res.packing);
 }
 
 void setup(CLI::App& cmd) {
   auto a = std::make_shared<Deposit_args>();
-  cmd.add_option("--n", a->n, "number of disks")->required();
-  cmd.add_option("--width", a->width, "container width, in diameters")->required();
-  cmd.add_option("--seed", a->seed, "random seed")->capture_default_str();
+  Deposit_parameters& p = a->parameters;
+  cmd.add_option("--n", p.n, "number of disks")->required();
+  cmd.add_option("--width", p.width, "container width, in diameters")->required();
+  cmd.add_option("--seed", p.seed, "random seed")->capture_default_str();
   cmd.add_option("--out", a->out, "packing file to write")->required();
   cmd.add_option(
-      "--distribution", a->distribution,
+      "--distribution", p.distribution,
       "size distribution: mono, bidisperse, uniform, gaussian (default mono, or bidisperse with --fraction2)");
-  cmd.add_option("--radius", a->radius, "disk radius (0.5 = monodisperse unit diameter); first species; gaussian mean")
+  cmd.add_option("--radius", p.radius, "disk radius (0.5 = monodisperse unit diameter); first species; gaussian mean")
       ->capture_default_str();
-  cmd.add_option("--radius2", a->radius2, "radius of a second species (bidisperse)");
-  cmd.add_option("--fraction2", a->fraction2, "number fraction of the second species")->capture_default_str();
-  cmd.add_option("--radius-min", a->radius_min, "smallest radius (uniform, gaussian)");
-  cmd.add_option("--radius-max", a->radius_max, "largest radius (uniform, gaussian)");
-  cmd.add_option("--sigma", a->sigma, "standard deviation of the gaussian before truncation");
-  cmd.add_option("--fill-fraction", a->fill_fraction, "packing fraction of the random initial filling")
+  cmd.add_option("--radius2", p.radius2, "radius of a second species (bidisperse)");
+  cmd.add_option("--fraction2", p.fraction2, "number fraction of the second species")->capture_default_str();
+  cmd.add_option("--radius-min", p.radius_min, "smallest radius (uniform, gaussian)");
+  cmd.add_option("--radius-max", p.radius_max, "largest radius (uniform, gaussian)");
+  cmd.add_option("--sigma", p.sigma, "standard deviation of the gaussian before truncation");
+  cmd.add_option("--fill-fraction", p.fill_fraction, "packing fraction of the random initial filling")
       ->capture_default_str();
-  cmd.add_flag("--periodic", a->periodic, "periodic lateral boundaries (x wraps with period width)");
+  cmd.add_flag("--periodic", p.periodic, "periodic lateral boundaries (x wraps with period width)");
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
   a->engine.add_to(cmd);
   cmd.callback([a] { run_deposit(*a); });

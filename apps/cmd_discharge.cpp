@@ -4,13 +4,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "analysis/reports.h"
 #include "apps/cli_util.h"
 #include "apps/commands.h"
-#include "apps/discharge_io.h"
 #include "apps/progress.h"
-#include "core/discharge.h"
-#include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/commands.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 
@@ -28,11 +26,6 @@ struct Discharge_args {
 void run_discharge(const Discharge_args& a) {
   Deposition_options o = a.engine.options(a.seed);
   Packing p = io::read_admissible_packing(a.in);
-  try {
-    validate_aperture(a.aperture, p.container.width);
-  } catch (const Error& e) {
-    throw Error("--" + std::string(e.what()) + " of " + a.in);
-  }
   const std::size_t initial = p.size();
   Progress bar("discharge", "disks stable", static_cast<double>(initial), a.quiet);
   o.progress = [&](const Deposition_progress& pr) {
@@ -40,24 +33,14 @@ void run_discharge(const Discharge_args& a) {
                std::to_string(initial - pr.total) + " removed, " + std::to_string(pr.sweeps) + " sweeps");
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const Discharge_result res = discharge(p, a.aperture, o);
+  const Discharge_result res = discharge_deposit(p, a.aperture, o, a.in, Parameter_style::flag);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish("(" + std::to_string(res.avalanche()) + " removed, " + std::to_string(res.stats.total_moves()) +
              " moves, " + std::to_string(secs) + " s)");
-  record_discharge(p, res, a.seed);
   io::write_packing(a.out, p);
-  nlohmann::json j;
+  nlohmann::json j = analysis::discharge_json(res, secs);
   j["in"] = a.in;
   j["out"] = a.out;
-  j["aperture"] = a.aperture;
-  j["initial"] = res.initial;
-  j["removed"] = res.avalanche();
-  j["clogged"] = res.clogged;
-  j["remaining"] = res.remaining();
-  j["over_aperture"] = res.over_aperture;
-  j["sweeps"] = res.stats.sweeps;
-  j["moves"] = res.stats.total_moves();
-  j["seconds"] = secs;
   std::cout << j.dump() << "\n";
 }
 

@@ -9,88 +9,62 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
+#include "core/commands.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
-#include "core/tapping.h"
 
 namespace silo::app {
 namespace {
 
 struct Tap_args {
+  Tap_parameters parameters;
   std::string in, out;
-  double amplitude = NAN;
-  long long taps = 0;
-  int mc_sweeps = 20;
-  std::uint64_t seed = 1;
   double bulk_margin = 2.0;
   bool quiet = false;
   Engine_flags engine;
 };
 
 void run_tap(const Tap_args& a) {
-  Tap_options options;
-  options.amplitude = a.amplitude;
-  options.mc_sweeps = a.mc_sweeps;
-  if (!std::isfinite(a.amplitude) || !(a.amplitude > 1))
-    throw Error("--amplitude " + io::format_double(a.amplitude) + " must be a finite number > 1");
-  if (a.mc_sweeps < 0) throw Error("--mc-sweeps " + std::to_string(a.mc_sweeps) + " must be >= 0");
-  if (a.taps < 0) throw Error("--taps " + std::to_string(a.taps) + " must be >= 0");
+  Tap_parameters parameters = a.parameters;
+  parameters.engine = a.engine.settings;
+  const Tap_options options = checked_tap_options(parameters, Parameter_style::flag);
   if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
     throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
-  options.deposition = a.engine.options(a.seed);
   Packing p = io::read_admissible_packing(a.in);
-  if (p.size() == 0) throw Error(a.in + ": has no disks");
-  if (p.container.aperture > 0)
-    throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
 
   install_stop_on_sigint();
-  Rng rng(a.seed, 0);
-  Progress bar("tap", "taps", static_cast<double>(a.taps), a.quiet);
-  std::int64_t trials = 0, accepted = 0;
-  for (long long k = 0; k < a.taps; ++k) {
+  const auto taps = parameters.taps;
+  Progress bar("tap", "taps", static_cast<double>(taps), a.quiet);
+  const Tap_series_stats stats = tap_series(p, parameters, options, a.in, [&](std::int64_t done) {
     if (stop_flag().load())
-      throw Interrupted("interrupted after " + std::to_string(k) + " of " + std::to_string(a.taps) +
+      throw Interrupted("interrupted after " + std::to_string(done) + " of " + std::to_string(taps) +
                         " taps; nothing written");
-    const Tap_stats s = tap(p, options, rng);
-    trials += s.mc_trials;
-    accepted += s.mc_accepted;
-    bar.update(static_cast<double>(k + 1));
-  }
+    bar.update(static_cast<double>(done));
+  });
   bar.finish();
-  const std::string previous = p.meta("taps", "0");
-  long long before = 0;
-  try {
-    before = std::stoll(previous);
-  } catch (...) {
-    before = 0;
-  }
-  p.set_meta("amplitude", io::format_double(a.amplitude));
-  p.set_meta("taps", std::to_string(before + a.taps));
-  p.set_meta("mc_sweeps", std::to_string(a.mc_sweeps));
-  p.set_meta("seed", std::to_string(a.seed));
-  p.set_meta("delta", io::format_double(options.deposition.delta));
-  const Tap_record rec = measure_deposit(p, a.taps, a.bulk_margin);
+  const Tap_record rec = measure_deposit(p, taps, a.bulk_margin);
   io::write_packing(a.out, p);
   nlohmann::json j;
-  j["taps"] = a.taps;
-  j["amplitude"] = a.amplitude;
+  j["taps"] = taps;
+  j["amplitude"] = parameters.amplitude;
   j["n"] = p.size();
   j["phi_bulk"] = rec.phi_bulk;
   j["phi_global"] = rec.phi_global;
-  j["mc_acceptance"] = trials > 0 ? static_cast<double>(accepted) / static_cast<double>(trials) : 0.0;
+  j["mc_acceptance"] = stats.mc_acceptance();
   j["out"] = a.out;
   std::cout << j.dump() << std::endl;
 }
 
 void setup(CLI::App& cmd) {
   auto a = std::make_shared<Tap_args>();
+  Tap_parameters& p = a->parameters;
   cmd.add_option("--in", a->in, "packing file to tap (a deposit)")->required();
-  cmd.add_option("--amplitude", a->amplitude, "tap amplitude A > 1 (y multiplied by A)")->required();
-  cmd.add_option("--taps", a->taps, "number of taps K")->required();
-  cmd.add_option("--mc-sweeps", a->mc_sweeps, "Monte Carlo sweeps per tap")->capture_default_str();
-  cmd.add_option("--seed", a->seed, "random seed")->capture_default_str();
+  cmd.add_option("--amplitude", p.amplitude, "tap amplitude A > 1 (y multiplied by A)")->required();
+  cmd.add_option("--taps", p.taps, "number of taps K")->required();
+  cmd.add_option("--mc-sweeps", p.mc_sweeps, "Monte Carlo sweeps per tap")->capture_default_str();
+  cmd.add_option("--seed", p.seed, "random seed")->capture_default_str();
   cmd.add_option("--out", a->out, "packing file to write (the final deposit)")->required();
   cmd.add_option("--bulk-margin", a->bulk_margin, "bulk window margin from base, walls and surface (diameters)")
       ->capture_default_str();

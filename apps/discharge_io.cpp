@@ -1,7 +1,5 @@
 #include "apps/discharge_io.h"
 
-#include "core/io/csv.h"
-
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -9,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/csv.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
@@ -62,13 +61,6 @@ Discharge_record read_back(const std::filesystem::path& output, const std::strin
 }
 
 }  // namespace
-
-void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed) {
-  discharged.set_meta("removed", std::to_string(result.avalanche()));
-  discharged.set_meta("clogged", result.clogged ? "1" : "0");
-  discharged.set_meta("initial", std::to_string(result.initial));
-  discharged.set_meta("discharge_seed", std::to_string(seed));
-}
 
 std::string discharge_output_name(const std::filesystem::path& deposit, double aperture) {
   return deposit.stem().string() + ".discharge-D" + io::format_double(aperture) + ".packing";

@@ -21,10 +21,6 @@
 
 namespace silo::app {
 
-// Header keys of a discharged packing: removed=, clogged= (0|1), initial=,
-// discharge_seed=; the aperture is the container's own header field.
-void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed);
-
 // One row of the manifest.
 struct Discharge_record {
   std::string deposit_file;  // as given

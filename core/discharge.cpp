@@ -16,6 +16,13 @@ void validate_aperture(double aperture, double width) {
                 io::format_double(width));
 }
 
+void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed) {
+  discharged.set_meta("removed", std::to_string(result.avalanche()));
+  discharged.set_meta("clogged", result.clogged ? "1" : "0");
+  discharged.set_meta("initial", std::to_string(result.initial));
+  discharged.set_meta("discharge_seed", std::to_string(seed));
+}
+
 std::vector<int> disks_over_aperture(const Packing& p) {
   std::vector<int> ids;
   for (std::size_t i = 0; i < p.size(); ++i)

@@ -11,7 +11,8 @@
 //  - Deterministic: the same deposit, aperture and options (seed included) give
 //    the same result; an ensemble gives byte-identical results for any thread
 //    count (each deposit gets its own seed from (seed, deposit index)).
-//  - Pure: no I/O, no printing. File handling lives in apps/discharge_io.h.
+//  - Pure: no I/O, no printing. File handling lives in apps/discharge_io.h;
+//    record_discharge only sets the header keys of the result.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -43,6 +44,10 @@ void validate_aperture(double aperture, double width);
 // order). Metadata is left as it was. Throws silo::Error on a bad aperture or if
 // the engine stops making progress.
 Discharge_result discharge(Packing& packing, double aperture, const Deposition_options& options);
+
+// Header keys of a discharged packing: removed=, clogged= (0|1), initial=,
+// discharge_seed=; the aperture is the container's own header field.
+void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed);
 
 // Ids of the disks whose center lies over the container's aperture.
 std::vector<int> disks_over_aperture(const Packing& packing);

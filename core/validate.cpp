@@ -16,6 +16,14 @@ namespace {
 
 }  // namespace
 
+std::string parameter_name(std::string_view field, Parameter_style style) {
+  std::string name(field);
+  if (style == Parameter_style::keyword) return name;
+  for (char& c : name)
+    if (c == '_') c = '-';
+  return "--" + name;
+}
+
 std::string value_text(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

@@ -19,6 +19,14 @@ inline constexpr std::int64_t max_disk_count = 10'000'000;
 // this bound the non-overlapping random placement would not terminate quickly.
 inline constexpr double max_fill_fraction = 0.5;
 
+// How a parameter is named in messages: as a command-line flag ("--radius-min")
+// or as a keyword argument of the Python module ("radius_min"). Functions
+// shared by both front ends take the style and name their parameters with it.
+enum class Parameter_style { flag, keyword };
+
+// `field` (written as the keyword, e.g. "radius_min") in `style`.
+std::string parameter_name(std::string_view field, Parameter_style style);
+
 // The value as it appears in messages: shortest round-trip decimal, "nan", "inf".
 std::string value_text(double value);
 

@@ -1,0 +1,104 @@
+// The commands that move disks (`silo deposit`, `silo tap`, `silo discharge`) as
+// library calls, shared by the command line (apps/cmd_*.cpp) and the Python
+// module (python/): the same parameters are checked the same way and give the
+// same packing, bit for bit, with the same header keys.
+//
+// Parameters are named in messages in the caller's style (core/validate.h):
+// "--delta" on the command line, "delta" in Python. No file I/O here: the
+// callers read their input, check it (io::require_inside_and_disjoint) and
+// write the result.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "core/deposition.h"
+#include "core/discharge.h"
+#include "core/packing.h"
+#include "core/scenes.h"
+#include "core/tapping.h"
+#include "core/validate.h"
+
+namespace silo {
+
+// Engine settings of every command that deposits (--delta, --index, --numeric, --eager).
+struct Engine_settings {
+  double delta = 0.0062;
+  std::string index = "grid";        // grid | delaunay
+  std::string numeric = "filtered";  // filtered | double | extended
+  bool eager = false;                // move every falling disk individually (no lock-step free fall)
+};
+
+// "filtered" | "double" | "extended"; throws silo::Error naming `what` otherwise.
+geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string& what);
+
+// The checked engine options of `settings` with the given seed (0 < delta <= 1,
+// known index and numeric mode); throws silo::Error naming the parameter.
+Deposition_options engine_options(const Engine_settings& settings, std::uint64_t seed, Parameter_style style);
+
+// The parameters of `silo deposit`.
+struct Deposit_parameters {
+  std::int64_t n = 1500;
+  double width = 24.78;
+  // mono | bidisperse | uniform | gaussian; empty: mono, or bidisperse if fraction2 > 0.
+  std::string distribution;
+  double radius = 0.5;  // mono radius; first species (bidisperse); mean (gaussian)
+  double radius2 = 0;
+  double fraction2 = 0;
+  double radius_min = 0;
+  double radius_max = 0;
+  double sigma = 0;
+  double fill_fraction = 0.3;
+  bool periodic = false;
+  std::uint64_t seed = 1;
+  Engine_settings engine;
+};
+
+struct Deposit_outcome {
+  Packing packing;
+  Deposition_result result;
+};
+
+// Checks every parameter (and their combinations: --radius2 needs bidisperse,
+// the largest disk must fit between the walls, ...), fills the container with
+// make_filling and deposits it; the packing carries the header keys seed,
+// delta and fill_fraction. `progress` is the engine's progress callback (it may
+// throw to abandon the deposit).
+Deposit_outcome deposit_filling(const Deposit_parameters& parameters, Parameter_style style,
+                                const std::function<void(const Deposition_progress&)>& progress = {});
+
+// The parameters of `silo tap`.
+struct Tap_parameters {
+  double amplitude = 1.1;
+  std::int64_t taps = 0;
+  std::int64_t mc_sweeps = 20;
+  std::uint64_t seed = 1;
+  Engine_settings engine;
+};
+
+// The checked options of one tap (amplitude > 1, mc_sweeps >= 0, taps >= 0, engine).
+Tap_options checked_tap_options(const Tap_parameters& parameters, Parameter_style style);
+
+struct Tap_series_stats {
+  std::int64_t mc_trials = 0;
+  std::int64_t mc_accepted = 0;
+  double mc_acceptance() const {
+    return mc_trials > 0 ? static_cast<double>(mc_accepted) / static_cast<double>(mc_trials) : 0.0;
+  }
+};
+
+// Taps `packing` parameters.taps times with `options` (from checked_tap_options),
+// drawing from Rng(seed, 0); `source` names the packing in errors (no disks, an
+// open base). `between_taps(k)` runs before tap k (k = 0, 1, ...) and may throw
+// to stop; the packing is then left between taps. On success the packing carries
+// the header keys amplitude, taps (added to an earlier taps=), mc_sweeps, seed, delta.
+Tap_series_stats tap_series(Packing& packing, const Tap_parameters& parameters, const Tap_options& options,
+                            const std::string& source, const std::function<void(std::int64_t)>& between_taps = {});
+
+// Checks 0 < aperture < width of the packing (the message names the parameter
+// and `source`), discharges it (core/discharge.h) with `options` and records the
+// header keys of a discharge (record_discharge, with the seed of `options`).
+Discharge_result discharge_deposit(Packing& packing, double aperture, const Deposition_options& options,
+                                   const std::string& source, Parameter_style style);
+
+}  // namespace silo
