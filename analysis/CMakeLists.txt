@@ -4,4 +4,5 @@ target_include_directories(silo_analysis PUBLIC $<BUILD_INTERFACE:${PROJECT_SOUR
 # Installed and exported as silo::analysis (see the top CMakeLists.txt).
 set_target_properties(silo_analysis PROPERTIES EXPORT_NAME analysis)
 add_library(silo::analysis ALIAS silo_analysis)
-target_link_libraries(silo_analysis PUBLIC silo_core PRIVATE CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX)
+# nlohmann_json: the JSON reports of analysis/reports.h (header-only).
+target_link_libraries(silo_analysis PUBLIC silo_core nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL Boost::boost OpenMP::OpenMP_CXX)

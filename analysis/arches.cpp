@@ -213,4 +213,12 @@ Arch_statistics arch_statistics(std::span<const Arch_report> reports) {
   return stats;
 }
 
+std::vector<int> arch_labels(const Arch_report& report, std::size_t n) {
+  std::vector<int> labels(n, -1);
+  for (std::size_t a = 0; a < report.arches.size(); ++a)
+    for (const std::size_t i : report.arches[a].disks)
+      if (i < n) labels[i] = static_cast<int>(a);
+  return labels;
+}
+
 }  // namespace silo::analysis

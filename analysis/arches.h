@@ -63,6 +63,10 @@ struct Arch_report {
 // (none when the aperture is 0).
 Arch_report analyse_arches(const Packing& packing);
 
+// Per disk of a packing of `n` disks: the index in report.arches of its arch,
+// or -1 for a disk in no arch.
+std::vector<int> arch_labels(const Arch_report& report, std::size_t n);
+
 // Index of the lowest arch of `arches` (ordered as in Arch_report) spanning [lo, hi].
 std::optional<std::size_t> lowest_spanning_arch(std::span<const Arch> arches, double lo, double hi, double width,
                                                 bool periodic);

@@ -53,39 +53,41 @@ std::string_view family_name(Density_family family) {
   return "?";
 }
 
-Density_family parse_density_family(std::string_view name) {
+Density_family parse_density_family(std::string_view name, Parameter_style style) {
   for (auto f : {Density_family::rings, Density_family::sectors, Density_family::cone_rings,
                  Density_family::semicircle_sectors, Density_family::column})
     if (name == family_name(f)) return f;
-  throw Error("--family: unknown family \"" + std::string(name) +
+  throw Error(parameter_name("family", style) + ": unknown family \"" + std::string(name) +
               "\" (expected rings, sectors, cone-rings, semicircle-sectors or column)");
 }
 
-double length_scale_of_unit(std::string_view unit) {
+double length_scale_of_unit(std::string_view unit, Parameter_style style) {
   if (unit == "d") return 1.0;
   if (unit == "au") return au_per_diameter;
-  throw Error("--unit: unknown unit \"" + std::string(unit) + "\" (expected d or au)");
+  throw Error(parameter_name("unit", style) + ": unknown unit \"" + std::string(unit) + "\" (expected d or au)");
 }
 
-void check_density_parameters(const Density_parameters& params, const Container& container, double height) {
+void check_density_parameters(const Density_parameters& params, const Container& container, double height,
+                              Parameter_style style) {
+  auto name = [style](std::string_view field) { return parameter_name(field, style); };
   if (!(container.width > 0.0) || !std::isfinite(container.width))
     throw Error("width " + number(container.width) + " is not a positive number");
   if (!(height > 0.0) || !std::isfinite(height))
-    throw Error("--height: sampling height " + number(height) + " is not a positive number");
+    throw Error(name("height") + ": sampling height " + number(height) + " is not a positive number");
   if (is_ring_family(params.family) || params.family == Density_family::column) {
     if (!(params.rho > 0.0) || !std::isfinite(params.rho))
-      throw Error("--rho: " + number(params.rho) + " is not a positive number");
+      throw Error(name("rho") + ": " + number(params.rho) + " is not a positive number");
   }
   if (is_sector_family(params.family)) {
     if (!(params.dtheta > 0.0) || !std::isfinite(params.dtheta))
-      throw Error("--dtheta: " + number(params.dtheta) + " is not a positive number");
+      throw Error(name("dtheta") + ": " + number(params.dtheta) + " is not a positive number");
     const double n = 180.0 / params.dtheta;
     if (n > 1e6 || std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
-      throw Error("--dtheta: " + number(params.dtheta) + " does not divide 180 degrees");
+      throw Error(name("dtheta") + ": " + number(params.dtheta) + " does not divide 180 degrees");
   }
   if (params.family == Density_family::column) {
     if (!(params.aperture > 0.0) || !std::isfinite(params.aperture))
-      throw Error("--aperture: column width " + number(params.aperture) + " is not a positive number");
+      throw Error(name("aperture") + ": column width " + number(params.aperture) + " is not a positive number");
   }
 }
 
@@ -258,23 +260,85 @@ Density_map compute_density_map(std::span<const Packing> packings, const Density
   return compute_density_map_on_cells(packings, params, container, h, std::move(cells));
 }
 
+Density_table density_table(const Density_map& map, double s) {
+  Density_table t;
+  t.family = std::string(family_name(map.params.family));
+  const double s2 = s * s;
+  for (std::size_t c = 0; c < map.cells.size(); ++c) {
+    const auto& cell = map.cells[c];
+    const auto& g = cell.shape;
+    const auto& st = map.stats[c];
+    t.index.push_back(cell.index);
+    t.r_in.push_back(g.r_in * s);
+    t.r_out.push_back(g.r_out * s);
+    t.theta_lo.push_back(g.theta_lo);
+    t.theta_hi.push_back(g.theta_hi);
+    t.x_lo.push_back(g.x_lo * s);
+    t.x_hi.push_back(g.x_hi * s);
+    t.y_lo.push_back(g.y_lo * s);
+    t.y_hi.push_back(g.y_hi * s);
+    t.area.push_back(cell.area * s2);
+    t.n_configs.push_back(st.n_configs);
+    t.density.push_back(st.density / s2);
+    t.density_sem.push_back(st.density_sem / s2);
+    t.phi.push_back(st.phi);
+  }
+  return t;
+}
+
+Checked_density_request check_density_request(const Density_request& request, Parameter_style style) {
+  auto name = [style](std::string_view field) { return parameter_name(field, style); };
+  Checked_density_request c;
+  c.params.family = parse_density_family(request.family, style);
+  c.length_scale = length_scale_of_unit(request.unit, style);
+  auto positive = [&](const std::optional<double>& v, std::string_view field) {
+    if (v && !(*v > 0.0)) throw Error(name(field) + ": " + io::format_double(*v) + " is not a positive number");
+  };
+  positive(request.rho, "rho");
+  positive(request.dtheta, "dtheta");
+  positive(request.height, "height");
+  positive(request.aperture, "aperture");
+  if (request.rho) c.params.rho = *request.rho / c.length_scale;
+  if (request.dtheta) c.params.dtheta = *request.dtheta;
+  if (request.aperture) c.aperture = *request.aperture / c.length_scale;
+  if (request.height) c.height = *request.height / c.length_scale;
+  return c;
+}
+
+Density_map density_of_packings(std::span<const Packing> packings, std::span<const std::string> sources,
+                                const Checked_density_request& request, Parameter_style style) {
+  if (packings.empty()) throw Error(style == Parameter_style::flag ? "no packing files given" : "no packings given");
+  for (std::size_t k = 0; k < packings.size(); ++k) {
+    if (packings[k].size() == 0) throw Error(sources[k] + ": packing has no disks");
+    if (packings[k].container.width != packings.front().container.width)
+      throw Error(sources[k] + ": width " + io::format_double(packings[k].container.width) + " differs from " +
+                  io::format_double(packings.front().container.width) + " of " + sources.front());
+  }
+  Density_parameters params = request.params;
+  if (params.family == Density_family::column) {
+    params.aperture = request.aperture ? *request.aperture : packings.front().container.aperture;
+    if (!(params.aperture > 0.0))
+      throw Error(parameter_name("aperture", style) + ": not given and " + sources.front() +
+                  " has aperture 0 (the column needs a width)");
+  }
+  const double height = request.height ? *request.height : default_sampling_height(packings);
+  check_density_parameters(params, packings.front().container, height, style);
+  return compute_density_map(packings, params, height);
+}
+
 namespace {
 
 constexpr std::string_view csv_columns =
     "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi";
 
 void append_rows(std::string& out, const Density_map& map, double s, std::string_view stage) {
-  const std::string family(family_name(map.params.family));
-  const double s2 = s * s;
-  for (std::size_t c = 0; c < map.cells.size(); ++c) {
-    const auto& cell = map.cells[c];
-    const auto& g = cell.shape;
-    const auto& st = map.stats[c];
-    out += family + "," + std::to_string(cell.index) + "," + number(g.r_in * s) + "," + number(g.r_out * s) + "," +
-           number(g.theta_lo) + "," + number(g.theta_hi) + "," + number(g.x_lo * s) + "," + number(g.x_hi * s) + "," +
-           number(g.y_lo * s) + "," + number(g.y_hi * s) + "," + number(cell.area * s2) + "," +
-           std::to_string(st.n_configs) + "," + number(st.density / s2) + "," + number(st.density_sem / s2) + "," +
-           number(st.phi);
+  const Density_table t = density_table(map, s);
+  for (std::size_t c = 0; c < t.size(); ++c) {
+    out += t.family + "," + std::to_string(t.index[c]) + "," + number(t.r_in[c]) + "," + number(t.r_out[c]) + "," +
+           number(t.theta_lo[c]) + "," + number(t.theta_hi[c]) + "," + number(t.x_lo[c]) + "," + number(t.x_hi[c]) +
+           "," + number(t.y_lo[c]) + "," + number(t.y_hi[c]) + "," + number(t.area[c]) + "," +
+           std::to_string(t.n_configs[c]) + "," + number(t.density[c]) + "," + number(t.density_sem[c]) + "," +
+           number(t.phi[c]);
     if (!stage.empty()) out += "," + std::string(stage);
     out += "\n";
   }

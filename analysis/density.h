@@ -19,6 +19,7 @@
 
 #include "core/container.h"
 #include "core/packing.h"
+#include "core/validate.h"
 #include "geometry/cell_area.h"
 
 namespace silo::analysis {
@@ -28,12 +29,12 @@ enum class Density_family { rings, sectors, cone_rings, semicircle_sectors, colu
 // "rings", "sectors", "cone-rings", "semicircle-sectors", "column".
 std::string_view family_name(Density_family family);
 // Inverse of family_name; throws silo::Error naming the value.
-Density_family parse_density_family(std::string_view name);
+Density_family parse_density_family(std::string_view name, Parameter_style style = Parameter_style::flag);
 
 // a.u. of the reference study: 1 d = 1.61 a.u. (SPEC section 1).
 inline constexpr double au_per_diameter = 1.61;
 // "d" -> 1, "au" -> 1.61; throws silo::Error naming the value.
-double length_scale_of_unit(std::string_view unit);
+double length_scale_of_unit(std::string_view unit, Parameter_style style = Parameter_style::flag);
 
 // Family parameters, in disk diameters and degrees.
 struct Density_parameters {
@@ -44,14 +45,16 @@ struct Density_parameters {
 };
 
 struct Density_cell {
-  int index = 0;               // position in the family, from O outwards / from theta = 0 / from y = 0
+  int index = 0;          // position in the family, from O outwards / from theta = 0 / from y = 0
   geo::Cell_shape shape;  // the cell, in disk diameters
-  double area = 0.0;           // exact area of `shape`
+  double area = 0.0;      // exact area of `shape`
 };
 
 // Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
 // width and height > 0); throws silo::Error naming the offending value.
-void check_density_parameters(const Density_parameters& params, const Container& container, double height);
+// Messages name the parameters in `style` (core/validate.h).
+void check_density_parameters(const Density_parameters& params, const Container& container, double height,
+                              Parameter_style style = Parameter_style::flag);
 
 // The cells of one family for a container of width W and sampling height H (S = [0,W] x [0,H]):
 //  rings:              r in [k rho, (k+1) rho) up to 5W (last ring capped), all angles, clipped to S;
@@ -95,6 +98,45 @@ Density_map compute_density_map(std::span<const Packing> packings, const Density
 // Same, on given cells (used to evaluate two ensembles on the very same cells).
 Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
                                          const Container& container, double height, std::vector<Density_cell> cells);
+
+// The columns of the density CSV (CONTRACT.md), one entry per cell, lengths
+// scaled by `length_scale` (areas by its square, densities by its inverse
+// square): what format_density_csv writes, as numbers.
+struct Density_table {
+  std::string family;
+  std::vector<int> index;
+  std::vector<double> r_in, r_out, theta_lo, theta_hi, x_lo, x_hi, y_lo, y_hi, area;
+  std::vector<std::size_t> n_configs;
+  std::vector<double> density, density_sem, phi;
+  std::size_t size() const { return index.size(); }
+};
+Density_table density_table(const Density_map& map, double length_scale = 1.0);
+
+// The options of `silo analyze` (and silo.density in Python), lengths in `unit`
+// ("d" or "au"); an absent value takes its default: Density_parameters' rho and
+// dtheta, the first packing's aperture for the column, default_sampling_height.
+struct Density_request {
+  std::string family;
+  std::optional<double> rho, dtheta, aperture, height;
+  std::string unit = "d";
+};
+
+// The request checked before any packing is read (family and unit known, given
+// values positive), with its lengths converted to disk diameters.
+struct Checked_density_request {
+  Density_parameters params;  // aperture still 0 when not given
+  std::optional<double> aperture, height;
+  double length_scale = 1.0;  // of the unit, for output
+};
+Checked_density_request check_density_request(const Density_request& request, Parameter_style style);
+
+// The density map of `silo analyze`: checks the packings (`sources[k]` names
+// packing k: at least one, none empty, one width), takes the column's aperture
+// from the first packing when not given, checks the parameters against the
+// container and the height, and averages over the packings. Throws silo::Error
+// naming the parameter in `style` or the source.
+Density_map density_of_packings(std::span<const Packing> packings, std::span<const std::string> sources,
+                                const Checked_density_request& request, Parameter_style style);
 
 // CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/arches.h"
+#include "analysis/reports.h"
 #include "apps/commands.h"
 #include "core/io/packing_io.h"
 
@@ -14,37 +15,13 @@ namespace silo::app {
 
 namespace {
 
-nlohmann::json arches_to_json(const Packing& packing, const analysis::Arch_report& report) {
-  nlohmann::json arches = nlohmann::json::array(), sizes = nlohmann::json::array(), spans = nlohmann::json::array(),
-                 heights = nlohmann::json::array(), lowest = nlohmann::json::array();
-  for (const auto& arch : report.arches) {
-    arches.push_back(arch.disks);
-    sizes.push_back(arch.size());
-    spans.push_back(arch.span());
-    heights.push_back(arch.height());
-    lowest.push_back(arch.y_min);
-  }
-  nlohmann::json out;
-  out["n_disks"] = packing.size();
-  out["n_arches"] = report.arches.size();
-  out["arches"] = std::move(arches);
-  out["fraction_in_arches"] = report.fraction_in_arches;
-  out["sizes"] = std::move(sizes);
-  out["spans"] = std::move(spans);
-  out["heights"] = std::move(heights);
-  out["lowest_centers"] = std::move(lowest);
-  out["aperture"] = packing.container.aperture;
-  out["blocking_arch"] = report.blocking ? nlohmann::json(*report.blocking) : nlohmann::json(nullptr);
-  return out;
-}
-
 void setup(CLI::App& app) {
   auto input = std::make_shared<std::string>();
   app.add_option("--in", *input, "Packing file to analyse")->required();
   app.callback([input] {
     const Packing packing = io::read_packing(*input);
     const auto report = analysis::analyse_arches(packing);
-    std::cout << arches_to_json(packing, report).dump() << "\n";
+    std::cout << analysis::arches_json(packing, report).dump() << "\n";
   });
 }
 

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "analysis/reports.h"
 #include "apps/commands.h"
 #include "core/check.h"
 #include "core/error.h"
@@ -13,24 +14,17 @@ namespace {
 void run_check(const std::string& in, double tolerance) {
   const Packing p = io::read_packing(in);
   const Check_report rep = check_packing(p, tolerance);
-  nlohmann::json j;
+  nlohmann::json j = analysis::check_json(p, rep);
   j["file"] = in;
-  j["valid"] = rep.valid();
-  j["disks"] = p.size();
-  j["tolerance"] = rep.tolerance;
-  j["max_overlap"] = rep.max_overlap;
-  j["max_support_gap"] = rep.max_support_gap;
-  j["unstable"] = rep.unstable.size();
-  std::vector<int> first(rep.unstable.begin(), rep.unstable.begin() + std::min<std::size_t>(rep.unstable.size(), 20));
-  j["unstable_disks"] = first;
-  if (rep.worst_overlap_a >= 0) j["worst_overlap"] = {rep.worst_overlap_a, rep.worst_overlap_b};
-  j["packing_fraction"] = global_packing_fraction(p);
   std::cout << j.dump() << "\n";
   if (!rep.valid()) {
     std::string why;
-    if (rep.max_overlap > tolerance) why = "overlap " + std::to_string(rep.max_overlap);
-    else if (rep.max_support_gap > tolerance) why = "support gap " + std::to_string(rep.max_support_gap);
-    else why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
+    if (rep.max_overlap > tolerance)
+      why = "overlap " + std::to_string(rep.max_overlap);
+    else if (rep.max_support_gap > tolerance)
+      why = "support gap " + std::to_string(rep.max_support_gap);
+    else
+      why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
     throw Error(in + ": invalid packing: " + why);
   }
 }

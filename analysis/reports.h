@@ -1,0 +1,30 @@
+// The JSON objects that the commands print (shared/CONTRACT.md), built in one
+// place for the command line (apps/cmd_check.cpp, cmd_arches.cpp,
+// cmd_discharge.cpp) and the Python module (python/, which turns them into
+// dicts), so that both report the same keys and the same values. The command
+// line adds the keys that name its files ("file", "in", "out").
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "analysis/arches.h"
+#include "core/check.h"
+#include "core/discharge.h"
+#include "core/packing.h"
+
+namespace silo::analysis {
+
+// `silo check`: valid, disks, tolerance, max_overlap, max_support_gap, unstable
+// (a count), unstable_disks (the first 20), worst_overlap (a pair; the second -1
+// for the container; only when some overlap was measured), packing_fraction.
+nlohmann::json check_json(const Packing& packing, const Check_report& report);
+
+// `silo arches`: n_disks, n_arches, arches (lists of ids, left to right, lowest
+// arch first), fraction_in_arches, sizes, spans, heights, lowest_centers,
+// aperture, blocking_arch (index into arches, or null).
+nlohmann::json arches_json(const Packing& packing, const Arch_report& report);
+
+// `silo discharge`: aperture, initial, removed, clogged, remaining,
+// over_aperture (ids in the final packing), sweeps, moves, seconds.
+nlohmann::json discharge_json(const Discharge_result& result, double seconds);
+
+}  // namespace silo::analysis
