@@ -12,4 +12,16 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// A file that cannot be opened, read or written (the Python module raises
+// OSError for it, ValueError for every other Error). `error_number` is the
+// errno of the failure, 0 if unknown.
+class File_error : public Error {
+ public:
+  File_error(const std::string& message, int error_number) : Error(message), error_number_(error_number) {}
+  int error_number() const { return error_number_; }
+
+ private:
+  int error_number_;
+};
+
 }  // namespace silo

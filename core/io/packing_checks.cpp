@@ -1,8 +1,6 @@
 // Wall, base and overlap checks on a uniform hashed cell grid.
 #include "core/io/packing_checks.h"
 
-#include "core/io/packing_io.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +9,8 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/packing_io.h"
 
 namespace silo::io {
 
@@ -37,6 +37,32 @@ std::string amount(double v) {
 }
 
 }  // namespace
+
+void require_well_formed(const Packing& p, const std::string& source) {
+  auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
+  const Container& box = p.container;
+  if (!std::isfinite(box.width) || !(box.width > 0))
+    fail("width " + format_double(box.width) + " is not a positive number");
+  if (!std::isfinite(box.aperture) || !(box.aperture >= 0) || !(box.aperture < box.width))
+    fail("aperture " + format_double(box.aperture) + " must be a number >= 0 and smaller than the width " +
+         format_double(box.width));
+  const std::size_t n = p.size();
+  if (p.y.size() != n || p.r.size() != n || p.s1.size() != n || p.s2.size() != n)
+    fail("x, y, r, s1 and s2 have different lengths");
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string disk = "disk " + std::to_string(i);
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]))
+      fail(disk + " has a center (" + format_double(p.x[i]) + ", " + format_double(p.y[i]) + ") that is not finite");
+    if (!std::isfinite(p.r[i]) || !(p.r[i] > 0)) fail(disk + " has radius " + format_double(p.r[i]) + " (must be > 0)");
+    for (const Support s : {p.s1[i], p.s2[i]}) {
+      if (s < support_right || s >= static_cast<long long>(n))
+        fail(disk + " has support " + std::to_string(s) + ", which is neither a disk id nor a support code");
+      if (s == static_cast<Support>(i)) fail(disk + " names itself as support");
+    }
+    if (p.s1[i] == support_none && p.s2[i] != support_none) fail(disk + " has s2 without s1");
+    if (p.s1[i] != support_none && p.s1[i] == p.s2[i]) fail(disk + " has s1 and s2 the same support");
+  }
+}
 
 void require_inside_and_disjoint(const Packing& p, const std::string& source, double tolerance) {
   const Container& box = p.container;

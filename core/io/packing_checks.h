@@ -9,6 +9,14 @@
 
 namespace silo::io {
 
+// Throws silo::Error "SOURCE: ..." unless the packing is one that a packing file
+// can hold (the structural rules of io::parse_packing, for a packing built in
+// memory, e.g. from Python arrays): a finite width > 0, a finite aperture in
+// [0, width), as many x, y, r, s1, s2 as disks, finite centers and finite radii
+// > 0, supports that are support codes or the id of another disk, no s2 without
+// s1, and two different supports.
+void require_well_formed(const Packing& packing, const std::string& source);
+
 // Throws silo::Error "SOURCE: ..." naming the disk(s) if a disk crosses the base
 // (y - r < -tolerance), crosses a wall (x - r < -tolerance or x + r > width +
 // tolerance; no wall check for periodic containers, where x is taken modulo the
