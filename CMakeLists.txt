@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(silo VERSION 0.1.0 LANGUAGES CXX)
 
 # silo: pseudo-dynamic packings of hard disks in a 2D silo.
-# Layers, dependencies pointing one way: geometry <- core <- analysis <- apps.
+# Layers, dependencies pointing one way: geometry <- core <- analysis <- {apps, python}.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,6 +16,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SILO_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(SILO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python module (python/, docs/python.md). Not in the sanitizer build: an
+# instrumented module would need the sanitizer runtime preloaded into Python.
+include(CMakeDependentOption)
+cmake_dependent_option(SILO_BUILD_PYTHON "Build the Python module (pybind11)" ON "NOT SILO_SANITIZE" OFF)
+# The static libraries are linked into the Python module too, so every object is
+# position-independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 if(SILO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -25,6 +32,8 @@ add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside libstdc++ string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-restrict)
+  # With -fPIC (above) GCC would otherwise not inline functions other objects could interpose.
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 find_package(CGAL REQUIRED)
@@ -43,6 +52,9 @@ add_subdirectory(geometry)
 add_subdirectory(core)
 add_subdirectory(analysis)
 add_subdirectory(apps)
+if(SILO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installation: headers of the three library layers, the static libraries as
 # exported targets silo::geometry, silo::core, silo::analysis, the `silo` tool,

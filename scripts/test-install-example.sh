@@ -30,4 +30,22 @@ for mode in "" "--periodic"; do
   phi=$(sed -n 's/^packing fraction: //p' <<<"$out")
   awk -v p="$phi" 'BEGIN { exit !(p > 0.6 && p < 0.9) }' || { echo "packing fraction $phi out of range"; exit 1; }
 done
+# The Python module, when built, is installed as a package into the interpreter's
+# site-packages folder under the prefix and imports from there alone.
+python=$(sed -n 's/^SILO_PYTHON_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
+if [[ -f "$build/python/silo/__init__.py" ]]; then
+  package=$(find "$work/prefix" -path '*-packages/silo/__init__.py' | head -1)
+  [[ -n "$package" ]] || { echo "the Python module was not installed under the prefix"; exit 1; }
+  for f in __init__.pyi py.typed; do
+    [[ -f "$(dirname "$package")/$f" ]] || { echo "not installed: silo/$f"; exit 1; }
+  done
+  site=$(dirname "$(dirname "$package")")
+  (cd "$work" && PYTHONPATH="$site" "$python" -c "
+import silo, sys
+assert silo.__file__.startswith('$site'), silo.__file__
+p = silo.deposit(150, 8.0, periodic=True)
+assert silo.check(p)['valid']
+print('installed python module:', silo.__file__)
+")
+fi
 echo "install example: ok"

@@ -34,3 +34,17 @@ endif()
 add_test(NAME install_example
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-install-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_example PROPERTIES LABELS "apps;install" TIMEOUT 300)
+
+# The Python module (python/): one ctest test per pytest file, against the module
+# in build/python and the tool in build/bin, with Debian's interpreter.
+if(TARGET silo_python)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(name ${test_file} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND ${SILO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${name} PROPERTIES LABELS python TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;SILO_BINARY=$<TARGET_FILE:silo>;SILO_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/matplotlib")
+  endforeach()
+endif()

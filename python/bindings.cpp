@@ -1,0 +1,498 @@
+// The Python module `silo` (its compiled part, silo._silo; python/silo/__init__.py
+// re-exports it). Thin glue over the libraries: every call is the library
+// function the command of the same name calls (core/commands.h,
+// analysis/reports.h, analysis/density.h), so the same seed gives the same bits.
+//
+// Guarantees (docs/python.md):
+//  - Packing.x, .y, .r, .s1, .s2 are read-only NumPy views of the C++ arrays
+//    (no copy) whose base is the Packing, so a view keeps its Packing alive. A
+//    Packing never changes after it is made: every command works on a copy.
+//  - Long calls release the GIL. The engine's progress callback takes it back
+//    for a moment and runs Python's signal handlers, so Ctrl-C ends the call
+//    with KeyboardInterrupt; the caller's packings are untouched.
+//  - silo::File_error becomes OSError (FileNotFoundError, PermissionError),
+//    every other silo::Error ValueError, with the message of the command line
+//    (parameters named as Python keywords).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/arches.h"
+#include "analysis/density.h"
+#include "analysis/packing_fraction.h"
+#include "analysis/reports.h"
+#include "core/check.h"
+#include "core/commands.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
+#include "core/io/packing_io.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace silo::python {
+namespace {
+
+constexpr Parameter_style keyword = Parameter_style::keyword;
+
+// ----- arguments ---------------------------------------------------------------
+
+// A Python int as an integer of the engine; a value out of range is a ValueError
+// naming the parameter (pybind11's own conversion would raise TypeError).
+std::int64_t int64_argument(const py::int_& value, const char* name) {
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0 || (v == -1 && PyErr_Occurred())) {
+    PyErr_Clear();
+    throw Error(std::string(name) + " = " + py::str(py::handle(value)).cast<std::string>() + " is out of range");
+  }
+  return v;
+}
+
+std::uint64_t seed_argument(const py::int_& value) {
+  const unsigned long long v = PyLong_AsUnsignedLongLong(value.ptr());
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    throw Error("seed = " + py::str(py::handle(value)).cast<std::string>() + " must be an integer in [0, 2**64)");
+  }
+  return v;
+}
+
+// A 1-D array of real numbers (any float or integer dtype; lists too) as doubles.
+std::vector<double> real_vector(const py::handle& object, const char* name) {
+  const py::array a = py::array::ensure(object);
+  if (!a) throw Error(std::string(name) + ": not convertible to an array");
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw Error(std::string(name) + ": dtype " + py::str(a.dtype()).cast<std::string>() + " is not a real number type");
+  if (a.ndim() != 1)
+    throw Error(std::string(name) + ": shape " + py::str(a.attr("shape")).cast<std::string>() +
+                " is not one-dimensional (N,)");
+  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  return std::vector<double>(d.data(), d.data() + d.size());
+}
+
+// Support codes of N disks: a 1-D integer array, or None for "no support".
+std::vector<Support> support_vector(const py::handle& object, const char* name, std::size_t n) {
+  if (object.is_none()) return std::vector<Support>(n, support_none);
+  const py::array a = py::array::ensure(object);
+  if (!a) throw Error(std::string(name) + ": not convertible to an array");
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw Error(std::string(name) + ": dtype " + py::str(a.dtype()).cast<std::string>() +
+                " is not an integer type (disk ids or SUPPORT_* codes)");
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
+    throw Error(std::string(name) + ": shape " + py::str(a.attr("shape")).cast<std::string>() + " is not (" +
+                std::to_string(n) + ",), the shape of x");
+  const auto d = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<Support> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t v = d.data()[i];
+    // Out-of-range values are caught by require_well_formed; keep them out of range.
+    out[i] = v < INT32_MIN || v > INT32_MAX ? INT32_MIN : static_cast<Support>(v);
+  }
+  return out;
+}
+
+// ----- results -----------------------------------------------------------------
+
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list list;
+      for (const auto& item : j) list.append(to_python(item));
+      return list;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict dict;
+      for (const auto& [key, value] : j.items()) dict[py::str(key)] = to_python(value);
+      return dict;
+    }
+    default: return py::none();
+  }
+}
+
+// A read-only 1-D view of `v` whose base is `owner` (it keeps the owner alive).
+template <typename T>
+py::array readonly_view(const std::vector<T>& v, py::handle owner) {
+  static const T empty{};  // numpy copies when given no pointer; an empty view still has its base
+  py::array a(py::dtype::of<T>(), {static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))},
+              v.empty() ? &empty : v.data(), owner);
+  a.attr("setflags")("write"_a = false);
+  return a;
+}
+
+template <typename T>
+py::array_t<T> array_copy(const std::vector<T>& v) {
+  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// ----- interruption --------------------------------------------------------------
+
+// Called by the engine (without the GIL) between sweeps and between taps:
+// takes the GIL, runs Python's signal handlers and throws their exception
+// (KeyboardInterrupt for Ctrl-C) through the engine. At most every 20 ms, so
+// that the engine does not queue for the GIL behind a busy Python thread.
+class Signal_check {
+ public:
+  void operator()() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(20)) return;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  // As the engine's progress callback.
+  std::function<void(const Deposition_progress&)> on_progress() {
+    return [this](const Deposition_progress&) { (*this)(); };
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+Engine_settings engine_settings(double delta, const std::string& index, const std::string& numeric, bool eager) {
+  return {delta, index, numeric, eager};
+}
+
+// ----- commands ------------------------------------------------------------------
+
+Packing deposit_command(const py::int_& n, double width, double delta, const py::int_& seed,
+                        const std::optional<std::string>& distribution, double radius, double radius2, double fraction2,
+                        double radius_min, double radius_max, double sigma, double fill_fraction, bool periodic,
+                        const std::string& index, const std::string& numeric, bool eager) {
+  Deposit_parameters a;
+  a.n = int64_argument(n, "n");
+  a.width = width;
+  a.distribution = distribution.value_or("");
+  a.radius = radius;
+  a.radius2 = radius2;
+  a.fraction2 = fraction2;
+  a.radius_min = radius_min;
+  a.radius_max = radius_max;
+  a.sigma = sigma;
+  a.fill_fraction = fill_fraction;
+  a.periodic = periodic;
+  a.seed = seed_argument(seed);
+  a.engine = engine_settings(delta, index, numeric, eager);
+  Signal_check signals;
+  py::gil_scoped_release release;
+  return deposit_filling(a, keyword, signals.on_progress()).packing;
+}
+
+Packing tap_command(const Packing& packing, double amplitude, const py::int_& taps, const py::int_& mc_sweeps,
+                    const py::int_& seed, double delta, const std::string& index, const std::string& numeric,
+                    bool eager) {
+  Tap_parameters a;
+  a.amplitude = amplitude;
+  a.taps = int64_argument(taps, "taps");
+  a.mc_sweeps = int64_argument(mc_sweeps, "mc_sweeps");
+  a.seed = seed_argument(seed);
+  a.engine = engine_settings(delta, index, numeric, eager);
+  Tap_options options = checked_tap_options(a, keyword);
+  Signal_check signals;
+  options.deposition.progress = signals.on_progress();
+  Packing p = packing;
+  py::gil_scoped_release release;
+  io::require_inside_and_disjoint(p, "packing");
+  tap_series(p, a, options, "packing", [&](std::int64_t) { signals(); });
+  return p;
+}
+
+py::tuple discharge_command(const Packing& packing, double aperture, const py::int_& seed, double delta,
+                            const std::string& index, const std::string& numeric, bool eager) {
+  Deposition_options options =
+      engine_options(engine_settings(delta, index, numeric, eager), seed_argument(seed), keyword);
+  Signal_check signals;
+  options.progress = signals.on_progress();
+  Packing p = packing;
+  nlohmann::json report;
+  {
+    py::gil_scoped_release release;
+    io::require_inside_and_disjoint(p, "packing");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Discharge_result res = discharge_deposit(p, aperture, options, "packing", keyword);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report = analysis::discharge_json(res, secs);
+  }
+  return py::make_tuple(std::move(p), to_python(report));
+}
+
+py::dict check_command(const Packing& packing, double tolerance) {
+  // The command line's range for --tolerance (CLI::Range(0, 1e-3) in apps/cmd_check.cpp).
+  if (!(tolerance >= 0 && tolerance <= 1e-3))
+    throw Error("tolerance = " + value_text(tolerance) + " must be in [0, 0.001]");
+  nlohmann::json report;
+  {
+    py::gil_scoped_release release;
+    report = analysis::check_json(packing, check_packing(packing, tolerance));
+  }
+  return to_python(report);
+}
+
+py::dict arches_command(const Packing& packing) {
+  nlohmann::json report;
+  std::vector<int> labels;
+  {
+    py::gil_scoped_release release;
+    const analysis::Arch_report arches = analysis::analyse_arches(packing);
+    report = analysis::arches_json(packing, arches);
+    labels = analysis::arch_labels(arches, packing.size());
+  }
+  py::dict out = to_python(report);
+  out["labels"] = array_copy(labels);
+  return out;
+}
+
+py::dict density_command(const py::object& packings_arg, const std::string& family, std::optional<double> rho,
+                         std::optional<double> dtheta, std::optional<double> aperture, std::optional<double> height,
+                         const std::string& unit) {
+  analysis::Density_request request;
+  request.family = family;
+  request.rho = rho;
+  request.dtheta = dtheta;
+  request.aperture = aperture;
+  request.height = height;
+  request.unit = unit;
+  const analysis::Checked_density_request checked = analysis::check_density_request(request, keyword);
+  std::vector<Packing> packings;
+  std::vector<std::string> sources;
+  if (py::isinstance<Packing>(packings_arg)) {
+    packings.push_back(packings_arg.cast<const Packing&>());
+    sources.push_back("packings");
+  } else {
+    if (!py::isinstance<py::iterable>(packings_arg) || py::isinstance<py::str>(packings_arg))
+      throw Error("packings: expected a Packing or a sequence of Packings");
+    for (const py::handle item : py::iter(packings_arg)) {
+      const std::string source = "packings[" + std::to_string(packings.size()) + "]";
+      if (!py::isinstance<Packing>(item))
+        throw Error(source + ": " + py::str(py::type::of(item).attr("__name__")).cast<std::string>() +
+                    " is not a Packing");
+      packings.push_back(item.cast<const Packing&>());
+      sources.push_back(source);
+    }
+  }
+  analysis::Density_table table;
+  {
+    py::gil_scoped_release release;
+    const analysis::Density_map map = analysis::density_of_packings(packings, sources, checked, keyword);
+    table = analysis::density_table(map, checked.length_scale);
+  }
+  py::dict out;
+  out["family"] = py::array(py::cast(std::vector<std::string>(table.size(), table.family)));
+  out["index"] = array_copy(table.index);
+  const std::pair<const char*, const std::vector<double>*> columns[] = {
+      {"r_in", &table.r_in},         {"r_out", &table.r_out}, {"theta_lo", &table.theta_lo},
+      {"theta_hi", &table.theta_hi}, {"x_lo", &table.x_lo},   {"x_hi", &table.x_hi},
+      {"y_lo", &table.y_lo},         {"y_hi", &table.y_hi},   {"area", &table.area}};
+  for (const auto& [name, column] : columns) out[name] = array_copy(*column);
+  std::vector<std::int64_t> n_configs(table.n_configs.begin(), table.n_configs.end());
+  out["n_configs"] = array_copy(n_configs);
+  out["density"] = array_copy(table.density);
+  out["density_sem"] = array_copy(table.density_sem);
+  out["phi"] = array_copy(table.phi);
+  return out;
+}
+
+double packing_fraction_command(const Packing& packing, const py::object& window, double margin) {
+  require_non_negative(margin, "margin");
+  if (py::isinstance<py::str>(window)) {
+    const auto name = window.cast<std::string>();
+    if (name == "global") return global_packing_fraction(packing);
+    if (name != "bulk") throw Error("window = '" + name + "' must be 'bulk', 'global' or (x0, x1, y0, y1)");
+    py::gil_scoped_release release;
+    return bulk_packing_fraction(packing, margin);
+  }
+  const auto v = real_vector(window, "window");
+  if (v.size() != 4) throw Error("window: expected (x0, x1, y0, y1), got " + std::to_string(v.size()) + " numbers");
+  for (const double c : v) require_finite(c, "window");
+  if (!(v[0] < v[1]) || !(v[2] < v[3])) throw Error("window: (x0, x1, y0, y1) needs x0 < x1 and y0 < y1");
+  py::gil_scoped_release release;
+  return packing_fraction_in(packing, {v[0], v[1], v[2], v[3]});
+}
+
+Packing from_arrays(const py::object& x, const py::object& y, const py::object& r, double width, double aperture,
+                    bool periodic, const py::object& s1, const py::object& s2, const py::object& metadata) {
+  Packing p;
+  p.container.width = width;
+  p.container.aperture = aperture;
+  p.container.periodic = periodic;
+  p.x = real_vector(x, "x");
+  p.y = real_vector(y, "y");
+  p.r = real_vector(r, "r");
+  const std::size_t n = p.x.size();
+  if (p.y.size() != n || p.r.size() != n)
+    throw Error("x, y and r have different lengths (" + std::to_string(n) + ", " + std::to_string(p.y.size()) + ", " +
+                std::to_string(p.r.size()) + ")");
+  p.s1 = support_vector(s1, "s1", n);
+  p.s2 = support_vector(s2, "s2", n);
+  if (!metadata.is_none()) {
+    if (!py::hasattr(metadata, "items")) throw Error("metadata: expected a dict of str to str");
+    for (const py::handle item : metadata.attr("items")()) {
+      const auto pair = item.cast<py::tuple>();
+      if (!py::isinstance<py::str>(pair[0]) || !py::isinstance<py::str>(pair[1]))
+        throw Error("metadata: keys and values must be str, got " + py::repr(pair).cast<std::string>());
+      p.set_meta(pair[0].cast<std::string>(), pair[1].cast<std::string>());
+    }
+  }
+  io::require_well_formed(p, "from_arrays");
+  io::require_inside_and_disjoint(p, "from_arrays");
+  if (!p.metadata.empty()) {
+    // The packing file's rules for header keys: formatting a header alone applies them.
+    Packing header;
+    header.container = p.container;
+    header.metadata = p.metadata;
+    io::format_packing(header);
+  }
+  return p;
+}
+
+PyObject* os_error_type(int error_number) {
+  switch (error_number) {
+    case ENOENT: return PyExc_FileNotFoundError;
+    case EACCES:
+    case EPERM: return PyExc_PermissionError;
+    case EISDIR: return PyExc_IsADirectoryError;
+    case ENOTDIR: return PyExc_NotADirectoryError;
+    default: return PyExc_OSError;
+  }
+}
+
+}  // namespace
+}  // namespace silo::python
+
+#include "python/docstrings.h"
+
+PYBIND11_MODULE(_silo, m) {
+  using namespace silo;
+  using namespace silo::python;
+  namespace doc = silo::python::doc;
+  m.doc() = doc::module;
+  m.attr("__version__") = SILO_VERSION;
+  m.attr("SUPPORT_NONE") = support_none;
+  m.attr("SUPPORT_BASE") = support_base;
+  m.attr("SUPPORT_LEFT") = support_left;
+  m.attr("SUPPORT_RIGHT") = support_right;
+
+  py::register_exception_translator([](std::exception_ptr e) {
+    try {
+      if (e) std::rethrow_exception(e);
+    } catch (const File_error& error) {
+      PyErr_SetString(os_error_type(error.error_number()), error.what());
+    } catch (const Error& error) {
+      PyErr_SetString(PyExc_ValueError, error.what());
+    }
+  });
+
+  py::class_<Packing>(m, "Packing", doc::packing)
+      .def_property_readonly(
+          "x", [](py::object self) { return readonly_view(self.cast<const Packing&>().x, self); }, doc::x)
+      .def_property_readonly(
+          "y", [](py::object self) { return readonly_view(self.cast<const Packing&>().y, self); }, doc::y)
+      .def_property_readonly(
+          "r", [](py::object self) { return readonly_view(self.cast<const Packing&>().r, self); }, doc::r)
+      .def_property_readonly(
+          "s1", [](py::object self) { return readonly_view(self.cast<const Packing&>().s1, self); }, doc::s1)
+      .def_property_readonly(
+          "s2", [](py::object self) { return readonly_view(self.cast<const Packing&>().s2, self); }, doc::s2)
+      .def_property_readonly(
+          "positions",
+          [](const Packing& p) {
+            py::array_t<double> a({static_cast<py::ssize_t>(p.size()), py::ssize_t{2}});
+            auto v = a.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < p.size(); ++i) {
+              v(static_cast<py::ssize_t>(i), 0) = p.x[i];
+              v(static_cast<py::ssize_t>(i), 1) = p.y[i];
+            }
+            return a;
+          },
+          doc::positions)
+      .def_property_readonly("n", &Packing::size, doc::n)
+      .def("__len__", &Packing::size)
+      .def_property_readonly(
+          "width", [](const Packing& p) { return p.container.width; }, doc::width)
+      .def_property_readonly(
+          "aperture", [](const Packing& p) { return p.container.aperture; }, doc::aperture)
+      .def_property_readonly(
+          "periodic", [](const Packing& p) { return p.container.periodic; }, doc::periodic)
+      .def_property_readonly(
+          "origin", [](const Packing& p) { return py::make_tuple(p.container.origin_x, p.container.origin_y); },
+          doc::origin)
+      .def_property_readonly(
+          "metadata",
+          [](const Packing& p) {
+            py::dict d;
+            for (const auto& [k, v] : p.metadata) d[py::str(k)] = py::str(v);
+            return d;
+          },
+          doc::metadata)
+      .def(
+          "write",
+          [](const Packing& p, const std::filesystem::path& path) {
+            const std::string text = io::format_packing(p);
+            py::gil_scoped_release release;
+            io::write_file_atomically(path, text);
+          },
+          "path"_a, doc::write)
+      .def_static("from_arrays", &from_arrays, "x"_a, "y"_a, "r"_a, "width"_a, py::kw_only(), "aperture"_a = 0.0,
+                  "periodic"_a = false, "s1"_a = py::none(), "s2"_a = py::none(), "metadata"_a = py::none(),
+                  doc::from_arrays)
+      .def("__repr__",
+           [](const Packing& p) {
+             return "<silo.Packing n=" + std::to_string(p.size()) + " width=" + io::format_double(p.container.width) +
+                    " aperture=" + io::format_double(p.container.aperture) + (p.container.periodic ? " periodic" : "") +
+                    ">";
+           })
+      .def(py::pickle([](const Packing& p) { return py::bytes(io::format_packing(p)); },
+                      [](const py::bytes& text) { return io::parse_packing(std::string(text), "pickle"); }));
+
+  m.def(
+      "read_packing",
+      [](const std::filesystem::path& path) {
+        py::gil_scoped_release release;
+        return io::read_packing(path);
+      },
+      "path"_a, doc::read_packing);
+  m.def("deposit", &deposit_command, "n"_a, "width"_a, "delta"_a = 0.0062, "seed"_a = 1, py::kw_only(),
+        "distribution"_a = py::none(), "radius"_a = 0.5, "radius2"_a = 0.0, "fraction2"_a = 0.0, "radius_min"_a = 0.0,
+        "radius_max"_a = 0.0, "sigma"_a = 0.0, "fill_fraction"_a = 0.3, "periodic"_a = false, "index"_a = "grid",
+        "numeric"_a = "filtered", "eager"_a = false, doc::deposit);
+  m.def("tap", &tap_command, "packing"_a, "amplitude"_a, "taps"_a, "mc_sweeps"_a = 20, "seed"_a = 1, py::kw_only(),
+        "delta"_a = 0.0062, "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::tap);
+  m.def("discharge", &discharge_command, "packing"_a, "aperture"_a, "seed"_a = 1, py::kw_only(), "delta"_a = 0.0062,
+        "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::discharge);
+  m.def("check", &check_command, "packing"_a, "tolerance"_a = 1e-9, doc::check);
+  m.def("arches", &arches_command, "packing"_a, doc::arches);
+  m.def("density", &density_command, "packings"_a, "family"_a, "rho"_a = py::none(), "dtheta"_a = py::none(),
+        "aperture"_a = py::none(), "height"_a = py::none(), "unit"_a = "d", doc::density);
+  m.def("packing_fraction", &packing_fraction_command, "packing"_a, "window"_a = "bulk", "margin"_a = 2.0,
+        doc::packing_fraction);
+  m.def(
+      "bulk_window",
+      [](const Packing& p, double margin) {
+        require_non_negative(margin, "margin");
+        const Window w = bulk_window(p, margin);
+        return py::make_tuple(w.x0, w.x1, w.y0, w.y1);
+      },
+      "packing"_a, "margin"_a = 2.0, doc::bulk_window);
+}

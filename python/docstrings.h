@@ -1,0 +1,256 @@
+// Docstrings of the Python module (help(silo.deposit), editors). Lengths are in
+// disk diameters; the type stubs are python/silo/__init__.pyi.
+#pragma once
+
+namespace silo::python::doc {
+
+inline constexpr const char* module = R"(silo: static packings of hard disks in a 2D silo.
+
+The engine (deposition by pseudo-dynamics, tapping, discharge through an
+aperture) and the analyses (checks, arches, packing fractions, density cells)
+of the `silo` command line, from Python. The same seed gives the same bits as
+the command line. Lengths are in disk diameters; gravity points along -y; the
+base is y = 0 between walls x = 0 and x = width.
+
+    >>> import silo
+    >>> p = silo.deposit(300, 12.0, seed=3)
+    >>> p.x[:3]            # read-only NumPy view of the engine's array
+    >>> q = silo.tap(p, 1.5, taps=5)
+    >>> after, report = silo.discharge(q, 2.5)
+    >>> report["clogged"], report["removed"]
+
+Long calls release the GIL, and Ctrl-C stops them with KeyboardInterrupt.
+Bad input raises ValueError (OSError for files) with the message of the
+command line.
+)";
+
+inline constexpr const char* packing = R"(A packing: disk centers, radii and supports in a container.
+
+A Packing never changes: the commands return new ones. Its arrays are
+read-only NumPy views of the engine's own memory (no copy), and each view keeps
+its Packing alive.
+
+Attributes
+----------
+x, y, r : numpy.ndarray of float64, shape (n,)
+    Centers and radii (container coordinates: base y = 0, left wall x = 0).
+s1, s2 : numpy.ndarray of int32, shape (n,)
+    The two supports of each disk: a disk id, or SUPPORT_BASE, SUPPORT_LEFT,
+    SUPPORT_RIGHT, SUPPORT_NONE.
+positions : numpy.ndarray of float64, shape (n, 2)
+    A copy of the centers as (x, y) rows.
+width, aperture, periodic : the container.
+metadata : dict of str to str
+    The free header keys of the packing file (seed, delta, amplitude, taps, ...).
+
+Make one with silo.deposit, silo.read_packing or Packing.from_arrays.
+Packings pickle (as the exact text of their packing file).
+)";
+
+inline constexpr const char* x = "Centers' x (read-only float64 view, shape (n,)).";
+inline constexpr const char* y = "Centers' y above the base (read-only float64 view, shape (n,)).";
+inline constexpr const char* r = "Radii (read-only float64 view, shape (n,)).";
+inline constexpr const char* s1 =
+    "First support of each disk (read-only int32 view, shape (n,)): a disk id or a SUPPORT_* code.";
+inline constexpr const char* s2 =
+    "Second support of each disk (read-only int32 view, shape (n,)): a disk id or a SUPPORT_* code.";
+inline constexpr const char* positions = "The centers as an (n, 2) float64 array (a copy).";
+inline constexpr const char* n = "Number of disks.";
+inline constexpr const char* width = "Container width (diameters).";
+inline constexpr const char* aperture = "Width of the centered opening in the base (0: closed).";
+inline constexpr const char* periodic = "True if x wraps with period width (no walls).";
+inline constexpr const char* origin =
+    "(base_x, base_y): where the container's base-left corner lies in the coordinates of the file it was read "
+    "from; x and y are always relative to it.";
+inline constexpr const char* metadata = "Header keys of the packing file besides the container (a copy).";
+
+inline constexpr const char* write = R"(Write the packing file (text version 1) atomically.
+
+The bytes are those `silo` writes for the same packing; numbers read back
+exactly. Raises OSError if the file cannot be written.
+)";
+
+inline constexpr const char* from_arrays = R"(A packing from arrays (copied) and a container.
+
+Parameters
+----------
+x, y, r : array_like of real numbers, shape (n,)
+    Centers and radii, in container coordinates (base y = 0, left wall x = 0).
+width : float
+    Container width.
+aperture : float, default 0
+    Width of the centered opening in the base, 0 <= aperture < width.
+periodic : bool, default False
+    x wraps with period width (no walls).
+s1, s2 : array_like of int, shape (n,), optional
+    Supports: disk ids or SUPPORT_* codes (default: none).
+metadata : dict of str to str, optional
+    Header keys of the packing file (no spaces, not width/aperture/periodic/n).
+
+Raises ValueError for a wrong dtype or shape, non-finite values, radii <= 0,
+supports that name no disk, disks crossing the base or a wall, or two disks
+overlapping by more than 1e-9 diameters.
+)";
+
+inline constexpr const char* read_packing = R"(Read a packing file.
+
+Raises OSError (FileNotFoundError, ...) if it cannot be read and ValueError,
+naming the line, if it is malformed.
+)";
+
+inline constexpr const char* deposit = R"(Fill a box above the base with n random disks and deposit them.
+
+The same as `silo deposit` with the same values: the same packing, bit for bit,
+with header keys seed, delta and fill_fraction.
+
+Parameters
+----------
+n : int
+    Number of disks (1 to 10 000 000).
+width : float
+    Container width in diameters (must exceed the largest diameter unless periodic).
+delta : float, default 0.0062
+    Step length of falls and rolls (0 < delta <= 1).
+seed : int, default 1
+    Random seed (0 <= seed < 2**64).
+distribution : {'mono', 'bidisperse', 'uniform', 'gaussian'}, optional
+    Size distribution; default mono, or bidisperse when fraction2 > 0.
+radius : float, default 0.5
+    Radius (mono), first species (bidisperse), mean (gaussian).
+radius2, fraction2 : float
+    Radius and number fraction of the second species (bidisperse).
+radius_min, radius_max : float
+    Range of radii (uniform, gaussian).
+sigma : float
+    Standard deviation of the gaussian before truncation.
+fill_fraction : float, default 0.3
+    Packing fraction of the random initial filling (0 < phi <= 0.5).
+periodic : bool, default False
+    Periodic lateral boundaries (x wraps with period width).
+index : {'grid', 'delaunay'}, default 'grid'
+    Spatial index of the engine (same results, different speed).
+numeric : {'filtered', 'double', 'extended'}, default 'filtered'
+    Numeric mode: filtered exact predicates, plain double, or long double.
+eager : bool, default False
+    Move every falling disk individually (no lock-step free fall; same result).
+
+Returns
+-------
+Packing
+)";
+
+inline constexpr const char* tap = R"(Tap a deposit `taps` times; return the final deposit.
+
+One tap (SPEC section 3): every y is multiplied by the amplitude, `mc_sweeps`
+Monte Carlo sweeps shake the disks with steps up to amplitude - 1, then the
+supports are cleared and the packing deposits again. The same as `silo tap`:
+the same packing, bit for bit, with header keys amplitude, taps (added to the
+input's), mc_sweeps, seed and delta. The input is not changed.
+
+Parameters
+----------
+packing : Packing
+    A deposit with a closed base, no overlaps, inside the walls.
+amplitude : float
+    Tap amplitude A > 1.
+taps : int
+    Number of taps (>= 0).
+mc_sweeps : int, default 20
+    Monte Carlo sweeps per tap (>= 0).
+seed : int, default 1
+delta, index, numeric, eager :
+    Engine settings, as for deposit.
+
+Returns
+-------
+Packing
+)";
+
+inline constexpr const char* discharge = R"(Open a centered aperture under a deposit and drain it.
+
+Disks whose center is over the aperture fall through; the engine runs until
+every remaining disk is stable (SPEC section 4). The same as `silo discharge`.
+The input is not changed.
+
+Parameters
+----------
+packing : Packing
+    A stored deposit (no overlaps, inside the walls).
+aperture : float
+    Width D of the opening, 0 < D < width.
+seed : int, default 1
+delta, index, numeric, eager :
+    Engine settings, as for deposit.
+
+Returns
+-------
+(Packing, dict)
+    The final arrangement (with header keys removed, clogged, initial,
+    discharge_seed) and the JSON object of `silo discharge` as a dict:
+    aperture, initial, removed, clogged, remaining, over_aperture, sweeps,
+    moves, seconds.
+)";
+
+inline constexpr const char* check = R"(Validate a packing with robust predicates (as `silo check`).
+
+Returns the JSON object of `silo check` as a dict: valid, disks, tolerance,
+max_overlap, max_support_gap, unstable (a count), unstable_disks (the first 20),
+worst_overlap (when an overlap was measured), packing_fraction. An invalid
+packing is reported (valid is False), not raised.
+
+Parameters
+----------
+packing : Packing
+tolerance : float, default 1e-9
+    Largest overlap or support gap accepted, in [0, 0.001].
+)";
+
+inline constexpr const char* arches = R"(The arches of a packing: chains of mutually stable disks.
+
+Returns the JSON object of `silo arches` as a dict: n_disks, n_arches, arches
+(lists of disk ids, left to right, lowest arch first), fraction_in_arches,
+sizes, spans, heights, lowest_centers, aperture, blocking_arch (index into
+arches or None), plus labels: an int32 array of shape (n,) giving the index of
+each disk's arch in arches, -1 for disks in no arch.
+)";
+
+inline constexpr const char* density = R"(Density of disk centers in exact sampling cells, averaged over packings.
+
+The same as `silo analyze`: returns the columns of its CSV as arrays, one entry
+per cell: family (str), index, r_in, r_out, theta_lo, theta_hi, x_lo, x_hi,
+y_lo, y_hi, area, n_configs, density, density_sem, phi. Lengths in `unit`.
+
+Parameters
+----------
+packings : Packing or sequence of Packing
+    The ensemble (one container width).
+family : {'rings', 'sectors', 'cone-rings', 'semicircle-sectors', 'column'}
+rho : float, optional
+    Ring thickness or column cell height (default 1 diameter).
+dtheta : float, optional
+    Sector opening in degrees, dividing 180 (default 10).
+aperture : float, optional
+    Column width (default: the first packing's aperture).
+height : float, optional
+    Sampling height H (default: the lowest of the packings' tops).
+unit : {'d', 'au'}, default 'd'
+    Length unit of the parameters and of the result (1 d = 1.61 au).
+)";
+
+inline constexpr const char* packing_fraction = R"(Packing fraction: the exact disk area in a window over its area.
+
+Parameters
+----------
+packing : Packing
+window : 'bulk', 'global' or (x0, x1, y0, y1), default 'bulk'
+    'bulk': the bulk window, `margin` away from the base, the walls and the
+    free surface (NaN when the bed is too small for one; the phi_bulk of
+    `silo tap`); 'global': disk area / (width * highest top) (phi_global);
+    a tuple: that rectangle.
+margin : float, default 2.0
+    Margin of the bulk window, in diameters.
+)";
+
+inline constexpr const char* bulk_window = R"(The bulk window (x0, x1, y0, y1) of a packing (see packing_fraction).)";
+
+}  // namespace silo::python::doc

@@ -1,0 +1,121 @@
+# Type stubs of the silo module (python/bindings.cpp). Lengths in disk diameters.
+# tests/python/test_stubs.py checks that every signature here matches the module.
+import os
+from typing import Any, Iterable, Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+SUPPORT_NONE: int
+SUPPORT_BASE: int
+SUPPORT_LEFT: int
+SUPPORT_RIGHT: int
+
+_Path = Union[str, os.PathLike[str]]
+_Index = Literal["grid", "delaunay"]
+_Numeric = Literal["filtered", "double", "extended"]
+_Family = Literal["rings", "sectors", "cone-rings", "semicircle-sectors", "column"]
+
+class Packing:
+    """A packing: disk centers, radii and supports in a container (immutable)."""
+
+    @property
+    def x(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def y(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def r(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def s1(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def s2(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def positions(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def width(self) -> float: ...
+    @property
+    def aperture(self) -> float: ...
+    @property
+    def periodic(self) -> bool: ...
+    @property
+    def origin(self) -> Tuple[float, float]: ...
+    @property
+    def metadata(self) -> dict[str, str]: ...
+    def __len__(self) -> int: ...
+    def write(self, path: _Path) -> None: ...
+    @staticmethod
+    def from_arrays(
+        x: npt.ArrayLike,
+        y: npt.ArrayLike,
+        r: npt.ArrayLike,
+        width: float,
+        *,
+        aperture: float = 0.0,
+        periodic: bool = False,
+        s1: Optional[npt.ArrayLike] = None,
+        s2: Optional[npt.ArrayLike] = None,
+        metadata: Optional[Mapping[str, str]] = None,
+    ) -> Packing: ...
+
+def read_packing(path: _Path) -> Packing: ...
+def deposit(
+    n: int,
+    width: float,
+    delta: float = 0.0062,
+    seed: int = 1,
+    *,
+    distribution: Optional[Literal["mono", "bidisperse", "uniform", "gaussian"]] = None,
+    radius: float = 0.5,
+    radius2: float = 0.0,
+    fraction2: float = 0.0,
+    radius_min: float = 0.0,
+    radius_max: float = 0.0,
+    sigma: float = 0.0,
+    fill_fraction: float = 0.3,
+    periodic: bool = False,
+    index: _Index = "grid",
+    numeric: _Numeric = "filtered",
+    eager: bool = False,
+) -> Packing: ...
+def tap(
+    packing: Packing,
+    amplitude: float,
+    taps: int,
+    mc_sweeps: int = 20,
+    seed: int = 1,
+    *,
+    delta: float = 0.0062,
+    index: _Index = "grid",
+    numeric: _Numeric = "filtered",
+    eager: bool = False,
+) -> Packing: ...
+def discharge(
+    packing: Packing,
+    aperture: float,
+    seed: int = 1,
+    *,
+    delta: float = 0.0062,
+    index: _Index = "grid",
+    numeric: _Numeric = "filtered",
+    eager: bool = False,
+) -> Tuple[Packing, dict[str, Any]]: ...
+def check(packing: Packing, tolerance: float = 1e-09) -> dict[str, Any]: ...
+def arches(packing: Packing) -> dict[str, Any]: ...
+def density(
+    packings: Union[Packing, Iterable[Packing]],
+    family: _Family,
+    rho: Optional[float] = None,
+    dtheta: Optional[float] = None,
+    aperture: Optional[float] = None,
+    height: Optional[float] = None,
+    unit: Literal["d", "au"] = "d",
+) -> dict[str, npt.NDArray[Any]]: ...
+def packing_fraction(
+    packing: Packing,
+    window: Union[Literal["bulk", "global"], Sequence[float]] = "bulk",
+    margin: float = 2.0,
+) -> float: ...
+def bulk_window(packing: Packing, margin: float = 2.0) -> Tuple[float, float, float, float]: ...
