@@ -163,6 +163,8 @@ TEST(Arches, TwoSeparateArches) {
   EXPECT_DOUBLE_EQ(report.arches[0].height(), 0.0);
   EXPECT_DOUBLE_EQ(report.fraction_in_arches, 4.0 / 8.0);
   EXPECT_EQ(mutually_stable_pairs(report).size(), 2u);
+  // Labels: the index of each disk's arch, -1 outside arches.
+  EXPECT_EQ(arch_labels(report, p.size()), (std::vector<int>{-1, -1, 1, 1, -1, -1, 0, 0}));
 }
 
 TEST(Arches, LowestArchComesFirst) {

@@ -239,4 +239,59 @@ TEST(DensityCsv, ContractColumnsUnitsAndBeforeAfter) {
   EXPECT_NE(both.find(",before\n"), std::string::npos);
 }
 
+TEST(DensityTable, IsTheCsvAsNumbers) {
+  std::vector<Packing> ens{random_packing(500, 30, 3), random_packing(500, 30, 4)};
+  for (const double scale : {1.0, au_per_diameter}) {
+    const auto map = compute_density_map(ens, params_of(Density_family::cone_rings, 1.0));
+    const Density_table t = density_table(map, scale);
+    ASSERT_EQ(t.size(), map.cells.size());
+    std::istringstream in(format_density_csv(map, scale));
+    std::string row;
+    std::getline(in, row);
+    for (std::size_t c = 0; c < t.size(); ++c) {
+      std::getline(in, row);
+      const std::string expected = t.family + "," + std::to_string(t.index[c]) + "," +
+                                   silo::io::format_double(t.r_in[c]) + "," + silo::io::format_double(t.r_out[c]);
+      EXPECT_EQ(row.rfind(expected, 0), 0u) << row;
+      EXPECT_NE(row.find("," + std::to_string(t.n_configs[c]) + ","), std::string::npos);
+      EXPECT_EQ(t.area[c], map.cells[c].area * (scale * scale));
+    }
+  }
+}
+
+TEST(DensityRequest, ChecksAndDefaults) {
+  std::vector<Packing> ens{random_packing(500, 30, 3), random_packing(500, 30, 4)};
+  const std::vector<std::string> sources{"a", "b"};
+  Density_request r;
+  r.family = "column";
+  r.rho = 2 * au_per_diameter;
+  r.unit = "au";
+  const auto checked = check_density_request(r, silo::Parameter_style::keyword);
+  EXPECT_DOUBLE_EQ(checked.params.rho, 2.0);
+  EXPECT_EQ(checked.length_scale, au_per_diameter);
+  // The column needs a width: none given and the packings have a closed base.
+  EXPECT_THROW(density_of_packings(ens, sources, checked, silo::Parameter_style::keyword), silo::Error);
+  ens[0].container.aperture = ens[1].container.aperture = 2.5;
+  const auto map = density_of_packings(ens, sources, checked, silo::Parameter_style::keyword);
+  EXPECT_EQ(map.params.aperture, 2.5);
+  EXPECT_EQ(map.height, default_sampling_height(ens));
+  r.family = "rings";
+  r.rho = -1;
+  try {
+    check_density_request(r, silo::Parameter_style::keyword);
+    FAIL();
+  } catch (const silo::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "rho: -1 is not a positive number");
+  }
+  ens[1].container.width = 20;
+  r.rho.reset();
+  try {
+    density_of_packings(ens, sources, check_density_request(r, silo::Parameter_style::flag),
+                        silo::Parameter_style::flag);
+    FAIL();
+  } catch (const silo::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "b: width 20 differs from 24.78 of a");
+  }
+}
+
 }  // namespace
