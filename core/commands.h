@@ -97,7 +97,9 @@ Tap_series_stats tap_series(Packing& packing, const Tap_parameters& parameters, 
 
 // Checks 0 < aperture < width of the packing (the message names the parameter
 // and `source`), discharges it (core/discharge.h) with `options` and records the
-// header keys of a discharge (record_discharge, with the seed of `options`).
+// header keys of a discharge (record_discharge, with the seed of `options`), and
+// removed_ids=I,J,... (the ids in the deposit of the disks that left, in order;
+// the viewer matches disks before and after through it).
 Discharge_result discharge_deposit(Packing& packing, double aperture, const Deposition_options& options,
                                    const std::string& source, Parameter_style style);
 
