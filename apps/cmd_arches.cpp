@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/arches.h"
-#include "analysis/reports.h"
 #include "apps/commands.h"
 #include "core/io/packing_io.h"
+#include "study/reports.h"
 
 namespace silo::app {
 
@@ -21,7 +21,7 @@ void setup(CLI::App& app) {
   app.callback([input] {
     const Packing packing = io::read_packing(*input);
     const auto report = analysis::analyse_arches(packing);
-    std::cout << analysis::arches_json(packing, report).dump() << "\n";
+    std::cout << study::arches_json(packing, report).dump() << "\n";
   });
 }
 

@@ -2,11 +2,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "analysis/reports.h"
 #include "apps/commands.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/packing_io.h"
+#include "study/reports.h"
 
 namespace silo::app {
 namespace {
@@ -14,7 +14,7 @@ namespace {
 void run_check(const std::string& in, double tolerance) {
   const Packing p = io::read_packing(in);
   const Check_report rep = check_packing(p, tolerance);
-  nlohmann::json j = analysis::check_json(p, rep);
+  nlohmann::json j = study::check_json(p, rep);
   j["file"] = in;
   std::cout << j.dump() << "\n";
   if (!rep.valid()) {

@@ -4,27 +4,28 @@
 #include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "core/commands.h"
 #include "core/io/packing_io.h"
+#include "study/commands.h"
 
 namespace silo::app {
 namespace {
 
 struct Deposit_args {
-  Deposit_parameters parameters;
+  study::Deposit_parameters parameters;
   std::string out;
   bool quiet = false;
   Engine_flags engine;
 };
 
 void run_deposit(const Deposit_args& a) {
-  Deposit_parameters parameters = a.parameters;
+  study::Deposit_parameters parameters = a.parameters;
   parameters.engine = a.engine.settings;
   Progress bar("deposit", "disks stable", static_cast<double>(parameters.n), a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  const Deposit_outcome res = deposit_filling(parameters, Parameter_style::flag, [&](const Deposition_progress& pr) {
-    bar.update(static_cast<double>(pr.total - pr.unstable), std::to_string(pr.sweeps) + " sweeps");
-  });
+  const study::Deposit_outcome res =
+      study::deposit_filling(parameters, Parameter_style::flag, [&](const Deposition_progress& pr) {
+        bar.update(static_cast<double>(pr.total - pr.unstable), std::to_string(pr.sweeps) + " sweeps");
+      });
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish("(" + std::to_string(res.result.stats.total_moves()) + " moves, " +
              std::to_string(res.result.stats.sweeps) + " sweeps, " + std::to_string(secs) + " s)");
@@ -33,7 +34,7 @@ void run_deposit(const Deposit_args& a) {
 
 void setup(CLI::App& cmd) {
   auto a = std::make_shared<Deposit_args>();
-  Deposit_parameters& p = a->parameters;
+  study::Deposit_parameters& p = a->parameters;
   cmd.add_option("--n", p.n, "number of disks")->required();
   cmd.add_option("--width", p.width, "container width, in diameters")->required();
   cmd.add_option("--seed", p.seed, "random seed")->capture_default_str();

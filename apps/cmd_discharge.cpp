@@ -4,13 +4,13 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "analysis/reports.h"
 #include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
-#include "core/commands.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "study/commands.h"
+#include "study/reports.h"
 
 namespace silo::app {
 namespace {
@@ -33,12 +33,12 @@ void run_discharge(const Discharge_args& a) {
                std::to_string(initial - pr.total) + " removed, " + std::to_string(pr.sweeps) + " sweeps");
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const Discharge_result res = discharge_deposit(p, a.aperture, o, a.in, Parameter_style::flag);
+  const Discharge_result res = study::discharge_deposit(p, a.aperture, o, a.in, Parameter_style::flag);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish("(" + std::to_string(res.avalanche()) + " removed, " + std::to_string(res.stats.total_moves()) +
              " moves, " + std::to_string(secs) + " s)");
   io::write_packing(a.out, p);
-  nlohmann::json j = analysis::discharge_json(res, secs);
+  nlohmann::json j = study::discharge_json(res, secs);
   j["in"] = a.in;
   j["out"] = a.out;
   std::cout << j.dump() << "\n";

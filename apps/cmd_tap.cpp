@@ -4,22 +4,22 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "analysis/ensemble.h"
 #include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
-#include "core/commands.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "study/commands.h"
+#include "study/ensemble.h"
 
 namespace silo::app {
 namespace {
 
 struct Tap_args {
-  Tap_parameters parameters;
+  study::Tap_parameters parameters;
   std::string in, out;
   double bulk_margin = 2.0;
   bool quiet = false;
@@ -27,9 +27,9 @@ struct Tap_args {
 };
 
 void run_tap(const Tap_args& a) {
-  Tap_parameters parameters = a.parameters;
+  study::Tap_parameters parameters = a.parameters;
   parameters.engine = a.engine.settings;
-  const Tap_options options = checked_tap_options(parameters, Parameter_style::flag);
+  const Tap_options options = study::checked_tap_options(parameters, Parameter_style::flag);
   if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
     throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
   Packing p = io::read_admissible_packing(a.in);
@@ -37,14 +37,14 @@ void run_tap(const Tap_args& a) {
   install_stop_on_sigint();
   const auto taps = parameters.taps;
   Progress bar("tap", "taps", static_cast<double>(taps), a.quiet);
-  const Tap_series_stats stats = tap_series(p, parameters, options, a.in, [&](std::int64_t done) {
+  const study::Tap_series_stats stats = study::tap_series(p, parameters, options, a.in, [&](std::int64_t done) {
     if (stop_flag().load())
-      throw Interrupted("interrupted after " + std::to_string(done) + " of " + std::to_string(taps) +
-                        " taps; nothing written");
+      throw study::Stopped("interrupted after " + std::to_string(done) + " of " + std::to_string(taps) +
+                           " taps; nothing written");
     bar.update(static_cast<double>(done));
   });
   bar.finish();
-  const Tap_record rec = measure_deposit(p, taps, a.bulk_margin);
+  const study::Tap_record rec = study::measure_deposit(p, taps, a.bulk_margin);
   io::write_packing(a.out, p);
   nlohmann::json j;
   j["taps"] = taps;
@@ -59,7 +59,7 @@ void run_tap(const Tap_args& a) {
 
 void setup(CLI::App& cmd) {
   auto a = std::make_shared<Tap_args>();
-  Tap_parameters& p = a->parameters;
+  study::Tap_parameters& p = a->parameters;
   cmd.add_option("--in", a->in, "packing file to tap (a deposit)")->required();
   cmd.add_option("--amplitude", p.amplitude, "tap amplitude A > 1 (y multiplied by A)")->required();
   cmd.add_option("--taps", p.taps, "number of taps K")->required();

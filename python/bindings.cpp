@@ -1,7 +1,7 @@
 // The Python module `silo` (its compiled part, silo._silo; python/silo/__init__.py
 // re-exports it). Thin glue over the libraries: every call is the library
-// function the command of the same name calls (core/commands.h,
-// analysis/reports.h, analysis/density.h), so the same seed gives the same bits.
+// function the command of the same name calls (study/commands.h,
+// study/reports.h, analysis/density.h), so the same seed gives the same bits.
 //
 // Guarantees (docs/python.md):
 //  - Packing.x, .y, .r, .s1, .s2 are read-only NumPy views of the C++ arrays
@@ -31,13 +31,13 @@
 #include "analysis/arches.h"
 #include "analysis/density.h"
 #include "analysis/packing_fraction.h"
-#include "analysis/reports.h"
 #include "core/check.h"
-#include "core/commands.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "study/commands.h"
+#include "study/reports.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -171,7 +171,7 @@ class Signal_check {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-Engine_settings engine_settings(double delta, const std::string& index, const std::string& numeric, bool eager) {
+study::Engine_settings engine_settings(double delta, const std::string& index, const std::string& numeric, bool eager) {
   return {delta, index, numeric, eager};
 }
 
@@ -181,7 +181,7 @@ Packing deposit_command(const py::int_& n, double width, double delta, const py:
                         const std::optional<std::string>& distribution, double radius, double radius2, double fraction2,
                         double radius_min, double radius_max, double sigma, double fill_fraction, bool periodic,
                         const std::string& index, const std::string& numeric, bool eager) {
-  Deposit_parameters a;
+  study::Deposit_parameters a;
   a.n = int64_argument(n, "n");
   a.width = width;
   a.distribution = distribution.value_or("");
@@ -197,32 +197,32 @@ Packing deposit_command(const py::int_& n, double width, double delta, const py:
   a.engine = engine_settings(delta, index, numeric, eager);
   Signal_check signals;
   py::gil_scoped_release release;
-  return deposit_filling(a, keyword, signals.on_progress()).packing;
+  return study::deposit_filling(a, keyword, signals.on_progress()).packing;
 }
 
 Packing tap_command(const Packing& packing, double amplitude, const py::int_& taps, const py::int_& mc_sweeps,
                     const py::int_& seed, double delta, const std::string& index, const std::string& numeric,
                     bool eager) {
-  Tap_parameters a;
+  study::Tap_parameters a;
   a.amplitude = amplitude;
   a.taps = int64_argument(taps, "taps");
   a.mc_sweeps = int64_argument(mc_sweeps, "mc_sweeps");
   a.seed = seed_argument(seed);
   a.engine = engine_settings(delta, index, numeric, eager);
-  Tap_options options = checked_tap_options(a, keyword);
+  Tap_options options = study::checked_tap_options(a, keyword);
   Signal_check signals;
   options.deposition.progress = signals.on_progress();
   Packing p = packing;
   py::gil_scoped_release release;
   io::require_inside_and_disjoint(p, "packing");
-  tap_series(p, a, options, "packing", [&](std::int64_t) { signals(); });
+  study::tap_series(p, a, options, "packing", [&](std::int64_t) { signals(); });
   return p;
 }
 
 py::tuple discharge_command(const Packing& packing, double aperture, const py::int_& seed, double delta,
                             const std::string& index, const std::string& numeric, bool eager) {
   Deposition_options options =
-      engine_options(engine_settings(delta, index, numeric, eager), seed_argument(seed), keyword);
+      study::engine_options(engine_settings(delta, index, numeric, eager), seed_argument(seed), keyword);
   Signal_check signals;
   options.progress = signals.on_progress();
   Packing p = packing;
@@ -231,9 +231,9 @@ py::tuple discharge_command(const Packing& packing, double aperture, const py::i
     py::gil_scoped_release release;
     io::require_inside_and_disjoint(p, "packing");
     const auto t0 = std::chrono::steady_clock::now();
-    const Discharge_result res = discharge_deposit(p, aperture, options, "packing", keyword);
+    const Discharge_result res = study::discharge_deposit(p, aperture, options, "packing", keyword);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    report = analysis::discharge_json(res, secs);
+    report = study::discharge_json(res, secs);
   }
   return py::make_tuple(std::move(p), to_python(report));
 }
@@ -245,7 +245,7 @@ py::dict check_command(const Packing& packing, double tolerance) {
   nlohmann::json report;
   {
     py::gil_scoped_release release;
-    report = analysis::check_json(packing, check_packing(packing, tolerance));
+    report = study::check_json(packing, check_packing(packing, tolerance));
   }
   return to_python(report);
 }
@@ -256,7 +256,7 @@ py::dict arches_command(const Packing& packing) {
   {
     py::gil_scoped_release release;
     const analysis::Arch_report arches = analysis::analyse_arches(packing);
-    report = analysis::arches_json(packing, arches);
+    report = study::arches_json(packing, arches);
     labels = analysis::arch_labels(arches, packing.size());
   }
   py::dict out = to_python(report);

@@ -11,7 +11,7 @@
 #include "core/discharge.h"
 #include "core/packing.h"
 
-namespace silo::analysis {
+namespace silo::study {
 
 // `silo check`: valid, disks, tolerance, max_overlap, max_support_gap, unstable
 // (a count), unstable_disks (the first 20), worst_overlap (a pair; the second -1
@@ -21,10 +21,10 @@ nlohmann::json check_json(const Packing& packing, const Check_report& report);
 // `silo arches`: n_disks, n_arches, arches (lists of ids, left to right, lowest
 // arch first), fraction_in_arches, sizes, spans, heights, lowest_centers,
 // aperture, blocking_arch (index into arches, or null).
-nlohmann::json arches_json(const Packing& packing, const Arch_report& report);
+nlohmann::json arches_json(const Packing& packing, const analysis::Arch_report& report);
 
 // `silo discharge`: aperture, initial, removed, clogged, remaining,
 // over_aperture (ids in the final packing), sweeps, moves, seconds.
 nlohmann::json discharge_json(const Discharge_result& result, double seconds);
 
-}  // namespace silo::analysis
+}  // namespace silo::study

@@ -19,7 +19,7 @@
 #include "core/tapping.h"
 #include "core/validate.h"
 
-namespace silo {
+namespace silo::study {
 
 // Engine settings of every command that deposits (--delta, --index, --numeric, --eager).
 struct Engine_settings {
@@ -103,4 +103,4 @@ Tap_series_stats tap_series(Packing& packing, const Tap_parameters& parameters, 
 Discharge_result discharge_deposit(Packing& packing, double aperture, const Deposition_options& options,
                                    const std::string& source, Parameter_style style);
 
-}  // namespace silo
+}  // namespace silo::study

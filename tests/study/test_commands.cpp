@@ -1,4 +1,4 @@
-// The commands as library calls (core/commands.h): the same result as the engine
+// The commands as library calls (study/commands.h): the same result as the engine
 // calls they stand for, messages named in the caller's style, the header keys.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,16 +6,17 @@
 #include <cerrno>
 #include <filesystem>
 
-#include "core/commands.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
-#include "error_message.h"
+#include "study/commands.h"
+#include "support/error_message.h"
 
 namespace {
 
 using namespace silo;
+using namespace silo::study;
 using silo::test::error_message;
 using testing::HasSubstr;
 

@@ -1,9 +1,9 @@
-#include "analysis/reports.h"
+#include "study/reports.h"
 
 #include <algorithm>
 #include <vector>
 
-namespace silo::analysis {
+namespace silo::study {
 
 nlohmann::json check_json(const Packing& p, const Check_report& rep) {
   nlohmann::json j;
@@ -20,7 +20,7 @@ nlohmann::json check_json(const Packing& p, const Check_report& rep) {
   return j;
 }
 
-nlohmann::json arches_json(const Packing& packing, const Arch_report& report) {
+nlohmann::json arches_json(const Packing& packing, const analysis::Arch_report& report) {
   nlohmann::json arches = nlohmann::json::array(), sizes = nlohmann::json::array(), spans = nlohmann::json::array(),
                  heights = nlohmann::json::array(), lowest = nlohmann::json::array();
   for (const auto& arch : report.arches) {
@@ -58,4 +58,4 @@ nlohmann::json discharge_json(const Discharge_result& res, double seconds) {
   return j;
 }
 
-}  // namespace silo::analysis
+}  // namespace silo::study

@@ -1,4 +1,4 @@
-#include "core/commands.h"
+#include "study/commands.h"
 
 #include <cmath>
 #include <limits>
@@ -6,8 +6,9 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/random.h"
+#include "study/discharge_folder.h"
 
-namespace silo {
+namespace silo::study {
 
 namespace {
 
@@ -180,4 +181,4 @@ Discharge_result discharge_deposit(Packing& p, double aperture, const Deposition
   return result;
 }
 
-}  // namespace silo
+}  // namespace silo::study

@@ -1,0 +1,156 @@
+#include "study/discharge_folder.h"
+
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/packing_checks.h"
+#include "core/io/packing_io.h"
+#include "core/parallel.h"
+#include "study/manifest.h"
+
+namespace silo::study {
+
+namespace {
+
+bool parse_size(const std::string& s, std::size_t& out) {
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), out);
+  return !s.empty() && res.ec == std::errc() && res.ptr == s.data() + s.size();
+}
+
+// Row of a discharge already on disk, from its header.
+Discharge_record read_back(const std::filesystem::path& output, const std::string& deposit_file, double aperture) {
+  const Packing p = io::read_packing(output);
+  Discharge_record rec;
+  rec.deposit_file = deposit_file;
+  rec.aperture = p.container.aperture;
+  rec.remaining = p.size();
+  rec.output_file = output.filename().string();
+  rec.resumed = true;
+  const std::string removed = p.meta("removed"), clogged = p.meta("clogged");
+  if (!parse_size(removed, rec.removed) || (clogged != "0" && clogged != "1"))
+    throw Error(output.string() + ": existing output lacks valid removed=/clogged= header keys (not a discharge?)");
+  rec.clogged = clogged == "1";
+  if (rec.aperture != aperture)
+    throw Error(output.string() + ": existing output has aperture=" + io::format_double(rec.aperture) +
+                ", not the requested " + io::format_double(aperture));
+  return rec;
+}
+
+}  // namespace
+
+void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed) {
+  discharged.set_meta("removed", std::to_string(result.avalanche()));
+  discharged.set_meta("clogged", result.clogged ? "1" : "0");
+  discharged.set_meta("initial", std::to_string(result.initial));
+  discharged.set_meta("discharge_seed", std::to_string(seed));
+}
+
+std::string discharge_output_name(const std::filesystem::path& deposit, double aperture) {
+  return deposit.stem().string() + ".discharge-D" + io::format_double(aperture) + ".packing";
+}
+
+std::string discharge_manifest_name(double aperture) { return "discharge-D" + io::format_double(aperture) + ".csv"; }
+
+Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
+                               const Ensemble_discharge_options& options, std::size_t index) {
+  const std::string source = deposit.string();
+  const std::filesystem::path output = out_dir / discharge_output_name(deposit, options.aperture);
+  if (std::filesystem::exists(output)) return read_back(output, source, options.aperture);
+  Packing p = io::read_admissible_packing(deposit);
+  const Deposition_options o = ensemble_discharge_options(options.engine, options.seed, index);
+  Discharge_result res;
+  try {
+    res = discharge(p, options.aperture, o);
+  } catch (const Error& e) {
+    throw Error(source + ": " + e.what());
+  }
+  record_discharge(p, res, o.seed);
+  io::write_packing(output, p);
+  return {source, options.aperture, res.avalanche(), res.clogged, res.remaining(), output.filename().string(), false};
+}
+
+std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesystem::path>& deposits,
+                                                 const std::filesystem::path& out_dir,
+                                                 const Ensemble_discharge_options& options,
+                                                 const Run_control& control) {
+  const double aperture = options.aperture;
+  if (!std::isfinite(aperture) || !(aperture > 0))
+    throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0");
+  std::map<std::string, std::string> owner;
+  for (const auto& d : deposits) {
+    if (d.string().find_first_of(",\n\r") != std::string::npos)
+      throw Error(d.string() + ": a deposit path with a comma or line break cannot be listed in the manifest CSV");
+    const std::string name = discharge_output_name(d, aperture);
+    const auto [it, fresh] = owner.emplace(name, d.string());
+    if (!fresh) throw Error(d.string() + ": same file name as " + it->second + " (outputs would collide)");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw Error(out_dir.string() + ": cannot create folder: " + ec.message());
+
+  std::vector<Discharge_record> records(deposits.size());
+  std::atomic<bool> skipped{false};
+  std::size_t done = 0;
+  Progress_task bar(control, options.task, "discharges", static_cast<double>(deposits.size()));
+  run_jobs_in_parallel(deposits.size(), control.threads, [&](std::size_t k) {
+    if (control.stop_requested()) {
+      skipped = true;
+      return;
+    }
+    records[k] = discharge_one(deposits[k], out_dir, options, k);
+#pragma omp critical(silo_discharge_progress)
+    bar.advance(static_cast<double>(++done));
+  });
+  if (skipped) {
+    bar.finish("(stopped)");
+    throw Stopped("stopped; finished discharges are kept in " + out_dir.string() +
+                  " (run the same command again to resume)");
+  }
+  std::size_t resumed = 0;
+  for (const auto& r : records) resumed += r.resumed;
+  bar.finish(resumed ? "(" + std::to_string(resumed) + " already done)" : "");
+  io::write_file_atomically(out_dir / discharge_manifest_name(aperture), format_discharge_manifest(records));
+  return records;
+}
+
+std::string format_discharge_manifest(const std::vector<Discharge_record>& records) {
+  std::string out = "deposit_file,aperture,removed,clogged,remaining,output_file\n";
+  for (const auto& r : records) {
+    out += r.deposit_file + "," + io::format_double(r.aperture) + "," + std::to_string(r.removed) + "," +
+           (r.clogged ? "1" : "0") + "," + std::to_string(r.remaining) + "," + r.output_file + "\n";
+  }
+  return out;
+}
+
+std::vector<Discharge_record> read_discharge_manifest(const std::filesystem::path& manifest) {
+  const Csv_table t = Csv_table::read(manifest);
+  t.require_header({"deposit_file", "aperture", "removed", "clogged", "remaining", "output_file"});
+  std::vector<Discharge_record> records;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    records.push_back({t.text(i, 0), t.number(i, 1), t.count(i, 2), t.flag(i, 3), t.count(i, 4), t.text(i, 5), false});
+  return records;
+}
+
+std::vector<std::filesystem::path> read_deposit_list(const std::filesystem::path& manifest) {
+  const Csv_table t = Csv_table::read(manifest);
+  std::optional<std::size_t> column;
+  for (const char* name : {"deposit_file", "file", "packing", "path"})
+    if (!column) column = t.find_column(name);
+  if (!column) throw Error(manifest.string() + ":1: no column deposit_file, file, packing or path in the header");
+  const auto dir = manifest.parent_path();
+  std::vector<std::filesystem::path> files;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t.text(i, *column).empty()) throw Error(t.where(i) + ": missing the file name");
+    const std::filesystem::path p = t.text(i, *column);
+    files.push_back(p.is_absolute() ? p : dir / p);
+  }
+  if (files.empty()) throw Error(manifest.string() + ": lists no deposits");
+  return files;
+}
+
+}  // namespace silo::study
