@@ -89,6 +89,17 @@ void check_density_parameters(const Density_parameters& params, const Container&
     if (!(params.aperture > 0.0) || !std::isfinite(params.aperture))
       throw Error(name("aperture") + ": column width " + number(params.aperture) + " is not a positive number");
   }
+  // The work and memory of a map follow its cell count: bound it before building anything.
+  if (is_ring_family(params.family) || params.family == Density_family::column) {
+    const double range = params.family == Density_family::rings        ? 5.0 * container.width
+                         : params.family == Density_family::cone_rings ? 0.5 * container.width
+                                                                       : height;
+    const double cells = std::ceil(range / params.rho);
+    if (!(cells <= static_cast<double>(max_density_cells)))
+      throw Error(name("rho") + ": " + number(params.rho) + " gives " + number(cells) + " cells over " + number(range) +
+                  " (at most " + std::to_string(max_density_cells) + "); use " + name("rho") +
+                  " >= " + number(range / static_cast<double>(max_density_cells)));
+  }
 }
 
 std::vector<Density_cell> make_density_cells(const Density_parameters& params, const Container& container,
@@ -310,9 +321,16 @@ Density_map density_of_packings(std::span<const Packing> packings, std::span<con
   if (packings.empty()) throw Error(style == Parameter_style::flag ? "no packing files given" : "no packings given");
   for (std::size_t k = 0; k < packings.size(); ++k) {
     if (packings[k].size() == 0) throw Error(sources[k] + ": packing has no disks");
-    if (packings[k].container.width != packings.front().container.width)
-      throw Error(sources[k] + ": width " + io::format_double(packings[k].container.width) + " differs from " +
-                  io::format_double(packings.front().container.width) + " of " + sources.front());
+    // One ensemble, one container: every packing must have the first one's.
+    const Container &c = packings[k].container, &c0 = packings.front().container;
+    if (c.width != c0.width)
+      throw Error(sources[k] + ": width " + io::format_double(c.width) + " differs from " +
+                  io::format_double(c0.width) + " of " + sources.front());
+    if (c.aperture != c0.aperture)
+      throw Error(sources[k] + ": aperture " + io::format_double(c.aperture) + " differs from " +
+                  io::format_double(c0.aperture) + " of " + sources.front() + " (average one aperture at a time)");
+    if (c.periodic != c0.periodic)
+      throw Error(sources[k] + ": periodic=" + (c.periodic ? "1" : "0") + " differs from " + sources.front());
   }
   Density_parameters params = request.params;
   if (params.family == Density_family::column) {

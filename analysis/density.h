@@ -50,9 +50,13 @@ struct Density_cell {
   double area = 0.0;      // exact area of `shape`
 };
 
+// Largest number of cells of one map (docs/reliability.md): a ring or column map
+// whose rho would give more is refused (`analyze --rho 1e-9` would build 10^11 cells).
+constexpr std::int64_t max_density_cells = 100000;
+
 // Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
-// width and height > 0); throws silo::Error naming the offending value.
-// Messages name the parameters in `style` (core/validate.h).
+// width and height > 0, at most max_density_cells cells); throws silo::Error naming the
+// offending value. Messages name the parameters in `style` (core/validate.h).
 void check_density_parameters(const Density_parameters& params, const Container& container, double height,
                               Parameter_style style = Parameter_style::flag);
 

@@ -9,6 +9,7 @@
 
 #include "analysis/density.h"
 #include "apps/commands.h"
+#include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 
 namespace silo::app {
@@ -25,7 +26,7 @@ void run_analyze(const Analyze_options& o) {
   const Checked_density_request request = check_density_request(o.request, Parameter_style::flag);
   std::vector<Packing> packings;
   packings.reserve(o.packings.size());
-  for (const auto& path : o.packings) packings.push_back(io::read_packing(path));
+  for (const auto& path : o.packings) packings.push_back(io::read_analysable_packing(path));
   const Density_map map = density_of_packings(packings, o.packings, request, Parameter_style::flag);
   write_density_csv(o.out, map, request.length_scale);
 }

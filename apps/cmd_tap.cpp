@@ -29,20 +29,29 @@ struct Tap_args {
 void run_tap(const Tap_args& a) {
   study::Tap_parameters parameters = a.parameters;
   parameters.engine = a.engine.settings;
-  const Tap_options options = study::checked_tap_options(parameters, Parameter_style::flag);
+  Tap_options options = study::checked_tap_options(parameters, Parameter_style::flag);
   if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
     throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
   Packing p = io::read_admissible_packing(a.in);
 
   install_stop_on_sigint();
+  options.deposition.stop = &stop_flag();  // a long tap (many MC sweeps, many disks) stops within a sweep
   const auto taps = parameters.taps;
   Progress bar("tap", "taps", static_cast<double>(taps), a.quiet);
-  const study::Tap_series_stats stats = study::tap_series(p, parameters, options, a.in, [&](std::int64_t done) {
-    if (stop_flag().load())
-      throw study::Stopped("interrupted after " + std::to_string(done) + " of " + std::to_string(taps) +
-                           " taps; nothing written");
-    bar.update(static_cast<double>(done));
-  });
+  std::int64_t finished = 0;
+  study::Tap_series_stats stats;
+  try {
+    stats = study::tap_series(p, parameters, options, a.in, [&](std::int64_t done) {
+      finished = done;
+      if (stop_flag().load())
+        throw study::Stopped("interrupted after " + std::to_string(done) + " of " + std::to_string(taps) +
+                             " taps; nothing written");
+      bar.update(static_cast<double>(done));
+    });
+  } catch (const Interrupted&) {
+    throw study::Stopped("interrupted during tap " + std::to_string(finished + 1) + " of " + std::to_string(taps) +
+                         "; nothing written");
+  }
   bar.finish();
   const study::Tap_record rec = study::measure_deposit(p, taps, a.bulk_margin);
   io::write_packing(a.out, p);

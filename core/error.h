@@ -24,4 +24,12 @@ class File_error : public Error {
   int error_number_;
 };
 
+// Thrown by a computation that honoured a stop request (Deposition_options::stop)
+// before it finished; its partial state is meant to be thrown away. Not a
+// silo::Error, so no handler mistakes it for bad input.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted on request") {}
+};
+
 }  // namespace silo

@@ -4,4 +4,4 @@
 # reports.h returns the commands' JSON objects.
 silo_add_layer(study)
 target_link_libraries(silo_study PUBLIC silo_analysis nlohmann_json::nlohmann_json
-  PRIVATE silo_plot tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+  PRIVATE silo_plot silo_viewer tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)

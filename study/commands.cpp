@@ -173,11 +173,6 @@ Discharge_result discharge_deposit(Packing& p, double aperture, const Deposition
   }
   Discharge_result result = discharge(p, aperture, options);
   record_discharge(p, result, options.seed);
-  // Ids (in the deposit) of the disks that left, in order of leaving: the viewer matches the
-  // survivors with the deposit's disks through them (viewer::match_disks).
-  std::string removed_ids;
-  for (const int id : result.removed) removed_ids += (removed_ids.empty() ? "" : ",") + std::to_string(id);
-  p.set_meta("removed_ids", removed_ids);
   return result;
 }
 

@@ -109,7 +109,7 @@ def test_files_raise_os_errors(tmp_path, cli, small_deposit):
         os.chmod(tmp_path, 0o700)
     with pytest.raises(IsADirectoryError) as error:
         silo.read_packing(tmp_path)
-    assert str(error.value) == cli.error("check", "--in", tmp_path) == f"{tmp_path}: cannot read: is a folder"
+    assert str(error.value) == cli.error("check", "--in", tmp_path) == f"{tmp_path}: is a folder, not a file"
 
 
 def test_malformed_files_raise_value_errors_naming_the_line(tmp_path, cli):
