@@ -50,11 +50,17 @@ struct Density_cell {
   double area = 0.0;      // exact area of `shape`
 };
 
+// Sector opening in degrees: finite, > 0, and 180 / dtheta a whole number of
+// sectors (at most a million), so that the sectors partition 0..180. Returns it,
+// or throws silo::Error "NAME = VALUE must ...". The one check of dtheta, for the
+// scene's analysis.dtheta and `silo analyze --dtheta` alike.
+double require_sector_opening(double dtheta, std::string_view name);
+
 // Largest number of cells of one map (docs/reliability.md): a ring or column map
 // whose rho would give more is refused (`analyze --rho 1e-9` would build 10^11 cells).
 constexpr std::int64_t max_density_cells = 100000;
 
-// Checks the parameters (rho > 0, dtheta > 0 dividing 180, D > 0 for the column, finite
+// Checks the parameters (rho > 0, dtheta > 0 dividing 180 (require_sector_opening), D > 0 for the column, finite
 // width and height > 0, at most max_density_cells cells); throws silo::Error naming the
 // offending value. Messages name the parameters in `style` (core/validate.h).
 void check_density_parameters(const Density_parameters& params, const Container& container, double height,
@@ -141,6 +147,26 @@ Checked_density_request check_density_request(const Density_request& request, Pa
 // naming the parameter in `style` or the source.
 Density_map density_of_packings(std::span<const Packing> packings, std::span<const std::string> sources,
                                 const Checked_density_request& request, Parameter_style style);
+
+// The same averages over packings given one at a time, none of them kept (for
+// ensembles streamed from disk): add() every packing, then map(). Adding the
+// packings of compute_density_map_on_cells in order gives its map bit for bit.
+class Density_accumulator {
+ public:
+  Density_accumulator(const Density_parameters& params, const Container& container, double height,
+                      std::vector<Density_cell> cells);
+  // Throws silo::Error if the packing's width differs from the container's.
+  void add(const Packing& packing);
+  std::size_t count() const { return n_; }
+  // Throws silo::Error if no packing was added.
+  Density_map map() const;
+
+ private:
+  Density_map map_;  // parameters, container, height and cells; stats filled by map()
+  std::vector<double> mean_, m2_;
+  double disk_area_sum_ = 0.0;
+  std::size_t disk_count_ = 0, n_ = 0;
+};
 
 // CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi

@@ -12,6 +12,8 @@
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "core/tapping.h"
+#include "core/validate.h"
 #include "study/commands.h"
 #include "study/ensemble.h"
 
@@ -30,8 +32,7 @@ void run_tap(const Tap_args& a) {
   study::Tap_parameters parameters = a.parameters;
   parameters.engine = a.engine.settings;
   Tap_options options = study::checked_tap_options(parameters, Parameter_style::flag);
-  if (!std::isfinite(a.bulk_margin) || a.bulk_margin < 0)
-    throw Error("--bulk-margin " + io::format_double(a.bulk_margin) + " must be >= 0");
+  require_non_negative(a.bulk_margin, "--bulk-margin");
   Packing p = io::read_admissible_packing(a.in);
 
   install_stop_on_sigint();

@@ -239,9 +239,7 @@ py::tuple discharge_command(const Packing& packing, double aperture, const py::i
 }
 
 py::dict check_command(const Packing& packing, double tolerance) {
-  // The command line's range for --tolerance (CLI::Range(0, 1e-3) in apps/cmd_check.cpp).
-  if (!(tolerance >= 0 && tolerance <= 1e-3))
-    throw Error("tolerance = " + value_text(tolerance) + " must be in [0, 0.001]");
+  require_check_tolerance(tolerance, "tolerance");  // the bound of --tolerance
   nlohmann::json report;
   {
     py::gil_scoped_release release;

@@ -28,9 +28,7 @@ geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string&
 }
 
 Deposition_options engine_options(const Engine_settings& settings, std::uint64_t seed, Parameter_style style) {
-  const std::string delta = parameter_name("delta", style);
-  require_positive(settings.delta, delta);
-  if (settings.delta > 1) throw Error(delta + " " + io::format_double(settings.delta) + " must be at most 1 diameter");
+  require_delta(settings.delta, parameter_name("delta", style));
   Deposition_options o;
   o.delta = settings.delta;
   if (settings.index == "grid")
@@ -49,41 +47,20 @@ namespace {
 
 Filling_spec checked_filling_spec(const Deposit_parameters& a, Parameter_style style) {
   auto name = [style](std::string_view field) { return parameter_name(field, style); };
-  require_disk_count(a.n, name("n"));
-  require_positive(a.width, name("width"));
-  require_positive(a.radius, name("radius"));
   Size_distribution dist = a.fraction2 > 0 ? Size_distribution::bidisperse : Size_distribution::mono;
   if (!a.distribution.empty()) dist = parse_size_distribution(a.distribution, name("distribution"));
-  require_fraction(a.fraction2, name("fraction2"));
+  // Parameters of another distribution are an error, not silently ignored.
   const bool continuous = dist == Size_distribution::uniform || dist == Size_distribution::gaussian;
   const std::string needs_uniform_or_gaussian =
       name("distribution") + (style == Parameter_style::flag ? " uniform or gaussian" : " 'uniform' or 'gaussian'");
-  if (dist != Size_distribution::bidisperse && (a.fraction2 > 0 || a.radius2 > 0))
+  if (dist != Size_distribution::bidisperse && (a.fraction2 != 0 || a.radius2 != 0))
     throw Error(name("fraction2") + " and " + name("radius2") + " need " +
                 setting_text("distribution", "bidisperse", style));
-  if (dist == Size_distribution::bidisperse && !(a.radius2 > 0 && std::isfinite(a.radius2)))
-    throw Error(setting_text("distribution", "bidisperse", style) + " needs " + name("radius2") + " > 0");
-  if (!continuous && (a.radius_min > 0 || a.radius_max > 0))
+  if (!continuous && (a.radius_min != 0 || a.radius_max != 0))
     throw Error(name("radius_min") + " and " + name("radius_max") + " need " + needs_uniform_or_gaussian);
-  if (dist != Size_distribution::gaussian && a.sigma > 0)
+  if (dist != Size_distribution::gaussian && a.sigma != 0)
     throw Error(name("sigma") + " needs " + setting_text("distribution", "gaussian", style));
-  if (continuous) {
-    if (!(a.radius_min > 0 && std::isfinite(a.radius_min)))
-      throw Error(name("radius_min") + " " + io::format_double(a.radius_min) + " must be > 0 (needed by " +
-                  setting_text("distribution", a.distribution, style) + ")");
-    if (!(a.radius_max >= a.radius_min && std::isfinite(a.radius_max)))
-      throw Error(name("radius_max") + " " + io::format_double(a.radius_max) + " must be >= " + name("radius_min") +
-                  " " + io::format_double(a.radius_min));
-  }
-  if (dist == Size_distribution::gaussian) {
-    if (!(a.sigma > 0 && std::isfinite(a.sigma)))
-      throw Error(name("sigma") + " " + io::format_double(a.sigma) + " must be > 0 (needed by " +
-                  setting_text("distribution", "gaussian", style) + ")");
-    if (!(a.radius_max > a.radius_min))
-      throw Error(name("radius_max") + " " + io::format_double(a.radius_max) + " must be > " + name("radius_min") +
-                  " " + io::format_double(a.radius_min) + " for " + setting_text("distribution", "gaussian", style));
-  }
-  require_fill_fraction(a.fill_fraction, name("fill_fraction"));
+  require_disk_count(a.n, name("n"));
   Filling_spec spec;
   spec.n = static_cast<std::size_t>(a.n);
   spec.width = a.width;
@@ -97,10 +74,11 @@ Filling_spec checked_filling_spec(const Deposit_parameters& a, Parameter_style s
   spec.periodic = a.periodic;
   spec.fill_fraction = a.fill_fraction;
   spec.seed = a.seed;
-  const double rmax = max_radius(spec);
-  if (!a.periodic && a.width <= 2 * rmax)
-    throw Error(name("width") + " " + io::format_double(a.width) + " must exceed the largest diameter " +
-                io::format_double(2 * rmax));
+  // The one check of a filling (core/scenes.h), with the parameters named in `style`.
+  const Filling_names names{name("n"),          name("width"),     name("radius"),
+                            name("radius2"),    name("fraction2"), name("radius_min"),
+                            name("radius_max"), name("sigma"),     name("fill_fraction")};
+  validate_filling(spec, names);
   return spec;
 }
 
@@ -123,13 +101,9 @@ Deposit_outcome deposit_filling(const Deposit_parameters& parameters, Parameter_
 
 Tap_options checked_tap_options(const Tap_parameters& a, Parameter_style style) {
   auto name = [style](std::string_view field) { return parameter_name(field, style); };
-  if (!std::isfinite(a.amplitude) || !(a.amplitude > 1))
-    throw Error(name("amplitude") + " " + io::format_double(a.amplitude) + " must be a finite number > 1");
-  if (a.mc_sweeps < 0) throw Error(name("mc_sweeps") + " " + std::to_string(a.mc_sweeps) + " must be >= 0");
-  if (a.mc_sweeps > std::numeric_limits<int>::max())
-    throw Error(name("mc_sweeps") + " " + std::to_string(a.mc_sweeps) + " must be at most " +
-                std::to_string(std::numeric_limits<int>::max()));
-  if (a.taps < 0) throw Error(name("taps") + " " + std::to_string(a.taps) + " must be >= 0");
+  require_amplitude(a.amplitude, name("amplitude"));
+  require_non_negative_count(a.mc_sweeps, name("mc_sweeps"));  // at most max_count: fits an int
+  require_non_negative_count(a.taps, name("taps"));
   Tap_options options;
   options.amplitude = a.amplitude;
   options.mc_sweeps = static_cast<int>(a.mc_sweeps);

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
+#include "core/io/packing_io.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
@@ -235,13 +236,13 @@ void structure_figures(Figure_writer& fw) {
   const analysis::Structure_options o = structure_ensemble_options(*st.scene.structure).structure;
   // Local packing fraction maps, before and after the discharge of the snapshot run.
   for (const auto& a : st.amplitudes) {
-    if (a.deposits.empty()) continue;
+    if (a.deposit_files.empty()) continue;
     const bool discharged = !a.apertures.empty() && !a.apertures[0].outcomes.empty();
     const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
-    std::vector<const Packing*> packings{&a.deposits[k]};
-    if (discharged) packings.push_back(&a.apertures[0].discharged[k]);
+    std::vector<Packing> packings{io::read_packing(a.deposit_files[k])};
+    if (discharged) packings.push_back(io::read_packing(a.apertures[0].discharged_files[k]));
     std::vector<std::vector<double>> maps;
-    for (const Packing* p : packings) maps.push_back(local_phi_values(*p, o));
+    for (const Packing& p : packings) maps.push_back(local_phi_values(p, o));
     const auto [lo, hi] = local_phi_range(maps);
     const std::string stem =
         "local_phi_map_" + file_label(a.amplitude) + (discharged ? "_D" + num(a.apertures[0].aperture) : "");
@@ -258,7 +259,7 @@ void structure_figures(Figure_writer& fw) {
       so.colour_by =
           plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(*packings[m], fw.dir / (s + ".png"), &svg, so);
+      plot::write_snapshot(packings[m], fw.dir / (s + ".png"), &svg, so);
       fw.add(s, "Local packing fraction (disk area over its power cell) of " +
                     std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
                     label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
@@ -397,7 +398,8 @@ void write_study_figures(Study& st) {
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(after ? r.discharged[k] : a.deposits[k], fw.dir / (s + ".png"), &svg,
+      plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]), fw.dir / (s + ".png"),
+                           &svg,
                            label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
                                " (D = " + num(r.aperture) + ")");
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
@@ -511,7 +513,8 @@ void write_study_figures(Study& st) {
       for (std::size_t k = 2; k < h.size(); ++k)
         if (h[k] > 0) {
           s.x.push_back(static_cast<double>(k));
-          s.y.push_back(static_cast<double>(h[k]) / static_cast<double>(std::max<std::size_t>(1, a.deposits.size())));
+          s.y.push_back(static_cast<double>(h[k]) /
+                        static_cast<double>(std::max<std::size_t>(1, a.deposit_files.size())));
         }
       if (!s.x.empty()) p.series.push_back(std::move(s));
     }
@@ -587,7 +590,7 @@ void write_study_summary(const Study& st) {
     const auto b = mean_sem(a.phi_bulk), g = mean_sem(a.phi_global), fa = mean_sem(fractions(a.arches_before));
     nlohmann::json ja;
     ja["amplitude"] = a.amplitude > 0 ? nlohmann::json(a.amplitude) : nlohmann::json(nullptr);
-    ja["deposits"] = a.deposits.size();
+    ja["deposits"] = a.deposit_files.size();
     ja["packing_fraction_mean"] = to_json_or_null(b.mean);
     ja["packing_fraction_sem"] = to_json_or_null(b.sem);
     ja["packing_fraction_global_mean"] = to_json_or_null(g.mean);
@@ -605,7 +608,7 @@ void write_study_summary(const Study& st) {
       nlohmann::json e;
       e["amplitude"] = ja["amplitude"];
       e["aperture"] = r.aperture;
-      e["deposits"] = a.deposits.size();
+      e["deposits"] = a.deposit_files.size();
       e["discharges"] = r.stats.runs;
       e["clogged"] = r.stats.clogged;
       e["clogging_fraction"] = to_json_or_null(r.stats.clogging_fraction);
@@ -665,10 +668,10 @@ std::vector<viewer::Disk_field> structure_fields(const Packing& p) {
 viewer::Viewer_data report_viewer_data(const Study& st) {
   std::vector<std::pair<const Amplitude_results*, const Amplitude_results::Aperture_results*>> groups;
   for (const auto& a : st.amplitudes) {
-    if (a.deposits.empty()) continue;
+    if (a.deposit_files.empty()) continue;
     bool any = false;
     for (const auto& r : a.apertures)
-      if (!r.discharged.empty()) {
+      if (!r.discharged_files.empty()) {
         groups.emplace_back(&a, &r);
         any = true;
       }
@@ -679,28 +682,35 @@ viewer::Viewer_data report_viewer_data(const Study& st) {
   if (groups.empty()) return data;
   const std::size_t share = report_viewer_budget / groups.size();
   for (const auto& [a, r] : groups) {
-    const bool discharged = r && !r->discharged.empty();
+    const bool discharged = r && !r->discharged_files.empty();
     viewer::Group g;
     std::size_t disks = 0, shown = 0;
-    for (std::size_t k = 0; k < a->deposits.size(); ++k) {
-      const std::size_t cost = a->deposits[k].size() + (discharged ? r->discharged[k].size() : 0);
+    for (std::size_t k = 0; k < a->deposit_files.size(); ++k) {
+      // Read from the folder: only the snapshots shown are held, inside the viewer's budget.
+      Packing before = io::read_packing(a->deposit_files[k]);
+      Packing after = discharged ? io::read_packing(r->discharged_files[k]) : Packing{};
+      const std::size_t cost = before.size() + after.size();
       if (shown > 0 && disks + cost > share) break;
       disks += cost;
       ++shown;
       const std::string name = "deposit " + std::to_string(k) + " (" + a->deposit_files[k].filename().string() + ")";
-      g.snapshots.push_back({name, a->deposits[k], structure_fields(a->deposits[k]), std::nullopt});
-      if (!discharged) continue;
-      const Packing& after = r->discharged[k];
+      auto fields = structure_fields(before);
+      if (!discharged) {
+        g.snapshots.push_back({name, std::move(before), std::move(fields), std::nullopt});
+        continue;
+      }
+      auto match = viewer::match_disks(before, after);
+      g.snapshots.push_back({name, std::move(before), std::move(fields), std::nullopt});
       const auto& o = r->outcomes[k];
       g.snapshots.push_back({name + " after the discharge (" + (o.clogged ? "clogged, " : "not clogged, ") +
                                  std::to_string(o.removed) + " out)",
-                             after, structure_fields(after), viewer::match_disks(a->deposits[k], after)});
+                             after, structure_fields(after), std::move(match)});
     }
     g.label = label_of(a->amplitude) + (discharged ? ", D = " + num(r->aperture) : "") + ": " +
-              (shown < a->deposits.size() ? "first " + std::to_string(shown) + " of " : "") +
-              count_of(a->deposits.size(), "deposit");
+              (shown < a->deposit_files.size() ? "first " + std::to_string(shown) + " of " : "") +
+              count_of(a->deposit_files.size(), "deposit");
     if (r) {
-      const std::size_t clogged = discharged ? r->stats.clogged : a->deposits.size();
+      const std::size_t clogged = discharged ? r->stats.clogged : a->deposit_files.size();
       const std::string runs = discharged ? count_of(clogged, "clogged run") : count_of(clogged, "deposit");
       // In the order of the density CSVs (the scene's), a file name ending in _<stem>.csv.
       for (const std::string& file : r->density_csvs) {
@@ -786,15 +796,16 @@ void write_study_report(const Study& st) {
       if (r.outcomes.empty()) continue;
       any = true;
       row_start();
-      h << "<td>" << num(r.aperture) << "</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>"
-        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs << "</td><td>"
-        << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>" << cell(r.stats.all.sem, 2)
-        << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3) << "</td></tr>\n";
+      h << "<td>" << num(r.aperture) << "</td><td>" << a.deposit_files.size() << "</td><td>" << cell(b.mean)
+        << "</td><td>" << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td>" << r.stats.runs
+        << "</td><td>" << r.stats.clogged << "</td><td>" << cell(r.stats.all.mean) << "</td><td>"
+        << cell(r.stats.all.sem, 2) << "</td><td>" << cell(mean_sem(fractions(r.arches_after)).mean, 3)
+        << "</td></tr>\n";
     }
     if (!any) {
       row_start();
-      h << "<td>&ndash;</td><td>" << a.deposits.size() << "</td><td>" << cell(b.mean) << "</td><td>" << cell(b.sem, 2)
-        << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
+      h << "<td>&ndash;</td><td>" << a.deposit_files.size() << "</td><td>" << cell(b.mean) << "</td><td>"
+        << cell(b.sem, 2) << "</td><td>" << cell(fa.mean, 3) << "</td><td colspan=\"5\">no discharge</td></tr>\n";
     }
   }
   h << "</table>\n";

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
+#include "core/io/packing_io.h"
 #include "study/pipeline.h"
 
 namespace silo::study {
@@ -105,14 +106,17 @@ void run_structure(Study& st, const Run_control& control) {
       r.structure_after = analysis::empty_structure_ensemble(o);
       discharged.push_back(&r);
     }
+    // The stage needs one amplitude's deposits at a time: read here, dropped after.
+    std::vector<Packing> deposits;
+    for (const auto& file : a.deposit_files) deposits.push_back(io::read_packing(file));
     try {
-      analysis::for_each_structure(a.deposits, o.structure, a.arches_before, threads,
+      analysis::for_each_structure(deposits, o.structure, a.arches_before, threads,
                                    [&](std::size_t k, const analysis::Packing_structure& s) {
-                                     analysis::add_configuration(*a.structure, a.deposits[k], s);
+                                     analysis::add_configuration(*a.structure, deposits[k], s);
                                      append_configuration_rows(configurations, amp + ",deposit,", k, s);
                                      for (auto* r : discharged)
                                        if (r->outcomes[k].clogged)
-                                         analysis::add_configuration(*r->structure_before, a.deposits[k], s);
+                                         analysis::add_configuration(*r->structure_before, deposits[k], s);
                                    });
     } catch (const Error& e) {
       throw Error("structure of the stored deposits" + label(a.amplitude) + ": " + e.what());
@@ -125,7 +129,7 @@ void run_structure(Study& st, const Run_control& control) {
       std::vector<Packing> after;
       std::vector<analysis::Arch_report> arches;
       for (std::size_t k : clogged) {
-        after.push_back(r->discharged[k]);
+        after.push_back(io::read_packing(r->discharged_files[k]));
         arches.push_back(r->arches_after[k]);
       }
       const std::string prefix = amp + num(r->aperture) + ",after,";

@@ -130,7 +130,7 @@ def test_wrong_types_raise_type_errors_and_bad_integers_value_errors(small_depos
         silo.deposit(10, 10, seed=-1)
     with pytest.raises(ValueError, match=r"^n = 100000000000000000000 is out of range$"):
         silo.deposit(10**20, 10)
-    with pytest.raises(ValueError, match=r"^tolerance = 0.1 must be in \[0, 0.001\]$"):
+    with pytest.raises(ValueError, match=r"^tolerance = 0.1 must be in \[0, 0.001\] \(diameters\)$"):
         silo.check(small_deposit, tolerance=0.1)
 
 
