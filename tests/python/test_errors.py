@@ -47,7 +47,7 @@ def test_distribution_errors_name_the_keywords():
         silo.deposit(10, 10, distribution="uniform", radius_min=0.4, radius_max=0.5, radius2=0.7)
     with pytest.raises(ValueError, match=r"^radius_min and radius_max need distribution 'uniform' or 'gaussian'$"):
         silo.deposit(10, 10, radius_min=0.3, radius_max=0.4)
-    with pytest.raises(ValueError, match=r"^sigma 0 must be > 0 \(needed by distribution='gaussian'\)$"):
+    with pytest.raises(ValueError, match=r"^sigma = 0 must be > 0 \(a gaussian of zero width is distribution mono"):
         silo.deposit(10, 10, distribution="gaussian", radius_min=0.4, radius_max=0.5)
 
 

@@ -68,7 +68,7 @@ TEST(Commands, MessagesNameFlagsOrKeywords) {
   Tap_parameters t;
   t.mc_sweeps = 1LL << 40;
   EXPECT_THAT(error_message([&] { checked_tap_options(t, Parameter_style::flag); }),
-              HasSubstr("--mc-sweeps 1099511627776 must be at most"));
+              HasSubstr("--mc-sweeps = 1099511627776 must be <= 1000000000"));
 }
 
 TEST(Commands, TapSeriesAddsToTheTapCountAndStopsWhenAsked) {
@@ -108,7 +108,7 @@ TEST(Commands, DischargeDepositRecordsTheHeaderKeys) {
               Packing q = p;
               discharge_deposit(q, 9, Deposition_options{}, "d.packing", Parameter_style::keyword);
             }),
-            "aperture 9 must be a finite number > 0 and < the container width 8 of d.packing");
+            "aperture = 9 must be > 0 and < the container width 8 of d.packing");
   Deposition_options o;
   o.seed = 3;
   const Discharge_result res = discharge_deposit(p, 2.5, o, "d.packing", Parameter_style::flag);
