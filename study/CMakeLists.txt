@@ -5,3 +5,4 @@
 silo_add_layer(study)
 target_link_libraries(silo_study PUBLIC silo_analysis nlohmann_json::nlohmann_json
   PRIVATE silo_plot silo_viewer tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+add_subdirectory(mpi)
