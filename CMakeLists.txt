@@ -3,7 +3,7 @@ project(silo VERSION 0.1.0 LANGUAGES CXX)
 
 # silo: pseudo-dynamic packings of hard disks in a 2D silo.
 # Layers, dependencies pointing one way (docs/ARCHITECTURE.md):
-#   geometry <- core <- analysis <- {plot, viewer} <- study <- apps (and the Python bindings).
+#   geometry <- core <- analysis <- {plot, viewer} <- study <- {apps, python}.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +20,13 @@ option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 set(SILO_MPI AUTO CACHE STRING "MPI for `mpirun -n K silo run` (docs/cluster.md): AUTO (if found), ON (required), OFF")
 set_property(CACHE SILO_MPI PROPERTY STRINGS AUTO ON OFF)
 option(SILO_WERROR "Treat the project's warnings as errors (scripts/test.sh turns it on)" OFF)
+# The Python module (python/, docs/python.md). Not in the sanitizer build: an
+# instrumented module would need the sanitizer runtime preloaded into Python.
+include(CMakeDependentOption)
+cmake_dependent_option(SILO_BUILD_PYTHON "Build the Python module (pybind11)" ON "NOT SILO_SANITIZE" OFF)
+# The static libraries are linked into the Python module too, so every object is
+# position-independent (cmake/SiloTarget.cmake adds -fno-semantic-interposition).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SILO_FUZZ "Build the fuzz targets of fuzz/ (libFuzzer under clang, else corpus replay drivers)" OFF)
 
@@ -80,6 +87,9 @@ foreach(layer ${SILO_LAYERS})
   add_subdirectory(${layer})
 endforeach()
 add_subdirectory(apps)
+if(SILO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installation: headers of the library layers under include/silo/<layer>/, the
 # static libraries as exported targets silo::geometry, silo::core,

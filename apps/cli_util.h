@@ -3,19 +3,18 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "core/deposition.h"
+#include "study/commands.h"
 
 namespace silo::app {
 
-// Engine settings common to every command that deposits.
+// Engine settings common to every command that deposits (study/commands.h).
 struct Engine_flags {
-  double delta = 0.0062;
-  std::string index = "grid";
-  std::string numeric = "filtered";
-  bool eager = false;
+  study::Engine_settings settings;
   void add_to(CLI::App& cmd);
   // Validated options (throws silo::Error naming the flag).
-  Deposition_options options(std::uint64_t seed) const;
+  Deposition_options options(std::uint64_t seed) const {
+    return study::engine_options(settings, seed, Parameter_style::flag);
+  }
 };
 
 // Every integer option of `cmd` reads decimal digits only, within int64 (and >= 0
@@ -24,7 +23,5 @@ struct Engine_flags {
 // option must be finite (nan and inf are refused). Violations throw silo::Error
 // "--flag = VALUE must be ...". The bounds of each value are the validate.h helpers.
 void require_plain_numbers(CLI::App& cmd);
-
-geo::Numeric_mode parse_numeric_mode(const std::string& name, const std::string& what);
 
 }  // namespace silo::app

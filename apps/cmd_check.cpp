@@ -8,6 +8,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "core/validate.h"
+#include "study/reports.h"
 
 namespace silo::app {
 namespace {
@@ -16,18 +17,8 @@ void run_check(const std::string& in, double tolerance) {
   require_check_tolerance(tolerance, "--tolerance");
   const Packing p = io::read_packing(in);
   const Check_report rep = check_packing(p, tolerance);
-  nlohmann::json j;
+  nlohmann::json j = study::check_json(p, rep);
   j["file"] = in;
-  j["valid"] = rep.valid();
-  j["disks"] = p.size();
-  j["tolerance"] = rep.tolerance;
-  j["max_overlap"] = rep.max_overlap;
-  j["max_support_gap"] = rep.max_support_gap;
-  j["unstable"] = rep.unstable.size();
-  std::vector<int> first(rep.unstable.begin(), rep.unstable.begin() + std::min<std::size_t>(rep.unstable.size(), 20));
-  j["unstable_disks"] = first;
-  if (rep.worst_overlap_a >= 0) j["worst_overlap"] = {rep.worst_overlap_a, rep.worst_overlap_b};
-  j["packing_fraction"] = global_packing_fraction(p);
   std::cout << j.dump() << "\n";
   if (!rep.valid()) {
     // Amounts in shortest round-trip form (8.9e-16 stays 8.9e-16, 1e308 stays short), with the disks named.

@@ -18,6 +18,14 @@ namespace {
 
 }  // namespace
 
+std::string parameter_name(std::string_view field, Parameter_style style) {
+  std::string name(field);
+  if (style == Parameter_style::keyword) return name;
+  for (char& c : name)
+    if (c == '_') c = '-';
+  return "--" + name;
+}
+
 std::string_view bare_name(std::string_view name) {
   const std::size_t colon = name.rfind(": ");
   return colon == std::string_view::npos ? name : name.substr(colon + 2);
