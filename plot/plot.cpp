@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
+#include <string>
+#include <string_view>
 
 #include "analysis/arches.h"
 #include "core/error.h"
@@ -39,6 +42,28 @@ void check(cairo_status_t status, const fs::path& path) {
     throw Error(path.string() + ": cannot draw figure: " + cairo_status_to_string(status));
 }
 
+// Cairo names each SVG surface after a process-wide counter ("surface379"), so a
+// second figure of the same drawing in one process (silo.run twice in a Python
+// session) would differ from the first in its ids. Renumbered in order of
+// appearance, the bytes depend on the drawing alone.
+std::string renumber_svg_surfaces(const std::string& svg) {
+  static constexpr std::string_view key = "surface";
+  std::map<std::string, std::size_t, std::less<>> ids;
+  std::string out;
+  out.reserve(svg.size());
+  std::size_t pos = 0;
+  for (std::size_t k; (k = svg.find(key, pos)) != std::string::npos;) {
+    std::size_t end = k + key.size(), digits = end;
+    while (digits < svg.size() && svg[digits] >= '0' && svg[digits] <= '9') ++digits;
+    out.append(svg, pos, end - pos);
+    if (digits > end)
+      out += std::to_string(ids.try_emplace(svg.substr(end, digits - end), ids.size() + 1).first->second);
+    pos = digits;
+  }
+  out.append(svg, pos);
+  return out;
+}
+
 // Draws with `draw` onto a white w x h canvas, once per requested format.
 void render(int w, int h, const Draw& draw, const fs::path& png, const fs::path* svg) {
   {
@@ -66,7 +91,7 @@ void render(int w, int h, const Draw& draw, const fs::path& png, const fs::path*
     check(status, *svg);
     cairo_surface_finish(surface.get());
     check(cairo_surface_status(surface.get()), *svg);
-    io::write_file_atomically(*svg, bytes);
+    io::write_file_atomically(*svg, renumber_svg_surfaces(bytes));
   }
 }
 

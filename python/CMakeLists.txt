@@ -32,13 +32,13 @@ endif()
 
 set(SILO_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/silo)
 # NO_EXTRAS: no link-time optimization (the libraries are not LTO objects) and no strip.
-pybind11_add_module(silo_python MODULE NO_EXTRAS bindings.cpp)
+pybind11_add_module(silo_python MODULE NO_EXTRAS bindings.cpp study_bindings.cpp)
 set_target_properties(silo_python PROPERTIES OUTPUT_NAME _silo LIBRARY_OUTPUT_DIRECTORY ${SILO_PYTHON_PACKAGE_DIR})
 target_link_libraries(silo_python PRIVATE silo_study)
 silo_configure_target(silo_python)
 target_compile_definitions(silo_python PRIVATE SILO_VERSION="${PROJECT_VERSION}")
 # The pure-Python part, the type stubs and the PEP 561 marker, next to the module.
-foreach(file __init__.py __init__.pyi py.typed)
+foreach(file __init__.py _scene.py __init__.pyi py.typed)
   configure_file(silo/${file} ${SILO_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
 
@@ -61,4 +61,4 @@ if(NOT SILO_PYTHON_INSTALL_DIR)
   set(SILO_PYTHON_INSTALL_DIR ${silo_python_site})
 endif()
 install(TARGETS silo_python LIBRARY DESTINATION ${SILO_PYTHON_INSTALL_DIR}/silo)
-install(FILES silo/__init__.py silo/__init__.pyi silo/py.typed DESTINATION ${SILO_PYTHON_INSTALL_DIR}/silo)
+install(FILES silo/__init__.py silo/_scene.py silo/__init__.pyi silo/py.typed DESTINATION ${SILO_PYTHON_INSTALL_DIR}/silo)

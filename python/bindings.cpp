@@ -36,8 +36,10 @@
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "python/glue.h"
 #include "study/commands.h"
 #include "study/reports.h"
+#include "study/run_control.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -108,28 +110,6 @@ std::vector<Support> support_vector(const py::handle& object, const char* name, 
 
 // ----- results -----------------------------------------------------------------
 
-py::object to_python(const nlohmann::json& j) {
-  switch (j.type()) {
-    case nlohmann::json::value_t::null: return py::none();
-    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
-    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
-    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
-    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
-    case nlohmann::json::value_t::array: {
-      py::list list;
-      for (const auto& item : j) list.append(to_python(item));
-      return list;
-    }
-    case nlohmann::json::value_t::object: {
-      py::dict dict;
-      for (const auto& [key, value] : j.items()) dict[py::str(key)] = to_python(value);
-      return dict;
-    }
-    default: return py::none();
-  }
-}
-
 // A read-only 1-D view of `v` whose base is `owner` (it keeps the owner alive).
 template <typename T>
 py::array readonly_view(const std::vector<T>& v, py::handle owner) {
@@ -137,13 +117,6 @@ py::array readonly_view(const std::vector<T>& v, py::handle owner) {
   py::array a(py::dtype::of<T>(), {static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))},
               v.empty() ? &empty : v.data(), owner);
   a.attr("setflags")("write"_a = false);
-  return a;
-}
-
-template <typename T>
-py::array_t<T> array_copy(const std::vector<T>& v) {
-  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
   return a;
 }
 
@@ -290,26 +263,12 @@ py::dict density_command(const py::object& packings_arg, const std::string& fami
       sources.push_back(source);
     }
   }
-  analysis::Density_table table;
+  analysis::Density_map map;
   {
     py::gil_scoped_release release;
-    const analysis::Density_map map = analysis::density_of_packings(packings, sources, checked, keyword);
-    table = analysis::density_table(map, checked.length_scale);
+    map = analysis::density_of_packings(packings, sources, checked, keyword);
   }
-  py::dict out;
-  out["family"] = py::array(py::cast(std::vector<std::string>(table.size(), table.family)));
-  out["index"] = array_copy(table.index);
-  const std::pair<const char*, const std::vector<double>*> columns[] = {
-      {"r_in", &table.r_in},         {"r_out", &table.r_out}, {"theta_lo", &table.theta_lo},
-      {"theta_hi", &table.theta_hi}, {"x_lo", &table.x_lo},   {"x_hi", &table.x_hi},
-      {"y_lo", &table.y_lo},         {"y_hi", &table.y_hi},   {"area", &table.area}};
-  for (const auto& [name, column] : columns) out[name] = array_copy(*column);
-  std::vector<std::int64_t> n_configs(table.n_configs.begin(), table.n_configs.end());
-  out["n_configs"] = array_copy(n_configs);
-  out["density"] = array_copy(table.density);
-  out["density_sem"] = array_copy(table.density_sem);
-  out["phi"] = array_copy(table.phi);
-  return out;
+  return table_dict(map, checked.length_scale);
 }
 
 double packing_fraction_command(const Packing& packing, const py::object& window, double margin) {
@@ -399,6 +358,10 @@ PYBIND11_MODULE(_silo, m) {
       PyErr_SetString(os_error_type(error.error_number()), error.what());
     } catch (const Error& error) {
       PyErr_SetString(PyExc_ValueError, error.what());
+    } catch (const study::Stopped& stopped) {
+      // A stop request (Ctrl-C) that reached C++ without a Python exception
+      // behind it: finished work is kept, as the message says.
+      PyErr_SetString(PyExc_KeyboardInterrupt, stopped.what());
     }
   });
 
@@ -493,4 +456,6 @@ PYBIND11_MODULE(_silo, m) {
         return py::make_tuple(w.x0, w.x1, w.y0, w.y1);
       },
       "packing"_a, "margin"_a = 2.0, doc::bulk_window);
+
+  bind_study(m);
 }

@@ -19,6 +19,9 @@ base is y = 0 between walls x = 0 and x = width.
     >>> after, report = silo.discharge(q, 2.5)
     >>> report["clogged"], report["removed"]
 
+silo.run(scene, out) runs a whole study, as `silo run SCENE` (see help(silo.run)
+and silo.Scene).
+
 Long calls release the GIL, and Ctrl-C stops them with KeyboardInterrupt.
 Bad input raises ValueError (OSError for files) with the message of the
 command line.
@@ -252,5 +255,104 @@ margin : float, default 2.0
 )";
 
 inline constexpr const char* bulk_window = R"(The bulk window (x0, x1, y0, y1) of a packing (see packing_fraction).)";
+
+// ----- scenes and silo.run (study_bindings.cpp) -----
+
+inline constexpr const char* scene = R"(A scene: everything `silo run` needs to reproduce a study.
+
+The container (width, apertures), the particles, the deposition, the tapping
+protocol, the density analysis, the run settings and the figures, with the keys
+and defaults of the scene file (docs/run.md). Make one with silo.load_scene(path),
+Scene.from_toml(text) or Scene.from_dict(dict); scene.replace(changes) gives a
+changed copy. Every way goes through the scene file's loader, so a Scene is
+always valid and its errors (ValueError) name the key. Scenes compare with ==
+and pickle.
+)";
+
+inline constexpr const char* scene_from_toml = R"(A scene from the text of a scene file.
+
+`source` names the text in error messages ("<scene>:3: ...").
+)";
+
+inline constexpr const char* scene_to_toml = R"(The scene as a complete scene file, every key written out.
+
+`silo run` records this text as scene.toml in its output folder;
+Scene.from_toml reads it back to an equal scene.
+)";
+
+inline constexpr const char* scene_name = "The run's name (run.name; load_scene defaults it to the file's stem).";
+
+inline constexpr const char* load_scene = R"(Read and validate a scene file (TOML), as `silo run SCENE` does.
+
+An absent run.name defaults to the file's stem. Raises ValueError naming the
+file, line or key, OSError if the file cannot be read.
+)";
+
+inline constexpr const char* study = R"(The results of silo.run: the study in its output folder.
+
+Attributes
+----------
+scene : Scene
+out : pathlib.Path
+    The output folder (layout in docs/run.md).
+summary : dict
+    summary.json, as written.
+figures : list of pathlib.Path
+    The PNG figures, in the report's order (each with an SVG next to it).
+results : list of dict
+    One dict per amplitude (one with amplitude None for plain deposits):
+    amplitude, deposit_files, and per stored deposit (NumPy arrays) phi_bulk,
+    phi_global, fraction_in_arches; `apertures`, one dict per aperture of the
+    scene with aperture, clogging_fraction, and per deposit removed (int64),
+    clogged (bool), fraction_in_arches_after, blocking_arch_size (0: none),
+    and `density`, {CSV stem: {"before": columns, "after": columns}} over the
+    clogged runs, the columns of the density CSV as arrays (as silo.density);
+    `density` of the amplitude itself when the scene has no aperture.
+
+Methods deposits(amplitude) and discharged(amplitude, aperture) return the
+packings themselves.
+)";
+
+inline constexpr const char* study_scene = "The scene of the run.";
+inline constexpr const char* study_out = "The output folder.";
+inline constexpr const char* study_summary = "summary.json of the output folder, as a dict.";
+inline constexpr const char* study_figures = "The PNG figures (pathlib.Path), in the report's order.";
+inline constexpr const char* study_results =
+    "Per amplitude: packing fractions, arches, discharges and density maps as NumPy arrays (see help(silo.Study)).";
+inline constexpr const char* study_deposits =
+    "The stored deposits of amplitude number `amplitude` (an index into results), as Packings.";
+inline constexpr const char* study_discharged =
+    "The discharged states of those deposits through aperture number `aperture` of the scene, as Packings.";
+
+inline constexpr const char* run = R"(Run the whole study of a scene, as `silo run SCENE --out OUT`.
+
+The same stages, the same files byte for byte, whatever `threads`: tapping
+ensembles, discharges, arches, density maps, figures, summary.json and
+index.html in `out` (docs/run.md).
+
+Parameters
+----------
+scene : Scene or path
+    A Scene, or the path of a scene file (as silo.load_scene).
+out : path, optional
+    The output folder; default out/<run.name>, as the command line. A folder
+    that holds a run of another scene is refused (ValueError).
+progress : callable, optional
+    Called with one dict per progress event: kind ("start", "advance",
+    "finish", "cancel"), task, unit, done, total, note. It runs in the
+    calling thread, one event at a time.
+threads : int
+    0: the scene's run.threads (0 there: all cores).
+
+Returns
+-------
+Study
+    The results as arrays and dicts, and the files.
+
+Every stage is resumable: Ctrl-C (KeyboardInterrupt), or an exception raised
+by `progress`, stops the run at its next safe point (the units of work in
+flight finish first); finished work stays in `out`, and the same call again
+resumes where it stopped.
+)";
 
 }  // namespace silo::python::doc

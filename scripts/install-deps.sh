@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libcairo2-dev libomp-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-nbconvert python3-ipykernel
   libopenmpi-dev openmpi-bin
   chromium chromium-driver python3-selenium python3-pil
 )

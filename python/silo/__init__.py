@@ -3,7 +3,8 @@
 The engine of the `silo` command line (deposition by pseudo-dynamics, tapping,
 discharge through an aperture) and its analyses (checks, arches, packing
 fractions, density cells). The same seed gives the same bits as the command
-line. See help(silo.deposit) and docs/python.md.
+line. silo.run(scene, out) runs a whole study as `silo run` does (silo.Scene,
+silo.Study). See help(silo.deposit), help(silo.run) and docs/python.md.
 """
 
 from ._silo import (
@@ -12,6 +13,8 @@ from ._silo import (
     SUPPORT_NONE,
     SUPPORT_RIGHT,
     Packing,
+    Scene,
+    Study,
     __version__,
     arches,
     bulk_window,
@@ -19,10 +22,13 @@ from ._silo import (
     density,
     deposit,
     discharge,
+    load_scene,
     packing_fraction,
     read_packing,
+    run,
     tap,
 )
+from . import _scene  # noqa: F401  (adds Scene.from_dict, Scene.to_dict, Scene.replace)
 
 __all__ = [
     "Packing",
@@ -30,6 +36,8 @@ __all__ = [
     "SUPPORT_LEFT",
     "SUPPORT_NONE",
     "SUPPORT_RIGHT",
+    "Scene",
+    "Study",
     "__version__",
     "arches",
     "bulk_window",
@@ -37,7 +45,9 @@ __all__ = [
     "density",
     "deposit",
     "discharge",
+    "load_scene",
     "packing_fraction",
     "read_packing",
+    "run",
     "tap",
 ]

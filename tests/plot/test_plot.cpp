@@ -321,5 +321,17 @@ TEST(Plot_packing_cli, WritesPngAndSvg) {
   EXPECT_NE(run("plot-packing --in /nonexistent.csv --out '" + png.string() + "'"), 0);
 }
 
+TEST(Plot, SvgBytesDependOnTheDrawingAlone) {
+  // Cairo numbers SVG surfaces process-wide; the second drawing of a figure in
+  // one process (silo.run twice in a Python session) must give the same bytes.
+  const fs::path png = output_dir() / "twice.png", first = output_dir() / "twice_1.svg",
+                 second = output_dir() / "twice_2.svg";
+  write_snapshot(arch_packing(), png, &first, "arch");
+  write_snapshot(arch_packing(), png, &second, "arch");
+  const std::string a = slurp(first), b = slurp(second);
+  EXPECT_NE(a.find("id=\"surface1\""), std::string::npos);
+  EXPECT_EQ(a, b);
+}
+
 }  // namespace
 }  // namespace silo::plot

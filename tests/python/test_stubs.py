@@ -52,7 +52,7 @@ def test_function_signatures_match():
         if isinstance(node, ast.FunctionDef):
             assert parameters(node) == runtime_signature(getattr(silo, node.name)), node.name
             checked += 1
-    assert checked == 9
+    assert checked == 11  # 9 calls of phase 1, load_scene and run
 
 
 def test_packing_members_match():

@@ -1,0 +1,324 @@
+// The study layer from Python: scenes (silo.Scene, silo.load_scene) and
+// silo.run, which is the pipeline of `silo run` (study/pipeline.h run_study)
+// with the same files, byte for byte, and its results as NumPy arrays and
+// dicts (silo.Study).
+//
+// silo.run runs the pipeline on a worker thread while the calling thread waits
+// for its progress events with the GIL released, hands them to the Python
+// callback, and runs Python's signal handlers in between. So the callback always
+// runs in the caller's thread, never concurrently, and Ctrl-C (or an exception
+// raised by the callback) asks the pipeline to stop at its next safe point
+// (study/run_control.h): finished work stays on disk, the exception reaches the
+// caller once the worker has stopped, and the same call again resumes.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "core/error.h"
+#include "core/io/packing_io.h"
+#include "core/validate.h"
+#include "python/docstrings.h"
+#include "python/glue.h"
+#include "study/pipeline.h"
+#include "study/scene_io.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace silo::python {
+namespace {
+
+// Progress events from the pipeline's threads to the caller's thread.
+class Event_queue {
+ public:
+  void push(const study::Progress_event& event) {
+    {
+      std::lock_guard lock(mutex_);
+      events_.push_back(event);
+    }
+    ready_.notify_one();
+  }
+  void close() {
+    {
+      std::lock_guard lock(mutex_);
+      closed_ = true;
+    }
+    ready_.notify_one();
+  }
+  // Waits up to `timeout` for events; moves them into `out`. True once the
+  // queue is closed and every event has been taken.
+  bool take(std::vector<study::Progress_event>& out, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    ready_.wait_for(lock, timeout, [this] { return closed_ || !events_.empty(); });
+    out.assign(events_.begin(), events_.end());
+    events_.clear();
+    return closed_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<study::Progress_event> events_;
+  bool closed_ = false;
+};
+
+const char* kind_name(study::Progress_event::Kind kind) {
+  switch (kind) {
+    case study::Progress_event::Kind::start: return "start";
+    case study::Progress_event::Kind::advance: return "advance";
+    case study::Progress_event::Kind::finish: return "finish";
+    case study::Progress_event::Kind::cancel: return "cancel";
+  }
+  return "advance";
+}
+
+py::dict event_dict(const study::Progress_event& e) {
+  return py::dict("kind"_a = kind_name(e.kind), "task"_a = e.task, "unit"_a = e.unit, "done"_a = e.done,
+                  "total"_a = e.total, "note"_a = e.note);
+}
+
+// A Scene, or the path of a scene file (str or os.PathLike).
+study::Scene scene_argument(const py::object& scene) {
+  if (py::isinstance<study::Scene>(scene)) return scene.cast<study::Scene>();
+  if (py::isinstance<py::str>(scene) || py::hasattr(scene, "__fspath__")) {
+    const std::filesystem::path path = py::module_::import("os").attr("fspath")(scene).cast<std::string>();
+    py::gil_scoped_release release;
+    return study::load_scene(path);
+  }
+  throw Error("scene: expected a silo.Scene or the path of a scene file, got " +
+              py::str(py::type::of(scene).attr("__name__")).cast<std::string>());
+}
+
+std::shared_ptr<study::Study> run_command(const py::object& scene, const std::optional<std::filesystem::path>& out,
+                                          const py::object& progress, std::int64_t threads) {
+  require_thread_count(threads, "threads");  // the bound of --threads
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw Error("progress: expected a callable or None, got " +
+                py::str(py::type::of(progress).attr("__name__")).cast<std::string>());
+  auto st = std::make_shared<study::Study>();
+  st->scene = scene_argument(scene);
+  // The default of `silo run`: out/<scene name>.
+  if (!out && st->scene.run.name.empty()) throw Error("out: the scene has no run.name, so give the output folder");
+  st->out = out ? *out : std::filesystem::path("out") / st->scene.run.name;
+
+  std::atomic<bool> stop{false};
+  Event_queue queue;
+  study::Run_control control;
+  control.threads = static_cast<int>(threads);
+  control.stop = &stop;
+  control.progress = [&queue](const study::Progress_event& e) { queue.push(e); };
+  std::exception_ptr failure;
+  std::optional<py::error_already_set> python_error;
+  std::thread worker([&] {
+    try {
+      study::run_study(*st, control);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    queue.close();
+  });
+  // Until the worker has finished, nothing here may throw: the thread must be joined.
+  for (bool closed = false; !closed;) {
+    std::vector<study::Progress_event> events;
+    {
+      py::gil_scoped_release release;
+      closed = queue.take(events, std::chrono::milliseconds(50));
+    }
+    if (python_error) continue;  // stopping: drain the events, call nothing more
+    try {
+      if (!progress.is_none())
+        for (const auto& e : events) progress(event_dict(e));
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    } catch (py::error_already_set& e) {
+      python_error.emplace(std::move(e));
+      stop = true;
+    } catch (...) {
+      python_error.emplace();  // not reached: the calls above raise only Python errors
+      stop = true;
+    }
+  }
+  worker.join();
+  if (python_error) {
+    if (failure) {
+      // The pipeline's own message says where the finished work is.
+      try {
+        std::rethrow_exception(failure);
+      } catch (const std::exception& e) {
+        if (py::hasattr(python_error->value(), "add_note"))
+          python_error->value().attr("add_note")(std::string("silo.run: ") + e.what());
+      }
+    }
+    throw std::move(*python_error);
+  }
+  if (failure) std::rethrow_exception(failure);
+  return st;
+}
+
+// The density maps as the CSV's columns, lengths in the scene's unit.
+double length_scale(const study::Scene& scene) {
+  return scene.analysis && scene.analysis->unit == study::Scene_analysis::Unit::au ? study::Scene_analysis::au_per_d
+                                                                                   : 1.0;
+}
+
+py::list results_of(const study::Study& st) {
+  const double scale = length_scale(st.scene);
+  py::list amplitudes;
+  for (const auto& a : st.amplitudes) {
+    py::dict entry;
+    entry["amplitude"] = a.amplitude > 0 ? py::object(py::float_(a.amplitude)) : py::object(py::none());
+    entry["deposit_files"] = py::cast(a.deposit_files);
+    entry["phi_bulk"] = array_copy(a.phi_bulk);
+    entry["phi_global"] = array_copy(a.phi_global);
+    std::vector<double> arches_before;
+    for (const auto& r : a.arches_before) arches_before.push_back(r.fraction_in_arches);
+    entry["fraction_in_arches"] = array_copy(arches_before);
+    py::list apertures;
+    py::dict plain_density;  // the maps of the deposits when the scene has no discharge
+    for (const auto& r : a.apertures) {
+      if (r.outcomes.empty()) {
+        for (const auto& [stem, maps] : r.density) plain_density[py::str(stem)] = table_dict(maps.before, scale);
+        continue;
+      }
+      py::dict d;
+      d["aperture"] = r.aperture;
+      std::vector<std::int64_t> removed, blocking;
+      std::vector<bool> clogged;
+      std::vector<double> arches_after;
+      for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+        removed.push_back(static_cast<std::int64_t>(r.outcomes[k].removed));
+        clogged.push_back(r.outcomes[k].clogged);
+        const auto& arches = r.arches_after[k];
+        arches_after.push_back(arches.fraction_in_arches);
+        blocking.push_back(arches.blocking ? static_cast<std::int64_t>(arches.arches[*arches.blocking].size()) : 0);
+      }
+      d["removed"] = array_copy(removed);
+      py::array_t<bool> clogged_array(static_cast<py::ssize_t>(clogged.size()));
+      for (std::size_t k = 0; k < clogged.size(); ++k) clogged_array.mutable_data()[k] = clogged[k];
+      d["clogged"] = clogged_array;
+      d["fraction_in_arches_after"] = array_copy(arches_after);
+      d["blocking_arch_size"] = array_copy(blocking);
+      d["clogging_fraction"] = r.stats.clogging_fraction;
+      py::dict density;
+      for (const auto& [stem, maps] : r.density)
+        density[py::str(stem)] =
+            py::dict("before"_a = table_dict(maps.before, scale), "after"_a = table_dict(maps.after, scale));
+      d["density"] = density;
+      d["density_csvs"] = py::cast(r.density_csvs);
+      apertures.append(d);
+    }
+    entry["apertures"] = apertures;
+    if (!plain_density.empty()) entry["density"] = plain_density;
+    amplitudes.append(entry);
+  }
+  return amplitudes;
+}
+
+const study::Amplitude_results& amplitude_at(const study::Study& st, std::size_t amplitude) {
+  if (amplitude >= st.amplitudes.size())
+    throw Error("amplitude = " + std::to_string(amplitude) + " is not an index of the study's " +
+                std::to_string(st.amplitudes.size()) + " amplitudes");
+  return st.amplitudes[amplitude];
+}
+
+// The stored packings of `files` (they stay on disk during the run: study/pipeline.h).
+std::vector<Packing> read_packings(const std::vector<std::filesystem::path>& files) {
+  py::gil_scoped_release release;
+  std::vector<Packing> packings;
+  packings.reserve(files.size());
+  for (const auto& f : files) packings.push_back(io::read_packing(f));
+  return packings;
+}
+
+}  // namespace
+
+void bind_study(py::module_& m) {
+  namespace doc = silo::python::doc;
+  py::class_<study::Scene>(m, "Scene", doc::scene)
+      .def_static(
+          "from_toml",
+          [](const std::string& text, const std::string& source) { return study::parse_scene(text, source); }, "text"_a,
+          "source"_a = "<scene>", doc::scene_from_toml)
+      .def("to_toml", &study::scene_to_toml, doc::scene_to_toml)
+      .def_property_readonly(
+          "name", [](const study::Scene& s) { return s.run.name; }, doc::scene_name)
+      .def("__eq__", [](const study::Scene& a, const study::Scene& b) { return a == b; })
+      .def("__repr__",
+           [](const study::Scene& s) {
+             return "<silo.Scene " + s.run.name + ": " + std::to_string(s.particles.count) + " disks, " +
+                    std::to_string(s.tapping.amplitudes.size()) + " amplitudes, " +
+                    std::to_string(s.container.apertures.size()) + " apertures>";
+           })
+      .def(py::pickle([](const study::Scene& s) { return study::scene_to_toml(s); },
+                      [](const std::string& text) { return study::parse_scene(text, "pickle"); }));
+  m.def(
+      "load_scene",
+      [](const std::filesystem::path& path) {
+        py::gil_scoped_release release;
+        return study::load_scene(path);
+      },
+      "path"_a, doc::load_scene);
+
+  py::class_<study::Study, std::shared_ptr<study::Study>>(m, "Study", doc::study)
+      .def_property_readonly(
+          "scene", [](const study::Study& st) { return st.scene; }, doc::study_scene)
+      .def_property_readonly(
+          "out", [](const study::Study& st) { return st.out; }, doc::study_out)
+      .def_property_readonly(
+          "summary",
+          [](const study::Study& st) {
+            const std::filesystem::path file = st.out / "summary.json";
+            std::ifstream in(file);
+            if (!in) throw File_error(file.string() + ": cannot be read", ENOENT);
+            std::stringstream text;
+            text << in.rdbuf();
+            return to_python(nlohmann::json::parse(text.str()));
+          },
+          doc::study_summary)
+      .def_property_readonly(
+          "figures",
+          [](const study::Study& st) {
+            std::vector<std::filesystem::path> files;
+            for (const auto& f : st.figures) files.push_back(st.out / "figures" / f);
+            return files;
+          },
+          doc::study_figures)
+      .def_property_readonly("results", &results_of, doc::study_results)
+      .def(
+          "deposits",
+          [](const study::Study& st, std::size_t amplitude) {
+            return read_packings(amplitude_at(st, amplitude).deposit_files);
+          },
+          "amplitude"_a = 0, doc::study_deposits)
+      .def(
+          "discharged",
+          [](const study::Study& st, std::size_t amplitude, std::size_t aperture) {
+            const auto& a = amplitude_at(st, amplitude);
+            if (aperture >= a.apertures.size() || a.apertures[aperture].outcomes.empty())
+              throw Error("aperture = " + std::to_string(aperture) + " is not an index of the scene's " +
+                          std::to_string(st.scene.container.apertures.size()) + " apertures");
+            return read_packings(a.apertures[aperture].discharged_files);
+          },
+          "amplitude"_a = 0, "aperture"_a = 0, doc::study_discharged)
+      .def("__repr__",
+           [](const study::Study& st) { return "<silo.Study " + st.scene.run.name + " in " + st.out.string() + ">"; });
+
+  m.def("run", &run_command, "scene"_a, "out"_a = py::none(), py::kw_only(), "progress"_a = py::none(), "threads"_a = 0,
+        doc::run);
+}
+
+}  // namespace silo::python
