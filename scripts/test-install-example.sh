@@ -37,7 +37,7 @@ python=$(sed -n 's/^SILO_PYTHON_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
 if [[ -f "$build/python/silo/__init__.py" ]]; then
   package=$(find "$work/prefix" -path '*-packages/silo/__init__.py' | head -1)
   [[ -n "$package" ]] || { echo "the Python module was not installed under the prefix"; exit 1; }
-  for f in __init__.pyi py.typed; do
+  for f in _scene.py __init__.pyi py.typed; do
     [[ -f "$(dirname "$package")/$f" ]] || { echo "not installed: silo/$f"; exit 1; }
   done
   site=$(dirname "$(dirname "$package")")
@@ -46,6 +46,8 @@ import silo, sys
 assert silo.__file__.startswith('$site'), silo.__file__
 p = silo.deposit(150, 8.0, periodic=True)
 assert silo.check(p)['valid']
+scene = silo.Scene.from_dict({'container': {'width': 8.0}, 'particles': {'count': 30}, 'tapping': {'amplitudes': [1.5]}})
+assert silo.Scene.from_toml(scene.to_toml()) == scene
 print('installed python module:', silo.__file__)
 ")
 fi

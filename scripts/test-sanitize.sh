@@ -12,6 +12,9 @@ cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizer/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# The Python module is not built here (SILO_BUILD_PYTHON is off under SILO_SANITIZE: an
+# instrumented extension would need the sanitizer runtime preloaded into /usr/bin/python3), so
+# the `python` tests exist only in, and run in, the release pass.
 # The install test only repackages the libraries already tested here, and the browser tests
 # exercise JavaScript in Chromium, not sanitized code: both run in the release pass. The `mpi`
 # tests run in the release pass too: OpenMPI's own start-up allocations, never freed, would be
