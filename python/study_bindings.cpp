@@ -204,7 +204,7 @@ py::list results_of(const study::Study& st) {
         clogged.push_back(r.outcomes[k].clogged);
         const auto& arches = r.arches_after[k];
         arches_after.push_back(arches.fraction_in_arches);
-        blocking.push_back(arches.blocking ? static_cast<std::int64_t>(arches.arches[*arches.blocking].size()) : 0);
+        blocking.push_back(arches.blocking_size ? static_cast<std::int64_t>(*arches.blocking_size) : 0);
       }
       d["removed"] = array_copy(removed);
       py::array_t<bool> clogged_array(static_cast<py::ssize_t>(clogged.size()));
