@@ -66,7 +66,7 @@ def simulate(K, R, discharge, final):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--final", type=float, default=90.0, help="rank 0's final stage, s")
+    ap.add_argument("--final", type=float, default=120.0, help="rank 0's final stage, s")
     ap.add_argument("--discharge", type=float, default=0.02, help="one discharge unit, s")
     ap.add_argument("ranks", type=int, nargs="*", default=[1, 4, 16, 64, 256])
     a = ap.parse_args()
