@@ -273,14 +273,7 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
   s.psi6_global = std::abs(total) / static_cast<double>(n);
 
   // Arches.
-  s.arch.assign(n, -1);
-  for (std::size_t k = 0; k < arches.arches.size(); ++k)
-    for (std::size_t d : arches.arches[k].disks) {
-      if (d >= n)
-        throw Error("structure: arch " + std::to_string(k) + " names disk " + std::to_string(d) +
-                    ", but the packing has " + std::to_string(n));
-      s.arch[d] = static_cast<int>(k);
-    }
+  s.arch = arch_labels(arches, n);
 
   // Regions.
   const Region_test test(p, s.region, o);

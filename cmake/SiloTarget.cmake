@@ -13,6 +13,13 @@ set(SILO_WARNING_FLAGS -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND SILO_WARNING_FLAGS -Wno-restrict)
 endif()
+# Code generation flags of every target. With -fPIC (the static libraries are
+# linked into the Python module too) GCC would otherwise not inline functions
+# that another object could interpose (docs/python.md measures the difference).
+set(SILO_CODEGEN_FLAGS -ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND SILO_CODEGEN_FLAGS -fno-semantic-interposition)
+endif()
 
 function(silo_configure_target target)
   get_target_property(type ${target} TYPE)
@@ -21,7 +28,7 @@ function(silo_configure_target target)
   else()
     target_compile_features(${target} PUBLIC cxx_std_20)
   endif()
-  target_compile_options(${target} PRIVATE ${SILO_WARNING_FLAGS} $<$<BOOL:${SILO_WERROR}>:-Werror> -ffp-contract=off)
+  target_compile_options(${target} PRIVATE ${SILO_WARNING_FLAGS} $<$<BOOL:${SILO_WERROR}>:-Werror> ${SILO_CODEGEN_FLAGS})
 endfunction()
 
 # A layer library from the *.cpp of its folder (and subfolders given in ARGN):

@@ -25,6 +25,11 @@ namespace {
 
 std::atomic<unsigned> temp_counter{0};
 
+// The errno is kept, so the Python module raises the matching OSError.
+[[noreturn]] void fail_to_write(const fs::path& path, int error) {
+  throw File_error(path.string() + ": cannot write: " + std::strerror(error), error);
+}
+
 const std::string& host_name() {
   static const std::string name = [] {
     char buf[256] = {};
@@ -119,27 +124,28 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
     temp = temp_path_for(target);
     fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   }
-  if (fd < 0) throw Error(path.string() + ": cannot write: " + std::strerror(errno));
+  if (fd < 0) fail_to_write(path, errno);
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
+      const int error = errno;
       ::close(fd);
       ::unlink(temp.c_str());
-      throw Error(path.string() + ": cannot write: " + why);
+      fail_to_write(path, error);
     }
     done += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int error = errno;
     ::unlink(temp.c_str());
-    throw Error(path.string() + ": cannot write: " + std::strerror(errno));
+    fail_to_write(path, error);
   }
   if (::rename(temp.c_str(), target.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
+    const int error = errno;
     ::unlink(temp.c_str());
-    throw Error(path.string() + ": cannot write: " + why);
+    fail_to_write(path, error);
   }
 }
 
@@ -159,12 +165,13 @@ std::size_t remove_stale_temporaries(const fs::path& dir) {
 
 std::string read_file(const fs::path& path) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a file");
+  if (fs::is_directory(path, ec)) throw File_error(path.string() + ": is a folder, not a file", EISDIR);
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open file");
+  if (!in) throw File_error(path.string() + ": cannot open file", errno);
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  if (in.bad()) throw Error(path.string() + ": cannot read file");
+  if (in.bad()) throw File_error(path.string() + ": cannot read file", errno);
   return buffer.str();
 }
 

@@ -9,6 +9,14 @@
 
 namespace silo::io {
 
+// Throws silo::Error "SOURCE: ..." unless the packing is one that a packing file
+// can hold (the structural rules of io::parse_packing, for a packing built in
+// memory, e.g. from Python arrays): a finite width > 0, a finite aperture in
+// [0, width), as many x, y, r, s1, s2 as disks, finite centers and finite radii
+// > 0, supports that are support codes or the id of another disk, no s2 without
+// s1, and two different supports.
+void require_well_formed(const Packing& packing, const std::string& source);
+
 // Largest |coordinate| and width a packing may have, in diameters: beyond it the
 // spacing of doubles (0.125 d at 1e15) no longer resolves a disk's own size, so
 // no geometric statement about the packing would mean anything.
