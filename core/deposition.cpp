@@ -224,6 +224,8 @@ class Engine final : public Engine_base {
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
+    near_list_.resize(n);
+    near_built_.assign(n, stale);
   }
 
   // The engine's index, with cells as large as a candidate query's radius.
@@ -247,6 +249,7 @@ class Engine final : public Engine_base {
 
   Deposition_result run() {
     setup();
+    near_cache_ = true;  // sweeps bound every disk's moves (single steps do not)
     Deposition_result result;
     std::int64_t idle = 0;
     while (true) {
@@ -519,6 +522,7 @@ class Engine final : public Engine_base {
     steps_[g] = sweep_ - base;
     group_->leave(g);
     index_.insert(g, center(g));
+    on_insert(g);
     activate(g);
     lockstep_[g] = 1;
   }
@@ -580,14 +584,55 @@ class Engine final : public Engine_base {
     }
   }
 
+  // The candidates of a move of i: every disk of the index within r_i + reach_.
+  // In a run they are read from i's near list (near_list_): the disks within
+  // r_i + reach_ + skin when it was built, filtered with the index's own test,
+  // so cand_ is exactly the set the query gives (in another order, which no
+  // move depends on). A list built at sweep b serves i's moves up to sweep s
+  // while (2 (s - b) + 1) step_bound_ <= skin: since the build i has moved at
+  // most s - b times and any other disk at most s - b + 1 times (once per
+  // sweep), so no disk can have come from beyond the list's radius into the
+  // query's. Disks entering the index (woken members) and moves longer than a
+  // step (a periodic wrap) make the lists they could affect stale (on_insert,
+  // displace); removed disks are skipped.
   void gather(int i) {
     cand_.clear();
-    index_.for_each_within(
-        center(i), p_.r[i] + reach_,
-        [&](int k, double shift) {
-          if (k != i) cand_.push_back({k, shift});
-        },
-        i);
+    const double radius = p_.r[i] + reach_;
+    if (!near_cache_) {
+      index_.for_each_within(
+          center(i), radius,
+          [&](int k, double shift) {
+            if (k != i) cand_.push_back({k, shift});
+          },
+          i);
+      return;
+    }
+    auto& list = near_list_[static_cast<std::size_t>(i)];
+    const std::int64_t built = near_built_[static_cast<std::size_t>(i)];
+    if (built < near_epoch_ || static_cast<double>(2 * (sweep_ - built) + 1) * step_bound_ > skin) {
+      list.clear();
+      index_.for_each_within(
+          center(i), radius + skin + 1e-9,
+          [&](int k, double shift) {
+            if (k != i) list.push_back({k, shift});
+          },
+          i);
+      near_built_[static_cast<std::size_t>(i)] = sweep_;
+    }
+    const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
+    for (const Candidate& c : list) {
+      const double dx = p_.x[c.id] + c.shift - xi, dy = p_.y[c.id] - yi;
+      if (dx * dx + dy * dy <= r2 && !removed_[c.id]) cand_.push_back(c);
+    }
+  }
+
+  // Disk g has entered the index: the near lists that could need it are stale
+  // (their owners within r_max + reach_ + skin of it, see gather).
+  void on_insert(int g) {
+    near_built_[static_cast<std::size_t>(g)] = stale;
+    if (!near_cache_) return;
+    index_.for_each_within(center(g), r_max_ + reach_ + skin,
+                           [&](int k, double) { near_built_[static_cast<std::size_t>(k)] = stale; });
   }
 
   void fall(int i) {
@@ -940,7 +985,10 @@ class Engine final : public Engine_base {
   // each disk that had the moved disk as a support loses that support).
   void displace(int i, double nx, double ny) {
     const double dx = nx - p_.x[i], dy = ny - p_.y[i];
-    if (dx * dx + dy * dy > 1e-24) moved_this_sweep_ = true;
+    const double d2 = dx * dx + dy * dy;
+    if (d2 > 1e-24) moved_this_sweep_ = true;
+    // Longer than a step (a periodic wrap): every near list is stale (gather).
+    if (d2 > step_bound_ * step_bound_) near_epoch_ = sweep_ + 1;
     p_.x[i] = nx;
     p_.y[i] = ny;
     index_.move(i, {nx, ny});
@@ -1025,6 +1073,9 @@ class Engine final : public Engine_base {
     p_.s2.resize(m);
   }
 
+  // Extra radius of the near lists (diameters): a list serves 7 sweeps at delta = 0.0062.
+  static constexpr double skin = 0.1;
+  static constexpr std::int64_t stale = std::numeric_limits<std::int64_t>::min() / 4;
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 2.0;
   // How close to front_ a dormant member comes before it is examined (diameters).
@@ -1054,6 +1105,12 @@ class Engine final : public Engine_base {
   std::int64_t sweep_ = 0;
   std::vector<Candidate> cand_;
   std::vector<Candidate> near_;
+  // Per disk: the near list (gather) and the sweep it was built; lists built
+  // before near_epoch_ are stale.
+  std::vector<std::vector<Candidate>> near_list_;
+  std::vector<std::int64_t> near_built_;
+  std::int64_t near_epoch_ = 0;
+  bool near_cache_ = false;
   bool moved_this_sweep_ = false;
   bool set_up_ = false;
   Deposition_stats stats_;
