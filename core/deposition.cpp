@@ -1077,7 +1077,7 @@ class Engine final : public Engine_base {
   static constexpr double skin = 0.1;
   static constexpr std::int64_t stale = std::numeric_limits<std::int64_t>::min() / 4;
   // How far an examination looks for obstacles (diameters).
-  static constexpr double wake_reach = 2.0;
+  static constexpr double wake_reach = 1.0;
   // How close to front_ a dormant member comes before it is examined (diameters).
   static constexpr double zone_reach = 0.5;
 
