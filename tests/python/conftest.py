@@ -7,6 +7,7 @@ tests compare the module with that command line.
 import json
 import os
 import subprocess
+import threading
 from pathlib import Path
 
 import pytest
@@ -50,3 +51,33 @@ def cli():
 def small_deposit():
     """A small deposit (200 disks, width 10), shared by the tests of a module."""
     return silo.deposit(200, 10.0, seed=7)
+
+
+def ticks_while(call):
+    """How often another Python thread counts while `call()` runs: a call that holds the
+    GIL lets it run only at the interpreter's switch interval, a call that releases it lets it
+    count all the time (the GIL tests of test_interrupt.py and test_study.py)."""
+    ticks = 0
+    running, done = threading.Event(), threading.Event()
+
+    def count():
+        nonlocal ticks
+        running.set()
+        while not done.is_set():
+            ticks += 1
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    running.wait()
+    try:
+        before = ticks
+        call()
+        return ticks - before
+    finally:
+        done.set()
+        thread.join()
+
+
+@pytest.fixture
+def count_ticks():
+    return ticks_while

@@ -74,28 +74,9 @@ def test_sigint_stops_a_long_discharge():
     interrupt_child("discharge")
 
 
-def test_long_calls_release_the_gil():
+def test_long_calls_release_the_gil(count_ticks):
     p = silo.deposit(300, 10.0, seed=3)
-    ticks = 0
-    running = threading.Event()
-    done = threading.Event()
-
-    def count():
-        nonlocal ticks
-        running.set()
-        while not done.is_set():
-            ticks += 1
-
-    thread = threading.Thread(target=count)
-    thread.start()
-    running.wait()
-    try:
-        before = ticks
-        silo.tap(p, 1.5, 30)  # about a second of C++ work
-        during = ticks - before
-    finally:
-        done.set()
-        thread.join()
+    during = count_ticks(lambda: silo.tap(p, 1.5, 30))  # about a second of C++ work
     # A call holding the GIL would let the counting thread run only at the GIL's
     # switch interval around it; released, it counts all the time.
     assert during > 10_000, during

@@ -247,27 +247,10 @@ def test_a_run_stopped_by_ctrl_c_resumes_to_the_files_of_the_command_line(tiny_r
     assert_same_files(cli_out, out)
 
 
-def test_run_releases_the_gil(tmp_path):
+def test_run_releases_the_gil(tmp_path, count_ticks):
     """Another Python thread runs freely while silo.run works (no progress callback)."""
-    ticks = 0
-    running, done = threading.Event(), threading.Event()
-
-    def count():
-        nonlocal ticks
-        running.set()
-        while not done.is_set():
-            ticks += 1
-
-    thread = threading.Thread(target=count)
-    thread.start()
-    running.wait()
-    try:
-        before = ticks
-        silo.run(TINY, tmp_path / "gil", threads=1)  # a few seconds of C++ work
-        during = ticks - before
-    finally:
-        done.set()
-        thread.join()
+    # a few seconds of C++ work
+    during = count_ticks(lambda: silo.run(TINY, tmp_path / "gil", threads=1))
     # Holding the GIL, the pipeline would let the counter run only at the GIL's switch interval.
     assert during > 10_000, during
     assert (tmp_path / "gil" / "summary.json").exists()
