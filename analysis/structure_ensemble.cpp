@@ -75,28 +75,62 @@ void add_configuration(Structure_ensemble& e, const Packing& p, const Packing_st
   }
 }
 
+namespace {
+
+// Analyses configurations 0..count-1 in parallel, a block at a time, and hands them out in
+// order (the same result on any team). `analyse(c, k)` fills slot k of the block with
+// configuration c (in parallel); `use(c, k)` consumes it on the calling thread.
+template <class Analyse, class Use>
+void in_blocks(std::size_t count, int threads, std::size_t block, Analyse&& analyse, Use&& use) {
+  for (std::size_t first = 0; first < count; first += block) {
+    const std::size_t n = std::min(block, count - first);
+    run_jobs_in_parallel(n, threads, [&](std::size_t k) { analyse(first + k, k); });
+    for (std::size_t k = 0; k < n; ++k) use(first + k, k);
+  }
+}
+
+constexpr std::size_t structure_block = 64;
+
+Packing_structure analyse_configuration(std::size_t c, const std::function<Packing_structure()>& analyse) {
+  try {
+    return analyse();
+  } catch (const Error& err) {
+    throw Error("configuration " + std::to_string(c) + ": " + err.what());
+  }
+}
+
+}  // namespace
+
 void for_each_structure(std::span<const Packing> packings, const Structure_options& options,
                         std::span<const Arch_report> arches, int threads,
                         const std::function<void(std::size_t, const Packing_structure&)>& use) {
   if (!arches.empty() && arches.size() != packings.size())
     throw Error("structure: " + std::to_string(arches.size()) + " arch reports for " + std::to_string(packings.size()) +
                 " packings");
-  // Analyse in parallel, hand out in configuration order (the same result on any team).
-  constexpr std::size_t block = 64;
-  std::vector<Packing_structure> done(std::min(block, packings.size()));
-  for (std::size_t first = 0; first < packings.size(); first += block) {
-    const std::size_t count = std::min(block, packings.size() - first);
-    run_jobs_in_parallel(count, threads, [&](std::size_t k) {
-      const std::size_t c = first + k;
-      try {
-        done[k] = arches.empty() ? analyse_structure(packings[c], options)
-                                 : analyse_structure(packings[c], arches[c], options);
-      } catch (const Error& err) {
-        throw Error("configuration " + std::to_string(c) + ": " + err.what());
-      }
-    });
-    for (std::size_t k = 0; k < count; ++k) use(first + k, done[k]);
-  }
+  std::vector<Packing_structure> done(std::min(structure_block, packings.size()));
+  in_blocks(
+      packings.size(), threads, structure_block,
+      [&](std::size_t c, std::size_t k) {
+        done[k] = analyse_configuration(c, [&] {
+          return arches.empty() ? analyse_structure(packings[c], options)
+                                : analyse_structure(packings[c], arches[c], options);
+        });
+      },
+      [&](std::size_t c, std::size_t k) { use(c, done[k]); });
+}
+
+void for_each_structure(std::size_t count, const std::function<Packing(std::size_t)>& load,
+                        const Structure_options& options, int threads,
+                        const std::function<void(std::size_t, const Packing&, const Packing_structure&)>& use) {
+  std::vector<Packing> held(std::min(structure_block, count));
+  std::vector<Packing_structure> done(held.size());
+  in_blocks(
+      count, threads, structure_block,
+      [&](std::size_t c, std::size_t k) {
+        held[k] = load(c);
+        done[k] = analyse_configuration(c, [&] { return analyse_structure(held[k], options); });
+      },
+      [&](std::size_t c, std::size_t k) { use(c, held[k], done[k]); });
 }
 
 Structure_ensemble structure_ensemble(std::span<const Packing> packings, const Structure_ensemble_options& o,

@@ -76,6 +76,14 @@ void for_each_structure(std::span<const Packing> packings, const Structure_optio
                         std::span<const Arch_report> arches, int threads,
                         const std::function<void(std::size_t, const Packing_structure&)>& use);
 
+// The same for packings read one block at a time: `load(k)` gives packing k (called in
+// parallel, e.g. io::read_packing of a stored file) and `use(k, packing, structure)` sees
+// each on the calling thread in order; only a block of packings is held at once. Errors of
+// `load` pass through as they are; an analysis that fails names the configuration.
+void for_each_structure(std::size_t count, const std::function<Packing(std::size_t)>& load,
+                        const Structure_options& options, int threads,
+                        const std::function<void(std::size_t, const Packing&, const Packing_structure&)>& use);
+
 // An empty ensemble with the histogram bins of `options` (then add_configuration).
 Structure_ensemble empty_structure_ensemble(const Structure_ensemble_options& options);
 

@@ -1141,13 +1141,22 @@ void write_study_report(const Study& st) {
   h << "</table>\n";
   write_chain_section(h, st);
   if (st.scene.structure) write_structure_table(h, st);
+  // The page goes to the file as it is made (the viewer's data and the inline figures
+  // are tens of MB for a reference study): `h` holds one section at a time.
+  io::Atomic_file_writer page(st.out / "index.html");
+  const auto flush = [&] {
+    page.write(h.view());
+    h.str({});
+  };
   if (st.scene.figures.enabled) {
     const viewer::Viewer_data data = report_viewer_data(st);
-    if (!data.groups.empty())
+    if (!data.groups.empty()) {
       h << "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
            "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
-           "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n"
-        << viewer::viewer_element(data);
+           "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n";
+      flush();
+      viewer::write_viewer_element(data, [&](std::string_view piece) { page.write(piece); });
+    }
   }
   h << "<h2>Figures</h2>\n";
   for (std::size_t k = 0; k < st.figures.size(); ++k) {
@@ -1156,8 +1165,9 @@ void write_study_report(const Study& st) {
     const std::string stem = f.substr(0, f.size() - 4);
     const fs::path svg = st.out / "figures" / (stem + ".svg");
     h << "<figure id=\"" << html_escape(stem) << "\">";
+    flush();
     if (fs::exists(svg))
-      h << viewer::inline_svg(io::read_file(svg), "f" + std::to_string(k) + "-");
+      page.write(viewer::inline_svg(io::read_file(svg), "f" + std::to_string(k) + "-"));
     else
       h << "<img src=\"figures/" << f << "\" alt=\"" << html_escape(stem) << "\">";
     h << "<figcaption>" << html_escape(it != st.captions.end() ? it->second : stem) << " <a href=\"figures/" << f
@@ -1165,7 +1175,8 @@ void write_study_report(const Study& st) {
       << "</figcaption></figure>\n";
   }
   h << "<h2>Scene</h2>\n<pre>" << html_escape(scene_to_toml(st.scene)) << "</pre>\n</body></html>\n";
-  io::write_file_atomically(st.out / "index.html", h.str());
+  flush();
+  page.commit();
 }
 
 }  // namespace silo::study

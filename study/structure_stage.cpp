@@ -106,19 +106,18 @@ void run_structure(Study& st, const Run_control& control) {
       r.structure_after = analysis::empty_structure_ensemble(o);
       discharged.push_back(&r);
     }
-    // The stage needs one amplitude's deposits at a time: read here, dropped after.
-    // Their arches are analysed again here (the study keeps only arch summaries).
-    std::vector<Packing> deposits;
-    for (const auto& file : a.deposit_files) deposits.push_back(io::read_packing(file));
+    // The deposits stream from the folder a block at a time; their arches are analysed
+    // again here (the study keeps only arch summaries).
     try {
-      analysis::for_each_structure(deposits, o.structure, {}, threads,
-                                   [&](std::size_t k, const analysis::Packing_structure& s) {
-                                     analysis::add_configuration(*a.structure, deposits[k], s);
-                                     append_configuration_rows(configurations, amp + ",deposit,", k, s);
-                                     for (auto* r : discharged)
-                                       if (r->outcomes[k].clogged)
-                                         analysis::add_configuration(*r->structure_before, deposits[k], s);
-                                   });
+      analysis::for_each_structure(
+          a.deposit_files.size(), [&](std::size_t k) { return io::read_packing(a.deposit_files[k]); }, o.structure,
+          threads,
+          [&](std::size_t k, const Packing& p, const analysis::Packing_structure& s) {
+            analysis::add_configuration(*a.structure, p, s);
+            append_configuration_rows(configurations, amp + ",deposit,", k, s);
+            for (auto* r : discharged)
+              if (r->outcomes[k].clogged) analysis::add_configuration(*r->structure_before, p, s);
+          });
     } catch (const Error& e) {
       throw Error("structure of the stored deposits" + label(a.amplitude) + ": " + e.what());
     }
@@ -127,15 +126,15 @@ void run_structure(Study& st, const Run_control& control) {
       std::vector<std::size_t> clogged;
       for (std::size_t k = 0; k < r->outcomes.size(); ++k)
         if (r->outcomes[k].clogged) clogged.push_back(k);
-      std::vector<Packing> after;
-      for (std::size_t k : clogged) after.push_back(io::read_packing(r->discharged_files[k]));
       const std::string prefix = amp + num(r->aperture) + ",after,";
       try {
-        analysis::for_each_structure(after, o.structure, {}, threads,
-                                     [&](std::size_t c, const analysis::Packing_structure& s) {
-                                       analysis::add_configuration(*r->structure_after, after[c], s);
-                                       append_configuration_rows(configurations, prefix, clogged[c], s);
-                                     });
+        analysis::for_each_structure(
+            clogged.size(), [&](std::size_t c) { return io::read_packing(r->discharged_files[clogged[c]]); },
+            o.structure, threads,
+            [&](std::size_t c, const Packing& p, const analysis::Packing_structure& s) {
+              analysis::add_configuration(*r->structure_after, p, s);
+              append_configuration_rows(configurations, prefix, clogged[c], s);
+            });
       } catch (const Error& e) {
         throw Error("structure of the clogged discharges" + label(a.amplitude) + " through D = " + num(r->aperture) +
                     " (configurations counted among the clogged runs): " + e.what());

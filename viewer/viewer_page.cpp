@@ -118,14 +118,32 @@ json density_json(const Density_overlay& d) {
 }
 
 // "</" inside a <script> element could end it: written as "<\/", the same JSON string.
-std::string script_safe(std::string text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    out += text[i];
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+// Applied piece by piece as the text goes out (a "</" may span two pieces).
+class Script_safe_sink {
+ public:
+  explicit Script_safe_sink(const Text_sink& out) : out_(out) {}
+  void operator()(std::string_view text) {
+    std::size_t from = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '/' && (i > 0 ? text[i - 1] == '<' : last_ == '<')) {
+        out_(text.substr(from, i - from));
+        out_("\\");
+        from = i;
+      }
+    }
+    out_(text.substr(from));
+    if (!text.empty()) last_ = text.back();
   }
-  return out;
+
+ private:
+  const Text_sink& out_;
+  char last_ = 0;
+};
+
+std::string collect(const std::function<void(const Text_sink&)>& write) {
+  std::string text;
+  write([&](std::string_view piece) { text += piece; });
+  return text;
 }
 
 }  // namespace
@@ -254,25 +272,32 @@ std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::
   return fields;
 }
 
-std::string viewer_json(const Viewer_data& data) {
-  json j;
-  j["version"] = 1;
-  j["title"] = data.title;
-  json groups = json::array();
-  for (const auto& g : data.groups) {
-    json jg;
-    jg["label"] = g.label;
-    json snaps = json::array();
-    for (std::size_t k = 0; k < g.snapshots.size(); ++k)
-      snaps.push_back(snapshot_json(g.snapshots[k], k > 0 ? &g.snapshots[k - 1].packing : nullptr));
-    jg["snapshots"] = snaps;
+void write_viewer_json(const Viewer_data& data, const Text_sink& out) {
+  // nlohmann::json's dump of {"groups": [...], "title": ..., "version": 1} (keys in its
+  // sorted order), one snapshot at a time: only one snapshot's JSON is ever held.
+  out("{\"groups\":[");
+  for (std::size_t gi = 0; gi < data.groups.size(); ++gi) {
+    const Group& g = data.groups[gi];
     json dens = json::array();
     for (const auto& d : g.density) dens.push_back(density_json(d));
-    jg["density"] = dens;
-    groups.push_back(jg);
+    out(gi > 0 ? ",{\"density\":" : "{\"density\":");
+    out(dens.dump());
+    out(",\"label\":");
+    out(json(g.label).dump());
+    out(",\"snapshots\":[");
+    for (std::size_t k = 0; k < g.snapshots.size(); ++k) {
+      if (k > 0) out(",");
+      out(snapshot_json(g.snapshots[k], k > 0 ? &g.snapshots[k - 1].packing : nullptr).dump());
+    }
+    out("]}");
   }
-  j["groups"] = groups;
-  return j.dump();
+  out("],\"title\":");
+  out(json(data.title).dump());
+  out(",\"version\":1}");
+}
+
+std::string viewer_json(const Viewer_data& data) {
+  return collect([&](const Text_sink& out) { write_viewer_json(data, out); });
 }
 
 std::string html_escape(std::string_view text) {
@@ -332,36 +357,48 @@ std::string viewer_assets() {
   return std::string("<style>\n") + assets::viewer_css + "</style>\n<script>\n" + assets::viewer_js + "</script>\n";
 }
 
-std::string viewer_element(const Viewer_data& data) {
+void write_viewer_element(const Viewer_data& data, const Text_sink& out) {
   for (const auto& g : data.groups)
     if (g.snapshots.empty()) throw Error("viewer: group '" + g.label + "' has no snapshots");
   if (data.groups.empty()) throw Error("viewer: nothing to show (no snapshots)");
-  return "<div class=\"silo-viewer\" data-silo-viewer=\"loading\">\n<script type=\"application/json\" "
-         "class=\"silo-viewer-data\">" +
-         script_safe(viewer_json(data)) +
-         "</script>\n<noscript>The packing viewer needs JavaScript.</noscript>\n</div>\n";
+  out("<div class=\"silo-viewer\" data-silo-viewer=\"loading\">\n<script type=\"application/json\" "
+      "class=\"silo-viewer-data\">");
+  write_viewer_json(data, Script_safe_sink(out));
+  out("</script>\n<noscript>The packing viewer needs JavaScript.</noscript>\n</div>\n");
 }
 
-std::string format_viewer_page(const Viewer_data& data) {
+std::string viewer_element(const Viewer_data& data) {
+  return collect([&](const Text_sink& out) { write_viewer_element(data, out); });
+}
+
+namespace {
+
+void write_viewer_page_text(const Viewer_data& data, const Text_sink& out) {
   const std::string title = data.title.empty() ? "silo viewer" : data.title;
   std::size_t snapshots = 0;
   for (const auto& g : data.groups) snapshots += g.snapshots.size();
-  std::string h =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<meta name=\"viewport\" "
+  out("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<meta name=\"viewport\" "
       "content=\"width=device-width, initial-scale=1\">\n<title>" +
       html_escape(title) +
       "</title>\n<link rel=\"icon\" href=\"data:,\">\n"
       "<style>body{font-family:system-ui,sans-serif;max-width:1400px;margin:1em auto;padding:0 1em}"
       "h1{font-size:1.4em}</style>\n" +
-      viewer_assets() + "</head><body>\n<h1>" + html_escape(title) + "</h1>\n";
-  h += viewer_element(data);
-  h += "<p>" + std::to_string(snapshots) + (snapshots == 1 ? " packing" : " packings") +
-       ". Lengths in disk diameters, x from the left wall, y from the base. Written by silo.</p>\n</body></html>\n";
-  return h;
+      viewer_assets() + "</head><body>\n<h1>" + html_escape(title) + "</h1>\n");
+  write_viewer_element(data, out);
+  out("<p>" + std::to_string(snapshots) + (snapshots == 1 ? " packing" : " packings") +
+      ". Lengths in disk diameters, x from the left wall, y from the base. Written by silo.</p>\n</body></html>\n");
+}
+
+}  // namespace
+
+std::string format_viewer_page(const Viewer_data& data) {
+  return collect([&](const Text_sink& out) { write_viewer_page_text(data, out); });
 }
 
 void write_viewer_page(const std::filesystem::path& path, const Viewer_data& data) {
-  io::write_file_atomically(path, format_viewer_page(data));
+  io::Atomic_file_writer file(path);
+  write_viewer_page_text(data, [&](std::string_view piece) { file.write(piece); });
+  file.commit();
 }
 
 }  // namespace silo::viewer

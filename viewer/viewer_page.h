@@ -11,6 +11,7 @@
 // Read-only on packings; write_viewer_page is the only I/O and writes atomically.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -84,9 +85,14 @@ std::vector<Disk_field> structure_fields(const Packing& packing);
 // `silo structure`. Disks without a row get NaN. Throws silo::Error naming the file and line.
 std::vector<Disk_field> read_disk_fields(const std::filesystem::path& csv, std::size_t n_disks);
 
+// Where text written piece by piece goes (a string, a file being written).
+using Text_sink = std::function<void(std::string_view)>;
+
 // The data model as JSON text (docs/viewer.md). Throws silo::Error if a field has the wrong
 // number of values or comes twice, or previous_ids names a disk that does not exist.
 std::string viewer_json(const Viewer_data& data);
+// The same text handed to `out` piece by piece (one snapshot's JSON at a time).
+void write_viewer_json(const Viewer_data& data, const Text_sink& out);
 
 // Text with &, <, > and " escaped for HTML element content and attribute values.
 std::string html_escape(std::string_view text);
@@ -103,6 +109,8 @@ std::string viewer_assets();
 
 // The viewer element, its data inside: <div class="silo-viewer" data-silo-viewer="loading">.
 std::string viewer_element(const Viewer_data& data);
+// The same text handed to `out` piece by piece; a large page need not be held in memory.
+void write_viewer_element(const Viewer_data& data, const Text_sink& out);
 
 // A whole HTML page: title, the viewer, and a note of what the page shows.
 std::string format_viewer_page(const Viewer_data& data);

@@ -115,38 +115,79 @@ fs::path output_target(const fs::path& path) {
   }
 }
 
-void write_file_atomically(const fs::path& path, std::string_view content) {
-  const fs::path target = output_target(path);
-  fs::path temp = temp_path_for(target);
-  int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+Atomic_file_writer::Atomic_file_writer(const fs::path& path) : path_(path), target_(output_target(path)) {
+  temp_ = temp_path_for(target_);
+  fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   // A leftover of a killed process whose id this process now has: take the next name.
-  for (int tries = 0; fd < 0 && errno == EEXIST && tries < 100; ++tries) {
-    temp = temp_path_for(target);
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  for (int tries = 0; fd_ < 0 && errno == EEXIST && tries < 100; ++tries) {
+    temp_ = temp_path_for(target_);
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   }
-  if (fd < 0) fail_to_write(path, errno);
+  if (fd_ < 0) fail_to_write(path_, errno);
+}
+
+Atomic_file_writer::~Atomic_file_writer() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void Atomic_file_writer::fail(int error) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temp_.c_str());
+  temp_.clear();
+  fail_to_write(path_, error);
+}
+
+void Atomic_file_writer::write_all(std::string_view data) {
   std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      ::unlink(temp.c_str());
-      fail_to_write(path, error);
+      fail(errno);
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(temp.c_str());
-    fail_to_write(path, error);
+}
+
+void Atomic_file_writer::write(std::string_view piece) {
+  if (fd_ < 0) throw Error(path_.string() + ": write after commit");
+  constexpr std::size_t chunk = 1 << 16;
+  if (buffer_.size() + piece.size() > chunk) {
+    write_all(buffer_);
+    buffer_.clear();
+    if (piece.size() >= chunk) return write_all(piece);  // large pieces go out at once, not copied
   }
-  if (::rename(temp.c_str(), target.c_str()) != 0) {
+  buffer_ += piece;
+}
+
+void Atomic_file_writer::commit() {
+  if (fd_ < 0) throw Error(path_.string() + ": committed twice");
+  write_all(buffer_);
+  buffer_.clear();
+  const int fd = fd_;
+  fd_ = -1;
+  if (::fsync(fd) != 0) {
     const int error = errno;
-    ::unlink(temp.c_str());
-    fail_to_write(path, error);
+    ::close(fd);
+    ::unlink(temp_.c_str());
+    temp_.clear();
+    fail_to_write(path_, error);
   }
+  if (::close(fd) != 0 || ::rename(temp_.c_str(), target_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temp_.c_str());
+    temp_.clear();
+    fail_to_write(path_, error);
+  }
+  temp_.clear();
+}
+
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  Atomic_file_writer out(path);
+  out.write(content);
+  out.commit();
 }
 
 std::size_t remove_stale_temporaries(const fs::path& dir) {

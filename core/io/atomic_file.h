@@ -16,6 +16,33 @@ namespace silo::io {
 // Writes `content` to `path` atomically; throws silo::Error naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+// The same crash-safe write for content produced piece by piece (a large report need
+// not be held in memory): the pieces go to the temporary file as they come (buffered),
+// commit() flushes and renames it over the target. Destroyed without commit() (an
+// exception on the way), the temporary file is removed and the target left as it was.
+class Atomic_file_writer {
+ public:
+  explicit Atomic_file_writer(const std::filesystem::path& path);
+  Atomic_file_writer(const Atomic_file_writer&) = delete;
+  Atomic_file_writer& operator=(const Atomic_file_writer&) = delete;
+  ~Atomic_file_writer();
+
+  void write(std::string_view piece);
+  Atomic_file_writer& operator<<(std::string_view piece) {
+    write(piece);
+    return *this;
+  }
+  void commit();
+
+ private:
+  void write_all(std::string_view data);
+  [[noreturn]] void fail(int error);
+
+  std::filesystem::path path_, target_, temp_;
+  int fd_ = -1;
+  std::string buffer_;
+};
+
 // The file write_file_atomically(path) replaces: `path` itself, or the end of
 // its chain of symbolic links. Throws silo::Error naming `path` if that is an
 // existing device, FIFO, socket or folder, or the chain does not end.

@@ -97,6 +97,49 @@ TEST(Structure_ensemble, SameResultOnAnyThreadCount) {
             third.summary(Structure_region::bulk).mean_coordination);
 }
 
+TEST(Structure_ensemble, LoadedOneBlockAtATimeGivesTheSameResultsInOrder) {
+  // 70 configurations: more than one block of the streamed variant.
+  std::vector<Packing> packings;
+  for (int k = 0; k < 70; ++k) packings.push_back(square_lattice(3 + k % 4, 1.0 + 0.01 * k));
+  std::vector<std::size_t> order;
+  std::vector<double> psi6_streamed;
+  for (const int threads : {1, 2}) {
+    order.clear();
+    psi6_streamed.clear();
+    for_each_structure(
+        packings.size(), [&](std::size_t k) { return packings.at(k); }, {}, threads,
+        [&](std::size_t k, const Packing& p, const Packing_structure& s) {
+          order.push_back(k);
+          EXPECT_EQ(p.x, packings[k].x);
+          psi6_streamed.push_back(s.summary(Structure_region::all).mean_coordination);
+        });
+    ASSERT_EQ(order.size(), packings.size());
+    for (std::size_t k = 0; k < order.size(); ++k) EXPECT_EQ(order[k], k);
+    std::vector<double> expected;
+    for_each_structure(packings, {}, {}, threads, [&](std::size_t, const Packing_structure& s) {
+      expected.push_back(s.summary(Structure_region::all).mean_coordination);
+    });
+    EXPECT_EQ(psi6_streamed, expected);
+  }
+  // A loader's error passes through; an analysis error names the configuration.
+  try {
+    for_each_structure(
+        3, [](std::size_t k) -> Packing { throw Error("file " + std::to_string(k) + " unreadable"); }, {}, 1,
+        [](std::size_t, const Packing&, const Packing_structure&) {});
+    FAIL();
+  } catch (const Error& err) {
+    EXPECT_EQ(std::string(err.what()), "file 0 unreadable");
+  }
+  try {
+    for_each_structure(
+        2, [](std::size_t k) { return k == 1 ? Packing{} : square_lattice(3); }, {}, 2,
+        [](std::size_t, const Packing&, const Packing_structure&) {});
+    FAIL();
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("configuration 1"), std::string::npos) << err.what();
+  }
+}
+
 TEST(Structure_ensemble, BadRequestsAreRefused) {
   const std::vector<Packing> packings{square_lattice(3)};
   const std::vector<Arch_report> none(2);

@@ -125,6 +125,32 @@ TEST(OutputFiles, StaleTemporariesOfDeadProcessesOnlyAreRemoved) {
   fs::remove_all(dir);
 }
 
+TEST(OutputFiles, StreamedWriterReplacesTheFileOnlyOnCommit) {
+  const fs::path dir = silo::test::temp_dir("streamed_writer");
+  const fs::path file = dir / "page.html";
+  io::write_file_atomically(file, "old");
+  const std::string big(200000, 'x');  // larger than the writer's buffer
+  {
+    io::Atomic_file_writer out(file);
+    out << "a" << big;
+    out.write("b");
+    EXPECT_EQ(io::read_file(file), "old");  // nothing visible before the commit
+    out.commit();
+    EXPECT_THROW(out.write("late"), Error);
+  }
+  EXPECT_EQ(io::read_file(file), "a" + big + "b");
+  {
+    io::Atomic_file_writer out(file);
+    out << "half of a new text" << big;  // then an error: no commit
+  }
+  EXPECT_EQ(io::read_file(file), "a" + big + "b");
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u);  // the temporary file is gone
+  EXPECT_THROW(io::Atomic_file_writer(dir / "no" / "such" / "folder.txt"), Error);
+  fs::remove_all(dir);
+}
+
 TEST(FolderLock, SecondHolderIsRefusedUntilTheFirstEnds) {
   const fs::path dir = test::temp_dir("lock") / "out";
   {

@@ -185,6 +185,45 @@ TEST(Viewer_json, DensityOverlayHasTheCellsAndMeansOfTheAnalysis) {
   EXPECT_TRUE(json::parse(viewer::viewer_json({"", {one}}))["groups"][0]["density"][0]["after"].is_null());
 }
 
+TEST(Viewer_json, StreamedTextIsTheDumpOfTheWholeDocument) {
+  // The JSON is written one snapshot at a time: it must be exactly what nlohmann's dump of
+  // the parsed document gives (keys in its order, no spaces), for several groups, snapshots
+  // and density overlays, and a title and labels with "</" that the page escapes.
+  const Packing a = deposit_of(60, 6, 3), b = deposit_of(50, 6, 4);
+  Packing after = a;
+  discharge(after, 2.4, {});
+  analysis::Density_parameters params;
+  params.family = analysis::Density_family::rings;
+  params.rho = 1;
+  viewer::Group g1, g2, g3;
+  g1.label = "first </script>";
+  g1.snapshots.push_back({"a", a, {{"f", std::vector<double>(a.size(), 0.5)}}, std::nullopt});
+  g1.snapshots.push_back({"after", after, {}, viewer::match_disks(a, after)});
+  g1.density.push_back(viewer::make_density_overlay(a, &after, params));
+  g2.label = "second";
+  g2.snapshots.push_back({"b", b, {}, std::nullopt});
+  const viewer::Viewer_data data{"t </ x", {g1, g2, g3}};
+  const std::string text = viewer::viewer_json(data);
+  EXPECT_EQ(text, json::parse(text).dump());
+  std::vector<std::string> pieces;
+  viewer::write_viewer_json(data, [&](std::string_view piece) { pieces.emplace_back(piece); });
+  EXPECT_GT(pieces.size(), 5u);  // streamed, not one block
+  std::string joined;
+  for (const auto& piece : pieces) joined += piece;
+  EXPECT_EQ(joined, text);
+  // The element escapes every "</" of the text, inside pieces and across them.
+  g3.snapshots.push_back({"c", b, {}, std::nullopt});
+  const viewer::Viewer_data shown{"t </ x", {g1, g2, g3}};
+  const std::string element = viewer::viewer_element(shown);
+  const std::string body = viewer::viewer_json(shown);
+  const auto start = element.find("silo-viewer-data\">") + std::string("silo-viewer-data\">").size();
+  const auto end = element.rfind("</script>");
+  std::string unescaped = element.substr(start, end - start);
+  EXPECT_EQ(unescaped.find("</"), std::string::npos);
+  for (std::size_t at; (at = unescaped.find("<\\/")) != std::string::npos;) unescaped.erase(at + 1, 1);
+  EXPECT_EQ(unescaped, body);
+}
+
 TEST(Viewer_json, RefusesFieldsAndCorrespondencesThatDoNotFit) {
   const Packing p = deposit_of(40, 6, 1);
   viewer::Group g;
