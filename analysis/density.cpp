@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/parallel.h"
 #include "core/validate.h"
 
 namespace silo::analysis {
@@ -229,11 +230,19 @@ Density_accumulator::Density_accumulator(const Density_parameters& params, const
   m2_.assign(map_.cells.size(), 0.0);
 }
 
-void Density_accumulator::add(const Packing& packing) {
+void Density_accumulator::add(const Packing& packing) { add(packing, cell_counts(packing)); }
+
+std::vector<std::int64_t> Density_accumulator::cell_counts(const Packing& packing) const {
+  return count_centers(map_.params, map_.cells, packing);
+}
+
+void Density_accumulator::add(const Packing& packing, std::span<const std::int64_t> counts) {
   if (packing.container.width != map_.container.width)
     throw Error("packing " + std::to_string(n_) + ": width " + number(packing.container.width) + " differs from " +
                 number(map_.container.width));
-  const auto counts = count_centers(map_.params, map_.cells, packing);
+  if (counts.size() != map_.cells.size())
+    throw Error("density: " + std::to_string(counts.size()) + " cell counts for " + std::to_string(map_.cells.size()) +
+                " cells");
   ++n_;
   // Welford's running mean and variance of each cell's density over configurations.
   for (std::size_t c = 0; c < map_.cells.size(); ++c) {
@@ -245,6 +254,23 @@ void Density_accumulator::add(const Packing& packing) {
   }
   for (double r : packing.r) disk_area_sum_ += pi * r * r;
   disk_count_ += packing.size();
+}
+
+void accumulate_density(std::size_t count, const std::function<Packing(std::size_t)>& load,
+                        std::span<Density_accumulator* const> accumulators, int threads) {
+  constexpr std::size_t block = 64;
+  std::vector<Packing> held(std::min(block, count));
+  std::vector<std::vector<std::vector<std::int64_t>>> counts(held.size());
+  for (std::size_t first = 0; first < count; first += block) {
+    const std::size_t n = std::min(block, count - first);
+    run_jobs_in_parallel(n, threads, [&](std::size_t k) {
+      held[k] = load(first + k);
+      counts[k].clear();
+      for (const Density_accumulator* acc : accumulators) counts[k].push_back(acc->cell_counts(held[k]));
+    });
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t a = 0; a < accumulators.size(); ++a) accumulators[a]->add(held[k], counts[k][a]);
+  }
 }
 
 Density_map Density_accumulator::map() const {

@@ -11,6 +11,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -157,6 +158,10 @@ class Density_accumulator {
                       std::vector<Density_cell> cells);
   // Throws silo::Error if the packing's width differs from the container's.
   void add(const Packing& packing);
+  // add() in two steps, for packings measured in parallel and added in order:
+  // cell_counts() changes nothing (any thread), add(packing, cell_counts(packing)) is add(packing).
+  std::vector<std::int64_t> cell_counts(const Packing& packing) const;
+  void add(const Packing& packing, std::span<const std::int64_t> counts);
   std::size_t count() const { return n_; }
   // Throws silo::Error if no packing was added.
   Density_map map() const;
@@ -167,6 +172,13 @@ class Density_accumulator {
   double disk_area_sum_ = 0.0;
   std::size_t disk_count_ = 0, n_ = 0;
 };
+
+// Adds packings 0..count-1 to every accumulator, in that order (the maps are those of
+// add() one by one, bit for bit): `load(k)` gives packing k (called in parallel, e.g.
+// io::read_packing of a stored file) and the cells are counted in parallel on `threads`
+// (<= 0: all cores), a block of packings at a time, so only a block is held at once.
+void accumulate_density(std::size_t count, const std::function<Packing(std::size_t)>& load,
+                        std::span<Density_accumulator* const> accumulators, int threads);
 
 // CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <span>
 #include <sstream>
@@ -251,7 +252,7 @@ void record_scene(const Study& st) {
 
 }  // namespace
 
-void run_density(Study& st) {
+void run_density(Study& st, const Run_control& control) {
   const Scene& sc = st.scene;
   if (!sc.analysis) return;
   const Scene_analysis& an = *sc.analysis;
@@ -274,6 +275,16 @@ void run_density(Study& st) {
     }
     return maps;
   };
+  // The packings `files[k]` for k in `which`, read and counted in parallel, added in
+  // order to the `stage` accumulator of every family.
+  const int threads = study_threads(st, control);
+  auto add_packings = [&](const std::vector<fs::path>& files, const std::vector<std::size_t>& which,
+                          std::vector<Family_maps>& maps, analysis::Density_accumulator Family_maps::*stage) {
+    std::vector<analysis::Density_accumulator*> accumulators;
+    for (auto& m : maps) accumulators.push_back(&(m.*stage));
+    analysis::accumulate_density(
+        which.size(), [&](std::size_t k) { return io::read_packing(files[which[k]]); }, accumulators, threads);
+  };
   for (auto& a : st.amplitudes) {
     if (a.deposit_files.empty()) continue;
     const double H = an.height ? an.to_d(*an.height) : a.sampling_height;
@@ -281,10 +292,9 @@ void run_density(Study& st) {
     if (a.apertures.empty()) {
       // No discharge: the maps of the deposits alone.
       auto maps = make_maps(container, H, 0);
-      for (const auto& file : a.deposit_files) {
-        const Packing p = io::read_packing(file);
-        for (auto& m : maps) m.before.add(p);
-      }
+      std::vector<std::size_t> all(a.deposit_files.size());
+      std::iota(all.begin(), all.end(), std::size_t{0});
+      add_packings(a.deposit_files, all, maps, &Family_maps::before);
       Amplitude_results::Aperture_results r;
       for (auto& m : maps) {
         const auto map = m.before.map();
@@ -298,14 +308,11 @@ void run_density(Study& st) {
     }
     for (auto& r : a.apertures) {
       auto maps = make_maps(container, H, r.aperture);
-      for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
-        if (!r.outcomes[k].clogged) continue;
-        const Packing before = io::read_packing(a.deposit_files[k]), after = io::read_packing(r.discharged_files[k]);
-        for (auto& m : maps) {
-          m.before.add(before);
-          m.after.add(after);
-        }
-      }
+      std::vector<std::size_t> clogged;
+      for (std::size_t k = 0; k < r.outcomes.size(); ++k)
+        if (r.outcomes[k].clogged) clogged.push_back(k);
+      add_packings(a.deposit_files, clogged, maps, &Family_maps::before);
+      add_packings(r.discharged_files, clogged, maps, &Family_maps::after);
       if (maps.empty() || maps.front().before.count() == 0) continue;
       for (auto& m : maps) {
         analysis::Density_before_after both{m.before.map(), m.after.map()};
@@ -475,11 +482,11 @@ void run_study_stages(Study& st, const Run_control& control) {
   run_discharges(st, control);
   check_stop();
   analyse_chains(st);
-  run_density(st);
+  run_density(st, control);
   check_stop();
   run_structure(st, control);
   check_stop();
-  if (st.scene.figures.enabled) write_study_figures(st);
+  if (st.scene.figures.enabled) write_study_figures(st, control);
   check_stop();
   write_study_summary(st);
   write_study_report(st);

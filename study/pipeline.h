@@ -112,7 +112,7 @@ std::vector<std::string> study_warnings(const Study& study);
 
 // 5. Density maps of the clogged runs, before and after (density/); nothing
 //    without an [analysis] section.
-void run_density(Study& study);
+void run_density(Study& study, const Run_control& control = {});
 
 // 5b. Per-grain structure (only with a [structure] section; docs/structure.md):
 //    of every stored deposit, and of the clogged runs before and after each
@@ -123,8 +123,9 @@ void run_structure(Study& study, const Run_control& control = {});
 // The options of analysis::analyse_structure that a [structure] section gives.
 analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& structure);
 
-// 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures.
-void write_study_figures(Study& study);
+// 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures. The figures are
+//    drawn in parallel on study_threads(study, control); the files do not depend on the count.
+void write_study_figures(Study& study, const Run_control& control = {});
 
 // 7. summary.json and index.html.
 void write_study_summary(const Study& study);

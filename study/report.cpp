@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
+#include "core/parallel.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
@@ -52,17 +54,28 @@ std::vector<double> fractions(const std::vector<analysis::Arch_summary>& reps) {
 
 // ----- figures --------------------------------------------------------------
 
+// The figures are listed (names and captions, in report order) as they are decided, and
+// drawn at the end by draw(), in parallel: each drawing is independent, writes its own
+// files and depends on nothing the others do, so the files are the same on any team.
 struct Figure_writer {
   Study& st;
   fs::path dir;
+  std::vector<std::function<void()>> drawings;
   void add(const std::string& stem, const std::string& caption) {
     st.figures.push_back(stem + ".png");
     st.captions[stem + ".png"] = caption;
   }
+  void later(std::function<void()> drawing) { drawings.push_back(std::move(drawing)); }
   void plot(const plot::Plot& p, const std::string& stem, const std::string& caption) {
-    const fs::path svg = dir / (stem + ".svg");
-    plot::write_plot(p, dir / (stem + ".png"), &svg);
+    later([p, png = dir / (stem + ".png"), svg = dir / (stem + ".svg")] { plot::write_plot(p, png, &svg); });
     add(stem, caption);
+  }
+  void draw(int threads) {
+    run_jobs_in_parallel(drawings.size(), threads, [&](std::size_t k) {
+      drawings[k]();
+      drawings[k] = nullptr;  // frees what it held
+    });
+    drawings.clear();
   }
 };
 
@@ -487,16 +500,15 @@ void structure_figures(Figure_writer& fw) {
     if (a.deposit_files.empty()) continue;
     const bool discharged = !a.apertures.empty() && !a.apertures[0].outcomes.empty();
     const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
-    std::vector<Packing> packings{io::read_packing(a.deposit_files[k])};
-    if (discharged) packings.push_back(io::read_packing(a.apertures[0].discharged_files[k]));
-    std::vector<std::vector<double>> maps;
-    for (const Packing& p : packings) maps.push_back(local_phi_values(p, o));
-    const auto [lo, hi] = local_phi_range(maps);
+    std::vector<fs::path> files{a.deposit_files[k]};
+    if (discharged) files.push_back(a.apertures[0].discharged_files[k]);
     const std::string stem =
         "local_phi_map_" + file_label(a.amplitude) + (discharged ? "_D" + num(a.apertures[0].aperture) : "");
-    for (std::size_t m = 0; m < packings.size(); ++m) {
+    std::vector<std::string> stems;
+    std::vector<plot::Snapshot_options> options;
+    for (std::size_t m = 0; m < files.size(); ++m) {
       const bool after = m == 1;
-      const std::string s = stem + (discharged ? (after ? "_after" : "_before") : "");
+      stems.push_back(stem + (discharged ? (after ? "_after" : "_before") : ""));
       plot::Snapshot_options so;
       so.title = "Local packing fraction, " + label_of(a.amplitude) +
                  (discharged ? (after ? ", after" : ", before") + std::string(" the discharge (D = ") +
@@ -504,15 +516,29 @@ void structure_figures(Figure_writer& fw) {
                              : ", deposit " + std::to_string(k));
       so.contacts = false;
       so.arches = false;  // most disks of a deposit are in some arch: the lines would hide the colours
-      so.colour_by =
-          plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
-      const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(packings[m], fw.dir / (s + ".png"), &svg, so);
-      fw.add(s, "Local packing fraction (disk area over its power cell) of " +
-                    std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
-                    label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
-                    "); grey: cells reaching the free surface.");
+      options.push_back(std::move(so));
+      fw.add(stems.back(),
+             "Local packing fraction (disk area over its power cell) of " +
+                 std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
+                 label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
+                 "); grey: cells reaching the free surface.");
     }
+    // Both maps share one colour range: drawn together.
+    fw.later([o, files, stems, options, dir = fw.dir]() mutable {
+      std::vector<Packing> packings;
+      std::vector<std::vector<double>> maps;
+      for (const auto& file : files) {
+        packings.push_back(io::read_packing(file));
+        maps.push_back(local_phi_values(packings.back(), o));
+      }
+      const auto [lo, hi] = local_phi_range(maps);
+      for (std::size_t m = 0; m < packings.size(); ++m) {
+        options[m].colour_by =
+            plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
+        const fs::path svg = dir / (stems[m] + ".svg");
+        plot::write_snapshot(packings[m], dir / (stems[m] + ".png"), &svg, options[m]);
+      }
+    });
   }
   const std::vector<Structure_curve> curves = structure_curves(st);
   // Distribution of local_phi over the cells below the free surface.
@@ -633,8 +659,8 @@ void structure_figures(Figure_writer& fw) {
 
 }  // namespace
 
-void write_study_figures(Study& st) {
-  Figure_writer fw{st, st.out / "figures"};
+void write_study_figures(Study& st, const Run_control& control) {
+  Figure_writer fw{st, st.out / "figures", {}};
   io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
@@ -645,11 +671,11 @@ void write_study_figures(Study& st) {
     const std::string stem = "snapshot_" + file_label(a.amplitude) + "_D" + num(r.aperture);
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
-      const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]), fw.dir / (s + ".png"),
-                           &svg,
-                           label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
-                               " (D = " + num(r.aperture) + ")");
+      fw.later([file = after ? r.discharged_files[k] : a.deposit_files[k], png = fw.dir / (s + ".png"),
+                svg = fw.dir / (s + ".svg"),
+                title = label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
+                        " (D = " + num(r.aperture) +
+                        ")"] { plot::write_snapshot(io::read_packing(file), png, &svg, title); });
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
                     label_of(a.amplitude) +
                     "): disks, thin blue lines for contacts, thick red lines joining mutually stable disks (arches).");
@@ -784,6 +810,7 @@ void write_study_figures(Study& st) {
   if (n_apertures == 0) density_figures(fw, 0, 0);
   for (std::size_t ai = 0; ai < n_apertures; ++ai) density_figures(fw, st.scene.container.apertures[ai], ai);
   structure_figures(fw);
+  fw.draw(study_threads(st, control));
 }
 
 namespace {

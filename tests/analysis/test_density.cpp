@@ -2,7 +2,9 @@
 // with known densities, centers on shared boundaries, H choice, units and CSV columns.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <sstream>
 
@@ -184,6 +186,48 @@ TEST(DensityMap, KnownDensitiesMeansAndStandardErrors) {
   EXPECT_DOUBLE_EQ(map.stats[0].phi, 2.0 * pi * 0.25);
   EXPECT_EQ(map.stats[0].n_configs, 3u);
   EXPECT_EQ(map.stats[1].density, 0.0);
+}
+
+TEST(DensityMap, AccumulatedInParallelBlocksIsTheMapOfThePackingsInOrder) {
+  // 150 packings (more than two blocks), two families: the maps are those of the packings
+  // added one by one, bit for bit, on any thread count.
+  std::vector<Packing> ens;
+  for (std::uint64_t k = 0; k < 150; ++k) ens.push_back(random_packing(60 + k % 7, 14, 100 + k));
+  const double H = 12.0;
+  const std::vector<Density_parameters> families{params_of(Density_family::rings),
+                                                 params_of(Density_family::sectors, 1.0, 10.0)};
+  std::vector<Density_map> one_by_one;
+  for (const auto& params : families) one_by_one.push_back(compute_density_map(ens, params, H));
+  for (const int threads : {1, 2, 3}) {
+    std::vector<Density_accumulator> accs;
+    for (const auto& params : families)
+      accs.emplace_back(params, ens.front().container, H, make_density_cells(params, ens.front().container, H));
+    std::vector<Density_accumulator*> ptrs{&accs[0], &accs[1]};
+    accumulate_density(
+        ens.size(), [&](std::size_t k) { return ens.at(k); }, ptrs, threads);
+    for (std::size_t f = 0; f < families.size(); ++f) {
+      const Density_map m = accs[f].map();
+      ASSERT_EQ(m.stats.size(), one_by_one[f].stats.size());
+      EXPECT_EQ(accs[f].count(), ens.size());
+      EXPECT_EQ(m.mean_disk_area, one_by_one[f].mean_disk_area);
+      for (std::size_t c = 0; c < m.stats.size(); ++c) {
+        // Bit for bit (NaN for cells of no area).
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(m.stats[c].density),
+                  std::bit_cast<std::uint64_t>(one_by_one[f].stats[c].density))
+            << "threads " << threads << " cell " << c;
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(m.stats[c].density_sem),
+                  std::bit_cast<std::uint64_t>(one_by_one[f].stats[c].density_sem));
+      }
+    }
+  }
+  // A loader's error passes through.
+  Density_accumulator acc(families[0], ens.front().container, H,
+                          make_density_cells(families[0], ens.front().container, H));
+  std::vector<Density_accumulator*> ptrs{&acc};
+  EXPECT_THROW(accumulate_density(
+                   3, [](std::size_t) -> Packing { throw silo::Error("unreadable"); }, ptrs, 2),
+               silo::Error);
+  EXPECT_EQ(acc.count(), 0u);
 }
 
 TEST(DensityMap, HeightIsTheLowestTopOfTheEnsemble) {
