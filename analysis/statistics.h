@@ -130,6 +130,23 @@ class Cage_tracker {
   bool is_frozen() const { return deposits_ >= 2 && !(max_fraction_ > frozen_); }
   double cage() const { return cage_; }
   double frozen_fraction() const { return frozen_; }
+  // The whole state, to store a tracker and restore it exactly (study/analysis_cache.h).
+  struct State {
+    double cage = 0.5, frozen = 0.01;
+    std::vector<double> x0, y0;
+    std::size_t deposits = 0;
+    double max_fraction = NAN, last_mean = NAN;
+  };
+  State state() const { return {cage_, frozen_, x0_, y0_, deposits_, max_fraction_, last_mean_}; }
+  static Cage_tracker from_state(State s) {
+    Cage_tracker t(s.cage, s.frozen);
+    t.x0_ = std::move(s.x0);
+    t.y0_ = std::move(s.y0);
+    t.deposits_ = s.deposits;
+    t.max_fraction_ = s.max_fraction;
+    t.last_mean_ = s.last_mean;
+    return t;
+  }
 
  private:
   double cage_, frozen_;

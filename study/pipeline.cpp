@@ -30,6 +30,7 @@
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
 #include "core/scenes.h"
+#include "study/analysis_cache.h"
 #include "study/ensemble_folder.h"
 #include "study/manifest.h"
 #include "study/scene_io.h"
@@ -251,7 +252,10 @@ void record_scene(const Study& st) {
 
 }  // namespace
 
-void run_density(Study& st) {
+namespace {
+
+// Stage 5 for one amplitude.
+void run_amplitude_density(const Study& st, Amplitude_results& a) {
   const Scene& sc = st.scene;
   if (!sc.analysis) return;
   const Scene_analysis& an = *sc.analysis;
@@ -274,48 +278,100 @@ void run_density(Study& st) {
     }
     return maps;
   };
-  for (auto& a : st.amplitudes) {
-    if (a.deposit_files.empty()) continue;
-    const double H = an.height ? an.to_d(*an.height) : a.sampling_height;
-    const Container container = io::read_packing(a.deposit_files.front()).container;
-    if (a.apertures.empty()) {
-      // No discharge: the maps of the deposits alone.
-      auto maps = make_maps(container, H, 0);
-      for (const auto& file : a.deposit_files) {
-        const Packing p = io::read_packing(file);
-        for (auto& m : maps) m.before.add(p);
-      }
-      Amplitude_results::Aperture_results r;
-      for (auto& m : maps) {
-        const auto map = m.before.map();
-        const std::string file = amplitude_label(a.amplitude) + "_" + m.job.stem + ".csv";
-        analysis::write_density_csv(dir / file, map, scale);
-        r.density_csvs.push_back(file);
-        r.density[m.job.stem] = {map, map};
-      }
-      a.apertures.push_back(std::move(r));
-      continue;
+  if (a.deposit_files.empty()) return;
+  const double H = an.height ? an.to_d(*an.height) : a.sampling_height;
+  const Container container = io::read_packing(a.deposit_files.front()).container;
+  if (a.apertures.empty()) {
+    // No discharge: the maps of the deposits alone.
+    auto maps = make_maps(container, H, 0);
+    for (const auto& file : a.deposit_files) {
+      const Packing p = io::read_packing(file);
+      for (auto& m : maps) m.before.add(p);
     }
-    for (auto& r : a.apertures) {
-      auto maps = make_maps(container, H, r.aperture);
-      for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
-        if (!r.outcomes[k].clogged) continue;
-        const Packing before = io::read_packing(a.deposit_files[k]), after = io::read_packing(r.discharged_files[k]);
-        for (auto& m : maps) {
-          m.before.add(before);
-          m.after.add(after);
-        }
-      }
-      if (maps.empty() || maps.front().before.count() == 0) continue;
+    Amplitude_results::Aperture_results r;
+    for (auto& m : maps) {
+      const auto map = m.before.map();
+      const std::string file = amplitude_label(a.amplitude) + "_" + m.job.stem + ".csv";
+      analysis::write_density_csv(dir / file, map, scale);
+      r.density_csvs.push_back(file);
+      r.density[m.job.stem] = {map, map};
+    }
+    a.apertures.push_back(std::move(r));
+    return;
+  }
+  for (auto& r : a.apertures) {
+    auto maps = make_maps(container, H, r.aperture);
+    for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+      if (!r.outcomes[k].clogged) continue;
+      const Packing before = io::read_packing(a.deposit_files[k]), after = io::read_packing(r.discharged_files[k]);
       for (auto& m : maps) {
-        analysis::Density_before_after both{m.before.map(), m.after.map()};
-        const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + m.job.stem + ".csv";
-        analysis::write_density_csv(dir / file, both, scale);
-        r.density_csvs.push_back(file);
-        r.density[m.job.stem] = std::move(both);
+        m.before.add(before);
+        m.after.add(after);
       }
+    }
+    if (maps.empty() || maps.front().before.count() == 0) continue;
+    for (auto& m : maps) {
+      analysis::Density_before_after both{m.before.map(), m.after.map()};
+      const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + m.job.stem + ".csv";
+      analysis::write_density_csv(dir / file, both, scale);
+      r.density_csvs.push_back(file);
+      r.density[m.job.stem] = std::move(both);
     }
   }
+}
+
+// Stage 3 for one amplitude.
+void load_amplitude_deposits(Amplitude_results& a) {
+  const bool measure = a.phi_bulk.empty();
+  a.arches_before.clear();
+  a.sampling_height = std::numeric_limits<double>::infinity();
+  a.bed_heights.clear();
+  a.chain_positions.clear();
+  for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
+    const auto& file = a.deposit_files[k];
+    const Packing p = io::read_packing(file);
+    if (measure) {
+      a.phi_bulk.push_back(bulk_packing_fraction(p));
+      a.phi_global.push_back(global_packing_fraction(p));
+    }
+    a.arches_before.push_back(analysis::summarize_arches(analysis::analyse_arches(p)));
+    a.bed_heights.push_back(bed_height(p));
+    // The lowest top over the deposits, as default_sampling_height of them all.
+    a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
+    if (a.amplitude <= 0) continue;  // plain deposits: no chains
+    const auto r = static_cast<std::size_t>(a.replicas.at(k));
+    if (r >= a.chain_positions.size()) a.chain_positions.resize(r + 1);
+    try {
+      a.chain_positions[r].add(p.x, p.y);
+    } catch (const std::invalid_argument&) {
+      throw Error(file.string() + ": " + std::to_string(p.size()) + " disks, unlike the chain's first deposit");
+    }
+  }
+}
+
+// Stage 4 for one amplitude.
+void run_amplitude_discharges(const Study& st, Amplitude_results& a, const Run_control& c) {
+  a.apertures.clear();
+  for (const double D : st.scene.container.apertures) {
+    Amplitude_results::Aperture_results r;
+    r.aperture = D;
+    const fs::path dir = discharge_dir(st, a.amplitude);
+    const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
+    for (const auto& rec : records) {
+      r.discharged_files.push_back(dir / rec.output_file);
+      r.outcomes.push_back({rec.removed, rec.clogged});
+      r.arches_after.push_back(
+          analysis::summarize_arches(analysis::analyse_arches(io::read_packing(r.discharged_files.back()))));
+    }
+    r.stats = discharge_statistics(r.outcomes);
+    a.apertures.push_back(std::move(r));
+  }
+}
+
+}  // namespace
+
+void run_density(Study& st) {
+  for (auto& a : st.amplitudes) run_amplitude_density(st, a);
 }
 
 int study_threads(const Study& st, const Run_control& control) {
@@ -339,55 +395,13 @@ void run_deposits(Study& st, const Run_control& control) {
 }
 
 void load_deposits(Study& st) {
-  for (auto& a : st.amplitudes) {
-    const bool measure = a.phi_bulk.empty();
-    a.arches_before.clear();
-    a.sampling_height = std::numeric_limits<double>::infinity();
-    a.bed_heights.clear();
-    a.chain_positions.clear();
-    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
-      const auto& file = a.deposit_files[k];
-      const Packing p = io::read_packing(file);
-      if (measure) {
-        a.phi_bulk.push_back(bulk_packing_fraction(p));
-        a.phi_global.push_back(global_packing_fraction(p));
-      }
-      a.arches_before.push_back(analysis::summarize_arches(analysis::analyse_arches(p)));
-      a.bed_heights.push_back(bed_height(p));
-      // The lowest top over the deposits, as default_sampling_height of them all.
-      a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
-      if (a.amplitude <= 0) continue;  // plain deposits: no chains
-      const auto r = static_cast<std::size_t>(a.replicas.at(k));
-      if (r >= a.chain_positions.size()) a.chain_positions.resize(r + 1);
-      try {
-        a.chain_positions[r].add(p.x, p.y);
-      } catch (const std::invalid_argument&) {
-        throw Error(file.string() + ": " + std::to_string(p.size()) + " disks, unlike the chain's first deposit");
-      }
-    }
-  }
+  for (auto& a : st.amplitudes) load_amplitude_deposits(a);
 }
 
 void run_discharges(Study& st, const Run_control& control) {
   Run_control c = control;
   c.threads = study_threads(st, control);
-  for (auto& a : st.amplitudes) {
-    a.apertures.clear();
-    for (const double D : st.scene.container.apertures) {
-      Amplitude_results::Aperture_results r;
-      r.aperture = D;
-      const fs::path dir = discharge_dir(st, a.amplitude);
-      const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
-      for (const auto& rec : records) {
-        r.discharged_files.push_back(dir / rec.output_file);
-        r.outcomes.push_back({rec.removed, rec.clogged});
-        r.arches_after.push_back(
-            analysis::summarize_arches(analysis::analyse_arches(io::read_packing(r.discharged_files.back()))));
-      }
-      r.stats = discharge_statistics(r.outcomes);
-      a.apertures.push_back(std::move(r));
-    }
-  }
+  for (auto& a : st.amplitudes) run_amplitude_discharges(st, a, c);
 }
 
 void analyse_chains(Study& st) {
@@ -463,6 +477,33 @@ void run_study(Study& st, const Run_control& control) {
   run_study_stages(st, control);
 }
 
+void analyse_amplitude(Study& st, std::size_t amplitude, const Run_control& control) {
+  Amplitude_results& a = st.amplitudes.at(amplitude);
+  Run_control c = control;
+  c.threads = study_threads(st, control);
+  load_amplitude_deposits(a);
+  if (control.stop_requested()) stopped(st);
+  run_amplitude_discharges(st, a, c);
+  if (control.stop_requested()) stopped(st);
+  run_amplitude_density(st, a);
+  if (control.stop_requested()) stopped(st);
+  a.structure_rows = run_amplitude_structure(st, a, c.threads);
+  write_analysis_cache(st, amplitude);
+}
+
+void analyse_study(Study& st, const Run_control& control, bool write_structure) {
+  for (std::size_t k = 0; k < st.amplitudes.size(); ++k) {
+    if (control.stop_requested()) stopped(st);
+    if (!read_analysis_cache(st, k)) analyse_amplitude(st, k, control);
+  }
+  analyse_chains(st);
+  if (write_structure) {
+    std::vector<Structure_rows> rows;
+    for (const auto& a : st.amplitudes) rows.push_back(a.structure_rows);
+    write_structure_files(st, rows);
+  }
+}
+
 void run_study_stages(Study& st, const Run_control& control) {
   prepare_folder(st);
   const auto check_stop = [&] {
@@ -470,19 +511,49 @@ void run_study_stages(Study& st, const Run_control& control) {
   };
   run_deposits(st, control);
   check_stop();
-  load_deposits(st);
-  check_stop();
-  run_discharges(st, control);
-  check_stop();
-  analyse_chains(st);
-  run_density(st);
-  check_stop();
-  run_structure(st, control);
+  analyse_study(st, control);
   check_stop();
   if (st.scene.figures.enabled) write_study_figures(st);
   check_stop();
   write_study_summary(st);
   write_study_report(st);
+  remove_analysis_caches(st);
+}
+
+void read_amplitude_deposits(Study& st, std::size_t amplitude) {
+  Amplitude_results& a = st.amplitudes.at(amplitude);
+  if (a.amplitude <= 0) {  // plain deposits: as run_plain_deposits lists them
+    a.replicas.assign(a.deposit_files.size(), 0);
+    a.taps.clear();
+    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.taps.push_back(static_cast<std::int64_t>(k));
+    return;
+  }
+  const Ensemble_protocol protocol = tapping_folder(st).protocol;
+  if (!protocol.is_fixed_schedule())
+    throw Error("A = " + num(a.amplitude) + ": its deposits are known only after every chain ended");
+  a.phi_bulk.clear();
+  a.phi_global.clear();
+  a.replicas.clear();
+  a.taps.clear();
+  // The records of each chain of this amplitude: the values ensembles/manifest.csv copies.
+  for (const Chain_id& c : ensemble_chains({a.amplitude}, static_cast<int>(st.scene.tapping.replicas))) {
+    const fs::path file = st.out / "ensembles" / chain_folder_name(c) / "phi_vs_tap.csv";
+    const Csv_table t = Csv_table::read(file);
+    const std::size_t ct = t.column("tap"), cb = t.column("phi_bulk"), cg = t.column("phi_global");
+    std::size_t row = 0;
+    for (std::int64_t tap = 0; tap <= protocol.total_taps(); ++tap) {
+      if (!protocol.is_stored_tap(tap)) continue;
+      while (row < t.size() && t.integer(row, ct) != tap) ++row;
+      if (row == t.size()) throw Error(file.string() + ": no record of stored tap " + std::to_string(tap));
+      a.phi_bulk.push_back(t.number(row, cb));
+      a.phi_global.push_back(t.number(row, cg));
+      a.replicas.push_back(c.replica);
+      a.taps.push_back(tap);
+    }
+  }
+  if (a.taps.size() != a.deposit_files.size())
+    throw Error("A = " + num(a.amplitude) + ": " + std::to_string(a.taps.size()) + " stored deposits in the records, " +
+                std::to_string(a.deposit_files.size()) + " planned");
 }
 
 std::vector<Chain_id> tapping_chains(const Scene& scene) {

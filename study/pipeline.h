@@ -37,6 +37,12 @@
 
 namespace silo::study {
 
+// The rows of structure/configurations.csv and structure/distributions.csv that
+// one amplitude contributes (no header), in file order.
+struct Structure_rows {
+  std::string configurations, distributions;
+};
+
 // One amplitude's stored deposits ("before") and, per aperture, their discharged
 // states ("after"), in the same order. The packings themselves stay on disk
 // (memory does not grow with the ensemble): the stages read them one at a time
@@ -71,6 +77,9 @@ struct Amplitude_results {
   // chains (analyse_chains; not computed for plain deposits, which are independent).
   Amplitude_statistics statistics;
   std::optional<analysis::Structure_ensemble> structure;  // [structure] only: every stored deposit
+  Structure_rows structure_rows;                          // [structure] only
+  // A field derived here by analyse_amplitude must also be stored by
+  // study/analysis_cache.cpp (ctest mpi_identity fails otherwise).
 };
 
 struct Study {
@@ -120,15 +129,50 @@ void run_density(Study& study);
 //    (one row per configuration and region) and structure/distributions.csv.
 void run_structure(Study& study, const Run_control& control = {});
 
+// The same for one amplitude (after its stages 3-5): fills its structure ensembles
+// and returns its rows; and the two files from the rows of every amplitude.
+Structure_rows run_amplitude_structure(const Study& study, Amplitude_results& amplitude, int threads);
+void write_structure_files(const Study& study, const std::vector<Structure_rows>& amplitudes);
+
+// Stages 3-5b for one amplitude (an index into study.amplitudes, its deposits
+// listed by run_deposits or plan_deposits): its deposits, discharges (run or
+// resumed), density maps and structure, as the whole stages compute them for it.
+// Then the result is stored in OUT/analysis/ (study/analysis_cache.h). Throws
+// Stopped on a stop request.
+void analyse_amplitude(Study& study, std::size_t amplitude, const Run_control& control = {});
+
+// Every amplitude analysed (read back from OUT/analysis/ where a unit stored it,
+// analysed here otherwise), then analyse_chains; with `write_structure` the
+// structure files. What the figures, the summary and the report need.
+void analyse_study(Study& study, const Run_control& control = {}, bool write_structure = true);
+
+// Without running anything: fills study.amplitudes[amplitude] with the deposits the
+// scene's fixed schedule stores (plan_deposits) and their manifest columns (phi,
+// replica, tap) read from the chains' own folders, once these chains finished:
+// what run_deposits gives for this amplitude, before the other amplitudes' chains
+// ended. Throws silo::Error if a chain's records lack a stored tap.
+void read_amplitude_deposits(Study& study, std::size_t amplitude);
+
 // The options of analysis::analyse_structure that a [structure] section gives.
 analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& structure);
 
 // 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures.
-void write_study_figures(Study& study);
+// Figures are numbered in report order; only those with number % part.count ==
+// part.index are drawn (and none without part.draw), every one is listed: several
+// processes draw the figures of one study in parts (study/work_job.h).
+struct Figure_part {
+  std::size_t index = 0, count = 1;
+  bool draw = true;
+};
+void write_study_figures(Study& study, Figure_part part = {});
 
 // 7. summary.json and index.html.
 void write_study_summary(const Study& study);
-void write_study_report(const Study& study);
+// The report's section of packings (the viewer, docs/viewer.md; empty without
+// figures): the costly part of index.html, which write_study_report computes unless
+// given (a unit of work computed it, study/work_job.h).
+std::string study_report_viewer(const Study& study);
+void write_study_report(const Study& study, const std::optional<std::string>& viewer_section = std::nullopt);
 
 // All stages in order (figures only if scene.figures.enabled), holding the
 // folder's lock (io::Folder_lock: a second run on the folder is refused) after

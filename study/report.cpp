@@ -55,13 +55,23 @@ std::vector<double> fractions(const std::vector<analysis::Arch_summary>& reps) {
 struct Figure_writer {
   Study& st;
   fs::path dir;
+  Figure_part part;
+  std::size_t next = 0;  // number of the next figure, in report order
+  // Whether this call draws the next figure: call once per figure, before add().
+  bool draws() {
+    const bool mine = part.draw && next % part.count == part.index;
+    ++next;
+    return mine;
+  }
   void add(const std::string& stem, const std::string& caption) {
     st.figures.push_back(stem + ".png");
     st.captions[stem + ".png"] = caption;
   }
   void plot(const plot::Plot& p, const std::string& stem, const std::string& caption) {
-    const fs::path svg = dir / (stem + ".svg");
-    plot::write_plot(p, dir / (stem + ".png"), &svg);
+    if (draws()) {
+      const fs::path svg = dir / (stem + ".svg");
+      plot::write_plot(p, dir / (stem + ".png"), &svg);
+    }
     add(stem, caption);
   }
 };
@@ -487,14 +497,19 @@ void structure_figures(Figure_writer& fw) {
     if (a.deposit_files.empty()) continue;
     const bool discharged = !a.apertures.empty() && !a.apertures[0].outcomes.empty();
     const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
-    std::vector<Packing> packings{io::read_packing(a.deposit_files[k])};
-    if (discharged) packings.push_back(io::read_packing(a.apertures[0].discharged_files[k]));
+    std::vector<bool> draw{fw.draws()};
+    if (discharged) draw.push_back(fw.draws());
+    std::vector<Packing> packings;
     std::vector<std::vector<double>> maps;
-    for (const Packing& p : packings) maps.push_back(local_phi_values(p, o));
+    if (std::find(draw.begin(), draw.end(), true) != draw.end()) {  // one colour range for both maps
+      packings.push_back(io::read_packing(a.deposit_files[k]));
+      if (discharged) packings.push_back(io::read_packing(a.apertures[0].discharged_files[k]));
+      for (const Packing& p : packings) maps.push_back(local_phi_values(p, o));
+    }
     const auto [lo, hi] = local_phi_range(maps);
     const std::string stem =
         "local_phi_map_" + file_label(a.amplitude) + (discharged ? "_D" + num(a.apertures[0].aperture) : "");
-    for (std::size_t m = 0; m < packings.size(); ++m) {
+    for (std::size_t m = 0; m < draw.size(); ++m) {
       const bool after = m == 1;
       const std::string s = stem + (discharged ? (after ? "_after" : "_before") : "");
       plot::Snapshot_options so;
@@ -504,10 +519,12 @@ void structure_figures(Figure_writer& fw) {
                              : ", deposit " + std::to_string(k));
       so.contacts = false;
       so.arches = false;  // most disks of a deposit are in some arch: the lines would hide the colours
-      so.colour_by =
-          plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(packings[m], fw.dir / (s + ".png"), &svg, so);
+      if (draw[m]) {
+        so.colour_by =
+            plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
+        plot::write_snapshot(packings[m], fw.dir / (s + ".png"), &svg, so);
+      }
       fw.add(s, "Local packing fraction (disk area over its power cell) of " +
                     std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
                     label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
@@ -633,8 +650,10 @@ void structure_figures(Figure_writer& fw) {
 
 }  // namespace
 
-void write_study_figures(Study& st) {
-  Figure_writer fw{st, st.out / "figures"};
+void write_study_figures(Study& st, Figure_part part) {
+  if (part.count == 0 || part.index >= part.count)
+    throw Error("figure part " + std::to_string(part.index) + " of " + std::to_string(part.count) + " does not exist");
+  Figure_writer fw{st, st.out / "figures", part};
   io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
@@ -646,10 +665,11 @@ void write_study_figures(Study& st) {
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
       const fs::path svg = fw.dir / (s + ".svg");
-      plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]), fw.dir / (s + ".png"),
-                           &svg,
-                           label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
-                               " (D = " + num(r.aperture) + ")");
+      if (fw.draws())
+        plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]),
+                             fw.dir / (s + ".png"), &svg,
+                             label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
+                                 " (D = " + num(r.aperture) + ")");
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
                     label_of(a.amplitude) +
                     "): disks, thin blue lines for contacts, thick red lines joining mutually stable disks (arches).");
@@ -1095,7 +1115,17 @@ void write_structure_table(std::ostringstream& h, const Study& st) {
 
 }  // namespace
 
-void write_study_report(const Study& st) {
+std::string study_report_viewer(const Study& st) {
+  if (!st.scene.figures.enabled) return "";
+  const viewer::Viewer_data data = report_viewer_data(st);
+  if (data.groups.empty()) return "";
+  return "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
+         "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
+         "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n" +
+         viewer::viewer_element(data);
+}
+
+void write_study_report(const Study& st, const std::optional<std::string>& viewer_section) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>silo: " << html_escape(st.scene.run.name)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
@@ -1141,14 +1171,7 @@ void write_study_report(const Study& st) {
   h << "</table>\n";
   write_chain_section(h, st);
   if (st.scene.structure) write_structure_table(h, st);
-  if (st.scene.figures.enabled) {
-    const viewer::Viewer_data data = report_viewer_data(st);
-    if (!data.groups.empty())
-      h << "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
-           "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
-           "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n"
-        << viewer::viewer_element(data);
-  }
+  h << (viewer_section ? *viewer_section : study_report_viewer(st));
   h << "<h2>Figures</h2>\n";
   for (std::size_t k = 0; k < st.figures.size(); ++k) {
     const std::string& f = st.figures[k];

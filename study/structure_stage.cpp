@@ -86,70 +86,88 @@ analysis::Structure_ensemble_options structure_ensemble_options(const Scene_stru
   return o;
 }
 
-void run_structure(Study& st, const Run_control& control) {
-  if (!st.scene.structure) return;
+Structure_rows run_amplitude_structure(const Study& st, Amplitude_results& a, int threads) {
+  Structure_rows rows;
+  if (!st.scene.structure) return rows;
   const analysis::Structure_ensemble_options o = structure_ensemble_options(*st.scene.structure);
-  const int threads = study_threads(st, control);
-  std::string configurations = configuration_header;
-  std::string distributions = "amplitude,aperture,stage,region,quantity,bin_lo,bin_hi,count,fraction\n";
-  Progress_task bar(control, "structure", "amplitudes", static_cast<double>(st.amplitudes.size()));
-  std::size_t done = 0;
-  for (auto& a : st.amplitudes) {
-    const std::string amp = amplitude_text(a.amplitude) + ",";
-    a.structure = analysis::empty_structure_ensemble(o);
-    std::vector<Amplitude_results::Aperture_results*> discharged;  // apertures with discharges
-    for (auto& r : a.apertures) {
-      r.structure_before.reset();
-      r.structure_after.reset();
-      if (r.outcomes.empty()) continue;
-      r.structure_before = analysis::empty_structure_ensemble(o);
-      r.structure_after = analysis::empty_structure_ensemble(o);
-      discharged.push_back(&r);
-    }
-    // The stage needs one amplitude's deposits at a time: read here, dropped after.
-    // Their arches are analysed again here (the study keeps only arch summaries).
-    std::vector<Packing> deposits;
-    for (const auto& file : a.deposit_files) deposits.push_back(io::read_packing(file));
+  std::string& configurations = rows.configurations;
+  std::string& distributions = rows.distributions;
+  const std::string amp = amplitude_text(a.amplitude) + ",";
+  a.structure = analysis::empty_structure_ensemble(o);
+  std::vector<Amplitude_results::Aperture_results*> discharged;  // apertures with discharges
+  for (auto& r : a.apertures) {
+    r.structure_before.reset();
+    r.structure_after.reset();
+    if (r.outcomes.empty()) continue;
+    r.structure_before = analysis::empty_structure_ensemble(o);
+    r.structure_after = analysis::empty_structure_ensemble(o);
+    discharged.push_back(&r);
+  }
+  // The stage needs one amplitude's deposits at a time: read here, dropped after.
+  // Their arches are analysed again here (the study keeps only arch summaries).
+  std::vector<Packing> deposits;
+  for (const auto& file : a.deposit_files) deposits.push_back(io::read_packing(file));
+  try {
+    analysis::for_each_structure(deposits, o.structure, {}, threads,
+                                 [&](std::size_t k, const analysis::Packing_structure& s) {
+                                   analysis::add_configuration(*a.structure, deposits[k], s);
+                                   append_configuration_rows(configurations, amp + ",deposit,", k, s);
+                                   for (auto* r : discharged)
+                                     if (r->outcomes[k].clogged)
+                                       analysis::add_configuration(*r->structure_before, deposits[k], s);
+                                 });
+  } catch (const Error& e) {
+    throw Error("structure of the stored deposits" + label(a.amplitude) + ": " + e.what());
+  }
+  append_distribution_rows(distributions, amp + ",deposit,", *a.structure);
+  for (auto* r : discharged) {
+    std::vector<std::size_t> clogged;
+    for (std::size_t k = 0; k < r->outcomes.size(); ++k)
+      if (r->outcomes[k].clogged) clogged.push_back(k);
+    std::vector<Packing> after;
+    for (std::size_t k : clogged) after.push_back(io::read_packing(r->discharged_files[k]));
+    const std::string prefix = amp + num(r->aperture) + ",after,";
     try {
-      analysis::for_each_structure(deposits, o.structure, {}, threads,
-                                   [&](std::size_t k, const analysis::Packing_structure& s) {
-                                     analysis::add_configuration(*a.structure, deposits[k], s);
-                                     append_configuration_rows(configurations, amp + ",deposit,", k, s);
-                                     for (auto* r : discharged)
-                                       if (r->outcomes[k].clogged)
-                                         analysis::add_configuration(*r->structure_before, deposits[k], s);
+      analysis::for_each_structure(after, o.structure, {}, threads,
+                                   [&](std::size_t c, const analysis::Packing_structure& s) {
+                                     analysis::add_configuration(*r->structure_after, after[c], s);
+                                     append_configuration_rows(configurations, prefix, clogged[c], s);
                                    });
     } catch (const Error& e) {
-      throw Error("structure of the stored deposits" + label(a.amplitude) + ": " + e.what());
+      throw Error("structure of the clogged discharges" + label(a.amplitude) + " through D = " + num(r->aperture) +
+                  " (configurations counted among the clogged runs): " + e.what());
     }
-    append_distribution_rows(distributions, amp + ",deposit,", *a.structure);
-    for (auto* r : discharged) {
-      std::vector<std::size_t> clogged;
-      for (std::size_t k = 0; k < r->outcomes.size(); ++k)
-        if (r->outcomes[k].clogged) clogged.push_back(k);
-      std::vector<Packing> after;
-      for (std::size_t k : clogged) after.push_back(io::read_packing(r->discharged_files[k]));
-      const std::string prefix = amp + num(r->aperture) + ",after,";
-      try {
-        analysis::for_each_structure(after, o.structure, {}, threads,
-                                     [&](std::size_t c, const analysis::Packing_structure& s) {
-                                       analysis::add_configuration(*r->structure_after, after[c], s);
-                                       append_configuration_rows(configurations, prefix, clogged[c], s);
-                                     });
-      } catch (const Error& e) {
-        throw Error("structure of the clogged discharges" + label(a.amplitude) + " through D = " + num(r->aperture) +
-                    " (configurations counted among the clogged runs): " + e.what());
-      }
-      append_distribution_rows(distributions, amp + num(r->aperture) + ",before,", *r->structure_before);
-      append_distribution_rows(distributions, prefix, *r->structure_after);
-    }
-    bar.advance(static_cast<double>(++done));
+    append_distribution_rows(distributions, amp + num(r->aperture) + ",before,", *r->structure_before);
+    append_distribution_rows(distributions, prefix, *r->structure_after);
   }
-  bar.finish();
+  return rows;
+}
+
+void write_structure_files(const Study& st, const std::vector<Structure_rows>& amplitudes) {
+  if (!st.scene.structure) return;
+  std::string configurations = configuration_header;
+  std::string distributions = "amplitude,aperture,stage,region,quantity,bin_lo,bin_hi,count,fraction\n";
+  for (const Structure_rows& r : amplitudes) {
+    configurations += r.configurations;
+    distributions += r.distributions;
+  }
   const fs::path dir = st.out / "structure";
   io::create_folder(dir);
   io::write_file_atomically(dir / "configurations.csv", configurations);
   io::write_file_atomically(dir / "distributions.csv", distributions);
+}
+
+void run_structure(Study& st, const Run_control& control) {
+  if (!st.scene.structure) return;
+  const int threads = study_threads(st, control);
+  std::vector<Structure_rows> rows;
+  Progress_task bar(control, "structure", "amplitudes", static_cast<double>(st.amplitudes.size()));
+  for (auto& a : st.amplitudes) {
+    rows.push_back(run_amplitude_structure(st, a, threads));
+    bar.advance(static_cast<double>(rows.size()));
+  }
+  bar.finish();
+  write_structure_files(st, rows);
 }
 
 }  // namespace silo::study

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
+#include "study/analysis_cache.h"
 
 namespace silo::study {
 
@@ -61,6 +62,23 @@ bool run_discharge_unit(const Study& st, std::size_t amplitude, std::size_t aper
   }
 }
 
+// The study with every amplitude analysed by its unit (read back from OUT/analysis/)
+// and, with figures, their list and captions (none drawn); with `write_structure`
+// also the structure files.
+Study analysed_study(const Study& planned, const Run_control& control, bool list_figures = true,
+                     bool write_structure = false) {
+  Study whole;
+  whole.scene = planned.scene;
+  whole.out = planned.out;
+  run_deposits(whole, control);  // every chain finished: reads (and writes) the ensemble's manifest
+  analyse_study(whole, control, write_structure);
+  if (list_figures && whole.scene.figures.enabled) write_study_figures(whole, {0, 1, false});
+  return whole;
+}
+
+// Where the unit "report" leaves the viewer section of index.html for `finish`.
+fs::path viewer_file(const Study& st) { return st.out / "analysis" / "viewer.html"; }
+
 }  // namespace
 
 Work_job study_work_job(const Study& study, Study* finished) {
@@ -74,10 +92,16 @@ Work_job study_work_job(const Study& study, Study* finished) {
 
   Work_job job;
   struct Unit {
-    enum class Kind { chain, plain_deposit, discharge } kind;
+    enum class Kind { chain, plain_deposit, discharge, analysis, report, figures } kind;
     std::size_t index = 0, amplitude = 0, aperture = 0;
   };
   auto units = std::make_shared<std::vector<Unit>>();
+  const auto add = [&](Unit u, std::string name, std::vector<std::size_t> needs) {
+    units->push_back(u);
+    job.units.push_back(std::move(name));
+    job.needs.push_back(std::move(needs));
+    return units->size() - 1;
+  };
   std::vector<std::size_t> source_unit;  // per amplitude and replica, the unit storing its deposits
   if (tapping) {
     // Longest first: a tap costs more at a larger amplitude (docs/performance-tapping.md), so
@@ -85,40 +109,53 @@ Work_job study_work_job(const Study& study, Study* finished) {
     std::vector<Chain_id> chains = tapping_chains(sc);
     std::stable_sort(chains.begin(), chains.end(),
                      [](const Chain_id& a, const Chain_id& b) { return a.amplitude > b.amplitude; });
-    std::vector<std::size_t> unit_of_chain(chains.size());
-    for (const Chain_id& c : chains) {
-      unit_of_chain[c.index] = units->size();
-      units->push_back({Unit::Kind::chain, c.index, 0, 0});
-      job.units.push_back("chain " + chain_folder_name(c));
-      job.needs.emplace_back();
-    }
-    source_unit = unit_of_chain;  // chain index = amplitude * replicas + replica
+    source_unit.resize(chains.size());  // chain index = amplitude * replicas + replica
+    for (const Chain_id& c : chains)
+      source_unit[c.index] = add({Unit::Kind::chain, c.index, 0, 0}, "chain " + chain_folder_name(c), {});
   } else {
-    for (std::size_t k = 0; k < replicas; ++k) {
-      source_unit.push_back(k);
-      units->push_back({Unit::Kind::plain_deposit, k, 0, 0});
-      job.units.push_back("deposit " + std::to_string(k));
-      job.needs.emplace_back();
-    }
+    for (std::size_t k = 0; k < replicas; ++k)
+      source_unit.push_back(add({Unit::Kind::plain_deposit, k, 0, 0}, "deposit " + std::to_string(k), {}));
   }
+  // Per amplitude, the units its analysis needs: its chains (or plain deposits) and its discharges.
+  std::vector<std::vector<std::size_t>> analysis_needs(st->amplitudes.size());
   for (std::size_t a = 0; a < st->amplitudes.size(); ++a) {
     const std::size_t count = st->amplitudes[a].deposit_files.size();
     const std::size_t per_source = tapping ? count / replicas : 1;  // stored deposits per chain
+    for (std::size_t k = 0; k < (tapping ? replicas : source_unit.size()); ++k)
+      analysis_needs[a].push_back(tapping ? source_unit[a * replicas + k] : source_unit[k]);
     for (std::size_t d = 0; d < sc.container.apertures.size(); ++d)
-      for (std::size_t k = 0; k < count; ++k) {
-        units->push_back({Unit::Kind::discharge, k, a, d});
-        job.units.push_back("discharge " +
-                            (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
-                            " D=" + num(sc.container.apertures[d]) + " #" + std::to_string(k));
-        job.needs.push_back({tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]});
-      }
+      for (std::size_t k = 0; k < count; ++k)
+        analysis_needs[a].push_back(
+            add({Unit::Kind::discharge, k, a, d},
+                "discharge " + (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
+                    " D=" + num(sc.container.apertures[d]) + " #" + std::to_string(k),
+                {tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]}));
+  }
+  // With a fixed schedule, the analysis of each amplitude, then the report and the
+  // figures in parts are units too; `finish` reads their results and writes the summary.
+  const bool analysis_units = std::all_of(st->amplitudes.begin(), st->amplitudes.end(),
+                                          [](const Amplitude_results& a) { return !a.deposit_files.empty(); });
+  auto figure_parts = std::make_shared<std::size_t>(0);
+  if (analysis_units) {
+    std::vector<std::size_t> analysed;
+    for (std::size_t a = 0; a < st->amplitudes.size(); ++a)
+      analysed.push_back(add({Unit::Kind::analysis, 0, a, 0},
+                             "analysis " + (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")),
+                             analysis_needs[a]));
+    add({Unit::Kind::report, 0, 0, 0}, "report", analysed);
+    if (sc.figures.enabled) {
+      *figure_parts = std::max<std::size_t>(2, 2 * st->amplitudes.size());
+      for (std::size_t g = 0; g < *figure_parts; ++g)
+        add({Unit::Kind::figures, g, 0, 0}, "figures " + std::to_string(g + 1) + "/" + std::to_string(*figure_parts),
+            analysed);
+    }
   }
   job.lock_folder = st->out;
   job.prepare = [st] {
     io::remove_stale_temporaries(st->out);
     prepare_folder(*st);
   };
-  job.run_unit = [st, units](std::size_t u, const Run_control& control) {
+  job.run_unit = [st, units, figure_parts](std::size_t u, const Run_control& control) {
     const Unit& unit = units->at(u);
     switch (unit.kind) {
       case Unit::Kind::chain:
@@ -129,13 +166,35 @@ Work_job study_work_job(const Study& study, Study* finished) {
       case Unit::Kind::discharge:
         if (!run_discharge_unit(*st, unit.amplitude, unit.aperture, unit.index, control)) stopped_in(st->out);
         break;
+      case Unit::Kind::analysis: {
+        Study one = *st;  // the planned deposits; this amplitude's manifest columns from its chains
+        read_amplitude_deposits(one, unit.amplitude);
+        if (!read_analysis_cache(one, unit.amplitude)) analyse_amplitude(one, unit.amplitude, control);
+        break;
+      }
+      case Unit::Kind::report:  // the costly part of index.html: finish writes the page once the figures are drawn
+        io::create_folder(viewer_file(*st).parent_path());
+        io::write_file_atomically(viewer_file(*st), study_report_viewer(analysed_study(*st, control, false)));
+        break;
+      case Unit::Kind::figures: {
+        Study whole = analysed_study(*st, control, false);
+        write_study_figures(whole, {unit.index, *figure_parts, true});
+        break;
+      }
     }
   };
-  job.finish = [st, finished](const Run_control& control) {
+  job.finish = [st, finished, analysis_units](const Run_control& control) {
     Study whole;
-    whole.scene = st->scene;
-    whole.out = st->out;
-    run_study_stages(whole, control);
+    if (analysis_units) {
+      whole = analysed_study(*st, control, true, true);
+      write_study_summary(whole);
+      write_study_report(whole, io::read_file(viewer_file(whole)));
+      remove_analysis_caches(whole);
+    } else {
+      whole.scene = st->scene;
+      whole.out = st->out;
+      run_study_stages(whole, control);
+    }
     if (finished) *finished = std::move(whole);
   };
   return job;

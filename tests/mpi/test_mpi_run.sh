@@ -13,10 +13,11 @@ rm -rf "$work" && mkdir -p "$work"
 mpirun() { timeout 120 "$mpiexec" --allow-run-as-root --oversubscribe "$@"; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-# The tiny scene with two amplitudes and three replicas.
+# The tiny scene with two amplitudes, three replicas and the structure stage.
 scene=$work/scene.toml
 sed -e 's/^amplitudes = .*/amplitudes = [1.5, 2.0]/' -e 's/^save_every = 2/save_every = 2\nreplicas = 3/' \
   "$src/data/scenes/tiny.toml" > "$scene"
+printf '\n[structure]\nlocal_phi_bins = 20\n' >> "$scene"  # every analysis unit's result is compared
 grep -q '^replicas = 3' "$scene" || fail "could not make the test scene"
 
 # Every file of two folders, byte for byte; index.html and summary.json carry no

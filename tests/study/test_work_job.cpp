@@ -9,6 +9,8 @@
 #include "core/error.h"
 #include "study/discharge_folder.h"
 #include "study/ensemble_folder.h"
+#include "study/pipeline.h"
+#include "study/scene_io.h"
 #include "study/work_job.h"
 #include "support/test_util.h"
 
@@ -62,8 +64,9 @@ TEST(StudyWorkJob, DischargesNeedTheChainThatStoresTheirDeposit) {
   st.scene.container.apertures = {2.5, 3.0};
   st.out = "unused";
   const Work_job job = study_work_job(st);
-  // 4 chains, then 2 amplitudes x 2 apertures x (2 replicas x 2 stored deposits).
-  ASSERT_EQ(job.units.size(), 4u + 2 * 2 * 4);
+  // 4 chains, then 2 amplitudes x 2 apertures x (2 replicas x 2 stored deposits), the
+  // analysis of each amplitude, the report's viewer, and the figures in 2 x 2 parts.
+  ASSERT_EQ(job.units.size(), 4u + 2 * 2 * 4 + 2 + 1 + 4);
   // The chains of the larger (costlier) amplitude first.
   EXPECT_EQ(job.units[0], "chain A2_r0");
   EXPECT_EQ(job.units[1], "chain A2_r1");
@@ -79,6 +82,81 @@ TEST(StudyWorkJob, DischargesNeedTheChainThatStoresTheirDeposit) {
   // Amplitude 1.5, aperture 2.5, replica 1: unit 3.
   EXPECT_EQ(job.units[4 + 2], "discharge A1.5 D=2.5 #2");
   EXPECT_EQ(job.needs[4 + 2], std::vector<std::size_t>{3});
+  // The analysis of A = 1.5 needs its chains (units 2, 3) and its 8 discharges (4..11).
+  const std::size_t analysis = 4 + 16;
+  EXPECT_EQ(job.units[analysis], "analysis A1.5");
+  std::vector<std::size_t> needs{2, 3};
+  for (std::size_t u = 4; u < 12; ++u) needs.push_back(u);
+  EXPECT_EQ(job.needs[analysis], needs);
+  EXPECT_EQ(job.units[analysis + 1], "analysis A2");
+  // The report and every part of the figures need both analyses.
+  EXPECT_EQ(job.units[analysis + 2], "report");
+  EXPECT_EQ(job.units[analysis + 3], "figures 1/4");
+  for (std::size_t u = analysis + 2; u < job.units.size(); ++u)
+    EXPECT_EQ(job.needs[u], (std::vector<std::size_t>{analysis, analysis + 1})) << job.units[u];
+}
+
+// Runs a job's units in one process, in the scheduler's order (what the MPI
+// coordinator does with one slot), without `finish`.
+void run_units(const Work_job& job) {
+  job.prepare();
+  Unit_scheduler s(job.needs);
+  while (const auto u = s.next()) {
+    job.run_unit(*u, Run_control{});
+    s.done(*u);
+  }
+  ASSERT_TRUE(s.all_done());
+}
+
+Study tiny_study(const std::filesystem::path& out) {
+  std::string text = test::slurp(std::filesystem::path(SILO_SOURCE_DIR) / "data" / "scenes" / "tiny.toml");
+  text.replace(text.find("aperture = 2.5"), 14, "aperture = 1.6");  // discharges that clog
+  text.replace(text.find("save_every = 2"), 14, "save_every = 2\nreplicas = 2");
+  text += "\n[structure]\nlocal_phi_bins = 20\n";
+  Study st;
+  st.scene = parse_scene(text, "tiny.toml");
+  st.out = out;
+  return st;
+}
+
+TEST(StudyWorkJob, FinishedAnalysisUnitsAreKeptAndGiveTheFilesOfOneProcess) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::temp_dir("analysis_units");
+  Study one = tiny_study(dir / "one");
+  run_study(one);
+  EXPECT_FALSE(fs::exists(dir / "one" / "analysis"));  // removed once the study is written
+
+  Study st = tiny_study(dir / "units");
+  const Work_job job = study_work_job(st);
+  run_units(job);
+  const fs::path cache = dir / "units" / "analysis" / "A1.5.bin";
+  ASSERT_TRUE(fs::exists(cache));
+  // Damage every discharged state and stored deposit: a finished analysis unit, run
+  // again (a resumed job), and `finish` must not read them.
+  std::size_t damaged = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "units"))
+    if (e.path().extension() == ".packing" || e.path().filename().string().rfind("deposit_", 0) == 0) {
+      std::ofstream(e.path()) << "damaged\n";
+      ++damaged;
+    }
+  ASSERT_EQ(damaged, 2u * 2 * 2);  // 2 replicas x 2 stored deposits, each discharged once
+  for (std::size_t u = 0; u < job.units.size(); ++u)
+    if (job.units[u] == "analysis A1.5") job.run_unit(u, Run_control{});
+  const std::string bytes = test::slurp(cache);
+  job.finish(Run_control{});
+  EXPECT_FALSE(fs::exists(dir / "units" / "analysis"));
+  for (const char* file : {"summary.json", "index.html", "structure/configurations.csv", "structure/distributions.csv",
+                           "discharges/A1.5/discharge-D1.6.csv"})
+    EXPECT_EQ(test::slurp(dir / "units" / file), test::slurp(dir / "one" / file)) << file;
+  // A damaged analysis file is reported, not taken for a result.
+  fs::create_directories(cache.parent_path());
+  std::ofstream(cache, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  try {
+    job.finish(Run_control{});
+    FAIL() << "a truncated analysis file was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("A1.5.bin: truncated"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PlanDeposits, NamesTheFilesOfTheManifestInItsOrder) {
