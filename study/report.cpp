@@ -60,14 +60,23 @@ std::vector<double> fractions(const std::vector<analysis::Arch_summary>& reps) {
 struct Figure_writer {
   Study& st;
   fs::path dir;
+  Figure_part part;
+  std::size_t next = 0;  // number of the next figure, in report order
   std::vector<std::function<void()>> drawings;
+  // Whether this call draws the next figure: call once per figure, before add().
+  bool draws() {
+    const bool mine = part.draw && next % part.count == part.index;
+    ++next;
+    return mine;
+  }
   void add(const std::string& stem, const std::string& caption) {
     st.figures.push_back(stem + ".png");
     st.captions[stem + ".png"] = caption;
   }
   void later(std::function<void()> drawing) { drawings.push_back(std::move(drawing)); }
   void plot(const plot::Plot& p, const std::string& stem, const std::string& caption) {
-    later([p, png = dir / (stem + ".png"), svg = dir / (stem + ".svg")] { plot::write_plot(p, png, &svg); });
+    if (draws())
+      later([p, png = dir / (stem + ".png"), svg = dir / (stem + ".svg")] { plot::write_plot(p, png, &svg); });
     add(stem, caption);
   }
   void draw(int threads) {
@@ -500,6 +509,8 @@ void structure_figures(Figure_writer& fw) {
     if (a.deposit_files.empty()) continue;
     const bool discharged = !a.apertures.empty() && !a.apertures[0].outcomes.empty();
     const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
+    std::vector<bool> draw{fw.draws()};
+    if (discharged) draw.push_back(fw.draws());
     std::vector<fs::path> files{a.deposit_files[k]};
     if (discharged) files.push_back(a.apertures[0].discharged_files[k]);
     const std::string stem =
@@ -524,7 +535,8 @@ void structure_figures(Figure_writer& fw) {
                  "); grey: cells reaching the free surface.");
     }
     // Both maps share one colour range: drawn together.
-    fw.later([o, files, stems, options, dir = fw.dir]() mutable {
+    if (std::find(draw.begin(), draw.end(), true) == draw.end()) continue;
+    fw.later([o, files, stems, options, draw, dir = fw.dir]() mutable {
       std::vector<Packing> packings;
       std::vector<std::vector<double>> maps;
       for (const auto& file : files) {
@@ -533,6 +545,7 @@ void structure_figures(Figure_writer& fw) {
       }
       const auto [lo, hi] = local_phi_range(maps);
       for (std::size_t m = 0; m < packings.size(); ++m) {
+        if (!draw[m]) continue;
         options[m].colour_by =
             plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
         const fs::path svg = dir / (stems[m] + ".svg");
@@ -659,8 +672,10 @@ void structure_figures(Figure_writer& fw) {
 
 }  // namespace
 
-void write_study_figures(Study& st, const Run_control& control) {
-  Figure_writer fw{st, st.out / "figures", {}};
+void write_study_figures(Study& st, Figure_part part, const Run_control& control) {
+  if (part.count == 0 || part.index >= part.count)
+    throw Error("figure part " + std::to_string(part.index) + " of " + std::to_string(part.count) + " does not exist");
+  Figure_writer fw{st, st.out / "figures", part, 0, {}};
   io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
@@ -671,11 +686,12 @@ void write_study_figures(Study& st, const Run_control& control) {
     const std::string stem = "snapshot_" + file_label(a.amplitude) + "_D" + num(r.aperture);
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
-      fw.later([file = after ? r.discharged_files[k] : a.deposit_files[k], png = fw.dir / (s + ".png"),
-                svg = fw.dir / (s + ".svg"),
-                title = label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
-                        " (D = " + num(r.aperture) +
-                        ")"] { plot::write_snapshot(io::read_packing(file), png, &svg, title); });
+      if (fw.draws())
+        fw.later([file = after ? r.discharged_files[k] : a.deposit_files[k], png = fw.dir / (s + ".png"),
+                  svg = fw.dir / (s + ".svg"),
+                  title = label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
+                          " (D = " + num(r.aperture) +
+                          ")"] { plot::write_snapshot(io::read_packing(file), png, &svg, title); });
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
                     label_of(a.amplitude) +
                     "): disks, thin blue lines for contacts, thick red lines joining mutually stable disks (arches).");
@@ -1122,7 +1138,23 @@ void write_structure_table(std::ostringstream& h, const Study& st) {
 
 }  // namespace
 
-void write_study_report(const Study& st) {
+void write_study_report_viewer(const Study& st, const viewer::Text_sink& out) {
+  if (!st.scene.figures.enabled) return;
+  const viewer::Viewer_data data = report_viewer_data(st);
+  if (data.groups.empty()) return;
+  out("<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
+      "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
+      "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n");
+  viewer::write_viewer_element(data, out);
+}
+
+std::string study_report_viewer(const Study& st) {
+  std::string text;
+  write_study_report_viewer(st, [&](std::string_view piece) { text += piece; });
+  return text;
+}
+
+void write_study_report(const Study& st, const std::optional<std::string>& viewer_section) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>silo: " << html_escape(st.scene.run.name)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
@@ -1175,16 +1207,11 @@ void write_study_report(const Study& st) {
     page.write(h.view());
     h.str({});
   };
-  if (st.scene.figures.enabled) {
-    const viewer::Viewer_data data = report_viewer_data(st);
-    if (!data.groups.empty()) {
-      h << "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
-           "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
-           "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n";
-      flush();
-      viewer::write_viewer_element(data, [&](std::string_view piece) { page.write(piece); });
-    }
-  }
+  flush();
+  if (viewer_section)
+    page.write(*viewer_section);
+  else
+    write_study_report_viewer(st, [&](std::string_view piece) { page.write(piece); });
   h << "<h2>Figures</h2>\n";
   for (std::size_t k = 0; k < st.figures.size(); ++k) {
     const std::string& f = st.figures[k];
