@@ -10,9 +10,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 
 #ifdef SILO_HAVE_MPI
@@ -86,13 +90,21 @@ struct Report {
   int rank = 0;
   std::int64_t slot = 0, unit = -1, status = ready;
   std::string message;
+  std::int64_t cpu_us = 0;  // CPU time of the unit's thread, microseconds
 };
+constexpr std::size_t head_bytes = 4 * sizeof(std::int64_t);
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 void send_report(const Report& r) {
-  std::vector<char> buf(24 + r.message.size());
-  const std::int64_t head[3] = {r.slot, r.unit, r.status};
+  std::vector<char> buf(head_bytes + r.message.size());
+  const std::int64_t head[4] = {r.slot, r.unit, r.status, r.cpu_us};
   std::memcpy(buf.data(), head, sizeof head);
-  std::memcpy(buf.data() + 24, r.message.data(), r.message.size());
+  std::memcpy(buf.data() + head_bytes, r.message.data(), r.message.size());
   MPI_Send(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, 0, tag_report, MPI_COMM_WORLD);
 }
 
@@ -105,13 +117,14 @@ bool poll_report(Report& r) {
   MPI_Get_count(&s, MPI_BYTE, &n);
   std::vector<char> buf(static_cast<std::size_t>(n));
   MPI_Recv(buf.data(), n, MPI_BYTE, s.MPI_SOURCE, tag_report, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  std::int64_t head[3];
+  std::int64_t head[4];
   std::memcpy(head, buf.data(), sizeof head);
   r.rank = s.MPI_SOURCE;
   r.slot = head[0];
   r.unit = head[1];
   r.status = head[2];
-  r.message.assign(buf.data() + 24, buf.size() - 24);
+  r.cpu_us = head[3];
+  r.message.assign(buf.data() + head_bytes, buf.size() - head_bytes);
   return true;
 }
 
@@ -151,6 +164,7 @@ class Unit_slot {
   void start(std::size_t unit) {
     finished_ = false;
     thread_ = std::thread([this, unit] {
+      const double cpu0 = thread_cpu_seconds();
       try {
         job_.run_unit(unit, control_);
         outcome_ = {0, 0, static_cast<std::int64_t>(unit), done, ""};
@@ -161,6 +175,7 @@ class Unit_slot {
       } catch (...) {
         outcome_ = {0, 0, static_cast<std::int64_t>(unit), failed, "unknown error"};
       }
+      outcome_.cpu_us = std::llround(1e6 * (thread_cpu_seconds() - cpu0));
       finished_ = true;
     });
   }
@@ -249,6 +264,21 @@ void work(const Mpi_session& mpi, const std::function<Work_job()>& make_job, con
   // kill rank 0 before it printed the message.
 }
 
+// SILO_UNIT_LOG=FILE (docs/cluster.md): one CSV row per unit and one for rank 0's final
+// step: seconds since the first unit was handed out, and the CPU seconds of its thread.
+template <class Times>
+void write_unit_log(const std::string& file, const std::vector<std::string>& names, const Times& times,
+                    double finish_start, double finish_end, double finish_cpu) {
+  std::ofstream out(file);
+  out << "unit,rank,slot,start_s,end_s,cpu_s\n";
+  const auto field = [](double v) { return io::format_double(std::round(v * 1e4) / 1e4); };
+  for (std::size_t u = 0; u < names.size(); ++u)
+    out << names[u] << "," << times[u].rank << "," << times[u].slot << "," << field(times[u].start) << ","
+        << field(times[u].end) << "," << field(times[u].cpu) << "\n";
+  out << "finish,0,-1," << field(finish_start) << "," << field(finish_end) << "," << field(finish_cpu) << "\n";
+  if (!out) throw Error(file + ": cannot write the unit log (SILO_UNIT_LOG)");
+}
+
 // Rank 0: prepare, hand the units out (its own slots included), finish.
 void coordinate(const Mpi_session& mpi, const std::function<Work_job()>& make_job, const Run_control& control) {
   std::string error;      // the first failure, as the message rank 0 throws
@@ -303,6 +333,16 @@ void coordinate(const Mpi_session& mpi, const std::function<Work_job()>& make_jo
     throw Error("rank " + std::to_string(rank) + " reported on slot " + std::to_string(slot) + ", which it lacks");
   };
 
+  // Per unit: when it was handed out and reported, where, and its CPU time (SILO_UNIT_LOG).
+  struct Unit_time {
+    int rank = -1;
+    std::int64_t slot = -1;
+    double start = 0, end = 0, cpu = 0;
+  };
+  std::vector<Unit_time> times(scheduler.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+
   Progress_task bar(control, "units", "units", static_cast<double>(scheduler.size()));
   auto handle = [&](const Report& r) {
     if (!heard[static_cast<std::size_t>(r.rank)]) {
@@ -325,6 +365,9 @@ void coordinate(const Mpi_session& mpi, const std::function<Work_job()>& make_jo
     const std::string where =
         r.unit >= 0 ? "rank " + std::to_string(r.rank) + ", " + job->units.at(static_cast<std::size_t>(r.unit)) : "";
     if (r.status == done) {
+      Unit_time& t = times.at(static_cast<std::size_t>(r.unit));
+      t.end = now();
+      t.cpu = 1e-6 * static_cast<double>(r.cpu_us);
       scheduler.done(static_cast<std::size_t>(r.unit));
       bar.advance(static_cast<double>(scheduler.finished()));
     } else if (r.status == failed) {
@@ -359,6 +402,7 @@ void coordinate(const Mpi_session& mpi, const std::function<Work_job()>& make_jo
       std::optional<std::size_t> u;
       if (!aborting) u = scheduler.next();
       if (u) {
+        times[*u] = {w.rank, w.slot, now(), 0, 0};
         w.state = Worker::State::busy;
         w.unit = static_cast<std::int64_t>(*u);
         if (w.rank == 0)
@@ -379,8 +423,11 @@ void coordinate(const Mpi_session& mpi, const std::function<Work_job()>& make_jo
   int status = !error.empty() ? 1 : !stop_note.empty() ? 130 : 0;
   if (status == 0) {
     bar.finish();
+    const double finish_start = now(), finish_cpu = thread_cpu_seconds();
     try {
       job->finish(control);
+      if (const char* log = std::getenv("SILO_UNIT_LOG"); log && *log)
+        write_unit_log(log, job->units, times, finish_start, now(), thread_cpu_seconds() - finish_cpu);
     } catch (const Stopped& e) {
       stop_note = e.what();
       status = e.status();
