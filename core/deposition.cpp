@@ -260,8 +260,8 @@ class Engine final : public Engine_base {
         skip_to_next_examination();
         continue;
       }
-      visit_.clear();
-      for (const int i : active_) visit_.push_back({p_.y[i], i});
+      visit_.resize(active_.size());
+      for (std::size_t k = 0; k < active_.size(); ++k) visit_[k] = {p_.y[active_[k]], active_[k]};
       // Members falling in lock-step are progress too.
       moved_this_sweep_ = group_ && !group_->empty();
       const std::size_t group_left = group_ ? group_->size() : 0;

@@ -46,14 +46,13 @@ bool try_displacement(Packing& p, geo::Cell_grid& index, double r_max, std::size
   } else if (x - r < 0 || x + r > W) {
     return false;
   }
-  bool overlap = false;
-  index.for_each_within({x, y}, r + r_max, [&](int id, double shift) {
+  const bool overlap = index.any_within({x, y}, r + r_max, [&](int id, double shift) {
     const auto k = static_cast<std::size_t>(id);
-    if (k == i || overlap) return;
+    if (k == i) return false;
     const double ex = p.x[k] + shift - x;
     const double ey = p.y[k] - y;
     const double contact = r + p.r[k];
-    if (ex * ex + ey * ey < contact * contact) overlap = true;
+    return ex * ex + ey * ey < contact * contact;
   });
   if (overlap) return false;
   p.x[i] = x;

@@ -55,7 +55,13 @@ class Cell_grid {
     const Cell_key k = key_of(p);
     const Cell_key& w = where_[static_cast<std::size_t>(id)];
     if (k.row == w.row && k.col == w.col) {
-      cell(w)[static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)])] = {p.x, p.y, id};
+      // Same cell (most moves): update the entry in place; a placed point's
+      // dense cell exists, so no lookup that may grow the rows is needed.
+      const auto s = static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)]);
+      if (k.row < dense_rows_max_)
+        dense_[static_cast<std::size_t>(k.row * cols_ + k.col)][s] = {p.x, p.y, id};
+      else
+        sparse_.find(k)->second[s] = {p.x, p.y, id};
       return;
     }
     unplace(id);
@@ -75,6 +81,22 @@ class Cell_grid {
   // Calls f(id, shift_x) for every stored point within `radius` of p.
   template <class F>
   void for_each_within(Point p, double radius, F&& f) const {
+    visit(p, radius, [&](int id, double shift) {
+      f(id, shift);
+      return false;
+    });
+  }
+  // True if pred(id, shift_x) holds for some stored point within `radius` of p
+  // (the points are visited as by for_each_within, up to the first that holds).
+  template <class Pred>
+  bool any_within(Point p, double radius, Pred&& pred) const {
+    return visit(p, radius, pred);
+  }
+
+ private:
+  // Visits the points within radius of p until f(id, shift) returns true; returns whether it did.
+  template <class F>
+  bool visit(Point p, double radius, F&& f) const {
     const double r2 = radius * radius;
     const std::int64_t row_lo = row_of(p.y - radius), row_hi = row_of(p.y + radius);
     std::int64_t col_lo = col_index(p.x - radius), col_hi = col_index(p.x + radius);
@@ -83,10 +105,7 @@ class Cell_grid {
       col_hi = std::min<std::int64_t>(col_hi, cols_ - 1);
     }
     const double n_cells = static_cast<double>(row_hi - row_lo + 1) * static_cast<double>(col_hi - col_lo + 1);
-    if (n_cells > static_cast<double>(all_.size()) + 16) {
-      scan_all(p, radius, f);
-      return;
-    }
+    if (n_cells > static_cast<double>(all_.size()) + 16) return scan_all(p, radius, f);
     const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
     for (std::int64_t row = row_lo; row <= row_hi; ++row) {
       const bool dense = row < dense_rows;
@@ -110,13 +129,13 @@ class Cell_grid {
         }
         for (const Entry& e : *v) {
           const double dx = e.x + shift - p.x, dy = e.y - p.y;
-          if (dx * dx + dy * dy <= r2) f(e.id, shift);
+          if (dx * dx + dy * dy <= r2 && f(e.id, shift)) return true;
         }
       }
     }
+    return false;
   }
 
- private:
   struct Entry {
     double x, y;
     int id;
@@ -194,14 +213,14 @@ class Cell_grid {
     if (v.empty() && k.row >= dense_rows_max_) sparse_.erase(k);
   }
   template <class F>
-  void scan_all(Point p, double radius, F& f) const {
+  bool scan_all(Point p, double radius, F& f) const {
     const double r2 = radius * radius;
     for (const int id : all_) {
       const Cell_key k = where_[static_cast<std::size_t>(id)];
       const Entry& e = (*find_cell(k))[static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)])];
       if (!periodic_) {
         const double dx = e.x - p.x, dy = e.y - p.y;
-        if (dx * dx + dy * dy <= r2) f(id, 0.0);
+        if (dx * dx + dy * dy <= r2 && f(id, 0.0)) return true;
         continue;
       }
       // Every image within reach: x + k W for the k near (p.x - x) / W.
@@ -211,9 +230,10 @@ class Cell_grid {
       for (double k = k_lo; k <= k_hi; ++k) {
         const double shift = k * width_;
         const double dx = e.x + shift - p.x;
-        if (dx * dx + dy * dy <= r2) f(id, shift);
+        if (dx * dx + dy * dy <= r2 && f(id, shift)) return true;
       }
     }
+    return false;
   }
 
   double width_;
