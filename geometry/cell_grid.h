@@ -64,8 +64,7 @@ class Cell_grid {
         sparse_.find(k)->second[s] = {p.x, p.y, id};
       return;
     }
-    unplace(id);
-    place(id, k, p);
+    relocate(id, k, p);
   }
   void remove(int id) {
     unplace(id);
@@ -106,11 +105,36 @@ class Cell_grid {
     }
     const double n_cells = static_cast<double>(row_hi - row_lo + 1) * static_cast<double>(col_hi - col_lo + 1);
     if (n_cells > static_cast<double>(all_.size()) + 16) return scan_all(p, radius, f);
+    auto scan = [&](const std::vector<Entry>& v, double shift) {
+      for (const Entry& e : v) {
+        const double dx = e.x + shift - p.x, dy = e.y - p.y;
+        if (dx * dx + dy * dy <= r2 && f(e.id, shift)) return true;
+      }
+      return false;
+    };
     const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
+    // Periodic: column col is cell col - k cols_ of image k (shift k W), k = floor(col / cols_).
+    const std::int64_t k_lo = periodic_ ? floor_div(col_lo, cols_) : 0;
     for (std::int64_t row = row_lo; row <= row_hi; ++row) {
-      const bool dense = row < dense_rows;
-      if (!dense && (sparse_.empty() || row < dense_rows_max_)) continue;
-      const std::vector<Entry>* row_cells = dense ? &dense_[static_cast<std::size_t>(row * cols_)] : nullptr;
+      if (row < dense_rows) {
+        const std::vector<Entry>* row_cells = &dense_[static_cast<std::size_t>(row * cols_)];
+        if (!periodic_) {
+          for (std::int64_t col = col_lo; col <= col_hi; ++col)
+            if (scan(row_cells[col], 0.0)) return true;
+          continue;
+        }
+        std::int64_t k = k_lo, c = col_lo - k_lo * cols_;
+        double shift = static_cast<double>(k) * width_;
+        for (std::int64_t col = col_lo; col <= col_hi; ++col) {
+          if (scan(row_cells[c], shift)) return true;
+          if (++c == cols_) {
+            c = 0;
+            shift = static_cast<double>(++k) * width_;
+          }
+        }
+        continue;
+      }
+      if (sparse_.empty() || row < dense_rows_max_) continue;
       for (std::int64_t col = col_lo; col <= col_hi; ++col) {
         std::int64_t c = col;
         double shift = 0;
@@ -119,18 +143,8 @@ class Cell_grid {
           c = col - k * cols_;
           shift = static_cast<double>(k) * width_;
         }
-        const std::vector<Entry>* v;
-        if (dense) {
-          v = &row_cells[c];
-        } else {
-          const auto it = sparse_.find({row, c});
-          if (it == sparse_.end()) continue;
-          v = &it->second;
-        }
-        for (const Entry& e : *v) {
-          const double dx = e.x + shift - p.x, dy = e.y - p.y;
-          if (dx * dx + dy * dy <= r2 && f(e.id, shift)) return true;
-        }
+        const auto it = sparse_.find({row, c});
+        if (it != sparse_.end() && scan(it->second, shift)) return true;
       }
     }
     return false;
@@ -196,6 +210,11 @@ class Cell_grid {
       return dense_[i];
     }
     return sparse_[k];
+  }
+  // The point changes cell (out of line: the same-cell update of move stays small enough to inline).
+  [[gnu::noinline]] void relocate(int id, Cell_key k, Point p) {
+    unplace(id);
+    place(id, k, p);
   }
   void place(int id, Cell_key k, Point p) {
     auto& v = cell(k);
