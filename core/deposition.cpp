@@ -165,24 +165,27 @@ class Free_fall_group {
 };
 
 // The first event of a roll (find_roll_event) and what it does (apply_roll).
+// find_roll_event sets j, xj, side, dir, cj, v, t, R and angle, and hit_pos with
+// every event that reads it (disk, wall, base): those are left uninitialised
+// here, which saves zeroing them for each of the millions of rolls of a tap.
 template <class Real>
 struct Roll_event {
-  int j = -1;     // the support rolled on
-  double xj = 0;  // x of its image nearest to the rolling disk
-  int side = 0;   // +1: the disk is right of the support, -1 left
-  int dir = 0;    // -1 clockwise, +1 counter-clockwise
-  geo::Vec<Real> cj{}, v{}, t{};
-  Real R = 0;
+  int j;      // the support rolled on
+  double xj;  // x of its image nearest to the rolling disk
+  int side;   // +1: the disk is right of the support, -1 left
+  int dir;    // -1 clockwise, +1 counter-clockwise
+  geo::Vec<Real> cj, v, t;
+  Real R;
   // Obstacles touched at the start that the motion goes into (no displacement).
   bool base_block = false, wall_block = false;
   int blocker = -1, eq_blocker = -1;
   Support wall = support_none;  // the wall the roll moves toward
   // Otherwise the first event along the arc.
   Event event = Event::step;
-  Real angle = 0;
+  Real angle;
   int hit = -1;
   double hit_shift = 0;
-  geo::Vec<Real> hit_pos{};
+  geo::Vec<Real> hit_pos;
 };
 
 }  // namespace
