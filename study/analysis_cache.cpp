@@ -4,6 +4,8 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -33,12 +35,68 @@ std::string relative_name(const Study& st, const fs::path& file) {
   return file.lexically_relative(st.out).generic_string();
 }
 
+// One description of each stored type's fields, for writing and reading alike:
+// `ar(x, ...)` writes or reads each field in turn.
+template <class Ar>
+void fields(Ar& ar, analysis::Arch_summary& a) {
+  ar(a.fraction_in_arches, a.size_counts, a.blocking_size);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Cage_tracker::State& s) {
+  ar(s.cage, s.frozen, s.x0, s.y0, s.deposits, s.max_fraction, s.last_mean);
+}
+template <class Ar>
+void fields(Ar& ar, Discharge_outcome& o) {
+  ar(o.removed, o.clogged);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Density_cell& c) {
+  auto& s = c.shape;
+  ar(c.index, s.ox, s.oy, s.r_in, s.r_out, s.theta_lo, s.theta_hi, s.x_lo, s.x_hi, s.y_lo, s.y_hi, c.area);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Cell_statistics& c) {
+  ar(c.n_configs, c.density, c.density_sem, c.phi);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Density_map& m) {
+  ar(m.params.family, m.params.rho, m.params.dtheta, m.params.aperture, m.container.width, m.container.aperture,
+     m.container.periodic, m.container.origin_x, m.container.origin_y, m.height, m.mean_disk_area, m.cells, m.stats);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Density_before_after& d) {
+  ar(d.before, d.after);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Histogram& h) {
+  ar(h.lo, h.hi, h.counts, h.below, h.above);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Structure_region_statistics& r) {
+  ar(r.disks, r.contacts, r.mean_coordination, r.psi6_mean, r.mean_local_phi, r.phi, r.anisotropy, r.fabric_major,
+     r.coordination_counts, r.local_phi);
+}
+template <class Ar>
+void fields(Ar& ar, analysis::Structure_ensemble& e) {
+  ar(e.configurations);
+  for (auto& r : e.regions) ar(r);
+  ar(e.psi6_global);
+}
+
+template <class T>
+concept Plain = std::is_arithmetic_v<T> || std::is_enum_v<T>;
+
 class Writer {
  public:
   std::string bytes;
-  template <class T>
-  requires std::is_arithmetic_v<T> || std::is_enum_v<T>
-  void put(T v) {
+  template <class... T>
+  void operator()(const T&... v) {
+    (put(v), ...);
+  }
+
+ private:
+  template <Plain T>
+  void put(const T& v) {
     char b[sizeof v];
     std::memcpy(b, &v, sizeof v);
     bytes.append(b, sizeof v);
@@ -57,69 +115,18 @@ class Writer {
     put(v.has_value());
     if (v) put(*v);
   }
-  void put(const analysis::Arch_summary& a) {
-    put(a.fraction_in_arches);
-    put(a.size_counts);
-    put(a.blocking_size);
+  template <class K, class V>
+  void put(const std::map<K, V>& m) {
+    put(static_cast<std::uint64_t>(m.size()));
+    for (const auto& [k, v] : m) (*this)(k, v);
   }
   void put(const analysis::Cage_tracker& t) {
-    const auto s = t.state();
-    put(s.cage);
-    put(s.frozen);
-    put(s.x0);
-    put(s.y0);
-    put(s.deposits);
-    put(s.max_fraction);
-    put(s.last_mean);
+    auto s = t.state();
+    fields(*this, s);
   }
-  void put(const Discharge_outcome& o) {
-    put(o.removed);
-    put(o.clogged);
-  }
-  void put(const analysis::Density_map& m) {
-    put(m.params.family);
-    put(m.params.rho);
-    put(m.params.dtheta);
-    put(m.params.aperture);
-    put(m.container.width);
-    put(m.container.aperture);
-    put(m.container.periodic);
-    put(m.container.origin_x);
-    put(m.container.origin_y);
-    put(m.height);
-    put(m.mean_disk_area);
-    put(static_cast<std::uint64_t>(m.cells.size()));
-    for (const auto& c : m.cells) {
-      put(c.index);
-      const auto& s = c.shape;
-      for (const double v : {s.ox, s.oy, s.r_in, s.r_out, s.theta_lo, s.theta_hi, s.x_lo, s.x_hi, s.y_lo, s.y_hi})
-        put(v);
-      put(c.area);
-    }
-    put(static_cast<std::uint64_t>(m.stats.size()));
-    for (const auto& c : m.stats) {
-      put(c.n_configs);
-      put(c.density);
-      put(c.density_sem);
-      put(c.phi);
-    }
-  }
-  void put(const analysis::Structure_ensemble& e) {
-    put(e.configurations);
-    for (const auto& r : e.regions) {
-      put(r.disks);
-      put(r.contacts);
-      for (const auto* v :
-           {&r.mean_coordination, &r.psi6_mean, &r.mean_local_phi, &r.phi, &r.anisotropy, &r.fabric_major})
-        put(*v);
-      put(r.coordination_counts);
-      put(r.local_phi.lo);
-      put(r.local_phi.hi);
-      put(r.local_phi.counts);
-      put(r.local_phi.below);
-      put(r.local_phi.above);
-    }
-    put(e.psi6_global);
+  template <class T>
+  void put(const T& x) {
+    fields(*this, const_cast<T&>(x));  // fields() only reads through a Writer
   }
 };
 
@@ -127,18 +134,29 @@ class Reader {
  public:
   Reader(std::string bytes, fs::path file) : bytes_(std::move(bytes)), file_(std::move(file)) {}
   bool at_end() const { return at_ == bytes_.size(); }
-  template <class T>
-  requires std::is_arithmetic_v<T> || std::is_enum_v<T>
-  void get(T& v) {
-    need(sizeof v);
-    std::memcpy(&v, bytes_.data() + at_, sizeof v);
-    at_ += sizeof v;
+  template <class... T>
+  void operator()(T&... v) {
+    (get(v), ...);
   }
   template <class T>
   T take() {
     T v{};
     get(v);
     return v;
+  }
+  // A count, at most the bytes left (each element takes at least one).
+  std::size_t size() {
+    const auto n = take<std::uint64_t>();
+    if (n > bytes_.size() - at_) truncated();
+    return static_cast<std::size_t>(n);
+  }
+
+ private:
+  template <Plain T>
+  void get(T& v) {
+    need(sizeof v);
+    std::memcpy(&v, bytes_.data() + at_, sizeof v);
+    at_ += sizeof v;
   }
   void get(std::string& s) {
     const auto n = size();
@@ -149,95 +167,32 @@ class Reader {
   template <class T>
   void get(std::vector<T>& v) {
     v.clear();
-    const auto n = size();
-    v.reserve(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      T x{};
-      get(x);
-      v.push_back(std::move(x));
-    }
+    v.resize(size());
+    for (auto& x : v) get(x);
   }
   template <class T>
   void get(std::optional<T>& v) {
-    if (!take<bool>()) {
-      v.reset();
-      return;
-    }
-    T x{};
-    get(x);
-    v = std::move(x);
+    v.reset();
+    if (take<bool>()) get(v.emplace());
   }
-  void get(analysis::Arch_summary& a) {
-    get(a.fraction_in_arches);
-    get(a.size_counts);
-    get(a.blocking_size);
+  template <class K, class V>
+  void get(std::map<K, V>& m) {
+    m.clear();
+    for (std::size_t n = size(); n > 0; --n) {
+      K k{};
+      get(k);
+      get(m[k]);
+    }
   }
   void get(analysis::Cage_tracker& t) {
     analysis::Cage_tracker::State s;
-    get(s.cage);
-    get(s.frozen);
-    get(s.x0);
-    get(s.y0);
-    get(s.deposits);
-    get(s.max_fraction);
-    get(s.last_mean);
+    fields(*this, s);
     t = analysis::Cage_tracker::from_state(std::move(s));
   }
-  void get(Discharge_outcome& o) {
-    get(o.removed);
-    get(o.clogged);
+  template <class T>
+  void get(T& x) {
+    fields(*this, x);
   }
-  void get(analysis::Density_map& m) {
-    get(m.params.family);
-    get(m.params.rho);
-    get(m.params.dtheta);
-    get(m.params.aperture);
-    get(m.container.width);
-    get(m.container.aperture);
-    get(m.container.periodic);
-    get(m.container.origin_x);
-    get(m.container.origin_y);
-    get(m.height);
-    get(m.mean_disk_area);
-    m.cells.resize(size());
-    for (auto& c : m.cells) {
-      get(c.index);
-      auto& s = c.shape;
-      for (double* v : {&s.ox, &s.oy, &s.r_in, &s.r_out, &s.theta_lo, &s.theta_hi, &s.x_lo, &s.x_hi, &s.y_lo, &s.y_hi})
-        get(*v);
-      get(c.area);
-    }
-    m.stats.resize(size());
-    for (auto& c : m.stats) {
-      get(c.n_configs);
-      get(c.density);
-      get(c.density_sem);
-      get(c.phi);
-    }
-  }
-  void get(analysis::Structure_ensemble& e) {
-    get(e.configurations);
-    for (auto& r : e.regions) {
-      get(r.disks);
-      get(r.contacts);
-      for (auto* v : {&r.mean_coordination, &r.psi6_mean, &r.mean_local_phi, &r.phi, &r.anisotropy, &r.fabric_major})
-        get(*v);
-      get(r.coordination_counts);
-      get(r.local_phi.lo);
-      get(r.local_phi.hi);
-      get(r.local_phi.counts);
-      get(r.local_phi.below);
-      get(r.local_phi.above);
-    }
-    get(e.psi6_global);
-  }
-  std::size_t size() {
-    const auto n = take<std::uint64_t>();
-    if (n > bytes_.size()) truncated();
-    return static_cast<std::size_t>(n);
-  }
-
- private:
   void need(std::size_t n) {
     if (n > bytes_.size() - at_) truncated();
   }
@@ -249,6 +204,20 @@ class Reader {
   std::size_t at_ = 0;
 };
 
+// The fields of one aperture's results, its discharged files as names in the folder.
+template <class Ar>
+void aperture_fields(Ar& ar, Amplitude_results::Aperture_results& r, std::vector<std::string>& discharged) {
+  ar(r.aperture, discharged, r.outcomes, r.arches_after, r.density_csvs, r.density, r.structure_before,
+     r.structure_after);
+}
+
+// The derived fields of an amplitude (its apertures aside).
+template <class Ar>
+void amplitude_fields(Ar& ar, Amplitude_results& a) {
+  ar(a.phi_bulk, a.phi_global, a.replicas, a.taps, a.sampling_height, a.bed_heights, a.chain_positions, a.arches_before,
+     a.structure, a.structure_rows.configurations, a.structure_rows.distributions);
+}
+
 std::string amplitude_label(double a) { return a > 0 ? "A" + io::format_double(a) : "deposits"; }
 
 }  // namespace
@@ -258,44 +227,19 @@ fs::path analysis_cache_file(const Study& st, std::size_t amplitude) {
 }
 
 void write_analysis_cache(const Study& st, std::size_t amplitude) {
-  const Amplitude_results& a = st.amplitudes.at(amplitude);
+  Amplitude_results& a = const_cast<Amplitude_results&>(st.amplitudes.at(amplitude));  // only read
   Writer w;
   w.bytes = magic;
-  w.put(byte_order_mark);
-  w.put(scene_key(st));
-  w.put(a.amplitude);
   std::vector<std::string> files;
   for (const auto& f : a.deposit_files) files.push_back(relative_name(st, f));
-  w.put(files);
-  w.put(a.phi_bulk);
-  w.put(a.phi_global);
-  w.put(a.replicas);
-  w.put(a.taps);
-  w.put(a.sampling_height);
-  w.put(a.bed_heights);
-  w.put(a.chain_positions);
-  w.put(a.arches_before);
-  w.put(static_cast<std::uint64_t>(a.apertures.size()));
-  for (const auto& r : a.apertures) {
-    w.put(r.aperture);
+  w(byte_order_mark, scene_key(st), a.amplitude, files);
+  amplitude_fields(w, a);
+  w(static_cast<std::uint64_t>(a.apertures.size()));
+  for (auto& r : a.apertures) {
     files.clear();
     for (const auto& f : r.discharged_files) files.push_back(relative_name(st, f));
-    w.put(files);
-    w.put(r.outcomes);
-    w.put(r.arches_after);
-    w.put(r.density_csvs);
-    w.put(static_cast<std::uint64_t>(r.density.size()));
-    for (const auto& [stem, maps] : r.density) {
-      w.put(stem);
-      w.put(maps.before);
-      w.put(maps.after);
-    }
-    w.put(r.structure_before);
-    w.put(r.structure_after);
+    aperture_fields(w, r, files);
   }
-  w.put(a.structure);
-  w.put(a.structure_rows.configurations);
-  w.put(a.structure_rows.distributions);
   const fs::path file = analysis_cache_file(st, amplitude);
   io::create_folder(file.parent_path());
   io::write_file_atomically(file, w.bytes);
@@ -310,49 +254,22 @@ bool read_analysis_cache(Study& st, std::size_t amplitude) {
   if (bytes.compare(0, head.size(), head) != 0) return false;
   Reader r(bytes.substr(head.size()), file);
   if (r.take<std::uint32_t>() != byte_order_mark) return false;
-  std::string key;
-  r.get(key);
   Amplitude_results& a = st.amplitudes.at(amplitude);
-  if (key != scene_key(st) || r.take<double>() != a.amplitude) return false;
-  std::vector<std::string> files;
-  r.get(files);
+  if (r.take<std::string>() != scene_key(st) || r.take<double>() != a.amplitude) return false;
+  std::vector<std::string> files = r.take<std::vector<std::string>>();
   if (files.size() != a.deposit_files.size()) return false;
   for (std::size_t k = 0; k < files.size(); ++k)
     if (files[k] != relative_name(st, a.deposit_files[k])) return false;
   Amplitude_results got;
   got.amplitude = a.amplitude;
   got.deposit_files = a.deposit_files;
-  r.get(got.phi_bulk);
-  r.get(got.phi_global);
-  r.get(got.replicas);
-  r.get(got.taps);
-  r.get(got.sampling_height);
-  r.get(got.bed_heights);
-  r.get(got.chain_positions);
-  r.get(got.arches_before);
+  amplitude_fields(r, got);
   got.apertures.resize(r.size());
   for (auto& ap : got.apertures) {
-    r.get(ap.aperture);
-    r.get(files);
+    aperture_fields(r, ap, files);
     for (const auto& f : files) ap.discharged_files.push_back(st.out / fs::path(f));
-    r.get(ap.outcomes);
     ap.stats = discharge_statistics(ap.outcomes);
-    r.get(ap.arches_after);
-    r.get(ap.density_csvs);
-    const std::size_t maps = r.size();
-    for (std::size_t m = 0; m < maps; ++m) {
-      std::string stem;
-      r.get(stem);
-      auto& both = ap.density[stem];
-      r.get(both.before);
-      r.get(both.after);
-    }
-    r.get(ap.structure_before);
-    r.get(ap.structure_after);
   }
-  r.get(got.structure);
-  r.get(got.structure_rows.configurations);
-  r.get(got.structure_rows.distributions);
   if (!r.at_end()) throw Error(file.string() + ": damaged analysis file (remove it to analyse again)");
   a = std::move(got);
   return true;

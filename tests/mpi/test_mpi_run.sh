@@ -67,9 +67,10 @@ identity)
   cmp -s "$work/a.json" "$work/b.json" || fail "discharge JSON differs"
   ;;
 kill)
-  # A longer scene, so that the job is still running when a rank is killed.
+  # A longer scene, so that the job is still running when a rank is killed (without the
+  # structure stage, which the identity test covers).
   sed -e 's/^count = 40/count = 120/' -e 's/^production_taps = 4/production_taps = 40/' \
-    -e 's/^width = 6.0/width = 10.0/' "$scene" > "$work/long.toml"
+    -e 's/^width = 6.0/width = 10.0/' -e '/^\[structure\]/,$d' "$scene" > "$work/long.toml"
   mkdir -p "$work/one" "$work/three"
   (cd "$work/one" && "$silo" run "$work/long.toml" --out run --quiet --threads 2)
   cd "$work/three"
