@@ -125,12 +125,12 @@ class Free_fall_group {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
     queue_.push_back({sweep, g});
-    std::push_heap(queue_.begin(), queue_.end(), later);
+    std::push_heap(queue_.begin(), queue_.end(), Later{});
   }
   // The next member due for examination at `sweep` (false if none).
   bool pop_due(std::int64_t sweep, int& g) {
     while (!queue_.empty() && queue_.front().sweep <= sweep) {
-      std::pop_heap(queue_.begin(), queue_.end(), later);
+      std::pop_heap(queue_.begin(), queue_.end(), Later{});
       const Wake w = queue_.back();
       queue_.pop_back();
       if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
@@ -155,7 +155,12 @@ class Free_fall_group {
     std::int64_t sweep;
     int id;
   };
-  static bool later(const Wake& a, const Wake& b) { return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id); }
+  // (A function object, not a function pointer: the heap operations inline it.)
+  struct Later {
+    bool operator()(const Wake& a, const Wake& b) const {
+      return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id);
+    }
+  };
 
   geo::Cell_grid frame_;
   std::vector<std::int64_t> base_, scheduled_;
@@ -272,7 +277,7 @@ class Engine final : public Engine_base {
       while (k < visit_.size() || !late_.empty()) {
         // Members woken during the sweep take their place in the sweep order.
         if (!late_.empty() && (k == visit_.size() || key_less(late_.front(), visit_[k]))) {
-          std::pop_heap(late_.begin(), late_.end(), later_key);
+          std::pop_heap(late_.begin(), late_.end(), Later_key{});
           current_ = late_.back();
           late_.pop_back();
         } else {
@@ -389,7 +394,7 @@ class Engine final : public Engine_base {
           front_ = std::max(front_, p_.y[i] + p_.r[i]);
       }
     }
-    std::sort(dormant_.begin(), dormant_.end(), key_less);
+    std::sort(dormant_.begin(), dormant_.end(), [](const Sweep_key& a, const Sweep_key& b) { return key_less(a, b); });
     next_dormant_ = 0;
     sweep_ = 0;
   }
@@ -557,13 +562,15 @@ class Engine final : public Engine_base {
       if (later_this_sweep && gap <= 2 * step_bound_ + margin_) {
         wake(m);
         late_.push_back({ym, m});
-        std::push_heap(late_.begin(), late_.end(), later_key);
+        std::push_heap(late_.begin(), late_.end(), Later_key{});
       } else {
         group_->schedule_by(m, sweep_ + 1 + safe_sweeps(gap - step_bound_, 2 * step_bound_));
       }
     }
   }
-  static bool later_key(const Sweep_key& a, const Sweep_key& b) { return key_less(b, a); }
+  struct Later_key {
+    bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(b, a); }
+  };
 
   // Nothing is active: jump the group ahead to the next scheduled examination.
   void skip_to_next_examination() {
