@@ -121,7 +121,7 @@ std::vector<std::string> study_warnings(const Study& study);
 
 // 5. Density maps of the clogged runs, before and after (density/); nothing
 //    without an [analysis] section.
-void run_density(Study& study);
+void run_density(Study& study, const Run_control& control = {});
 
 // 5b. Per-grain structure (only with a [structure] section; docs/structure.md):
 //    of every stored deposit, and of the clogged runs before and after each
@@ -156,7 +156,8 @@ void read_amplitude_deposits(Study& study, std::size_t amplitude);
 // The options of analysis::analyse_structure that a [structure] section gives.
 analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& structure);
 
-// 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures.
+// 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures. The figures
+// are drawn in parallel on study_threads(study, control); the files do not depend on the count.
 // Figures are numbered in report order; only those with number % part.count ==
 // part.index are drawn (and none without part.draw), every one is listed: several
 // processes draw the figures of one study in parts (study/work_job.h).
@@ -164,7 +165,7 @@ struct Figure_part {
   std::size_t index = 0, count = 1;
   bool draw = true;
 };
-void write_study_figures(Study& study, Figure_part part = {});
+void write_study_figures(Study& study, Figure_part part = {}, const Run_control& control = {});
 
 // 7. summary.json and index.html.
 void write_study_summary(const Study& study);

@@ -178,7 +178,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
         break;
       case Unit::Kind::figures: {
         Study whole = analysed_study(*st, control, false);
-        write_study_figures(whole, {unit.index, *figure_parts, true});
+        write_study_figures(whole, {unit.index, *figure_parts, true}, control);
         break;
       }
     }
