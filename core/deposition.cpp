@@ -125,12 +125,12 @@ class Free_fall_group {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
     queue_.push_back({sweep, g});
-    std::push_heap(queue_.begin(), queue_.end(), later);
+    std::push_heap(queue_.begin(), queue_.end(), Later{});
   }
   // The next member due for examination at `sweep` (false if none).
   bool pop_due(std::int64_t sweep, int& g) {
     while (!queue_.empty() && queue_.front().sweep <= sweep) {
-      std::pop_heap(queue_.begin(), queue_.end(), later);
+      std::pop_heap(queue_.begin(), queue_.end(), Later{});
       const Wake w = queue_.back();
       queue_.pop_back();
       if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
@@ -155,7 +155,12 @@ class Free_fall_group {
     std::int64_t sweep;
     int id;
   };
-  static bool later(const Wake& a, const Wake& b) { return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id); }
+  // (A function object, not a function pointer: the heap operations inline it.)
+  struct Later {
+    bool operator()(const Wake& a, const Wake& b) const {
+      return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id);
+    }
+  };
 
   geo::Cell_grid frame_;
   std::vector<std::int64_t> base_, scheduled_;
@@ -165,24 +170,27 @@ class Free_fall_group {
 };
 
 // The first event of a roll (find_roll_event) and what it does (apply_roll).
+// find_roll_event sets j, xj, side, dir, cj, v, t, R and angle, and hit_pos with
+// every event that reads it (disk, wall, base): those are left uninitialised
+// here, which saves zeroing them for each of the millions of rolls of a tap.
 template <class Real>
 struct Roll_event {
-  int j = -1;     // the support rolled on
-  double xj = 0;  // x of its image nearest to the rolling disk
-  int side = 0;   // +1: the disk is right of the support, -1 left
-  int dir = 0;    // -1 clockwise, +1 counter-clockwise
-  geo::Vec<Real> cj{}, v{}, t{};
-  Real R = 0;
+  int j;      // the support rolled on
+  double xj;  // x of its image nearest to the rolling disk
+  int side;   // +1: the disk is right of the support, -1 left
+  int dir;    // -1 clockwise, +1 counter-clockwise
+  geo::Vec<Real> cj, v, t;
+  Real R;
   // Obstacles touched at the start that the motion goes into (no displacement).
   bool base_block = false, wall_block = false;
   int blocker = -1, eq_blocker = -1;
   Support wall = support_none;  // the wall the roll moves toward
   // Otherwise the first event along the arc.
   Event event = Event::step;
-  Real angle = 0;
+  Real angle;
   int hit = -1;
   double hit_shift = 0;
-  geo::Vec<Real> hit_pos{};
+  geo::Vec<Real> hit_pos;
 };
 
 }  // namespace
@@ -260,8 +268,8 @@ class Engine final : public Engine_base {
         skip_to_next_examination();
         continue;
       }
-      visit_.clear();
-      for (const int i : active_) visit_.push_back({p_.y[i], i});
+      visit_.resize(active_.size());
+      for (std::size_t k = 0; k < active_.size(); ++k) visit_[k] = {p_.y[active_[k]], active_[k]};
       // Members falling in lock-step are progress too.
       moved_this_sweep_ = group_ && !group_->empty();
       const std::size_t group_left = group_ ? group_->size() : 0;
@@ -269,7 +277,7 @@ class Engine final : public Engine_base {
       while (k < visit_.size() || !late_.empty()) {
         // Members woken during the sweep take their place in the sweep order.
         if (!late_.empty() && (k == visit_.size() || key_less(late_.front(), visit_[k]))) {
-          std::pop_heap(late_.begin(), late_.end(), later_key);
+          std::pop_heap(late_.begin(), late_.end(), Later_key{});
           current_ = late_.back();
           late_.pop_back();
         } else {
@@ -386,7 +394,7 @@ class Engine final : public Engine_base {
           front_ = std::max(front_, p_.y[i] + p_.r[i]);
       }
     }
-    std::sort(dormant_.begin(), dormant_.end(), key_less);
+    std::sort(dormant_.begin(), dormant_.end(), [](const Sweep_key& a, const Sweep_key& b) { return key_less(a, b); });
     next_dormant_ = 0;
     sweep_ = 0;
   }
@@ -554,13 +562,15 @@ class Engine final : public Engine_base {
       if (later_this_sweep && gap <= 2 * step_bound_ + margin_) {
         wake(m);
         late_.push_back({ym, m});
-        std::push_heap(late_.begin(), late_.end(), later_key);
+        std::push_heap(late_.begin(), late_.end(), Later_key{});
       } else {
         group_->schedule_by(m, sweep_ + 1 + safe_sweeps(gap - step_bound_, 2 * step_bound_));
       }
     }
   }
-  static bool later_key(const Sweep_key& a, const Sweep_key& b) { return key_less(b, a); }
+  struct Later_key {
+    bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(b, a); }
+  };
 
   // Nothing is active: jump the group ahead to the next scheduled examination.
   void skip_to_next_examination() {
