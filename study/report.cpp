@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
+#include "core/parallel.h"
 #include "plot/plot.h"
 #include "study/manifest.h"
 #include "study/pipeline.h"
@@ -52,11 +54,15 @@ std::vector<double> fractions(const std::vector<analysis::Arch_summary>& reps) {
 
 // ----- figures --------------------------------------------------------------
 
+// The figures are listed (names and captions, in report order) as they are decided, and
+// drawn at the end by draw(), in parallel: each drawing is independent, writes its own
+// files and depends on nothing the others do, so the files are the same on any team.
 struct Figure_writer {
   Study& st;
   fs::path dir;
   Figure_part part;
   std::size_t next = 0;  // number of the next figure, in report order
+  std::vector<std::function<void()>> drawings;
   // Whether this call draws the next figure: call once per figure, before add().
   bool draws() {
     const bool mine = part.draw && next % part.count == part.index;
@@ -67,12 +73,18 @@ struct Figure_writer {
     st.figures.push_back(stem + ".png");
     st.captions[stem + ".png"] = caption;
   }
+  void later(std::function<void()> drawing) { drawings.push_back(std::move(drawing)); }
   void plot(const plot::Plot& p, const std::string& stem, const std::string& caption) {
-    if (draws()) {
-      const fs::path svg = dir / (stem + ".svg");
-      plot::write_plot(p, dir / (stem + ".png"), &svg);
-    }
+    if (draws())
+      later([p, png = dir / (stem + ".png"), svg = dir / (stem + ".svg")] { plot::write_plot(p, png, &svg); });
     add(stem, caption);
+  }
+  void draw(int threads) {
+    run_jobs_in_parallel(drawings.size(), threads, [&](std::size_t k) {
+      drawings[k]();
+      drawings[k] = nullptr;  // frees what it held
+    });
+    drawings.clear();
   }
 };
 
@@ -499,19 +511,15 @@ void structure_figures(Figure_writer& fw) {
     const std::size_t k = discharged ? snapshot_run(a.apertures[0]) : 0;
     std::vector<bool> draw{fw.draws()};
     if (discharged) draw.push_back(fw.draws());
-    std::vector<Packing> packings;
-    std::vector<std::vector<double>> maps;
-    if (std::find(draw.begin(), draw.end(), true) != draw.end()) {  // one colour range for both maps
-      packings.push_back(io::read_packing(a.deposit_files[k]));
-      if (discharged) packings.push_back(io::read_packing(a.apertures[0].discharged_files[k]));
-      for (const Packing& p : packings) maps.push_back(local_phi_values(p, o));
-    }
-    const auto [lo, hi] = local_phi_range(maps);
+    std::vector<fs::path> files{a.deposit_files[k]};
+    if (discharged) files.push_back(a.apertures[0].discharged_files[k]);
     const std::string stem =
         "local_phi_map_" + file_label(a.amplitude) + (discharged ? "_D" + num(a.apertures[0].aperture) : "");
-    for (std::size_t m = 0; m < draw.size(); ++m) {
+    std::vector<std::string> stems;
+    std::vector<plot::Snapshot_options> options;
+    for (std::size_t m = 0; m < files.size(); ++m) {
       const bool after = m == 1;
-      const std::string s = stem + (discharged ? (after ? "_after" : "_before") : "");
+      stems.push_back(stem + (discharged ? (after ? "_after" : "_before") : ""));
       plot::Snapshot_options so;
       so.title = "Local packing fraction, " + label_of(a.amplitude) +
                  (discharged ? (after ? ", after" : ", before") + std::string(" the discharge (D = ") +
@@ -519,17 +527,31 @@ void structure_figures(Figure_writer& fw) {
                              : ", deposit " + std::to_string(k));
       so.contacts = false;
       so.arches = false;  // most disks of a deposit are in some arch: the lines would hide the colours
-      const fs::path svg = fw.dir / (s + ".svg");
-      if (draw[m]) {
-        so.colour_by =
-            plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
-        plot::write_snapshot(packings[m], fw.dir / (s + ".png"), &svg, so);
-      }
-      fw.add(s, "Local packing fraction (disk area over its power cell) of " +
-                    std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
-                    label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
-                    "); grey: cells reaching the free surface.");
+      options.push_back(std::move(so));
+      fw.add(stems.back(),
+             "Local packing fraction (disk area over its power cell) of " +
+                 std::string(discharged ? (after ? "the discharged state" : "the deposit") : "a deposit") + " (" +
+                 label_of(a.amplitude) + (discharged ? ", D = " + num(a.apertures[0].aperture) : "") +
+                 "); grey: cells reaching the free surface.");
     }
+    // Both maps share one colour range: drawn together.
+    if (std::find(draw.begin(), draw.end(), true) == draw.end()) continue;
+    fw.later([o, files, stems, options, draw, dir = fw.dir]() mutable {
+      std::vector<Packing> packings;
+      std::vector<std::vector<double>> maps;
+      for (const auto& file : files) {
+        packings.push_back(io::read_packing(file));
+        maps.push_back(local_phi_values(packings.back(), o));
+      }
+      const auto [lo, hi] = local_phi_range(maps);
+      for (std::size_t m = 0; m < packings.size(); ++m) {
+        if (!draw[m]) continue;
+        options[m].colour_by =
+            plot::Snapshot_colouring{maps[m], lo, hi, "local packing fraction \u03c0r\u00b2 / power cell area"};
+        const fs::path svg = dir / (stems[m] + ".svg");
+        plot::write_snapshot(packings[m], dir / (stems[m] + ".png"), &svg, options[m]);
+      }
+    });
   }
   const std::vector<Structure_curve> curves = structure_curves(st);
   // Distribution of local_phi over the cells below the free surface.
@@ -650,10 +672,10 @@ void structure_figures(Figure_writer& fw) {
 
 }  // namespace
 
-void write_study_figures(Study& st, Figure_part part) {
+void write_study_figures(Study& st, Figure_part part, const Run_control& control) {
   if (part.count == 0 || part.index >= part.count)
     throw Error("figure part " + std::to_string(part.index) + " of " + std::to_string(part.count) + " does not exist");
-  Figure_writer fw{st, st.out / "figures", part};
+  Figure_writer fw{st, st.out / "figures", part, 0, {}};
   io::create_folder(fw.dir);
   st.figures.clear();
   // Snapshots before and after a discharge: the first clogged run of each amplitude.
@@ -664,12 +686,12 @@ void write_study_figures(Study& st, Figure_part part) {
     const std::string stem = "snapshot_" + file_label(a.amplitude) + "_D" + num(r.aperture);
     for (const bool after : {false, true}) {
       const std::string s = stem + (after ? "_after" : "_before");
-      const fs::path svg = fw.dir / (s + ".svg");
       if (fw.draws())
-        plot::write_snapshot(io::read_packing(after ? r.discharged_files[k] : a.deposit_files[k]),
-                             fw.dir / (s + ".png"), &svg,
-                             label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
-                                 " (D = " + num(r.aperture) + ")");
+        fw.later([file = after ? r.discharged_files[k] : a.deposit_files[k], png = fw.dir / (s + ".png"),
+                  svg = fw.dir / (s + ".svg"),
+                  title = label_of(a.amplitude) + (after ? ", after the discharge" : ", before the discharge") +
+                          " (D = " + num(r.aperture) +
+                          ")"] { plot::write_snapshot(io::read_packing(file), png, &svg, title); });
       fw.add(s, std::string(after ? "After" : "Before") + " the discharge through D = " + num(r.aperture) + " (" +
                     label_of(a.amplitude) +
                     "): disks, thin blue lines for contacts, thick red lines joining mutually stable disks (arches).");
@@ -804,6 +826,7 @@ void write_study_figures(Study& st, Figure_part part) {
   if (n_apertures == 0) density_figures(fw, 0, 0);
   for (std::size_t ai = 0; ai < n_apertures; ++ai) density_figures(fw, st.scene.container.apertures[ai], ai);
   structure_figures(fw);
+  fw.draw(study_threads(st, control));
 }
 
 namespace {
@@ -1115,14 +1138,20 @@ void write_structure_table(std::ostringstream& h, const Study& st) {
 
 }  // namespace
 
-std::string study_report_viewer(const Study& st) {
-  if (!st.scene.figures.enabled) return "";
+void write_study_report_viewer(const Study& st, const viewer::Text_sink& out) {
+  if (!st.scene.figures.enabled) return;
   const viewer::Viewer_data data = report_viewer_data(st);
-  if (data.groups.empty()) return "";
-  return "<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
-         "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
-         "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n" +
-         viewer::viewer_element(data);
+  if (data.groups.empty()) return;
+  out("<h2>Packings</h2>\n<p>The stored deposits and their discharged states, one set per amplitude and "
+      "aperture (docs/viewer.md): drag to pan, wheel to zoom, point at or click a disk for its supports and "
+      "arch. Lengths in disk diameters; density overlays are the means of the density CSVs.</p>\n");
+  viewer::write_viewer_element(data, out);
+}
+
+std::string study_report_viewer(const Study& st) {
+  std::string text;
+  write_study_report_viewer(st, [&](std::string_view piece) { text += piece; });
+  return text;
 }
 
 void write_study_report(const Study& st, const std::optional<std::string>& viewer_section) {
@@ -1171,7 +1200,18 @@ void write_study_report(const Study& st, const std::optional<std::string>& viewe
   h << "</table>\n";
   write_chain_section(h, st);
   if (st.scene.structure) write_structure_table(h, st);
-  h << (viewer_section ? *viewer_section : study_report_viewer(st));
+  // The page goes to the file as it is made (the viewer's data and the inline figures
+  // are tens of MB for a reference study): `h` holds one section at a time.
+  io::Atomic_file_writer page(st.out / "index.html");
+  const auto flush = [&] {
+    page.write(h.view());
+    h.str({});
+  };
+  flush();
+  if (viewer_section)
+    page.write(*viewer_section);
+  else
+    write_study_report_viewer(st, [&](std::string_view piece) { page.write(piece); });
   h << "<h2>Figures</h2>\n";
   for (std::size_t k = 0; k < st.figures.size(); ++k) {
     const std::string& f = st.figures[k];
@@ -1179,8 +1219,9 @@ void write_study_report(const Study& st, const std::optional<std::string>& viewe
     const std::string stem = f.substr(0, f.size() - 4);
     const fs::path svg = st.out / "figures" / (stem + ".svg");
     h << "<figure id=\"" << html_escape(stem) << "\">";
+    flush();
     if (fs::exists(svg))
-      h << viewer::inline_svg(io::read_file(svg), "f" + std::to_string(k) + "-");
+      page.write(viewer::inline_svg(io::read_file(svg), "f" + std::to_string(k) + "-"));
     else
       h << "<img src=\"figures/" << f << "\" alt=\"" << html_escape(stem) << "\">";
     h << "<figcaption>" << html_escape(it != st.captions.end() ? it->second : stem) << " <a href=\"figures/" << f
@@ -1188,7 +1229,8 @@ void write_study_report(const Study& st, const std::optional<std::string>& viewe
       << "</figcaption></figure>\n";
   }
   h << "<h2>Scene</h2>\n<pre>" << html_escape(scene_to_toml(st.scene)) << "</pre>\n</body></html>\n";
-  io::write_file_atomically(st.out / "index.html", h.str());
+  flush();
+  page.commit();
 }
 
 }  // namespace silo::study
