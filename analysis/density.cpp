@@ -261,16 +261,16 @@ void accumulate_density(std::size_t count, const std::function<Packing(std::size
   constexpr std::size_t block = 64;
   std::vector<Packing> held(std::min(block, count));
   std::vector<std::vector<std::vector<std::int64_t>>> counts(held.size());
-  for (std::size_t first = 0; first < count; first += block) {
-    const std::size_t n = std::min(block, count - first);
-    run_jobs_in_parallel(n, threads, [&](std::size_t k) {
-      held[k] = load(first + k);
-      counts[k].clear();
-      for (const Density_accumulator* acc : accumulators) counts[k].push_back(acc->cell_counts(held[k]));
-    });
-    for (std::size_t k = 0; k < n; ++k)
-      for (std::size_t a = 0; a < accumulators.size(); ++a) accumulators[a]->add(held[k], counts[k][a]);
-  }
+  run_in_ordered_blocks(
+      count, threads, block,
+      [&](std::size_t i, std::size_t k) {
+        held[k] = load(i);
+        counts[k].clear();
+        for (const Density_accumulator* acc : accumulators) counts[k].push_back(acc->cell_counts(held[k]));
+      },
+      [&](std::size_t, std::size_t k) {
+        for (std::size_t a = 0; a < accumulators.size(); ++a) accumulators[a]->add(held[k], counts[k][a]);
+      });
 }
 
 Density_map Density_accumulator::map() const {

@@ -77,18 +77,6 @@ void add_configuration(Structure_ensemble& e, const Packing& p, const Packing_st
 
 namespace {
 
-// Analyses configurations 0..count-1 in parallel, a block at a time, and hands them out in
-// order (the same result on any team). `analyse(c, k)` fills slot k of the block with
-// configuration c (in parallel); `use(c, k)` consumes it on the calling thread.
-template <class Analyse, class Use>
-void in_blocks(std::size_t count, int threads, std::size_t block, Analyse&& analyse, Use&& use) {
-  for (std::size_t first = 0; first < count; first += block) {
-    const std::size_t n = std::min(block, count - first);
-    run_jobs_in_parallel(n, threads, [&](std::size_t k) { analyse(first + k, k); });
-    for (std::size_t k = 0; k < n; ++k) use(first + k, k);
-  }
-}
-
 constexpr std::size_t structure_block = 64;
 
 Packing_structure analyse_configuration(std::size_t c, const std::function<Packing_structure()>& analyse) {
@@ -108,7 +96,7 @@ void for_each_structure(std::span<const Packing> packings, const Structure_optio
     throw Error("structure: " + std::to_string(arches.size()) + " arch reports for " + std::to_string(packings.size()) +
                 " packings");
   std::vector<Packing_structure> done(std::min(structure_block, packings.size()));
-  in_blocks(
+  run_in_ordered_blocks(
       packings.size(), threads, structure_block,
       [&](std::size_t c, std::size_t k) {
         done[k] = analyse_configuration(c, [&] {
@@ -124,7 +112,7 @@ void for_each_structure(std::size_t count, const std::function<Packing(std::size
                         const std::function<void(std::size_t, const Packing&, const Packing_structure&)>& use) {
   std::vector<Packing> held(std::min(structure_block, count));
   std::vector<Packing_structure> done(held.size());
-  in_blocks(
+  run_in_ordered_blocks(
       count, threads, structure_block,
       [&](std::size_t c, std::size_t k) {
         held[k] = load(c);

@@ -29,4 +29,18 @@ void run_jobs_in_parallel(std::size_t n, int threads, Job&& job) {
     if (e) std::rethrow_exception(e);
 }
 
+// Jobs 0..count-1 a block at a time: `work(i, k)` runs in parallel for the block's jobs
+// (i the job, k its slot in the block, below `block`), then `use(i, k)` consumes them one
+// by one, in order, on the calling thread. Streams many inputs through `block` slots of
+// memory with a result independent of the team (e.g. packings read and analysed in
+// parallel, added to an accumulator in order).
+template <class Work, class Use>
+void run_in_ordered_blocks(std::size_t count, int threads, std::size_t block, Work&& work, Use&& use) {
+  for (std::size_t first = 0; first < count; first += block) {
+    const std::size_t n = count - first < block ? count - first : block;
+    run_jobs_in_parallel(n, threads, [&](std::size_t k) { work(first + k, k); });
+    for (std::size_t k = 0; k < n; ++k) use(first + k, k);
+  }
+}
+
 }  // namespace silo

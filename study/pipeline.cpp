@@ -121,16 +121,20 @@ void make_plain_deposit(const Study& st, std::size_t k) {
   io::write_packing(file, p);
 }
 
+// The columns of plain deposits (no chains): replica 0, "tap" k for the k-th deposit.
+void list_plain_deposits(Amplitude_results& a, std::size_t count) {
+  a.replicas.assign(count, 0);
+  a.taps.resize(count);
+  std::iota(a.taps.begin(), a.taps.end(), std::int64_t{0});
+}
+
 // Without tapping: `replicas` deposits from independent random fillings.
 void run_plain_deposits(Study& st, const Run_control& control) {
   io::create_folder(st.out / "deposits");
   const std::size_t count = plain_deposit_count(st.scene);
   Amplitude_results res;
-  res.replicas.assign(count, 0);
-  for (std::size_t k = 0; k < count; ++k) {
-    res.taps.push_back(static_cast<std::int64_t>(k));
-    res.deposit_files.push_back(plain_deposit_file(st, k));
-  }
+  list_plain_deposits(res, count);
+  for (std::size_t k = 0; k < count; ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
   Progress_task bar(control, "deposits", "deposits", static_cast<double>(count));
   std::atomic<bool> skipped{false};
   std::size_t done = 0;
@@ -529,12 +533,7 @@ void run_study_stages(Study& st, const Run_control& control) {
 
 void read_amplitude_deposits(Study& st, std::size_t amplitude) {
   Amplitude_results& a = st.amplitudes.at(amplitude);
-  if (a.amplitude <= 0) {  // plain deposits: as run_plain_deposits lists them
-    a.replicas.assign(a.deposit_files.size(), 0);
-    a.taps.clear();
-    for (std::size_t k = 0; k < a.deposit_files.size(); ++k) a.taps.push_back(static_cast<std::int64_t>(k));
-    return;
-  }
+  if (a.amplitude <= 0) return list_plain_deposits(a, a.deposit_files.size());
   const Ensemble_protocol protocol = tapping_folder(st).protocol;
   if (!protocol.is_fixed_schedule())
     throw Error("A = " + num(a.amplitude) + ": its deposits are known only after every chain ended");

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -166,21 +167,9 @@ void Atomic_file_writer::commit() {
   if (fd_ < 0) throw Error(path_.string() + ": committed twice");
   write_all(buffer_);
   buffer_.clear();
-  const int fd = fd_;
-  fd_ = -1;
-  if (::fsync(fd) != 0) {
-    const int error = errno;
-    ::close(fd);
-    ::unlink(temp_.c_str());
-    temp_.clear();
-    fail_to_write(path_, error);
-  }
-  if (::close(fd) != 0 || ::rename(temp_.c_str(), target_.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(temp_.c_str());
-    temp_.clear();
-    fail_to_write(path_, error);
-  }
+  if (::fsync(fd_) != 0) fail(errno);
+  const int fd = std::exchange(fd_, -1);  // closed below whatever happens
+  if (::close(fd) != 0 || ::rename(temp_.c_str(), target_.c_str()) != 0) fail(errno);
   temp_.clear();
 }
 

@@ -291,13 +291,19 @@ TEST(Blocking, LowestSpanningArchWins) {
   EXPECT_EQ(lowest_spanning_arch(arches, -1, 7, 10, false), std::nullopt);
 }
 
-TEST(Statistics, HistogramAndMeanFraction) {
+// The arch reports of two packings: two two-disk arches (fraction 0.5) and one three-disk arch
+// blocking an aperture of 1.5 (fraction 0.6).
+std::vector<Arch_report> two_packings_reports() {
   Packing one;
   one.container.width = 12;
   add_two_disk_arch(one, 2.5);
   add_two_disk_arch(one, 7.5);
   const auto three = three_disk_arch(1.5);
-  const std::vector<Arch_report> reports{analyse_arches(one), analyse_arches(three.packing)};
+  return {analyse_arches(one), analyse_arches(three.packing)};
+}
+
+TEST(Statistics, HistogramAndMeanFraction) {
+  const std::vector<Arch_report> reports = two_packings_reports();
   const auto counts = arch_size_histogram(reports);
   EXPECT_EQ(counts, (std::vector<std::size_t>{0, 0, 2, 1}));
   EXPECT_DOUBLE_EQ(mean_fraction_in_arches(reports), (0.5 + 0.6) / 2);
@@ -312,12 +318,7 @@ TEST(Statistics, HistogramAndMeanFraction) {
 }
 
 TEST(Statistics, SummariesKeepWhatTheStudyNeeds) {
-  Packing one;
-  one.container.width = 12;
-  add_two_disk_arch(one, 2.5);
-  add_two_disk_arch(one, 7.5);
-  const auto three = three_disk_arch(1.5);
-  const std::vector<Arch_report> reports{analyse_arches(one), analyse_arches(three.packing)};
+  const std::vector<Arch_report> reports = two_packings_reports();
   const std::vector<Arch_summary> summaries{summarize_arches(reports[0]), summarize_arches(reports[1])};
   EXPECT_EQ(arch_size_histogram(summaries), arch_size_histogram(reports));
   EXPECT_EQ(summaries[0].size_counts, (std::vector<std::size_t>{0, 0, 2}));
