@@ -33,8 +33,10 @@
 #include "core/scenes.h"
 #include "study/analysis_cache.h"
 #include "study/ensemble_folder.h"
+#include "study/job_runner.h"
 #include "study/manifest.h"
 #include "study/scene_io.h"
+#include "study/work_job.h"
 
 namespace silo::study {
 
@@ -481,11 +483,15 @@ std::vector<std::string> study_warnings(const Study& st) {
 }
 
 void run_study(Study& st, const Run_control& control) {
-  // One run per folder: a second `silo run` on it is refused here, before it
-  // touches anything, and temporary files of a killed run are cleared.
-  const io::Folder_lock lock(st.out);
-  io::remove_stale_temporaries(st.out);
-  run_study_stages(st, control);
+  // The scene is checked whole before the job is planned from it (nothing is written
+  // for a refused scene); the job's `prepare` checks it again, under the folder's lock.
+  validate_scene(st.scene, st.scene.run.name.empty() ? "scene" : st.scene.run.name);
+  // The units of the study on the threads of this process (study/job_runner.h): one
+  // run per folder (the job locks it before it touches anything, and clears the
+  // temporary files of a killed run), the same files as the stages in order.
+  Work_job job = study_work_job(st, &st);
+  job.threads = study_threads(st, control);
+  run_job(job, control);
 }
 
 void analyse_amplitude(Study& st, std::size_t amplitude, const Run_control& control) {
@@ -614,10 +620,15 @@ void plan_deposits(Study& st) {
     return;
   }
   const Ensemble_protocol protocol = tapping_folder(st).protocol;
+  // Stored deposits in all (the fixed schedule stores every save_every-th production tap).
+  const double stored = static_cast<double>(sc.tapping.amplitudes.size()) *
+                        static_cast<double>(std::max<std::int64_t>(1, sc.tapping.replicas)) *
+                        static_cast<double>(protocol.production_taps / std::max<std::int64_t>(1, protocol.save_every));
+  const bool known = protocol.is_fixed_schedule() && stored <= static_cast<double>(max_planned_deposits);
   for (const double a : sc.tapping.amplitudes) {
     Amplitude_results res;
     res.amplitude = a;
-    if (!protocol.is_fixed_schedule()) {  // the chains decide what they store: nothing known yet
+    if (!known) {  // the chains decide what they store (or too many to list): nothing planned
       st.amplitudes.push_back(std::move(res));
       continue;
     }

@@ -205,7 +205,10 @@ void run_one_plain_deposit(const Study& study, std::size_t deposit);
 // anything: what run_one_discharge needs before the deposits stage ended.
 // When the chains decide what they store (equilibration "auto", storing
 // "decorrelated", a target_sem), nothing is known in advance and the
-// amplitudes' deposit_files stay empty.
+// amplitudes' deposit_files stay empty; so they do when the schedule stores
+// more than max_planned_deposits in all (a plan of units that long would cost
+// more memory than the run; the stages then discharge them in order).
+inline constexpr std::int64_t max_planned_deposits = 20000;
 void plan_deposits(Study& study);
 
 }  // namespace silo::study

@@ -70,7 +70,9 @@ Study analysed_study(const Study& planned, const Run_control& control, bool list
   Study whole;
   whole.scene = planned.scene;
   whole.out = planned.out;
-  run_deposits(whole, control);  // every chain finished: reads (and writes) the ensemble's manifest
+  Run_control quiet = control;  // every chain finished: its (empty) tapping task is not shown again
+  quiet.progress = {};
+  run_deposits(whole, quiet);  // reads (and writes) the ensemble's manifest
   analyse_study(whole, control, write_structure);
   if (list_figures && whole.scene.figures.enabled) write_study_figures(whole, {0, 1, false});
   return whole;
@@ -96,12 +98,15 @@ Work_job study_work_job(const Study& study, Study* finished) {
     std::size_t index = 0, amplitude = 0, aperture = 0;
   };
   auto units = std::make_shared<std::vector<Unit>>();
-  const auto add = [&](Unit u, std::string name, std::vector<std::size_t> needs) {
+  const auto add = [&](Unit u, std::string name, std::vector<std::size_t> needs, Work_job::Unit_progress progress) {
     units->push_back(u);
     job.units.push_back(std::move(name));
     job.needs.push_back(std::move(needs));
+    job.progress.push_back(std::move(progress));
     return units->size() - 1;
   };
+  // The tasks the stages in order report (run_deposits, discharge_ensemble).
+  const double chain_taps = static_cast<double>(sc.tapping.equilibration_taps + sc.tapping.production_taps);
   std::vector<std::size_t> source_unit;  // per amplitude and replica, the unit storing its deposits
   if (tapping) {
     // Longest first: a tap costs more at a larger amplitude (docs/performance-tapping.md), so
@@ -111,10 +116,12 @@ Work_job study_work_job(const Study& study, Study* finished) {
                      [](const Chain_id& a, const Chain_id& b) { return a.amplitude > b.amplitude; });
     source_unit.resize(chains.size());  // chain index = amplitude * replicas + replica
     for (const Chain_id& c : chains)
-      source_unit[c.index] = add({Unit::Kind::chain, c.index, 0, 0}, "chain " + chain_folder_name(c), {});
+      source_unit[c.index] = add({Unit::Kind::chain, c.index, 0, 0}, "chain " + chain_folder_name(c), {},
+                                 {"ensemble", "taps", chain_taps});
   } else {
     for (std::size_t k = 0; k < replicas; ++k)
-      source_unit.push_back(add({Unit::Kind::plain_deposit, k, 0, 0}, "deposit " + std::to_string(k), {}));
+      source_unit.push_back(
+          add({Unit::Kind::plain_deposit, k, 0, 0}, "deposit " + std::to_string(k), {}, {"deposits", "deposits", 1}));
   }
   // Per amplitude, the units its analysis needs: its chains (or plain deposits) and its discharges.
   std::vector<std::vector<std::size_t>> analysis_needs(st->amplitudes.size());
@@ -123,13 +130,15 @@ Work_job study_work_job(const Study& study, Study* finished) {
     const std::size_t per_source = tapping ? count / replicas : 1;  // stored deposits per chain
     for (std::size_t k = 0; k < (tapping ? replicas : source_unit.size()); ++k)
       analysis_needs[a].push_back(tapping ? source_unit[a * replicas + k] : source_unit[k]);
-    for (std::size_t d = 0; d < sc.container.apertures.size(); ++d)
+    for (std::size_t d = 0; d < sc.container.apertures.size(); ++d) {
+      const std::string task = "discharge " +
+                               (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
+                               " D=" + num(sc.container.apertures[d]);
       for (std::size_t k = 0; k < count; ++k)
-        analysis_needs[a].push_back(
-            add({Unit::Kind::discharge, k, a, d},
-                "discharge " + (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
-                    " D=" + num(sc.container.apertures[d]) + " #" + std::to_string(k),
-                {tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]}));
+        analysis_needs[a].push_back(add({Unit::Kind::discharge, k, a, d}, task + " #" + std::to_string(k),
+                                        {tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]},
+                                        {task, "discharges", 1}));
+    }
   }
   // With a fixed schedule, the analysis of each amplitude, then the report and the
   // figures in parts are units too; `finish` reads their results and writes the summary.
@@ -141,13 +150,13 @@ Work_job study_work_job(const Study& study, Study* finished) {
     for (std::size_t a = 0; a < st->amplitudes.size(); ++a)
       analysed.push_back(add({Unit::Kind::analysis, 0, a, 0},
                              "analysis " + (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")),
-                             analysis_needs[a]));
-    add({Unit::Kind::report, 0, 0, 0}, "report", analysed);
+                             analysis_needs[a], {"analysis", "amplitudes", 1}));
+    add({Unit::Kind::report, 0, 0, 0}, "report", analysed, {"report and figures", "parts", 1});
     if (sc.figures.enabled) {
       *figure_parts = std::max<std::size_t>(2, 2 * st->amplitudes.size());
       for (std::size_t g = 0; g < *figure_parts; ++g)
         add({Unit::Kind::figures, g, 0, 0}, "figures " + std::to_string(g + 1) + "/" + std::to_string(*figure_parts),
-            analysed);
+            analysed, {"report and figures", "parts", 1});
     }
   }
   job.lock_folder = st->out;

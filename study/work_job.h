@@ -41,6 +41,16 @@ struct Work_job {
   // Threads of each process, i.e. units it runs at once (one thread each);
   // 0 = the front end's Run_control::threads, and if that is 0 all cores.
   int threads = 0;
+  // Optional, one per unit: the progress task the unit belongs to ("ensemble",
+  // "discharge A1.1 D=2.5"), what that task counts ("taps", "discharges"), and
+  // how much of it the unit is. A one-process run (study/job_runner.h) shows
+  // one task per name, as the stages in order did; a unit's own progress
+  // events in `counts` (a chain's taps) advance it while the unit runs.
+  struct Unit_progress {
+    std::string task, counts;
+    double amount = 1;
+  };
+  std::vector<Unit_progress> progress;
 };
 
 // Dynamic scheduling of a job's units: hands out the first unit (in list order)

@@ -104,13 +104,6 @@ TEST(ProtocolOptions, TargetSemStopsProductionEarly) {
   EXPECT_EQ(capped.taps_done, pr.total_taps());
 }
 
-std::map<std::string, std::string> folder_files(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = test::slurp(e.path());
-  return files;
-}
-
 TEST(ProtocolOptions, StoppedAndResumedFolderEqualsUninterrupted) {
   const fs::path dir = test::temp_dir("protocol_options");
   Ensemble_folder_options o;
@@ -130,7 +123,7 @@ TEST(ProtocolOptions, StoppedAndResumedFolderEqualsUninterrupted) {
   }
   o.stop_after_taps = -1;
   ASSERT_TRUE(run_ensemble_folder(o).complete);
-  EXPECT_EQ(folder_files(dir / "whole"), folder_files(dir / "parts"));
+  EXPECT_EQ(test::folder_files(dir / "whole"), test::folder_files(dir / "parts"));
   EXPECT_TRUE(fs::exists(dir / "whole" / "chains.csv"));
   // Another option on the same folder is refused, naming the key.
   o.protocol.store = Ensemble_protocol::Store::every;

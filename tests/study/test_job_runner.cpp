@@ -1,0 +1,180 @@
+// The threaded runner of work jobs (study/job_runner.h), which is run_study():
+// the folder of the stages in order whatever the thread count, a stop after
+// some units that a rerun resumes without redoing them, a failing unit named
+// in one message, and the progress tasks of the stages.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include "core/error.h"
+#include "core/io/folder_lock.h"
+#include "study/job_runner.h"
+#include "study/pipeline.h"
+#include "study/scene_io.h"
+#include "study/work_job.h"
+#include "support/test_util.h"
+
+namespace silo::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The tiny scene with 2 amplitudes x 2 replicas, discharges that clog, structure.
+Study small_study(const fs::path& out, bool figures) {
+  std::string text = test::slurp(fs::path(SILO_SOURCE_DIR) / "data" / "scenes" / "tiny.toml");
+  text.replace(text.find("aperture = 2.5"), 14, "aperture = 1.6");
+  text.replace(text.find("amplitudes = [1.5]"), 18, "amplitudes = [1.5, 2.0]");
+  text.replace(text.find("save_every = 2"), 14, "save_every = 2\nreplicas = 2");
+  if (!figures) text.replace(text.find("enabled = true"), 14, "enabled = false");
+  text += "\n[structure]\nlocal_phi_bins = 20\n";
+  Study st;
+  st.scene = parse_scene(text, "tiny.toml");
+  st.out = out;
+  return st;
+}
+
+// The stages one after the other on one thread, as run_study did before it ran units.
+void run_stages_in_order(Study& st) {
+  const io::Folder_lock lock(st.out);
+  Run_control one;
+  one.threads = 1;
+  run_study_stages(st, one);
+}
+
+ino_t inode(const fs::path& p) {
+  struct stat s {};
+  if (::stat(p.c_str(), &s) != 0) return 0;
+  return s.st_ino;
+}
+
+TEST(JobRunner, AnyThreadCountGivesTheFolderOfTheStagesInOrder) {
+  const fs::path dir = test::temp_dir("job_runner_threads");
+  for (const bool figures : {false, true}) {  // the figures (slower) on 3 threads only
+    const std::string stages = figures ? "stages_figures" : "stages";
+    Study ref = small_study(dir / stages, figures);
+    run_stages_in_order(ref);
+    const auto expected = test::folder_files(dir / stages);
+    ASSERT_TRUE(expected.count("summary.json") && expected.count("index.html"));
+    EXPECT_EQ(expected.count("figures/phi_vs_tap.png"), figures ? 1u : 0u);
+    for (const int threads : figures ? std::vector<int>{3} : std::vector<int>{1, 2, 3}) {
+      Study st = small_study(dir / (stages + std::to_string(threads)), figures);
+      Run_control control;
+      control.threads = threads;
+      run_study(st, control);
+      EXPECT_EQ(test::folder_files(st.out), expected) << threads << " threads";
+      // The finished study is returned as the stages return it.
+      ASSERT_EQ(st.amplitudes.size(), ref.amplitudes.size());
+      EXPECT_EQ(st.amplitudes[1].phi_bulk, ref.amplitudes[1].phi_bulk);
+      EXPECT_EQ(st.figures, ref.figures);
+    }
+  }
+}
+
+TEST(JobRunner, AStopAfterSomeUnitsResumesWithoutRedoingThem) {
+  const fs::path dir = test::temp_dir("job_runner_stop");
+  Study ref = small_study(dir / "whole", false);
+  run_stages_in_order(ref);
+
+  Study st = small_study(dir / "parts", false);
+  Work_job job = study_work_job(st);
+  job.threads = 2;
+  std::atomic<bool> stop{false};
+  std::atomic<int> finished{0};
+  std::mutex mutex;
+  std::set<std::string> done;  // names of the units that finished
+  const auto run_unit = job.run_unit;
+  job.run_unit = [&](std::size_t u, const Run_control& c) {
+    run_unit(u, c);
+    std::lock_guard lock(mutex);
+    done.insert(job.units[u]);
+    if (++finished == 6) stop = true;  // 4 chains and 2 discharges, or so: mid-job
+  };
+  Run_control control;
+  control.stop = &stop;
+  try {
+    run_job(job, control);
+    FAIL() << "the stopped job returned";
+  } catch (const Stopped& e) {
+    EXPECT_EQ(e.status(), 130);
+    EXPECT_NE(std::string(e.what()).find("finished work is kept in " + st.out.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(st.out / "summary.json"));
+  EXPECT_GE(done.size(), 6u);
+  EXPECT_LT(done.size(), job.units.size());
+  ASSERT_TRUE(done.count("chain A2_r0"));  // listed first: among the first to finish
+  const fs::path kept = st.out / "ensembles" / "A2_r0" / "deposit_000004.csv";
+  const ino_t before = inode(kept);
+  ASSERT_NE(before, 0u);
+
+  Study again = small_study(dir / "parts", false);
+  run_study(again);
+  EXPECT_EQ(inode(kept), before) << "a finished unit's file was written again";
+  EXPECT_EQ(test::folder_files(dir / "parts"), test::folder_files(dir / "whole"));
+}
+
+TEST(JobRunner, AFailingUnitStopsTheJobWithOneMessageNamingIt) {
+  const fs::path dir = test::temp_dir("job_runner_fail");
+  Study st = small_study(dir / "out", false);
+  Work_job job = study_work_job(st);
+  job.threads = 2;
+  std::atomic<bool> finish_ran{false};
+  const auto run_unit = job.run_unit;
+  job.run_unit = [&](std::size_t u, const Run_control& c) {
+    if (job.units[u] == "discharge A2 D=1.6 #1") throw Error("deposit_000004.csv:1: not a silo packing file");
+    run_unit(u, c);
+  };
+  job.finish = [&](const Run_control&) { finish_ran = true; };
+  try {
+    run_job(job, Run_control{});
+    FAIL() << "the failing job returned";
+  } catch (const Stopped&) {
+    FAIL() << "a failure was reported as a stop";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "discharge A2 D=1.6 #1: deposit_000004.csv:1: not a silo packing file");
+  }
+  EXPECT_FALSE(finish_ran);
+  // The lock is released: the folder can be run again (and finishes).
+  Study again = small_study(dir / "out", false);
+  EXPECT_NO_THROW(run_study(again));
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+}
+
+TEST(JobRunner, ProgressShowsTheStagesTasksOnTheCallingThread) {
+  const fs::path dir = test::temp_dir("job_runner_progress");
+  Study st = small_study(dir / "out", false);
+  const auto caller = std::this_thread::get_id();
+  std::map<std::string, std::pair<int, double>> finished;  // task -> (finish events, last count)
+  std::map<std::string, double> totals;
+  bool other_thread = false;
+  Run_control control;
+  control.threads = 2;
+  control.progress = [&](const Progress_event& e) {
+    other_thread = other_thread || std::this_thread::get_id() != caller;
+    if (e.kind == Progress_event::Kind::start) totals[e.task] = e.total;
+    if (e.kind == Progress_event::Kind::finish) {
+      ++finished[e.task].first;
+      finished[e.task].second = e.done;
+    }
+  };
+  run_study(st, control);
+  EXPECT_FALSE(other_thread);
+  // Every task once, complete: 4 chains of 6 taps, 4 discharges per amplitude, 2 analyses, 1 report.
+  const std::map<std::string, double> expect{{"ensemble", 24},
+                                             {"discharge A1.5 D=1.6", 4},
+                                             {"discharge A2 D=1.6", 4},
+                                             {"analysis", 2},
+                                             {"report and figures", 1}};
+  EXPECT_EQ(totals, expect);
+  for (const auto& [task, total] : expect) {
+    EXPECT_EQ(finished[task].first, 1) << task;
+    EXPECT_EQ(finished[task].second, total) << task;
+  }
+}
+
+}  // namespace
+}  // namespace silo::study
