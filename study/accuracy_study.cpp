@@ -1,7 +1,5 @@
 #include "study/accuracy_study.h"
 
-#include <time.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,17 +21,10 @@
 #include "core/scenes.h"
 #include "core/tapping.h"
 #include "core/validate.h"
+#include "study/run_control.h"
 
 namespace silo::study {
 namespace {
-
-// CPU time of the calling thread: the cost of a chain, independent of what the
-// other developers on a shared machine are running.
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 // The shared definition, with 0 (not NaN) where it is undefined, as the
 // report's table prints it.

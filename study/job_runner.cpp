@@ -5,23 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <ctime>
 #include <fstream>
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 
 namespace silo::study {
-
-namespace {
-
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-}  // namespace
 
 int job_slots(const Work_job& job, const Run_control& control) {
   if (job.threads > 0) return job.threads;

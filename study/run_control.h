@@ -11,6 +11,8 @@
 //  - The progress callback is never called concurrently (Progress_task holds a
 //    lock), so a front end may print from it without locking.
 #pragma once
+#include <time.h>
+
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -92,5 +94,13 @@ class Progress_task {
   std::mutex mutex_;
   std::atomic<bool> finished_{false};
 };
+
+// CPU time of the calling thread, seconds: the cost of a unit of work (a chain,
+// a unit of a job), independent of what else runs on a shared machine.
+inline double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 }  // namespace silo::study
