@@ -234,6 +234,7 @@ class Engine final : public Engine_base {
     lockstep_.assign(n, 0);
     near_list_.resize(n);
     near_built_.assign(n, stale);
+    cert_.assign(n, Certificate{});
   }
 
   // The engine's index, with cells as large as a candidate query's radius.
@@ -258,6 +259,7 @@ class Engine final : public Engine_base {
   Deposition_result run() {
     setup();
     near_cache_ = true;  // sweeps bound every disk's moves (single steps do not)
+    certify_ = o_.clearance_certificates && dependents_touch();
     Deposition_result result;
     std::int64_t idle = 0;
     while (true) {
@@ -638,11 +640,138 @@ class Engine final : public Engine_base {
 
   // Disk g has entered the index: the near lists that could need it are stale
   // (their owners within r_max + reach_ + skin of it, see gather).
+  // The same disks' clearance certificates are void (certify: g was not counted).
   void on_insert(int g) {
     near_built_[static_cast<std::size_t>(g)] = stale;
-    if (!near_cache_) return;
-    index_.for_each_within(center(g), r_max_ + reach_ + skin,
-                           [&](int k, double) { near_built_[static_cast<std::size_t>(k)] = stale; });
+    cert_[static_cast<std::size_t>(g)].until = stale;
+    if (!near_cache_ && !certify_) return;
+    index_.for_each_within(center(g), r_max_ + reach_ + skin, [&](int k, double) {
+      near_built_[static_cast<std::size_t>(k)] = stale;
+      cert_[static_cast<std::size_t>(k)].until = stale;
+    });
+  }
+
+  // ----- clearance certificates ---------------------------------------------
+  // A roll of i whose disk is clear of every disk but its support always ends
+  // as a plain step (Event::step, nothing blocking, nothing released); the
+  // certificate lets such rolls skip gather, the event search and the release
+  // of dependents. The rule (docs/model.md, "Clearance certificates"):
+  //  - At a full event search of i in sweep s0 (before its move), C is the least
+  //    gap from i to the index's disks other than the support's image rolled on
+  //    (support, shift): exactly over i's near list, and for the disks outside
+  //    it reach_ + skin - r_max_ - (2 (s0 - b) + 1) step_bound_ (the list, built
+  //    at sweep b, held every disk within r_i + reach_ + skin; counting as in
+  //    gather). Disks enter the index only by wake (on_insert voids the
+  //    certificates within r_max_ + reach_ + skin, so a disk entering farther
+  //    away starts at least reach_ + skin - r_max_ from i); removed disks only
+  //    add clearance.
+  //  - Every move is at most step_bound_ long and each disk moves at most once
+  //    per sweep, so before i's move in sweep s > s0 every gap counted is at
+  //    least C - (2 (s - s0) + 1) step_bound_. The certificate covers the sweeps
+  //    in which that exceeds step_bound_ + tol_ + margin_. Then along the step
+  //    (at most step_bound_ long) no disk comes within tol_ + margin_ of i: no
+  //    candidate touches i or is crossed, and margin_ is far above the rounding
+  //    of every test of the search, so the disk part of the search returns
+  //    nothing, bit for bit.
+  //  - No dependents: a disk that has i as a support touched i when the support
+  //    was recorded, and stays so until i moves (which releases it) or it rolls
+  //    on i (staying in contact); so while the certificate holds only the
+  //    support itself can depend on i, and the certified step releases it as
+  //    the full path does (dependents_touch checks the supports given at the
+  //    start).
+  //  - The rest of the search is cheap and done each certified step with the
+  //    current positions (certified_roll): the side (0: the full search draws a
+  //    coin), the support's end, walls and base; anything that could be an
+  //    event takes the full path. The position is computed by the full path's
+  //    own code (step_end), so the bits are the same.
+  //  - Void: the support or its image changed (checked), a move longer than a
+  //    step (a periodic wrap: near_epoch_), a disk entering the index nearby
+  //    (on_insert), every full search (made anew). Only run() makes and uses
+  //    certificates (its sweeps bound every disk's moves; single steps do not).
+  struct Certificate {
+    std::int64_t until = stale;      // the last sweep whose move it covers
+    std::int64_t built = stale;      // the sweep it was made (void if before near_epoch_)
+    double shift = 0;                // the image shift of the support excluded
+    Support support = support_none;  // the support excluded
+  };
+
+  // Every disk support recorded at the start is within step_bound_ of the disk
+  // (supports the engine records touch; a file could give others).
+  bool dependents_touch() const {
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      for (const Support s : {p_.s1[i], p_.s2[i]}) {
+        if (!is_disk(s)) continue;
+        const double xs = p_.container.nearest_image_x(p_.x[s], p_.x[i]);
+        if (!(gap_between(static_cast<int>(i), p_.x[i], p_.y[i], s, xs, p_.y[s]) <= step_bound_)) return false;
+      }
+    return true;
+  }
+
+  // The certificate of i, made at a full search (after gather) before its move.
+  void certify(int i, Support support, double shift) {
+    Certificate& c = cert_[static_cast<std::size_t>(i)];
+    c.until = stale;
+    // Only a roll with no candidate but its support is certified (any other is
+    // within reach_ - r_k of i: a small gap, unless radii differ widely).
+    if (!certify_ || cand_.size() > 1) return;
+    // (Rebuilding an aged list to lengthen the certificate costs more than it saves.)
+    const double clear = std::min(list_clearance(i, support, shift), outside_clearance(i));
+    // Sweeps s > s0 with clear - (2 (s - s0) + 1) step_bound_ > step_bound_ + tol_ + margin_.
+    const double x = (clear - 2 * step_bound_ - tol_ - margin_) / (2 * step_bound_);
+    if (!(x > 1)) return;
+    c.until = sweep_ + static_cast<std::int64_t>(std::ceil(x)) - 1;
+    c.built = sweep_;
+    c.support = support;
+    c.shift = shift;
+  }
+  // The least gap from i to the disks of its near list, the support's image aside.
+  double list_clearance(int i, Support support, double shift) const {
+    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
+    double clear = std::numeric_limits<double>::infinity();
+    for (const Candidate& k : near_list_[static_cast<std::size_t>(i)]) {
+      if ((k.id == support && k.shift == shift) || removed_[k.id]) continue;
+      const double dx = p_.x[k.id] + k.shift - xi, dy = p_.y[k.id] - yi;
+      clear = std::min(clear, std::sqrt(dx * dx + dy * dy) - ri - p_.r[k.id]);
+    }
+    return clear;
+  }
+  // A lower bound on the gap from i to the index's disks outside its near list.
+  double outside_clearance(int i) const {
+    return reach_ + skin - r_max_ -
+           static_cast<double>(2 * (sweep_ - near_built_[static_cast<std::size_t>(i)]) + 1) * step_bound_;
+  }
+  bool certificate_holds(int i, Support support) const {
+    const Certificate& c = cert_[static_cast<std::size_t>(i)];
+    return c.until >= sweep_ && c.built >= near_epoch_ && c.support == support;
+  }
+
+  // A certified roll step of i on the image of j at xj (false: take the full path).
+  bool certified_roll(int i, int j, double xj) {
+    if (!certificate_holds(i, j) || cert_[static_cast<std::size_t>(i)].shift != xj - p_.x[j]) return false;
+    Roll_event<Real> e;
+    const int side = roll_frame(i, j, xj, e);
+    if (side == 0) return false;  // the full search draws a side at random
+    const int dir = side > 0 ? -1 : 1;
+    e.dir = dir;
+    const Real vlen = std::sqrt(e.v.x * e.v.x + e.v.y * e.v.y);
+    if (!short_of_support_end(e.v, vlen, step_angle(e.R))) return false;
+    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
+    const double far = step_bound_ + tol_ + margin_;
+    if (!periodic_) {  // the wall the roll moves toward (as find_roll_event)
+      const double xw = dir < 0 ? width_ - ri : ri;
+      const double gap = dir < 0 ? xw - xi : xi - xw;
+      if (!(gap > tol_) || (std::fabs(xw - xj) <= static_cast<double>(e.R) && !(gap > far))) return false;
+    }
+    const double gap = yi - ri;  // the base (as find_roll_event)
+    if (!(gap > tol_) || (p_.y[j] < ri && !(gap > far))) return false;
+    double nx, ny;
+    step_end(e, nx, ny);
+    if (periodic_) nx -= width_ * std::floor(nx / width_);
+    move_to(i, nx, ny);
+    // The support alone may depend on i (release_dependents over the full path's candidates, {j}).
+    if (p_.s1[j] == i || p_.s2[j] == i) release(j, i);
+    ++stats_.certified_rolls;
+    return true;
   }
 
   void fall(int i) {
@@ -743,7 +872,9 @@ class Engine final : public Engine_base {
       return;
     }
     ++stats_.rolls;
+    if (certified_roll(i, j, xj)) return;
     gather(i);
+    certify(i, j, xj - p_.x[j]);
     apply_roll(i, find_roll_event(i, j, xj));
   }
 
@@ -772,6 +903,32 @@ class Engine final : public Engine_base {
     return a;
   }
 
+  // The circle of a roll of i on the image of j at xj: sets e.j, xj, R, cj and v;
+  // returns the side (compare_x; 0: exactly above).
+  int roll_frame(int i, int j, double xj, Roll_event<Real>& e) const {
+    const double xi = p_.x[i], yi = p_.y[i], yj = p_.y[j];
+    e.j = j;
+    e.xj = xj;
+    e.R = Real(p_.r[i]) + Real(p_.r[j]);
+    e.cj = {Real(xj), Real(yj)};
+    e.v = {Real(xi) - e.cj.x, Real(yi) - e.cj.y};
+    return geo::compare_x({xi, yi}, {xj, yj});
+  }
+  // The support's center height is certainly not reached within the step:
+  // sin(a_end) = v.y / |v| exceeds sin(a_step) by far more than rounding.
+  static bool short_of_support_end(const geo::Vec<Real>& v, Real vlen, const Step_angle& sa) {
+    return v.y > vlen * sa.sin_step * Real(1 + 1e-9) && sa.filter;
+  }
+  // Where a step of the full angle ends (Event::step).
+  void step_end(const Roll_event<Real>& e, double& nx, double& ny) {
+    using std::sqrt;
+    const Step_angle& sa = step_angle(e.R);
+    const auto w = geo::rotate<Real>(e.v, sa.cos_step, sa.sin_step, e.dir);
+    const Real wl = sqrt(w.x * w.x + w.y * w.y);
+    nx = static_cast<double>(e.cj.x + e.R * w.x / wl);
+    ny = static_cast<double>(e.cj.y + e.R * w.y / wl);
+  }
+
   // The first event of a roll of i on j (at x image xj): obstacles touched at
   // the start that the motion goes into, else the first crossing along the arc
   // of length delta (ties: lowest candidate, then disk before wall before base).
@@ -779,12 +936,7 @@ class Engine final : public Engine_base {
     Roll_event<Real> e;
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i], yj = p_.y[j];
     const double shift_j = xj - p_.x[j];
-    e.j = j;
-    e.xj = xj;
-    e.R = Real(ri) + Real(p_.r[j]);
-    e.cj = {Real(xj), Real(yj)};
-    e.v = {Real(xi) - e.cj.x, Real(yi) - e.cj.y};
-    int side = geo::compare_x({xi, yi}, {xj, yj});
+    int side = roll_frame(i, j, xj, e);
     if (side == 0) side = rng_.coin() ? 1 : -1;  // exactly above: a side at random
     e.side = side;
     e.dir = side > 0 ? -1 : 1;  // right: clockwise; left: counter-clockwise
@@ -799,7 +951,7 @@ class Engine final : public Engine_base {
     // The support's center height is reached within this step iff a_end <= a_step,
     // a_end in (0, pi/2]: certainly not when sin(a_end) = v.y / |v| exceeds
     // sin(a_step) by far more than rounding (then atan2 is not needed).
-    if (!(v.y > vlen * sa.sin_step * Real(1 + 1e-9)) || !sa.filter) {
+    if (!short_of_support_end(v, vlen, sa)) {
       const Real a_end = dir < 0 ? atan2(v.y, v.x) : atan2(v.y, -v.x);
       if (a_end <= a_step) {
         e.angle = a_end;
@@ -948,12 +1100,7 @@ class Engine final : public Engine_base {
     // Move to the first event on the arc.
     double nx, ny;
     if (e.event == Event::step) {
-      using std::sqrt;
-      const Step_angle& sa = step_angle(e.R);
-      const auto w = geo::rotate<Real>(e.v, sa.cos_step, sa.sin_step, e.dir);
-      const Real wl = sqrt(w.x * w.x + w.y * w.y);
-      nx = static_cast<double>(e.cj.x + e.R * w.x / wl);
-      ny = static_cast<double>(e.cj.y + e.R * w.y / wl);
+      step_end(e, nx, ny);
     } else if (e.event == Event::support_end) {
       nx = static_cast<double>(e.cj.x + e.R * e.side);
       ny = p_.y[j];
@@ -994,6 +1141,11 @@ class Engine final : public Engine_base {
   // Moves disk i and releases the disks it supported (SPEC: after every move,
   // each disk that had the moved disk as a support loses that support).
   void displace(int i, double nx, double ny) {
+    move_to(i, nx, ny);
+    release_dependents(i);
+  }
+  // The move alone (a certified step: i supports nothing, see certify).
+  void move_to(int i, double nx, double ny) {
     const double dx = nx - p_.x[i], dy = ny - p_.y[i];
     const double d2 = dx * dx + dy * dy;
     if (d2 > 1e-24) moved_this_sweep_ = true;
@@ -1002,23 +1154,23 @@ class Engine final : public Engine_base {
     p_.x[i] = nx;
     p_.y[i] = ny;
     index_.move(i, {nx, ny});
-    release_dependents(i);
   }
 
   // The dependents of i are among its candidates (they touch it).
   void release_dependents(int i) {
-    for (const auto& c : cand_) {
-      const int d = c.id;
-      if (p_.s1[d] != i && p_.s2[d] != i) continue;
-      if (p_.s1[d] == i) {
-        p_.s1[d] = p_.s2[d];
-        p_.s2[d] = support_none;
-      } else {
-        p_.s2[d] = support_none;
-      }
-      if (p_.s1[d] == support_none || is_wall(p_.s1[d])) start_fall(d);
-      activate(d);
+    for (const auto& c : cand_)
+      if (p_.s1[c.id] == i || p_.s2[c.id] == i) release(c.id, i);
+  }
+  // Disk d loses its support i.
+  void release(int d, int i) {
+    if (p_.s1[d] == i) {
+      p_.s1[d] = p_.s2[d];
+      p_.s2[d] = support_none;
+    } else {
+      p_.s2[d] = support_none;
     }
+    if (p_.s1[d] == support_none || is_wall(p_.s1[d])) start_fall(d);
+    activate(d);
   }
 
   void leave(int i) {
@@ -1121,6 +1273,9 @@ class Engine final : public Engine_base {
   std::vector<std::int64_t> near_built_;
   std::int64_t near_epoch_ = 0;
   bool near_cache_ = false;
+  // Per disk: its clearance certificate (certify); certify_: made and used.
+  std::vector<Certificate> cert_;
+  bool certify_ = false;
   bool moved_this_sweep_ = false;
   bool set_up_ = false;
   Deposition_stats stats_;

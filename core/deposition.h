@@ -56,6 +56,10 @@ struct Deposition_options {
   geo::Numeric_mode numeric = geo::Numeric_mode::filtered;
   Tolerances tolerances;
   bool lazy_free_fall = true;
+  // Clearance certificates (docs/model.md, "Clearance certificates"): a move of a
+  // disk provably clear of every disk but its support skips the event search.
+  // Scheduling only: the results are the same bits either way (off: for tests).
+  bool clearance_certificates = true;
   std::uint64_t seed = 1;  // random side for a disk exactly above its support
   // Sweeps in a row without any displacement before giving up with an error.
   std::int64_t max_idle_sweeps = 2000;
@@ -74,6 +78,10 @@ struct Deposition_stats {
   std::int64_t falls = 0;
   std::int64_t rolls = 0;
   std::int64_t lazy_moves = 0;  // falls done in lock-step
+  // Of the rolls and falls above, those done under a clearance certificate
+  // (without an event search); diagnostics, written to no output.
+  std::int64_t certified_rolls = 0;
+  std::int64_t certified_falls = 0;
   std::int64_t total_moves() const { return moves + lazy_moves; }
 };
 
