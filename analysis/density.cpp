@@ -258,7 +258,9 @@ void Density_accumulator::add(const Packing& packing, std::span<const std::int64
 
 void accumulate_density(std::size_t count, const std::function<Packing(std::size_t)>& load,
                         std::span<Density_accumulator* const> accumulators, int threads) {
-  constexpr std::size_t block = 64;
+  // 32 packings per thread are held at once: the memory follows the threads that read them
+  // (a study's units each read on one thread, several at a time), not the ensemble.
+  const std::size_t block = 32 * static_cast<std::size_t>(threads > 0 ? threads : omp_get_max_threads());
   std::vector<Packing> held(std::min(block, count));
   std::vector<std::vector<std::vector<std::int64_t>>> counts(held.size());
   run_in_ordered_blocks(

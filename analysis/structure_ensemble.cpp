@@ -77,7 +77,11 @@ void add_configuration(Structure_ensemble& e, const Packing& p, const Packing_st
 
 namespace {
 
-constexpr std::size_t structure_block = 64;
+// Configurations held at once: 32 per thread, so the memory follows the threads that
+// analyse them (a study's units each run on one thread, several at a time).
+std::size_t structure_block(int threads) {
+  return 32 * static_cast<std::size_t>(threads > 0 ? threads : omp_get_max_threads());
+}
 
 Packing_structure analyse_configuration(std::size_t c, const std::function<Packing_structure()>& analyse) {
   try {
@@ -95,9 +99,9 @@ void for_each_structure(std::span<const Packing> packings, const Structure_optio
   if (!arches.empty() && arches.size() != packings.size())
     throw Error("structure: " + std::to_string(arches.size()) + " arch reports for " + std::to_string(packings.size()) +
                 " packings");
-  std::vector<Packing_structure> done(std::min(structure_block, packings.size()));
+  std::vector<Packing_structure> done(std::min(structure_block(threads), packings.size()));
   run_in_ordered_blocks(
-      packings.size(), threads, structure_block,
+      packings.size(), threads, structure_block(threads),
       [&](std::size_t c, std::size_t k) {
         done[k] = analyse_configuration(c, [&] {
           return arches.empty() ? analyse_structure(packings[c], options)
@@ -110,10 +114,10 @@ void for_each_structure(std::span<const Packing> packings, const Structure_optio
 void for_each_structure(std::size_t count, const std::function<Packing(std::size_t)>& load,
                         const Structure_options& options, int threads,
                         const std::function<void(std::size_t, const Packing&, const Packing_structure&)>& use) {
-  std::vector<Packing> held(std::min(structure_block, count));
+  std::vector<Packing> held(std::min(structure_block(threads), count));
   std::vector<Packing_structure> done(held.size());
   run_in_ordered_blocks(
-      count, threads, structure_block,
+      count, threads, structure_block(threads),
       [&](std::size_t c, std::size_t k) {
         held[k] = load(c);
         done[k] = analyse_configuration(c, [&] { return analyse_structure(held[k], options); });

@@ -170,10 +170,11 @@ void write_study_figures(Study& study, Figure_part part = {}, const Run_control&
 // 7. summary.json and index.html.
 void write_study_summary(const Study& study);
 // The report's section of packings (the viewer, docs/viewer.md; empty without
-// figures): the costly part of index.html, which write_study_report computes unless
-// given (a unit of work computed it, study/work_job.h).
-std::string study_report_viewer(const Study& study);
-void write_study_report(const Study& study, const std::optional<std::string>& viewer_section = std::nullopt);
+// figures), the costly part of index.html, written to `file` (atomically, as it is
+// made); write_study_report computes it unless given that file (a unit of work
+// wrote it, study/work_job.h), which it then copies a piece at a time.
+void write_study_report_viewer(const Study& study, const std::filesystem::path& file);
+void write_study_report(const Study& study, const std::optional<std::filesystem::path>& viewer_file = std::nullopt);
 
 // All stages in order (figures only if scene.figures.enabled), holding the
 // folder's lock (io::Folder_lock: a second run on the folder is refused) after

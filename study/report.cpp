@@ -1148,13 +1148,13 @@ void write_study_report_viewer(const Study& st, const viewer::Text_sink& out) {
   viewer::write_viewer_element(data, out);
 }
 
-std::string study_report_viewer(const Study& st) {
-  std::string text;
-  write_study_report_viewer(st, [&](std::string_view piece) { text += piece; });
-  return text;
+void write_study_report_viewer(const Study& st, const fs::path& file) {
+  io::Atomic_file_writer out(file);
+  write_study_report_viewer(st, [&](std::string_view piece) { out.write(piece); });
+  out.commit();
 }
 
-void write_study_report(const Study& st, const std::optional<std::string>& viewer_section) {
+void write_study_report(const Study& st, const std::optional<fs::path>& viewer_file) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>silo: " << html_escape(st.scene.run.name)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
@@ -1208,9 +1208,16 @@ void write_study_report(const Study& st, const std::optional<std::string>& viewe
     h.str({});
   };
   flush();
-  if (viewer_section)
-    page.write(*viewer_section);
-  else
+  if (viewer_file) {  // copied a piece at a time: the section is tens of MB for a reference study
+    std::ifstream in(*viewer_file, std::ios::binary);
+    if (!in) throw Error(viewer_file->string() + ": cannot read the report's viewer section");
+    std::string piece(1 << 20, '\0');
+    while (in) {
+      in.read(piece.data(), static_cast<std::streamsize>(piece.size()));
+      page.write(std::string_view(piece.data(), static_cast<std::size_t>(in.gcount())));
+    }
+    if (!in.eof()) throw Error(viewer_file->string() + ": cannot read the report's viewer section");
+  } else
     write_study_report_viewer(st, [&](std::string_view piece) { page.write(piece); });
   h << "<h2>Figures</h2>\n";
   for (std::size_t k = 0; k < st.figures.size(); ++k) {

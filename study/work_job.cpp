@@ -183,7 +183,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
       }
       case Unit::Kind::report:  // the costly part of index.html: finish writes the page once the figures are drawn
         io::create_folder(viewer_file(*st).parent_path());
-        io::write_file_atomically(viewer_file(*st), study_report_viewer(analysed_study(*st, control, false)));
+        write_study_report_viewer(analysed_study(*st, control, false), viewer_file(*st));
         break;
       case Unit::Kind::figures: {
         Study whole = analysed_study(*st, control, false);
@@ -197,7 +197,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
     if (analysis_units) {
       whole = analysed_study(*st, control, true, true);
       write_study_summary(whole);
-      write_study_report(whole, io::read_file(viewer_file(whole)));
+      write_study_report(whole, viewer_file(whole));
       remove_analysis_caches(whole);
     } else {
       whole.scene = st->scene;
