@@ -268,8 +268,6 @@ class Engine final : public Engine_base {
         skip_to_next_examination();
         continue;
       }
-      visit_.resize(active_.size());
-      for (std::size_t k = 0; k < active_.size(); ++k) visit_[k] = {p_.y[active_[k]], active_[k]};
       // Members falling in lock-step are progress too.
       moved_this_sweep_ = group_ && !group_->empty();
       const std::size_t group_left = group_ ? group_->size() : 0;
@@ -322,34 +320,42 @@ class Engine final : public Engine_base {
     steps_[i] = 0;
   }
 
-  // The disks unstable at the start of the sweep, lowest center first. Disks
+  // The disks unstable at the start of the sweep, lowest center first, as
+  // sweep keys in visit_ (and their ids in active_, in the same order). Disks
   // activated since the last sweep sit at the end: the old part is nearly in
   // order (disks move by at most delta), so it gets an insertion sort; the new
-  // part a sort; then the two are merged.
+  // part a sort; then the two are merged. The keys are sorted, not the ids, so
+  // the comparisons read contiguous keys instead of the heights of scattered
+  // disks; (y, id) is a strict total order, so the order is the same either way.
   void collect_active() {
     std::size_t kept = 0, kept_sorted = 0;
+    visit_.resize(active_.size());
     for (std::size_t k = 0; k < active_.size(); ++k) {
       const int i = active_[k];
       if (!removed_[i] && !is_stable(i)) {
-        active_[kept++] = i;
+        visit_[kept++] = {p_.y[i], i};
         if (k < sorted_) ++kept_sorted;
       } else {
         in_active_[i] = 0;
       }
     }
-    active_.resize(kept);
-    auto lower = [&](int a, int b) { return p_.y[a] < p_.y[b] || (p_.y[a] == p_.y[b] && a < b); };
+    visit_.resize(kept);
     for (std::size_t k = 1; k < kept_sorted; ++k) {
-      const int v = active_[k];
+      const Sweep_key v = visit_[k];
       std::size_t m = k;
-      for (; m > 0 && lower(v, active_[m - 1]); --m) active_[m] = active_[m - 1];
-      active_[m] = v;
+      for (; m > 0 && key_less(v, visit_[m - 1]); --m) visit_[m] = visit_[m - 1];
+      visit_[m] = v;
     }
-    const auto mid = active_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
-    std::sort(mid, active_.end(), lower);
-    std::inplace_merge(active_.begin(), mid, active_.end(), lower);
-    sorted_ = active_.size();
+    const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
+    std::sort(mid, visit_.end(), Key_less{});
+    std::inplace_merge(visit_.begin(), mid, visit_.end(), Key_less{});
+    active_.resize(kept);
+    for (std::size_t k = 0; k < kept; ++k) active_[k] = visit_[k].id;
+    sorted_ = kept;
   }
+  struct Key_less {
+    bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(a, b); }
+  };
 
   // ----- setup and the lock-step group ---------------------------------------
   // Members: free-falling disks clear of every other disk by more than margin_
@@ -756,6 +762,7 @@ class Engine final : public Engine_base {
     Real R = -1, angle = 0, sin_step = 0, cos_step = 1;
     Real near_chord2 = 0, far_chord2 = 0;  // squared chords just below and well above the step's
     bool filter = false;                   // thresholds usable (the step is well below a half turn)
+    double arc_pad = 0;                    // the arc's reach from its tangent midpoint (find_roll_event)
   };
   const Step_angle& step_angle(Real R) {
     if (R == step_angle_.R) return step_angle_;
@@ -769,6 +776,8 @@ class Engine final : public Engine_base {
     a.near_chord2 = sq(half * Real(1 + 1e-7));
     a.far_chord2 = sq(half * Real(1 + 1e-5));
     a.filter = a.angle < Real(1);
+    const double ang = static_cast<double>(a.angle);
+    a.arc_pad = 0.5 * o_.delta * (1 + ang * ang) + 1e-9 + slack_;
     return a;
   }
 
@@ -811,6 +820,23 @@ class Engine final : public Engine_base {
     const Candidate* eq_blocker = nullptr;
     const double dir_tol = o_.tolerances.direction;
     const double tx = static_cast<double>(e.t.x), ty = static_cast<double>(e.t.y);
+    // Candidates the step's arc cannot reach. The arc is q(th) = cj + R u(th),
+    // th in [0, a_step], u(0) = v / |v|; with m = q(0) + (delta / 2) t (delta =
+    // R a_step), |q(th) - m|^2 = R^2 ((sin th - a/2)^2 + (1 - cos th)^2) <=
+    // (delta / 2)^2 (1 + a^2) for a = a_step < 1 (then 0 <= sin th <= a and
+    // 1 - cos th <= a^2 / 2), so every arc point is within arc_pad - 1e-9 - slack_
+    // of m. The crossings circle_intersections computes lie within a few ulps of
+    // both circles (the half chord's rounding moves them along the common
+    // tangent; the clamp of a tangent pair moves them by ulps), and swept_angle
+    // gives their angle to a few ulps. So for a candidate not touching i whose
+    // center is farther than Rk + arc_pad from m, no crossing has an angle in
+    // [0, a_step]: every angle swept_angle gives exceeds a_step >= e.angle, and
+    // the loop below would `continue` or not take it either way. Such a
+    // candidate is skipped before circle_intersections; the event is the same.
+    // (m is computed at the first candidate that needs it: most rolls have none.)
+    const bool cull = sa.filter;
+    bool have_m = false;
+    double mx = 0, my = 0;
     for (const auto& c : cand_) {
       const int k = c.id;
       if (k == j && c.shift == shift_j) continue;
@@ -828,6 +854,16 @@ class Engine final : public Engine_base {
           if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
         }
+      } else if (cull) {
+        if (!have_m) {
+          const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
+          const double R_d = static_cast<double>(e.R), half_step = 0.5 * o_.delta;
+          mx = xj + R_d * ux + half_step * tx;
+          my = yj + R_d * uy + half_step * ty;
+          have_m = true;
+        }
+        const double mkx = xk - mx, mky = yk - my, lim = Rk + sa.arc_pad;
+        if (mkx * mkx + mky * mky > lim * lim) continue;
       }
       // The crossings of the rolling circle with k's reach. Outside it now, the
       // first crossing along the roll enters it; touching it (tangent or moving

@@ -143,6 +143,46 @@ TEST(Roll, MeetingADiskThatCannotHoldItContinuesOnTheLowerOfTheTwo) {
   EXPECT_GT(p.x[1], p.x[2]);  // it is right of its new support: it will roll right
 }
 
+// find_roll_event skips a candidate not touching the roller whose center is
+// farther than R_k + arc_pad from the point half a step along the tangent
+// (arc_pad = delta / 2 (1 + a^2) + 1e-9, a = delta / R). A disk met at the very
+// end of the step, approached head-on, sits at almost exactly that distance
+// (R_k + |q(a) - m|): it must still be met, and one met just beyond the step not.
+TEST(Roll, ADiskMetAtTheEndOfTheStepIsNotSkipped) {
+  const double phi = 1.0;  // the roller starts right of its support: it rolls clockwise
+  for (const double rk : {0.5, 0.3, 0.7}) {
+    for (const double f : {1 - 1e-6, 1 - 1e-9, 1 + 1e-6}) {
+      Packing p = box(10);
+      p.add_disk(5, 3, 0.5, support_base);
+      p.add_disk(5 + std::cos(phi), 3 + std::sin(phi), 0.5, 0);
+      const double a = delta;  // R = 1
+      const double qx = 5 + std::cos(phi - f * a), qy = 3 + std::sin(phi - f * a);
+      const double mx = 5 + std::cos(phi) + 0.5 * delta * std::sin(phi);  // half a step along the tangent
+      const double my = 3 + std::sin(phi) - 0.5 * delta * std::cos(phi);
+      const double ux = qx - mx, uy = qy - my, ul = std::hypot(ux, uy);
+      const double Rk = 0.5 + rk;
+      p.add_disk(qx + Rk * ux / ul, qy + Rk * uy / ul, rk, support_base);
+      // At the threshold distance from m, up to the bound's slack (a^2 delta / 2).
+      const double from_m = std::hypot(p.x[2] - mx, p.y[2] - my) - Rk;
+      ASSERT_GT(from_m, 0.5 * delta);
+      ASSERT_LT(from_m, 0.5 * delta * (1 + a * a) + 1e-9);
+      Single_stepper s(p, opts());
+      s.step(1);
+      const double moved = std::hypot(p.x[1] - 5 - std::cos(phi), p.y[1] - 3 - std::sin(phi));
+      if (f < 1) {
+        EXPECT_NEAR(dist(p, 1, 2), Rk, 1e-12) << "rk " << rk << " f " << f;
+        EXPECT_TRUE(p.s1[1] == 2 || p.s2[1] == 2) << "rk " << rk << " f " << f;
+        EXPECT_LT(moved, 2 * std::sin(a / 2));
+      } else {
+        EXPECT_GT(dist(p, 1, 2), Rk) << "rk " << rk;
+        EXPECT_NEAR(moved, 2 * std::sin(a / 2), 1e-14) << "rk " << rk;
+        EXPECT_EQ(p.s2[1], support_none);
+      }
+      EXPECT_NEAR(dist(p, 1, 0), 1.0, 1e-14);
+    }
+  }
+}
+
 TEST(Roll, DiskExactlyAboveItsSupportPicksASideAtRandom) {
   bool went_left = false, went_right = false;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
@@ -230,10 +270,10 @@ TEST(Traps, StackedAgainstAWallIsHeldByTheClosedCone) {
   // Both centers at x = W - r exactly: the upper disk is balanced on top of the
   // lower one, and the wall blocks the side it would roll to.
   const double W = 3;
-  EXPECT_TRUE(geo::is_in_equilibrium({2.5, 1.5}, geo::Contact_normal::disk({2.5, 0.5}),
-                                     geo::Contact_normal::axis(-1, 0)));
-  EXPECT_FALSE(geo::is_in_equilibrium({2.4, 1.5}, geo::Contact_normal::disk({2.5, 0.5}),
-                                      geo::Contact_normal::axis(-1, 0)));
+  EXPECT_TRUE(
+      geo::is_in_equilibrium({2.5, 1.5}, geo::Contact_normal::disk({2.5, 0.5}), geo::Contact_normal::axis(-1, 0)));
+  EXPECT_FALSE(
+      geo::is_in_equilibrium({2.4, 1.5}, geo::Contact_normal::disk({2.5, 0.5}), geo::Contact_normal::axis(-1, 0)));
   int held = 0;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     Packing p = box(W);
