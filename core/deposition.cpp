@@ -715,7 +715,7 @@ class Engine final : public Engine_base {
     // within reach_ - r_k of i: a small gap, unless radii differ widely).
     if (!certify_ || cand_.size() > 1) return;
     // (Rebuilding an aged list to lengthen the certificate costs more than it saves.)
-    const double clear = std::min(list_clearance(i, support, shift), outside_clearance(i));
+    const double clear = list_clearance(i, support, shift, outside_clearance(i));
     // Sweeps s > s0 with clear - (2 (s - s0) + 1) step_bound_ > step_bound_ + tol_ + margin_.
     const double x = (clear - 2 * step_bound_ - tol_ - margin_) / (2 * step_bound_);
     if (!(x > 1)) return;
@@ -724,14 +724,18 @@ class Engine final : public Engine_base {
     c.support = support;
     c.shift = shift;
   }
-  // The least gap from i to the disks of its near list, the support's image aside.
-  double list_clearance(int i, Support support, double shift) const {
+  // min(bound, the least gap from i to the disks of its near list, the
+  // support's image aside); 0 as soon as a gap is too small for a certificate.
+  double list_clearance(int i, Support support, double shift, double bound) const {
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
-    double clear = std::numeric_limits<double>::infinity();
+    const double too_small = 4 * step_bound_ + tol_ + margin_;  // (covers no sweep)
+    double clear = bound;
     for (const Candidate& k : near_list_[static_cast<std::size_t>(i)]) {
       if ((k.id == support && k.shift == shift) || removed_[k.id]) continue;
-      const double dx = p_.x[k.id] + k.shift - xi, dy = p_.y[k.id] - yi;
-      clear = std::min(clear, std::sqrt(dx * dx + dy * dy) - ri - p_.r[k.id]);
+      const double dx = p_.x[k.id] + k.shift - xi, dy = p_.y[k.id] - yi, R = ri + p_.r[k.id];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 <= (R + too_small) * (R + too_small)) return 0;
+      if (d2 < (R + clear) * (R + clear)) clear = std::min(clear, std::sqrt(d2) - R);
     }
     return clear;
   }
