@@ -707,13 +707,12 @@ class Engine final : public Engine_base {
     return true;
   }
 
-  // The certificate of i, made at a full search (after gather) before its move.
-  void certify(int i, Support support, double shift) {
+  // The certificate of i, made at a full search (after gather) before its move
+  // whose only candidate is the support (roll voids i's certificate first, and
+  // calls this only then: any other candidate is within reach_ - r_k of i, a
+  // small gap unless radii differ widely).
+  [[gnu::noinline]] void certify(int i, Support support, double shift) {
     Certificate& c = cert_[static_cast<std::size_t>(i)];
-    c.until = stale;
-    // Only a roll with no candidate but its support is certified (any other is
-    // within reach_ - r_k of i: a small gap, unless radii differ widely).
-    if (!certify_ || cand_.size() > 1) return;
     // (Rebuilding an aged list to lengthen the certificate costs more than it saves.)
     const double clear = list_clearance(i, support, shift, outside_clearance(i));
     // Sweeps s > s0 with clear - (2 (s - s0) + 1) step_bound_ > step_bound_ + tol_ + margin_.
@@ -750,7 +749,7 @@ class Engine final : public Engine_base {
   }
 
   // A certified roll step of i on the image of j at xj (false: take the full path).
-  bool certified_roll(int i, int j, double xj) {
+  [[gnu::noinline]] bool certified_roll(int i, int j, double xj) {
     if (!certificate_holds(i, j) || cert_[static_cast<std::size_t>(i)].shift != xj - p_.x[j]) return false;
     Roll_event<Real> e;
     const int side = roll_frame(i, j, xj, e);
@@ -876,9 +875,11 @@ class Engine final : public Engine_base {
       return;
     }
     ++stats_.rolls;
-    if (certified_roll(i, j, xj)) return;
+    // (The tests that fail most often inline, the rest out of line: most rolls take the full path.)
+    if (cert_[static_cast<std::size_t>(i)].until >= sweep_ && certified_roll(i, j, xj)) return;
     gather(i);
-    certify(i, j, xj - p_.x[j]);
+    cert_[static_cast<std::size_t>(i)].until = stale;
+    if (certify_ && cand_.size() <= 1) certify(i, j, xj - p_.x[j]);
     apply_roll(i, find_roll_event(i, j, xj));
   }
 
