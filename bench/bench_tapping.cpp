@@ -52,24 +52,21 @@ void run_taps(benchmark::State& state, int n, int a100, bool lazy) {
   o.amplitude = a100 / 100.0;
   o.deposition.lazy_free_fall = lazy;
   silo::Rng rng(8, 0);
-  std::int64_t moves = 0, eager = 0, rolls = 0, falls = 0, certified_rolls = 0, certified_falls = 0;
+  std::int64_t moves = 0, eager = 0, rolls = 0, certified_rolls = 0;
   for (auto _ : state) {
     const silo::Tap_stats s = silo::tap(p, o, rng);
     moves += s.deposition.total_moves();
     eager += s.deposition.moves;
     rolls += s.deposition.rolls;
-    falls += s.deposition.falls;
     certified_rolls += s.deposition.certified_rolls;
-    certified_falls += s.deposition.certified_falls;
   }
   const double taps = static_cast<double>(state.iterations());
   state.counters["A"] = o.amplitude;
   state.counters["N"] = n;
   state.counters["moves_per_tap"] = static_cast<double>(moves) / taps;
   state.counters["eager_per_tap"] = static_cast<double>(eager) / taps;
-  // Fractions of the rolls and falls done under a clearance certificate.
+  // The fraction of the rolls done under a clearance certificate.
   state.counters["cert_rolls"] = rolls > 0 ? static_cast<double>(certified_rolls) / static_cast<double>(rolls) : 0.0;
-  state.counters["cert_falls"] = falls > 0 ? static_cast<double>(certified_falls) / static_cast<double>(falls) : 0.0;
 }
 
 // Args: A * 100. Lock-step (default) and eager.

@@ -78,10 +78,9 @@ struct Deposition_stats {
   std::int64_t falls = 0;
   std::int64_t rolls = 0;
   std::int64_t lazy_moves = 0;  // falls done in lock-step
-  // Of the rolls and falls above, those done under a clearance certificate
-  // (without an event search); diagnostics, written to no output.
+  // Of the rolls above, those done under a clearance certificate (without an
+  // event search); diagnostics, written to no output.
   std::int64_t certified_rolls = 0;
-  std::int64_t certified_falls = 0;
   std::int64_t total_moves() const { return moves + lazy_moves; }
 };
 
