@@ -513,13 +513,25 @@ class Engine final : public Engine_base {
     wake_dormant();
     int g;
     while (group_->pop_due(sweep_, g)) {
-      const double y = member_y(g, sweep_), rg = p_.r[g];
+      const double xg = p_.x[g], y = member_y(g, sweep_), rg = p_.r[g];
       double c = wake_reach;
-      index_.for_each_within({p_.x[g], y}, rg + r_max_ + wake_reach, [&](int k, double shift) {
-        const double gap = gap_between(g, p_.x[g], y, k, p_.x[k] + shift, p_.y[k]);
-        if (!(lockstep_[k] && gap > margin_)) c = std::min(c, gap);
+      // Beyond the query every gap exceeds wake_reach and closes by at most 2 step_bound_ per sweep.
+      std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, 2 * step_bound_));
+      index_.for_each_within({xg, y}, rg + r_max_ + wake_reach, [&](int k, double shift) {
+        const double dx = p_.x[k] + shift - xg, dy = p_.y[k] - y;
+        const double d = std::sqrt(dx * dx + dy * dy), gap = d - rg - p_.r[k];
+        if (lockstep_[k] && gap > margin_) return;
+        c = std::min(c, gap);
+        if (!(gap > margin_)) {
+          safe = 0;
+          return;
+        }
+        // k moves at most step_bound_ per sweep; g falls, and its distance to
+        // k's start, convex along the fall, shrinks by at most step_bound_ times
+        // the cosine max(0, -dy) / d per sweep (docs/model.md, point 4).
+        const double closing = step_bound_ * (1 + std::max(0.0, -dy) / d * (1 + 1e-12));
+        safe = std::min(safe, safe_sweeps(gap, closing));
       });
-      std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(c, 2 * step_bound_));
       if (c >= wake_reach)  // nothing near: the vertical bound may go farther
         safe = std::min(safe_sweeps(y - rg, step_bound_),
                         std::max(safe, safe_sweeps(y - rg - far_top_[g] - slack_, step_bound_)));
@@ -1280,7 +1292,7 @@ class Engine final : public Engine_base {
   static constexpr double skin = 0.1;
   static constexpr std::int64_t stale = std::numeric_limits<std::int64_t>::min() / 4;
   // How far an examination looks for obstacles (diameters).
-  static constexpr double wake_reach = 1.0;
+  static constexpr double wake_reach = 0.5;
   // How close to front_ a dormant member comes before it is examined (diameters).
   static constexpr double zone_reach = 0.5;
 

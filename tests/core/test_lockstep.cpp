@@ -142,3 +142,42 @@ TEST(Lockstep, HundredDisksInAContainerAThousandKilometresWide) {
 
 }  // namespace
 }  // namespace silo
+
+namespace silo {
+namespace {
+
+// An examination bounds how fast a member's gap to a disk that is not in
+// lock-step closes: the disk moves at most a step per sweep, and the member's
+// distance to the disk's start, convex along the fall, shrinks by at most a step
+// times the cosine to the vertical per sweep (docs/model.md, "Lock-step free
+// fall", point 4). A disk rolls off the top of its support, moving sideways
+// toward a member that falls onto its path from above and to the side (both
+// terms of the rate count there): lazy and eager must give the same bytes, from
+// many directions and gaps. (Fails if either term of the rate is dropped.)
+TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) {
+  int cases = 0;
+  for (const double t : {0.03, 0.1, 0.2})
+    for (int a = 0; a < 9; ++a)
+      for (int b = 0; b < 12; ++b) {
+        Packing p;
+        p.container.width = 12;
+        p.add_disk(5.0, 0.5, 0.5);  // on the base
+        p.s1[0] = support_base;
+        // Rolling down the right side of disk 0 (given as its support), from angle t off its top.
+        const double xk = 5.0 + std::sin(t), yk = 0.5 + std::cos(t);
+        p.add_disk(xk, yk, 0.5);
+        p.s1[1] = 0;
+        // Falling, at angle phi from the vertical above disk 1 and gap g to it.
+        const double phi = 0.35 + 0.1 * a, g = 0.02 + 0.04 * b;
+        p.add_disk(xk + (1 + g) * std::sin(phi), yk + (1 + g) * std::cos(phi), 0.5);
+        Packing eager = p;
+        deposit(p, {});
+        deposit(eager, eager_options());
+        ASSERT_EQ(io::format_packing(p), io::format_packing(eager)) << "t = " << t << ", a = " << a << ", b = " << b;
+        ++cases;
+      }
+  EXPECT_EQ(cases, 324);
+}
+
+}  // namespace
+}  // namespace silo
