@@ -161,19 +161,21 @@ void Job_coordinator::abort_all() {
     }
 }
 
-void Job_coordinator::add_remote_slots(int rank, std::int64_t count) {
+// Rank `rank` has sent its first report (slots or failure); counted once.
+void Job_coordinator::mark_heard(int rank) {
   if (rank > 0 && static_cast<std::size_t>(rank) < heard_.size() && !heard_[static_cast<std::size_t>(rank)]) {
     heard_[static_cast<std::size_t>(rank)] = true;
     ++ranks_heard_;
   }
+}
+
+void Job_coordinator::add_remote_slots(int rank, std::int64_t count) {
+  mark_heard(rank);
   for (std::int64_t s = 0; s < count; ++s) workers_.push_back({rank, s});
 }
 
 void Job_coordinator::remote_failed_to_start(int rank, const std::string& message) {
-  if (rank > 0 && static_cast<std::size_t>(rank) < heard_.size() && !heard_[static_cast<std::size_t>(rank)]) {
-    heard_[static_cast<std::size_t>(rank)] = true;
-    ++ranks_heard_;
-  }
+  mark_heard(rank);
   if (error_.empty()) error_ = "rank " + std::to_string(rank) + ": " + message;
   abort_all();
 }

@@ -185,6 +185,7 @@ class Job_coordinator {
   std::optional<Unit_scheduler> scheduler_;
   std::vector<Worker> workers_;  // this process's slots first, then the others' as they report
   std::vector<std::unique_ptr<Unit_slot>> local_;
+  void mark_heard(int rank);
   std::vector<bool> heard_;  // per rank: its first report arrived
   int ranks_heard_ = 1;
   std::vector<Unit_time> times_;
