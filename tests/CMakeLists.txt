@@ -32,8 +32,8 @@ foreach(layer geometry core analysis plot viewer study apps)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${slow_labels})
   endif()
 endforeach()
-# The SIGINT handler is part of the tool, not of a library: its unit test compiles it in.
-target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/stop_signal.cpp)
+# The SIGINT handler and the progress printer are part of the tool, not of a library: their unit tests compile them in.
+target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/stop_signal.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
 
 # The installed package works from another CMake project (examples/): install
 # into a temporary prefix, build the example against it, run it.
