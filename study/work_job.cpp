@@ -202,7 +202,13 @@ Work_job study_work_job(const Study& study, Study* finished) {
     } else {
       whole.scene = st->scene;
       whole.out = st->out;
-      run_study_stages(whole, control);
+      // Every chain finished as a unit: the stages' (empty) tapping task is not shown again.
+      Run_control stages = control;
+      if (control.progress)
+        stages.progress = [show = control.progress](const Progress_event& e) {
+          if (e.task != "ensemble") show(e);
+        };
+      run_study_stages(whole, stages);
     }
     if (finished) *finished = std::move(whole);
   };

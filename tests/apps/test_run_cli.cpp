@@ -221,6 +221,26 @@ TEST(RunCli, ReplicasDischargeEveryDepositOfEveryReplica) {
   fs::remove_all(dir);
 }
 
+// Chains that decide what they store: the discharges run in the final step, after the
+// chains' units; the tapping task is reported once, not again (empty) by that step.
+TEST(RunCli, AutoEquilibrationReportsTheTappingTaskOnce) {
+  const auto dir = test::temp_dir("run-auto");
+  std::string text = test::slurp(tiny);
+  text.replace(text.find("equilibration_taps = 2"), 22, "equilibration_taps = 20");
+  text.replace(text.find("save_every = 2"), 14, "save_every = 2\nequilibration = \"auto\"");
+  text.replace(text.find("enabled = true"), 14, "enabled = false");
+  std::ofstream(dir / "auto.toml") << text;
+  const auto r = test::run_silo("run " + (dir / "auto.toml").string() + " --out " + (dir / "o").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t count = 0;
+  for (std::size_t at = r.err.find("ensemble: done"); at != std::string::npos;
+       at = r.err.find("ensemble: done", at + 1))
+    ++count;
+  EXPECT_EQ(count, 1u) << r.err;
+  EXPECT_NE(r.err.find("discharge A1.5 D=2.5: done"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 TEST(RunCli, SceneErrorsGiveOneLineMessages) {
   const auto dir = test::temp_dir("run-bad");
   struct Case {
