@@ -169,6 +169,144 @@ class Free_fall_group {
   std::size_t count_ = 0;
 };
 
+// The order of crossing angles without atan2 (find_roll_event). swept_angle(v,
+// w, dir) is a = atan2(y, x), y = cross(v, w) dir, x = dot(v, w), plus 2 pi if
+// negative; the roll search only compares such angles (with each other, with
+// the step's angle a_step < 1 and with the tangent tolerance), and nothing after
+// it reads the event's angle. For x > 0 the tangent t = |y| / x orders them:
+//  - ahead (y >= 0, -0 included): a = atan2(y, x) in [0, pi/2], a = atan(y / x)
+//    within an ulp (glibc's atan2 and tan are accurate to about an ulp);
+//  - behind (y < 0): a = fl(2 pi - atan(t)) in [3 pi / 2, 2 pi], above any
+//    angle of the step (< 1); dist0(a) = 2 pi - a is exact (Sterbenz) and
+//    within 2^-51 (half an ulp of 2 pi) of atan(t), times 1 +- 2^-52;
+//  - x <= 0 (or t too small to be normal): unknown, atan2 decides.
+// t itself is y / x to half an ulp. Decisions (turn_verdict) are taken only
+// where the tangents differ by far more than these errors (relative margin
+// turn_mu where both sides are angles known to an ulp relative: atan is
+// increasing and, on [0, 1.6], its slope 1 / (1 + t^2) is at least 1 / 3.6, so
+// a relative gap mu in t leaves a relative gap of at least mu / 3.6 in the
+// angles, far above 2 ulps; absolute margin turn_tau where an angle is known
+// only to 2^-51 absolute, the tangents then being at most 1, slope at least
+// 1 / 2). In between atan2 is computed and compared exactly as before, so every
+// decision, ties (which need equal angles, so fall in between) included, is the
+// atan2 comparison's.
+template <class Real>
+struct Turn {
+  Real t = 0;
+  int kind = 0;  // +1 ahead, -1 behind, 0 unknown
+  static Turn of(geo::Vec<Real> v, geo::Vec<Real> w, int dir) {
+    const Real cross = v.x * w.y - v.y * w.x;  // (swept_angle's expressions)
+    const Real dot = v.x * w.x + v.y * w.y;
+    const Real y = cross * dir, x = dot;
+    Turn r;
+    if (x > 0) {
+      if (y >= 0) {
+        r.t = y / x;
+        r.kind = 1;
+      } else {
+        r.t = -y / x;
+        r.kind = r.t >= std::numeric_limits<Real>::min() ? -1 : 0;
+      }
+    }
+    return r;
+  }
+};
+constexpr double turn_mu = 1e-12, turn_tau = 1e-13;
+
+// The event angle of the roll search as far as it is known: `tan`, the tangent
+// of its angle (t above; NaN: none, comparisons go to atan2), and whether
+// e.angle holds the angle itself (else w is the offset of the crossing taken,
+// whose swept_angle gives it: settle, when a comparison needs it).
+template <class Real>
+struct Event_angle {
+  Real tan;
+  bool is_known = true;
+  geo::Vec<Real> w;
+  Real t_P = 0, t_Q = 0;  // the tangents of the crossings of the last turn_verdict
+  void take(geo::Vec<Real> w_taken, Real t) {
+    w = w_taken;
+    tan = t;
+    is_known = false;
+  }
+  void set_known(const Turn<Real>& k) {
+    tan = k.kind > 0 ? k.t : std::numeric_limits<Real>::quiet_NaN();
+    is_known = true;
+  }
+  void settle(geo::Vec<Real> v, int dir, Real& angle) {
+    if (is_known) return;
+    angle = geo::swept_angle<Real>(v, w, dir);
+    is_known = true;
+  }
+  // +1: the crossing's angle certainly exceeds the event's; -1: certainly below it; 0: unknown.
+  int versus(const Turn<Real>& k) const {
+    if (k.kind < 0) return 1;  // behind: above the step's angle
+    if (k.kind == 0) return 0;
+    if (k.t > tan * Real(1 + turn_mu) + std::numeric_limits<Real>::min()) return 1;
+    if (k.t < tan * Real(1 - turn_mu)) return -1;
+    return 0;
+  }
+};
+
+enum class Verdict { reject, take_P, take_Q, exact };
+
+// What the atan2 comparisons of find_roll_event decide for the crossings P, Q
+// (offsets oP, oQ from the support's center) of one candidate, when that is
+// certain (see Turn); exact: compute the angles. Only for a step angle below 1
+// (then every event angle is below 1, below any angle behind or with x <= 0).
+//  - Touching: the crossing with the larger dist0 (tangents apart by turn_tau,
+//    both at most 1); skipped if behind (dist0 within the tangent tolerance or
+//    its angle above the event's) or if its dist0 is certainly within the
+//    tangent tolerance; else it must be certainly beyond the tolerance (atan t
+//    >= t - t^3 / 3) and certainly below or above the event's angle.
+//  - Not touching: the crossings not far (chord) certainly above the event's
+//    angle are dropped; of the rest, one certainly below it is taken; two
+//    certainly below it are ordered by their tangents (margin turn_mu: the
+//    smaller angle, so never a tie).
+template <class Real>
+Verdict turn_verdict(bool touching, bool far_P, bool far_Q, geo::Vec<Real> v, geo::Vec<Real> oP, geo::Vec<Real> oQ,
+                     int dir, Real tangent_angle, Event_angle<Real>& ev) {
+  if (touching) {
+    const Turn<Real> p = Turn<Real>::of(v, oP, dir), q = Turn<Real>::of(v, oQ, dir);
+    if (p.kind == 0 || q.kind == 0 || p.t > 1 || q.t > 1) return Verdict::exact;
+    bool P_farther;
+    if (p.t > q.t + Real(turn_tau))
+      P_farther = true;
+    else if (q.t > p.t + Real(turn_tau))
+      P_farther = false;
+    else
+      return Verdict::exact;
+    const Turn<Real>& k = P_farther ? p : q;
+    if (k.kind < 0 || k.t + Real(turn_tau) < tangent_angle) return Verdict::reject;
+    if (!(k.t - k.t * k.t * k.t / 3 - Real(turn_tau) > tangent_angle)) return Verdict::exact;
+    const int r = ev.versus(k);
+    if (r > 0) return Verdict::reject;
+    if (r == 0) return Verdict::exact;
+    ev.t_P = p.t;
+    ev.t_Q = q.t;
+    return P_farther ? Verdict::take_P : Verdict::take_Q;
+  }
+  if (far_P || far_Q) {  // (not both: the caller skips those)
+    const Turn<Real> k = Turn<Real>::of(v, far_P ? oQ : oP, dir);
+    const int r = ev.versus(k);
+    if (r > 0) return Verdict::reject;
+    if (r == 0) return Verdict::exact;
+    ev.t_P = ev.t_Q = k.t;
+    return far_P ? Verdict::take_Q : Verdict::take_P;
+  }
+  const Turn<Real> p = Turn<Real>::of(v, oP, dir), q = Turn<Real>::of(v, oQ, dir);
+  const int rp = ev.versus(p), rq = ev.versus(q);
+  ev.t_P = p.t;
+  ev.t_Q = q.t;
+  if (rp > 0 && rq > 0) return Verdict::reject;
+  if (rp > 0) return rq < 0 ? Verdict::take_Q : Verdict::exact;
+  if (rq > 0) return rp < 0 ? Verdict::take_P : Verdict::exact;
+  if (rp < 0 && rq < 0) {
+    if (p.t < q.t * Real(1 - turn_mu)) return Verdict::take_P;
+    if (p.t > q.t * Real(1 + turn_mu)) return Verdict::take_Q;
+  }
+  return Verdict::exact;
+}
+
 // The first event of a roll (find_roll_event) and what it does (apply_roll).
 // find_roll_event sets j, xj, side, dir, cj, v, t, R and angle, and hit_pos with
 // every event that reads it (disk, wall, base): those are left uninitialised
@@ -185,7 +323,9 @@ struct Roll_event {
   bool base_block = false, wall_block = false;
   int blocker = -1, eq_blocker = -1;
   Support wall = support_none;  // the wall the roll moves toward
-  // Otherwise the first event along the arc.
+  // Otherwise the first event along the arc. (angle: its angle where the search
+  // needed it; an event taken on a certain comparison leaves it as it was,
+  // turn_verdict. Nothing after the search reads it.)
   Event event = Event::step;
   Real angle;
   int hit = -1;
@@ -895,19 +1035,20 @@ class Engine final : public Engine_base {
   // The step's angle on a circle of radius R, with its sine and cosine and the
   // chord thresholds of find_roll_event (memoized: monodisperse beds have one R).
   struct Step_angle {
-    Real R = -1, angle = 0, sin_step = 0, cos_step = 1;
+    Real R = -1, angle = 0, sin_step = 0, cos_step = 1, tan_step = 0;
     Real near_chord2 = 0, far_chord2 = 0;  // squared chords just below and well above the step's
     bool filter = false;                   // thresholds usable (the step is well below a half turn)
     double arc_pad = 0;                    // the arc's reach from its tangent midpoint (find_roll_event)
   };
   const Step_angle& step_angle(Real R) {
     if (R == step_angle_.R) return step_angle_;
-    using std::cos, std::sin;
+    using std::cos, std::sin, std::tan;
     Step_angle& a = step_angle_;
     a.R = R;
     a.angle = Real(o_.delta) / R;
     a.sin_step = sin(a.angle);
     a.cos_step = cos(a.angle);
+    a.tan_step = tan(a.angle);
     const Real half = 2 * R * sin(a.angle / 2);  // the step's chord
     a.near_chord2 = sq(half * Real(1 + 1e-7));
     a.far_chord2 = sq(half * Real(1 + 1e-5));
@@ -972,6 +1113,14 @@ class Engine final : public Engine_base {
         e.event = Event::support_end;
       }
     }
+    // The event angle's tangent for turn_verdict: a_step's, or a_end's = atan2(v.y, x).
+    Event_angle<Real> order;
+    order.tan = sa.tan_step;
+    if (e.event == Event::support_end) {
+      const Real x = dir < 0 ? v.x : -v.x;
+      order.tan = x > 0 && v.y >= 0 ? v.y / x : std::numeric_limits<Real>::quiet_NaN();
+    }
+    const Real tangent_angle = Real(o_.tolerances.tangent_angle);
     const Candidate* hit = nullptr;
     const Candidate* blocker = nullptr;
     const Candidate* eq_blocker = nullptr;
@@ -1037,11 +1186,24 @@ class Engine final : public Engine_base {
       const Real chord_P = sq(P.x - Real(xi)) + sq(P.y - Real(yi)), chord_Q = sq(Q.x - Real(xi)) + sq(Q.y - Real(yi));
       const bool far_P = sa.filter && chord_P > sa.far_chord2, far_Q = sa.filter && chord_Q > sa.far_chord2;
       if (far_P && far_Q) continue;
-      Real aP, aQ;
+      // Touching: only the crossing farther from the start (either way round) counts.
+      if (touching && ((far_P && chord_Q <= sa.near_chord2) || (far_Q && chord_P <= sa.near_chord2))) continue;
       bool take_P;
+      if (sa.filter) {  // the decision without atan2 where it is certain (see Turn)
+        const Verdict d = turn_verdict(touching, far_P, far_Q, v, oP, oQ, dir, tangent_angle, order);
+        if (d == Verdict::reject) continue;
+        if (d != Verdict::exact) {
+          take_P = d == Verdict::take_P;
+          e.event = Event::disk;
+          hit = &c;
+          e.hit_pos = take_P ? P : Q;
+          order.take(take_P ? oP : oQ, take_P ? order.t_P : order.t_Q);
+          continue;
+        }
+      }
+      order.settle(v, dir, e.angle);
+      Real aP, aQ;
       if (touching) {
-        // Only the crossing farther from the start (either way round) counts.
-        if ((far_P && chord_Q <= sa.near_chord2) || (far_Q && chord_P <= sa.near_chord2)) continue;
         aP = geo::swept_angle<Real>(v, oP, dir);
         aQ = geo::swept_angle<Real>(v, oQ, dir);
         take_P = dist0(aP) > dist0(aQ);
@@ -1065,6 +1227,7 @@ class Engine final : public Engine_base {
         e.event = Event::disk;
         hit = &c;
         e.hit_pos = take_P ? P : Q;
+        order.set_known(Turn<Real>::of(v, take_P ? oP : oQ, dir));
       }
     }
     if (hit) {
@@ -1083,6 +1246,7 @@ class Engine final : public Engine_base {
       } else if (std::fabs(xw - xj) <= static_cast<double>(e.R)) {
         const auto o = geo::circle_at_x<Real>(e.cj, e.R, Real(xw));
         const Real a = geo::swept_angle<Real>(v, o, dir);
+        order.settle(v, dir, e.angle);
         if (a < e.angle) {
           e.angle = a;
           e.event = Event::wall;
@@ -1098,6 +1262,7 @@ class Engine final : public Engine_base {
     } else if (yj < ri) {
       const auto o = geo::circle_at_y<Real>(e.cj, e.R, Real(ri), side);
       const Real a = geo::swept_angle<Real>(v, o, dir);
+      order.settle(v, dir, e.angle);
       if (a < e.angle) {
         e.angle = a;
         e.event = Event::base;

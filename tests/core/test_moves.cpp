@@ -7,6 +7,7 @@
 #include "core/check.h"
 #include "core/deposition.h"
 #include "geometry/equilibrium.h"
+#include "geometry/motion.h"
 
 namespace silo {
 namespace {
@@ -181,6 +182,67 @@ TEST(Roll, ADiskMetAtTheEndOfTheStepIsNotSkipped) {
       EXPECT_NEAR(dist(p, 1, 0), 1.0, 1e-14);
     }
   }
+}
+
+// find_roll_event decides most crossings by their tangents, without atan2
+// (Turn, turn_verdict in core/deposition.cpp), leaving to atan2 only the
+// comparisons within a relative margin. Disks met within a few ulps of the end
+// of the step, where the tangent and the rounded atan2 disagree unless the
+// margin is kept: the roller must meet the disk exactly when atan2's angle
+// (computed here as the engine does) is below the step's, and stop exactly at
+// that crossing (in equilibrium on its support and the disk met).
+TEST(Roll, ADiskMetWithinUlpsOfTheStepEndIsDecidedByAtan2) {
+  int met = 0, missed = 0, near_ties = 0, ties = 0;
+  // A long step (angle 0.3, R = 1): single ulps of the positions move the
+  // crossing by about an ulp of the step's angle.
+  Deposition_options o = opts();
+  o.delta = 0.3;
+  const double a_step = o.delta / (0.5 + 0.5);
+  for (int n = 0; n < 40; ++n) {
+    const double phi = 0.6 + 0.01 * n;  // right of its support: it rolls clockwise
+    const double rk = 0.3 + 0.01 * n;
+    const double Rk = 0.5 + rk;
+    const double x0 = 0.7, y0 = 0.6;  // (small coordinates: fine rounding)
+    const double xi = x0 + std::cos(phi), yi = y0 + std::sin(phi);
+    // The disk met head-on (see the test above) at the end of the step, then
+    // moved by single ulps around that place.
+    const double qx = x0 + std::cos(phi - a_step), qy = y0 + std::sin(phi - a_step);
+    const double mx = xi + 0.5 * o.delta * std::sin(phi), my = yi - 0.5 * o.delta * std::cos(phi);
+    const double ux = qx - mx, uy = qy - my, ul = std::hypot(ux, uy);
+    double xk = qx + Rk * ux / ul, yk = qy + Rk * uy / ul;
+    for (int u = 0; u < 30; ++u) xk = std::nextafter(xk, -1.0);
+    for (int u = 0; u < 60; ++u, xk = std::nextafter(xk, 10.0)) {
+      for (int w = 0; w < 3; ++w) {
+        const double yk_w = w == 0 ? yk : w == 1 ? std::nextafter(yk, 10.0) : std::nextafter(yk, -1.0);
+        // The engine's crossings and angles (find_roll_event: R = r_i + r_j, v from the support).
+        const geo::Vec<double> cj{x0, y0}, v{xi - x0, yi - y0};
+        geo::Vec<double> P, Q;
+        ASSERT_TRUE(geo::circle_intersections<double>(cj, 0.5 + 0.5, {xk, yk_w}, Rk, P, Q));
+        const double aP = geo::swept_angle<double>(v, {P.x - cj.x, P.y - cj.y}, -1);
+        const double aQ = geo::swept_angle<double>(v, {Q.x - cj.x, Q.y - cj.y}, -1);
+        const double angle = std::min(aP, aQ);
+        if (!(std::fabs(angle / a_step - 1) < 1e-14)) continue;
+        if (std::fabs(angle / a_step - 1) <= 4.5e-16) ++near_ties;  // within two ulps
+        if (angle == a_step) ++ties;
+        const bool hit = angle < a_step;  // (equal: the step wins)
+        Packing p = box(10);
+        p.add_disk(x0, y0, 0.5, support_base);
+        p.add_disk(xi, yi, 0.5, 0);
+        p.add_disk(xk, yk_w, rk, support_base);
+        Single_stepper s(p, o);
+        s.step(1);
+        // Met: in equilibrium on 0 and 2 (both below, on either side), at the crossing.
+        ASSERT_EQ(hit, p.s2[1] == 2) << "n " << n << " u " << u << " w " << w
+                                     << ": angle / step - 1 = " << angle / a_step - 1;
+        if (hit) EXPECT_TRUE(p.x[1] == (aP <= aQ ? P : Q).x && p.y[1] == (aP <= aQ ? P : Q).y) << "n " << n;
+        (hit ? met : missed) += 1;
+      }
+    }
+  }
+  EXPECT_GT(met, 20);
+  EXPECT_GT(missed, 20);
+  EXPECT_GT(near_ties, 20);
+  EXPECT_GT(ties, 5);
 }
 
 TEST(Roll, DiskExactlyAboveItsSupportPicksASideAtRandom) {
