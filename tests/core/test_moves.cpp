@@ -234,7 +234,8 @@ TEST(Roll, ADiskMetWithinUlpsOfTheStepEndIsDecidedByAtan2) {
         // Met: in equilibrium on 0 and 2 (both below, on either side), at the crossing.
         ASSERT_EQ(hit, p.s2[1] == 2) << "n " << n << " u " << u << " w " << w
                                      << ": angle / step - 1 = " << angle / a_step - 1;
-        if (hit) EXPECT_TRUE(p.x[1] == (aP <= aQ ? P : Q).x && p.y[1] == (aP <= aQ ? P : Q).y) << "n " << n;
+        const geo::Vec<double> at = aP <= aQ ? P : Q;
+        EXPECT_TRUE(!hit || (p.x[1] == at.x && p.y[1] == at.y)) << "n " << n;
         (hit ? met : missed) += 1;
       }
     }
