@@ -367,6 +367,7 @@ class Engine final : public Engine_base {
     slack_ = 16 * std::numeric_limits<double>::epsilon() * (y_max + r_max_ + width_);
     step_bound_ = o_.delta + slack_;
     margin_ = 2 * tol_ + 1e-9 + slack_;
+    zone_reach_ = std::max(zone_reach_min, 2 * step_bound_ + 2 * margin_);
     anchor_.assign(n, 0.0);
     steps_.assign(n, 0);
     removed_.assign(n, 0);
@@ -548,29 +549,29 @@ class Engine final : public Engine_base {
   }
 
   // Dormant members: every member starts dormant, never examined while its
-  // bottom is more than zone_reach above front_, the highest top any disk not
+  // bottom is more than zone_reach_ above front_, the highest top any disk not
   // falling in lock-step (or the base) has had. No disk moves up, so front_
   // bounds every such disk's top; it grows only when a lock-step disk stops
   // falling in lock-step (on_deviation, which also reschedules the members near
-  // that disk). A dormant member is so at least zone_reach from every obstacle
-  // but lock-step disks (which report themselves), and zone_reach exceeds what
+  // that disk). A dormant member is so at least zone_reach_ from every obstacle
+  // but lock-step disks (which report themselves), and zone_reach_ exceeds what
   // a sweep can close (2 step_bound_ + margin_), so it is safe for the sweep; at
-  // the start of each sweep the members that have come within zone_reach of
+  // the start of each sweep the members that have come within zone_reach_ of
   // front_ (lowest first, dormant_ is sorted by initial bottom) are examined.
   // Ids in dormant_ that left the group meanwhile are skipped.
   void wake_dormant() {
     const double shift = static_cast<double>(sweep_) * o_.delta;
-    const double limit = front_ + zone_reach + slack_;
+    const double limit = front_ + zone_reach_ + slack_;
     for (; next_dormant_ < dormant_.size(); ++next_dormant_) {
       const Sweep_key& d = dormant_[next_dormant_];
       if (d.y - shift > limit) break;
       if (group_->contains(d.id)) group_->schedule_by(d.id, sweep_);
     }
   }
-  // The first sweep at which the next dormant member comes within zone_reach of front_.
+  // The first sweep at which the next dormant member comes within zone_reach_ of front_.
   std::int64_t next_dormant_due() const {
     if (next_dormant_ >= dormant_.size()) return std::numeric_limits<std::int64_t>::max();
-    const double k = std::floor((dormant_[next_dormant_].y - front_ - zone_reach - slack_) / o_.delta);
+    const double k = std::floor((dormant_[next_dormant_].y - front_ - zone_reach_ - slack_) / o_.delta);
     return k >= 9e15 ? static_cast<std::int64_t>(9e15) : std::max<std::int64_t>(0, static_cast<std::int64_t>(k));
   }
 
@@ -1459,12 +1460,13 @@ class Engine final : public Engine_base {
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 0.5;
   // How close to front_ a dormant member comes before it is examined (diameters).
-  static constexpr double zone_reach = 0.5;
+  // (zone_reach_: at least 0.5, and more than a sweep can close, 2 step_bound_ + margin_.)
+  static constexpr double zone_reach_min = 0.5;
 
   Packing& p_;
   const Deposition_options& o_;
   Rng rng_;
-  double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0;
+  double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
   Index index_;
   std::vector<double> anchor_;

@@ -181,3 +181,30 @@ TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) {
 
 }  // namespace
 }  // namespace silo
+
+namespace silo {
+namespace {
+
+// Dormant members are not examined while their bottom is more than zone_reach
+// above the landing front; a sweep can close 2 steps, so zone_reach grows with
+// delta (it was a fixed 0.5, and the lazy run differed from the eager one from
+// delta of about 0.5 on, up to the largest delta accepted, 1).
+TEST(Lockstep, LargeStepsGiveTheEagerBytes) {
+  for (const double delta : {0.6, 0.9, 1.0})
+    for (const std::uint64_t seed : {1u, 3u}) {
+      Filling_spec spec;
+      spec.n = 300;
+      spec.width = 12;
+      spec.seed = seed;
+      spec.delta = delta;
+      Packing lazy = make_filling(spec), eager = lazy;
+      Deposition_options lo, eo = eager_options();
+      lo.delta = eo.delta = delta;
+      deposit(lazy, lo);
+      deposit(eager, eo);
+      EXPECT_EQ(io::format_packing(lazy), io::format_packing(eager)) << "delta " << delta << ", seed " << seed;
+    }
+}
+
+}  // namespace
+}  // namespace silo
