@@ -234,6 +234,7 @@ class Engine final : public Engine_base {
     lockstep_.assign(n, 0);
     near_list_.resize(n);
     near_built_.assign(n, stale);
+    near_moves_.assign(n, Near_moves{});
     cert_.assign(n, Certificate{});
   }
 
@@ -606,13 +607,18 @@ class Engine final : public Engine_base {
   // In a run they are read from i's near list (near_list_): the disks within
   // r_i + reach_ + skin when it was built, filtered with the index's own test,
   // so cand_ is exactly the set the query gives (in another order, which no
-  // move depends on). A list built at sweep b serves i's moves up to sweep s
-  // while (2 (s - b) + 1) step_bound_ <= skin: since the build i has moved at
-  // most s - b times and any other disk at most s - b + 1 times (once per
-  // sweep), so no disk can have come from beyond the list's radius into the
-  // query's. Disks entering the index (woken members) and moves longer than a
-  // step (a periodic wrap) make the lists they could affect stale (on_insert,
-  // displace); removed disks are skipped.
+  // move depends on). A list built at sweep b (before i's move in it) serves
+  // i's move in sweep s while (m + (s - b) + 1) step_bound_ <= skin, where m is
+  // the number of moves i has made since the build (near_moves_): every move is
+  // at most step_bound_ long, and any other disk has moved at most s - b + 1
+  // times since the build (once per sweep: after i in sweep b, in the sweeps
+  // between, before i in sweep s), so the distance between i and a disk that
+  // was beyond the list's radius has shrunk by at most that much, and no disk
+  // can have come from beyond the list's radius into the query's. (m <= s - b;
+  // a disk resting or blocked between its moves keeps its list longer than the
+  // rule m = s - b would.) Disks entering the index (woken members) and moves
+  // longer than a step (a periodic wrap) make the lists they could affect stale
+  // (on_insert, move_to); removed disks are skipped.
   void gather(int i) {
     cand_.clear();
     const double radius = p_.r[i] + reach_;
@@ -627,7 +633,8 @@ class Engine final : public Engine_base {
     }
     auto& list = near_list_[static_cast<std::size_t>(i)];
     const std::int64_t built = near_built_[static_cast<std::size_t>(i)];
-    if (built < near_epoch_ || static_cast<double>(2 * (sweep_ - built) + 1) * step_bound_ > skin) {
+    if (built < near_epoch_ || list_closing(i) > skin) {
+      near_moves_[static_cast<std::size_t>(i)].at_build = near_moves_[static_cast<std::size_t>(i)].moves;
       list.clear();
       index_.for_each_within(
           center(i), radius + skin + 1e-9,
@@ -642,6 +649,32 @@ class Engine final : public Engine_base {
       const double dx = p_.x[c.id] + c.shift - xi, dy = p_.y[c.id] - yi;
       if (dx * dx + dy * dy <= r2 && !removed_[c.id]) cand_.push_back(c);
     }
+    if (o_.verify_near_lists) verify_candidates(i);
+  }
+  // The candidates read from i's near list are the index query's (a test's check).
+  [[gnu::noinline]] void verify_candidates(int i) const {
+    std::vector<Candidate> query;
+    index_.for_each_within(
+        center(i), p_.r[i] + reach_,
+        [&](int k, double shift) {
+          if (k != i) query.push_back({k, shift});
+        },
+        i);
+    std::vector<Candidate> got = cand_;
+    std::sort(query.begin(), query.end(), precedes);
+    std::sort(got.begin(), got.end(), precedes);
+    const auto same = [](const Candidate& a, const Candidate& b) { return a.id == b.id && a.shift == b.shift; };
+    if (!std::equal(query.begin(), query.end(), got.begin(), got.end(), same))
+      throw Error("near list of disk " + std::to_string(i) + " at sweep " + std::to_string(sweep_) + ": " +
+                  std::to_string(got.size()) + " candidates, the index query gives " + std::to_string(query.size()));
+  }
+
+  // How much the gap from i to any disk outside its near list can have closed
+  // since the list was built (see gather).
+  double list_closing(int i) const {
+    const Near_moves& nm = near_moves_[static_cast<std::size_t>(i)];
+    const std::int64_t age = sweep_ - near_built_[static_cast<std::size_t>(i)];
+    return static_cast<double>(nm.moves - nm.at_build + age + 1) * step_bound_;
   }
 
   // Disk g has entered the index: the near lists that could need it are stale
@@ -665,9 +698,9 @@ class Engine final : public Engine_base {
   //  - At a full event search of i in sweep s0 (before its move), C is the least
   //    gap from i to the index's disks other than the support's image rolled on
   //    (support, shift): exactly over i's near list, and for the disks outside
-  //    it reach_ + skin - r_max_ - (2 (s0 - b) + 1) step_bound_ (the list, built
-  //    at sweep b, held every disk within r_i + reach_ + skin; counting as in
-  //    gather). Disks enter the index only by wake (on_insert voids the
+  //    it reach_ + skin - r_max_ - (m + (s0 - b) + 1) step_bound_ (the list,
+  //    built at sweep b, held every disk within r_i + reach_ + skin; m: i's
+  //    moves since; counting as in gather, list_closing). Disks enter the index only by wake (on_insert voids the
   //    certificates within r_max_ + reach_ + skin, so a disk entering farther
   //    away starts at least reach_ + skin - r_max_ from i); removed disks only
   //    add clearance.
@@ -745,10 +778,7 @@ class Engine final : public Engine_base {
     return clear;
   }
   // A lower bound on the gap from i to the index's disks outside its near list.
-  double outside_clearance(int i) const {
-    return reach_ + skin - r_max_ -
-           static_cast<double>(2 * (sweep_ - near_built_[static_cast<std::size_t>(i)]) + 1) * step_bound_;
-  }
+  double outside_clearance(int i) const { return reach_ + skin - r_max_ - list_closing(i); }
   bool certificate_holds(int i, Support support) const {
     const Certificate& c = cert_[static_cast<std::size_t>(i)];
     return c.until >= sweep_ && c.built >= near_epoch_ && c.support == support;
@@ -1194,6 +1224,7 @@ class Engine final : public Engine_base {
     if (d2 > step_bound_ * step_bound_) near_epoch_ = sweep_ + 1;
     p_.x[i] = nx;
     p_.y[i] = ny;
+    ++near_moves_[static_cast<std::size_t>(i)].moves;
     index_.move(i, {nx, ny});
   }
 
@@ -1312,6 +1343,11 @@ class Engine final : public Engine_base {
   // before near_epoch_ are stale.
   std::vector<std::vector<Candidate>> near_list_;
   std::vector<std::int64_t> near_built_;
+  // Per disk: its moves so far and their number when its near list was built.
+  struct Near_moves {
+    std::int64_t moves = 0, at_build = 0;
+  };
+  std::vector<Near_moves> near_moves_;
   std::int64_t near_epoch_ = 0;
   bool near_cache_ = false;
   // Per disk: its clearance certificate (certify); certify_: made and used.

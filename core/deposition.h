@@ -60,6 +60,9 @@ struct Deposition_options {
   // disk provably clear of every disk but its support skips the event search.
   // Scheduling only: the results are the same bits either way (off: for tests).
   bool clearance_certificates = true;
+  // Check every near-list candidate set against a query of the index (throws
+  // silo::Error on a difference; docs/model.md, "Near lists"). Slow: for tests.
+  bool verify_near_lists = false;
   std::uint64_t seed = 1;  // random side for a disk exactly above its support
   // Sweeps in a row without any displacement before giving up with an error.
   std::int64_t max_idle_sweeps = 2000;
