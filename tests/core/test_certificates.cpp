@@ -64,15 +64,7 @@ TEST(Certificates, TapsAndADischargeMatchWithoutThem) {
 }
 
 TEST(Certificates, PolydispersePeriodicTapsMatchWithoutThem) {
-  Filling_spec spec;
-  spec.n = 300;
-  spec.width = 12;
-  spec.distribution = Size_distribution::uniform;
-  spec.radius_min = 0.3;
-  spec.radius_max = 0.6;
-  spec.periodic = true;
-  spec.seed = 4;
-  Packing p = make_filling(spec);
+  Packing p = test::polydisperse_periodic_filling();
   deposit(p, {});
   expect_taps_and_discharge_match(p, 6, false);
 }

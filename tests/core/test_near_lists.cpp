@@ -49,15 +49,7 @@ TEST(NearLists, TapsAndADischargeGiveTheIndexQuerysCandidates) {
 }
 
 TEST(NearLists, PolydispersePeriodicTapsGiveTheIndexQuerysCandidates) {
-  Filling_spec spec;
-  spec.n = 300;
-  spec.width = 12;
-  spec.distribution = Size_distribution::uniform;
-  spec.radius_min = 0.3;
-  spec.radius_max = 0.6;
-  spec.periodic = true;
-  spec.seed = 4;
-  Packing p = make_filling(spec);
+  Packing p = test::polydisperse_periodic_filling();
   ASSERT_NO_THROW(deposit(p, verified()));
   expect_verified_taps_match(p, 6, 2);
 }

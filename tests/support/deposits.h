@@ -19,4 +19,18 @@ inline Packing deposit_of(std::size_t n, double width, std::uint64_t seed) {
   return p;
 }
 
+// The random filling (not deposited) of 300 disks with radii uniform in [0.3, 0.6]
+// between periodic walls 12 apart: the polydisperse periodic case of the engine tests.
+inline Packing polydisperse_periodic_filling() {
+  Filling_spec spec;
+  spec.n = 300;
+  spec.width = 12;
+  spec.distribution = Size_distribution::uniform;
+  spec.radius_min = 0.3;
+  spec.radius_max = 0.6;
+  spec.periodic = true;
+  spec.seed = 4;
+  return make_filling(spec);
+}
+
 }  // namespace silo::test
