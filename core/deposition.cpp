@@ -776,12 +776,7 @@ class Engine final : public Engine_base {
     cand_.clear();
     const double radius = p_.r[i] + reach_;
     if (!near_cache_) {
-      index_.for_each_within(
-          center(i), radius,
-          [&](int k, double shift) {
-            if (k != i) cand_.push_back({k, shift});
-          },
-          i);
+      query_within(i, radius, cand_);
       return;
     }
     auto& list = near_list_[static_cast<std::size_t>(i)];
@@ -789,12 +784,7 @@ class Engine final : public Engine_base {
     if (built < near_epoch_ || list_closing(i) > skin) {
       near_moves_[static_cast<std::size_t>(i)].at_build = near_moves_[static_cast<std::size_t>(i)].moves;
       list.clear();
-      index_.for_each_within(
-          center(i), radius + skin + 1e-9,
-          [&](int k, double shift) {
-            if (k != i) list.push_back({k, shift});
-          },
-          i);
+      query_within(i, radius + skin + 1e-9, list);
       near_built_[static_cast<std::size_t>(i)] = sweep_;
     }
     const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
@@ -804,15 +794,19 @@ class Engine final : public Engine_base {
     }
     if (o_.verify_near_lists) verify_candidates(i);
   }
+  // Appends to `out` every disk of the index (but i) within `radius` of i's center.
+  void query_within(int i, double radius, std::vector<Candidate>& out) const {
+    index_.for_each_within(
+        center(i), radius,
+        [&](int k, double shift) {
+          if (k != i) out.push_back({k, shift});
+        },
+        i);
+  }
   // The candidates read from i's near list are the index query's (a test's check).
   [[gnu::noinline]] void verify_candidates(int i) const {
     std::vector<Candidate> query;
-    index_.for_each_within(
-        center(i), p_.r[i] + reach_,
-        [&](int k, double shift) {
-          if (k != i) query.push_back({k, shift});
-        },
-        i);
+    query_within(i, p_.r[i] + reach_, query);
     std::vector<Candidate> got = cand_;
     std::sort(query.begin(), query.end(), precedes);
     std::sort(got.begin(), got.end(), precedes);
