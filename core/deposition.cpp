@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <type_traits>
 
@@ -373,9 +374,7 @@ class Engine final : public Engine_base {
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
-    near_list_.resize(n);
-    near_built_.assign(n, stale);
-    near_moves_.assign(n, Near_moves{});
+    near_lists_.resize(n);
     cert_.assign(n, Certificate{});
   }
 
@@ -756,13 +755,23 @@ class Engine final : public Engine_base {
     }
   }
 
+  // Per disk (one cache line): its near list, entries[0, n) (gather; entries
+  // only grows), the sweep it was built (lists built before near_epoch_ are
+  // stale), the disk's moves so far and their number at the build.
+  struct alignas(64) Near_list {
+    std::int64_t built = stale;
+    std::int64_t moves = 0, at_build = 0;
+    std::size_t n = 0;
+    std::vector<Candidate> entries;
+  };
+
   // The candidates of a move of i: every disk of the index within r_i + reach_.
-  // In a run they are read from i's near list (near_list_): the disks within
+  // In a run they are read from i's near list (near_lists_): the disks within
   // r_i + reach_ + skin when it was built, filtered with the index's own test,
   // so cand_ is exactly the set the query gives (in another order, which no
   // move depends on). A list built at sweep b (before i's move in it) serves
   // i's move in sweep s while (m + (s - b) + 1) step_bound_ <= skin, where m is
-  // the number of moves i has made since the build (near_moves_): every move is
+  // the number of moves i has made since the build (Near_list::moves): every move is
   // at most step_bound_ long, and any other disk has moved at most s - b + 1
   // times since the build (once per sweep: after i in sweep b, in the sweeps
   // between, before i in sweep s), so the distance between i and a disk that
@@ -771,28 +780,50 @@ class Engine final : public Engine_base {
   // a disk resting or blocked between its moves keeps its list longer than the
   // rule m = s - b would.) Disks entering the index (woken members) and moves
   // longer than a step (a periodic wrap) make the lists they could affect stale
-  // (on_insert, move_to); removed disks are skipped.
+  // (on_insert, move_to), and so do disks leaving it (forget_removed). The
+  // list's own data (built, moves, entries) sits in one cache line per disk
+  // (Near_list); the rebuild is out of line.
   void gather(int i) {
-    cand_.clear();
     const double radius = p_.r[i] + reach_;
     if (!near_cache_) {
-      query_within(i, radius, cand_);
+      cand_.buf.clear();
+      query_within(i, radius, cand_.buf);
+      cand_.n = cand_.buf.size();
       return;
     }
-    auto& list = near_list_[static_cast<std::size_t>(i)];
-    const std::int64_t built = near_built_[static_cast<std::size_t>(i)];
-    if (built < near_epoch_ || list_closing(i) > skin) {
-      near_moves_[static_cast<std::size_t>(i)].at_build = near_moves_[static_cast<std::size_t>(i)].moves;
-      list.clear();
-      query_within(i, radius + skin + 1e-9, list);
-      near_built_[static_cast<std::size_t>(i)] = sweep_;
-    }
+    Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
+    if (nl.built < near_epoch_ || closing(nl) > skin) rebuild_near_list(i, radius + skin + 1e-9);
+    if (cand_.buf.size() < nl.n) cand_.buf.resize(nl.n);
     const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
-    for (const Candidate& c : list) {
+    Candidate* out = cand_.buf.data();
+    for (const Candidate& c : std::span<const Candidate>(nl.entries.data(), nl.n)) {
       const double dx = p_.x[c.id] + c.shift - xi, dy = p_.y[c.id] - yi;
-      if (dx * dx + dy * dy <= r2 && !removed_[c.id]) cand_.push_back(c);
+      *out = c;  // (kept or overwritten: no branch on the distance)
+      out += dx * dx + dy * dy <= r2;
     }
+    cand_.n = static_cast<std::size_t>(out - cand_.buf.data());
     if (o_.verify_near_lists) verify_candidates(i);
+  }
+  // i's near list anew: every disk of the index (but i) within `radius` of i.
+  [[gnu::noinline]] void rebuild_near_list(int i, double radius) {
+    Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
+    nl.at_build = nl.moves;
+    nl.built = sweep_;
+    std::size_t n = 0;
+    index_.for_each_within(
+        center(i), radius,
+        [&](int k, double shift) {
+          if (k == i) return;
+          if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(16, 2 * n));
+          nl.entries[n++] = {k, shift};
+        },
+        i);
+    nl.n = n;
+  }
+  // i's near list (see gather).
+  std::span<const Candidate> near_list(int i) const {
+    const Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
+    return {nl.entries.data(), nl.n};
   }
   // Appends to `out` every disk of the index (but i) within `radius` of i's center.
   void query_within(int i, double radius, std::vector<Candidate>& out) const {
@@ -807,7 +838,7 @@ class Engine final : public Engine_base {
   [[gnu::noinline]] void verify_candidates(int i) const {
     std::vector<Candidate> query;
     query_within(i, p_.r[i] + reach_, query);
-    std::vector<Candidate> got = cand_;
+    std::vector<Candidate> got(cand_.begin(), cand_.end());
     std::sort(query.begin(), query.end(), precedes);
     std::sort(got.begin(), got.end(), precedes);
     const auto same = [](const Candidate& a, const Candidate& b) { return a.id == b.id && a.shift == b.shift; };
@@ -818,21 +849,20 @@ class Engine final : public Engine_base {
 
   // How much the gap from i to any disk outside its near list can have closed
   // since the list was built (see gather).
-  double list_closing(int i) const {
-    const Near_moves& nm = near_moves_[static_cast<std::size_t>(i)];
-    const std::int64_t age = sweep_ - near_built_[static_cast<std::size_t>(i)];
-    return static_cast<double>(nm.moves - nm.at_build + age + 1) * step_bound_;
+  double list_closing(int i) const { return closing(near_lists_[static_cast<std::size_t>(i)]); }
+  double closing(const Near_list& nl) const {
+    return static_cast<double>(nl.moves - nl.at_build + (sweep_ - nl.built) + 1) * step_bound_;
   }
 
   // Disk g has entered the index: the near lists that could need it are stale
   // (their owners within r_max + reach_ + skin of it, see gather).
   // The same disks' clearance certificates are void (certify: g was not counted).
   void on_insert(int g) {
-    near_built_[static_cast<std::size_t>(g)] = stale;
+    near_lists_[static_cast<std::size_t>(g)].built = stale;
     cert_[static_cast<std::size_t>(g)].until = stale;
     if (!near_cache_ && !certify_) return;
     index_.for_each_within(center(g), r_max_ + reach_ + skin, [&](int k, double) {
-      near_built_[static_cast<std::size_t>(k)] = stale;
+      near_lists_[static_cast<std::size_t>(k)].built = stale;
       cert_[static_cast<std::size_t>(k)].until = stale;
     });
   }
@@ -915,7 +945,7 @@ class Engine final : public Engine_base {
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
     const double too_small = 4 * step_bound_ + tol_ + margin_;  // (covers no sweep)
     double clear = bound;
-    for (const Candidate& k : near_list_[static_cast<std::size_t>(i)]) {
+    for (const Candidate& k : near_list(i)) {
       if ((k.id == support && k.shift == shift) || removed_[k.id]) continue;
       const double dx = p_.x[k.id] + k.shift - xi, dy = p_.y[k.id] - yi, R = ri + p_.r[k.id];
       const double d2 = dx * dx + dy * dy;
@@ -1396,7 +1426,7 @@ class Engine final : public Engine_base {
     if (d2 > step_bound_ * step_bound_) near_epoch_ = sweep_ + 1;
     p_.x[i] = nx;
     p_.y[i] = ny;
-    ++near_moves_[static_cast<std::size_t>(i)].moves;
+    ++near_lists_[static_cast<std::size_t>(i)].moves;
     index_.move(i, {nx, ny});
   }
 
@@ -1424,6 +1454,17 @@ class Engine final : public Engine_base {
     removed_order_.push_back(i);
     index_.remove(i);
     release_dependents(i);
+    if (near_cache_) forget_removed(i);
+  }
+  // Disk i has left the index: the near lists that could still serve with i in
+  // them are stale. A list of k built at sweep b that holds i had i within r_k
+  // + reach_ + skin + 1e-9 of k then; since then k has moved m times and i at
+  // most s - b + 1 times, and the list serves in a sweep s' >= s only while (m
+  // + s - b + 1) step_bound_ <= skin (gather): so k is now within r_max_ +
+  // reach_ + 2 skin + 1e-9 of i if its list can still serve.
+  [[gnu::noinline]] void forget_removed(int i) {
+    index_.for_each_within(center(i), r_max_ + reach_ + 2 * skin + 2e-9,
+                           [&](int k, double) { near_lists_[static_cast<std::size_t>(k)].built = stale; });
   }
 
   [[noreturn]] void report_stall() const {
@@ -1510,17 +1551,18 @@ class Engine final : public Engine_base {
   std::size_t next_dormant_ = 0;    // dormant_[0, next_dormant_) are no longer dormant
   Step_angle step_angle_;
   std::int64_t sweep_ = 0;
-  std::vector<Candidate> cand_;
-  std::vector<Candidate> near_;
-  // Per disk: the near list (gather) and the sweep it was built; lists built
-  // before near_epoch_ are stale.
-  std::vector<std::vector<Candidate>> near_list_;
-  std::vector<std::int64_t> near_built_;
-  // Per disk: its moves so far and their number when its near list was built.
-  struct Near_moves {
-    std::int64_t moves = 0, at_build = 0;
+  // The candidates of the move being made (gather): a buffer that only grows,
+  // so the near-list filter writes into it without capacity checks.
+  struct Candidates {
+    std::vector<Candidate> buf;
+    std::size_t n = 0;
+    const Candidate* begin() const { return buf.data(); }
+    const Candidate* end() const { return buf.data() + n; }
+    std::size_t size() const { return n; }
   };
-  std::vector<Near_moves> near_moves_;
+  Candidates cand_;
+  std::vector<Candidate> near_;
+  std::vector<Near_list> near_lists_;
   std::int64_t near_epoch_ = 0;
   bool near_cache_ = false;
   // Per disk: its clearance certificate (certify); certify_: made and used.
