@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
@@ -31,7 +32,12 @@ class Cell_grid {
   // Square cells of side >= cell_size (periodic: the width is a whole number of
   // cells) over x in [0, width) and y >= 0; ids are 0..capacity-1.
   Cell_grid(double width, bool periodic, double cell_size, std::size_t capacity)
-      : width_(width), periodic_(periodic), where_(capacity), slot_(capacity, -1), all_slot_(capacity, -1) {
+      : width_(width),
+        periodic_(periodic),
+        span_(capacity),
+        where_(capacity),
+        slot_(capacity, -1),
+        all_slot_(capacity, -1) {
     if (!(cell_size > 0) || !(width > 0) || !std::isfinite(width) || !std::isfinite(cell_size))
       throw std::invalid_argument("grid index needs a positive finite width and cell size");
     const double cols = periodic_ ? std::floor(width / cell_size) : std::ceil(width / cell_size);
@@ -52,19 +58,17 @@ class Cell_grid {
     all_.push_back(id);
   }
   void move(int id, Point p) {
-    const Cell_key k = key_of(p);
-    const Cell_key& w = where_[static_cast<std::size_t>(id)];
-    if (k.row == w.row && k.col == w.col) {
-      // Same cell (most moves): update the entry in place; a placed point's
-      // dense cell exists, so no lookup that may grow the rows is needed.
-      const auto s = static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)]);
-      if (k.row < dense_rows_max_)
-        dense_[static_cast<std::size_t>(k.row * cols_ + k.col)][s] = {p.x, p.y, id};
-      else
-        sparse_.find(k)->second[s] = {p.x, p.y, id};
+    // Still in its dense cell (most moves): the entry is updated in place,
+    // tested against the cell's bounds in units of cells (Span) instead of
+    // computing the cell.
+    const Span& b = span_[static_cast<std::size_t>(id)];
+    const double vx = p.x * inv_cell_, vy = p.y * inv_cell_;
+    if ((vx >= b.x_lo) & (vx < b.x_hi) & (vy >= b.y_lo) & (vy < b.y_hi)) {
+      dense_[static_cast<std::size_t>(b.cell)][static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)])] = {
+          p.x, p.y, id};
       return;
     }
-    relocate(id, k, p);
+    move_off_span(id, p);
   }
   void remove(int id) {
     unplace(id);
@@ -157,6 +161,28 @@ class Cell_grid {
   struct Cell_key {
     std::int64_t row = -1, col = -1;
   };
+  // The values of x / cell and y / cell (as key_of computes them) for which
+  // key_of gives a point's dense cell: key_of truncates them, so [col, col +
+  // 1) and [row, row + 1), open to -inf at row 0 (row_of gives 0 below 1) and,
+  // without periodicity, at column 0 and to +inf at the last column (key_of
+  // clamps there). Sparse cells get an empty span. The test is exact (the
+  // bounds are whole numbers below 2^53), so move updates in place exactly
+  // when key_of would give the same cell.
+  struct Span {
+    double x_lo = inf, x_hi = -inf, y_lo = inf, y_hi = -inf;
+    std::int64_t cell = 0;  // index in dense_
+  };
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  Span span_of(Cell_key k) const {
+    Span b;
+    if (k.row >= dense_rows_max_) return b;
+    b.x_lo = !periodic_ && k.col == 0 ? -inf : static_cast<double>(k.col);
+    b.x_hi = !periodic_ && k.col == cols_ - 1 ? inf : static_cast<double>(k.col + 1);
+    b.y_lo = k.row == 0 ? -inf : static_cast<double>(k.row);
+    b.y_hi = static_cast<double>(k.row + 1);
+    b.cell = k.row * cols_ + k.col;
+    return b;
+  }
   struct Key_hash {
     std::size_t operator()(const Cell_key& k) const {
       return static_cast<std::size_t>(static_cast<std::uint64_t>(k.row) * 0x9E3779B97F4A7C15ull ^
@@ -211,14 +237,32 @@ class Cell_grid {
     }
     return sparse_[k];
   }
-  // The point changes cell (out of line: the same-cell update of move stays small enough to inline).
-  [[gnu::noinline]] void relocate(int id, Cell_key k, Point p) {
+  // A move that the span test does not settle: the cell computed as before
+  // (the span's bounds are exact, so this is a change of cell, a sparse cell
+  // or a coordinate the bounds cannot order, NaN).
+  [[gnu::noinline]] void move_off_span(int id, Point p) {
+    const Cell_key k = key_of(p);
+    const Cell_key& w = where_[static_cast<std::size_t>(id)];
+    if (k.row == w.row && k.col == w.col) {
+      // (A placed point's dense cell exists: no lookup that may grow the rows.)
+      const auto s = static_cast<std::size_t>(slot_[static_cast<std::size_t>(id)]);
+      if (k.row < dense_rows_max_)
+        dense_[static_cast<std::size_t>(k.row * cols_ + k.col)][s] = {p.x, p.y, id};
+      else
+        sparse_.find(k)->second[s] = {p.x, p.y, id};
+      return;
+    }
+    relocate(id, k, p);
+  }
+  // The point changes cell.
+  void relocate(int id, Cell_key k, Point p) {
     unplace(id);
     place(id, k, p);
   }
   void place(int id, Cell_key k, Point p) {
     auto& v = cell(k);
     where_[static_cast<std::size_t>(id)] = k;
+    span_[static_cast<std::size_t>(id)] = span_of(k);
     slot_[static_cast<std::size_t>(id)] = static_cast<int>(v.size());
     v.push_back({p.x, p.y, id});
   }
@@ -261,6 +305,7 @@ class Cell_grid {
   std::int64_t cols_ = 1, dense_rows_max_ = 0;
   std::vector<std::vector<Entry>> dense_;
   std::unordered_map<Cell_key, std::vector<Entry>, Key_hash, Key_equal> sparse_;
+  std::vector<Span> span_;
   std::vector<Cell_key> where_;
   std::vector<int> slot_, all_slot_, all_;
 };
