@@ -1180,6 +1180,7 @@ class Engine final : public Engine_base {
     const bool cull = sa.filter;
     bool have_m = false;
     double mx = 0, my = 0;
+    defer_.clear();
     for (const auto& c : cand_) {
       const int k = c.id;
       if (k == j && c.shift == shift_j) continue;
@@ -1197,7 +1198,20 @@ class Engine final : public Engine_base {
           if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
         }
-      } else if (cull) {
+      }
+      defer_.push_back({&c, touching});
+    }
+    // A roll blocked at once does not move (apply_roll reads the blockers, the
+    // wall and the base, never the event on the arc): with a blocker the
+    // crossings of the other candidates cannot change the move.
+    if (blocker) defer_.clear();
+    for (const Deferred& dc : defer_) {
+      const Candidate& c = *dc.c;
+      const bool touching = dc.touching;
+      const int k = c.id;
+      const double xk = p_.x[k] + c.shift, yk = p_.y[k];
+      const double Rk = ri + p_.r[k];
+      if (!touching && cull) {
         if (!have_m) {
           const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
           const double R_d = static_cast<double>(e.R), half_step = 0.5 * o_.delta;
@@ -1511,6 +1525,11 @@ class Engine final : public Engine_base {
   Step_angle step_angle_;
   std::int64_t sweep_ = 0;
   std::vector<Candidate> cand_;
+  struct Deferred {
+    const Candidate* c;
+    bool touching;
+  };
+  std::vector<Deferred> defer_;  // find_roll_event's candidates whose crossings are searched
   std::vector<Candidate> near_;
   // Per disk: the near list (gather) and the sweep it was built; lists built
   // before near_epoch_ are stale.

@@ -329,6 +329,57 @@ TEST(Traps, ARollBlockedAtOnceContinuesOnTheBlockingDisk) {
   EXPECT_NEAR(dist(p, 1, 2), 1.0, 1e-14);
 }
 
+// find_roll_event searches the crossings along the arc only when no candidate
+// blocks the roll at once (a blocked roll does not move, whatever the arc would
+// meet). The roller touches a blocker that, with its support, holds it, and a
+// third disk lies on its path within the step, listed before or after the
+// blocker; without the blocker the roll meets that disk.
+TEST(Traps, ARollBlockedAtOnceIgnoresWhatItsArcWouldMeet) {
+  const double phi = 0.3;  // right of the support: rolls clockwise, direction phi - pi / 2
+  for (const bool with_blocker : {true, false})
+    for (const bool blocker_first : {true, false}) {
+      Packing p = box(12);
+      p.add_disk(5, 3, 0.5, support_base);
+      p.add_disk(5 + std::cos(phi), 3 + std::sin(phi), 0.5, 0);
+      // On the path: met head-on half way along the step.
+      const double qx = 5 + std::cos(phi - 0.5 * delta), qy = 3 + std::sin(phi - 0.5 * delta);
+      const double path_x = qx + std::sin(phi), path_y = qy - std::cos(phi);
+      // The blocker: touching, 70 degrees from the direction of motion, away from the support.
+      const double b = phi - M_PI / 2 + 70 * M_PI / 180;
+      const double block_x = p.x[1] + std::cos(b), block_y = p.y[1] + std::sin(b);
+      int path = 2, blocker = -1;
+      if (with_blocker && blocker_first) {
+        blocker = 2;
+        path = 3;
+        p.add_disk(block_x, block_y, 0.5, support_base);
+      }
+      p.add_disk(path_x, path_y, 0.5, support_base);
+      if (with_blocker && !blocker_first) {
+        blocker = 3;
+        p.add_disk(block_x, block_y, 0.5, support_base);
+      }
+      if (with_blocker) {
+        ASSERT_GT(dist(p, blocker, path), 1.0);
+        ASSERT_GT(dist(p, blocker, 0), 1.0);
+      }
+      ASSERT_GT(dist(p, 1, path), 1.0);
+      ASSERT_LT(dist(p, 1, path), 1.0 + delta);
+      const double x0 = p.x[1], y0 = p.y[1];
+      Single_stepper s(p, opts());
+      s.step(1);
+      if (with_blocker) {
+        EXPECT_EQ(p.s1[1], 0) << blocker_first;
+        EXPECT_EQ(p.s2[1], blocker) << blocker_first;  // {0, blocker} hold it
+        EXPECT_EQ(p.x[1], x0);
+        EXPECT_EQ(p.y[1], y0);
+      } else {
+        EXPECT_TRUE(p.s1[1] == path || p.s2[1] == path);
+        EXPECT_NEAR(dist(p, 1, path), 1.0, 1e-12);
+        EXPECT_LT(p.y[1], y0);
+      }
+    }
+}
+
 TEST(Traps, StackedAgainstAWallIsHeldByTheClosedCone) {
   // Both centers at x = W - r exactly: the upper disk is balanced on top of the
   // lower one, and the wall blocks the side it would roll to.
