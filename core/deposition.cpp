@@ -1068,6 +1068,7 @@ class Engine final : public Engine_base {
 
   static Real sq(Real a) { return a * a; }
   static Real dist0(Real a) { return std::min(a, Real(two_pi) - a); }
+  static constexpr double away_e = 1e-9;
 
   // The step's angle on a circle of radius R, with its sine and cosine and the
   // chord thresholds of find_roll_event (memoized: monodisperse beds have one R).
@@ -1076,6 +1077,8 @@ class Engine final : public Engine_base {
     Real near_chord2 = 0, far_chord2 = 0;  // squared chords just below and well above the step's
     bool filter = false;                   // thresholds usable (the step is well below a half turn)
     double arc_pad = 0;                    // the arc's reach from its tangent midpoint (find_roll_event)
+    bool away = false;                     // the pre-test of touching candidates usable (find_roll_event)
+    double chord = 0;                      // the step's chord (double)
   };
   const Step_angle& step_angle(Real R) {
     if (R == step_angle_.R) return step_angle_;
@@ -1092,6 +1095,9 @@ class Engine final : public Engine_base {
     a.filter = a.angle < Real(1);
     const double ang = static_cast<double>(a.angle);
     a.arc_pad = 0.5 * o_.delta * (1 + ang * ang) + 1e-9 + slack_;
+    a.chord = static_cast<double>(half);
+    a.away =
+        a.filter && geo::crossings_apart_usable(static_cast<double>(R), 2 * r_max_, a.chord, away_e, 1e-9 + slack_);
     return a;
   }
 
@@ -1198,6 +1204,12 @@ class Engine final : public Engine_base {
           if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
         }
+        // Moving away from k (or along it): its crossings lie one near the
+        // start and one beyond the step (geo::crossings_apart), so the loop
+        // below would take the `touching` continue (docs/model.md).
+        if (sa.away && geo::crossings_apart({static_cast<double>(v.x), static_cast<double>(v.y)}, {wx, wy},
+                                            static_cast<double>(e.R), Rk, away_e, sa.chord))
+          continue;
       }
       defer_.push_back({&c, touching});
     }

@@ -75,6 +75,34 @@ bool circle_intersections(Vec<Real> c0, Real R0, Vec<Real> c1, Real R1, Vec<Real
   return true;
 }
 
+// A pre-test for a disk touching a rolling one (find_roll_event, docs/model.md
+// "Touching candidates a roll moves away from"): the start s of the roll lies
+// on the rolling circle (center c, radius R) and on the circle of radius Rk
+// about c_k up to the checked amounts; v = s - c, w = c_k - s. True only if
+// | |v|^2 - R^2 | <= e R, | |w|^2 - Rk^2 | <= e Rk and the distance from s to
+// the line through c and c_k, |v x w| / |c_k - c|, is at least 1.01 chord
+// (tested as |v x w| >= 1.01 chord (R + Rk + 2 e), as |c_k - c| <= |v| + |w|).
+// Then, when crossings_apart_usable(R, Rk_max, chord, e, eps) holds, the exact
+// crossings of the two circles lie one within chord / 4 - eps of s and the
+// other farther than 7 chord / 4 + eps from it.
+inline bool crossings_apart(Vec<double> v, Vec<double> w, double R, double Rk, double e, double chord) {
+  if (!(std::abs(v.x * v.x + v.y * v.y - R * R) <= e * R) || !(std::abs(w.x * w.x + w.y * w.y - Rk * Rk) <= e * Rk))
+    return false;
+  const double cross = v.x * w.y - v.y * w.x, span = 1.01 * chord * (R + Rk + 2 * e);
+  return cross * cross >= span * span;
+}
+// The bounds of crossings_apart hold for a rolling radius R, obstacle radii
+// up to Rk_max and positions of the crossings known to eps: with the distance
+// h0 >= chord from s to the line of centers, the offset along that line of s
+// from the crossings' chord is at most da = e (R + Rk_max) / (2 chord) and
+// their half chord differs from h0 by at most (e R + da (2 R + 2 e + da)) /
+// chord (see docs/model.md); their sum must stay below chord / 4 - eps.
+inline bool crossings_apart_usable(double R, double Rk_max, double chord, double e, double eps) {
+  const double da = e * (R + Rk_max) / (2 * chord);
+  const double dh = (e * R + da * (2 * R + 2 * e + da)) / chord;
+  return chord > 0 && da + dh + eps <= chord / 4;
+}
+
 // Offset from the support center where the rolling circle of radius R about c
 // meets the vertical line x = xl on its upper half (requires |xl - c.x| <= R).
 template <class Real>

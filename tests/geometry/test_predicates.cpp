@@ -1,8 +1,8 @@
 // Filtered predicates agree with exact rational arithmetic on near-degenerate
 // input; constructions agree across number types (double, long double, 50-digit).
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <boost/multiprecision/cpp_bin_float.hpp>
 #include <cmath>
 
@@ -18,7 +18,8 @@ using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
 using Big = boost::multiprecision::cpp_bin_float_50;
 
 int exact_orientation(Point p, Point q, Point r) {
-  return static_cast<int>(CGAL::orientation(Exact::Point_2(p.x, p.y), Exact::Point_2(q.x, q.y), Exact::Point_2(r.x, r.y)));
+  return static_cast<int>(
+      CGAL::orientation(Exact::Point_2(p.x, p.y), Exact::Point_2(q.x, q.y), Exact::Point_2(r.x, r.y)));
 }
 
 TEST(Predicates, OrientationIsExactOnNearlyCollinearPoints) {
@@ -70,7 +71,8 @@ TEST(Equilibrium, ExactlySymmetricSupportsAreDecidedExactly) {
   // Supports mirror images about x = xc, at coordinates that are not exact in
   // binary: the vertical through the center is exactly on the cone's axis.
   const double xc = 0.1 + 0.2;
-  EXPECT_TRUE(is_in_equilibrium({xc, 1.7}, Contact_normal::disk({xc - 0.6, 0.9}), Contact_normal::disk({xc + 0.6, 0.9})));
+  EXPECT_TRUE(
+      is_in_equilibrium({xc, 1.7}, Contact_normal::disk({xc - 0.6, 0.9}), Contact_normal::disk({xc + 0.6, 0.9})));
   // Both supports one ulp to the right of the center: both on one side.
   const double right = std::nextafter(xc, 1.0);
   EXPECT_FALSE(is_in_equilibrium({xc, 1.7}, Contact_normal::disk({right, 0.7}), Contact_normal::disk({xc + 0.6, 0.9})));
@@ -115,6 +117,48 @@ TYPED_TEST(Constructions, CircleIntersectionsLieOnBothCircles) {
       EXPECT_LE(std::fabs(static_cast<double>(e1)), 1e-13);
     }
   }
+}
+
+// crossings_apart (find_roll_event's pre-test for touching candidates): where it
+// holds, circle_intersections gives one crossing within a quarter of the step's
+// chord of the start and the other farther than 7 / 4 of it, for starts
+// touching within 1e-10 and distances h0 from the start to the line of centers
+// around the threshold; it refuses h0 below 1.01 chord (at h0 = chord / 2 the
+// far crossing is one chord away) and starts off either circle by more than e.
+TEST(Constructions, CrossingsApartBoundsWhereTheCrossingsLie) {
+  Rng rng(11);
+  const double e = 1e-9;
+  int accepted = 0;
+  for (const double delta : {0.0062, 0.05, 0.3})
+    for (int k = 0; k < 3000; ++k) {
+      const double R = rng.uniform(0.6, 1.4), Rk = rng.uniform(0.6, 1.4);
+      const double chord = 2 * R * std::sin(delta / (2 * R));
+      ASSERT_TRUE(crossings_apart_usable(R, 1.4, chord, e, 1e-9));
+      const Vec<double> c{rng.uniform(0, 30), rng.uniform(0, 30)};
+      const double th = rng.uniform(0, 6.28);
+      const Vec<double> s{c.x + R * std::cos(th), c.y + R * std::sin(th)};
+      // c_k at distance Rk + gap from s, at the angle pi - x at s from c (x = 0:
+      // on the line through c and s, beyond s); x around the threshold h0 = chord.
+      const double x = k % 3 == 0 ? rng.uniform(0, 6 * chord) : rng.uniform(0, 2.1);
+      const double gap = k % 7 == 0 ? rng.uniform(-1e-6, 1e-6) : rng.uniform(-1e-14, 1e-10);
+      const double ang = th + (k % 2 ? x : -x);  // direction from s to c_k
+      const Vec<double> ck{s.x + (Rk + gap) * std::cos(ang), s.y + (Rk + gap) * std::sin(ang)};
+      const Vec<double> v{s.x - c.x, s.y - c.y}, w{ck.x - s.x, ck.y - s.y};
+      const bool apart = crossings_apart(v, w, R, Rk, e, chord);
+      const double d = std::hypot(ck.x - c.x, ck.y - c.y);
+      const double h_true = std::fabs(v.x * w.y - v.y * w.x) / d;
+      if (h_true < chord || std::fabs(gap) > 2 * e) {
+        EXPECT_FALSE(apart) << h_true / chord << " gap " << gap;
+      }
+      if (!apart) continue;
+      ++accepted;
+      Vec<double> p, q;
+      ASSERT_TRUE(circle_intersections<double>(c, R, ck, Rk, p, q));
+      const double dp = std::hypot(p.x - s.x, p.y - s.y), dq = std::hypot(q.x - s.x, q.y - s.y);
+      EXPECT_LE(std::min(dp, dq), chord / 4) << h_true / chord;
+      EXPECT_GT(std::max(dp, dq), 1.75 * chord) << h_true / chord;
+    }
+  EXPECT_GT(accepted, 3000);
 }
 
 TEST(Constructions, RotationPreservesTheRadius) {
