@@ -1216,7 +1216,8 @@ class Engine final : public Engine_base {
     const bool cull = sa.filter;
     bool have_m = false;
     double mx = 0, my = 0;
-    defer_.clear();
+    if (defer_.size() < cand_.size()) defer_.resize(cand_.size());  // (grows only: no capacity checks below)
+    Deferred* deferred_end = defer_.data();
     for (const auto& c : cand_) {
       const int k = c.id;
       if (k == j && c.shift == shift_j) continue;
@@ -1241,13 +1242,14 @@ class Engine final : public Engine_base {
                                             static_cast<double>(e.R), Rk, away_e, sa.chord))
           continue;
       }
-      defer_.push_back({&c, touching});
+      *deferred_end++ = {&c, touching};
     }
     // A roll blocked at once does not move (apply_roll reads the blockers, the
     // wall and the base, never the event on the arc): with a blocker the
     // crossings of the other candidates cannot change the move.
-    if (blocker) defer_.clear();
-    for (const Deferred& dc : defer_) {
+    if (blocker) deferred_end = defer_.data();
+    for (const Deferred* dp = defer_.data(); dp != deferred_end; ++dp) {
+      const Deferred& dc = *dp;
       const Candidate& c = *dc.c;
       const bool touching = dc.touching;
       const int k = c.id;
