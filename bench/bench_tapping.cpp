@@ -94,8 +94,8 @@ void BM_monte_carlo_phase(benchmark::State& state) {
   for (auto _ : state) {
     silo::Packing p = start;
     silo::expand_vertically(p, A);
-    auto index = silo::make_mc_index(p);
-    for (int s = 0; s < 20; ++s) silo::monte_carlo_sweep(p, *index, 0.5, A - 1, rng);
+    silo::Mc_index index(p);
+    for (int s = 0; s < 20; ++s) silo::monte_carlo_sweep(p, index, A - 1, rng);
     benchmark::DoNotOptimize(p.x.data());
   }
 }

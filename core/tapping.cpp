@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <vector>
 
 #include "core/error.h"
@@ -26,15 +28,91 @@ double max_radius(const Packing& p) {
   return r_max;
 }
 
-std::unique_ptr<geo::Cell_grid> make_mc_index(const Packing& p) {
-  const double r_max = max_radius(p);
-  auto index =
-      std::make_unique<geo::Cell_grid>(p.container.width, p.container.periodic, std::max(2 * r_max, 1e-6), p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) index->insert(static_cast<int>(i), {p.x[i], p.y[i]});
-  return index;
+Mc_index::Mc_index(const Packing& p, Kind kind) : width_(p.container.width), periodic_(p.container.periodic) {
+  const std::size_t n = p.size();
+  double r_min = std::numeric_limits<double>::infinity(), y_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    r_min = std::min(r_min, p.r[i]);
+    r_max_ = std::max(r_max_, p.r[i]);
+    y_max = std::max(y_max, p.y[i]);
+  }
+  if (kind == Kind::exclusive_cells && n > 0 && r_min > 0 && std::isfinite(y_max) && try_cells(p, r_min, y_max)) return;
+  use_grid(p);
 }
 
-bool try_displacement(Packing& p, geo::Cell_grid& index, double r_max, std::size_t i, double dx, double dy) {
+bool Mc_index::try_cells(const Packing& p, double r_min, double y_max) {
+  // Side at most 2 r_min / sqrt 2 (1 - 1e-6): the diagonal is below every
+  // contact distance by far more than the rounding of the centers and of
+  // their cells, so two centers in one cell are closer than contact.
+  const double side = 2 * r_min / std::sqrt(2.0) * (1 - 1e-6);
+  const double cols = std::ceil(width_ / side);
+  if (!(cols <= 1e6)) return false;
+  cols_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(cols));
+  cell_ = width_ / static_cast<double>(cols_);
+  inv_cell_ = 1 / cell_;
+  // A query's block spans 2 reach <= 4 r_max (and the padding) per side.
+  if (std::ceil(4 * r_max_ * (1 + 1e-9) * inv_cell_ + 1e-6) + 1 > static_cast<double>(max_block_side)) return false;
+  max_cells_ = 64 * static_cast<std::int64_t>(p.size()) + 4096;
+  rows_ = row_of(y_max) + 1;
+  if (rows_ > max_cells_ / cols_) return false;
+  cells_.assign(static_cast<std::size_t>(rows_ * cols_), Cell{empty_x, 0, 0, -1});
+  where_.assign(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::int64_t c = cell_of(p.x[i], p.y[i]);
+    Cell& e = cells_[static_cast<std::size_t>(c)];
+    if (e.id >= 0) return false;  // two centers closer than the margin allows
+    e = {p.x[i], p.y[i], p.r[i], static_cast<int>(i)};
+    where_[i] = c;
+  }
+  return true;
+}
+
+void Mc_index::use_grid(const Packing& p) {
+  cells_ = {};
+  where_ = {};
+  grid_ = std::make_unique<geo::Cell_grid>(width_, periodic_, std::max(2 * r_max_, 1e-6), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) grid_->insert(static_cast<int>(i), {p.x[i], p.y[i]});
+}
+
+void Mc_index::move(const Packing& p, std::size_t i) {
+  const double x = p.x[i], y = p.y[i];
+  if (grid_) {
+    grid_->move(static_cast<int>(i), {x, y});
+    return;
+  }
+  const std::int64_t c = cell_of(x, y), old = where_[i];
+  if (c == old) {
+    Cell& e = cells_[static_cast<std::size_t>(c)];
+    e.x = x;
+    e.y = y;
+    return;
+  }
+  relocate(p, i, c);
+}
+
+void Mc_index::relocate(const Packing& p, std::size_t i, std::int64_t c) {
+  const std::int64_t row = c / cols_;
+  if (row >= rows_) {
+    const std::int64_t rows = row + 1 + rows_ / 8;
+    if (rows > max_cells_ / cols_) {
+      use_grid(p);
+      return;
+    }
+    rows_ = rows;
+    cells_.resize(static_cast<std::size_t>(rows_ * cols_), Cell{empty_x, 0, 0, -1});
+  }
+  Cell& e = cells_[static_cast<std::size_t>(c)];
+  // (The center in that cell would have been closer than contact: overlaps() found it.)
+  if (e.id >= 0) throw std::logic_error("Monte Carlo index: a move into an occupied cell");
+  cells_[static_cast<std::size_t>(where_[i])] = Cell{empty_x, 0, 0, -1};
+  e = {p.x[i], p.y[i], p.r[i], static_cast<int>(i)};
+  where_[i] = c;
+}
+
+namespace {
+
+// The trial move of disk i by (dx, dy) (see try_displacement).
+bool try_move(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
   const double r = p.r[i];
   const double W = p.container.width;
   double x = p.x[i] + dx;
@@ -46,27 +124,27 @@ bool try_displacement(Packing& p, geo::Cell_grid& index, double r_max, std::size
   } else if (x - r < 0 || x + r > W) {
     return false;
   }
-  const bool overlap = index.any_within({x, y}, r + r_max, [&](int id, double shift) {
-    const auto k = static_cast<std::size_t>(id);
-    if (k == i) return false;
-    const double ex = p.x[k] + shift - x;
-    const double ey = p.y[k] - y;
-    const double contact = r + p.r[k];
-    return ex * ex + ey * ey < contact * contact;
-  });
-  if (overlap) return false;
+  if (index.overlaps(p, i, x, y, r)) return false;
   p.x[i] = x;
   p.y[i] = y;
-  index.move(static_cast<int>(i), {x, y});
+  index.move(p, i);
   return true;
 }
 
-std::int64_t monte_carlo_sweep(Packing& p, geo::Cell_grid& index, double r_max, double max_step, Rng& rng) {
+}  // namespace
+
+bool try_displacement(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
+  return try_move(p, index, i, dx, dy);
+}
+
+std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng& rng) {
   const std::size_t n = p.size();
   thread_local std::vector<std::size_t> order;
+  thread_local Below_table below;  // rng.below(k) without a division
+  below.extend(n);
   order.resize(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  for (std::size_t k = n; k > 1; --k) std::swap(order[k - 1], order[rng.below(k)]);
+  for (std::size_t k = n; k > 1; --k) std::swap(order[k - 1], order[below.draw(rng, k)]);
   std::int64_t accepted = 0;
   for (const std::size_t i : order) {
     // Length uniform in the open interval (0, max_step): u = 0 is redrawn.
@@ -75,7 +153,7 @@ std::int64_t monte_carlo_sweep(Packing& p, geo::Cell_grid& index, double r_max, 
     while (u == 0.0);
     const double length = max_step * u;
     const double angle = 2 * M_PI * rng.uniform();
-    if (try_displacement(p, index, r_max, i, length * std::cos(angle), length * std::sin(angle))) ++accepted;
+    if (try_move(p, index, i, length * std::cos(angle), length * std::sin(angle))) ++accepted;
   }
   return accepted;
 }
@@ -87,12 +165,11 @@ Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
   Tap_stats stats;
   expand_vertically(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {
-    const double r_max = max_radius(p);
-    auto index = make_mc_index(p);
+    Mc_index index(p);
     const double max_step = options.amplitude - 1.0;
     for (int s = 0; s < options.mc_sweeps; ++s) {
       if (options.deposition.stop && options.deposition.stop->load(std::memory_order_relaxed)) throw Interrupted();
-      stats.mc_accepted += monte_carlo_sweep(p, *index, r_max, max_step, rng);
+      stats.mc_accepted += monte_carlo_sweep(p, index, max_step, rng);
       stats.mc_trials += static_cast<std::int64_t>(p.size());
     }
   }

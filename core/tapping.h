@@ -18,12 +18,11 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 
 #include "core/deposition.h"
+#include "core/mc_index.h"
 #include "core/packing.h"
 #include "core/random.h"
-#include "geometry/cell_grid.h"
 
 namespace silo {
 
@@ -47,24 +46,19 @@ void validate_tap_options(const Tap_options& options);
 // Multiplies every center's y by `amplitude` (SPEC section 3: y measured from the base).
 void expand_vertically(Packing& packing, double amplitude);
 
-// Grid over the packing's centers, with cells fitted to its largest disk, for
-// try_displacement (the concrete grid: its queries are inline, no virtual call
-// and no result vector per trial).
-std::unique_ptr<geo::Cell_grid> make_mc_index(const Packing& packing);
-
 // Largest radius of the packing (0 if empty).
 double max_radius(const Packing& packing);
 
 // Moves disk i by (dx, dy) if the new position overlaps no other disk, wall or
-// base (see the guarantees above); updates the packing and the index and returns
-// true, or leaves both unchanged and returns false. `r_max` is the largest
-// radius in the packing (the neighbour query reaches r_i + r_max).
-bool try_displacement(Packing& packing, geo::Cell_grid& index, double r_max, std::size_t i, double dx, double dy);
+// base (see the guarantees above); updates the packing and the index (built
+// over the packing, core/mc_index.h) and returns true, or leaves both unchanged
+// and returns false.
+bool try_displacement(Packing& packing, Mc_index& index, std::size_t i, double dx, double dy);
 
 // One Monte Carlo sweep: every disk tried once, in an order shuffled with the
 // Rng (Fisher-Yates), each with a displacement of length uniform in
 // (0, max_step) and uniformly random direction. Returns the accepted moves.
-std::int64_t monte_carlo_sweep(Packing& packing, geo::Cell_grid& index, double r_max, double max_step, Rng& rng);
+std::int64_t monte_carlo_sweep(Packing& packing, Mc_index& index, double max_step, Rng& rng);
 
 // One full tap: expansion, options.mc_sweeps sweeps with max_step A - 1,
 // supports cleared, deposition.

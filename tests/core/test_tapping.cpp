@@ -64,15 +64,14 @@ TEST(Tapping, DisplacementIntoAnotherDiskIsRejected) {
   p.container.width = 10;
   p.add_disk(2.0, 1.0, 0.5);
   p.add_disk(3.2, 1.0, 0.5);
-  auto index = make_mc_index(p);
-  const double r_max = max_radius(p);
-  EXPECT_FALSE(try_displacement(p, *index, r_max, 0, 0.3, 0.0));  // centers 0.9 apart
+  Mc_index index(p);
+  EXPECT_FALSE(try_displacement(p, index, 0, 0.3, 0.0));  // centers 0.9 apart
   EXPECT_EQ(p.x[0], 2.0);
   EXPECT_EQ(p.y[0], 1.0);
-  EXPECT_TRUE(try_displacement(p, *index, r_max, 0, 0.2, 0.0));  // exactly in contact is allowed
+  EXPECT_TRUE(try_displacement(p, index, 0, 0.2, 0.0));  // exactly in contact is allowed
   EXPECT_DOUBLE_EQ(p.x[0], 2.2);
-  EXPECT_FALSE(try_displacement(p, *index, r_max, 0, 0.01, 0.0));
-  EXPECT_TRUE(try_displacement(p, *index, r_max, 0, -0.5, 0.1));
+  EXPECT_FALSE(try_displacement(p, index, 0, 0.01, 0.0));
+  EXPECT_TRUE(try_displacement(p, index, 0, -0.5, 0.1));
 }
 
 TEST(Tapping, DisplacementThroughWallOrBaseIsRejected) {
@@ -80,11 +79,11 @@ TEST(Tapping, DisplacementThroughWallOrBaseIsRejected) {
   p.container.width = 4;
   p.add_disk(0.6, 1.0, 0.5);
   p.add_disk(3.3, 2.0, 0.5);
-  auto index = make_mc_index(p);
-  EXPECT_FALSE(try_displacement(p, *index, 0.5, 0, -0.2, 0.0));  // left wall
-  EXPECT_FALSE(try_displacement(p, *index, 0.5, 1, 0.3, 0.0));   // right wall
-  EXPECT_FALSE(try_displacement(p, *index, 0.5, 0, 0.0, -0.6));  // base
-  EXPECT_TRUE(try_displacement(p, *index, 0.5, 0, -0.1, -0.5));  // touching wall and base exactly
+  Mc_index index(p);
+  EXPECT_FALSE(try_displacement(p, index, 0, -0.2, 0.0));  // left wall
+  EXPECT_FALSE(try_displacement(p, index, 1, 0.3, 0.0));   // right wall
+  EXPECT_FALSE(try_displacement(p, index, 0, 0.0, -0.6));  // base
+  EXPECT_TRUE(try_displacement(p, index, 0, -0.1, -0.5));  // touching wall and base exactly
   EXPECT_DOUBLE_EQ(p.x[0], 0.5);
   EXPECT_DOUBLE_EQ(p.y[0], 0.5);
 }
@@ -97,11 +96,11 @@ TEST(Tapping, PeriodicDisplacementWrapsAndSeesImages) {
   p.add_disk(2.0, 3.0, 0.5);
   p.add_disk(0.6, 3.0, 0.5);
   p.add_disk(4.5, 3.0, 0.5);  // 1.1 from disk 2 across the seam
-  auto index = make_mc_index(p);
-  EXPECT_TRUE(try_displacement(p, *index, 0.5, 0, 0.4, 0.0));
+  Mc_index index(p);
+  EXPECT_TRUE(try_displacement(p, index, 0, 0.4, 0.0));
   EXPECT_NEAR(p.x[0], 0.2, 1e-15);
-  EXPECT_FALSE(try_displacement(p, *index, 0.5, 2, -0.2, 0.0));  // would be 0.9 from disk 3's image
-  EXPECT_FALSE(try_displacement(p, *index, 0.5, 3, 0.2, 0.0));
+  EXPECT_FALSE(try_displacement(p, index, 2, -0.2, 0.0));  // would be 0.9 from disk 3's image
+  EXPECT_FALSE(try_displacement(p, index, 3, 0.2, 0.0));
 }
 
 TEST(Tapping, PolydisperseQueryReachesTheLargestDisk) {
@@ -109,11 +108,10 @@ TEST(Tapping, PolydisperseQueryReachesTheLargestDisk) {
   p.container.width = 10;
   p.add_disk(3.0, 1.0, 0.2);
   p.add_disk(4.5, 1.5, 1.0);
-  auto index = make_mc_index(p);
-  const double r_max = max_radius(p);
-  EXPECT_EQ(r_max, 1.0);
-  EXPECT_FALSE(try_displacement(p, *index, r_max, 0, 0.5, 0.0));  // 1.118 < 1.2
-  EXPECT_TRUE(try_displacement(p, *index, r_max, 0, 0.39, 0.0));  // 1.2 < 1.2083
+  Mc_index index(p);
+  EXPECT_EQ(index.r_max(), 1.0);
+  EXPECT_FALSE(try_displacement(p, index, 0, 0.5, 0.0));  // 1.118 < 1.2
+  EXPECT_TRUE(try_displacement(p, index, 0, 0.39, 0.0));  // 1.2 < 1.2083
 }
 
 TEST(Tapping, MonteCarloPhaseCreatesNoOverlap) {
@@ -122,14 +120,93 @@ TEST(Tapping, MonteCarloPhaseCreatesNoOverlap) {
     const double before = max_penetration(p);
     EXPECT_LT(before, 1e-12);
     expand_vertically(p, 1.5);
-    auto index = make_mc_index(p);
+    Mc_index index(p);
     Rng rng(3, 0);
     std::int64_t accepted = 0;
-    for (int s = 0; s < 20; ++s) accepted += monte_carlo_sweep(p, *index, max_radius(p), 0.5, rng);
+    for (int s = 0; s < 20; ++s) accepted += monte_carlo_sweep(p, index, 0.5, rng);
     EXPECT_GT(accepted, 1000);
     EXPECT_LE(max_penetration(p), before) << "periodic=" << periodic;
     EXPECT_EQ(p.size(), 200u);
   }
+}
+
+// Exclusive cells (core/mc_index.h) take every decision the Cell_grid takes:
+// the same trials accepted, bit for bit the same positions, over beds whose
+// disks are equal, unequal (a block of 6 cells per side) and periodic, loose
+// (A = 2) and dense (A = 1.05).
+TEST(Tapping, ExclusiveCellsDecideAsTheCellGrid) {
+  struct Bed {
+    bool periodic;
+    double second_radius;
+  };
+  for (const Bed bed : {Bed{false, 0.5}, Bed{true, 0.5}, Bed{false, 0.35}, Bed{true, 0.35}}) {
+    for (const double A : {1.05, 2.0}) {
+      Packing start = small_deposit(200, 8, 13, bed.periodic, bed.second_radius);
+      expand_vertically(start, A);
+      Packing a = start, b = start;
+      Mc_index cells(a), grid(b, Mc_index::Kind::cell_grid);
+      ASSERT_EQ(cells.kind(), Mc_index::Kind::exclusive_cells);
+      ASSERT_EQ(grid.kind(), Mc_index::Kind::cell_grid);
+      Rng rng_a(5, 0), rng_b(5, 0);
+      std::int64_t accepted_a = 0, accepted_b = 0;
+      for (int s = 0; s < 20; ++s) {
+        accepted_a += monte_carlo_sweep(a, cells, A - 1, rng_a);
+        accepted_b += monte_carlo_sweep(b, grid, A - 1, rng_b);
+      }
+      EXPECT_GT(accepted_a, 500);
+      EXPECT_EQ(accepted_a, accepted_b);
+      EXPECT_EQ(a.x, b.x) << "periodic " << bed.periodic << " radius " << bed.second_radius << " A " << A;
+      EXPECT_EQ(a.y, b.y);
+    }
+  }
+}
+
+// Disks held at contact distance, moved one after the other to just beyond,
+// exactly at and just inside contact along many directions: both indexes agree.
+TEST(Tapping, ExclusiveCellsFindEveryDiskAtContact) {
+  int exclusive = 0;
+  for (const bool periodic : {false, true}) {
+    Packing p;
+    p.container.width = 6;
+    p.container.periodic = periodic;
+    p.add_disk(0.7, 3.0, 0.5);
+    p.add_disk(5.4, 3.0, 0.5);  // across the seam of the periodic container
+    for (int k = 0; k < 200; ++k) {
+      const double angle = 2 * M_PI * k / 200.0;
+      for (const double d : {1.0 + 1e-12, 1.0, 1.0 - 1e-12, 0.8}) {
+        Packing a = p;
+        a.add_disk(0.7 + d * std::cos(angle), 3.0 + d * std::sin(angle) + 0.3, 0.5);
+        if (a.x.back() - 0.5 < 0 && !periodic) continue;
+        if (periodic) a.x.back() -= 6 * std::floor(a.x.back() / 6);
+        Packing b = a;
+        Mc_index cells(a), grid(b, Mc_index::Kind::cell_grid);
+        ASSERT_EQ(grid.kind(), Mc_index::Kind::cell_grid);
+        exclusive += cells.kind() == Mc_index::Kind::exclusive_cells;
+        EXPECT_EQ(try_displacement(a, cells, 2, 0, -0.3), try_displacement(b, grid, 2, 0, -0.3))
+            << "angle " << angle << " distance " << d;
+        EXPECT_EQ(a.y, b.y);
+      }
+    }
+  }
+  EXPECT_GT(exclusive, 1000);
+}
+
+// A disk moved far above the others: the cells grow, then turn into a Cell_grid.
+TEST(Tapping, ExclusiveCellsGrowAndGiveWayToTheGrid) {
+  Packing p;
+  p.container.width = 4;
+  p.add_disk(1.0, 0.5, 0.5);
+  p.add_disk(3.0, 0.5, 0.5);
+  Mc_index index(p);
+  ASSERT_EQ(index.kind(), Mc_index::Kind::exclusive_cells);
+  EXPECT_TRUE(try_displacement(p, index, 0, 0.0, 50.0));
+  EXPECT_EQ(index.kind(), Mc_index::Kind::exclusive_cells);
+  EXPECT_TRUE(try_displacement(p, index, 1, 0.0, 50.2));
+  EXPECT_FALSE(try_displacement(p, index, 1, -1.5, -0.1));  // onto disk 0, now up there
+  EXPECT_TRUE(try_displacement(p, index, 0, 0.0, 1e7));
+  EXPECT_EQ(index.kind(), Mc_index::Kind::cell_grid);
+  EXPECT_FALSE(try_displacement(p, index, 1, -1.5, 1e7 - 0.1));
+  EXPECT_TRUE(try_displacement(p, index, 1, -1.0, 1e7 - 0.2));
 }
 
 TEST(Tapping, TapKeepsEveryDiskAndEndsInAValidDeposit) {
