@@ -1177,12 +1177,20 @@ class Engine final : public Engine_base {
     // the loop below would `continue` or not take it either way. Such a
     // candidate is skipped before circle_intersections; the event is the same.
     // (m is computed at the first candidate that needs it: most rolls have none.)
+    // A roll blocked at once does not move (apply_roll: the base block, then
+    // the lowest holding blocker eq_blocker, the wall, then the lowest blocker
+    // decide), so once a blocker is known no crossing is looked at (disks,
+    // wall, base: only the base block is still needed), and once a holding
+    // blocker is known only the candidates that precede it can change the
+    // outcome (a lower holding blocker). Blocked rolls are a third of a tap's
+    // event searches (most of them held at once by a disk they touch).
     const bool cull = sa.filter;
     bool have_m = false;
     double mx = 0, my = 0;
     for (const auto& c : cand_) {
       const int k = c.id;
       if (k == j && c.shift == shift_j) continue;
+      if (eq_blocker && !precedes(c, *eq_blocker)) continue;
       const double xk = p_.x[k] + c.shift, yk = p_.y[k];
       const double Rk = ri + p_.r[k];
       const double touch = Rk + tol_;
@@ -1197,6 +1205,9 @@ class Engine final : public Engine_base {
           if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
         }
+        if (blocker) continue;
+      } else if (blocker) {
+        continue;
       } else if (cull) {
         if (!have_m) {
           const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
@@ -1280,7 +1291,7 @@ class Engine final : public Engine_base {
       const double into = dir < 0 ? tx : -tx;
       if (gap <= tol_) {
         if (into > dir_tol) e.wall_block = true;
-      } else if (std::fabs(xw - xj) <= static_cast<double>(e.R)) {
+      } else if (!blocker && std::fabs(xw - xj) <= static_cast<double>(e.R)) {
         const auto o = geo::circle_at_x<Real>(e.cj, e.R, Real(xw));
         const Real a = geo::swept_angle<Real>(v, o, dir);
         order.settle(v, dir, e.angle);
@@ -1296,7 +1307,7 @@ class Engine final : public Engine_base {
     const double gap = yi - ri;
     if (gap <= tol_) {
       if (-ty > dir_tol) e.base_block = true;
-    } else if (yj < ri) {
+    } else if (!blocker && yj < ri) {
       const auto o = geo::circle_at_y<Real>(e.cj, e.R, Real(ri), side);
       const Real a = geo::swept_angle<Real>(v, o, dir);
       order.settle(v, dir, e.angle);

@@ -329,6 +329,50 @@ TEST(Traps, ARollBlockedAtOnceContinuesOnTheBlockingDisk) {
   EXPECT_NEAR(dist(p, 1, 2), 1.0, 1e-14);
 }
 
+// A roll blocked at once by several touching disks: a disk in its way that can
+// hold it with the support (A) makes it stable, whatever the ids; one that
+// cannot (B) only when A is absent, and then B carries the roll on. A disk it
+// touches but moves away from (C) changes nothing. The search stops looking at
+// crossings once a blocker is known, and at any disk after a holding blocker
+// unless it precedes it (find_roll_event): every order of the ids is tried, so
+// a search that kept the first blocker, or skipped a holder met after a
+// non-holding blocker of lower id, fails here.
+TEST(Traps, ABlockedRollTakesTheLowestHoldingBlockerInAnyOrder) {
+  const double phi = 0.3;                                      // support 0 -> roller 1
+  const double a_hold = -0.5, a_slide = -1.693, a_away = 1.0;  // roller -> A, B, C
+  const int order[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const bool with_holder : {true, false})
+    for (const auto& o : order) {
+      Packing p = box(12);
+      p.add_disk(5, 3, 0.5, support_base);
+      p.add_disk(5 + std::cos(phi), 3 + std::sin(phi), 0.5, 0);
+      const double x1 = p.x[1], y1 = p.y[1];
+      int id[3] = {-1, -1, -1};  // A, B, C
+      for (const int which : o) {
+        if (which == 0 && !with_holder) continue;
+        const double a = which == 0 ? a_hold : which == 1 ? a_slide : a_away;
+        id[which] = static_cast<int>(p.size());
+        p.add_disk(x1 + std::cos(a), y1 + std::sin(a), 0.5, support_base);
+      }
+      for (int k = 2; k < static_cast<int>(p.size()); ++k) {
+        ASSERT_GT(dist(p, 0, k), 1.0);
+        for (int m = k + 1; m < static_cast<int>(p.size()); ++m) ASSERT_GT(dist(p, k, m), 1.0);
+      }
+      Single_stepper s(p, opts());
+      s.step(1);
+      SCOPED_TRACE(testing::Message() << "holder " << with_holder << " order " << o[0] << o[1] << o[2]);
+      EXPECT_EQ(p.x[1], x1);
+      EXPECT_EQ(p.y[1], y1);
+      if (with_holder) {
+        EXPECT_EQ(p.s1[1], 0);
+        EXPECT_EQ(p.s2[1], id[0]);
+      } else {
+        EXPECT_EQ(p.s1[1], id[1]);
+        EXPECT_EQ(p.s2[1], support_none);
+      }
+    }
+}
+
 TEST(Traps, StackedAgainstAWallIsHeldByTheClosedCone) {
   // Both centers at x = W - r exactly: the upper disk is balanced on top of the
   // lower one, and the wall blocks the side it would roll to.
