@@ -1098,6 +1098,7 @@ class Engine final : public Engine_base {
 
   static Real sq(Real a) { return a * a; }
   static Real dist0(Real a) { return std::min(a, Real(two_pi) - a); }
+  static constexpr double away_e = 1e-9;
 
   // The step's angle on a circle of radius R, with its sine and cosine and the
   // chord thresholds of find_roll_event (memoized: monodisperse beds have one R).
@@ -1106,6 +1107,8 @@ class Engine final : public Engine_base {
     Real near_chord2 = 0, far_chord2 = 0;  // squared chords just below and well above the step's
     bool filter = false;                   // thresholds usable (the step is well below a half turn)
     double arc_pad = 0;                    // the arc's reach from its tangent midpoint (find_roll_event)
+    bool away = false;                     // the pre-test of touching candidates usable (find_roll_event)
+    double chord = 0;                      // the step's chord (double)
   };
   const Step_angle& step_angle(Real R) {
     if (R == step_angle_.R) return step_angle_;
@@ -1122,6 +1125,9 @@ class Engine final : public Engine_base {
     a.filter = a.angle < Real(1);
     const double ang = static_cast<double>(a.angle);
     a.arc_pad = 0.5 * o_.delta * (1 + ang * ang) + 1e-9 + slack_;
+    a.chord = static_cast<double>(half);
+    a.away =
+        a.filter && geo::crossings_apart_usable(static_cast<double>(R), 2 * r_max_, a.chord, away_e, 1e-9 + slack_);
     return a;
   }
 
@@ -1207,20 +1213,14 @@ class Engine final : public Engine_base {
     // the loop below would `continue` or not take it either way. Such a
     // candidate is skipped before circle_intersections; the event is the same.
     // (m is computed at the first candidate that needs it: most rolls have none.)
-    // A roll blocked at once does not move (apply_roll: the base block, then
-    // the lowest holding blocker eq_blocker, the wall, then the lowest blocker
-    // decide), so once a blocker is known no crossing is looked at (disks,
-    // wall, base: only the base block is still needed), and once a holding
-    // blocker is known only the candidates that precede it can change the
-    // outcome (a lower holding blocker). Blocked rolls are a third of a tap's
-    // event searches (most of them held at once by a disk they touch).
     const bool cull = sa.filter;
     bool have_m = false;
     double mx = 0, my = 0;
+    if (defer_.size() < cand_.size()) defer_.resize(cand_.size());  // (grows only: no capacity checks below)
+    Deferred* deferred_end = defer_.data();
     for (const auto& c : cand_) {
       const int k = c.id;
       if (k == j && c.shift == shift_j) continue;
-      if (eq_blocker && !precedes(c, *eq_blocker)) continue;
       const double xk = p_.x[k] + c.shift, yk = p_.y[k];
       const double Rk = ri + p_.r[k];
       const double touch = Rk + tol_;
@@ -1235,10 +1235,27 @@ class Engine final : public Engine_base {
           if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
         }
-        if (blocker) continue;
-      } else if (blocker) {
-        continue;
-      } else if (cull) {
+        // Moving away from k (or along it): its crossings lie one near the
+        // start and one beyond the step (geo::crossings_apart), so the loop
+        // below would take the `touching` continue (docs/model.md).
+        if (sa.away && geo::crossings_apart({static_cast<double>(v.x), static_cast<double>(v.y)}, {wx, wy},
+                                            static_cast<double>(e.R), Rk, away_e, sa.chord))
+          continue;
+      }
+      *deferred_end++ = {&c, touching};
+    }
+    // A roll blocked at once does not move (apply_roll reads the blockers, the
+    // wall and the base, never the event on the arc): with a blocker the
+    // crossings of the other candidates cannot change the move.
+    if (blocker) deferred_end = defer_.data();
+    for (const Deferred* dp = defer_.data(); dp != deferred_end; ++dp) {
+      const Deferred& dc = *dp;
+      const Candidate& c = *dc.c;
+      const bool touching = dc.touching;
+      const int k = c.id;
+      const double xk = p_.x[k] + c.shift, yk = p_.y[k];
+      const double Rk = ri + p_.r[k];
+      if (!touching && cull) {
         if (!have_m) {
           const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
           const double R_d = static_cast<double>(e.R), half_step = 0.5 * o_.delta;
@@ -1321,7 +1338,7 @@ class Engine final : public Engine_base {
       const double into = dir < 0 ? tx : -tx;
       if (gap <= tol_) {
         if (into > dir_tol) e.wall_block = true;
-      } else if (!blocker && std::fabs(xw - xj) <= static_cast<double>(e.R)) {
+      } else if (std::fabs(xw - xj) <= static_cast<double>(e.R)) {
         const auto o = geo::circle_at_x<Real>(e.cj, e.R, Real(xw));
         const Real a = geo::swept_angle<Real>(v, o, dir);
         order.settle(v, dir, e.angle);
@@ -1337,7 +1354,7 @@ class Engine final : public Engine_base {
     const double gap = yi - ri;
     if (gap <= tol_) {
       if (-ty > dir_tol) e.base_block = true;
-    } else if (!blocker && yj < ri) {
+    } else if (yj < ri) {
       const auto o = geo::circle_at_y<Real>(e.cj, e.R, Real(ri), side);
       const Real a = geo::swept_angle<Real>(v, o, dir);
       order.settle(v, dir, e.angle);
@@ -1572,6 +1589,11 @@ class Engine final : public Engine_base {
     std::size_t size() const { return n; }
   };
   Candidates cand_;
+  struct Deferred {
+    const Candidate* c;
+    bool touching;
+  };
+  std::vector<Deferred> defer_;  // find_roll_event's candidates whose crossings are searched
   std::vector<Candidate> near_;
   std::vector<Near_list> near_lists_;
   std::int64_t near_epoch_ = 0;
