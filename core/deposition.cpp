@@ -1230,7 +1230,7 @@ class Engine final : public Engine_base {
         const double dot = (tx * wx + ty * wy) / std::sqrt(wx * wx + wy * wy);
         if (dot > dir_tol) {
           if ((!eq_blocker || precedes(c, *eq_blocker)) &&
-              geo::is_in_equilibrium<exact>({xi, yi}, normal_of(j, shift_j), geo::Contact_normal::disk({xk, yk})))
+              geo::is_held_by_disks<exact>({xi, yi}, {p_.x[j] + shift_j, yj}, {xk, yk}))
             eq_blocker = &c;
           if (!blocker || precedes(c, *blocker)) blocker = &c;
           continue;
@@ -1427,8 +1427,7 @@ class Engine final : public Engine_base {
         break;
       case Event::disk: {
         const double xk = p_.x[e.hit] + e.hit_shift;
-        if (geo::is_in_equilibrium<exact>({nx, ny}, normal_of(j, image_shift(j, nx)),
-                                          geo::Contact_normal::disk({xk, p_.y[e.hit]}))) {
+        if (geo::is_held_by_disks<exact>({nx, ny}, {p_.x[j] + image_shift(j, nx), p_.y[j]}, {xk, p_.y[e.hit]})) {
           p_.s2[i] = e.hit;
         } else if (geo::compare_y({xk, p_.y[e.hit]}, {e.xj, p_.y[j]}) < 0) {
           p_.s1[i] = e.hit;  // the lower of the two carries the roll on

@@ -25,4 +25,15 @@ struct Contact_normal {
 template <bool Exact = true>
 bool is_in_equilibrium(Point c, const Contact_normal& a, const Contact_normal& b);
 
+// is_in_equilibrium for two disk contacts (centers a and b), inline: the same
+// signs in the same order (sign_cross = orientation, sign_x = compare_x); the
+// parallel case goes to is_in_equilibrium itself.
+template <bool Exact = true>
+inline bool is_held_by_disks(Point c, Point a, Point b) {
+  const int cross_ab = orientation<Exact>(c, a, b);
+  if (cross_ab == 0) return is_in_equilibrium<Exact>(c, Contact_normal::disk(a), Contact_normal::disk(b));
+  const int ax = compare_x(c, a), bx = compare_x(c, b);
+  return cross_ab > 0 ? ax >= 0 && bx <= 0 : bx >= 0 && ax <= 0;
+}
+
 }  // namespace silo::geo

@@ -79,6 +79,30 @@ TEST(Equilibrium, ExactlySymmetricSupportsAreDecidedExactly) {
   EXPECT_TRUE(is_in_equilibrium({xc, 1.7}, Contact_normal::disk({xc, 0.7}), Contact_normal::disk({xc + 0.6, 0.9})));
 }
 
+// is_held_by_disks (the inline two-disk case) decides as is_in_equilibrium, on
+// grids of centers a few ulps around the degenerate cases: a support exactly
+// below the center, collinear or parallel normals, supports level with it.
+TEST(Equilibrium, TwoDiskCaseAgreesWithTheGeneralTest) {
+  const Point c{0.1 + 0.2, 1.7};
+  const double ax[] = {c.x - 0.6, c.x, c.x + 0.6, c.x - 1.0, c.x + 1.0};
+  const double ay[] = {c.y - 0.8, c.y, c.y + 0.8, c.y - 1.0};
+  int held = 0, cases = 0;
+  for (const double xa : ax)
+    for (const double ya : ay)
+      for (const double xb : ax)
+        for (const double yb : ay)
+          for (int i = -2; i <= 2; ++i)
+            for (int k = -2; k <= 2; ++k) {
+              const Point a{xa, std::nextafter(ya, ya + i)}, b{xb + k * 0x1p-52, yb};
+              const bool want = is_in_equilibrium(c, Contact_normal::disk(a), Contact_normal::disk(b));
+              EXPECT_EQ(is_held_by_disks(c, a, b), want) << a.x << " " << a.y << " " << b.x << " " << b.y;
+              held += want;
+              ++cases;
+            }
+  EXPECT_GT(held, cases / 10);
+  EXPECT_LT(held, cases / 2);
+}
+
 template <class Real>
 class Constructions : public ::testing::Test {};
 using Number_types = ::testing::Types<double, long double>;
