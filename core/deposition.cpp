@@ -763,6 +763,7 @@ class Engine final : public Engine_base {
     std::int64_t moves = 0, at_build = 0;
     std::size_t n = 0;
     std::vector<Candidate> entries;
+    std::span<const Candidate> list() const { return {entries.data(), n}; }
   };
 
   // The candidates of a move of i: every disk of the index within r_i + reach_.
@@ -796,7 +797,7 @@ class Engine final : public Engine_base {
     if (cand_.buf.size() < nl.n) cand_.buf.resize(nl.n);
     const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
     Candidate* out = cand_.buf.data();
-    for (const Candidate& c : std::span<const Candidate>(nl.entries.data(), nl.n)) {
+    for (const Candidate& c : nl.list()) {
       const double dx = p_.x[c.id] + c.shift - xi, dy = p_.y[c.id] - yi;
       *out = c;  // (kept or overwritten: no branch on the distance)
       out += dx * dx + dy * dy <= r2;
@@ -821,10 +822,7 @@ class Engine final : public Engine_base {
     nl.n = n;
   }
   // i's near list (see gather).
-  std::span<const Candidate> near_list(int i) const {
-    const Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    return {nl.entries.data(), nl.n};
-  }
+  std::span<const Candidate> near_list(int i) const { return near_lists_[static_cast<std::size_t>(i)].list(); }
   // Appends to `out` every disk of the index (but i) within `radius` of i's center.
   void query_within(int i, double radius, std::vector<Candidate>& out) const {
     index_.for_each_within(
