@@ -3,6 +3,9 @@
 // kills ends with exactly the files of an uninterrupted run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <map>
 
 #include "core/io/packing_io.h"
@@ -31,9 +34,16 @@ std::map<std::string, std::string> packing_files(const fs::path& dir) {
 TEST(KillResume, SigkillAtSeveralMomentsLeavesCompleteFilesAndResumesExactly) {
   const auto dir = test::temp_dir("kill");
   const fs::path whole = dir / "whole", killed = dir / "killed";
+  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(test::run_silo(args + whole.string()).exit_code, 0);
+  const double whole_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Kill moments as fractions of the uninterrupted run (each run resumes the
+  // last: together they stay below it), so a faster engine or machine still
+  // sees the kills land mid-run.
   int interrupted = 0;
-  for (const char* after : {"0.2", "0.45", "0.7", "1.0"}) {
+  for (const double fraction : {0.15, 0.2, 0.25, 0.3}) {
+    char after[32];
+    std::snprintf(after, sizeof after, "%.3f", std::max(0.05, fraction * whole_s));
     const std::string cmd = "timeout -s KILL " + std::string(after) + " " + std::string(SILO_BINARY) + " " + args +
                             killed.string() + " >/dev/null 2>&1";
     const int status = std::system(cmd.c_str());
