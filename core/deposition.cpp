@@ -414,19 +414,22 @@ class Engine final : public Engine_base {
       // Members falling in lock-step are progress too.
       moved_this_sweep_ = group_ && !group_->empty();
       const std::size_t group_left = group_ ? group_->size() : 0;
-      std::size_t k = 0;
-      while (k < visit_.size() || !late_.empty()) {
+      // A disk of visit_ is still unstable and present at its turn, and so is
+      // a member woken during the sweep (see collect_active): no test here.
+      // (visit_ does not change during the sweep: read through locals.)
+      const Sweep_key* const visit = visit_.data();
+      const std::size_t n_visit = visit_.size();
+      for (std::size_t k = 0; k < n_visit || !late_.empty();) {
         // Members woken during the sweep take their place in the sweep order.
-        if (!late_.empty() && (k == visit_.size() || key_less(late_.front(), visit_[k]))) {
+        if (!late_.empty() && (k == n_visit || key_less(late_.front(), visit[k]))) {
           std::pop_heap(late_.begin(), late_.end(), Later_key{});
           current_ = late_.back();
           late_.pop_back();
         } else {
-          current_ = visit_[k++];
+          current_ = visit[k++];
         }
-        const int i = current_.id;
-        if (removed_[i] || is_stable(i)) continue;
-        step(i);
+        if (o_.verify_sweep_sets) verify_mover(current_.id);
+        step(current_.id);
       }
       stats_.lazy_moves += static_cast<std::int64_t>(group_left);
       ++stats_.sweeps;
@@ -464,7 +467,11 @@ class Engine final : public Engine_base {
   }
 
   // The disks unstable at the start of the sweep, lowest center first, as
-  // sweep keys in visit_ (and their ids in active_, in the same order). Disks
+  // sweep keys in visit_ (and their ids in active_, in the same order).
+  // Stability changes only by a disk's own move (fall, roll: the mover's
+  // supports), by release (a support lost: unstable) and by leave (removed in
+  // its own move), so each of them is still unstable and present at its turn
+  // (docs/model.md, "The sweep's movers"). Disks
   // activated since the last sweep sit at the end: the old part is nearly in
   // order (disks move by at most delta), so it gets an insertion sort; the new
   // part a sort; then the two are merged. The keys are sorted, not the ids, so
@@ -495,6 +502,27 @@ class Engine final : public Engine_base {
     active_.resize(kept);
     for (std::size_t k = 0; k < kept; ++k) active_[k] = visit_[k].id;
     sorted_ = kept;
+    if (o_.verify_sweep_sets) verify_sweep_set();
+  }
+  // visit_ holds exactly the disks that are unstable, present and not in the
+  // group, in the order of their keys (a test's check, see collect_active).
+  [[gnu::noinline]] void verify_sweep_set() const {
+    std::vector<Sweep_key> all;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const int id = static_cast<int>(i);
+      if (!removed_[i] && !is_stable(id) && !(group_ && group_->contains(id))) all.push_back({p_.y[i], id});
+    }
+    std::sort(all.begin(), all.end(), Key_less{});
+    const auto same = [](const Sweep_key& a, const Sweep_key& b) { return a.y == b.y && a.id == b.id; };
+    if (!std::equal(all.begin(), all.end(), visit_.begin(), visit_.end(), same))
+      throw Error("sweep " + std::to_string(sweep_) + ": " + std::to_string(visit_.size()) +
+                  " disks to move, a scan finds " + std::to_string(all.size()) + " unstable");
+  }
+  // A disk whose turn has come is unstable and present (see collect_active).
+  [[gnu::noinline]] void verify_mover(int i) const {
+    if (removed_[i] || is_stable(i))
+      throw Error("sweep " + std::to_string(sweep_) + ": disk " + std::to_string(i) + " is " +
+                  (removed_[i] ? "removed" : "stable") + " at its turn");
   }
   struct Key_less {
     bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(a, b); }

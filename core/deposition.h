@@ -63,6 +63,10 @@ struct Deposition_options {
   // Check every near-list candidate set against a query of the index (throws
   // silo::Error on a difference; docs/model.md, "Near lists"). Slow: for tests.
   bool verify_near_lists = false;
+  // Check every sweep's set of movers against a scan of all disks, and every
+  // mover for being unstable at its turn (throws silo::Error on a difference;
+  // docs/model.md, "The sweep's movers"). Slow: for tests.
+  bool verify_sweep_sets = false;
   std::uint64_t seed = 1;  // random side for a disk exactly above its support
   // Sweeps in a row without any displacement before giving up with an error.
   std::int64_t max_idle_sweeps = 2000;
