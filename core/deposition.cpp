@@ -7,6 +7,7 @@
 #include "core/deposition.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -98,7 +99,10 @@ struct Grid_index_view : geo::Cell_grid {
 // a - (s - base) delta at the start of sweep s: the eager fall's own formula.
 // Members are kept at fixed positions in a frame that falls delta per sweep
 // (frame y = y + s delta), where they do not move; the group keeps the wake-up
-// schedule (a heap of (sweep, id), stale entries skipped).
+// schedule: (sweep, id) entries, stale ones skipped, taken in the order of
+// (sweep, id). Entries for the next `ring` sweeps go to a bucket per sweep
+// (one sweep per bucket), the others to a heap; the entries due at a sweep are
+// the bucket's and the heap's, sorted by id.
 class Free_fall_group {
  public:
   Free_fall_group(double width, bool periodic, double cell, std::size_t n)
@@ -125,25 +129,40 @@ class Free_fall_group {
   void schedule_by(int g, std::int64_t sweep) {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
+    if (sweep <= batch_sweep_) {  // due now (not done by the engine: pop_due takes it all the same)
+      append(batch_, batch_n_, g);
+      return;
+    }
+    Bucket& b = ring_[static_cast<std::size_t>(sweep) & (ring - 1)];
+    if (sweep - batch_sweep_ < static_cast<std::int64_t>(ring) && (b.n == 0 || b.sweep == sweep)) {
+      b.sweep = sweep;
+      append(b.ids, b.n, g);
+      return;
+    }
     queue_.push_back({sweep, g});
     std::push_heap(queue_.begin(), queue_.end(), Later{});
   }
-  // The next member due for examination at `sweep` (false if none).
+  // The next member due for examination at `sweep` (false if none). The engine
+  // asks at every sweep that has entries due (skip_to_next_examination goes to
+  // next_due()), with sweeps that only grow.
   bool pop_due(std::int64_t sweep, int& g) {
-    while (!queue_.empty() && queue_.front().sweep <= sweep) {
-      std::pop_heap(queue_.begin(), queue_.end(), Later{});
-      const Wake w = queue_.back();
-      queue_.pop_back();
-      if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
-      scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
-      g = w.id;
+    if (sweep != batch_sweep_) take_due(sweep);
+    while (batch_next_ < batch_n_) {
+      const int id = batch_[batch_next_++];
+      if (!member_[id] || scheduled_[id] != sweep) continue;  // stale entry
+      scheduled_[id] = std::numeric_limits<std::int64_t>::max();
+      g = id;
       return true;
     }
     return false;
   }
   // Earliest scheduled examination (the largest sweep if none is queued).
   std::int64_t next_due() const {
-    return queue_.empty() ? std::numeric_limits<std::int64_t>::max() : queue_.front().sweep;
+    std::int64_t due = queue_.empty() ? std::numeric_limits<std::int64_t>::max() : queue_.front().sweep;
+    for (const Bucket& b : ring_)
+      if (b.n != 0) due = std::min(due, b.sweep);
+    if (batch_next_ < batch_n_) due = std::min(due, batch_sweep_);
+    return due;
   }
   // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
   template <class F>
@@ -163,10 +182,45 @@ class Free_fall_group {
     }
   };
 
+  // The entries due at `sweep`, by id. (No entry is due earlier: every sweep
+  // with entries due is asked for, so no other bucket holds an earlier sweep.)
+  [[gnu::noinline]] void take_due(std::int64_t sweep) {
+    batch_n_ = 0;
+    batch_next_ = 0;
+    batch_sweep_ = sweep;
+    Bucket& b = ring_[static_cast<std::size_t>(sweep) & (ring - 1)];
+    if (b.n != 0 && b.sweep <= sweep) {
+      std::swap(batch_, b.ids);
+      batch_n_ = b.n;
+      b.n = 0;
+    }
+    while (!queue_.empty() && queue_.front().sweep <= sweep) {
+      std::pop_heap(queue_.begin(), queue_.end(), Later{});
+      append(batch_, batch_n_, queue_.back().id);
+      queue_.pop_back();
+    }
+    std::sort(batch_.begin(), batch_.begin() + static_cast<std::ptrdiff_t>(batch_n_));
+  }
+  // v[n++] = x, v a buffer that only grows.
+  static void append(std::vector<int>& v, std::size_t& n, int x) {
+    if (n == v.size()) v.resize(std::max<std::size_t>(16, 2 * n));
+    v[n++] = x;
+  }
+
+  static constexpr std::size_t ring = 64;  // (a power of two)
+  struct Bucket {
+    std::int64_t sweep = 0;
+    std::vector<int> ids;  // ids[0, n)
+    std::size_t n = 0;
+  };
   geo::Cell_grid frame_;
   std::vector<std::int64_t> base_, scheduled_;
   std::vector<char> member_;
   std::vector<Wake> queue_;
+  std::array<Bucket, ring> ring_;
+  std::vector<int> batch_;  // batch_[batch_next_, batch_n_): due at batch_sweep_, not yet taken
+  std::size_t batch_n_ = 0, batch_next_ = 0;
+  std::int64_t batch_sweep_ = -1;
   std::size_t count_ = 0;
 };
 
@@ -660,7 +714,10 @@ class Engine final : public Engine_base {
   // Sweeps for which a clearance c, closing by at most `rate` per sweep, stays safe.
   std::int64_t safe_sweeps(double c, double rate) const {
     if (!(c > margin_)) return 0;
-    const double k = std::floor((c - margin_) / rate);
+    return floor_sweeps((c - margin_) / rate);
+  }
+  static std::int64_t floor_sweeps(double x) {
+    const double k = std::floor(x);
     return k >= 9e15 ? static_cast<std::int64_t>(9e15) : static_cast<std::int64_t>(k);
   }
 
@@ -686,21 +743,30 @@ class Engine final : public Engine_base {
       double c = wake_reach;
       // Beyond the query every gap exceeds wake_reach and closes by at most 2 step_bound_ per sweep.
       std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, 2 * step_bound_));
+      // The least (gap - margin_) / closing over the disks found: the minimum of
+      // their safe_sweeps, floored once (floor and the cap are monotone, so the
+      // floor of the minimum is the minimum of the floors: the same schedule).
+      double q = std::numeric_limits<double>::infinity();
+      bool touching = false;
       index_.for_each_within({xg, y}, rg + r_max_ + wake_reach, [&](int k, double shift) {
         const double dx = p_.x[k] + shift - xg, dy = p_.y[k] - y;
         const double d = std::sqrt(dx * dx + dy * dy), gap = d - rg - p_.r[k];
         if (lockstep_[k] && gap > margin_) return;
         c = std::min(c, gap);
         if (!(gap > margin_)) {
-          safe = 0;
+          touching = true;
           return;
         }
         // k moves at most step_bound_ per sweep; g falls, and its distance to
         // k's start, convex along the fall, shrinks by at most step_bound_ times
         // the cosine max(0, -dy) / d per sweep (docs/model.md, point 4).
         const double closing = step_bound_ * (1 + std::max(0.0, -dy) / d * (1 + 1e-12));
-        safe = std::min(safe, safe_sweeps(gap, closing));
+        q = std::min(q, (gap - margin_) / closing);
       });
+      if (touching)
+        safe = 0;
+      else if (q < std::numeric_limits<double>::infinity())
+        safe = std::min(safe, floor_sweeps(q));
       if (c >= wake_reach)  // nothing near: the vertical bound may go farther
         safe = std::min(safe_sweeps(y - rg, step_bound_),
                         std::max(safe, safe_sweeps(y - rg - far_top_[g] - slack_, step_bound_)));
