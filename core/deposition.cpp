@@ -79,6 +79,13 @@ class Generic_index {
     index_->query(p, radius, near_id, buffer_);
     for (const auto& nb : buffer_) f(nb.id, nb.shift_x);
   }
+  // The same, returning a distance that every point not reported is beyond
+  // (Cell_grid::for_each_within_clear; here only the radius is known).
+  template <class F>
+  double for_each_within_clear(Point p, double radius, F&& f, int near_id = -1) const {
+    for_each_within(p, radius, f, near_id);
+    return radius;
+  }
 
  private:
   std::unique_ptr<geo::Spatial_index> index_;
@@ -90,6 +97,10 @@ struct Grid_index_view : geo::Cell_grid {
   template <class F>
   void for_each_within(Point p, double radius, F&& f, int /*near_id*/ = -1) const {
     geo::Cell_grid::for_each_within(p, radius, f);
+  }
+  template <class F>
+  double for_each_within_clear(Point p, double radius, F&& f, int /*near_id*/ = -1) const {
+    return geo::Cell_grid::for_each_within_clear(p, radius, f);
   }
 };
 
@@ -761,6 +772,7 @@ class Engine final : public Engine_base {
   struct alignas(64) Near_list {
     std::int64_t built = stale;
     std::int64_t moves = 0, at_build = 0;
+    double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild_near_list)
     std::size_t n = 0;
     std::vector<Candidate> entries;
     std::span<const Candidate> list() const { return {entries.data(), n}; }
@@ -771,7 +783,8 @@ class Engine final : public Engine_base {
   // r_i + reach_ + skin when it was built, filtered with the index's own test,
   // so cand_ is exactly the set the query gives (in another order, which no
   // move depends on). A list built at sweep b (before i's move in it) serves
-  // i's move in sweep s while (m + (s - b) + 1) step_bound_ <= skin, where m is
+  // i's move in sweep s while (m + (s - b) + 1) step_bound_ <= its skin (skin,
+  // or more where the build saw nothing farther: rebuild_near_list), where m is
   // the number of moves i has made since the build (Near_list::moves): every move is
   // at most step_bound_ long, and any other disk has moved at most s - b + 1
   // times since the build (once per sweep: after i in sweep b, in the sweeps
@@ -793,7 +806,7 @@ class Engine final : public Engine_base {
       return;
     }
     Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    if (nl.built < near_epoch_ || closing(nl) > skin) rebuild_near_list(i, radius + skin + 1e-9);
+    if (nl.built < near_epoch_ || closing(nl) > nl.skin) rebuild_near_list(i, radius);
     if (cand_.buf.size() < nl.n) cand_.buf.resize(nl.n);
     const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
     Candidate* out = cand_.buf.data();
@@ -805,14 +818,19 @@ class Engine final : public Engine_base {
     cand_.n = static_cast<std::size_t>(out - cand_.buf.data());
     if (o_.verify_near_lists) verify_candidates(i);
   }
-  // i's near list anew: every disk of the index (but i) within `radius` of i.
+  // i's near list anew: every disk of the index (but i) within `radius` + skin
+  // + 1e-9 of i (radius = r_i + reach_). Its skin: the index's disks beyond
+  // that are at least `clear` from i (for_each_within_clear), so the list
+  // serves while closing <= clear - radius - 1e-9 - slack_ (the same margin
+  // for rounding as skin's 1e-9, and slack_ for the ulps of the cell bounds),
+  // at least skin and at most skin_cap (forget_removed, on_insert).
   [[gnu::noinline]] void rebuild_near_list(int i, double radius) {
     Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
     nl.at_build = nl.moves;
     nl.built = sweep_;
     std::size_t n = 0;
-    index_.for_each_within(
-        center(i), radius,
+    const double clear = index_.for_each_within_clear(
+        center(i), radius + skin + 1e-9,
         [&](int k, double shift) {
           if (k == i) return;
           if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(16, 2 * n));
@@ -820,6 +838,7 @@ class Engine final : public Engine_base {
         },
         i);
     nl.n = n;
+    nl.skin = std::max(skin, std::min(skin_cap, clear - radius - 1e-9 - slack_));
   }
   // i's near list (see gather).
   std::span<const Candidate> near_list(int i) const { return near_lists_[static_cast<std::size_t>(i)].list(); }
@@ -853,13 +872,13 @@ class Engine final : public Engine_base {
   }
 
   // Disk g has entered the index: the near lists that could need it are stale
-  // (their owners within r_max + reach_ + skin of it, see gather).
+  // (their owners within r_max + reach_ + skin_cap of it, see gather).
   // The same disks' clearance certificates are void (certify: g was not counted).
   void on_insert(int g) {
     near_lists_[static_cast<std::size_t>(g)].built = stale;
     cert_[static_cast<std::size_t>(g)].until = stale;
     if (!near_cache_ && !certify_) return;
-    index_.for_each_within(center(g), r_max_ + reach_ + skin, [&](int k, double) {
+    index_.for_each_within(center(g), r_max_ + reach_ + skin_cap, [&](int k, double) {
       near_lists_[static_cast<std::size_t>(k)].built = stale;
       cert_[static_cast<std::size_t>(k)].until = stale;
     });
@@ -873,12 +892,13 @@ class Engine final : public Engine_base {
   //  - At a full event search of i in sweep s0 (before its move), C is the least
   //    gap from i to the index's disks other than the support's image rolled on
   //    (support, shift): exactly over i's near list, and for the disks outside
-  //    it reach_ + skin - r_max_ - (m + (s0 - b) + 1) step_bound_ (the list,
-  //    built at sweep b, held every disk within r_i + reach_ + skin; m: i's
-  //    moves since; counting as in gather, list_closing). Disks enter the index only by wake (on_insert voids the
-  //    certificates within r_max_ + reach_ + skin, so a disk entering farther
-  //    away starts at least reach_ + skin - r_max_ from i); removed disks only
-  //    add clearance.
+  //    it reach_ + k - r_max_ - (m + (s0 - b) + 1) step_bound_ (the list,
+  //    built at sweep b with its skin k, had no other disk within r_i + reach_
+  //    + k; m: i's moves since; counting as in gather, list_closing). Disks
+  //    enter the index only by wake (on_insert voids the certificates within
+  //    r_max_ + reach_ + skin_cap, so a disk entering farther away starts at
+  //    least reach_ + skin_cap - r_max_ >= reach_ + k - r_max_ from i); removed
+  //    disks only add clearance.
   //  - Every move is at most step_bound_ long and each disk moves at most once
   //    per sweep, so before i's move in sweep s > s0 every gap counted is at
   //    least C - (2 (s - s0) + 1) step_bound_. The certificate covers the sweeps
@@ -953,7 +973,10 @@ class Engine final : public Engine_base {
     return clear;
   }
   // A lower bound on the gap from i to the index's disks outside its near list.
-  double outside_clearance(int i) const { return reach_ + skin - r_max_ - list_closing(i); }
+  double outside_clearance(int i) const {
+    const Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
+    return reach_ + nl.skin - r_max_ - closing(nl);
+  }
   bool certificate_holds(int i, Support support) const {
     const Certificate& c = cert_[static_cast<std::size_t>(i)];
     return c.until >= sweep_ && c.built >= near_epoch_ && c.support == support;
@@ -1485,10 +1508,10 @@ class Engine final : public Engine_base {
   // them are stale. A list of k built at sweep b that holds i had i within r_k
   // + reach_ + skin + 1e-9 of k then; since then k has moved m times and i at
   // most s - b + 1 times, and the list serves in a sweep s' >= s only while (m
-  // + s - b + 1) step_bound_ <= skin (gather): so k is now within r_max_ +
-  // reach_ + 2 skin + 1e-9 of i if its list can still serve.
+  // + s - b + 1) step_bound_ <= its skin <= skin_cap (gather): so k is now within
+  // r_max_ + reach_ + skin + skin_cap + 1e-9 of i if its list can still serve.
   [[gnu::noinline]] void forget_removed(int i) {
-    index_.for_each_within(center(i), r_max_ + reach_ + 2 * skin + 2e-9,
+    index_.for_each_within(center(i), r_max_ + reach_ + skin + skin_cap + 2e-9,
                            [&](int k, double) { near_lists_[static_cast<std::size_t>(k)].built = stale; });
   }
 
@@ -1547,6 +1570,8 @@ class Engine final : public Engine_base {
 
   // Extra radius of the near lists (diameters): a list serves 7 sweeps at delta = 0.0062.
   static constexpr double skin = 0.1;
+  // The most a near list's own skin can be (rebuild_near_list).
+  static constexpr double skin_cap = 0.3;
   static constexpr std::int64_t stale = std::numeric_limits<std::int64_t>::min() / 4;
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 0.5;

@@ -89,6 +89,86 @@ class Cell_grid {
       return false;
     });
   }
+  // Calls f(id, shift_x) for every stored point within `radius` of p, as
+  // for_each_within does, and returns how far the points it does not report
+  // are: every stored point (every periodic image) not reported is at least the
+  // value returned (>= radius, up to rounding) from p, up to an error of a few
+  // ulps of the coordinates and the cell size. The value is the least distance
+  // of the points scanned beyond the radius, and of the edges of the block of
+  // cells scanned (edges where key_of clamps, row 0 and without periodicity the
+  // first and last column, have nothing beyond them). A query that scans every
+  // point instead of cells (scan_all) returns radius.
+  template <class F>
+  double for_each_within_clear(Point p, double radius, F&& f) const {
+    const double r2 = radius * radius;
+    const std::int64_t row_lo = row_of(p.y - radius), row_hi = row_of(p.y + radius);
+    std::int64_t col_lo = col_index(p.x - radius), col_hi = col_index(p.x + radius);
+    if (!periodic_) {
+      col_lo = std::max<std::int64_t>(col_lo, 0);
+      col_hi = std::min<std::int64_t>(col_hi, cols_ - 1);
+    }
+    const double n_cells = static_cast<double>(row_hi - row_lo + 1) * static_cast<double>(col_hi - col_lo + 1);
+    if (col_lo > col_hi || n_cells > static_cast<double>(all_.size()) + 16) {
+      auto g = [&](int id, double shift) {
+        f(id, shift);
+        return false;
+      };
+      scan_all(p, radius, g);
+      return radius;
+    }
+    double out2 = inf;  // the least squared distance scanned beyond the radius
+    auto scan = [&](const std::vector<Entry>& v, double shift) {
+      for (const Entry& e : v) {
+        const double dx = e.x + shift - p.x, dy = e.y - p.y;
+        const double d2 = dx * dx + dy * dy;
+        if (d2 <= r2)
+          f(e.id, shift);
+        else
+          out2 = std::min(out2, d2);
+      }
+    };
+    const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
+    const std::int64_t k_lo = periodic_ ? floor_div(col_lo, cols_) : 0;
+    for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+      if (row < dense_rows) {
+        const std::vector<Entry>* row_cells = &dense_[static_cast<std::size_t>(row * cols_)];
+        if (!periodic_) {
+          for (std::int64_t col = col_lo; col <= col_hi; ++col) scan(row_cells[col], 0.0);
+          continue;
+        }
+        std::int64_t k = k_lo, c = col_lo - k_lo * cols_;
+        double shift = static_cast<double>(k) * width_;
+        for (std::int64_t col = col_lo; col <= col_hi; ++col) {
+          scan(row_cells[c], shift);
+          if (++c == cols_) {
+            c = 0;
+            shift = static_cast<double>(++k) * width_;
+          }
+        }
+        continue;
+      }
+      if (sparse_.empty() || row < dense_rows_max_) continue;
+      for (std::int64_t col = col_lo; col <= col_hi; ++col) {
+        std::int64_t c = col;
+        double shift = 0;
+        if (periodic_) {
+          const std::int64_t k = floor_div(col, cols_);
+          c = col - k * cols_;
+          shift = static_cast<double>(k) * width_;
+        }
+        const auto it = sparse_.find({row, c});
+        if (it != sparse_.end()) scan(it->second, shift);
+      }
+    }
+    // A point of a cell below row_lo has y / cell < row_lo, of a cell above
+    // row_hi y / cell >= row_hi + 1, and likewise for the columns (periodic:
+    // the image in unrolled column c + k cols_ of cell c is x + k W).
+    double edge = static_cast<double>(row_hi + 1) * cell_ - p.y;
+    if (row_lo > 0) edge = std::min(edge, p.y - static_cast<double>(row_lo) * cell_);
+    if (periodic_ || col_lo > 0) edge = std::min(edge, p.x - static_cast<double>(col_lo) * cell_);
+    if (periodic_ || col_hi < cols_ - 1) edge = std::min(edge, static_cast<double>(col_hi + 1) * cell_ - p.x);
+    return std::max(radius, std::min(edge, std::sqrt(out2)));
+  }
   // True if pred(id, shift_x) holds for some stored point within `radius` of p
   // (the points are visited as by for_each_within, up to the first that holds).
   template <class Pred>

@@ -2,10 +2,13 @@
 // against brute force) for ordinary, very wide, very tall and periodic layouts,
 // so that the sparse part (cells beyond the dense budget) and the scan of all
 // points (a radius covering more cells than points) are exercised.
+// for_each_within_clear reports the same points, and every point (every
+// periodic image) it does not report is at least the distance it returns.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <utility>
@@ -34,6 +37,38 @@ Found brute_force(const std::vector<Point>& pts, const std::vector<char>& alive,
   return out;
 }
 
+// The least distance from q of an image of a live point not in `found`.
+double least_unreported(const std::vector<Point>& pts, const std::vector<char>& alive, double width, bool periodic,
+                        Point q, double radius, const Found& found) {
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!alive[i]) continue;
+    const int k_lo = periodic ? static_cast<int>(std::floor((q.x - 4 * radius - pts[i].x) / width)) - 1 : 0;
+    const int k_hi = periodic ? static_cast<int>(std::ceil((q.x + 4 * radius - pts[i].x) / width)) + 1 : 0;
+    for (int k = k_lo; k <= k_hi; ++k) {
+      const double shift = k * width;
+      if (found.count({static_cast<int>(i), shift})) continue;
+      least = std::min(least, std::hypot(pts[i].x + shift - q.x, pts[i].y - q.y));
+    }
+  }
+  return least;
+}
+
+// The query with clearance at q: the same points as brute force, and nothing
+// else closer than the clearance returned (within rounding); returns it.
+double check_clear(const Cell_grid& grid, const std::vector<Point>& pts, const std::vector<char>& alive, double width,
+                   bool periodic, Point q, double radius) {
+  Found got;
+  const double clear =
+      grid.for_each_within_clear(q, radius, [&](int id, double shift) { EXPECT_TRUE(got.insert({id, shift}).second); });
+  EXPECT_EQ(got, brute_force(pts, alive, width, periodic, q, radius));
+  EXPECT_GE(clear, radius);
+  const double least = least_unreported(pts, alive, width, periodic, q, radius, got);
+  EXPECT_GE(least, clear - 1e-12 * (1 + clear + std::fabs(q.x) + std::fabs(q.y)))
+      << "q " << q.x << " " << q.y << " radius " << radius;
+  return clear;
+}
+
 void check_layout(double width, bool periodic, double y_scale, double radius) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ux(0, width), uy(0, 1);
@@ -59,6 +94,7 @@ void check_layout(double width, bool periodic, double y_scale, double radius) {
     Found got;
     grid.for_each_within(q, radius, [&](int id, double shift) { EXPECT_TRUE(got.insert({id, shift}).second); });
     ASSERT_EQ(got, brute_force(pts, alive, width, periodic, q, radius)) << "width " << width << " step " << step;
+    check_clear(grid, pts, alive, width, periodic, q, radius);
   }
 }
 
@@ -67,6 +103,38 @@ TEST(Cell_grid, VeryWideContainerUsesSparseCells) { check_layout(1e9, false, 60,
 TEST(Cell_grid, VeryTallLayoutUsesSparseRows) { check_layout(12, false, 1e13, 1.5); }
 TEST(Cell_grid, PeriodicNarrowStripReportsEveryImage) { check_layout(3.0, true, 40, 2.5); }
 TEST(Cell_grid, HugeRadiusScansThePoints) { check_layout(24.78, false, 1e6, 1e7); }
+
+// Points on the cell edges (cells of side 1: whole coordinates and their
+// neighbouring doubles) and queries about them: the clearance must not count
+// a cell's edge as farther than it is, and must use every point scanned
+// beyond the radius. It is informative too: often more than the radius.
+void check_edges(bool periodic) {
+  const double width = 12;
+  Cell_grid grid(width, periodic, 1.0, 2000);
+  std::vector<Point> pts;
+  for (int c = 0; c < 12; ++c)
+    for (int r = 0; r < 12; ++r) {
+      const double x = c, y = r;
+      for (const Point p : {Point{x, y + 0.5}, Point{std::nextafter(x, -1.0), y + 0.25}, Point{x + 0.5, y},
+                            Point{x + 0.75, std::nextafter(y, -1.0)}}) {
+        if (p.x < 0 || p.y < 0 || !(p.x < width)) continue;
+        grid.insert(static_cast<int>(pts.size()), p);
+        pts.push_back(p);
+      }
+    }
+  const std::vector<char> alive(pts.size(), 1);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  int beyond = 0;
+  for (int q = 0; q < 3000; ++q) {
+    const Point p{u(rng) * width, u(rng) * 12};
+    const double radius = 0.3 + 1.2 * u(rng);
+    if (check_clear(grid, pts, alive, width, periodic, p, radius) > radius + 0.05) ++beyond;
+  }
+  EXPECT_GT(beyond, 300);
+}
+TEST(Cell_grid, ClearanceRespectsTheCellEdges) { check_edges(false); }
+TEST(Cell_grid, ClearanceRespectsThePeriodicCellEdges) { check_edges(true); }
 
 }  // namespace
 }  // namespace silo::geo
