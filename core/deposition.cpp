@@ -386,6 +386,7 @@ class Engine final : public Engine_base {
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
     near_lists_.resize(n);
+    verify_ = o_.verify_near_lists;
     cert_.assign(n, Certificate{});
   }
 
@@ -768,10 +769,11 @@ class Engine final : public Engine_base {
 
   // Per disk (one cache line): its near list, entries[0, n) (gather; entries
   // only grows), the sweep it was built (lists built before near_epoch_ are
-  // stale), the disk's moves so far and their number at the build.
+  // stale), the disk's moves so far, the list's own skin and the last count
+  // moves + sweep_ it serves for (limit, from the skin: serving_count).
   struct alignas(64) Near_list {
     std::int64_t built = stale;
-    std::int64_t moves = 0, at_build = 0;
+    std::int64_t moves = 0, limit = 0;
     double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild_near_list)
     std::size_t n = 0;
     std::vector<Candidate> entries;
@@ -806,8 +808,8 @@ class Engine final : public Engine_base {
       return;
     }
     Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    if (nl.built < near_epoch_ || closing(nl) > nl.skin) rebuild_near_list(i, radius);
-    if (cand_.buf.size() < nl.n) cand_.buf.resize(nl.n);
+    // (closing(nl) > nl.skin, counted in whole moves and sweeps: see rebuild_near_list)
+    if (nl.built < near_epoch_ || nl.moves + sweep_ > nl.limit) rebuild_near_list(i, radius);
     const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
     Candidate* out = cand_.buf.data();
     for (const Candidate& c : nl.list()) {
@@ -816,7 +818,7 @@ class Engine final : public Engine_base {
       out += dx * dx + dy * dy <= r2;
     }
     cand_.n = static_cast<std::size_t>(out - cand_.buf.data());
-    if (o_.verify_near_lists) verify_candidates(i);
+    if (verify_) verify_candidates(i);
   }
   // i's near list anew: every disk of the index (but i) within `radius` + skin
   // + 1e-9 of i (radius = r_i + reach_). Its skin: the index's disks beyond
@@ -824,9 +826,15 @@ class Engine final : public Engine_base {
   // serves while closing <= clear - radius - 1e-9 - slack_ (the same margin
   // for rounding as skin's 1e-9, and slack_ for the ulps of the cell bounds),
   // at least skin and at most skin_cap (forget_removed, on_insert).
+  // The list serves while c step_bound_ <= its skin, c = moves - (moves at the
+  // build) + (sweep_ - built) + 1 the count of closing; that holds exactly for
+  // c <= serving_count(skin) (a product with a positive double is monotone in
+  // c), so gather compares moves + sweep_ with limit = serving_count(skin) +
+  // (moves at the build) + built - 1. The candidate buffer is made as long as
+  // the list here (gather writes into it without a check; it only grows).
   [[gnu::noinline]] void rebuild_near_list(int i, double radius) {
     Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    nl.at_build = nl.moves;
+    const std::int64_t at_build = nl.moves;
     nl.built = sweep_;
     std::size_t n = 0;
     const double clear = index_.for_each_within_clear(
@@ -839,6 +847,16 @@ class Engine final : public Engine_base {
         i);
     nl.n = n;
     nl.skin = std::max(skin, std::min(skin_cap, clear - radius - 1e-9 - slack_));
+    nl.limit = serving_count(nl.skin) + at_build + nl.built - 1;
+    if (cand_.buf.size() < n) cand_.buf.resize(n);
+  }
+  // The largest count c >= 0 with c step_bound_ <= k (0 if none).
+  std::int64_t serving_count(double k) const {
+    const double q = std::floor(k / step_bound_);
+    auto c = static_cast<std::int64_t>(std::clamp(q, 0.0, 9e15));
+    while (static_cast<double>(c + 1) * step_bound_ <= k) ++c;
+    while (c > 0 && static_cast<double>(c) * step_bound_ > k) --c;
+    return c;
   }
   // i's near list (see gather).
   std::span<const Candidate> near_list(int i) const { return near_lists_[static_cast<std::size_t>(i)].list(); }
@@ -868,7 +886,7 @@ class Engine final : public Engine_base {
   // since the list was built (see gather).
   double list_closing(int i) const { return closing(near_lists_[static_cast<std::size_t>(i)]); }
   double closing(const Near_list& nl) const {
-    return static_cast<double>(nl.moves - nl.at_build + (sweep_ - nl.built) + 1) * step_bound_;
+    return static_cast<double>(nl.moves + sweep_ - nl.limit + serving_count(nl.skin)) * step_bound_;
   }
 
   // Disk g has entered the index: the near lists that could need it are stale
@@ -1620,6 +1638,7 @@ class Engine final : public Engine_base {
   std::vector<Near_list> near_lists_;
   std::int64_t near_epoch_ = 0;
   bool near_cache_ = false;
+  bool verify_ = false;  // o_.verify_near_lists
   // Per disk: its clearance certificate (certify); certify_: made and used.
   std::vector<Certificate> cert_;
   bool certify_ = false;
