@@ -23,6 +23,9 @@
 #include <limits>
 #include <memory>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/packing.h"
 #include "geometry/cell_grid.h"
@@ -47,11 +50,11 @@ class Mc_index {
   bool overlaps(const Packing& packing, std::size_t i, double x, double y, double r) {
     if (grid_) return overlaps_in_grid(packing, i, x, y, r);
     // i's own cell reads as empty meanwhile (a NaN center is never closer than contact).
-    Cell& own = cells_[static_cast<std::size_t>(where_[i])];
-    const double own_x = own.x;
-    own.x = empty_x;
-    const bool hit = periodic_ ? overlaps_in_cells<true>(x, y, r) : overlaps_in_cells<false>(x, y, r);
-    own.x = own_x;
+    double& own_x = cell_x_[static_cast<std::size_t>(where_[i])];
+    const double x_i = own_x;
+    own_x = empty_x;
+    const bool hit = periodic_ ? overlaps_in_periodic_cells(x, y, r) : overlaps_in_cells(x, y, r);
+    own_x = x_i;
     return hit;
   }
   // Disk i has moved to (packing.x[i], packing.y[i]), a position that overlaps
@@ -59,10 +62,6 @@ class Mc_index {
   void move(const Packing& packing, std::size_t i);
 
  private:
-  struct Cell {
-    double x, y, r;  // empty: x = NaN, r = 0
-    int id;          // empty: -1
-  };
   static constexpr double empty_x = std::numeric_limits<double>::quiet_NaN();
   static constexpr std::int64_t max_block_side = 6;
 
@@ -78,39 +77,63 @@ class Mc_index {
   }
   // Every cell of the block is tested without a branch: an empty cell's center
   // is NaN, so its test is false (the occupancy of a cell is too random for a
-  // branch on it to be predicted).
-  template <bool periodic>
+  // branch on it to be predicted). Two cells at a time (SSE2): a row's cells
+  // col_lo..col_hi and, if their number is odd, col_hi + 1 (a cell of the row
+  // or its empty padding cell; a cell beyond the block has no disk closer than
+  // contact, so the answer is the same).
   bool overlaps_in_cells(double x, double y, double r) const {
     const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
     const std::int64_t row_lo = row_of(y - reach), row_hi = std::min(row_of(y + reach), rows_ - 1);
-    std::int64_t col_lo = col_of(x - reach), col_hi = col_of(x + reach);
-    // (Without the image's shift, as ((x_k + 0) - x)^2: they differ only in the sign of a zero.)
-    auto hits = [&](const Cell& e, double shift) {
-      const double ex = (periodic ? e.x + shift : e.x) - x;
-      const double ey = e.y - y;
-      const double contact = r + e.r;
-      return ex * ex + ey * ey < contact * contact;
-    };
-    if constexpr (!periodic) {
-      col_lo = std::max<std::int64_t>(col_lo, 0);
-      col_hi = std::min<std::int64_t>(col_hi, cols_ - 1);
-      for (std::int64_t row = row_lo; row <= row_hi; ++row) {
-        const Cell* rc = &cells_[static_cast<std::size_t>(row * cols_)];
-        bool hit = false;
-        for (std::int64_t col = col_lo; col <= col_hi; ++col) hit |= hits(rc[col], 0.0);
-        if (hit) return true;
+    const std::int64_t col_lo = std::max<std::int64_t>(col_of(x - reach), 0);
+    const std::int64_t col_hi = std::min<std::int64_t>(col_of(x + reach), cols_ - 1);
+#if defined(__SSE2__)
+    const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y), vr = _mm_set1_pd(r);
+    for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+      const auto base = static_cast<std::size_t>(row * stride_);
+      const double* cx = &cell_x_[base];
+      const double* cy = &cell_y_[base];
+      const double* cr = &cell_r_[base];
+      __m128d hit = _mm_setzero_pd();
+      for (std::int64_t col = col_lo; col <= col_hi; col += 2) {
+        const __m128d ex = _mm_sub_pd(_mm_loadu_pd(cx + col), vx);
+        const __m128d ey = _mm_sub_pd(_mm_loadu_pd(cy + col), vy);
+        const __m128d contact = _mm_add_pd(vr, _mm_loadu_pd(cr + col));
+        const __m128d d2 = _mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ey, ey));
+        hit = _mm_or_pd(hit, _mm_cmplt_pd(d2, _mm_mul_pd(contact, contact)));
       }
-      return false;
+      if (_mm_movemask_pd(hit) != 0) return true;
     }
-    // Periodic: column col is cell col - k cols_ of image k (shift k W).
+    return false;
+#else
+    for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+      const auto base = static_cast<std::size_t>(row * stride_);
+      bool hit = false;
+      for (std::int64_t col = col_lo; col <= col_hi; ++col) hit |= hits(base + static_cast<std::size_t>(col), x, y, r, 0.0);
+      if (hit) return true;
+    }
+    return false;
+#endif
+  }
+  // (Without the image's shift, as ((x_k + 0) - x)^2: they differ only in the sign of a zero.)
+  bool hits(std::size_t c, double x, double y, double r, double shift) const {
+    const double ex = (cell_x_[c] + shift) - x;
+    const double ey = cell_y_[c] - y;
+    const double contact = r + cell_r_[c];
+    return ex * ex + ey * ey < contact * contact;
+  }
+  // Periodic: column col is cell col - k cols_ of image k (shift k W).
+  bool overlaps_in_periodic_cells(double x, double y, double r) const {
+    const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
+    const std::int64_t row_lo = row_of(y - reach), row_hi = std::min(row_of(y + reach), rows_ - 1);
+    const std::int64_t col_lo = col_of(x - reach), col_hi = col_of(x + reach);
     const std::int64_t k_lo = col_lo >= 0 ? col_lo / cols_ : -((cols_ - 1 - col_lo) / cols_);
     for (std::int64_t row = row_lo; row <= row_hi; ++row) {
-      const Cell* rc = &cells_[static_cast<std::size_t>(row * cols_)];
+      const auto base = static_cast<std::size_t>(row * stride_);
       std::int64_t k = k_lo, c = col_lo - k_lo * cols_;
       double shift = static_cast<double>(k) * width_;
       bool hit = false;
       for (std::int64_t col = col_lo; col <= col_hi; ++col) {
-        hit |= hits(rc[c], shift);
+        hit |= hits(base + static_cast<std::size_t>(c), x, y, r, shift);
         if (++c == cols_) {
           c = 0;
           shift = static_cast<double>(++k) * width_;
@@ -135,7 +158,14 @@ class Mc_index {
   // The cell of a center inside the container.
   std::int64_t cell_of(double x, double y) const {
     const std::int64_t col = std::clamp<std::int64_t>(col_of(x), 0, cols_ - 1);
-    return row_of(y) * cols_ + col;
+    return row_of(y) * stride_ + col;
+  }
+  void resize_cells(std::int64_t rows);
+  void clear_cell(std::size_t c) {
+    cell_x_[c] = empty_x;
+    cell_y_[c] = 0;
+    cell_r_[c] = 0;
+    cell_id_[c] = -1;
   }
   bool try_cells(const Packing& packing, double r_min, double y_max);
   void use_grid(const Packing& packing);
@@ -144,7 +174,11 @@ class Mc_index {
   double width_ = 0, r_max_ = 0, cell_ = 1, inv_cell_ = 1;
   bool periodic_ = false;
   std::int64_t cols_ = 1, rows_ = 0, max_cells_ = 0;
-  std::vector<Cell> cells_;
+  std::int64_t stride_ = 2;  // cells per row: cols_ and an empty padding cell
+  // Per cell (row * stride_ + col): the center and radius of its disk, or
+  // x = NaN, y = r = 0 and id -1 if empty.
+  std::vector<double> cell_x_, cell_y_, cell_r_;
+  std::vector<int> cell_id_;
   std::vector<std::int64_t> where_;  // per disk: its cell
   std::unique_ptr<geo::Cell_grid> grid_;
 };

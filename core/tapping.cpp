@@ -55,20 +55,34 @@ bool Mc_index::try_cells(const Packing& p, double r_min, double y_max) {
   max_cells_ = 64 * static_cast<std::int64_t>(p.size()) + 4096;
   rows_ = row_of(y_max) + 1;
   if (rows_ > max_cells_ / cols_) return false;
-  cells_.assign(static_cast<std::size_t>(rows_ * cols_), Cell{empty_x, 0, 0, -1});
+  stride_ = cols_ + 1;
+  resize_cells(rows_);
   where_.assign(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::int64_t c = cell_of(p.x[i], p.y[i]);
-    Cell& e = cells_[static_cast<std::size_t>(c)];
-    if (e.id >= 0) return false;  // two centers closer than the margin allows
-    e = {p.x[i], p.y[i], p.r[i], static_cast<int>(i)};
-    where_[i] = c;
+    const auto c = static_cast<std::size_t>(cell_of(p.x[i], p.y[i]));
+    if (cell_id_[c] >= 0) return false;  // two centers closer than the margin allows
+    cell_x_[c] = p.x[i];
+    cell_y_[c] = p.y[i];
+    cell_r_[c] = p.r[i];
+    cell_id_[c] = static_cast<int>(i);
+    where_[i] = static_cast<std::int64_t>(c);
   }
   return true;
 }
 
+void Mc_index::resize_cells(std::int64_t rows) {
+  const auto n = static_cast<std::size_t>(rows * stride_);
+  cell_x_.resize(n, empty_x);
+  cell_y_.resize(n, 0);
+  cell_r_.resize(n, 0);
+  cell_id_.resize(n, -1);
+}
+
 void Mc_index::use_grid(const Packing& p) {
-  cells_ = {};
+  cell_x_ = {};
+  cell_y_ = {};
+  cell_r_ = {};
+  cell_id_ = {};
   where_ = {};
   grid_ = std::make_unique<geo::Cell_grid>(width_, periodic_, std::max(2 * r_max_, 1e-6), p.size());
   for (std::size_t i = 0; i < p.size(); ++i) grid_->insert(static_cast<int>(i), {p.x[i], p.y[i]});
@@ -82,16 +96,15 @@ void Mc_index::move(const Packing& p, std::size_t i) {
   }
   const std::int64_t c = cell_of(x, y), old = where_[i];
   if (c == old) {
-    Cell& e = cells_[static_cast<std::size_t>(c)];
-    e.x = x;
-    e.y = y;
+    cell_x_[static_cast<std::size_t>(c)] = x;
+    cell_y_[static_cast<std::size_t>(c)] = y;
     return;
   }
   relocate(p, i, c);
 }
 
 void Mc_index::relocate(const Packing& p, std::size_t i, std::int64_t c) {
-  const std::int64_t row = c / cols_;
+  const std::int64_t row = c / stride_;
   if (row >= rows_) {
     const std::int64_t rows = row + 1 + rows_ / 8;
     if (rows > max_cells_ / cols_) {
@@ -99,13 +112,16 @@ void Mc_index::relocate(const Packing& p, std::size_t i, std::int64_t c) {
       return;
     }
     rows_ = rows;
-    cells_.resize(static_cast<std::size_t>(rows_ * cols_), Cell{empty_x, 0, 0, -1});
+    resize_cells(rows_);
   }
-  Cell& e = cells_[static_cast<std::size_t>(c)];
+  const auto e = static_cast<std::size_t>(c);
   // (The center in that cell would have been closer than contact: overlaps() found it.)
-  if (e.id >= 0) throw std::logic_error("Monte Carlo index: a move into an occupied cell");
-  cells_[static_cast<std::size_t>(where_[i])] = Cell{empty_x, 0, 0, -1};
-  e = {p.x[i], p.y[i], p.r[i], static_cast<int>(i)};
+  if (cell_id_[e] >= 0) throw std::logic_error("Monte Carlo index: a move into an occupied cell");
+  clear_cell(static_cast<std::size_t>(where_[i]));
+  cell_x_[e] = p.x[i];
+  cell_y_[e] = p.y[i];
+  cell_r_[e] = p.r[i];
+  cell_id_[e] = static_cast<int>(i);
   where_[i] = c;
 }
 
