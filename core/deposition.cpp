@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "core/validate.h"
+#include "core/wake_queue.h"
 #include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
@@ -109,7 +110,7 @@ struct Grid_index_view : geo::Cell_grid {
 // a - (s - base) delta at the start of sweep s: the eager fall's own formula.
 // Members are kept at fixed positions in a frame that falls delta per sweep
 // (frame y = y + s delta), where they do not move; the group keeps the wake-up
-// schedule (a heap of (sweep, id), stale entries skipped).
+// schedule (core/wake_queue.h: (sweep, id) smallest first, stale entries skipped).
 class Free_fall_group {
  public:
   Free_fall_group(double width, bool periodic, double cell, std::size_t n)
@@ -136,15 +137,12 @@ class Free_fall_group {
   void schedule_by(int g, std::int64_t sweep) {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
-    queue_.push_back({sweep, g});
-    std::push_heap(queue_.begin(), queue_.end(), Later{});
+    queue_.push(sweep, g);
   }
   // The next member due for examination at `sweep` (false if none).
   bool pop_due(std::int64_t sweep, int& g) {
-    while (!queue_.empty() && queue_.front().sweep <= sweep) {
-      std::pop_heap(queue_.begin(), queue_.end(), Later{});
-      const Wake w = queue_.back();
-      queue_.pop_back();
+    Wake_queue::Wake w;
+    while (queue_.pop(sweep, w)) {
       if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
       scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
       g = w.id;
@@ -154,7 +152,7 @@ class Free_fall_group {
   }
   // Earliest scheduled examination (the largest sweep if none is queued).
   std::int64_t next_due() const {
-    return queue_.empty() ? std::numeric_limits<std::int64_t>::max() : queue_.front().sweep;
+    return queue_.min_sweep();
   }
   // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
   template <class F>
@@ -163,21 +161,10 @@ class Free_fall_group {
   }
 
  private:
-  struct Wake {
-    std::int64_t sweep;
-    int id;
-  };
-  // (A function object, not a function pointer: the heap operations inline it.)
-  struct Later {
-    bool operator()(const Wake& a, const Wake& b) const {
-      return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id);
-    }
-  };
-
   geo::Cell_grid frame_;
   std::vector<std::int64_t> base_, scheduled_;
   std::vector<char> member_;
-  std::vector<Wake> queue_;
+  Wake_queue queue_;
   std::size_t count_ = 0;
 };
 
