@@ -7,7 +7,6 @@
 #include "core/deposition.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -19,6 +18,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "core/validate.h"
+#include "core/wake_queue.h"
 #include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
@@ -110,10 +110,7 @@ struct Grid_index_view : geo::Cell_grid {
 // a - (s - base) delta at the start of sweep s: the eager fall's own formula.
 // Members are kept at fixed positions in a frame that falls delta per sweep
 // (frame y = y + s delta), where they do not move; the group keeps the wake-up
-// schedule: (sweep, id) entries, stale ones skipped, taken in the order of
-// (sweep, id). Entries for the next `ring` sweeps go to a bucket per sweep
-// (one sweep per bucket), the others to a heap; the entries due at a sweep are
-// the bucket's and the heap's, sorted by id.
+// schedule (core/wake_queue.h: (sweep, id) smallest first, stale entries skipped).
 class Free_fall_group {
  public:
   Free_fall_group(double width, bool periodic, double cell, std::size_t n)
@@ -140,40 +137,22 @@ class Free_fall_group {
   void schedule_by(int g, std::int64_t sweep) {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
-    if (sweep <= batch_sweep_) {  // due now (not done by the engine: pop_due takes it all the same)
-      append(batch_, batch_n_, g);
-      return;
-    }
-    Bucket& b = ring_[static_cast<std::size_t>(sweep) & (ring - 1)];
-    if (sweep - batch_sweep_ < static_cast<std::int64_t>(ring) && (b.n == 0 || b.sweep == sweep)) {
-      b.sweep = sweep;
-      append(b.ids, b.n, g);
-      return;
-    }
-    queue_.push_back({sweep, g});
-    std::push_heap(queue_.begin(), queue_.end(), Later{});
+    queue_.push(sweep, g);
   }
-  // The next member due for examination at `sweep` (false if none). The engine
-  // asks at every sweep that has entries due (skip_to_next_examination goes to
-  // next_due()), with sweeps that only grow.
+  // The next member due for examination at `sweep` (false if none).
   bool pop_due(std::int64_t sweep, int& g) {
-    if (sweep != batch_sweep_) take_due(sweep);
-    while (batch_next_ < batch_n_) {
-      const int id = batch_[batch_next_++];
-      if (!member_[id] || scheduled_[id] != sweep) continue;  // stale entry
-      scheduled_[id] = std::numeric_limits<std::int64_t>::max();
-      g = id;
+    Wake_queue::Wake w;
+    while (queue_.pop(sweep, w)) {
+      if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
+      scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
+      g = w.id;
       return true;
     }
     return false;
   }
   // Earliest scheduled examination (the largest sweep if none is queued).
   std::int64_t next_due() const {
-    std::int64_t due = queue_.empty() ? std::numeric_limits<std::int64_t>::max() : queue_.front().sweep;
-    for (const Bucket& b : ring_)
-      if (b.n != 0) due = std::min(due, b.sweep);
-    if (batch_next_ < batch_n_) due = std::min(due, batch_sweep_);
-    return due;
+    return queue_.min_sweep();
   }
   // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
   template <class F>
@@ -182,56 +161,10 @@ class Free_fall_group {
   }
 
  private:
-  struct Wake {
-    std::int64_t sweep;
-    int id;
-  };
-  // (A function object, not a function pointer: the heap operations inline it.)
-  struct Later {
-    bool operator()(const Wake& a, const Wake& b) const {
-      return a.sweep > b.sweep || (a.sweep == b.sweep && a.id > b.id);
-    }
-  };
-
-  // The entries due at `sweep`, by id. (No entry is due earlier: every sweep
-  // with entries due is asked for, so no other bucket holds an earlier sweep.)
-  [[gnu::noinline]] void take_due(std::int64_t sweep) {
-    batch_n_ = 0;
-    batch_next_ = 0;
-    batch_sweep_ = sweep;
-    Bucket& b = ring_[static_cast<std::size_t>(sweep) & (ring - 1)];
-    if (b.n != 0 && b.sweep <= sweep) {
-      std::swap(batch_, b.ids);
-      batch_n_ = b.n;
-      b.n = 0;
-    }
-    while (!queue_.empty() && queue_.front().sweep <= sweep) {
-      std::pop_heap(queue_.begin(), queue_.end(), Later{});
-      append(batch_, batch_n_, queue_.back().id);
-      queue_.pop_back();
-    }
-    std::sort(batch_.begin(), batch_.begin() + static_cast<std::ptrdiff_t>(batch_n_));
-  }
-  // v[n++] = x, v a buffer that only grows.
-  static void append(std::vector<int>& v, std::size_t& n, int x) {
-    if (n == v.size()) v.resize(std::max<std::size_t>(16, 2 * n));
-    v[n++] = x;
-  }
-
-  static constexpr std::size_t ring = 64;  // (a power of two)
-  struct Bucket {
-    std::int64_t sweep = 0;
-    std::vector<int> ids;  // ids[0, n)
-    std::size_t n = 0;
-  };
   geo::Cell_grid frame_;
   std::vector<std::int64_t> base_, scheduled_;
   std::vector<char> member_;
-  std::vector<Wake> queue_;
-  std::array<Bucket, ring> ring_;
-  std::vector<int> batch_;  // batch_[batch_next_, batch_n_): due at batch_sweep_, not yet taken
-  std::size_t batch_n_ = 0, batch_next_ = 0;
-  std::int64_t batch_sweep_ = -1;
+  Wake_queue queue_;
   std::size_t count_ = 0;
 };
 
