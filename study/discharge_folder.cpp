@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
@@ -152,7 +153,10 @@ Discharge_record discharge_one(const std::filesystem::path& deposit, const std::
   }
   record_discharge(p, res, o.seed);
   for (const auto& [key, value] : inputs) p.set_meta(key, value);
-  io::write_packing(output, p);
+  if (options.writer)
+    options.writer->write(output, io::format_packing(p));
+  else
+    io::write_packing(output, p);
   return {listed, options.aperture, res.avalanche(), res.clogged, res.remaining(), output.filename().string(), false};
 }
 

@@ -49,6 +49,9 @@ struct Ensemble_discharge_options {
   // Checked during each discharge (Deposition_options::stop); discharge_ensemble
   // takes control.stop when this is unset. discharge_one throws silo::Interrupted.
   const std::atomic<bool>* stop = nullptr;
+  // discharge_one queues its output here when set (the caller then waits for the
+  // writer before the file is read); else it writes it at once.
+  io::Background_writer* writer = nullptr;
 };
 
 // Output file name of a deposit's discharge: "<stem>.discharge-D<aperture>.packing".

@@ -13,6 +13,7 @@
 #include "analysis/statistics.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "core/validate.h"
@@ -128,12 +129,36 @@ Rng::State parse_state(const std::string& text, const std::string& source) {
   return s;
 }
 
-std::string format_records(const std::vector<Tap_record>& h) {
-  std::string out = chain_phi_header;
-  for (const Tap_record& r : h)
-    out += std::to_string(r.tap) + "," + io::format_double(r.phi_bulk) + "," + io::format_double(r.phi_global) + "\n";
-  return out;
+// Appends the rows of records h[from..] to `out`.
+void append_records(std::string& out, const std::vector<Tap_record>& h, std::size_t from) {
+  for (std::size_t k = from; k < h.size(); ++k) {
+    const Tap_record& r = h[k];
+    out += std::to_string(r.tap);
+    out += ',';
+    out += io::format_double(r.phi_bulk);
+    out += ',';
+    out += io::format_double(r.phi_global);
+    out += '\n';
+  }
 }
+
+// A chain's phi_vs_tap.csv as its checkpoints rewrite it: the text of the records
+// formatted so far is kept, and a checkpoint formats only the taps since the last one
+// (a chain's history only grows; formatting it whole at every checkpoint was quadratic
+// in the chain's length).
+struct Records_text {
+  std::string text;
+  std::size_t rows = 0;
+  const std::string& of(const std::vector<Tap_record>& h) {
+    if (h.size() < rows || text.empty()) {
+      text = chain_phi_header;
+      rows = 0;
+    }
+    append_records(text, h, rows);
+    rows = h.size();
+    return text;
+  }
+};
 
 // History of taps 0..taps_done from a chain's phi_vs_tap.csv (rows past the
 // checkpoint, written just before a kill, are dropped).
@@ -294,19 +319,23 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
     if (o.abort_after_taps >= 0 && done >= o.abort_after_taps) std::_Exit(137);
     bar.advance(static_cast<double>(done));
   };
+  // The chains' files are written (and synced) in order on the writer's thread while
+  // the chains tap on; every one is in place when this call returns.
+  io::Background_writer writer;
+  std::vector<Records_text> records(chains.size());  // own slot per chain
   cb.deposit_stored = [&](const Chain_id& c, const Packing& p, const Tap_record& r) {
-    io::write_packing(o.out / chain_folder_name(c) / deposit_file_name(r.tap), p);
+    writer.write(o.out / chain_folder_name(c) / deposit_file_name(r.tap), io::format_packing(p));
   };
   cb.checkpoint = [&](const Chain_id& c, const Chain_state& s) {
     const fs::path dir = o.out / chain_folder_name(c);
     io::create_folder(dir);
     // The records first, the checkpoint last: the checkpoint is the commit point.
-    io::write_file_atomically(dir / chain_phi_file, format_records(s.history));
+    writer.write(dir / chain_phi_file, records[c.index].of(s.history));
     Packing p = s.packing;
     p.set_meta("taps_done", std::to_string(s.taps_done));
     p.set_meta("rng", hex_state(s.rng));
     write_decisions(p, s);
-    io::write_packing(dir / checkpoint_file, p);
+    writer.write(dir / checkpoint_file, io::format_packing(p));
     last[c.index] = s;
   };
   if (control.stop) cb.stop_requested = [&control] { return control.stop_requested(); };
@@ -321,6 +350,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   auto resume = [&](const Chain_id& c) -> std::optional<Chain_state> { return std::move(resumed[c.index]); };
   const std::vector<Chain_status> status =
       run_ensemble(selected, o.protocol, o.start, resume, cb, control.threads, o.stop_after_taps);
+  writer.flush();  // a failed write fails the call (a failed chain's error came first)
   for (std::size_t k = 0; k < selected.size(); ++k) finished[selected[k].index] = status[k] == Chain_status::finished;
 
   Ensemble_folder_result result;

@@ -31,9 +31,11 @@ void Wakeup::wait(std::chrono::milliseconds timeout) {
   pending_ = false;
 }
 
-Unit_slot::Unit_slot(const Work_job& job, Wakeup* wakeup) : job_(job), wakeup_(wakeup) {
+Unit_slot::Unit_slot(const Work_job& job, Wakeup* wakeup, io::Background_writer* writer)
+    : job_(job), wakeup_(wakeup) {
   control_.threads = 1;
   control_.stop = &stop_;
+  control_.writer = writer;
   control_.progress = [this](const Progress_event& e) {
     if (counts_.empty() || e.unit != counts_ || e.kind != Progress_event::Kind::advance) return;
     total_ = e.total;
@@ -58,6 +60,7 @@ void Unit_slot::start(std::size_t unit, const std::string& counts) {
     outcome_ = {unit, Unit_outcome::Status::done, "", 0};
     try {
       job_.run_unit(unit, control_);
+      if (control_.writer) outcome_.files_queued = control_.writer->queued();
     } catch (const Stopped& e) {
       outcome_ = {unit, Unit_outcome::Status::stopped, e.what(), 0};
     } catch (const std::exception& e) {
@@ -98,8 +101,9 @@ Job_coordinator::Job_coordinator(const std::function<Work_job()>& make_job, cons
     aborting_ = true;
     return;
   }
+  writer_ = std::make_unique<io::Background_writer>();
   for (int s = 0; s < job_slots(*job_, control_); ++s) {
-    local_.push_back(std::make_unique<Unit_slot>(*job_, &wakeup_));
+    local_.push_back(std::make_unique<Unit_slot>(*job_, &wakeup_, writer_.get()));
     workers_.push_back({0, s});
   }
   const std::vector<Work_job::Unit_progress>& p = job_->progress;
@@ -200,6 +204,10 @@ void Job_coordinator::handle(int rank, std::int64_t slot, const Unit_outcome& o)
     case Unit_outcome::Status::done:
       times_.at(o.unit).end = seconds();
       times_.at(o.unit).cpu = o.cpu_s;
+      if (rank == 0 && writer_ && o.files_queued > writer_->written()) {
+        writing_.push_back({o.unit, o.files_queued});  // done once its files are in place
+        break;
+      }
       scheduler_->done(o.unit);
       unit_done(o.unit);
       break;
@@ -214,6 +222,36 @@ void Job_coordinator::handle(int rank, std::int64_t slot, const Unit_outcome& o)
   }
 }
 
+// The units whose queued files are now in place are done; a failed write fails
+// the unit that was waiting for it.
+void Job_coordinator::mark_written() {
+  if (writing_.empty()) return;
+  if (const std::exception_ptr failure = writer_->failure()) {
+    if (error_.empty()) {
+      try {
+        std::rethrow_exception(failure);
+      } catch (const std::exception& e) {
+        error_ = job_->units.at(writing_.front().unit) + ": " + e.what();
+      }
+    }
+    writing_.clear();
+    abort_all();
+    return;
+  }
+  const std::uint64_t written = writer_->written();
+  std::size_t kept = 0;
+  for (const Written& w : writing_) {
+    if (w.files_queued > written) {
+      writing_[kept++] = w;
+      continue;
+    }
+    times_.at(w.unit).end = seconds();
+    scheduler_->done(w.unit);
+    unit_done(w.unit);
+  }
+  writing_.resize(kept);
+}
+
 bool Job_coordinator::step() {
   bool active = false;
   for (std::size_t s = 0; s < local_.size(); ++s)
@@ -221,6 +259,11 @@ bool Job_coordinator::step() {
       handle(0, static_cast<std::int64_t>(s), *o);
       active = true;
     }
+  if (!writing_.empty()) {
+    const std::size_t before = writing_.size();
+    mark_written();
+    active = active || writing_.size() != before;
+  }
   if (control_.stop_requested() && !aborting_) {
     if (stop_note_.empty()) stop_note_ = stop_message();
     abort_all();
@@ -305,6 +348,13 @@ void write_unit_log(const std::string& file, const std::vector<std::string>& nam
 
 int Job_coordinator::conclude() {
   local_.clear();  // every slot is closed: nothing runs there any more
+  if (writer_) {  // the files of the units that ended (all of them unless a unit failed or stopped)
+    try {
+      writer_->flush();
+    } catch (const std::exception& e) {
+      if (error_.empty()) error_ = e.what();
+    }
+  }
   status_ = !error_.empty() ? 1 : !stop_note_.empty() ? 130 : 0;
   if (status_ == 0 && control_.stop_requested()) {  // after the last unit, before the final step
     stop_note_ = stop_message();

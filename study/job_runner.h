@@ -38,6 +38,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "study/run_control.h"
 #include "study/work_job.h"
@@ -62,6 +63,9 @@ struct Unit_outcome {
   Status status = Status::done;
   std::string message;  // the exception's message (failed, stopped)
   double cpu_s = 0;     // CPU time of the unit's thread
+  // With a writer (Run_control::writer): the unit's files are in place once the
+  // writer's written() count reaches this.
+  std::uint64_t files_queued = 0;
 };
 
 // What a waiting coordinator sleeps on: a slot whose unit ended wakes it at
@@ -85,7 +89,7 @@ class Wakeup {
 // counts `counts` (a chain's "taps") for the coordinator's progress.
 class Unit_slot {
  public:
-  explicit Unit_slot(const Work_job& job, Wakeup* wakeup = nullptr);
+  explicit Unit_slot(const Work_job& job, Wakeup* wakeup = nullptr, io::Background_writer* writer = nullptr);
   Unit_slot(const Unit_slot&) = delete;
   Unit_slot& operator=(const Unit_slot&) = delete;
   ~Unit_slot();  // stops and joins a running unit
@@ -184,6 +188,15 @@ class Job_coordinator {
   std::optional<io::Folder_lock> lock_;
   std::optional<Unit_scheduler> scheduler_;
   std::vector<Worker> workers_;  // this process's slots first, then the others' as they report
+  // The local units' queued output files (a discharge's), written while the slots go on;
+  // a local unit that ended counts as done once its files are in place (`written`).
+  std::unique_ptr<io::Background_writer> writer_;
+  struct Written {
+    std::size_t unit;
+    std::uint64_t files_queued;
+  };
+  std::vector<Written> writing_;
+  void mark_written();
   std::vector<std::unique_ptr<Unit_slot>> local_;
   void mark_heard(int rank);
   std::vector<bool> heard_;  // per rank: its first report arrived

@@ -586,7 +586,7 @@ bool run_tapping_chains(const Study& st, const std::vector<std::size_t>& chains,
 }
 
 Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
-                                   const std::atomic<bool>* stop) {
+                                   const std::atomic<bool>* stop, io::Background_writer* writer) {
   if (amplitude >= st.amplitudes.size())
     throw Error("amplitude index " + std::to_string(amplitude) + " out of range (run_deposits first)");
   if (aperture >= st.scene.container.apertures.size())
@@ -599,6 +599,7 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   const std::vector<std::string> names = discharge_output_names(a.deposit_files, D);
   Ensemble_discharge_options o = discharge_options(st, D, a.amplitude);
   o.stop = stop;
+  o.writer = writer;
   return discharge_one(a.deposit_files[deposit], dir, names[deposit], o, deposit);
 }
 

@@ -195,9 +195,10 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // study.amplitudes and its deposit_files, after run_deposits) through aperture
 // `aperture` (an index into scene.container.apertures), written into the folder
 // run_discharges reads; returns its manifest row. With `stop`, it is checked
-// during the discharge (silo::Interrupted is thrown, nothing written).
+// during the discharge (silo::Interrupted is thrown, nothing written). With
+// `writer`, the output is queued there (Run_control::writer) instead of written at once.
 Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
-                                   const std::atomic<bool>* stop = nullptr);
+                                   const std::atomic<bool>* stop = nullptr, io::Background_writer* writer = nullptr);
 // Without amplitudes: plain deposit number `deposit` (0..replicas-1) into
 // deposits/, unless it exists.
 void run_one_plain_deposit(const Study& study, std::size_t deposit);

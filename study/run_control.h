@@ -20,6 +20,10 @@
 #include <stdexcept>
 #include <string>
 
+namespace silo::io {
+class Background_writer;
+}
+
 namespace silo::study {
 
 struct Progress_event {
@@ -39,6 +43,10 @@ struct Run_control {
   int threads = 0;                          // OpenMP threads; 0 = the default (the scene's, then all cores)
   const std::atomic<bool>* stop = nullptr;  // set to true (e.g. from a SIGINT handler) to stop early
   Progress_callback progress;               // may be empty
+  // Set by Job_coordinator for the units of its own slots: a unit may queue its output
+  // there (a discharge does) instead of waiting for the disk; the unit counts as done
+  // once its files are in place.
+  io::Background_writer* writer = nullptr;
 
   bool stop_requested() const { return stop && stop->load(); }
 };

@@ -55,7 +55,7 @@ std::string num(double v) { return io::format_double(v); }
 bool run_discharge_unit(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
                         const Run_control& control) {
   try {
-    run_one_discharge(st, amplitude, aperture, deposit, control.stop);
+    run_one_discharge(st, amplitude, aperture, deposit, control.stop, control.writer);
     return true;
   } catch (const Interrupted&) {
     return false;

@@ -17,6 +17,7 @@
 #include "core/deposition.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_checks.h"
 #include "core/scenes.h"
@@ -148,6 +149,33 @@ TEST(OutputFiles, StreamedWriterReplacesTheFileOnlyOnCommit) {
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
   EXPECT_EQ(entries, 1u);  // the temporary file is gone
   EXPECT_THROW(io::Atomic_file_writer(dir / "no" / "such" / "folder.txt"), Error);
+  fs::remove_all(dir);
+}
+
+TEST(OutputFiles, BackgroundWriterWritesInOrderAndStopsAtAFailure) {
+  const fs::path dir = silo::test::temp_dir("background_writer");
+  {
+    io::Background_writer w(2);  // write() waits for room beyond two queued files
+    for (int k = 0; k < 20; ++k) w.write(dir / ("f" + std::to_string(k % 5)), "text " + std::to_string(k));
+    w.flush();
+    for (int k = 15; k < 20; ++k) EXPECT_EQ(io::read_file(dir / ("f" + std::to_string(k % 5))), "text " + std::to_string(k));
+    // A file that cannot be written: nothing submitted after it is written, and the
+    // failure (write_file_atomically's message) comes back from flush and later writes.
+    w.write(dir / "no" / "such" / "folder.txt", "lost");
+    try {
+      w.write(dir / "after", "never");
+    } catch (const Error&) {  // the failure may be known already
+    }
+    EXPECT_THAT(error_message([&] { w.flush(); }), HasSubstr("folder.txt: cannot write"));
+    EXPECT_FALSE(fs::exists(dir / "after"));
+    EXPECT_THROW(w.write(dir / "later", "never"), Error);
+    EXPECT_FALSE(fs::exists(dir / "later"));
+  }
+  {
+    io::Background_writer w;
+    w.write(dir / "last", "kept");
+  }  // the destructor waits for the queued files
+  EXPECT_EQ(io::read_file(dir / "last"), "kept");
   fs::remove_all(dir);
 }
 

@@ -12,6 +12,8 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "study/job_runner.h"
 #include "study/pipeline.h"
@@ -142,6 +144,61 @@ TEST(JobRunner, AFailingUnitStopsTheJobWithOneMessageNamingIt) {
   Study again = small_study(dir / "out", false);
   EXPECT_NO_THROW(run_study(again));
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+}
+
+// A unit's queued files (Run_control::writer, a discharge's output) are in place
+// before any unit that needs it starts, and before finish; a file that cannot be
+// written fails the job with the waiting unit's name.
+TEST(JobRunner, AUnitIsDoneOnceItsQueuedFilesAreInPlace) {
+  const fs::path dir = test::temp_dir("job_runner_writer");
+  for (const bool fail : {false, true}) {
+    Work_job job;
+    const std::size_t writers = 6;
+    for (std::size_t u = 0; u < writers; ++u) {
+      job.units.push_back("write " + std::to_string(u));
+      job.needs.emplace_back();
+    }
+    job.units.push_back("read");
+    job.needs.emplace_back();
+    for (std::size_t u = 0; u < writers; ++u) job.needs.back().push_back(u);
+    job.threads = 2;
+    job.prepare = [] {};
+    std::atomic<bool> had_writer{true}, all_there{false}, finish_saw{false};
+    const std::string big(1 << 20, 'x');  // slow enough to be still queued when the unit returns
+    job.run_unit = [&](std::size_t u, const Run_control& c) {
+      if (u < writers) {
+        if (!c.writer) {
+          had_writer = false;
+          return;
+        }
+        const fs::path file = fail && u == 3 ? dir / "no" / "such" / "file" : dir / ("f" + std::to_string(u));
+        c.writer->write(file, big + std::to_string(u));
+        return;
+      }
+      bool there = true;
+      for (std::size_t k = 0; k < writers; ++k)
+        there = there && fs::exists(dir / ("f" + std::to_string(k))) &&
+                io::read_file(dir / ("f" + std::to_string(k))) == big + std::to_string(k);
+      all_there = there;
+    };
+    job.finish = [&](const Run_control&) { finish_saw = true; };
+    if (!fail) {
+      run_job(job, Run_control{});
+      EXPECT_TRUE(had_writer);
+      EXPECT_TRUE(all_there);
+      EXPECT_TRUE(finish_saw);
+    } else {
+      try {
+        run_job(job, Run_control{});
+        FAIL() << "a failed queued write went unnoticed";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("file: cannot write"), std::string::npos) << e.what();
+      }
+      EXPECT_FALSE(finish_saw);
+    }
+    for (std::size_t k = 0; k < writers; ++k) fs::remove(dir / ("f" + std::to_string(k)));
+  }
+  fs::remove_all(dir);
 }
 
 TEST(JobRunner, ProgressShowsTheStagesTasksOnTheCallingThread) {
