@@ -1,6 +1,7 @@
 #include "core/io/packing_io.h"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <vector>
@@ -30,6 +31,21 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
       return parts;
     }
     parts.push_back(s.substr(start, pos - start));
+    start = pos + 1;
+  }
+}
+
+// A disk row split at its commas as split(row, ',') does, without allocating (a
+// packing is read many times by `silo run`: the vector of every row's fields was a
+// third of the parse): the first 6 fields go to `fields`; returns how many there are.
+std::size_t split_row(std::string_view s, std::array<std::string_view, 6>& fields) {
+  std::size_t n = 0, start = 0;
+  while (true) {
+    const auto pos = s.find(',', start);
+    const std::size_t end = pos == std::string_view::npos ? s.size() : pos;
+    if (n < fields.size()) fields[n] = s.substr(start, end - start);
+    ++n;
+    if (pos == std::string_view::npos) return n;
     start = pos + 1;
   }
 }
@@ -185,15 +201,25 @@ Packing parse_packing(std::string_view text, const std::string& source) {
       if (line != columns)
         fail(source, line_no, "expected the column header '" + std::string(columns) + "', got " + quote_field(line));
       seen_columns = true;
+      // Room for the declared rows (a bounded guess: the rows decide, and a wrong n is refused below).
+      if (declared_n > 0) {
+        const auto rows = static_cast<std::size_t>(std::min<long long>(declared_n, 1 << 16));
+        p.x.reserve(rows);
+        p.y.reserve(rows);
+        p.r.reserve(rows);
+        p.s1.reserve(rows);
+        p.s2.reserve(rows);
+        pending.reserve(rows);
+      }
       continue;
     }
     if (line.empty()) {
       if (pos >= text.size()) break;
       fail(source, line_no, "empty line inside the disk rows");
     }
-    const auto fields = split(line, ',');
-    if (fields.size() != 6)
-      fail(source, line_no, "expected 6 columns (id,x,y,r,s1,s2), found " + std::to_string(fields.size()));
+    std::array<std::string_view, 6> fields;
+    const std::size_t count = split_row(line, fields);
+    if (count != 6) fail(source, line_no, "expected 6 columns (id,x,y,r,s1,s2), found " + std::to_string(count));
     long long id = 0;
     if (!parse_id(fields[0], id)) fail(source, line_no, "id " + quote_field(fields[0]) + " is not an integer");
     if (id != static_cast<long long>(p.size()))
