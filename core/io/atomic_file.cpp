@@ -196,13 +196,28 @@ std::size_t remove_stale_temporaries(const fs::path& dir) {
 std::string read_file(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw File_error(path.string() + ": is a folder, not a file", EISDIR);
+  // Read straight into the string (through a stream buffer it was copied twice: about
+  // 0.4 M instructions per packing file, read tens of thousands of times by `silo run`).
   errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw File_error(path.string() + ": cannot open file", errno);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw File_error(path.string() + ": cannot read file", errno);
-  return buffer.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw File_error(path.string() + ": cannot open file", errno);
+  std::string text;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) text.reserve(static_cast<std::size_t>(st.st_size));
+  char chunk[1 << 16];
+  while (true) {
+    const ssize_t got = ::read(fd, chunk, sizeof chunk);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      throw File_error(path.string() + ": cannot read file", error);
+    }
+    if (got == 0) break;
+    text.append(chunk, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  return text;
 }
 
 std::string format_double(double value) {
