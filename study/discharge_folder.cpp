@@ -53,7 +53,8 @@ std::string described(const std::string& key) {
 // Row of a discharge already on disk, from its header; refuses an output made
 // from other inputs, naming what differs.
 Discharge_record read_back(const std::filesystem::path& output, const std::string& deposit_file, double aperture,
-                           const std::vector<std::pair<std::string, std::string>>& inputs) {
+                           const std::vector<std::pair<std::string, std::string>>& inputs,
+                           const Ensemble_discharge_options& options, std::size_t index) {
   const Packing p = io::read_packing(output);
   Discharge_record rec;
   rec.deposit_file = deposit_file;
@@ -75,6 +76,7 @@ Discharge_record read_back(const std::filesystem::path& output, const std::strin
                   (was.empty() ? "not recorded" : "'" + io::excerpt(was) + "'") + ", now '" + value + "' (key " + key +
                   "); remove the output folder or choose another --out");
   }
+  if (options.on_read_back) options.on_read_back(index, p);
   return rec;
 }
 
@@ -140,7 +142,7 @@ Discharge_record discharge_one(const std::filesystem::path& deposit, const std::
   const std::filesystem::path output = out_dir / output_name;
   const std::string text = io::read_file(deposit);
   const auto inputs = inputs_of(text, options, index);
-  if (std::filesystem::exists(output)) return read_back(output, listed, options.aperture, inputs);
+  if (std::filesystem::exists(output)) return read_back(output, listed, options.aperture, inputs, options, index);
   Packing p = io::parse_packing(text, source);
   io::require_inside_and_disjoint(p, source);
   Deposition_options o = ensemble_discharge_options(options.engine, options.seed, index);

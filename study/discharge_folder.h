@@ -52,6 +52,9 @@ struct Ensemble_discharge_options {
   // discharge_one queues its output here when set (the caller then waits for the
   // writer before the file is read); else it writes it at once.
   io::Background_writer* writer = nullptr;
+  // Called with discharge k's output when it was already on disk (read back and
+  // checked), so that a caller analysing the outputs need not read them again.
+  std::function<void(std::size_t k, const Packing& output)> on_read_back;
 };
 
 // Output file name of a deposit's discharge: "<stem>.discharge-D<aperture>.packing".

@@ -368,12 +368,21 @@ void run_amplitude_discharges(const Study& st, Amplitude_results& a, const Run_c
     Amplitude_results::Aperture_results r;
     r.aperture = D;
     const fs::path dir = discharge_dir(st, a.amplitude);
-    const auto records = discharge_ensemble(a.deposit_files, dir, discharge_options(st, D, a.amplitude), c);
-    for (const auto& rec : records) {
+    // The arches of the outputs already on disk come from the packing the resume read
+    // back (each was parsed twice); the others' are read from their files.
+    std::vector<std::optional<analysis::Arch_summary>> arches(a.deposit_files.size());
+    Ensemble_discharge_options o = discharge_options(st, D, a.amplitude);
+    o.on_read_back = [&arches](std::size_t k, const Packing& p) {
+      arches.at(k) = analysis::summarize_arches(analysis::analyse_arches(p));
+    };
+    const auto records = discharge_ensemble(a.deposit_files, dir, o, c);
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      const auto& rec = records[k];
       r.discharged_files.push_back(dir / rec.output_file);
       r.outcomes.push_back({rec.removed, rec.clogged});
-      r.arches_after.push_back(
-          analysis::summarize_arches(analysis::analyse_arches(io::read_packing(r.discharged_files.back()))));
+      r.arches_after.push_back(arches.at(k) ? *arches[k]
+                                            : analysis::summarize_arches(analysis::analyse_arches(
+                                                  io::read_packing(r.discharged_files.back()))));
     }
     r.stats = discharge_statistics(r.outcomes);
     a.apertures.push_back(std::move(r));
