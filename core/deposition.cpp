@@ -898,15 +898,22 @@ class Engine final : public Engine_base {
   //    coin), the support's end, walls and base; anything that could be an
   //    event takes the full path. The position is computed by the full path's
   //    own code (step_end), so the bits are the same.
+  //  - Watched disks: up to max_watched disks of the near list too near to be
+  //    counted in C are left out of it and put through the search's own tests at
+  //    every certified step instead (watched_pass); a watched disk that was a
+  //    candidate and depends on i is released (release_watched).
   //  - Void: the support or its image changed (checked), a move longer than a
   //    step (a periodic wrap: near_epoch_), a disk entering the index nearby
   //    (on_insert), every full search (made anew). Only run() makes and uses
   //    certificates (its sweeps bound every disk's moves; single steps do not).
+  static constexpr int max_watched = 2;
   struct Certificate {
     std::int64_t until = stale;      // the last sweep whose move it covers
     std::int64_t built = stale;      // the sweep it was made (void if before near_epoch_)
     double shift = 0;                // the image shift of the support excluded
     Support support = support_none;  // the support excluded
+    int watched = 0;                 // watch[0, watched): near-list disks not counted in C
+    Candidate watch[max_watched];
   };
 
   // Every disk support recorded at the start is within step_bound_ of the disk
@@ -928,7 +935,7 @@ class Engine final : public Engine_base {
   [[gnu::noinline]] void certify(int i, Support support, double shift) {
     Certificate& c = cert_[static_cast<std::size_t>(i)];
     // (Rebuilding an aged list to lengthen the certificate costs more than it saves.)
-    const double clear = list_clearance(i, support, shift, outside_clearance(i));
+    const double clear = list_clearance(i, support, shift, outside_clearance(i), c);
     // Sweeps s > s0 with clear - (2 (s - s0) + 1) step_bound_ > step_bound_ + tol_ + margin_.
     const double x = (clear - 2 * step_bound_ - tol_ - margin_) / (2 * step_bound_);
     if (!(x > 1)) return;
@@ -938,18 +945,27 @@ class Engine final : public Engine_base {
     c.shift = shift;
   }
   // min(bound, the least gap from i to the disks of its near list, the
-  // support's image aside); 0 as soon as a gap is too small for a certificate.
-  double list_clearance(int i, Support support, double shift, double bound) const {
+  // support's image and the watched disks aside); 0 as soon as a gap is too
+  // small for a certificate. The disks of the list nearer than too_small (at
+  // most max_watched of them) are watched instead: c.watch, checked at every
+  // certified step by the search's own tests (certified_roll).
+  double list_clearance(int i, Support support, double shift, double bound, Certificate& c) const {
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
     const double too_small = 4 * step_bound_ + tol_ + margin_;  // (covers no sweep)
     double clear = bound;
+    int watched = 0;
     for (const Candidate& k : near_list(i)) {
       if ((k.id == support && k.shift == shift) || removed_[k.id]) continue;
       const double dx = p_.x[k.id] + k.shift - xi, dy = p_.y[k.id] - yi, R = ri + p_.r[k.id];
       const double d2 = dx * dx + dy * dy;
-      if (d2 <= (R + too_small) * (R + too_small)) return 0;
+      if (d2 <= (R + too_small) * (R + too_small)) {
+        if (watched == max_watched) return 0;
+        c.watch[watched++] = k;
+        continue;
+      }
       if (d2 < (R + clear) * (R + clear)) clear = std::min(clear, std::sqrt(d2) - R);
     }
+    c.watched = watched;
     return clear;
   }
   // A lower bound on the gap from i to the index's disks outside its near list.
@@ -960,6 +976,9 @@ class Engine final : public Engine_base {
   }
 
   // A certified roll step of i on the image of j at xj (false: take the full path).
+  // (Watch: the certificate watches disks; a separate instance, so the common
+  // one has nothing more to do than before watched disks.)
+  template <bool Watch>
   [[gnu::noinline]] bool certified_roll(int i, int j, double xj) {
     if (!certificate_holds(i, j) || cert_[static_cast<std::size_t>(i)].shift != xj - p_.x[j]) return false;
     Roll_event<Real> e;
@@ -978,14 +997,75 @@ class Engine final : public Engine_base {
     }
     const double gap = yi - ri;  // the base (as find_roll_event)
     if (!(gap > tol_) || (p_.y[j] < ri && !(gap > far))) return false;
+    // The watched disks, by the search's own tests (watched_pass); -1: the full path.
+    const Certificate& c = cert_[static_cast<std::size_t>(i)];
+    const int watched_candidates = Watch ? watched_pass(i, j, xj, e, vlen, c) : 0;
+    if (watched_candidates < 0) return false;
     double nx, ny;
     step_end(e, nx, ny);
     if (periodic_) nx -= width_ * std::floor(nx / width_);
     move_to(i, nx, ny);
-    // The support alone may depend on i (release_dependents over the full path's candidates, {j}).
+    // The support alone may depend on i (release_dependents over the full path's candidates, {j}),
+    // and the watched disks that were candidates (every other disk is farther than a contact).
     if (p_.s1[j] == i || p_.s2[j] == i) release(j, i);
+    if (Watch && watched_candidates > 0) release_watched(i, c, watched_candidates);
     ++stats_.certified_rolls;
+    if (Watch) ++stats_.watched_rolls;
     return true;
+  }
+  // The watched disks of i's certificate pass the event search of the roll
+  // framed in e (dir, v, R set; vlen = |v|): each is either no candidate
+  // (gather's test) or one the search passes over without effect: touching, not
+  // moved into, its crossings apart (crossings_apart); or not touching and
+  // culled by the arc's reach. Returns -1 if one does not, else the bits of
+  // the watched disks that are candidates.
+  [[gnu::noinline]] int watched_pass(int i, int j, double xj, const Roll_event<Real>& e, Real vlen,
+                                     const Certificate& c) {
+    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i], yj = p_.y[j];
+    const double radius = ri + reach_, r2 = radius * radius;
+    const Step_angle& sa = step_angle(e.R);
+    const auto& v = e.v;
+    const int dir = e.dir;
+    const geo::Vec<Real> t =
+        dir < 0 ? geo::Vec<Real>{v.y / vlen, -v.x / vlen} : geo::Vec<Real>{-v.y / vlen, v.x / vlen};
+    const double tx = static_cast<double>(t.x), ty = static_cast<double>(t.y);
+    int candidates = 0;
+    for (int w = 0; w < c.watched; ++w) {
+      const Candidate& cw = c.watch[w];
+      const int k = cw.id;
+      if (removed_[k]) continue;
+      const double xk = p_.x[k] + cw.shift, yk = p_.y[k];
+      {
+        const double dx = xk - xi, dy = yk - yi;
+        if (!(dx * dx + dy * dy <= r2)) continue;  // (gather's filter)
+      }
+      candidates |= 1 << w;
+      const double Rk = ri + p_.r[k];
+      const double touch = Rk + tol_;
+      if (geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0) {
+        const double wx = xk - xi, wy = yk - yi;
+        const double dot = (tx * wx + ty * wy) / std::sqrt(wx * wx + wy * wy);
+        if (dot > o_.tolerances.direction) return -1;
+        if (sa.away && geo::crossings_apart({static_cast<double>(v.x), static_cast<double>(v.y)}, {wx, wy},
+                                            static_cast<double>(e.R), Rk, away_e, sa.chord))
+          continue;
+        return -1;
+      }
+      if (!sa.filter) return -1;
+      const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
+      const double R_d = static_cast<double>(e.R), half_step = 0.5 * o_.delta;
+      const double mx = xj + R_d * ux + half_step * tx, my = yj + R_d * uy + half_step * ty;
+      const double mkx = xk - mx, mky = yk - my, lim = Rk + sa.arc_pad;
+      if (!(mkx * mkx + mky * mky > lim * lim)) return -1;
+    }
+    return candidates;
+  }
+  // The watched disks of i's certificate that were candidates of the step (bits) lose i as a support.
+  [[gnu::noinline]] void release_watched(int i, const Certificate& c, int candidates) {
+    for (int w = 0; w < c.watched; ++w) {
+      const int k = c.watch[w].id;
+      if ((candidates >> w & 1) && (p_.s1[k] == i || p_.s2[k] == i)) release(k, i);
+    }
   }
 
   void fall(int i) {
@@ -1087,7 +1167,8 @@ class Engine final : public Engine_base {
     }
     ++stats_.rolls;
     // (The tests that fail most often inline, the rest out of line: most rolls take the full path.)
-    if (cert_[static_cast<std::size_t>(i)].until >= sweep_ && certified_roll(i, j, xj)) return;
+    const Certificate& c = cert_[static_cast<std::size_t>(i)];
+    if (c.until >= sweep_ && (c.watched > 0 ? certified_roll<true>(i, j, xj) : certified_roll<false>(i, j, xj))) return;
     gather(i);
     cert_[static_cast<std::size_t>(i)].until = stale;
     if (certify_ && cand_.size() <= 1) certify(i, j, xj - p_.x[j]);
@@ -1146,7 +1227,7 @@ class Engine final : public Engine_base {
     return v.y > vlen * sa.sin_step * Real(1 + 1e-9) && sa.filter;
   }
   // Where a step of the full angle ends (Event::step).
-  void step_end(const Roll_event<Real>& e, double& nx, double& ny) {
+  [[gnu::always_inline]] void step_end(const Roll_event<Real>& e, double& nx, double& ny) {
     using std::sqrt;
     const Step_angle& sa = step_angle(e.R);
     const auto w = geo::rotate<Real>(e.v, sa.cos_step, sa.sin_step, e.dir);

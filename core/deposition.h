@@ -84,6 +84,8 @@ struct Deposition_stats {
   // Of the rolls above, those done under a clearance certificate (without an
   // event search); diagnostics, written to no output.
   std::int64_t certified_rolls = 0;
+  // Of those, the ones whose certificate watched disks near the roller.
+  std::int64_t watched_rolls = 0;
   std::int64_t total_moves() const { return moves + lazy_moves; }
 };
 

@@ -85,7 +85,7 @@ bool circle_intersections(Vec<Real> c0, Real R0, Vec<Real> c1, Real R1, Vec<Real
 // Then, when crossings_apart_usable(R, Rk_max, chord, e, eps) holds, the exact
 // crossings of the two circles lie one within chord / 4 - eps of s and the
 // other farther than 7 chord / 4 + eps from it.
-inline bool crossings_apart(Vec<double> v, Vec<double> w, double R, double Rk, double e, double chord) {
+[[gnu::always_inline]] inline bool crossings_apart(Vec<double> v, Vec<double> w, double R, double Rk, double e, double chord) {
   if (!(std::abs(v.x * v.x + v.y * v.y - R * R) <= e * R) || !(std::abs(w.x * w.x + w.y * w.y - Rk * Rk) <= e * Rk))
     return false;
   const double cross = v.x * w.y - v.y * w.x, span = 1.01 * chord * (R + Rk + 2 * e);

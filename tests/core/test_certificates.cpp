@@ -96,5 +96,46 @@ TEST(Certificates, WokenMemberLandingNextToACertifiedRoller) {
   EXPECT_GT(met, 0);
 }
 
+// Certificates that watch the disks near the roller (docs/model.md): a disk
+// within four steps of the roller is checked at every certified step by the
+// search's own tests instead of being counted in the clearance. A disk resting
+// on the base in the roller's path (the roll must stop against it: it fails if
+// the watched disks are not checked), a disk dropped from above behind the
+// roller, and one starting a little more than a step behind it (too near for
+// the lock-step group: it falls eagerly onto the roller as the roller rolls
+// away, and rests on it at its next certified steps; it fails if the certified
+// step does not release a watched disk that rests on the roller).
+TEST(Certificates, WatchedDisksNextToACertifiedRoller) {
+  std::int64_t watched = 0;
+  int stopped = 0, landed = 0;
+  for (int k = 0; k < 36; ++k) {
+    Packing p;
+    p.container.width = 12;
+    p.add_disk(5.0, 0.5, 0.5, support_base);
+    const double xi = 5.2, yi = 0.5 + std::sqrt(1.0 - 0.04);
+    p.add_disk(xi, yi, 0.5, 0);
+    if (k < 12) {
+      p.add_disk(6.6 + 0.04 * k, 0.5, 0.5, support_base);  // in the path
+    } else if (k < 24) {
+      p.add_disk(4.9 + 0.05 * (k - 12), 2.2 + 0.03 * (k - 12), 0.5);  // dropped behind, above
+    } else {
+      const double phi = 0.05 * (k - 24), d = 1.0 + 0.008 + 0.0005 * (k - 24);  // behind, near
+      p.add_disk(xi - d * std::sin(phi), yi + d * std::cos(phi), 0.5);
+    }
+    Packing without = p;
+    const Deposition_result a = deposit(p, {}), b = deposit(without, without_certificates());
+    ASSERT_EQ(io::format_packing(p), io::format_packing(without)) << "case " << k;
+    expect_same_work(a.stats, b.stats);
+    EXPECT_TRUE(check_packing(p).valid()) << "case " << k;
+    EXPECT_LE(a.stats.watched_rolls, a.stats.certified_rolls);
+    watched += a.stats.watched_rolls;
+    if (k < 12 && (p.s1[1] == 2 || p.s2[1] == 2)) ++stopped;
+    if (k >= 12 && (p.s1[2] == 1 || p.s2[2] == 1)) ++landed;
+  }
+  EXPECT_GT(watched, 0);  // the watched path was taken
+  EXPECT_GT(stopped, 0);
+  EXPECT_GT(landed, 0);
+}
+
 }  // namespace
 }  // namespace silo
