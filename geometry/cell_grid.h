@@ -127,39 +127,10 @@ class Cell_grid {
           out2 = std::min(out2, d2);
       }
     };
-    const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
-    const std::int64_t k_lo = periodic_ ? floor_div(col_lo, cols_) : 0;
-    for (std::int64_t row = row_lo; row <= row_hi; ++row) {
-      if (row < dense_rows) {
-        const std::vector<Entry>* row_cells = &dense_[static_cast<std::size_t>(row * cols_)];
-        if (!periodic_) {
-          for (std::int64_t col = col_lo; col <= col_hi; ++col) scan(row_cells[col], 0.0);
-          continue;
-        }
-        std::int64_t k = k_lo, c = col_lo - k_lo * cols_;
-        double shift = static_cast<double>(k) * width_;
-        for (std::int64_t col = col_lo; col <= col_hi; ++col) {
-          scan(row_cells[c], shift);
-          if (++c == cols_) {
-            c = 0;
-            shift = static_cast<double>(++k) * width_;
-          }
-        }
-        continue;
-      }
-      if (sparse_.empty() || row < dense_rows_max_) continue;
-      for (std::int64_t col = col_lo; col <= col_hi; ++col) {
-        std::int64_t c = col;
-        double shift = 0;
-        if (periodic_) {
-          const std::int64_t k = floor_div(col, cols_);
-          c = col - k * cols_;
-          shift = static_cast<double>(k) * width_;
-        }
-        const auto it = sparse_.find({row, c});
-        if (it != sparse_.end()) scan(it->second, shift);
-      }
-    }
+    scan_block(row_lo, row_hi, col_lo, col_hi, [&](const std::vector<Entry>& v, double shift) {
+      scan(v, shift);
+      return false;
+    });
     // A point of a cell below row_lo has y / cell < row_lo, of a cell above
     // row_hi y / cell >= row_hi + 1, and likewise for the columns (periodic:
     // the image in unrolled column c + k cols_ of cell c is x + k W).
@@ -196,6 +167,15 @@ class Cell_grid {
       }
       return false;
     };
+    return scan_block(row_lo, row_hi, col_lo, col_hi, scan);
+  }
+
+  // Calls cell(entries, shift_x) for every cell of the block of rows row_lo..row_hi
+  // and columns col_lo..col_hi (unrolled across the seam when periodic) until it
+  // returns true; returns whether it did.
+  template <class Cell>
+  bool scan_block(std::int64_t row_lo, std::int64_t row_hi, std::int64_t col_lo, std::int64_t col_hi,
+                  Cell&& cell) const {
     const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
     // Periodic: column col is cell col - k cols_ of image k (shift k W), k = floor(col / cols_).
     const std::int64_t k_lo = periodic_ ? floor_div(col_lo, cols_) : 0;
@@ -204,13 +184,13 @@ class Cell_grid {
         const std::vector<Entry>* row_cells = &dense_[static_cast<std::size_t>(row * cols_)];
         if (!periodic_) {
           for (std::int64_t col = col_lo; col <= col_hi; ++col)
-            if (scan(row_cells[col], 0.0)) return true;
+            if (cell(row_cells[col], 0.0)) return true;
           continue;
         }
         std::int64_t k = k_lo, c = col_lo - k_lo * cols_;
         double shift = static_cast<double>(k) * width_;
         for (std::int64_t col = col_lo; col <= col_hi; ++col) {
-          if (scan(row_cells[c], shift)) return true;
+          if (cell(row_cells[c], shift)) return true;
           if (++c == cols_) {
             c = 0;
             shift = static_cast<double>(++k) * width_;
@@ -228,7 +208,7 @@ class Cell_grid {
           shift = static_cast<double>(k) * width_;
         }
         const auto it = sparse_.find({row, c});
-        if (it != sparse_.end() && scan(it->second, shift)) return true;
+        if (it != sparse_.end() && cell(it->second, shift)) return true;
       }
     }
     return false;

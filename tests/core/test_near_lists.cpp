@@ -12,6 +12,7 @@
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
 #include "core/tapping.h"
+#include "support/checked_runs.h"
 #include "support/deposits.h"
 
 namespace silo {
@@ -23,35 +24,16 @@ Deposition_options verified() {
   return o;
 }
 
-void expect_verified_taps_match(Packing checked, std::uint64_t seed, int taps) {
-  Packing plain = checked;
-  Tap_options on, off;
-  on.amplitude = off.amplitude = 2.0;
-  on.deposition = verified();
-  Rng rng_on(seed, 0), rng_off(seed, 0);
-  for (int k = 0; k < taps; ++k) {
-    ASSERT_NO_THROW(tap(checked, on, rng_on)) << "tap " << k;
-    tap(plain, off, rng_off);
-    ASSERT_EQ(io::format_packing(checked), io::format_packing(plain)) << "tap " << k;
-  }
-}
-
 TEST(NearLists, TapsAndADischargeGiveTheIndexQuerysCandidates) {
   Packing p = test::deposit_of(400, 12, 3);
-  expect_verified_taps_match(p, 5, 2);
-  Packing plain = p;
-  Discharge_result a, b;
-  ASSERT_NO_THROW(a = discharge(p, 2.5, verified()));
-  b = discharge(plain, 2.5, {});
-  EXPECT_GT(a.removed.size(), 0u);
-  EXPECT_EQ(a.removed, b.removed);
-  EXPECT_EQ(io::format_packing(p), io::format_packing(plain));
+  test::expect_checked_taps_match(p, verified(), 2.0, 5, 2);
+  test::expect_checked_discharge_matches(p, verified(), 2.5);
 }
 
 TEST(NearLists, PolydispersePeriodicTapsGiveTheIndexQuerysCandidates) {
   Packing p = test::polydisperse_periodic_filling();
   ASSERT_NO_THROW(deposit(p, verified()));
-  expect_verified_taps_match(p, 6, 2);
+  test::expect_checked_taps_match(p, verified(), 2.0, 6, 2);
 }
 
 }  // namespace

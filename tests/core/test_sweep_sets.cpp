@@ -12,6 +12,7 @@
 #include "core/discharge.h"
 #include "core/io/packing_io.h"
 #include "core/tapping.h"
+#include "support/checked_runs.h"
 #include "support/deposits.h"
 
 namespace silo {
@@ -23,35 +24,12 @@ Deposition_options verified() {
   return o;
 }
 
-void expect_verified_taps_match(Packing checked, double amplitude, std::uint64_t seed, int taps) {
-  Packing plain = checked;
-  Tap_options on, off;
-  on.amplitude = off.amplitude = amplitude;
-  on.deposition = verified();
-  Rng rng_on(seed, 0), rng_off(seed, 0);
-  for (int k = 0; k < taps; ++k) {
-    ASSERT_NO_THROW(tap(checked, on, rng_on)) << "tap " << k;
-    tap(plain, off, rng_off);
-    ASSERT_EQ(io::format_packing(checked), io::format_packing(plain)) << "tap " << k;
-  }
-}
-
-void expect_verified_discharge_matches(Packing checked, double aperture) {
-  Packing plain = checked;
-  Discharge_result a, b;
-  ASSERT_NO_THROW(a = discharge(checked, aperture, verified()));
-  b = discharge(plain, aperture, {});
-  EXPECT_GT(a.removed.size(), 0u);
-  EXPECT_EQ(a.removed, b.removed);
-  EXPECT_EQ(io::format_packing(checked), io::format_packing(plain));
-}
-
 TEST(SweepSets, TapsAndDischargesMoveExactlyTheUnstableDisks) {
   Packing p = test::deposit_of(400, 12, 3);
-  expect_verified_taps_match(p, 1.1, 5, 2);
-  expect_verified_taps_match(p, 2.0, 7, 2);
-  expect_verified_discharge_matches(p, 2.5);
-  expect_verified_discharge_matches(p, 5.0);
+  test::expect_checked_taps_match(p, verified(), 1.1, 5, 2);
+  test::expect_checked_taps_match(p, verified(), 2.0, 7, 2);
+  test::expect_checked_discharge_matches(p, verified(), 2.5);
+  test::expect_checked_discharge_matches(p, verified(), 5.0);
 }
 
 TEST(SweepSets, PolydispersePeriodicDepositAndTapsMoveExactlyTheUnstableDisks) {
@@ -60,7 +38,7 @@ TEST(SweepSets, PolydispersePeriodicDepositAndTapsMoveExactlyTheUnstableDisks) {
   ASSERT_NO_THROW(deposit(p, verified()));
   deposit(plain, {});
   ASSERT_EQ(io::format_packing(p), io::format_packing(plain));
-  expect_verified_taps_match(p, 1.5, 6, 2);
+  test::expect_checked_taps_match(p, verified(), 1.5, 6, 2);
 }
 
 }  // namespace
