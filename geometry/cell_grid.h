@@ -101,14 +101,9 @@ class Cell_grid {
   template <class F>
   double for_each_within_clear(Point p, double radius, F&& f) const {
     const double r2 = radius * radius;
-    const std::int64_t row_lo = row_of(p.y - radius), row_hi = row_of(p.y + radius);
-    std::int64_t col_lo = col_index(p.x - radius), col_hi = col_index(p.x + radius);
-    if (!periodic_) {
-      col_lo = std::max<std::int64_t>(col_lo, 0);
-      col_hi = std::min<std::int64_t>(col_hi, cols_ - 1);
-    }
-    const double n_cells = static_cast<double>(row_hi - row_lo + 1) * static_cast<double>(col_hi - col_lo + 1);
-    if (col_lo > col_hi || n_cells > static_cast<double>(all_.size()) + 16) {
+    const Block b = block_of(p, radius);
+    const auto [row_lo, row_hi, col_lo, col_hi] = b;
+    if (col_lo > col_hi || too_many_cells(b)) {
       auto g = [&](int id, double shift) {
         f(id, shift);
         return false;
@@ -117,7 +112,7 @@ class Cell_grid {
       return radius;
     }
     double out2 = inf;  // the least squared distance scanned beyond the radius
-    auto scan = [&](const std::vector<Entry>& v, double shift) {
+    scan_block(b, [&](const std::vector<Entry>& v, double shift) {
       for (const Entry& e : v) {
         const double dx = e.x + shift - p.x, dy = e.y - p.y;
         const double d2 = dx * dx + dy * dy;
@@ -126,9 +121,6 @@ class Cell_grid {
         else
           out2 = std::min(out2, d2);
       }
-    };
-    scan_block(row_lo, row_hi, col_lo, col_hi, [&](const std::vector<Entry>& v, double shift) {
-      scan(v, shift);
       return false;
     });
     // A point of a cell below row_lo has y / cell < row_lo, of a cell above
@@ -152,14 +144,8 @@ class Cell_grid {
   template <class F>
   bool visit(Point p, double radius, F&& f) const {
     const double r2 = radius * radius;
-    const std::int64_t row_lo = row_of(p.y - radius), row_hi = row_of(p.y + radius);
-    std::int64_t col_lo = col_index(p.x - radius), col_hi = col_index(p.x + radius);
-    if (!periodic_) {
-      col_lo = std::max<std::int64_t>(col_lo, 0);
-      col_hi = std::min<std::int64_t>(col_hi, cols_ - 1);
-    }
-    const double n_cells = static_cast<double>(row_hi - row_lo + 1) * static_cast<double>(col_hi - col_lo + 1);
-    if (n_cells > static_cast<double>(all_.size()) + 16) return scan_all(p, radius, f);
+    const Block b = block_of(p, radius);
+    if (too_many_cells(b)) return scan_all(p, radius, f);
     auto scan = [&](const std::vector<Entry>& v, double shift) {
       for (const Entry& e : v) {
         const double dx = e.x + shift - p.x, dy = e.y - p.y;
@@ -167,15 +153,34 @@ class Cell_grid {
       }
       return false;
     };
-    return scan_block(row_lo, row_hi, col_lo, col_hi, scan);
+    return scan_block(b, scan);
   }
 
+  // The block of cells a query of radius around p scans: rows and columns of the
+  // square's corners (columns clamped to the grid without periodicity).
+  struct Block {
+    std::int64_t row_lo, row_hi, col_lo, col_hi;
+  };
+  Block block_of(Point p, double radius) const {
+    Block b{row_of(p.y - radius), row_of(p.y + radius), col_index(p.x - radius), col_index(p.x + radius)};
+    if (!periodic_) {
+      b.col_lo = std::max<std::int64_t>(b.col_lo, 0);
+      b.col_hi = std::min<std::int64_t>(b.col_hi, cols_ - 1);
+    }
+    return b;
+  }
+  // A block with more cells than points (plus slack) is cheaper scanned point by point.
+  bool too_many_cells(Block b) const {
+    const double n_cells =
+        static_cast<double>(b.row_hi - b.row_lo + 1) * static_cast<double>(b.col_hi - b.col_lo + 1);
+    return n_cells > static_cast<double>(all_.size()) + 16;
+  }
   // Calls cell(entries, shift_x) for every cell of the block of rows row_lo..row_hi
   // and columns col_lo..col_hi (unrolled across the seam when periodic) until it
   // returns true; returns whether it did.
   template <class Cell>
-  bool scan_block(std::int64_t row_lo, std::int64_t row_hi, std::int64_t col_lo, std::int64_t col_hi,
-                  Cell&& cell) const {
+  bool scan_block(Block b, Cell&& cell) const {
+    const auto [row_lo, row_hi, col_lo, col_hi] = b;
     const std::int64_t dense_rows = static_cast<std::int64_t>(dense_.size()) / cols_;
     // Periodic: column col is cell col - k cols_ of image k (shift k W), k = floor(col / cols_).
     const std::int64_t k_lo = periodic_ ? floor_div(col_lo, cols_) : 0;
