@@ -6,6 +6,9 @@
 #include <numeric>
 #include <stdexcept>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/error.h"
 #include "core/validate.h"
@@ -55,7 +58,10 @@ bool Mc_index::try_cells(const Packing& p, double r_min, double y_max) {
   max_cells_ = 64 * static_cast<std::int64_t>(p.size()) + 4096;
   rows_ = row_of(y_max) + 1;
   if (rows_ > max_cells_ / cols_) return false;
-  stride_ = cols_ + 1;
+  stride_ = cols_ + 3;
+  // The largest block spans floor(a) - floor(b) + 1 cells for a - b at most
+  // 2 reach / cell (up to rounding, far below 1e-6).
+  block4_ = !periodic_ && 2 * ((2 * r_max_) * (1 + 1e-9) + 1e-9) * inv_cell_ + 1e-6 < 3;
   resize_cells(rows_);
   where_.assign(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -71,7 +77,7 @@ bool Mc_index::try_cells(const Packing& p, double r_min, double y_max) {
 }
 
 void Mc_index::resize_cells(std::int64_t rows) {
-  const auto n = static_cast<std::size_t>(rows * stride_);
+  const auto n = static_cast<std::size_t>((rows + 3) * stride_);
   cell_x_.resize(n, empty_x);
   cell_y_.resize(n, 0);
   cell_r_.resize(n, 0);
@@ -123,6 +129,125 @@ void Mc_index::relocate(const Packing& p, std::size_t i, std::int64_t c) {
   cell_r_[e] = p.r[i];
   cell_id_[e] = static_cast<int>(i);
   where_[i] = c;
+}
+
+// The queries of Mc_index (declared and described in core/mc_index.h; only
+// try_move uses them, so they are defined, and inlined, here).
+inline bool Mc_index::overlaps(const Packing& packing, std::size_t i, double x, double y, double r) {
+  if (grid_) return overlaps_in_grid(packing, i, x, y, r);
+  // i's own cell reads as empty meanwhile (a NaN center is never closer than contact).
+  double& own_x = cell_x_[static_cast<std::size_t>(where_[i])];
+  const double x_i = own_x;
+  own_x = empty_x;
+  const bool hit = periodic_ ? overlaps_in_periodic_cells(x, y, r)
+                   : block4_ ? overlaps_in_block4(x, y, r)
+                             : overlaps_in_cells(x, y, r);
+  own_x = x_i;
+  return hit;
+}
+
+inline bool Mc_index::overlaps_in_grid(const Packing& packing, std::size_t i, double x, double y, double r) const {
+  return grid_->any_within({x, y}, r + r_max_, [&](int id, double shift) {
+    const auto k = static_cast<std::size_t>(id);
+    if (k == i) return false;
+    const double ex = packing.x[k] + shift - x;
+    const double ey = packing.y[k] - y;
+    const double contact = r + packing.r[k];
+    return ex * ex + ey * ey < contact * contact;
+  });
+}
+
+inline bool Mc_index::overlaps_in_cells(double x, double y, double r) const {
+  const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
+  const std::int64_t row_lo = row_of(y - reach), row_hi = std::min(row_of(y + reach), rows_ - 1);
+  const std::int64_t col_lo = std::max<std::int64_t>(col_of(x - reach), 0);
+  const std::int64_t col_hi = std::min<std::int64_t>(col_of(x + reach), cols_ - 1);
+#if defined(__SSE2__)
+  const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y), vr = _mm_set1_pd(r);
+  for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+    const auto base = static_cast<std::size_t>(row * stride_);
+    const double* cx = &cell_x_[base];
+    const double* cy = &cell_y_[base];
+    const double* cr = &cell_r_[base];
+    __m128d hit = _mm_setzero_pd();
+    for (std::int64_t col = col_lo; col <= col_hi; col += 2) {
+      const __m128d ex = _mm_sub_pd(_mm_loadu_pd(cx + col), vx);
+      const __m128d ey = _mm_sub_pd(_mm_loadu_pd(cy + col), vy);
+      const __m128d contact = _mm_add_pd(vr, _mm_loadu_pd(cr + col));
+      const __m128d d2 = _mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ey, ey));
+      hit = _mm_or_pd(hit, _mm_cmplt_pd(d2, _mm_mul_pd(contact, contact)));
+    }
+    if (_mm_movemask_pd(hit) != 0) return true;
+  }
+  return false;
+#else
+  for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+    const auto base = static_cast<std::size_t>(row * stride_);
+    bool hit = false;
+    for (std::int64_t col = col_lo; col <= col_hi; ++col) hit |= hits(base + static_cast<std::size_t>(col), x, y, r, 0.0);
+    if (hit) return true;
+  }
+  return false;
+#endif
+}
+
+inline bool Mc_index::overlaps_in_block4(double x, double y, double r) const {
+  const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
+  const std::int64_t row_lo = std::min(row_of(y - reach), rows_ - 1);
+  const std::int64_t col_lo = std::clamp<std::int64_t>(col_of(x - reach), 0, cols_ - 1);
+  const auto base = static_cast<std::size_t>(row_lo * stride_ + col_lo);
+  const auto stride = static_cast<std::size_t>(stride_);
+  const double* cx = cell_x_.data() + base;
+  const double* cy = cell_y_.data() + base;
+  const double* cr = cell_r_.data() + base;
+#if defined(__SSE2__)
+  const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y), vr = _mm_set1_pd(r);
+  const auto pair = [&](std::size_t c) {
+    const __m128d ex = _mm_sub_pd(_mm_loadu_pd(cx + c), vx);
+    const __m128d ey = _mm_sub_pd(_mm_loadu_pd(cy + c), vy);
+    const __m128d contact = _mm_add_pd(vr, _mm_loadu_pd(cr + c));
+    const __m128d d2 = _mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ey, ey));
+    return _mm_cmplt_pd(d2, _mm_mul_pd(contact, contact));
+  };
+  for (std::size_t row = 0; row < 4 * stride; row += stride)
+    if (_mm_movemask_pd(_mm_or_pd(pair(row), pair(row + 2))) != 0) return true;
+#else
+  for (std::size_t row = 0; row < 4 * stride; row += stride) {
+    bool hit = false;
+    for (std::size_t col = row; col < row + 4; ++col) hit |= hits(base + col, x, y, r, 0.0);
+    if (hit) return true;
+  }
+#endif
+  return false;
+}
+
+inline bool Mc_index::hits(std::size_t c, double x, double y, double r, double shift) const {
+  const double ex = (cell_x_[c] + shift) - x;
+  const double ey = cell_y_[c] - y;
+  const double contact = r + cell_r_[c];
+  return ex * ex + ey * ey < contact * contact;
+}
+
+inline bool Mc_index::overlaps_in_periodic_cells(double x, double y, double r) const {
+  const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
+  const std::int64_t row_lo = row_of(y - reach), row_hi = std::min(row_of(y + reach), rows_ - 1);
+  const std::int64_t col_lo = col_of(x - reach), col_hi = col_of(x + reach);
+  const std::int64_t k_lo = col_lo >= 0 ? col_lo / cols_ : -((cols_ - 1 - col_lo) / cols_);
+  for (std::int64_t row = row_lo; row <= row_hi; ++row) {
+    const auto base = static_cast<std::size_t>(row * stride_);
+    std::int64_t k = k_lo, c = col_lo - k_lo * cols_;
+    double shift = static_cast<double>(k) * width_;
+    bool hit = false;
+    for (std::int64_t col = col_lo; col <= col_hi; ++col) {
+      hit |= hits(base + static_cast<std::size_t>(c), x, y, r, shift);
+      if (++c == cols_) {
+        c = 0;
+        shift = static_cast<double>(++k) * width_;
+      }
+    }
+    if (hit) return true;
+  }
+  return false;
 }
 
 namespace {
