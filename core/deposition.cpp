@@ -65,6 +65,74 @@ struct Sweep_key {
 };
 bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.id < b.id); }
 
+// A sequence whose storage only grows (the engine's per-sweep lists): size
+// changes write no elements and free nothing, and push_back's capacity check is
+// inline with its growth out of line.
+template <class T>
+struct Growing_buffer {
+  std::vector<T> buf;
+  std::size_t n = 0;
+  T* data() { return buf.data(); }
+  const T* data() const { return buf.data(); }
+  T* begin() { return buf.data(); }
+  T* end() { return buf.data() + n; }
+  const T* begin() const { return buf.data(); }
+  const T* end() const { return buf.data() + n; }
+  std::size_t size() const { return n; }
+  bool empty() const { return n == 0; }
+  T& operator[](std::size_t k) { return buf[k]; }
+  const T& operator[](std::size_t k) const { return buf[k]; }
+  // m elements; those beyond the old size are unspecified (to be written).
+  void resize(std::size_t m) {
+    if (buf.size() < m) grow(m);
+    n = m;
+  }
+  void push_back(const T& v) {
+    if (n == buf.size()) grow(n + 1);
+    buf[n++] = v;
+  }
+  [[gnu::noinline]] void grow(std::size_t m) { buf.resize(std::max<std::size_t>({m, 2 * buf.size(), 64})); }
+};
+
+constexpr std::int64_t stale_sweep = std::numeric_limits<std::int64_t>::min() / 4;
+
+// Per disk (one cache line): its near list, entries[0, n) (gather; entries
+// only grows), the sweep it was built (lists built before the engine's
+// near_epoch_ are stale), the disk's moves so far, the list's own skin and the
+// last count moves + sweep it serves for (limit, from the skin: serving_count).
+struct alignas(64) Near_list {
+  std::int64_t built = stale_sweep;
+  std::int64_t moves = 0, limit = 0;
+  double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild_near_list)
+  std::size_t n = 0;
+  std::vector<Candidate> entries;
+  std::span<const Candidate> list() const { return {entries.data(), n}; }
+};
+
+// Storage one engine run hands on to the next on the same thread (a chain of
+// taps deposits once per tap): the grids' cells and the near lists' entries
+// keep their allocations. Only storage: every run starts from empty grids
+// (Cell_grid::reset) and stale, empty near lists, as with new ones.
+struct Engine_spares {
+  std::vector<geo::Cell_grid> grids;
+  std::vector<Near_list> near_lists;
+};
+thread_local Engine_spares engine_spares;
+
+// An empty grid as Cell_grid(width, periodic, cell, n) makes, from the spares if there is one.
+geo::Cell_grid take_grid(double width, bool periodic, double cell, std::size_t n) {
+  auto& spare = engine_spares.grids;
+  if (spare.empty()) return geo::Cell_grid(width, periodic, cell, n);
+  geo::Cell_grid g = std::move(spare.back());
+  spare.pop_back();
+  g.reset(width, periodic, cell, n);
+  return g;
+}
+// (The last grid given is the first taken.)
+void give_grid(geo::Cell_grid&& g) {
+  if (engine_spares.grids.size() < 4) engine_spares.grids.push_back(std::move(g));
+}
+
 // The engine's view of an index backend: the grid is used directly (inline
 // queries); any other backend through the Spatial_index interface.
 class Generic_index {
@@ -95,6 +163,7 @@ class Generic_index {
 
 struct Grid_index_view : geo::Cell_grid {
   using geo::Cell_grid::Cell_grid;
+  explicit Grid_index_view(geo::Cell_grid&& g) : geo::Cell_grid(std::move(g)) {}
   template <class F>
   void for_each_within(Point p, double radius, F&& f, int /*near_id*/ = -1) const {
     geo::Cell_grid::for_each_within(p, radius, f);
@@ -113,8 +182,10 @@ struct Grid_index_view : geo::Cell_grid {
 // schedule (core/wake_queue.h: (sweep, id) smallest first, stale entries skipped).
 class Free_fall_group {
  public:
-  Free_fall_group(double width, bool periodic, double cell, std::size_t n)
-      : frame_(width, periodic, cell, n), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
+  Free_fall_group(geo::Cell_grid&& frame, std::size_t n)
+      : frame_(std::move(frame)), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
+  // The frame's grid, for the spares (the group is not used after this).
+  geo::Cell_grid&& release_frame() { return std::move(frame_); }
 
   bool contains(int g) const { return member_[g] != 0; }
   std::size_t size() const { return count_; }
@@ -372,9 +443,23 @@ class Engine final : public Engine_base {
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
+    near_lists_ = std::move(engine_spares.near_lists);
+    for (Near_list& nl : near_lists_) {
+      nl.built = stale;
+      nl.moves = nl.limit = 0;
+      nl.skin = 0;
+      nl.n = 0;
+    }
     near_lists_.resize(n);
     verify_ = o_.verify_near_lists;
     cert_.assign(n, Certificate{});
+  }
+
+  ~Engine() override {
+    // (LIFO: the grids go back in the order the next run takes them, index last.)
+    if (group_) give_grid(group_->release_frame());
+    if constexpr (std::is_same_v<Index, Grid_index_view>) give_grid(std::move(static_cast<geo::Cell_grid&>(index_)));
+    engine_spares.near_lists = std::move(near_lists_);
   }
 
   // The engine's index, with cells as large as a candidate query's radius.
@@ -383,7 +468,7 @@ class Engine final : public Engine_base {
     for (const double r : p.r) r_max = std::max(r_max, r);
     const double cell = 2 * r_max + o.delta + 2 * o.tolerances.contact + 1e-9;
     if constexpr (std::is_same_v<Index, Grid_index_view>)
-      return Index(p.container.width, p.container.periodic, cell, p.size());
+      return Index(take_grid(p.container.width, p.container.periodic, cell, p.size()));
     else
       return Index(geo::make_index(o.index, p.container.width, p.container.periodic, cell, p.size()));
   }
@@ -497,11 +582,34 @@ class Engine final : public Engine_base {
     }
     const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
     std::sort(mid, visit_.end(), Key_less{});
-    std::inplace_merge(visit_.begin(), mid, visit_.end(), Key_less{});
+    merge_new_part(kept_sorted);
     active_.resize(kept);
     for (std::size_t k = 0; k < kept; ++k) active_[k] = visit_[k].id;
     sorted_ = kept;
     if (o_.verify_sweep_sets) verify_sweep_set();
+  }
+  // Merges the sorted parts visit_[0, mid) and visit_[mid, end) (what
+  // std::inplace_merge does, without its temporary buffer each sweep): the new
+  // part is copied to merge_buf_ (it only grows) and merged from the back, so
+  // the old part moves only above the least new key. (y, id) is a strict total
+  // order: every merge gives the same sequence.
+  void merge_new_part(std::size_t mid) {
+    const std::size_t n = visit_.size();
+    if (mid == 0 || mid == n) return;
+    const std::size_t n_new = n - mid;
+    if (merge_buf_.size() < n_new) merge_buf_.resize(std::max(n_new, 2 * merge_buf_.size()));
+    Sweep_key* const v = visit_.data();
+    const Sweep_key* const b = merge_buf_.data();
+    std::copy(v + mid, v + n, merge_buf_.data());
+    Sweep_key* out = v + n;
+    Sweep_key* a = v + mid;  // the old part's unmerged end
+    const Sweep_key* e = b + n_new;  // the new part's
+    while (e != b) {
+      if (a != v && key_less(*(e - 1), *(a - 1)))
+        *--out = *--a;
+      else
+        *--out = *--e;
+    }
   }
   // visit_ holds exactly the disks that are unstable, present and not in the
   // group, in the order of their keys (a test's check, see collect_active).
@@ -540,8 +648,8 @@ class Engine final : public Engine_base {
     }
     std::vector<char> member(n, 0);
     if (o_.lazy_free_fall) {
-      group_.emplace(width_, periodic_, 2 * r_max_ + wake_reach, n);
-      geo::Cell_grid all(width_, periodic_, 2 * r_max_ + margin_, n);
+      group_.emplace(take_grid(width_, periodic_, 2 * r_max_ + wake_reach, n), n);
+      geo::Cell_grid all = take_grid(width_, periodic_, 2 * r_max_ + margin_, n);
       for (std::size_t i = 0; i < n; ++i) all.insert(static_cast<int>(i), center(static_cast<int>(i)));
       for (std::size_t i = 0; i < n; ++i) {
         if (p_.s1[i] != support_none) continue;
@@ -552,6 +660,7 @@ class Engine final : public Engine_base {
         });
         member[i] = clear;
       }
+      give_grid(std::move(all));
     }
     if (group_) compute_far_tops(member);
     front_ = 0;  // the base
@@ -793,19 +902,6 @@ class Engine final : public Engine_base {
       fall(i);
     }
   }
-
-  // Per disk (one cache line): its near list, entries[0, n) (gather; entries
-  // only grows), the sweep it was built (lists built before near_epoch_ are
-  // stale), the disk's moves so far, the list's own skin and the last count
-  // moves + sweep_ it serves for (limit, from the skin: serving_count).
-  struct alignas(64) Near_list {
-    std::int64_t built = stale;
-    std::int64_t moves = 0, limit = 0;
-    double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild_near_list)
-    std::size_t n = 0;
-    std::vector<Candidate> entries;
-    std::span<const Candidate> list() const { return {entries.data(), n}; }
-  };
 
   // The candidates of a move of i: every disk of the index within r_i + reach_.
   // In a run they are read from i's near list (near_lists_): the disks within
@@ -1698,7 +1794,7 @@ class Engine final : public Engine_base {
   static constexpr double skin = 0.1;
   // The most a near list's own skin can be (rebuild_near_list).
   static constexpr double skin_cap = 0.3;
-  static constexpr std::int64_t stale = std::numeric_limits<std::int64_t>::min() / 4;
+  static constexpr std::int64_t stale = stale_sweep;
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 0.5;
   // How close to front_ a dormant member comes before it is examined (diameters).
@@ -1716,9 +1812,11 @@ class Engine final : public Engine_base {
   // removed_: left through the aperture; lockstep_: falling in lock-step since
   // its anchor (free steps only).
   std::vector<char> removed_, in_active_, lockstep_;
-  std::vector<int> active_, removed_order_;
+  Growing_buffer<int> active_;
+  std::vector<int> removed_order_;
   std::size_t sorted_ = 0;  // active_[0, sorted_) was sorted at the last sweep
-  std::vector<Sweep_key> visit_, late_;
+  Growing_buffer<Sweep_key> visit_;
+  std::vector<Sweep_key> late_, merge_buf_;
   Sweep_key current_{0, -1};
   std::optional<Free_fall_group> group_;
   std::vector<double> far_top_;     // per member: see compute_far_tops

@@ -48,6 +48,33 @@ class Cell_grid {
     dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
   }
 
+  // The grid the constructor with these arguments makes, empty, keeping the
+  // storage of the cells it has (for a grid built again and again: the
+  // deposition engine's, once per tap). Queries after it report what a new
+  // grid's would, in the same order for the same inserts and moves.
+  void reset(double width, bool periodic, double cell_size, std::size_t capacity) {
+    if (!(cell_size > 0) || !(width > 0) || !std::isfinite(width) || !std::isfinite(cell_size))
+      throw std::invalid_argument("grid index needs a positive finite width and cell size");
+    width_ = width;
+    periodic_ = periodic;
+    const double cols = periodic_ ? std::floor(width / cell_size) : std::ceil(width / cell_size);
+    cols_ = static_cast<std::int64_t>(std::clamp(cols, 1.0, static_cast<double>(max_cols)));
+    cell_ = periodic_ ? width / static_cast<double>(cols_) : std::max(cell_size, width / static_cast<double>(cols_));
+    inv_cell_ = 1.0 / cell_;
+    const std::size_t budget = 4 * capacity + 1024;
+    dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
+    // Whole dense rows only (scan_block and cell count rows as dense_.size() / cols_).
+    const std::int64_t rows = std::min<std::int64_t>(static_cast<std::int64_t>(dense_.size()) / cols_, dense_rows_max_);
+    dense_.resize(static_cast<std::size_t>(rows * cols_));
+    for (auto& c : dense_) c.clear();
+    sparse_.clear();
+    span_.assign(capacity, Span{});
+    where_.assign(capacity, Cell_key{});
+    slot_.assign(capacity, -1);
+    all_slot_.assign(capacity, -1);
+    all_.clear();
+  }
+
   std::size_t size() const { return all_.size(); }
   bool contains(int id) const { return slot_[static_cast<std::size_t>(id)] >= 0; }
 

@@ -136,5 +136,56 @@ void check_edges(bool periodic) {
 TEST(Cell_grid, ClearanceRespectsTheCellEdges) { check_edges(false); }
 TEST(Cell_grid, ClearanceRespectsThePeriodicCellEdges) { check_edges(true); }
 
+// A grid reset (Cell_grid::reset) after use in another layout reports what a
+// new grid with the same arguments reports, in the same order, after the same
+// inserts, moves and removes (the deposition engine reuses its grids tap after tap).
+void check_reset_like_new(Cell_grid& reused, double width, bool periodic, double cell, double y_scale, double radius) {
+  const int n = 300;
+  reused.reset(width, periodic, cell, n);
+  Cell_grid fresh(width, periodic, cell, n);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> ux(0, width), uy(0, 1);
+  std::vector<Point> pts(n);
+  std::vector<char> alive(n, 1);
+  for (int i = 0; i < n; ++i) {
+    pts[i] = i % 2 ? Point{ux(rng), uy(rng) * y_scale} : Point{std::fmod(ux(rng), 20.0), uy(rng) * 20};
+    reused.insert(i, pts[i]);
+    fresh.insert(i, pts[i]);
+  }
+  for (int step = 0; step < 300; ++step) {
+    const int i = static_cast<int>(rng() % n);
+    if (step % 7 == 0 && alive[i]) {
+      reused.remove(i);
+      fresh.remove(i);
+      alive[i] = 0;
+    } else if (alive[i]) {
+      pts[i] = {std::clamp(pts[i].x + uy(rng) - 0.5, 0.0, std::nextafter(width, 0.0)), pts[i].y + uy(rng) - 0.5};
+      reused.move(i, pts[i]);
+      fresh.move(i, pts[i]);
+    }
+    const Point q = pts[static_cast<std::size_t>(rng() % n)];
+    std::vector<std::pair<int, double>> a, b;
+    const double ca = reused.for_each_within_clear(q, radius, [&](int id, double shift) { a.push_back({id, shift}); });
+    const double cb = fresh.for_each_within_clear(q, radius, [&](int id, double shift) { b.push_back({id, shift}); });
+    ASSERT_EQ(a, b) << "width " << width << " step " << step;
+    ASSERT_EQ(ca, cb);
+    a.clear();
+    b.clear();
+    reused.for_each_within(q, radius, [&](int id, double shift) { a.push_back({id, shift}); });
+    fresh.for_each_within(q, radius, [&](int id, double shift) { b.push_back({id, shift}); });
+    ASSERT_EQ(a, b);
+    ASSERT_EQ(Found(a.begin(), a.end()), brute_force(pts, alive, width, periodic, q, radius));
+  }
+}
+TEST(Cell_grid, ResetGridReportsWhatANewOneDoes) {
+  Cell_grid g(24.78, false, 1.0, 50);
+  for (int i = 0; i < 50; ++i) g.insert(i, {0.4 * i, 1e12 * (i % 3)});  // dense and sparse rows in use
+  check_reset_like_new(g, 24.78, false, 1.0, 60, 1.5);
+  check_reset_like_new(g, 3.0, true, 0.7, 40, 2.5);
+  check_reset_like_new(g, 12, false, 1.3, 1e13, 1.5);
+  check_reset_like_new(g, 1e9, false, 1.0, 60, 2.0);
+  check_reset_like_new(g, 24.78, false, 1.006, 60, 1.106);
+}
+
 }  // namespace
 }  // namespace silo::geo
