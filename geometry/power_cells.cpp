@@ -1,6 +1,7 @@
 // Power cells from CGAL's Regular_triangulation_2, clipped to a rectangle (power_cells.h).
 #include "geometry/power_cells.h"
 
+#include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_2.h>
 #include <CGAL/Regular_triangulation_face_base_2.h>
@@ -25,6 +26,49 @@ using Fb = CGAL::Regular_triangulation_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Regular = CGAL::Regular_triangulation_2<K, Tds>;
 using Weighted_point = Regular::Weighted_point;
+// Equal radii: the power cells are the Voronoi cells, and the Delaunay triangulation (about a
+// third of the regular one's work) gives the same edges unless it meets a degeneracy.
+using Dvb = CGAL::Triangulation_vertex_base_with_info_2<std::size_t, K>;
+using Dtds = CGAL::Triangulation_data_structure_2<Dvb>;
+using Delaunay = CGAL::Delaunay_triangulation_2<K, Dtds>;
+
+// The finite edges (site a, site b) of a triangulation with at least one end a disk (site < n).
+template <class Triangulation>
+void finite_edges(const Triangulation& t, std::size_t n, std::vector<std::pair<std::size_t, std::size_t>>& edges) {
+  edges.clear();
+  if (t.dimension() < 1) return;
+  for (auto e = t.finite_edges_begin(); e != t.finite_edges_end(); ++e) {
+    const std::size_t a = e->first->vertex(Triangulation::cw(e->second))->info();
+    const std::size_t b = e->first->vertex(Triangulation::ccw(e->second))->info();
+    if (a < n || b < n) edges.emplace_back(a, b);
+  }
+}
+
+// The edges of the regular triangulation of `sites` (weights all equal) from their Delaunay
+// triangulation, or false if that could differ: the sites span less than a plane, two
+// coincide, or two adjacent finite triangles are cocircular (the exact in-circle test is 0).
+// Otherwise every edge is strictly locally Delaunay, so the Delaunay triangulation is unique,
+// and equal weights shift every lifted point by the same amount, so the regular triangulation
+// (the same signs of the same exact predicates) is that triangulation: the same edges.
+bool delaunay_edges(const std::vector<std::pair<K::Point_2, std::size_t>>& sites, std::size_t n,
+                    std::vector<std::pair<std::size_t, std::size_t>>& edges) {
+  Delaunay dt;
+  dt.insert(sites.begin(), sites.end());
+  if (dt.dimension() != 2 || dt.number_of_vertices() != sites.size()) return false;
+  const auto in_circle = K().side_of_oriented_circle_2_object();
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+    const auto f = e->first;
+    const int i = e->second;
+    const auto g = f->neighbor(i);
+    if (dt.is_infinite(f) || dt.is_infinite(g)) continue;  // a hull edge: in every triangulation
+    const auto& s = g->vertex(dt.mirror_index(f, i))->point();
+    if (in_circle(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point(), s) ==
+        CGAL::ON_ORIENTED_BOUNDARY)
+      return false;
+  }
+  finite_edges(dt, n, edges);
+  return true;
+}
 
 // A convex polygon in coordinates centered on its disk; bound[v] labels the edge v -> v+1.
 struct Polygon {
@@ -114,34 +158,41 @@ Power_cells power_cells(std::span<const double> x, std::span<const double> y, st
   }
   const std::size_t copies = periodic ? 3 : 1;
   const double copy_shift[3] = {0.0, -period, period};
-  std::vector<std::pair<Weighted_point, std::size_t>> sites;
-  sites.reserve(copies * n);
-  for (std::size_t c = 0; c < copies; ++c)
-    for (std::size_t k = 0; k < n; ++k)
-      sites.emplace_back(Weighted_point(K::Point_2(cx[k] + copy_shift[c], y[k]), r[k] * r[k]), c * n + k);
-  Regular rt;
-  rt.insert(sites.begin(), sites.end());
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  edges.reserve(3 * copies * n);
+  const bool equal_radii = std::all_of(r.begin(), r.end(), [&](double v) { return v == r[0]; });
+  bool found = false;
+  if (equal_radii && n > 0) {
+    std::vector<std::pair<K::Point_2, std::size_t>> points;
+    points.reserve(copies * n);
+    for (std::size_t c = 0; c < copies; ++c)
+      for (std::size_t k = 0; k < n; ++k) points.emplace_back(K::Point_2(cx[k] + copy_shift[c], y[k]), c * n + k);
+    found = delaunay_edges(points, n, edges);
+  }
+  if (!found) {
+    std::vector<std::pair<Weighted_point, std::size_t>> sites;
+    sites.reserve(copies * n);
+    for (std::size_t c = 0; c < copies; ++c)
+      for (std::size_t k = 0; k < n; ++k)
+        sites.emplace_back(Weighted_point(K::Point_2(cx[k] + copy_shift[c], y[k]), r[k] * r[k]), c * n + k);
+    Regular rt;
+    rt.insert(sites.begin(), sites.end());
 
-  // A disk whose site is not a vertex has an empty cell (hidden, or coinciding with another).
-  std::vector<char> present(n, 0);
-  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
-    if (v->info() < n) present[v->info()] = 1;
-  for (std::size_t k = 0; k < n; ++k)
-    if (!present[k])
-      throw std::invalid_argument("power_cells: disk " + std::to_string(k) +
-                                  " has an empty power cell (it is hidden by overlapping disks)");
+    // A disk whose site is not a vertex has an empty cell (hidden, or coinciding with another).
+    std::vector<char> present(n, 0);
+    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
+      if (v->info() < n) present[v->info()] = 1;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!present[k])
+        throw std::invalid_argument("power_cells: disk " + std::to_string(k) +
+                                    " has an empty power cell (it is hidden by overlapping disks)");
+    // Power neighbours of the disks (copy 0) from the finite edges.
+    finite_edges(rt, n, edges);
+  }
 
   Power_cells out;
   out.center_x = cx;
-  // Power neighbours of the disks (copy 0) from the finite edges, in CSR form.
-  std::vector<std::pair<std::size_t, std::size_t>> edges;
-  edges.reserve(3 * copies * n);
-  if (rt.dimension() >= 1)
-    for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-      const std::size_t a = e->first->vertex(Regular::cw(e->second))->info();
-      const std::size_t b = e->first->vertex(Regular::ccw(e->second))->info();
-      if (a < n || b < n) edges.emplace_back(a, b);
-    }
+  // The neighbours in CSR form.
   out.neighbor_offset.assign(n + 1, 0);
   for (const auto& [a, b] : edges) {
     if (a < n) ++out.neighbor_offset[a + 1];

@@ -113,6 +113,40 @@ TEST(Power_cells, MonodisperseCellsAreVoronoiCells) {
   }
 }
 
+TEST(Power_cells, MonodisperseBedAgreesWithExactClipping) {
+  // Equal radii take the Delaunay triangulation (power_cells.cpp): the same cells and bounds.
+  for (const bool periodic : {false, true}) {
+    Disks d = random_bidisperse(150, 9.0, 9.0, periodic, 11);
+    std::fill(d.r.begin(), d.r.end(), 0.35);
+    expect_agrees_with_exact(d, {0, 9.0, 0, 9.0, periodic});
+  }
+}
+
+TEST(Power_cells, CocircularSquareLatticeGivesUnitSquares) {
+  // Four cocircular centers in every square: the Delaunay test meets the degeneracy and the
+  // regular triangulation decides; the cells are the unit squares either way.
+  Disks d;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) d.add(0.5 + i, 0.5 + j, 0.5);
+  const Power_cells c = power_cells(d.x, d.y, d.r, {0, 4, 0, 3, false});
+  for (std::size_t k = 0; k < d.x.size(); ++k) EXPECT_NEAR(c.area[k], 1.0, 1e-14) << k;
+  expect_agrees_with_exact(d, {0, 4, 0, 3, false});
+}
+
+TEST(Power_cells, CoincidingEqualDisksAreRefusedByName) {
+  Disks d;
+  d.add(1.0, 1.0, 0.5);
+  d.add(2.0, 1.2, 0.5);
+  d.add(1.5, 2.0, 0.5);
+  d.add(2.0, 1.2, 0.5);  // the same center as disk 1: one of them has no cell
+  try {
+    power_cells(d.x, d.y, d.r, {0, 4, 0, 3, false});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("empty power cell"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Power_cells, TwoUnequalDisksSplitAtTheRadicalAxis) {
   Disks d;
   d.add(1.0, 1.0, 0.8);
