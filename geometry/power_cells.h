@@ -7,7 +7,8 @@
 // their areas tile it.
 //
 // Method (docs/structure.md): CGAL's Regular_triangulation_2 (Epick, weights r^2) gives the
-// power neighbours of every disk; each cell is the rectangle clipped by the power bisector of
+// power neighbours of every disk (equal radii: its Delaunay_triangulation_2, the same edges,
+// checked, with the regular one wherever an in-circle test is degenerate); each cell is the rectangle clipped by the power bisector of
 // each neighbour (Sutherland-Hodgman in coordinates centered on the disk). Periodic in x
 // (period x_hi - x_lo): CGAL 5.5 has no periodic *regular* 2D triangulation, so the disks are
 // triangulated with their images shifted by -W and +W; that is exact for every cell (the
