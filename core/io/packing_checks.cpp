@@ -114,6 +114,67 @@ void require_inside_and_disjoint(const Packing& p, const std::string& source, do
     return box.periodic ? std::clamp<std::int64_t>(c, 0, columns - 1) : c;
   };
 
+  // The pair test, in the order of the search: i, then its 3 x 3 cells, then j by index
+  // (the first overlapping pair in that order is the one named). hypot only for pairs
+  // whose squared distance may be below the reach (a margin of 1e-9 of the radii far
+  // exceeds the rounding of either), so the verdict is hypot's.
+  auto test_pair = [&](std::size_t i, std::size_t j) {
+    const double ddx = p.x[i] - box.nearest_image_x(p.x[j], p.x[i]);
+    const double ddy = p.y[i] - p.y[j];
+    const double reach = p.r[i] + p.r[j] - tolerance;
+    if (!(reach > 0)) return;
+    const double margin = reach + 1e-9 * (p.r[i] + p.r[j]);
+    if (ddx * ddx + ddy * ddy > margin * margin) return;
+    const double distance = std::hypot(ddx, ddy);
+    const double overlap = p.r[i] + p.r[j] - distance;
+    if (overlap > tolerance)
+      fail("disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap by " + amount(overlap) +
+           " (tolerance " + amount(tolerance) + ")");
+  };
+
+  if (!box.periodic) {
+    // A dense grid over the occupied cells when it is small (a packing: a few disks per
+    // cell), the cells' disks in index order; the same cells and order as the hashed grid.
+    std::int64_t x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t cx = cell_of(p.x[i], cell), cy = cell_of(p.y[i], cell);
+      if (i == 0 || cx < x_lo) x_lo = cx;
+      if (i == 0 || cx > x_hi) x_hi = cx;
+      if (i == 0 || cy < y_lo) y_lo = cy;
+      if (i == 0 || cy > y_hi) y_hi = cy;
+    }
+    const std::int64_t nx = x_hi - x_lo + 1, ny = y_hi - y_lo + 1;
+    const auto limit = static_cast<std::int64_t>(4 * n + 64);
+    if (nx <= limit && ny <= limit && nx * ny <= limit) {
+      std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny) + 1, 0);
+      std::vector<std::uint32_t> cell_index(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::int64_t c = (cell_of(p.y[i], cell) - y_lo) * nx + (cell_of(p.x[i], cell) - x_lo);
+        cell_index[i] = static_cast<std::uint32_t>(c);
+        ++start[static_cast<std::size_t>(c) + 1];
+      }
+      for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+      std::vector<std::uint32_t> members(n);
+      {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) members[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::int64_t cx = cell_of(p.x[i], cell) - x_lo, cy = cell_of(p.y[i], cell) - y_lo;
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          if (cx + dx < 0 || cx + dx >= nx) continue;
+          for (std::int64_t dy = -1; dy <= 1; ++dy) {
+            if (cy + dy < 0 || cy + dy >= ny) continue;
+            const auto c = static_cast<std::size_t>((cy + dy) * nx + cx + dx);
+            for (std::uint32_t m = start[c]; m < start[c + 1]; ++m)
+              if (members[m] > i) test_pair(i, members[m]);
+          }
+        }
+      }
+      return;
+    }
+  }
+
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
   cells.reserve(n);
   for (std::size_t i = 0; i < n; ++i) cells[cell_key(column_of(i), cell_of(p.y[i], cell))].push_back(i);
@@ -128,15 +189,8 @@ void require_inside_and_disjoint(const Packing& p, const std::string& source, do
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const auto it = cells.find(cell_key(nx, cy + dy));
         if (it == cells.end()) continue;
-        for (const std::size_t j : it->second) {
-          if (j <= i) continue;
-          const double ddx = p.x[i] - box.nearest_image_x(p.x[j], p.x[i]);
-          const double distance = std::hypot(ddx, p.y[i] - p.y[j]);
-          const double overlap = p.r[i] + p.r[j] - distance;
-          if (overlap > tolerance)
-            fail("disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap by " + amount(overlap) +
-                 " (tolerance " + amount(tolerance) + ")");
-        }
+        for (const std::size_t j : it->second)
+          if (j > i) test_pair(i, j);
       }
     }
   }

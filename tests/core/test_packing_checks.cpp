@@ -47,6 +47,22 @@ TEST(InsideAndDisjoint, ToleranceIsTheEdge) {
   EXPECT_NO_THROW(require_inside_and_disjoint(p, "deposit.csv", 1e-8));
 }
 
+TEST(InsideAndDisjoint, TouchingRowsNameTheFirstPairBeyondTheTolerance) {
+  // Rows of touching disks (the dense grid's case): gaps of the tolerance's size either side
+  // of it decide as hypot does, and the first overlapping pair (by the lower id) is named.
+  Packing p = box(12.0);
+  for (int row = 0; row < 4; ++row)
+    for (int k = 0; k < 12; ++k) p.add_disk(0.5 + k, 0.5 + row, 0.5);
+  EXPECT_NO_THROW(require_inside_and_disjoint(p, "deposit.csv"));
+  p.x[30] -= 0.9e-9;  // overlaps disk 29 by 0.9e-9: within the tolerance
+  EXPECT_NO_THROW(require_inside_and_disjoint(p, "deposit.csv"));
+  p.x[40] -= 1.5e-9;  // overlaps disk 39 by 1.5e-9
+  p.y[44] -= 3e-9;    // and disk 32 below it by 3e-9
+  EXPECT_THAT(check_error(p), StartsWith("deposit.csv: disks 32 and 44 overlap by 3e-09"));
+  p.y[44] += 3e-9;
+  EXPECT_THAT(check_error(p), StartsWith("deposit.csv: disks 39 and 40 overlap by 1.5e-09"));
+}
+
 TEST(InsideAndDisjoint, WallCrossingsNameTheDiskAndWall) {
   Packing p = box(5.0);
   p.add_disk(2.0, 0.5, 0.5);
