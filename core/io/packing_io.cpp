@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/error.h"
@@ -114,20 +116,43 @@ std::string format_packing(const Packing& p) {
   }
   out += columns;
   out += '\n';
+  // Each row is formatted into a buffer with the conversions format_double and
+  // support_to_string use (std::to_chars: the same characters), without a string per
+  // field; a radius equal (bit for bit) to the row before's reuses its characters.
+  char row[160];
+  char* const end = row + sizeof row;
+  char radius[32];
+  std::size_t radius_size = 0;
+  std::uint64_t radius_bits = 0;
+  const auto support = [end](char* at, Support s) {
+    switch (s) {
+      case support_none: return at;
+      case support_base: return std::copy_n("base", 4, at);
+      case support_left: return std::copy_n("left", 4, at);
+      case support_right: return std::copy_n("right", 5, at);
+      default: return std::to_chars(at, end, s).ptr;
+    }
+  };
   for (std::size_t i = 0; i < p.size(); ++i) {
-    out += std::to_string(i);
-    out += ',';
+    char* at = std::to_chars(row, end, i).ptr;
+    *at++ = ',';
     // Only a set origin is added: x + 0 would turn -0 into +0.
-    out += format_double(ox != 0 ? p.x[i] + ox : p.x[i]);
-    out += ',';
-    out += format_double(oy != 0 ? p.y[i] + oy : p.y[i]);
-    out += ',';
-    out += format_double(p.r[i]);
-    out += ',';
-    out += support_to_string(p.s1[i]);
-    out += ',';
-    out += support_to_string(p.s2[i]);
-    out += '\n';
+    at = std::to_chars(at, end, ox != 0 ? p.x[i] + ox : p.x[i]).ptr;
+    *at++ = ',';
+    at = std::to_chars(at, end, oy != 0 ? p.y[i] + oy : p.y[i]).ptr;
+    *at++ = ',';
+    const auto bits = std::bit_cast<std::uint64_t>(p.r[i]);
+    if (i == 0 || bits != radius_bits) {
+      radius_bits = bits;
+      radius_size = static_cast<std::size_t>(std::to_chars(radius, radius + sizeof radius, p.r[i]).ptr - radius);
+    }
+    at = std::copy_n(radius, radius_size, at);
+    *at++ = ',';
+    at = support(at, p.s1[i]);
+    *at++ = ',';
+    at = support(at, p.s2[i]);
+    *at++ = '\n';
+    out.append(row, at);
   }
   return out;
 }
