@@ -1,11 +1,15 @@
 #include "plot/plot.h"
+#include "plot/png.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
@@ -18,6 +22,78 @@
 #include "core/io/atomic_file.h"
 
 namespace silo::plot {
+
+std::string encode_png(cairo_surface_t* surface, const std::string& what) {
+  std::string bytes;
+  cairo_surface_flush(surface);
+  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  if (!data || w <= 0 || h <= 0) throw Error(what + ": cannot encode an empty image");
+  const auto pixel = [&](int x, int y) {
+    std::uint32_t v;
+    std::memcpy(&v, data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, 4);
+    return v;
+  };
+  bool opaque = true;
+  for (int y = 0; y < h && opaque; ++y)
+    for (int x = 0; x < w; ++x)
+      if ((pixel(x, y) >> 24) != 0xff) {
+        opaque = false;
+        break;
+      }
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw Error(what + ": out of memory for the PNG encoder");
+  }
+  const int channels = opaque ? 3 : 4;
+  std::vector<unsigned char> row(static_cast<std::size_t>(w) * channels);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw Error(what + ": PNG encoding failed");
+  }
+  png_set_write_fn(
+      png, &bytes,
+      [](png_structp p, png_bytep chunk, png_size_t length) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(chunk), length);
+      },
+      [](png_structp) {});
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
+               opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_color_16 white{};
+  white.gray = white.red = white.green = white.blue = 0xff;
+  png_set_bKGD(png, info, &white);
+  png_write_info(png, info);
+  for (int y = 0; y < h; ++y) {
+    unsigned char* out = row.data();
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t v = pixel(x, y);
+      const std::uint32_t a = v >> 24, r = (v >> 16) & 0xff, g = (v >> 8) & 0xff, b = v & 0xff;
+      if (opaque) {
+        *out++ = static_cast<unsigned char>(r);
+        *out++ = static_cast<unsigned char>(g);
+        *out++ = static_cast<unsigned char>(b);
+      } else if (a == 0) {
+        out = std::fill_n(out, 4, static_cast<unsigned char>(0));
+      } else {
+        *out++ = static_cast<unsigned char>((r * 255 + a / 2) / a);
+        *out++ = static_cast<unsigned char>((g * 255 + a / 2) / a);
+        *out++ = static_cast<unsigned char>((b * 255 + a / 2) / a);
+        *out++ = static_cast<unsigned char>(a);
+      }
+    }
+    png_write_row(png, row.data());
+  }
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return bytes;
+}
+
 
 namespace {
 
@@ -76,7 +152,7 @@ void render(int w, int h, const Draw& draw, const fs::path& png, const fs::path*
     cairo_destroy(cr);
     check(status, png);
     std::string bytes;
-    check(cairo_surface_write_to_png_stream(surface.get(), append_bytes, &bytes), png);
+    bytes = encode_png(surface.get(), png.string());
     io::write_file_atomically(png, bytes);
   }
   if (svg) {

@@ -3,6 +3,7 @@
 // SVGs are SVG. Set SILO_TEST_FIGURES=DIR to keep the figures for a look.
 #include <cairo.h>
 #include <gtest/gtest.h>
+#include <png.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,9 +14,12 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "plot/plot.h"
+#include "plot/png.h"
 
 namespace silo::plot {
 namespace {
@@ -90,6 +94,52 @@ Packing arch_packing() {
   for (double x = 0.5; x < 3.0; x += 1) p.add_disk(x, 0.5, 0.5, support_base);
   for (double x = 7.5; x < 9.6; x += 1) p.add_disk(x, 0.5, 0.5, support_base);
   return p;
+}
+
+// The RGBA pixels a PNG decodes to (libpng's simplified reader), and its colour type.
+std::vector<unsigned char> decoded_rgba(const std::string& png, int& colour_type) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  EXPECT_TRUE(png_image_begin_read_from_memory(&image, png.data(), png.size()));
+  colour_type = (image.format & PNG_FORMAT_FLAG_ALPHA) ? 6 : 2;
+  image.format = PNG_FORMAT_RGBA;
+  std::vector<unsigned char> pixels(PNG_IMAGE_SIZE(image));
+  EXPECT_TRUE(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr));
+  return pixels;
+}
+
+cairo_status_t append_to(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+TEST(Png, DecodesToTheSamePixelsAsCairosWriter) {
+  // An opaque picture (written as RGB) and one with translucent and clear pixels (RGBA,
+  // un-premultiplied): both decode to cairo_surface_write_to_png's pixels.
+  for (const bool opaque : {true, false}) {
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 97, 61);
+    cairo_t* cr = cairo_create(surface);
+    if (opaque) {
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_paint(cr);
+    }
+    for (int k = 0; k < 12; ++k) {
+      cairo_set_source_rgba(cr, 0.1 * k, 0.9 - 0.07 * k, 0.5, opaque ? 1.0 : 0.08 * k + 0.05);
+      cairo_arc(cr, 8.0 * k + 3.3, 30 + 20 * std::sin(k), 9.7, 0, 6.3);
+      cairo_fill(cr);
+    }
+    cairo_destroy(cr);
+    std::string theirs;
+    ASSERT_EQ(cairo_surface_write_to_png_stream(surface, append_to, &theirs), CAIRO_STATUS_SUCCESS);
+    const std::string ours = silo::plot::encode_png(surface, "test.png");
+    cairo_surface_destroy(surface);
+    int their_type = 0, our_type = 0;
+    const auto a = decoded_rgba(theirs, their_type), b = decoded_rgba(ours, our_type);
+    EXPECT_EQ(our_type, their_type);
+    EXPECT_EQ(our_type, opaque ? 2 : 6);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_TRUE(a == b) << (opaque ? "opaque" : "translucent");
+  }
 }
 
 TEST(Plot, LinearTicksAreNice) {
