@@ -8,7 +8,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
-  libcairo2-dev libomp-dev
+  libcairo2-dev libpng-dev libomp-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-nbconvert python3-ipykernel
   libopenmpi-dev openmpi-bin
   chromium chromium-driver python3-selenium python3-pil
