@@ -94,7 +94,7 @@ void Mc_index::use_grid(const Packing& p) {
   for (std::size_t i = 0; i < p.size(); ++i) grid_->insert(static_cast<int>(i), {p.x[i], p.y[i]});
 }
 
-void Mc_index::move(const Packing& p, std::size_t i) {
+inline void Mc_index::move(const Packing& p, std::size_t i) {
   const double x = p.x[i], y = p.y[i];
   if (grid_) {
     grid_->move(static_cast<int>(i), {x, y});
@@ -146,7 +146,7 @@ inline bool Mc_index::overlaps(const Packing& packing, std::size_t i, double x, 
   return hit;
 }
 
-inline bool Mc_index::overlaps_in_grid(const Packing& packing, std::size_t i, double x, double y, double r) const {
+[[gnu::noinline]] bool Mc_index::overlaps_in_grid(const Packing& packing, std::size_t i, double x, double y, double r) const {
   return grid_->any_within({x, y}, r + r_max_, [&](int id, double shift) {
     const auto k = static_cast<std::size_t>(id);
     if (k == i) return false;
@@ -157,7 +157,7 @@ inline bool Mc_index::overlaps_in_grid(const Packing& packing, std::size_t i, do
   });
 }
 
-inline bool Mc_index::overlaps_in_cells(double x, double y, double r) const {
+[[gnu::noinline]] bool Mc_index::overlaps_in_cells(double x, double y, double r) const {
   const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
   const std::int64_t row_lo = row_of(y - reach), row_hi = std::min(row_of(y + reach), rows_ - 1);
   const std::int64_t col_lo = std::max<std::int64_t>(col_of(x - reach), 0);
@@ -209,7 +209,9 @@ inline bool Mc_index::overlaps_in_block4(double x, double y, double r) const {
     const __m128d d2 = _mm_add_pd(_mm_mul_pd(ex, ex), _mm_mul_pd(ey, ey));
     return _mm_cmplt_pd(d2, _mm_mul_pd(contact, contact));
   };
-  for (std::size_t row = 0; row < 4 * stride; row += stride)
+  // The rows of the center first (row_lo + 1 or + 2): most disks closer than
+  // contact are beside the moved disk (a tap expands vertically).
+  for (const std::size_t row : {stride, 2 * stride, std::size_t{0}, 3 * stride})
     if (_mm_movemask_pd(_mm_or_pd(pair(row), pair(row + 2))) != 0) return true;
 #else
   for (std::size_t row = 0; row < 4 * stride; row += stride) {
@@ -228,7 +230,7 @@ inline bool Mc_index::hits(std::size_t c, double x, double y, double r, double s
   return ex * ex + ey * ey < contact * contact;
 }
 
-inline bool Mc_index::overlaps_in_periodic_cells(double x, double y, double r) const {
+[[gnu::noinline]] bool Mc_index::overlaps_in_periodic_cells(double x, double y, double r) const {
   const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
   const std::int64_t row_lo = row_of(y - reach), row_hi = std::min(row_of(y + reach), rows_ - 1);
   const std::int64_t col_lo = col_of(x - reach), col_hi = col_of(x + reach);
