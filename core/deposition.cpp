@@ -811,10 +811,15 @@ class Engine final : public Engine_base {
           touching = true;
           return;
         }
-        // k moves at most step_bound_ per sweep; g falls, and its distance to
-        // k's start, convex along the fall, shrinks by at most step_bound_ times
-        // the cosine max(0, -dy) / d per sweep (docs/model.md, point 4).
-        const double closing = step_bound_ * (1 + std::max(0.0, -dy) / d * (1 + 1e-12));
+        // k moves at most step_bound_ per sweep, never up (docs/model.md, point 4).
+        // k not above g (dy <= 0): with u the unit vector from k to g now, the
+        // distance after s sweeps (g fallen s delta, k displaced by v: at
+        // any moment of the sweep) is at least d - u . (v + s delta e_y) >= d -
+        // s (step_bound_ |dx| - delta dy) / d (- s slack_: rounding of "never
+        // up"). k above g: g's distance to k's start, convex along its fall,
+        // does not shrink, so the gap closes by at most k's step_bound_ per sweep.
+        const double closing =
+            dy > 0 ? step_bound_ : step_bound_ * ((std::fabs(dx) - dy) / d * (1 + 1e-12)) + slack_;
         q = std::min(q, (gap - margin_) / closing);
       });
       if (touching)
