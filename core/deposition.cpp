@@ -779,8 +779,9 @@ class Engine final : public Engine_base {
   // for every sweep in which neither the base nor a disk that is not falling in
   // lock-step can reach it (SPEC 2 moves are at most delta long), else it wakes.
   //  - The base: the member alone approaches it, by delta per sweep.
-  //  - A disk of the index that is not in lock-step: both may move, so the gap
-  //    closes by at most 2 delta per sweep.
+  //  - A disk of the index that is not in lock-step: both may move, but no disk
+  //    moves up, so the gap closes by at most sqrt(2) step_bound_ per sweep
+  //    (less for most directions: the closing rate below).
   //  - A disk falling in lock-step (lockstep_) keeps its place in the frame; it
   //    is ignored here while its gap exceeds margin_, and reports itself
   //    (on_deviation) the moment it stops falling in lock-step.
@@ -795,8 +796,11 @@ class Engine final : public Engine_base {
     while (group_->pop_due(sweep_, g)) {
       const double xg = p_.x[g], y = member_y(g, sweep_), rg = p_.r[g];
       double c = wake_reach;
-      // Beyond the query every gap exceeds wake_reach and closes by at most 2 step_bound_ per sweep.
-      std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, 2 * step_bound_));
+      // Beyond the query every gap exceeds wake_reach and closes by at most
+      // sqrt(2) step_bound_ per sweep (the largest closing rate below, in any
+      // direction; a lock-step disk reports itself within wake_reach, on_deviation).
+      std::int64_t safe =
+          std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
       // The least (gap - margin_) / closing over the disks found: the minimum of
       // their safe_sweeps, floored once (floor and the cap are monotone, so the
       // floor of the minimum is the minimum of the floors: the same schedule).
