@@ -353,6 +353,10 @@ class Engine final : public Engine_base {
     const std::size_t n = p_.size();
     width_ = p_.container.width;
     periodic_ = p_.container.periodic;
+    if (p_.container.aperture > 0.0) {
+      hole_lo_ = p_.container.aperture_lo();
+      hole_hi_ = p_.container.aperture_hi();
+    }
     r_max_ = 0;
     double y_max = 1;
     for (std::size_t i = 0; i < n; ++i) {
@@ -451,6 +455,8 @@ class Engine final : public Engine_base {
     return p_.s1[i] == support_base || (p_.s1[i] != support_none && p_.s2[i] != support_none);
   }
   Point center(int i) const { return {p_.x[i], p_.y[i]}; }
+  // p_.container.is_over_aperture(x), its bounds computed once (no aperture: nothing is over it).
+  bool over_aperture(double x) const { return x > hole_lo_ && x < hole_hi_; }
 
   void activate(int i) {
     if (!in_active_[i]) {
@@ -477,29 +483,46 @@ class Engine final : public Engine_base {
   // the comparisons read contiguous keys instead of the heights of scattered
   // disks; (y, id) is a strict total order, so the order is the same either way.
   void collect_active() {
-    std::size_t kept = 0, kept_sorted = 0;
-    visit_.resize(active_.size());
-    for (std::size_t k = 0; k < active_.size(); ++k) {
-      const int i = active_[k];
-      if (!removed_[i] && !is_stable(i)) {
-        visit_[kept++] = {p_.y[i], i};
-        if (k < sorted_) ++kept_sorted;
-      } else {
-        in_active_[i] = 0;
+    // (Through locals: the stores to in_active_ may alias the vectors' members.)
+    const std::size_t n_active = active_.size();
+    visit_.resize(n_active);
+    const int* const ids = active_.data();
+    Sweep_key* const keys = visit_.data();
+    const double* const y = p_.y.data();
+    const Support* const s1 = p_.s1.data();
+    const Support* const s2 = p_.s2.data();
+    const char* const removed = removed_.data();
+    char* const in_active = in_active_.data();
+    std::size_t kept = 0;
+    const auto scan = [&](std::size_t from, std::size_t to) {
+      for (std::size_t k = from; k < to; ++k) {
+        const int i = ids[k];
+        // (is_stable(i), through the locals)
+        const bool stable = s1[i] == support_base || (s1[i] != support_none && s2[i] != support_none);
+        if (!removed[i] && !stable)
+          keys[kept++] = {y[i], i};
+        else
+          in_active[i] = 0;
       }
-    }
-    visit_.resize(kept);
+    };
+    scan(0, sorted_);
+    const std::size_t kept_sorted = kept;
+    scan(sorted_, n_active);
+    visit_.resize(kept);  // (smaller: keys stays valid)
     for (std::size_t k = 1; k < kept_sorted; ++k) {
-      const Sweep_key v = visit_[k];
+      const Sweep_key v = keys[k];
       std::size_t m = k;
-      for (; m > 0 && key_less(v, visit_[m - 1]); --m) visit_[m] = visit_[m - 1];
-      visit_[m] = v;
+      for (; m > 0 && key_less(v, keys[m - 1]); --m) keys[m] = keys[m - 1];
+      keys[m] = v;
     }
-    const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
-    std::sort(mid, visit_.end(), Key_less{});
-    std::inplace_merge(visit_.begin(), mid, visit_.end(), Key_less{});
+    if (kept_sorted < kept) {
+      const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
+      std::sort(mid, visit_.end(), Key_less{});
+      std::inplace_merge(visit_.begin(), mid, visit_.end(), Key_less{});
+    }
     active_.resize(kept);
-    for (std::size_t k = 0; k < kept; ++k) active_[k] = visit_[k].id;
+    int* const out = active_.data();
+    for (std::size_t k = 0; k < kept; ++k) out[k] = keys[k].id;
     sorted_ = kept;
     if (o_.verify_sweep_sets) verify_sweep_set();
   }
@@ -1155,7 +1178,7 @@ class Engine final : public Engine_base {
     const Candidate* blocker = nullptr;
     double blocker_dot = -1;
     bool blocked_by_base = false;
-    const bool over_hole = p_.container.is_over_aperture(xi);
+    const bool over_hole = over_aperture(xi);
     if (!over_hole) {
       const double gap = yi - ri;
       if (gap <= tol_)
@@ -1519,7 +1542,7 @@ class Engine final : public Engine_base {
     const int j = e.j;
     // Blocked at once: no displacement, so nobody is released (trap 1).
     if (e.base_block) {
-      if (p_.container.is_over_aperture(xi))
+      if (over_aperture(xi))
         leave(i);
       else {
         p_.s1[i] = support_base;
@@ -1556,7 +1579,7 @@ class Engine final : public Engine_base {
       nx = static_cast<double>(e.hit_pos.x);
       ny = static_cast<double>(e.hit_pos.y);
     }
-    if (e.event == Event::base && p_.container.is_over_aperture(nx)) {
+    if (e.event == Event::base && over_aperture(nx)) {
       leave(i);
       return;
     }
@@ -1710,6 +1733,7 @@ class Engine final : public Engine_base {
   Rng rng_;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
+  double hole_lo_ = std::numeric_limits<double>::infinity(), hole_hi_ = -std::numeric_limits<double>::infinity();
   Index index_;
   std::vector<double> anchor_;
   std::vector<std::int64_t> steps_;
