@@ -378,6 +378,8 @@ class Engine final : public Engine_base {
     lockstep_.assign(n, 0);
     near_lists_.resize(n);
     verify_ = o_.verify_near_lists;
+    skin_ = p_.container.aperture > 0.0 ? discharge_skin : skin;
+    skin_cap_ = p_.container.aperture > 0.0 ? discharge_skin_cap : skin_cap;
     cert_.assign(n, Certificate{});
   }
 
@@ -888,7 +890,7 @@ class Engine final : public Engine_base {
     nl.built = sweep_;
     std::size_t n = 0;
     const double clear = index_.for_each_within_clear(
-        center(i), radius + skin + 1e-9,
+        center(i), radius + skin_ + 1e-9,
         [&](int k, double shift) {
           if (k == i) return;
           if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(16, 2 * n));
@@ -896,7 +898,7 @@ class Engine final : public Engine_base {
         },
         i);
     nl.n = n;
-    nl.skin = std::max(skin, std::min(skin_cap, clear - radius - 1e-9 - slack_));
+    nl.skin = std::max(skin_, std::min(skin_cap_, clear - radius - 1e-9 - slack_));
     nl.limit = serving_count(nl.skin) + at_build + nl.built - 1;
     if (cand_.buf.size() < n) cand_.buf.resize(n);
   }
@@ -946,7 +948,7 @@ class Engine final : public Engine_base {
     near_lists_[static_cast<std::size_t>(g)].built = stale;
     cert_[static_cast<std::size_t>(g)].until = stale;
     if (!near_cache_ && !certify_) return;
-    index_.for_each_within(center(g), r_max_ + reach_ + skin_cap, [&](int k, double) {
+    index_.for_each_within(center(g), r_max_ + reach_ + skin_cap_, [&](int k, double) {
       near_lists_[static_cast<std::size_t>(k)].built = stale;
       cert_[static_cast<std::size_t>(k)].until = stale;
     });
@@ -1660,7 +1662,7 @@ class Engine final : public Engine_base {
   // + s - b + 1) step_bound_ <= its skin <= skin_cap (gather): so k is now within
   // r_max_ + reach_ + skin + skin_cap + 1e-9 of i if its list can still serve.
   [[gnu::noinline]] void forget_removed(int i) {
-    index_.for_each_within(center(i), r_max_ + reach_ + skin + skin_cap + 2e-9,
+    index_.for_each_within(center(i), r_max_ + reach_ + skin_ + skin_cap_ + 2e-9,
                            [&](int k, double) { near_lists_[static_cast<std::size_t>(k)].built = stale; });
   }
 
@@ -1721,6 +1723,11 @@ class Engine final : public Engine_base {
   static constexpr double skin = 0.1;
   // The most a near list's own skin can be (rebuild_near_list).
   static constexpr double skin_cap = 0.3;
+  // The same for a discharge (an aperture in the base): its flow rebuilds the
+  // lists less often with a wider skin (docs/performance-tapping.md, branch disc).
+  static constexpr double discharge_skin = 0.3;
+  static constexpr double discharge_skin_cap = 0.6;
+  static_assert(skin <= skin_cap && discharge_skin <= discharge_skin_cap);
   static constexpr std::int64_t stale = std::numeric_limits<std::int64_t>::min() / 4;
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 0.5;
@@ -1731,6 +1738,8 @@ class Engine final : public Engine_base {
   Packing& p_;
   const Deposition_options& o_;
   Rng rng_;
+  // The near lists' skin and its cap (skin, skin_cap; for a discharge discharge_skin, discharge_skin_cap).
+  double skin_ = skin, skin_cap_ = skin_cap;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
   double hole_lo_ = std::numeric_limits<double>::infinity(), hole_hi_ = -std::numeric_limits<double>::infinity();
