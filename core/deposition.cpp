@@ -424,6 +424,10 @@ class Engine final : public Engine_base {
     const std::size_t n = p_.size();
     width_ = p_.container.width;
     periodic_ = p_.container.periodic;
+    if (p_.container.aperture > 0.0) {
+      hole_lo_ = p_.container.aperture_lo();
+      hole_hi_ = p_.container.aperture_hi();
+    }
     r_max_ = 0;
     double y_max = 1;
     for (std::size_t i = 0; i < n; ++i) {
@@ -452,6 +456,8 @@ class Engine final : public Engine_base {
     }
     near_lists_.resize(n);
     verify_ = o_.verify_near_lists;
+    skin_ = p_.container.aperture > 0.0 ? discharge_skin : skin;
+    skin_cap_ = p_.container.aperture > 0.0 ? discharge_skin_cap : skin_cap;
     cert_.assign(n, Certificate{});
   }
 
@@ -536,6 +542,8 @@ class Engine final : public Engine_base {
     return p_.s1[i] == support_base || (p_.s1[i] != support_none && p_.s2[i] != support_none);
   }
   Point center(int i) const { return {p_.x[i], p_.y[i]}; }
+  // p_.container.is_over_aperture(x), its bounds computed once (no aperture: nothing is over it).
+  bool over_aperture(double x) const { return x > hole_lo_ && x < hole_hi_; }
 
   void activate(int i) {
     if (!in_active_[i]) {
@@ -562,29 +570,46 @@ class Engine final : public Engine_base {
   // the comparisons read contiguous keys instead of the heights of scattered
   // disks; (y, id) is a strict total order, so the order is the same either way.
   void collect_active() {
-    std::size_t kept = 0, kept_sorted = 0;
-    visit_.resize(active_.size());
-    for (std::size_t k = 0; k < active_.size(); ++k) {
-      const int i = active_[k];
-      if (!removed_[i] && !is_stable(i)) {
-        visit_[kept++] = {p_.y[i], i};
-        if (k < sorted_) ++kept_sorted;
-      } else {
-        in_active_[i] = 0;
+    // (Through locals: the stores to in_active_ may alias the vectors' members.)
+    const std::size_t n_active = active_.size();
+    visit_.resize(n_active);
+    const int* const ids = active_.data();
+    Sweep_key* const keys = visit_.data();
+    const double* const y = p_.y.data();
+    const Support* const s1 = p_.s1.data();
+    const Support* const s2 = p_.s2.data();
+    const char* const removed = removed_.data();
+    char* const in_active = in_active_.data();
+    std::size_t kept = 0;
+    const auto scan = [&](std::size_t from, std::size_t to) {
+      for (std::size_t k = from; k < to; ++k) {
+        const int i = ids[k];
+        // (is_stable(i), through the locals)
+        const bool stable = s1[i] == support_base || (s1[i] != support_none && s2[i] != support_none);
+        if (!removed[i] && !stable)
+          keys[kept++] = {y[i], i};
+        else
+          in_active[i] = 0;
       }
-    }
-    visit_.resize(kept);
+    };
+    scan(0, sorted_);
+    const std::size_t kept_sorted = kept;
+    scan(sorted_, n_active);
+    visit_.resize(kept);  // (smaller: keys stays valid)
     for (std::size_t k = 1; k < kept_sorted; ++k) {
-      const Sweep_key v = visit_[k];
+      const Sweep_key v = keys[k];
       std::size_t m = k;
-      for (; m > 0 && key_less(v, visit_[m - 1]); --m) visit_[m] = visit_[m - 1];
-      visit_[m] = v;
+      for (; m > 0 && key_less(v, keys[m - 1]); --m) keys[m] = keys[m - 1];
+      keys[m] = v;
     }
-    const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
-    std::sort(mid, visit_.end(), Key_less{});
-    merge_new_part(kept_sorted);
+    if (kept_sorted < kept) {
+      const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
+      std::sort(mid, visit_.end(), Key_less{});
+      merge_new_part(kept_sorted);
+    }
     active_.resize(kept);
-    for (std::size_t k = 0; k < kept; ++k) active_[k] = visit_[k].id;
+    int* const out = active_.data();
+    for (std::size_t k = 0; k < kept; ++k) out[k] = keys[k].id;
     sorted_ = kept;
     if (o_.verify_sweep_sets) verify_sweep_set();
   }
@@ -779,8 +804,9 @@ class Engine final : public Engine_base {
   // for every sweep in which neither the base nor a disk that is not falling in
   // lock-step can reach it (SPEC 2 moves are at most delta long), else it wakes.
   //  - The base: the member alone approaches it, by delta per sweep.
-  //  - A disk of the index that is not in lock-step: both may move, so the gap
-  //    closes by at most 2 delta per sweep.
+  //  - A disk of the index that is not in lock-step: both may move, but no disk
+  //    moves up, so the gap closes by at most sqrt(2) step_bound_ per sweep
+  //    (less for most directions: the closing rate below).
   //  - A disk falling in lock-step (lockstep_) keeps its place in the frame; it
   //    is ignored here while its gap exceeds margin_, and reports itself
   //    (on_deviation) the moment it stops falling in lock-step.
@@ -795,8 +821,11 @@ class Engine final : public Engine_base {
     while (group_->pop_due(sweep_, g)) {
       const double xg = p_.x[g], y = member_y(g, sweep_), rg = p_.r[g];
       double c = wake_reach;
-      // Beyond the query every gap exceeds wake_reach and closes by at most 2 step_bound_ per sweep.
-      std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, 2 * step_bound_));
+      // Beyond the query every gap exceeds wake_reach and closes by at most
+      // sqrt(2) step_bound_ per sweep (the largest closing rate below, in any
+      // direction; a lock-step disk reports itself within wake_reach, on_deviation).
+      std::int64_t safe =
+          std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
       // The least (gap - margin_) / closing over the disks found: the minimum of
       // their safe_sweeps, floored once (floor and the cap are monotone, so the
       // floor of the minimum is the minimum of the floors: the same schedule).
@@ -811,10 +840,15 @@ class Engine final : public Engine_base {
           touching = true;
           return;
         }
-        // k moves at most step_bound_ per sweep; g falls, and its distance to
-        // k's start, convex along the fall, shrinks by at most step_bound_ times
-        // the cosine max(0, -dy) / d per sweep (docs/model.md, point 4).
-        const double closing = step_bound_ * (1 + std::max(0.0, -dy) / d * (1 + 1e-12));
+        // k moves at most step_bound_ per sweep, never up (docs/model.md, point 4).
+        // k not above g (dy <= 0): with u the unit vector from k to g now, the
+        // distance after s sweeps (g fallen s delta, k displaced by v: at
+        // any moment of the sweep) is at least d - u . (v + s delta e_y) >= d -
+        // s (step_bound_ |dx| - delta dy) / d (- s slack_: rounding of "never
+        // up"). k above g: g's distance to k's start, convex along its fall,
+        // does not shrink, so the gap closes by at most k's step_bound_ per sweep.
+        const double closing =
+            dy > 0 ? step_bound_ : step_bound_ * ((std::fabs(dx) - dy) / d * (1 + 1e-12)) + slack_;
         q = std::min(q, (gap - margin_) / closing);
       });
       if (touching)
@@ -961,7 +995,7 @@ class Engine final : public Engine_base {
     nl.built = sweep_;
     std::size_t n = 0;
     const double clear = index_.for_each_within_clear(
-        center(i), radius + skin + 1e-9,
+        center(i), radius + skin_ + 1e-9,
         [&](int k, double shift) {
           if (k == i) return;
           if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(16, 2 * n));
@@ -969,7 +1003,7 @@ class Engine final : public Engine_base {
         },
         i);
     nl.n = n;
-    nl.skin = std::max(skin, std::min(skin_cap, clear - radius - 1e-9 - slack_));
+    nl.skin = std::max(skin_, std::min(skin_cap_, clear - radius - 1e-9 - slack_));
     nl.limit = serving_count(nl.skin) + at_build + nl.built - 1;
     if (cand_.buf.size() < n) cand_.buf.resize(n);
   }
@@ -1019,7 +1053,7 @@ class Engine final : public Engine_base {
     near_lists_[static_cast<std::size_t>(g)].built = stale;
     cert_[static_cast<std::size_t>(g)].until = stale;
     if (!near_cache_ && !certify_) return;
-    index_.for_each_within(center(g), r_max_ + reach_ + skin_cap, [&](int k, double) {
+    index_.for_each_within(center(g), r_max_ + reach_ + skin_cap_, [&](int k, double) {
       near_lists_[static_cast<std::size_t>(k)].built = stale;
       cert_[static_cast<std::size_t>(k)].until = stale;
     });
@@ -1251,7 +1285,7 @@ class Engine final : public Engine_base {
     const Candidate* blocker = nullptr;
     double blocker_dot = -1;
     bool blocked_by_base = false;
-    const bool over_hole = p_.container.is_over_aperture(xi);
+    const bool over_hole = over_aperture(xi);
     if (!over_hole) {
       const double gap = yi - ri;
       if (gap <= tol_)
@@ -1615,7 +1649,7 @@ class Engine final : public Engine_base {
     const int j = e.j;
     // Blocked at once: no displacement, so nobody is released (trap 1).
     if (e.base_block) {
-      if (p_.container.is_over_aperture(xi))
+      if (over_aperture(xi))
         leave(i);
       else {
         p_.s1[i] = support_base;
@@ -1652,7 +1686,7 @@ class Engine final : public Engine_base {
       nx = static_cast<double>(e.hit_pos.x);
       ny = static_cast<double>(e.hit_pos.y);
     }
-    if (e.event == Event::base && p_.container.is_over_aperture(nx)) {
+    if (e.event == Event::base && over_aperture(nx)) {
       leave(i);
       return;
     }
@@ -1733,7 +1767,7 @@ class Engine final : public Engine_base {
   // + s - b + 1) step_bound_ <= its skin <= skin_cap (gather): so k is now within
   // r_max_ + reach_ + skin + skin_cap + 1e-9 of i if its list can still serve.
   [[gnu::noinline]] void forget_removed(int i) {
-    index_.for_each_within(center(i), r_max_ + reach_ + skin + skin_cap + 2e-9,
+    index_.for_each_within(center(i), r_max_ + reach_ + skin_ + skin_cap_ + 2e-9,
                            [&](int k, double) { near_lists_[static_cast<std::size_t>(k)].built = stale; });
   }
 
@@ -1794,6 +1828,11 @@ class Engine final : public Engine_base {
   static constexpr double skin = 0.1;
   // The most a near list's own skin can be (rebuild_near_list).
   static constexpr double skin_cap = 0.3;
+  // The same for a discharge (an aperture in the base): its flow rebuilds the
+  // lists less often with a wider skin (docs/performance-tapping.md, branch disc).
+  static constexpr double discharge_skin = 0.3;
+  static constexpr double discharge_skin_cap = 0.6;
+  static_assert(skin <= skin_cap && discharge_skin <= discharge_skin_cap);
   static constexpr std::int64_t stale = stale_sweep;
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 0.5;
@@ -1804,8 +1843,11 @@ class Engine final : public Engine_base {
   Packing& p_;
   const Deposition_options& o_;
   Rng rng_;
+  // The near lists' skin and its cap (skin, skin_cap; for a discharge discharge_skin, discharge_skin_cap).
+  double skin_ = skin, skin_cap_ = skin_cap;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
+  double hole_lo_ = std::numeric_limits<double>::infinity(), hole_hi_ = -std::numeric_limits<double>::infinity();
   Index index_;
   std::vector<double> anchor_;
   std::vector<std::int64_t> steps_;
