@@ -254,8 +254,9 @@ inline bool Mc_index::hits(std::size_t c, double x, double y, double r, double s
 
 namespace {
 
-// The trial move of disk i by (dx, dy) (see try_displacement).
-bool try_move(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
+// The trial move of disk i by (dx, dy) (see try_displacement), inlined into
+// the sweep's loop (no call, prologue and argument passing per trial).
+[[gnu::always_inline]] inline bool try_move(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
   const double r = p.r[i];
   const double W = p.container.width;
   double x = p.x[i] + dx;
