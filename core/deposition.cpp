@@ -804,8 +804,9 @@ class Engine final : public Engine_base {
   // for every sweep in which neither the base nor a disk that is not falling in
   // lock-step can reach it (SPEC 2 moves are at most delta long), else it wakes.
   //  - The base: the member alone approaches it, by delta per sweep.
-  //  - A disk of the index that is not in lock-step: both may move, so the gap
-  //    closes by at most 2 delta per sweep.
+  //  - A disk of the index that is not in lock-step: both may move, but no disk
+  //    moves up, so the gap closes by at most sqrt(2) step_bound_ per sweep
+  //    (less for most directions: the closing rate below).
   //  - A disk falling in lock-step (lockstep_) keeps its place in the frame; it
   //    is ignored here while its gap exceeds margin_, and reports itself
   //    (on_deviation) the moment it stops falling in lock-step.
@@ -820,8 +821,11 @@ class Engine final : public Engine_base {
     while (group_->pop_due(sweep_, g)) {
       const double xg = p_.x[g], y = member_y(g, sweep_), rg = p_.r[g];
       double c = wake_reach;
-      // Beyond the query every gap exceeds wake_reach and closes by at most 2 step_bound_ per sweep.
-      std::int64_t safe = std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, 2 * step_bound_));
+      // Beyond the query every gap exceeds wake_reach and closes by at most
+      // sqrt(2) step_bound_ per sweep (the largest closing rate below, in any
+      // direction; a lock-step disk reports itself within wake_reach, on_deviation).
+      std::int64_t safe =
+          std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
       // The least (gap - margin_) / closing over the disks found: the minimum of
       // their safe_sweeps, floored once (floor and the cap are monotone, so the
       // floor of the minimum is the minimum of the floors: the same schedule).
@@ -836,10 +840,15 @@ class Engine final : public Engine_base {
           touching = true;
           return;
         }
-        // k moves at most step_bound_ per sweep; g falls, and its distance to
-        // k's start, convex along the fall, shrinks by at most step_bound_ times
-        // the cosine max(0, -dy) / d per sweep (docs/model.md, point 4).
-        const double closing = step_bound_ * (1 + std::max(0.0, -dy) / d * (1 + 1e-12));
+        // k moves at most step_bound_ per sweep, never up (docs/model.md, point 4).
+        // k not above g (dy <= 0): with u the unit vector from k to g now, the
+        // distance after s sweeps (g fallen s delta, k displaced by v: at
+        // any moment of the sweep) is at least d - u . (v + s delta e_y) >= d -
+        // s (step_bound_ |dx| - delta dy) / d (- s slack_: rounding of "never
+        // up"). k above g: g's distance to k's start, convex along its fall,
+        // does not shrink, so the gap closes by at most k's step_bound_ per sweep.
+        const double closing =
+            dy > 0 ? step_bound_ : step_bound_ * ((std::fabs(dx) - dy) / d * (1 + 1e-12)) + slack_;
         q = std::min(q, (gap - margin_) / closing);
       });
       if (touching)
