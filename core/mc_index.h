@@ -38,6 +38,12 @@ class Mc_index {
   explicit Mc_index(const Packing& packing, Kind kind = Kind::exclusive_cells);
 
   Kind kind() const { return grid_ ? Kind::cell_grid : Kind::exclusive_cells; }
+  // The 4 x 4 blocks of equal disks tested a row (four cells) at a time with
+  // AVX where the CPU has it (the default, used by monte_carlo_sweep), else two
+  // cells at a time (SSE2): the same expression per cell, the same answers.
+  bool wide() const { return wide_; }
+  void set_wide(bool wide) { wide_ = wide && cpu_has_wide(); }
+  static bool cpu_has_wide();
   double r_max() const { return r_max_; }
 
   // True if the disk of radius r centered at (x, y), which is disk i moved,
@@ -45,6 +51,8 @@ class Mc_index {
   // ((x_k + shift) - x)^2 + (y_k - y)^2 < (r + r_k)^2) to some disk k != i
   // (periodic: to some image of it). (The queries are defined in core/tapping.cpp.)
   bool overlaps(const Packing& packing, std::size_t i, double x, double y, double r);
+  // The same, in code compiled for AVX (only where cpu_has_wide()).
+  bool overlaps_wide(const Packing& packing, std::size_t i, double x, double y, double r);
   // Disk i has moved to (packing.x[i], packing.y[i]), a position that overlaps
   // no other disk (overlaps() was false).
   void move(const Packing& packing, std::size_t i);
@@ -69,6 +77,7 @@ class Mc_index {
   // cells at the end of every row, three rows at the top), so the answer is the
   // same.
   bool overlaps_in_block4(double x, double y, double r) const;
+  bool overlaps_in_block4_wide(double x, double y, double r) const;
   // (Without the image's shift, as ((x_k + 0) - x)^2: they differ only in the sign of a zero.)
   bool hits(std::size_t c, double x, double y, double r, double shift) const;
   // Periodic: column col is cell col - k cols_ of image k (shift k W).
@@ -103,6 +112,7 @@ class Mc_index {
 
   double width_ = 0, r_max_ = 0, cell_ = 1, inv_cell_ = 1;
   bool periodic_ = false;
+  bool wide_ = cpu_has_wide();
   bool block4_ = false;  // every query's block spans at most 4 cells per side (overlaps_in_block4)
   std::int64_t cols_ = 1, rows_ = 0, max_cells_ = 0;
   // Cells per row: cols_ and three empty padding cells; rows_ rows and three

@@ -9,6 +9,12 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SILO_MC_WIDE 1
+#else
+#define SILO_MC_WIDE 0
+#endif
 
 #include "core/error.h"
 #include "core/validate.h"
@@ -223,6 +229,56 @@ inline bool Mc_index::overlaps_in_block4(double x, double y, double r) const {
   return false;
 }
 
+bool Mc_index::cpu_has_wide() {
+#if SILO_MC_WIDE
+  static const bool has = __builtin_cpu_supports("avx");
+  return has;
+#else
+  return false;
+#endif
+}
+
+#if SILO_MC_WIDE
+// overlaps_in_block4 with the four cells of a row in one AVX register (the
+// same IEEE operations per cell; no contraction: -ffp-contract=off).
+[[gnu::target("avx")]] inline bool Mc_index::overlaps_in_block4_wide(double x, double y, double r) const {
+  const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
+  const std::int64_t row_lo = std::min(row_of(y - reach), rows_ - 1);
+  const std::int64_t col_lo = std::clamp<std::int64_t>(col_of(x - reach), 0, cols_ - 1);
+  const auto base = static_cast<std::size_t>(row_lo * stride_ + col_lo);
+  const auto stride = static_cast<std::size_t>(stride_);
+  const double* cx = cell_x_.data() + base;
+  const double* cy = cell_y_.data() + base;
+  const double* cr = cell_r_.data() + base;
+  const __m256d vx = _mm256_set1_pd(x), vy = _mm256_set1_pd(y), vr = _mm256_set1_pd(r);
+  for (const std::size_t row : {stride, 2 * stride, std::size_t{0}, 3 * stride}) {
+    const __m256d ex = _mm256_sub_pd(_mm256_loadu_pd(cx + row), vx);
+    const __m256d ey = _mm256_sub_pd(_mm256_loadu_pd(cy + row), vy);
+    const __m256d contact = _mm256_add_pd(vr, _mm256_loadu_pd(cr + row));
+    const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(ex, ex), _mm256_mul_pd(ey, ey));
+    if (_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(contact, contact), _CMP_LT_OQ)) != 0) return true;
+  }
+  return false;
+}
+
+[[gnu::target("avx")]] inline bool Mc_index::overlaps_wide(const Packing& packing, std::size_t i, double x, double y,
+                                                           double r) {
+  if (grid_) return overlaps_in_grid(packing, i, x, y, r);
+  double& own_x = cell_x_[static_cast<std::size_t>(where_[i])];
+  const double x_i = own_x;
+  own_x = empty_x;
+  const bool hit = periodic_ ? overlaps_in_periodic_cells(x, y, r)
+                   : block4_ ? overlaps_in_block4_wide(x, y, r)
+                             : overlaps_in_cells(x, y, r);
+  own_x = x_i;
+  return hit;
+}
+#else
+bool Mc_index::overlaps_wide(const Packing& packing, std::size_t i, double x, double y, double r) {
+  return overlaps(packing, i, x, y, r);
+}
+#endif
+
 inline bool Mc_index::hits(std::size_t c, double x, double y, double r, double shift) const {
   const double ex = (cell_x_[c] + shift) - x;
   const double ey = cell_y_[c] - y;
@@ -256,6 +312,7 @@ namespace {
 
 // The trial move of disk i by (dx, dy) (see try_displacement), inlined into
 // the sweep's loop (no call, prologue and argument passing per trial).
+template <bool Wide>
 [[gnu::always_inline]] inline bool try_move(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
   const double r = p.r[i];
   const double W = p.container.width;
@@ -268,7 +325,7 @@ namespace {
   } else if (x - r < 0 || x + r > W) {
     return false;
   }
-  if (index.overlaps(p, i, x, y, r)) return false;
+  if (Wide ? index.overlaps_wide(p, i, x, y, r) : index.overlaps(p, i, x, y, r)) return false;
   p.x[i] = x;
   p.y[i] = y;
   index.move(p, i);
@@ -278,10 +335,13 @@ namespace {
 }  // namespace
 
 bool try_displacement(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
-  return try_move(p, index, i, dx, dy);
+  return try_move<false>(p, index, i, dx, dy);
 }
 
-std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng& rng) {
+namespace {
+
+template <bool Wide>
+[[gnu::always_inline]] inline std::int64_t sweep(Packing& p, Mc_index& index, double max_step, Rng& rng) {
   const std::size_t n = p.size();
   thread_local std::vector<std::size_t> order;
   thread_local Below_table below;  // rng.below(k) without a division
@@ -297,9 +357,24 @@ std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng
     while (u == 0.0);
     const double length = max_step * u;
     const double angle = 2 * M_PI * rng.uniform();
-    if (try_move(p, index, i, length * std::cos(angle), length * std::sin(angle))) ++accepted;
+    if (try_move<Wide>(p, index, i, length * std::cos(angle), length * std::sin(angle))) ++accepted;
   }
   return accepted;
+}
+
+#if SILO_MC_WIDE
+[[gnu::target("avx")]] std::int64_t sweep_wide(Packing& p, Mc_index& index, double max_step, Rng& rng) {
+  return sweep<true>(p, index, max_step, rng);
+}
+#endif
+
+}  // namespace
+
+std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng& rng) {
+#if SILO_MC_WIDE
+  if (index.wide()) return sweep_wide(p, index, max_step, rng);
+#endif
+  return sweep<false>(p, index, max_step, rng);
 }
 
 Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {

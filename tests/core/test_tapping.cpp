@@ -132,19 +132,21 @@ TEST(Tapping, MonteCarloPhaseCreatesNoOverlap) {
 
 // Exclusive cells (core/mc_index.h) take every decision the Cell_grid takes:
 // the same trials accepted, bit for bit the same positions, over beds whose
-// disks are equal, unequal (a block of 6 cells per side) and periodic, loose
-// (A = 2) and dense (A = 1.05).
+// disks are equal (with the rows four and two cells at a time), unequal (a
+// block of 6 cells per side) and periodic, loose (A = 2) and dense (A = 1.05).
 TEST(Tapping, ExclusiveCellsDecideAsTheCellGrid) {
   struct Bed {
     bool periodic;
     double second_radius;
   };
   for (const Bed bed : {Bed{false, 0.5}, Bed{true, 0.5}, Bed{false, 0.35}, Bed{true, 0.35}}) {
-    for (const double A : {1.05, 2.0}) {
+    for (const double A : {1.05, 2.0}) for (const bool wide : {true, false}) {
       Packing start = small_deposit(200, 8, 13, bed.periodic, bed.second_radius);
       expand_vertically(start, A);
       Packing a = start, b = start;
       Mc_index cells(a), grid(b, Mc_index::Kind::cell_grid);
+      cells.set_wide(wide);  // four cells at a time (AVX, where the CPU has it) and two (SSE2)
+      ASSERT_EQ(cells.wide(), wide && Mc_index::cpu_has_wide());
       ASSERT_EQ(cells.kind(), Mc_index::Kind::exclusive_cells);
       ASSERT_EQ(grid.kind(), Mc_index::Kind::cell_grid);
       Rng rng_a(5, 0), rng_b(5, 0);
@@ -155,7 +157,8 @@ TEST(Tapping, ExclusiveCellsDecideAsTheCellGrid) {
       }
       EXPECT_GT(accepted_a, 500);
       EXPECT_EQ(accepted_a, accepted_b);
-      EXPECT_EQ(a.x, b.x) << "periodic " << bed.periodic << " radius " << bed.second_radius << " A " << A;
+      EXPECT_EQ(a.x, b.x) << "periodic " << bed.periodic << " radius " << bed.second_radius << " A " << A
+                          << " wide " << wide;
       EXPECT_EQ(a.y, b.y);
     }
   }
