@@ -179,6 +179,34 @@ TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) {
   EXPECT_EQ(cases, 324);
 }
 
+// The same with the member beyond wake_reach (0.5) of the rolling disk at the
+// start: an examination counts every disk beyond its query as closing by at most
+// sqrt(2) steps per sweep (no disk moves up: docs/model.md, "Lock-step free
+// fall", points 4 and 5), and the roll toward a member falling onto its path must
+// still wake it in time. (Fails with that cap taken as 0.8 steps per sweep.)
+TEST(Lockstep, MemberBeyondTheQueryWakesInTime) {
+  int cases = 0;
+  for (const double t : {0.03, 0.1, 0.2})
+    for (int a = 0; a < 9; ++a)
+      for (int b = 0; b < 12; ++b) {
+        Packing p;
+        p.container.width = 12;
+        p.add_disk(5.0, 0.5, 0.5);  // on the base
+        p.s1[0] = support_base;
+        const double xk = 5.0 + std::sin(t), yk = 0.5 + std::cos(t);
+        p.add_disk(xk, yk, 0.5);
+        p.s1[1] = 0;
+        const double phi = 0.35 + 0.1 * a, g = 0.51 + 0.04 * b;
+        p.add_disk(xk + (1 + g) * std::sin(phi), yk + (1 + g) * std::cos(phi), 0.5);
+        Packing eager = p;
+        deposit(p, {});
+        deposit(eager, eager_options());
+        ASSERT_EQ(io::format_packing(p), io::format_packing(eager)) << "t = " << t << ", a = " << a << ", b = " << b;
+        ++cases;
+      }
+  EXPECT_EQ(cases, 324);
+}
+
 }  // namespace
 }  // namespace silo
 
