@@ -23,58 +23,49 @@
 
 namespace silo::plot {
 
-std::string encode_png(cairo_surface_t* surface, const std::string& what) {
-  std::string bytes;
-  cairo_surface_flush(surface);
-  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
-  const unsigned char* data = cairo_image_surface_get_data(surface);
-  if (!data || w <= 0 || h <= 0) throw Error(what + ": cannot encode an empty image");
-  const auto pixel = [&](int x, int y) {
-    std::uint32_t v;
-    std::memcpy(&v, data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, 4);
-    return v;
-  };
-  bool opaque = true;
-  for (int y = 0; y < h && opaque; ++y)
-    for (int x = 0; x < w; ++x)
-      if ((pixel(x, y) >> 24) != 0xff) {
-        opaque = false;
-        break;
-      }
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) {
-    png_destroy_write_struct(&png, nullptr);
-    throw Error(what + ": out of memory for the PNG encoder");
-  }
-  const int channels = opaque ? 3 : 4;
-  std::vector<unsigned char> row(static_cast<std::size_t>(w) * channels);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw Error(what + ": PNG encoding failed");
-  }
+namespace {
+
+// What libpng writes: the surface's pixels and the encoder's output.
+struct Png_image {
+  const unsigned char* data;
+  int width, height, stride;
+  bool opaque;
+  std::string* bytes;
+  unsigned char* row;  // width * (opaque ? 3 : 4) bytes
+};
+
+std::uint32_t png_pixel(const Png_image& im, int x, int y) {
+  std::uint32_t v;
+  std::memcpy(&v, im.data + static_cast<std::ptrdiff_t>(y) * im.stride + 4 * x, 4);
+  return v;
+}
+
+// The PNG of `im` through png and info; false if libpng reported an error (it
+// longjmps back here). Nothing live across the setjmp is modified after it (no
+// clobbered locals: the image is a const reference, the loops' variables come after).
+bool write_png(png_structp png, png_infop info, const Png_image& im) {
+  if (setjmp(png_jmpbuf(png))) return false;
   png_set_write_fn(
-      png, &bytes,
+      png, im.bytes,
       [](png_structp p, png_bytep chunk, png_size_t length) {
         static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(chunk), length);
       },
       [](png_structp) {});
   png_set_compression_level(png, 1);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
-               opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, static_cast<png_uint_32>(im.width), static_cast<png_uint_32>(im.height), 8,
+               im.opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_color_16 white{};
   white.gray = white.red = white.green = white.blue = 0xff;
   png_set_bKGD(png, info, &white);
   png_write_info(png, info);
-  for (int y = 0; y < h; ++y) {
-    unsigned char* out = row.data();
-    for (int x = 0; x < w; ++x) {
-      const std::uint32_t v = pixel(x, y);
+  for (int y = 0; y < im.height; ++y) {
+    unsigned char* out = im.row;
+    for (int x = 0; x < im.width; ++x) {
+      const std::uint32_t v = png_pixel(im, x, y);
       const std::uint32_t a = v >> 24, r = (v >> 16) & 0xff, g = (v >> 8) & 0xff, b = v & 0xff;
-      if (opaque) {
+      if (im.opaque) {
         *out++ = static_cast<unsigned char>(r);
         *out++ = static_cast<unsigned char>(g);
         *out++ = static_cast<unsigned char>(b);
@@ -87,13 +78,44 @@ std::string encode_png(cairo_surface_t* surface, const std::string& what) {
         *out++ = static_cast<unsigned char>(a);
       }
     }
-    png_write_row(png, row.data());
+    png_write_row(png, im.row);
   }
   png_write_end(png, info);
-  png_destroy_write_struct(&png, &info);
-  return bytes;
+  return true;
 }
 
+}  // namespace
+
+std::string encode_png(cairo_surface_t* surface, const std::string& what) {
+  std::string bytes;
+  cairo_surface_flush(surface);
+  Png_image im{};
+  im.width = cairo_image_surface_get_width(surface);
+  im.height = cairo_image_surface_get_height(surface);
+  im.stride = cairo_image_surface_get_stride(surface);
+  im.data = cairo_image_surface_get_data(surface);
+  if (!im.data || im.width <= 0 || im.height <= 0) throw Error(what + ": cannot encode an empty image");
+  im.opaque = true;
+  for (int y = 0; y < im.height && im.opaque; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if ((png_pixel(im, x, y) >> 24) != 0xff) {
+        im.opaque = false;
+        break;
+      }
+  std::vector<unsigned char> row(static_cast<std::size_t>(im.width) * (im.opaque ? 3 : 4));
+  im.row = row.data();
+  im.bytes = &bytes;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw Error(what + ": out of memory for the PNG encoder");
+  }
+  const bool written = write_png(png, info, im);
+  png_destroy_write_struct(&png, &info);
+  if (!written) throw Error(what + ": PNG encoding failed");
+  return bytes;
+}
 
 namespace {
 
