@@ -32,20 +32,11 @@ class Cell_grid {
   // Square cells of side >= cell_size (periodic: the width is a whole number of
   // cells) over x in [0, width) and y >= 0; ids are 0..capacity-1.
   Cell_grid(double width, bool periodic, double cell_size, std::size_t capacity)
-      : width_(width),
-        periodic_(periodic),
-        span_(capacity),
+      : span_(capacity),
         where_(capacity),
         slot_(capacity, -1),
         all_slot_(capacity, -1) {
-    if (!(cell_size > 0) || !(width > 0) || !std::isfinite(width) || !std::isfinite(cell_size))
-      throw std::invalid_argument("grid index needs a positive finite width and cell size");
-    const double cols = periodic_ ? std::floor(width / cell_size) : std::ceil(width / cell_size);
-    cols_ = static_cast<std::int64_t>(std::clamp(cols, 1.0, static_cast<double>(max_cols)));
-    cell_ = periodic_ ? width / static_cast<double>(cols_) : std::max(cell_size, width / static_cast<double>(cols_));
-    inv_cell_ = 1.0 / cell_;
-    const std::size_t budget = 4 * capacity + 1024;
-    dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
+    set_geometry(width, periodic, cell_size, capacity);
   }
 
   // The grid the constructor with these arguments makes, empty, keeping the
@@ -53,16 +44,7 @@ class Cell_grid {
   // deposition engine's, once per tap). Queries after it report what a new
   // grid's would, in the same order for the same inserts and moves.
   void reset(double width, bool periodic, double cell_size, std::size_t capacity) {
-    if (!(cell_size > 0) || !(width > 0) || !std::isfinite(width) || !std::isfinite(cell_size))
-      throw std::invalid_argument("grid index needs a positive finite width and cell size");
-    width_ = width;
-    periodic_ = periodic;
-    const double cols = periodic_ ? std::floor(width / cell_size) : std::ceil(width / cell_size);
-    cols_ = static_cast<std::int64_t>(std::clamp(cols, 1.0, static_cast<double>(max_cols)));
-    cell_ = periodic_ ? width / static_cast<double>(cols_) : std::max(cell_size, width / static_cast<double>(cols_));
-    inv_cell_ = 1.0 / cell_;
-    const std::size_t budget = 4 * capacity + 1024;
-    dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
+    set_geometry(width, periodic, cell_size, capacity);
     // Whole dense rows only (scan_block and cell count rows as dense_.size() / cols_).
     const std::int64_t rows = std::min<std::int64_t>(static_cast<std::int64_t>(dense_.size()) / cols_, dense_rows_max_);
     dense_.resize(static_cast<std::size_t>(rows * cols_));
@@ -167,6 +149,21 @@ class Cell_grid {
   }
 
  private:
+  // The width, the columns, the cell side and the dense rows' budget (the
+  // constructor's and reset's common part); nothing changes if the arguments are refused.
+  void set_geometry(double width, bool periodic, double cell_size, std::size_t capacity) {
+    if (!(cell_size > 0) || !(width > 0) || !std::isfinite(width) || !std::isfinite(cell_size))
+      throw std::invalid_argument("grid index needs a positive finite width and cell size");
+    width_ = width;
+    periodic_ = periodic;
+    const double cols = periodic_ ? std::floor(width_ / cell_size) : std::ceil(width_ / cell_size);
+    cols_ = static_cast<std::int64_t>(std::clamp(cols, 1.0, static_cast<double>(max_cols)));
+    cell_ = periodic_ ? width_ / static_cast<double>(cols_) : std::max(cell_size, width_ / static_cast<double>(cols_));
+    inv_cell_ = 1.0 / cell_;
+    const std::size_t budget = 4 * capacity + 1024;
+    dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
+  }
+
   // Visits the points within radius of p until f(id, shift) returns true; returns whether it did.
   template <class F>
   bool visit(Point p, double radius, F&& f) const {

@@ -146,15 +146,10 @@ TEST(Lockstep, HundredDisksInAContainerAThousandKilometresWide) {
 namespace silo {
 namespace {
 
-// An examination bounds how fast a member's gap to a disk that is not in
-// lock-step closes: the disk moves at most a step per sweep, and the member's
-// distance to the disk's start, convex along the fall, shrinks by at most a step
-// times the cosine to the vertical per sweep (docs/model.md, "Lock-step free
-// fall", point 4). A disk rolls off the top of its support, moving sideways
-// toward a member that falls onto its path from above and to the side (both
-// terms of the rate count there): lazy and eager must give the same bytes, from
-// many directions and gaps. (Fails if either term of the rate is dropped.)
-TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) {
+// A disk rolls off the top of its support on the base, from angle t off its top,
+// toward a disk falling onto its path from angle phi to the vertical above it and a
+// gap of at least first_gap: lazy and eager must give the same bytes (324 cases).
+void expect_falling_member_wakes_for_a_rolling_disk(double first_gap) {
   int cases = 0;
   for (const double t : {0.03, 0.1, 0.2})
     for (int a = 0; a < 9; ++a)
@@ -163,12 +158,12 @@ TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) {
         p.container.width = 12;
         p.add_disk(5.0, 0.5, 0.5);  // on the base
         p.s1[0] = support_base;
-        // Rolling down the right side of disk 0 (given as its support), from angle t off its top.
+        // Rolling down the right side of disk 0 (given as its support).
         const double xk = 5.0 + std::sin(t), yk = 0.5 + std::cos(t);
         p.add_disk(xk, yk, 0.5);
         p.s1[1] = 0;
         // Falling, at angle phi from the vertical above disk 1 and gap g to it.
-        const double phi = 0.35 + 0.1 * a, g = 0.02 + 0.04 * b;
+        const double phi = 0.35 + 0.1 * a, g = first_gap + 0.04 * b;
         p.add_disk(xk + (1 + g) * std::sin(phi), yk + (1 + g) * std::cos(phi), 0.5);
         Packing eager = p;
         deposit(p, {});
@@ -179,33 +174,22 @@ TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) {
   EXPECT_EQ(cases, 324);
 }
 
+// An examination bounds how fast a member's gap to a disk that is not in
+// lock-step closes: the disk moves at most a step per sweep, and the member's
+// distance to the disk's start, convex along the fall, shrinks by at most a step
+// times the cosine to the vertical per sweep (docs/model.md, "Lock-step free
+// fall", point 4). A disk rolls off the top of its support, moving sideways
+// toward a member that falls onto its path from above and to the side (both
+// terms of the rate count there): lazy and eager must give the same bytes, from
+// many directions and gaps. (Fails if either term of the rate is dropped.)
+TEST(Lockstep, MemberFallingOntoARollingDiskWakesInTime) { expect_falling_member_wakes_for_a_rolling_disk(0.02); }
+
 // The same with the member beyond wake_reach (0.5) of the rolling disk at the
 // start: an examination counts every disk beyond its query as closing by at most
 // sqrt(2) steps per sweep (no disk moves up: docs/model.md, "Lock-step free
 // fall", points 4 and 5), and the roll toward a member falling onto its path must
 // still wake it in time. (Fails with that cap taken as 0.8 steps per sweep.)
-TEST(Lockstep, MemberBeyondTheQueryWakesInTime) {
-  int cases = 0;
-  for (const double t : {0.03, 0.1, 0.2})
-    for (int a = 0; a < 9; ++a)
-      for (int b = 0; b < 12; ++b) {
-        Packing p;
-        p.container.width = 12;
-        p.add_disk(5.0, 0.5, 0.5);  // on the base
-        p.s1[0] = support_base;
-        const double xk = 5.0 + std::sin(t), yk = 0.5 + std::cos(t);
-        p.add_disk(xk, yk, 0.5);
-        p.s1[1] = 0;
-        const double phi = 0.35 + 0.1 * a, g = 0.51 + 0.04 * b;
-        p.add_disk(xk + (1 + g) * std::sin(phi), yk + (1 + g) * std::cos(phi), 0.5);
-        Packing eager = p;
-        deposit(p, {});
-        deposit(eager, eager_options());
-        ASSERT_EQ(io::format_packing(p), io::format_packing(eager)) << "t = " << t << ", a = " << a << ", b = " << b;
-        ++cases;
-      }
-  EXPECT_EQ(cases, 324);
-}
+TEST(Lockstep, MemberBeyondTheQueryWakesInTime) { expect_falling_member_wakes_for_a_rolling_disk(0.51); }
 
 }  // namespace
 }  // namespace silo
