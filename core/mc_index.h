@@ -61,6 +61,8 @@ class Mc_index {
   static constexpr double empty_x = std::numeric_limits<double>::quiet_NaN();
   static constexpr std::int64_t max_block_side = 6;
 
+  template <bool (Mc_index::*Block4)(double, double, double) const>
+  bool overlaps_with(const Packing& packing, std::size_t i, double x, double y, double r);
   bool overlaps_in_grid(const Packing& packing, std::size_t i, double x, double y, double r) const;
   // Every cell of the block is tested without a branch: an empty cell's center
   // is NaN, so its test is false (the occupancy of a cell is too random for a

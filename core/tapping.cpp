@@ -139,17 +139,24 @@ void Mc_index::relocate(const Packing& p, std::size_t i, std::int64_t c) {
 
 // The queries of Mc_index (declared and described in core/mc_index.h; only
 // try_move uses them, so they are defined, and inlined, here).
-inline bool Mc_index::overlaps(const Packing& packing, std::size_t i, double x, double y, double r) {
+// overlaps and overlaps_wide: the same query, with Block4 for the 4 x 4 blocks.
+template <bool (Mc_index::*Block4)(double, double, double) const>
+[[gnu::always_inline]] inline bool Mc_index::overlaps_with(const Packing& packing, std::size_t i, double x, double y,
+                                                           double r) {
   if (grid_) return overlaps_in_grid(packing, i, x, y, r);
   // i's own cell reads as empty meanwhile (a NaN center is never closer than contact).
   double& own_x = cell_x_[static_cast<std::size_t>(where_[i])];
   const double x_i = own_x;
   own_x = empty_x;
   const bool hit = periodic_ ? overlaps_in_periodic_cells(x, y, r)
-                   : block4_ ? overlaps_in_block4(x, y, r)
+                   : block4_ ? (this->*Block4)(x, y, r)
                              : overlaps_in_cells(x, y, r);
   own_x = x_i;
   return hit;
+}
+
+inline bool Mc_index::overlaps(const Packing& packing, std::size_t i, double x, double y, double r) {
+  return overlaps_with<&Mc_index::overlaps_in_block4>(packing, i, x, y, r);
 }
 
 [[gnu::noinline]] bool Mc_index::overlaps_in_grid(const Packing& packing, std::size_t i, double x, double y, double r) const {
@@ -263,15 +270,7 @@ bool Mc_index::cpu_has_wide() {
 
 [[gnu::target("avx")]] inline bool Mc_index::overlaps_wide(const Packing& packing, std::size_t i, double x, double y,
                                                            double r) {
-  if (grid_) return overlaps_in_grid(packing, i, x, y, r);
-  double& own_x = cell_x_[static_cast<std::size_t>(where_[i])];
-  const double x_i = own_x;
-  own_x = empty_x;
-  const bool hit = periodic_ ? overlaps_in_periodic_cells(x, y, r)
-                   : block4_ ? overlaps_in_block4_wide(x, y, r)
-                             : overlaps_in_cells(x, y, r);
-  own_x = x_i;
-  return hit;
+  return overlaps_with<&Mc_index::overlaps_in_block4_wide>(packing, i, x, y, r);
 }
 #else
 bool Mc_index::overlaps_wide(const Packing& packing, std::size_t i, double x, double y, double r) {
