@@ -78,6 +78,7 @@ class Mc_index {
   // the block, which hold no disk closer than contact, or empty padding (three
   // cells at the end of every row, three rows at the top), so the answer is the
   // same.
+  std::size_t block4_base(double x, double y, double r) const;
   bool overlaps_in_block4(double x, double y, double r) const;
   bool overlaps_in_block4_wide(double x, double y, double r) const;
   // (Without the image's shift, as ((x_k + 0) - x)^2: they differ only in the sign of a zero.)

@@ -204,11 +204,17 @@ inline bool Mc_index::overlaps(const Packing& packing, std::size_t i, double x, 
 #endif
 }
 
-inline bool Mc_index::overlaps_in_block4(double x, double y, double r) const {
+// The first cell (lowest row, leftmost column) of the 4 x 4 block a query of a
+// disk of radius r at (x, y) reads, clamped into the container's cells.
+[[gnu::always_inline]] inline std::size_t Mc_index::block4_base(double x, double y, double r) const {
   const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
   const std::int64_t row_lo = std::min(row_of(y - reach), rows_ - 1);
   const std::int64_t col_lo = std::clamp<std::int64_t>(col_of(x - reach), 0, cols_ - 1);
-  const auto base = static_cast<std::size_t>(row_lo * stride_ + col_lo);
+  return static_cast<std::size_t>(row_lo * stride_ + col_lo);
+}
+
+inline bool Mc_index::overlaps_in_block4(double x, double y, double r) const {
+  const std::size_t base = block4_base(x, y, r);
   const auto stride = static_cast<std::size_t>(stride_);
   const double* cx = cell_x_.data() + base;
   const double* cy = cell_y_.data() + base;
@@ -249,10 +255,7 @@ bool Mc_index::cpu_has_wide() {
 // overlaps_in_block4 with the four cells of a row in one AVX register (the
 // same IEEE operations per cell; no contraction: -ffp-contract=off).
 [[gnu::target("avx")]] inline bool Mc_index::overlaps_in_block4_wide(double x, double y, double r) const {
-  const double reach = (r + r_max_) * (1 + 1e-9) + 1e-9;  // rounding of the block's bounds
-  const std::int64_t row_lo = std::min(row_of(y - reach), rows_ - 1);
-  const std::int64_t col_lo = std::clamp<std::int64_t>(col_of(x - reach), 0, cols_ - 1);
-  const auto base = static_cast<std::size_t>(row_lo * stride_ + col_lo);
+  const std::size_t base = block4_base(x, y, r);
   const auto stride = static_cast<std::size_t>(stride_);
   const double* cx = cell_x_.data() + base;
   const double* cy = cell_y_.data() + base;
