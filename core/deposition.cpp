@@ -63,6 +63,9 @@ struct Sweep_key {
   double y;
   int id;
 };
+// A disk with these supports is stable: on the base, or on two supports.
+bool rests(Support s1, Support s2) { return s1 == support_base || (s1 != support_none && s2 != support_none); }
+
 bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.id < b.id); }
 
 // A sequence whose storage only grows (the engine's per-sweep lists): size
@@ -107,6 +110,13 @@ struct alignas(64) Near_list {
   std::size_t n = 0;
   std::vector<Candidate> entries;
   std::span<const Candidate> list() const { return {entries.data(), n}; }
+  // A new list's state, keeping the entries' storage.
+  void clear() {
+    built = stale_sweep;
+    moves = limit = 0;
+    skin = 0;
+    n = 0;
+  }
 };
 
 // Storage one engine run hands on to the next on the same thread (a chain of
@@ -448,12 +458,7 @@ class Engine final : public Engine_base {
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
     near_lists_ = std::move(engine_spares.near_lists);
-    for (Near_list& nl : near_lists_) {
-      nl.built = stale;
-      nl.moves = nl.limit = 0;
-      nl.skin = 0;
-      nl.n = 0;
-    }
+    for (Near_list& nl : near_lists_) nl.clear();
     near_lists_.resize(n);
     verify_ = o_.verify_near_lists;
     skin_ = p_.container.aperture > 0.0 ? discharge_skin : skin;
@@ -538,9 +543,7 @@ class Engine final : public Engine_base {
 
  private:
   // ----- state ------------------------------------------------------------
-  bool is_stable(int i) const {
-    return p_.s1[i] == support_base || (p_.s1[i] != support_none && p_.s2[i] != support_none);
-  }
+  bool is_stable(int i) const { return rests(p_.s1[i], p_.s2[i]); }
   Point center(int i) const { return {p_.x[i], p_.y[i]}; }
   // p_.container.is_over_aperture(x), its bounds computed once (no aperture: nothing is over it).
   bool over_aperture(double x) const { return x > hole_lo_ && x < hole_hi_; }
@@ -584,9 +587,7 @@ class Engine final : public Engine_base {
     const auto scan = [&](std::size_t from, std::size_t to) {
       for (std::size_t k = from; k < to; ++k) {
         const int i = ids[k];
-        // (is_stable(i), through the locals)
-        const bool stable = s1[i] == support_base || (s1[i] != support_none && s2[i] != support_none);
-        if (!removed[i] && !stable)
+        if (!removed[i] && !rests(s1[i], s2[i]))
           keys[kept++] = {y[i], i};
         else
           in_active[i] = 0;
