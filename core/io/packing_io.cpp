@@ -83,16 +83,22 @@ bool is_header_token(std::string_view s, bool is_key) {
   return !is_key || !s.empty();
 }
 
+// The text of a support written at `at` (a disk's index, or a name; nothing for
+// none); returns its end. Room for 20 characters is enough.
+char* write_support(char* at, char* end, Support s) {
+  switch (s) {
+    case support_none: return at;
+    case support_base: return std::copy_n("base", 4, at);
+    case support_left: return std::copy_n("left", 4, at);
+    case support_right: return std::copy_n("right", 5, at);
+    default: return std::to_chars(at, end, s).ptr;
+  }
+}
 }  // namespace
 
 std::string support_to_string(Support s) {
-  switch (s) {
-    case support_none: return "";
-    case support_base: return "base";
-    case support_left: return "left";
-    case support_right: return "right";
-    default: return std::to_string(s);
-  }
+  char text[24];
+  return std::string(text, write_support(text, text + sizeof text, s));
 }
 
 std::string format_packing(const Packing& p) {
@@ -124,15 +130,6 @@ std::string format_packing(const Packing& p) {
   char radius[32];
   std::size_t radius_size = 0;
   std::uint64_t radius_bits = 0;
-  const auto support = [end](char* at, Support s) {
-    switch (s) {
-      case support_none: return at;
-      case support_base: return std::copy_n("base", 4, at);
-      case support_left: return std::copy_n("left", 4, at);
-      case support_right: return std::copy_n("right", 5, at);
-      default: return std::to_chars(at, end, s).ptr;
-    }
-  };
   for (std::size_t i = 0; i < p.size(); ++i) {
     char* at = std::to_chars(row, end, i).ptr;
     *at++ = ',';
@@ -148,9 +145,9 @@ std::string format_packing(const Packing& p) {
     }
     at = std::copy_n(radius, radius_size, at);
     *at++ = ',';
-    at = support(at, p.s1[i]);
+    at = write_support(at, end, p.s1[i]);
     *at++ = ',';
-    at = support(at, p.s2[i]);
+    at = write_support(at, end, p.s2[i]);
     *at++ = '\n';
     out.append(row, at);
   }
