@@ -1,5 +1,6 @@
-// silo validate-areas: compares the closed-form cell areas with the high-precision reference
-// (exact circular kernel + 60-digit floats) on random and degenerate cells; prints JSON.
+// silo validate-areas: compares the closed-form cell areas, and the areas of disks within cells
+// (the coverage of the density maps), with the high-precision references (exact circular kernel
+// + 60-digit floats) on random and degenerate cases; prints JSON.
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -12,9 +13,13 @@ namespace {
 void setup(CLI::App& app) {
   auto cells = std::make_shared<std::size_t>(10000);
   auto seed = std::make_shared<std::uint64_t>(1);
+  auto disks = std::make_shared<std::size_t>(2000);
   app.add_option("--cells", *cells, "number of random cells (the degenerate cells are added)");
   app.add_option("--seed", *seed, "random seed");
-  app.callback([cells, seed] {
+  app.add_option("--disks", *disks,
+                 "number of random disks on random cells for the coverage areas, disk ∩ cell (the degenerate cases "
+                 "are added)");
+  app.callback([cells, seed, disks] {
     auto list = geo::random_validation_cells(*cells, *seed);
     const auto degenerate = geo::degenerate_validation_cells();
     list.insert(list.end(), degenerate.begin(), degenerate.end());
@@ -26,6 +31,16 @@ void setup(CLI::App& app) {
                        {"worst_cell", r.worst_index},
                        {"worst_area", r.worst_area},
                        {"worst_reference", r.worst_reference}};
+    // Disk ∩ cell: differences relative to the disk's area pi r^2.
+    auto cases = geo::random_disk_cases(*disks, *seed);
+    const auto degenerate_disks = geo::degenerate_disk_cases();
+    cases.insert(cases.end(), degenerate_disks.begin(), degenerate_disks.end());
+    const auto c = geo::validate_disk_cell_areas(cases);
+    out["disk_cases"] = c.cases;
+    out["max_coverage_difference"] = c.max_difference;
+    out["worst_disk_case"] = c.worst_index;
+    out["worst_coverage"] = c.worst_area;
+    out["worst_coverage_reference"] = c.worst_reference;
     std::cout << out.dump() << "\n";
   });
 }

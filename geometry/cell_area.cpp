@@ -103,6 +103,29 @@ struct Piece {
   double extra;  // circular-segment term of an arc, 0 for a straight piece
 };
 
+// The arcs between consecutive events (sorted here by angle) of the circle of radius r about
+// `center` whose middle point passes `keep`, as pieces: counter-clockwise with their circular
+// segment for orientation +1, clockwise with it subtracted for -1.
+template <class Keep>
+void add_arc_pieces(std::vector<Event>& events, P2 center, double r, int orientation, const Keep& keep,
+                    std::vector<Piece>& pieces) {
+  std::sort(events.begin(), events.end(), [](const Event& u, const Event& v) { return u.angle < v.angle; });
+  const std::size_t n = events.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Event& u = events[k];
+    const Event& v = events[(k + 1) % n];
+    double phi = v.angle - u.angle;
+    if (k + 1 == n) phi += 2.0 * pi;
+    const double mid = u.angle + 0.5 * phi;
+    if (!keep(center + P2{r * std::cos(mid), r * std::sin(mid)})) continue;
+    const double segment = 0.5 * r * r * phi_minus_sin(phi);
+    if (orientation > 0)
+      pieces.push_back({u.point, v.point, segment});
+    else
+      pieces.push_back({v.point, u.point, -segment});
+  }
+}
+
 // Area of (convex polygon, counter-clockwise, coordinates relative to O) ∩ annulus.
 double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
   // Drop repeated vertices: zero-length edges carry no boundary.
@@ -164,21 +187,7 @@ double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
       if (is_inside_convex(p, P2{r, 0.0})) full_circles += orientation * pi * r * r;
       return;
     }
-    std::sort(events.begin(), events.end(), [](const Event& u, const Event& v) { return u.angle < v.angle; });
-    const std::size_t n = events.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const Event& u = events[k];
-      const Event& v = events[(k + 1) % n];
-      double phi = v.angle - u.angle;
-      if (k + 1 == n) phi += 2.0 * pi;
-      const double mid = u.angle + 0.5 * phi;
-      if (!is_inside_convex(p, P2{r * std::cos(mid), r * std::sin(mid)})) continue;
-      const double segment = 0.5 * r * r * phi_minus_sin(phi);
-      if (orientation > 0)
-        pieces.push_back({u.point, v.point, segment});
-      else
-        pieces.push_back({v.point, u.point, -segment});
-    }
+    add_arc_pieces(events, P2{0.0, 0.0}, r, orientation, [&](P2 q) { return is_inside_convex(p, q); }, pieces);
   };
   if (has_outer) add_arcs(outer_events, r_out, +1);
   if (has_inner) add_arcs(inner_events, r_in, -1);
@@ -191,6 +200,168 @@ double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
     segments += piece.extra;
   }
   return std::max(0.0, 0.5 * twice_chords + segments + full_circles);
+}
+
+// A circle bounding the region of annulus_polygon_disk_area: the region lies inside it
+// (orientation +1, its arcs counter-clockwise) or outside it (-1, arcs clockwise).
+struct Bound_circle {
+  P2 center;
+  double r;
+  int orientation;
+  std::vector<Event> events;  // crossings, angles about `center`
+};
+
+bool satisfies(const Bound_circle& c, P2 q) {
+  const P2 v = q - c.center;
+  const double d = std::hypot(v.x, v.y);
+  return c.orientation > 0 ? d < c.r : d > c.r;
+}
+
+// Crossings of two circles, added to both event lists; a near-tangent touch (half chord below
+// 1e-7 of the smaller radius, as circle_roots, or a sagitta within the rounding of the
+// coordinates) is one event on each, the touching point, so that no arc tested at its middle
+// has the touch there.
+void add_circle_crossings(Bound_circle& a, Bound_circle& b) {
+  const P2 u = b.center - a.center;
+  const double d = std::hypot(u.x, u.y);
+  // Rounding of the centers and radii, as a distance: a sagitta below it is a touch.
+  const double slack = 64.0 * eps * (std::hypot(a.center.x, a.center.y) + std::hypot(b.center.x, b.center.y) + a.r + b.r);
+  if (!(d > 0.0) || d > a.r + b.r + slack || d < std::abs(a.r - b.r) - slack) return;
+  // x: distance from a's center to the chord, along u; h^2 = a.r^2 - x^2 without cancellation:
+  // a.r - x = (b.r^2 - (d - a.r)^2) / (2 d).
+  const double x = (d * d + (a.r - b.r) * (a.r + b.r)) / (2.0 * d);
+  const double g = d - a.r;
+  const double r_minus_x = (b.r - g) * (b.r + g) / (2.0 * d);
+  const double h2 = r_minus_x * (a.r + x);
+  const double r_min = std::min(a.r, b.r);
+  const P2 e{u.x / d, u.y / d}, n{-e.y, e.x};
+  const bool touch = !(h2 > std::max(1e-14 * r_min, 2.0 * slack) * r_min);
+  const double h = touch ? 0.0 : std::sqrt(h2);
+  const double signs[2] = {-1.0, 1.0};
+  for (int k = touch ? 1 : 0; k < 2; ++k) {
+    const double sign = touch ? 0.0 : signs[k];
+    const P2 q = a.center + x * e + (sign * h) * n;
+    const P2 qa = q - a.center, qb = q - b.center;
+    a.events.push_back({std::atan2(qa.y, qa.x), q});
+    b.events.push_back({std::atan2(qb.y, qb.x), q});
+  }
+}
+
+// Area of (convex polygon, counter-clockwise, coordinates relative to O) ∩ annulus ∩ the disk
+// |p - c| <= rho: Green's theorem over the boundary pieces of the region, as annulus_polygon_area
+// (edge pieces inside every circle's side, arcs of each circle inside the polygon and on the
+// right side of the other circles), with the disk as a third circle.
+double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, double r_out, P2 c, double rho) {
+  std::vector<P2> p;
+  for (const P2& v : poly)
+    if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
+  while (p.size() > 1 && p.front().x == p.back().x && p.front().y == p.back().y) p.pop_back();
+  if (p.size() < 3) return 0.0;
+
+  std::vector<Bound_circle> circles;
+  const bool disk_at_o = c.x == 0.0 && c.y == 0.0;
+  if (r_in > 0.0) {
+    if (disk_at_o && rho <= r_in) return 0.0;  // the disk lies in the hole
+    circles.push_back({{0.0, 0.0}, r_in, -1, {}});
+  }
+  // A disk about O is a second outer circle: only the smaller of the two bounds the region.
+  if (std::isfinite(r_out) && !(disk_at_o && rho <= r_out)) circles.push_back({{0.0, 0.0}, r_out, +1, {}});
+  if (!(disk_at_o && rho > r_out)) circles.push_back({c, rho, +1, {}});
+  for (std::size_t i = 0; i < circles.size(); ++i)
+    for (std::size_t j = i + 1; j < circles.size(); ++j) add_circle_crossings(circles[i], circles[j]);
+
+  std::vector<Piece> pieces;
+  const std::size_t m = p.size();
+  std::vector<Roots> roots(circles.size());
+  for (std::size_t i = 0; i < m; ++i) {
+    const P2 a = p[i], b = p[(i + 1) % m], e = b - a;
+    const double e_len = std::sqrt(dot(e, e));
+    std::vector<double> cuts{0.0, 1.0};
+    for (std::size_t j = 0; j < circles.size(); ++j) {
+      Bound_circle& circle = circles[j];
+      const P2 a_rel = a - circle.center, b_rel = b - circle.center;
+      roots[j] = circle_roots(a_rel, e, circle.r);
+      // A sagitta within the rounding of the coordinates (relative to O) is a touch too.
+      const double slack = 64.0 * eps * (std::max(std::hypot(a.x, a.y), std::hypot(b.x, b.y)) + circle.r);
+      const double s0 = -dot(a_rel, e) / dot(e, e);
+      const P2 foot = a_rel + s0 * e;
+      const double h = std::hypot(foot.x, foot.y);
+      if (roots[j].crosses && circle.r - h <= slack) roots[j].crosses = false;
+      if (!roots[j].crosses) {
+        // A touch within the edge splits the circle's arcs there (see add_circle_crossings).
+        if (s0 > 0.0 && s0 < 1.0 && std::abs(h - circle.r) <= std::max(1e-7 * circle.r, slack)) {
+          const P2 q = a + s0 * e, v = q - circle.center;
+          circle.events.push_back({std::atan2(v.y, v.x), q});
+        }
+        continue;
+      }
+      const double scale = std::hypot(a_rel.x, a_rel.y) + std::hypot(b_rel.x, b_rel.y);
+      const double tol = 16.0 * eps * (scale + circle.r) / e_len;
+      for (const double t : {roots[j].t1, roots[j].t2}) {
+        if (t < -tol || t > 1.0 + tol) continue;
+        const double tc = std::clamp(t, 0.0, 1.0);
+        const P2 q = tc == 0.0 ? a : tc == 1.0 ? b : a + tc * e;
+        const P2 v = q - circle.center;
+        circle.events.push_back({std::atan2(v.y, v.x), q});
+        if (tc > 0.0 && tc < 1.0) cuts.push_back(tc);
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      const double ta = cuts[k], tb = cuts[k + 1];
+      if (!(tb > ta)) continue;
+      const double tm = 0.5 * (ta + tb);
+      bool keep = true;
+      for (std::size_t j = 0; j < circles.size() && keep; ++j) {
+        const bool inside = roots[j].crosses && tm > roots[j].t1 && tm < roots[j].t2;
+        keep = circles[j].orientation > 0 ? inside : !inside;
+      }
+      if (!keep) continue;
+      pieces.push_back({ta == 0.0 ? a : a + ta * e, tb == 1.0 ? b : a + tb * e, 0.0});
+    }
+  }
+
+  double full_circles = 0.0;
+  for (std::size_t j = 0; j < circles.size(); ++j) {
+    Bound_circle& circle = circles[j];
+    const double r = circle.r;
+    auto inside_others = [&](P2 q) {
+      if (!is_inside_convex(p, q)) return false;
+      for (std::size_t k = 0; k < circles.size(); ++k)
+        if (k != j && !satisfies(circles[k], q)) return false;
+      return true;
+    };
+    auto& events = circle.events;
+    if (events.empty()) {
+      // Wholly inside the region or wholly outside: two of three points away from the axes
+      // decide (a touch, with a side of the disk's bounding box say, falls on at most one).
+      int votes = 0;
+      for (const double angle : {pi / 4, pi / 4 + 2 * pi / 3, pi / 4 + 4 * pi / 3})
+        votes += inside_others(circle.center + P2{r * std::cos(angle), r * std::sin(angle)});
+      if (votes >= 2) full_circles += circle.orientation * pi * r * r;
+      continue;
+    }
+    add_arc_pieces(events, circle.center, r, circle.orientation, inside_others, pieces);
+  }
+
+  if (pieces.empty()) return std::max(0.0, full_circles);
+  const P2 o = pieces.front().from;
+  double twice_chords = 0.0, segments = 0.0;
+  for (const Piece& piece : pieces) {
+    twice_chords += cross(piece.from - o, piece.to - o);
+    segments += piece.extra;
+  }
+  return std::max(0.0, 0.5 * twice_chords + segments + full_circles);
+}
+
+// Area of the part of a disk of radius r beyond a line at signed distance s from its center
+// (s > 0: the center is on the near side, the part is the segment of half-angle acos(s / r)).
+double segment_beyond(double s, double r) {
+  if (s >= r) return 0.0;
+  if (s <= -r) return pi * r * r;
+  const double phi = 2.0 * std::acos(std::abs(s) / r);
+  const double small = 0.5 * r * r * phi_minus_sin(phi);
+  return s >= 0.0 ? small : pi * r * r - small;
 }
 
 // Exact sign of a * (b - c) + d * (e - f) for doubles: a floating-point filter with a
@@ -338,5 +509,61 @@ bool is_in_angle_range(double ox, double oy, double theta_lo, double theta_hi, d
 }
 
 bool is_in_cell(const Cell_shape& cell, double px, double py) { return Prepared_cell(cell).contains(px, py); }
+
+double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r) {
+  if (!(r > 0.0) || !(cell.x_hi > cell.x_lo) || !(cell.y_hi > cell.y_lo) || !(cell.r_out > cell.r_in) ||
+      !(cell.theta_hi > cell.theta_lo))
+    return 0.0;
+  // The rectangle clipped to the disk's bounding box, a little enlarged so that its sides do
+  // not touch the disk: the same region, a local polygon.
+  const double box = r * (1.0 + 1e-6);
+  const double x_lo = std::max(cell.x_lo, cx - box), x_hi = std::min(cell.x_hi, cx + box);
+  const double y_lo = std::max(cell.y_lo, cy - box), y_hi = std::min(cell.y_hi, cy + box);
+  if (!(x_hi > x_lo) || !(y_hi > y_lo)) return 0.0;
+  const P2 c{cx - cell.ox, cy - cell.oy};
+  const double d = std::hypot(c.x, c.y);
+  const double r_in = std::max(0.0, cell.r_in);
+  if (d + r <= r_in || d - r >= cell.r_out) return 0.0;
+  const std::vector<P2> rect{{x_lo - cell.ox, y_lo - cell.oy},
+                             {x_hi - cell.ox, y_lo - cell.oy},
+                             {x_hi - cell.ox, y_hi - cell.oy},
+                             {x_lo - cell.ox, y_hi - cell.oy}};
+  if (cell.theta_hi - cell.theta_lo >= 360.0) return annulus_polygon_disk_area(rect, r_in, cell.r_out, c, r);
+  // The wedges of cell_area.
+  double area = 0.0;
+  for (double lo = cell.theta_lo; lo < cell.theta_hi; lo += 90.0) {
+    const double hi = std::min(lo + 90.0, cell.theta_hi);
+    const P2 d_lo = ray_direction(lo), d_hi = ray_direction(hi);
+    if (!(cross(d_lo, d_hi) > 0.0)) continue;
+    const auto wedge = clip_to_left_of(clip_to_left_of(rect, d_lo), P2{-d_hi.x, -d_hi.y});
+    area += annulus_polygon_disk_area(wedge, r_in, cell.r_out, c, r);
+  }
+  return area;
+}
+
+double disk_within_radius_area(double cx, double cy, double r, double ox, double oy, double radius) {
+  if (!(r > 0.0) || !(radius > 0.0)) return 0.0;
+  const double d = std::hypot(cx - ox, cy - oy);
+  if (d + r <= radius) return pi * r * r;
+  if (d >= radius + r) return 0.0;
+  if (d + radius <= r) return pi * radius * radius;
+  // The chord at distance x from O (along O -> c); the lens is the segment of the circle of
+  // `radius` beyond the chord plus the segment of the disk on O's side, both without cancellation.
+  const double x = (d * d + (radius - r) * (radius + r)) / (2.0 * d);
+  const double g = d - radius;
+  const double radius_minus_x = (r - g) * (r + g) / (2.0 * d);
+  const double h = std::sqrt(std::max(0.0, radius_minus_x * (radius + x)));
+  const double phi_big = 2.0 * std::atan2(h, x);
+  const double phi_disk = 2.0 * std::atan2(h, d - x);
+  return 0.5 * radius * radius * phi_minus_sin(phi_big) + 0.5 * r * r * phi_minus_sin(phi_disk);
+}
+
+double disk_right_of_ray_area(double cx, double cy, double r, double ox, double oy, Vector_2d direction) {
+  if (!(r > 0.0)) return 0.0;
+  const double length = std::hypot(direction.x, direction.y);
+  // Signed distance of the center from the line, positive to its left.
+  const double s = cross(direction, P2{cx - ox, cy - oy}) / length;
+  return segment_beyond(s, r);
+}
 
 }  // namespace silo::geo

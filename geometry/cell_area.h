@@ -45,6 +45,20 @@ Vector_2d ray_direction(double theta_deg);
 // Exact area of the cell (closed form, double precision). Zero for empty or degenerate cells.
 double cell_area(const Cell_shape& cell);
 
+// Exact area of {|p - (cx, cy)| <= r} ∩ cell (closed form, double precision): Green's theorem
+// over the boundary of the intersection, as cell_area with the disk as one more circle (its
+// arcs inside the cell, the cell's edge pieces and arcs inside the disk), on the rectangle
+// clipped to the disk's bounding box. The cells of a partition split a disk exactly: their
+// areas sum to the disk's area inside the partitioned region. Zero for r <= 0 or an empty cell.
+double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r);
+
+// The closed forms of the common cases of disk_cell_area, for cells bounded by one boundary
+// only across the disk: the area of the disk within `radius` of O (a lens of two circles, two
+// circular segments without cancellation), and the area of the disk on the clockwise (right)
+// side of the line through O along `direction` (one circular segment).
+double disk_within_radius_area(double cx, double cy, double r, double ox, double oy, double radius);
+double disk_right_of_ray_area(double cx, double cy, double r, double ox, double oy, Vector_2d direction);
+
 // Half-open membership with exact predicates (see the header comment).
 bool is_in_cell(const Cell_shape& cell, double px, double py);
 
@@ -76,6 +90,13 @@ bool is_in_angle_range(double ox, double oy, double theta_lo, double theta_hi, d
 // triangles from O, each intersected with the annulus). Slow: for tests and `validate-areas`.
 double cell_area_high_precision(const Cell_shape& cell);
 
+// Reference area of disk ∩ cell for validation: the wedge polygons in exact rationals, every
+// crossing of their edges and the circles (the annulus's and the disk's) from CGAL's
+// Exact_circular_kernel_2, and the area integrated in 60-digit floats over vertical slabs
+// between the crossings (in each slab, the closed-form integrals of the curves bounding the
+// region): a decomposition unrelated to disk_cell_area's. Slow: for tests and `validate-areas`.
+double disk_cell_area_high_precision(const Cell_shape& cell, double cx, double cy, double r);
+
 // Random cells for validation: generic cells (random O, radii including r_in = 0 and
 // r_out = inf, angles, rectangles), cells of the five density families with random parameters,
 // and a fixed list of degenerate ones (see degenerate_validation_cells()).
@@ -95,5 +116,28 @@ struct Area_validation_result {
 
 // Compares cell_area() with cell_area_high_precision() on every cell.
 Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells);
+
+// One disk against one cell.
+struct Disk_cell_case {
+  Cell_shape cell;
+  double cx = 0.0, cy = 0.0, r = 0.0;
+};
+
+// Random disks on random cells (random_validation_cells), centred near a boundary of the cell
+// (a point of an arc, a ray or a rectangle side, moved by up to r), so that most straddle it;
+// and degenerate_disk_cases(): disks tangent to arcs and sides, centred on rays and corners,
+// at O, equal to a ring's circle, inside and outside the cell.
+std::vector<Disk_cell_case> random_disk_cases(std::size_t count, std::uint64_t seed);
+std::vector<Disk_cell_case> degenerate_disk_cases();
+
+struct Coverage_validation_result {
+  std::size_t cases = 0;
+  double max_difference = 0.0;  // |disk_cell_area - reference| / (pi r^2), the largest
+  std::size_t worst_index = 0;
+  double worst_area = 0.0, worst_reference = 0.0;
+};
+
+// Compares disk_cell_area() with disk_cell_area_high_precision() on every case.
+Coverage_validation_result validate_disk_cell_areas(const std::vector<Disk_cell_case>& cases);
 
 }  // namespace silo::geo

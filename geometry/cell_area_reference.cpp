@@ -109,48 +109,198 @@ Real annulus_polygon_area_exact(const std::vector<QP>& poly, const Q& r_in, bool
 
 }  // namespace
 
-double cell_area_high_precision(const Cell_shape& cell) {
-  if (!(cell.x_hi > cell.x_lo) || !(cell.y_hi > cell.y_lo) || !(cell.r_out > cell.r_in) ||
-      !(cell.theta_hi > cell.theta_lo))
-    return 0.0;
+namespace {
+
+// The cell's convex pieces in exact rationals, relative to O: the rectangle, or the rectangle cut
+// into wedges of the sweep from d_lo counter-clockwise to d_hi, decided exactly from the two
+// directions (a sweep beyond 180 degrees is cut by the exact perpendicular of d_lo).
+std::vector<std::vector<QP>> exact_cell_polygons(const Cell_shape& cell) {
   const Q ox(cell.ox), oy(cell.oy);
   const std::vector<QP> rect{{Q(cell.x_lo) - ox, Q(cell.y_lo) - oy},
                              {Q(cell.x_hi) - ox, Q(cell.y_lo) - oy},
                              {Q(cell.x_hi) - ox, Q(cell.y_hi) - oy},
                              {Q(cell.x_lo) - ox, Q(cell.y_hi) - oy}};
+  if (cell.theta_hi - cell.theta_lo >= 360.0) return {rect};
+  const Vector_2d lo = ray_direction(cell.theta_lo), hi = ray_direction(cell.theta_hi);
+  const QP d_lo{Q(lo.x), Q(lo.y)}, d_hi{Q(hi.x), Q(hi.y)};
+  const Q turn = cross(d_lo, d_hi), along = d_lo.x * d_hi.x + d_lo.y * d_hi.y;
+  std::vector<std::pair<QP, QP>> wedges;
+  if (turn > 0) {
+    wedges.push_back({d_lo, d_hi});
+  } else if (turn == 0 && along > 0) {
+    // same ray: an empty sweep
+  } else {
+    // 180 degrees or more: cut by the exact perpendicular and, beyond 180, by -d_lo.
+    const QP perp{-d_lo.y, d_lo.x}, back{-d_lo.x, -d_lo.y};
+    wedges.push_back({d_lo, perp});
+    if (turn == 0) {
+      wedges.push_back({perp, d_hi});
+    } else {
+      wedges.push_back({perp, back});
+      wedges.push_back({back, d_hi});
+    }
+  }
+  std::vector<std::vector<QP>> polygons;
+  for (const auto& [a, b] : wedges) polygons.push_back(clip_exact(clip_exact(rect, a), QP{-b.x, -b.y}));
+  return polygons;
+}
+
+bool is_empty_cell(const Cell_shape& cell) {
+  return !(cell.x_hi > cell.x_lo) || !(cell.y_hi > cell.y_lo) || !(cell.r_out > cell.r_in) ||
+         !(cell.theta_hi > cell.theta_lo);
+}
+
+}  // namespace
+
+double cell_area_high_precision(const Cell_shape& cell) {
+  if (is_empty_cell(cell)) return 0.0;
   const Q r_in(std::max(0.0, cell.r_in));
   const bool has_outer = std::isfinite(cell.r_out);
   const Q r_out(has_outer ? cell.r_out : 0.0);
   Real area = 0;
-  if (cell.theta_hi - cell.theta_lo >= 360.0) {
-    area = annulus_polygon_area_exact(rect, r_in, has_outer, r_out);
-  } else {
-    // The sweep from d_lo counter-clockwise to d_hi, decided exactly from the two directions;
-    // a sweep beyond 180 degrees is cut by the exact perpendicular of d_lo.
-    const Vector_2d lo = ray_direction(cell.theta_lo), hi = ray_direction(cell.theta_hi);
-    const QP d_lo{Q(lo.x), Q(lo.y)}, d_hi{Q(hi.x), Q(hi.y)};
-    const Q turn = cross(d_lo, d_hi), along = d_lo.x * d_hi.x + d_lo.y * d_hi.y;
-    std::vector<std::pair<QP, QP>> wedges;
-    if (turn > 0) {
-      wedges.push_back({d_lo, d_hi});
-    } else if (turn == 0 && along > 0) {
-      // same ray: an empty sweep
-    } else {
-      // 180 degrees or more: cut by the exact perpendicular and, beyond 180, by -d_lo.
-      const QP perp{-d_lo.y, d_lo.x}, back{-d_lo.x, -d_lo.y};
-      wedges.push_back({d_lo, perp});
-      if (turn == 0) {
-        wedges.push_back({perp, d_hi});
-      } else {
-        wedges.push_back({perp, back});
-        wedges.push_back({back, d_hi});
-      }
-    }
-    for (const auto& [a, b] : wedges) {
-      const auto poly = clip_exact(clip_exact(rect, a), QP{-b.x, -b.y});
-      area += annulus_polygon_area_exact(poly, r_in, has_outer, r_out);
+  for (const auto& poly : exact_cell_polygons(cell)) area += annulus_polygon_area_exact(poly, r_in, has_outer, r_out);
+  return static_cast<double>(area);
+}
+
+namespace {
+
+// A circle bounding the region of slab_area: the region is inside it (+1) or outside (-1).
+struct Exact_circle {
+  QP center;
+  Q r;
+  int side;
+};
+
+// One curve crossing a slab: a polygon edge (the line through a and b) or the upper (+1) or
+// lower (-1) half of a circle.
+struct Slab_curve {
+  Real y;  // at the slab's middle
+  bool line;
+  Real x0, y0, slope;  // line: y = y0 + slope (x - x0)
+  Real cx, cy, r;      // circle
+  int half;
+};
+
+Real chord_primitive(const Real& u, const Real& r) {
+  Real t = u / r;
+  if (t > 1) t = 1;
+  if (t < -1) t = -1;
+  Real s = r * r - u * u;
+  if (s < 0) s = 0;
+  return (u * sqrt(s) + r * r * asin(t)) / 2;
+}
+
+// Integral of the curve over [xa, xb].
+Real curve_integral(const Slab_curve& c, const Real& xa, const Real& xb) {
+  if (c.line) {
+    const Real ua = xa - c.x0, ub = xb - c.x0;
+    return c.y0 * (xb - xa) + c.slope * (ub * ub - ua * ua) / 2;
+  }
+  return c.cy * (xb - xa) + c.half * (chord_primitive(xb - c.cx, c.r) - chord_primitive(xa - c.cx, c.r));
+}
+
+// Area of (convex polygon) ∩ (the sides of the circles), integrated over vertical slabs whose
+// ends are every vertex, circle extreme and crossing (exact points, then 60-digit floats): in a
+// slab no two curves cross, so the region's section is the same run of intervals between the
+// same curves across it, each decided at the slab's middle.
+Real slab_area(const std::vector<QP>& poly, const std::vector<Exact_circle>& circles) {
+  if (poly.size() < 3) return Real(0);
+  const std::size_t m = poly.size();
+  std::vector<Real> xs;
+  for (const QP& v : poly) xs.push_back(to_real(v.x));
+  std::vector<Kernel::Circle_2> kernel_circles;
+  for (const Exact_circle& c : circles) {
+    const Real cx = to_real(c.center.x), r = to_real(c.r);
+    xs.push_back(cx - r);
+    xs.push_back(cx + r);
+    kernel_circles.emplace_back(Kernel::Point_2(c.center.x, c.center.y), c.r * c.r);
+  }
+  using Arc_result = typename CGAL::CK2_Intersection_traits<Kernel, Kernel::Line_arc_2, Kernel::Circle_2>::type;
+  using Circle_result = typename CGAL::CK2_Intersection_traits<Kernel, Kernel::Circle_2, Kernel::Circle_2>::type;
+  for (std::size_t i = 0; i < m; ++i) {
+    const QP &a = poly[i], &b = poly[(i + 1) % m];
+    if (a.x == b.x && a.y == b.y) continue;
+    const Kernel::Line_arc_2 arc(Kernel::Segment_2(Kernel::Point_2(a.x, a.y), Kernel::Point_2(b.x, b.y)));
+    for (const auto& circle : kernel_circles) {
+      std::vector<Arc_result> results;
+      CGAL::intersection(arc, circle, std::back_inserter(results));
+      for (const Arc_result& res : results)
+        if (const auto* point = boost::get<std::pair<Kernel::Circular_arc_point_2, unsigned>>(&res))
+          xs.push_back(root_to_real(point->first.x()));
     }
   }
+  for (std::size_t i = 0; i < kernel_circles.size(); ++i)
+    for (std::size_t j = i + 1; j < kernel_circles.size(); ++j) {
+      if (kernel_circles[i] == kernel_circles[j]) continue;
+      std::vector<Circle_result> results;
+      CGAL::intersection(kernel_circles[i], kernel_circles[j], std::back_inserter(results));
+      for (const Circle_result& res : results)
+        if (const auto* point = boost::get<std::pair<Kernel::Circular_arc_point_2, unsigned>>(&res))
+          xs.push_back(root_to_real(point->first.x()));
+    }
+  std::sort(xs.begin(), xs.end());
+  auto inside = [&](const Real& x, const Real& y) {
+    for (std::size_t i = 0; i < m; ++i) {
+      const QP &a = poly[i], &b = poly[(i + 1) % m];
+      const Real ax = to_real(a.x), ay = to_real(a.y);
+      if ((to_real(b.x) - ax) * (y - ay) - (to_real(b.y) - ay) * (x - ax) < 0) return false;
+    }
+    for (const Exact_circle& c : circles) {
+      const Real dx = x - to_real(c.center.x), dy = y - to_real(c.center.y), r = to_real(c.r);
+      const Real d2 = dx * dx + dy * dy;
+      if (c.side > 0 ? !(d2 < r * r) : !(d2 > r * r)) return false;
+    }
+    return true;
+  };
+  Real total = 0;
+  for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+    const Real &xa = xs[k], &xb = xs[k + 1];
+    if (!(xb > xa)) continue;
+    const Real xm = (xa + xb) / 2;
+    std::vector<Slab_curve> curves;
+    for (std::size_t i = 0; i < m; ++i) {
+      const QP &a = poly[i], &b = poly[(i + 1) % m];
+      const Real ax = to_real(a.x), bx = to_real(b.x);
+      if (!((xm > ax && xm < bx) || (xm > bx && xm < ax))) continue;
+      Slab_curve c{};
+      c.line = true;
+      c.x0 = ax, c.y0 = to_real(a.y), c.slope = (to_real(b.y) - c.y0) / (bx - ax);
+      c.y = c.y0 + c.slope * (xm - ax);
+      curves.push_back(c);
+    }
+    for (const Exact_circle& circle : circles) {
+      const Real cx = to_real(circle.center.x), cy = to_real(circle.center.y), r = to_real(circle.r);
+      const Real u = xm - cx;
+      if (!(u * u < r * r)) continue;
+      const Real s = sqrt(r * r - u * u);
+      for (const int half : {-1, 1}) {
+        Slab_curve c{};
+        c.line = false;
+        c.cx = cx, c.cy = cy, c.r = r, c.half = half;
+        c.y = cy + half * s;
+        curves.push_back(c);
+      }
+    }
+    std::sort(curves.begin(), curves.end(), [](const Slab_curve& u, const Slab_curve& v) { return u.y < v.y; });
+    for (std::size_t j = 0; j + 1 < curves.size(); ++j) {
+      if (!(curves[j + 1].y > curves[j].y)) continue;
+      if (!inside(xm, (curves[j].y + curves[j + 1].y) / 2)) continue;
+      total += curve_integral(curves[j + 1], xa, xb) - curve_integral(curves[j], xa, xb);
+    }
+  }
+  return total;
+}
+
+}  // namespace
+
+double disk_cell_area_high_precision(const Cell_shape& cell, double cx, double cy, double r) {
+  if (is_empty_cell(cell) || !(r > 0.0)) return 0.0;
+  std::vector<Exact_circle> circles;
+  if (cell.r_in > 0.0) circles.push_back({{Q(0), Q(0)}, Q(cell.r_in), -1});
+  if (std::isfinite(cell.r_out)) circles.push_back({{Q(0), Q(0)}, Q(cell.r_out), +1});
+  circles.push_back({{Q(cx) - Q(cell.ox), Q(cy) - Q(cell.oy)}, Q(r), +1});
+  Real area = 0;
+  for (const auto& poly : exact_cell_polygons(cell)) area += slab_area(poly, circles);
   return static_cast<double>(area);
 }
 
@@ -271,6 +421,96 @@ Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells)
     if (relative > worst) {
       worst = relative;
       result.max_relative_difference = relative;
+      result.worst_index = i;
+      result.worst_area = area;
+      result.worst_reference = reference;
+    }
+  }
+  return result;
+}
+
+std::vector<Disk_cell_case> degenerate_disk_cases() {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<Disk_cell_case> cases;
+  auto add = [&](Cell_shape cell, double cx, double cy, double r) { cases.push_back({cell, cx, cy, r}); };
+  const Cell_shape ring{12.39, 0, 3, 4, 0, 360, 0, 24.78, 0, 60};
+  add(ring, 12.39, 3.5, 0.5);   // tangent to both circles from inside
+  add(ring, 12.39, 2.5, 0.5);   // tangent to the inner circle from the hole
+  add(ring, 12.39, 4.5, 0.5);   // tangent to the outer circle from outside
+  add(ring, 12.39, 3.0, 0.5);   // centred on the inner circle, on the axis
+  add(ring, 12.39, 4.0, 0.5);   // centred on the outer circle
+  add(ring, 12.39, 0.0, 3.0);   // the inner circle itself: an empty intersection
+  add(ring, 12.39, 0.0, 4.0);   // the outer circle itself: the ring
+  add(ring, 12.39, 0.0, 10.0);  // the ring inside the disk
+  add(ring, 0.5, 0.5, 0.5);     // in the corner, touching wall and base
+  const Cell_shape sector{12.39, 0, 0, inf, 60, 70, 0, 24.78, 0, 60};
+  add(sector, 12.39 + 10 * 0.5, 10 * 0.8660254037844386, 0.5);  // centred on the ray at 60
+  add(sector, 12.39, 0.5, 0.5);                                  // touching O
+  add(sector, 12.39, 0.0, 0.5);                                  // centred at O
+  const Cell_shape box{0, 0, 0, inf, 0, 360, 0, 2, 0, 2};
+  add(box, 1, 1, 1);        // inscribed: tangent to every side
+  add(box, 0, 0, 1);        // centred on a corner
+  add(box, 1, 2.5, 0.5);    // tangent from outside
+  add(box, 1, 1, 0.25);     // inside
+  add(box, 1, 1, std::sqrt(2.0));  // through the corners (up to rounding)
+  const Cell_shape column{0, 0, 0, inf, 0, 360, 11.14, 13.64, 2, 3};
+  add(column, 11.14, 2.5, 0.5);  // centred on a side
+  add(column, 12.39, 2.5, 0.5);  // tangent to top and bottom
+  const Cell_shape cone{12.39, 0, 2, 3, 60, 120, 0, 24.78, 0, 60};
+  add(cone, 12.39, 2.5, 0.5);   // inside, tangent to both circles
+  add(cone, 12.39 + 1.25, 2.5 * 0.8660254037844386, 0.6);  // across the ray at 60 and both circles
+  return cases;
+}
+
+std::vector<Disk_cell_case> random_disk_cases(std::size_t count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto below = [&](int n) { return static_cast<int>(std::uniform_int_distribution<int>(0, n - 1)(rng)); };
+  const auto cells = random_validation_cells(count, seed);
+  std::vector<Disk_cell_case> cases;
+  cases.reserve(count);
+  for (const Cell_shape& c : cells) {
+    const double r = below(4) == 0 ? uniform(0.01, 5) : uniform(0.2, 1.0);
+    // A point of the cell's boundary: an arc, a ray or a rectangle side.
+    const bool all_angles = c.theta_hi - c.theta_lo >= 360.0;
+    const double t_lo = all_angles ? 0.0 : c.theta_lo, t_hi = all_angles ? 360.0 : c.theta_hi;
+    const double r_hi = std::isfinite(c.r_out) ? c.r_out : c.r_in + 30.0;
+    double px = 0, py = 0;
+    switch (below(4)) {
+      case 0: {
+        const double radius = below(2) == 0 ? c.r_in : r_hi;
+        const double t = uniform(t_lo, t_hi) * (3.14159265358979323846 / 180.0);
+        px = c.ox + radius * std::cos(t), py = c.oy + radius * std::sin(t);
+        break;
+      }
+      case 1: {
+        const Vector_2d d = ray_direction(below(2) == 0 ? t_lo : t_hi);
+        const double radius = uniform(c.r_in, std::min(r_hi, c.r_in + 40.0));
+        px = c.ox + radius * d.x, py = c.oy + radius * d.y;
+        break;
+      }
+      case 2:
+        px = below(2) == 0 ? c.x_lo : c.x_hi, py = uniform(c.y_lo, c.y_hi);
+        break;
+      default:
+        px = uniform(c.x_lo, c.x_hi), py = below(2) == 0 ? c.y_lo : c.y_hi;
+        break;
+    }
+    cases.push_back({c, px + uniform(-r, r), py + uniform(-r, r), r});
+  }
+  return cases;
+}
+
+Coverage_validation_result validate_disk_cell_areas(const std::vector<Disk_cell_case>& cases) {
+  Coverage_validation_result result;
+  result.cases = cases.size();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Disk_cell_case& k = cases[i];
+    const double area = disk_cell_area(k.cell, k.cx, k.cy, k.r);
+    const double reference = disk_cell_area_high_precision(k.cell, k.cx, k.cy, k.r);
+    const double difference = std::abs(area - reference) / (3.14159265358979323846 * k.r * k.r);
+    if (i == 0 || difference > result.max_difference) {
+      result.max_difference = difference;
       result.worst_index = i;
       result.worst_area = area;
       result.worst_reference = reference;

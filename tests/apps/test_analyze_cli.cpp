@@ -3,6 +3,8 @@
 // stderr naming the flag or file, and no output file.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <string>
 
 #include "core/io/packing_io.h"
+#include "geometry/cell_area.h"
 
 namespace {
 
@@ -118,12 +121,16 @@ TEST_F(AnalyzeCli, BadInputFailsWithOneLineAndNoOutput) {
 }
 
 TEST_F(AnalyzeCli, ValidateAreasPrintsTheLargestDifference) {
-  ASSERT_EQ(run("validate-areas --cells 300 --seed 3").status, 0);
+  ASSERT_EQ(run("validate-areas --cells 300 --seed 3 --disks 200").status, 0);
   std::ifstream in(dir_ / "stdout.txt");
   std::string line;
   std::getline(in, line);
   EXPECT_NE(line.find("\"max_relative_difference\""), std::string::npos) << line;
   EXPECT_NE(line.find("\"cells\":326"), std::string::npos) << line;
+  // The coverage: 200 random disks and the degenerate cases, within 1e-12 of the disk's area.
+  const auto json = nlohmann::json::parse(line);
+  EXPECT_EQ(json.at("disk_cases").get<std::size_t>(), 200 + silo::geo::degenerate_disk_cases().size());
+  EXPECT_LE(json.at("max_coverage_difference").get<double>(), 1e-12) << line;
 }
 
 }  // namespace

@@ -195,3 +195,99 @@ TEST(CellMembership, HalfOpenRectangleAndOrigin) {
 }
 
 }  // namespace
+
+// Disk ∩ cell (the coverage of the density maps): hand-computed areas, partitions of a disk,
+// the closed forms of the common cases, and the high-precision reference.
+namespace {
+
+using silo::geo::disk_cell_area;
+
+TEST(DiskCellArea, HandComputedPieces) {
+  const Cell_shape plane = make(0, 0, 0, inf, 0, 360, -100, 100, -100, 100);
+  EXPECT_NEAR(disk_cell_area(plane, 1.5, -2, 0.7), pi * 0.49, 1e-15);
+  // Centred on a corner of the rectangle: a quarter; on a side: a half.
+  EXPECT_NEAR(disk_cell_area(make(0, 0, 0, inf, 0, 360, 0, 3, 0, 3), 0, 0, 0.5), pi * 0.25 / 4, 1e-16);
+  EXPECT_NEAR(disk_cell_area(make(0, 0, 0, inf, 0, 360, 0, 3, 0, 3), 1.5, 0, 0.5), pi * 0.25 / 2, 1e-16);
+  // A circular segment: the disk beyond the line y = 0.3 (distance s from the center).
+  const double r = 1.0, s = 0.3;
+  const double segment = r * r * std::acos(s / r) - s * std::sqrt(r * r - s * s);
+  EXPECT_NEAR(disk_cell_area(make(0, 0, 0, inf, 0, 360, -5, 5, 0.3, 5), 0, 0, r), segment, 1e-15);
+  // A lens of two equal circles (the disk and a ring's outer circle) at distance d.
+  const double d = 1.2, lens = 2 * r * r * std::acos(d / (2 * r)) - 0.5 * d * std::sqrt(4 * r * r - d * d);
+  EXPECT_NEAR(disk_cell_area(make(0, 0, 0, 1, 0, 360, -5, 5, -5, 5), d, 0, r), lens, 1e-15);
+  // The annulus minus: the same disk outside the unit circle.
+  EXPECT_NEAR(disk_cell_area(make(0, 0, 1, 3, 0, 360, -5, 5, -5, 5), d, 0, r), pi - lens, 1e-15);
+  // Disjoint, empty, zero radius.
+  EXPECT_EQ(disk_cell_area(make(0, 0, 0, 1, 0, 360, -5, 5, -5, 5), 3, 0, 0.5), 0.0);
+  EXPECT_EQ(disk_cell_area(make(0, 0, 0, 1, 0, 360, 1, 1, -5, 5), 1, 0, 0.5), 0.0);
+  EXPECT_EQ(disk_cell_area(plane, 0, 0, 0), 0.0);
+}
+
+// A disk across the boundaries of a family of cells is split among them without loss.
+TEST(DiskCellArea, ADiskSplitAmongCellsSumsToItsArea) {
+  const double w = 24.78, h = 40, ox = w / 2;
+  const double r = 0.5;
+  for (const auto& [cx, cy] : {std::pair{ox + 0.3, 2.9}, {ox - 1.0, 0.5}, {ox + 7.07, 7.07}, {ox, 10.0}, {0.5, 3.2}}) {
+    double rings = 0, sectors = 0, grid = 0;
+    for (int k = 0; k * 1.0 < 5 * w; ++k)
+      rings += disk_cell_area(make(ox, 0, k, std::min(k + 1.0, 5 * w), 0, 360, 0, w, 0, h), cx, cy, r);
+    for (int k = 0; k < 180; ++k) sectors += disk_cell_area(make(ox, 0, 0, inf, k, k + 1, 0, w, 0, h), cx, cy, r);
+    for (int i = 0; i < 50; ++i)
+      for (int j = 0; j < 80; ++j)
+        grid += disk_cell_area(make(0, 0, 0, inf, 0, 360, i * 0.5, (i + 1) * 0.5, j * 0.5, (j + 1) * 0.5), cx, cy, r);
+    EXPECT_NEAR(rings, pi * r * r, 1e-14) << cx << " " << cy;
+    EXPECT_NEAR(sectors, pi * r * r, 1e-14) << cx << " " << cy;
+    EXPECT_NEAR(grid, pi * r * r, 1e-14) << cx << " " << cy;
+  }
+  // Centred on a ray between two sectors of 180 degrees each: two halves.
+  const Cell_shape right = make(0, 0, 0, inf, 0, 90, -5, 5, 0, 5), left = make(0, 0, 0, inf, 90, 180, -5, 5, 0, 5);
+  EXPECT_NEAR(disk_cell_area(right, 0, 2, 0.5), 0.5 * pi * 0.25, 1e-15);
+  EXPECT_NEAR(disk_cell_area(left, 0, 2, 0.5), 0.5 * pi * 0.25, 1e-15);
+}
+
+TEST(DiskCellArea, ClosedFormsOfTheCommonCasesMatchTheGeneralOne) {
+  const double w = 24.78, ox = w / 2;
+  const Cell_shape big = make(ox, 0, 0, inf, 0, 360, -1e3, 1e3, -1e3, 1e3);
+  for (int i = 0; i < 400; ++i) {
+    const double r = 0.3 + 0.001 * i, cx = ox - 20 + 0.1 * i, cy = 0.6 + 0.13 * i;
+    for (const double radius : {0.2, 1.0, 5.0, std::hypot(cx - ox, cy), 60.0, 123.9}) {
+      Cell_shape disk = big;
+      disk.r_out = radius;
+      EXPECT_NEAR(silo::geo::disk_within_radius_area(cx, cy, r, ox, 0, radius), disk_cell_area(disk, cx, cy, r),
+                  1e-13 * pi * r * r)
+          << i << " " << radius;
+    }
+    for (const double theta : {0.0, 1.0, 37.0, 90.0, 133.0, 179.0}) {
+      Cell_shape below = big;  // the clockwise side of the ray: angles [theta - 180, theta)
+      below.theta_lo = theta - 180, below.theta_hi = theta;
+      EXPECT_NEAR(silo::geo::disk_right_of_ray_area(cx, cy, r, ox, 0, silo::geo::ray_direction(theta)),
+                  disk_cell_area(below, cx, cy, r), 1e-13 * pi * r * r)
+          << i << " " << theta;
+    }
+  }
+}
+
+TEST(DiskCellArea, MatchesHighPrecisionOnDegenerateCases) {
+  const auto cases = silo::geo::degenerate_disk_cases();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& k = cases[i];
+    const double area = disk_cell_area(k.cell, k.cx, k.cy, k.r);
+    const double reference = silo::geo::disk_cell_area_high_precision(k.cell, k.cx, k.cy, k.r);
+    EXPECT_LE(std::abs(area - reference), 1e-12 * pi * k.r * k.r) << "case " << i << " " << area << " vs " << reference;
+  }
+}
+
+TEST(DiskCellArea, MatchesHighPrecisionOnRandomCases) {
+  const auto cases = silo::geo::random_disk_cases(3000, 20240601);
+  const auto result = silo::geo::validate_disk_cell_areas(cases);
+  EXPECT_EQ(result.cases, 3000u);
+  EXPECT_LE(result.max_difference, 1e-12)
+      << "worst case " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
+  // The reference itself against hand values: a disk inside, a half disk.
+  EXPECT_NEAR(silo::geo::disk_cell_area_high_precision(make(0, 0, 0, inf, 0, 360, -9, 9, -9, 9), 1, 2, 0.5),
+              pi * 0.25, 1e-16);
+  EXPECT_NEAR(silo::geo::disk_cell_area_high_precision(make(0, 0, 0, inf, 0, 180, -9, 9, -9, 9), 1, 0, 0.5),
+              0.5 * pi * 0.25, 1e-16);
+}
+
+}  // namespace
