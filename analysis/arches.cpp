@@ -23,7 +23,7 @@ void check_support(const Packing& p, std::size_t i, Support s) {
                 std::to_string(p.size()) + ")");
 }
 
-// Side of support `s` relative to the center of disk `i` (SPEC section 5).
+// Side of support `s` relative to the center of disk `i` (docs/protocol.md section 5).
 Horizontal_side support_side(const Packing& p, std::size_t i, Support s) {
   if (s == support_left) return Horizontal_side::left;
   if (s == support_right) return Horizontal_side::right;

@@ -1,4 +1,4 @@
-// Arches (SPEC section 5): chains of mutually stable disks, read from the recorded
+// Arches (docs/protocol.md section 5): chains of mutually stable disks, read from the recorded
 // supports of a packing. Nothing here changes the packing; rules in docs/arches.md.
 //
 // Guarantees:

@@ -1,4 +1,4 @@
-// Density maps in exact sampling cells (see density.h and SPEC section 6).
+// Density maps in exact sampling cells (see density.h and docs/protocol.md section 6).
 #include "analysis/density.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Density maps in exact sampling cells (SPEC section 6).
+// Density maps in exact sampling cells (docs/protocol.md section 6).
 //
 // Cells: the five families about O = (W/2, 0), each cell one geo::Cell_shape with its exact
 // area. Counting: every disk center is assigned to at most one cell, decided by the exact
@@ -32,7 +32,7 @@ std::string_view family_name(Density_family family);
 // Inverse of family_name; throws silo::Error naming the value.
 Density_family parse_density_family(std::string_view name, Parameter_style style = Parameter_style::flag);
 
-// a.u. of the reference study: 1 d = 1.61 a.u. (SPEC section 1).
+// a.u. of the reference study: 1 d = 1.61 a.u. (docs/protocol.md section 1).
 inline constexpr double au_per_diameter = 1.61;
 // "d" -> 1, "au" -> 1.61; throws silo::Error naming the value.
 double length_scale_of_unit(std::string_view unit, Parameter_style style = Parameter_style::flag);
@@ -110,7 +110,7 @@ Density_map compute_density_map(std::span<const Packing> packings, const Density
 Density_map compute_density_map_on_cells(std::span<const Packing> packings, const Density_parameters& params,
                                          const Container& container, double height, std::vector<Density_cell> cells);
 
-// The columns of the density CSV (CONTRACT.md), one entry per cell, lengths
+// The columns of the density CSV (docs/formats.md), one entry per cell, lengths
 // scaled by `length_scale` (areas by its square, densities by its inverse
 // square): what format_density_csv writes, as numbers.
 struct Density_table {
@@ -180,13 +180,13 @@ class Density_accumulator {
 void accumulate_density(std::size_t count, const std::function<Packing(std::size_t)>& load,
                         std::span<Density_accumulator* const> accumulators, int threads);
 
-// CSV text with the columns of CONTRACT.md, lengths scaled by `length_scale`:
+// CSV text with the columns of docs/formats.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi
 std::string format_density_csv(const Density_map& map, double length_scale = 1.0);
 // Writes format_density_csv to `path` atomically (throws silo::Error on I/O failure).
 void write_density_csv(const std::filesystem::path& path, const Density_map& map, double length_scale = 1.0);
 
-// Before and after the discharge of the same runs (SPEC section 6): both stages on the same
+// Before and after the discharge of the same runs (docs/protocol.md section 6): both stages on the same
 // cells, with H taken from the `before` packings (the initial deposits) unless given.
 struct Density_before_after {
   Density_map before, after;
@@ -194,7 +194,7 @@ struct Density_before_after {
 Density_before_after compute_density_before_after(std::span<const Packing> before, std::span<const Packing> after,
                                                   const Density_parameters& params,
                                                   std::optional<double> height = std::nullopt);
-// One CSV: the CONTRACT columns plus a last column `stage` (before|after); before rows first.
+// One CSV: the columns of docs/formats.md plus a last column `stage` (before|after); before rows first.
 std::string format_density_csv(const Density_before_after& maps, double length_scale = 1.0);
 // Writes that CSV to `path` atomically (throws silo::Error on I/O failure).
 void write_density_csv(const std::filesystem::path& path, const Density_before_after& maps, double length_scale = 1.0);

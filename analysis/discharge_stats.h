@@ -1,4 +1,4 @@
-// Statistics of an ensemble of discharges (SPEC sections 4 and 7): clogging
+// Statistics of an ensemble of discharges (docs/protocol.md sections 4 and 7): clogging
 // fraction, mean avalanche size with its standard error, and the avalanche-size
 // distribution, over all runs and over the clogged runs only.
 //

@@ -1,4 +1,4 @@
-// Packing fraction of a deposit in a window (SPEC section 3): the exact area of
+// Packing fraction of a deposit in a window (docs/protocol.md section 3): the exact area of
 // the disks inside an axis-aligned window divided by the window's area, with
 // exact disk-rectangle intersection areas. The bulk window excludes a band next
 // to the base and the walls and below the free surface (docs/model.md).

@@ -1,4 +1,4 @@
-// silo analyze: density maps of SPEC section 6 averaged over the packings given (CONTRACT.md).
+// silo analyze: density maps of docs/protocol.md section 6 averaged over the packings given (docs/formats.md).
 //   silo analyze --family rings|sectors|cone-rings|semicircle-sectors|column [--rho X]
 //                [--dtheta DEG] [--aperture D] [--height H] [--unit d|au] --out CSV PACKING...
 // Lengths given on the command line and written to the CSV are in --unit (default d); the

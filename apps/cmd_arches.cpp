@@ -1,4 +1,4 @@
-// `silo arches --in PACKING`: the arches of one packing (SPEC section 5) as one JSON
+// `silo arches --in PACKING`: the arches of one packing (docs/protocol.md section 5) as one JSON
 // object on stdout: "arches" (lists of disk ids, left to right, lowest arch first),
 // "fraction_in_arches", "sizes", "spans", "heights", "blocking_arch" (index into
 // "arches", or null when the aperture is 0 or no arch spans it). Rules: docs/arches.md.

@@ -1,4 +1,4 @@
-// silo deposit: random filling of N disks, then deposition (SPEC section 2).
+// silo deposit: random filling of N disks, then deposition (docs/protocol.md section 2).
 #include <chrono>
 
 #include "apps/cli_util.h"

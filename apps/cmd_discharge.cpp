@@ -1,5 +1,5 @@
 // silo discharge: open a centered aperture under a stored deposit and let it
-// drain until every remaining disk is stable (SPEC section 4). JSON on stdout.
+// drain until every remaining disk is stable (docs/protocol.md section 4). JSON on stdout.
 #include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// silo ensemble: steady-state ensembles by tapping (SPEC section 3), one chain
+// silo ensemble: steady-state ensembles by tapping (docs/protocol.md section 3), one chain
 // per amplitude and replica, resumable; folder layout in docs/tapping.md.
 #include <cmath>
 #include <iostream>

@@ -1,5 +1,5 @@
 // `silo plot-packing --in PACKING --out FILE.png [--svg FILE.svg]`: a snapshot of one
-// packing (SPEC section 7): disks, contacts with recorded supports (thin blue),
+// packing (docs/protocol.md section 7): disks, contacts with recorded supports (thin blue),
 // mutually stable pairs of arches (thick red), walls, base and aperture.
 #include <memory>
 

@@ -1,5 +1,5 @@
 // `silo stats --in SERIES.csv --column NAME`: the statistics of one time series (one row
-// per tap or per stored deposit) as one JSON object on stdout (CONTRACT.md): n, t0, g,
+// per tap or per stored deposit) as one JSON object on stdout (docs/formats.md): n, t0, g,
 // n_eff, mean, sem (naive), sem_corrected, verdict ("stationary", "drifting", "frozen"),
 // with the tests behind the verdict; each warning is also one line on stderr.
 // Options: --tap-column (default "tap" when the file has one) gives t0 and change points

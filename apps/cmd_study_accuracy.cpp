@@ -1,4 +1,4 @@
-// silo study-accuracy: speed against accuracy (SPEC section 8). Runs the same
+// silo study-accuracy: speed against accuracy (docs/protocol.md section 8). Runs the same
 // small ensemble under every engine setting of study/accuracy_study.h and
 // writes a Markdown report and a CSV. Existing files are never replaced unless
 // --update is given (which keeps the report's hand-written "## Conclusion").

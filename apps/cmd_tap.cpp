@@ -1,4 +1,4 @@
-// silo tap: K taps (SPEC section 3) applied to a deposit; writes the final
+// silo tap: K taps (docs/protocol.md section 3) applied to a deposit; writes the final
 // deposit and prints its packing fractions as one JSON line.
 #include <cmath>
 #include <iostream>

@@ -1,5 +1,5 @@
 // Density analysis of 500 configurations of 1500 disks for each of the five families
-// (SPEC section 6), on one core. Positions are random non-overlapping-ish centers in a
+// (docs/protocol.md section 6), on one core. Positions are random non-overlapping-ish centers in a
 // 24.78 x ~60 box (no engine needed): a jittered triangular lattice.
 #include <benchmark/benchmark.h>
 

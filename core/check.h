@@ -1,6 +1,6 @@
 // Validation of a packing (used by `silo check` and the tests): overlaps between
 // disks and with the container, gaps between recorded supports and their disks,
-// and the stability of every disk (SPEC section 2) with exact predicates.
+// and the stability of every disk (docs/protocol.md section 2) with exact predicates.
 #pragma once
 #include <string>
 #include <vector>
@@ -25,7 +25,7 @@ struct Check_report {
 // stability; `tolerance` decides valid(). Read-only: reports, does not throw.
 Check_report check_packing(const Packing& packing, double tolerance = 1e-9);
 
-// The contact normal of support s on a disk (SPEC section 2: from the obstacle
+// The contact normal of support s on a disk (docs/protocol.md section 2: from the obstacle
 // toward the disk; (1, 0) left wall, (-1, 0) right wall, (0, 1) base). For a
 // disk support, `xs` is the x of the image of s that is meant (periodic beds).
 // The one definition for the engine and the checks.

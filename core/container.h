@@ -19,7 +19,7 @@ struct Container {
   double aperture_lo() const { return 0.5 * (width - aperture); }
   double aperture_hi() const { return 0.5 * (width + aperture); }
   // The aperture is the open interval (lo, hi) of the base line: a center exactly
-  // on an edge is over the base (SPEC section 4: edges are never obstacles, but
+  // on an edge is over the base (docs/protocol.md section 4: edges are never obstacles, but
   // the base exists wherever the aperture is not).
   bool is_over_aperture(double x) const { return aperture > 0.0 && x > aperture_lo() && x < aperture_hi(); }
   // x of the periodic image of a point at `x_of` nearest to `x_near` (x_of itself

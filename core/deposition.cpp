@@ -1,4 +1,4 @@
-// The deposition engine (SPEC section 2). Layout: per-disk state lives in the
+// The deposition engine (docs/protocol.md section 2). Layout: per-disk state lives in the
 // Packing's arrays (x, y, r, s1, s2) plus the engine's fall anchors and flags;
 // the active set holds the disks the sweeps move; the lock-step group
 // (Free_fall_group) holds free-falling disks that are not moved at all until
@@ -803,7 +803,7 @@ class Engine final : public Engine_base {
 
   // Examination of a member at the start of the sweep: it stays in the group
   // for every sweep in which neither the base nor a disk that is not falling in
-  // lock-step can reach it (SPEC 2 moves are at most delta long), else it wakes.
+  // lock-step can reach it (the moves of docs/protocol.md section 2 are at most delta long), else it wakes.
   //  - The base: the member alone approaches it, by delta per sweep.
   //  - A disk of the index that is not in lock-step: both may move, but no disk
   //    moves up, so the gap closes by at most sqrt(2) step_bound_ per sweep
@@ -1716,7 +1716,7 @@ class Engine final : public Engine_base {
     }
   }
 
-  // Moves disk i and releases the disks it supported (SPEC: after every move,
+  // Moves disk i and releases the disks it supported (docs/protocol.md section 2: after every move,
   // each disk that had the moved disk as a support loses that support).
   void displace(int i, double nx, double ny) {
     move_to(i, nx, ny);

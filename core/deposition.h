@@ -1,9 +1,9 @@
-// Deposition by pseudo-dynamics (SPEC section 2): disks that are not stable move
+// Deposition by pseudo-dynamics (docs/protocol.md section 2): disks that are not stable move
 // one at a time by falls and rolls of length delta until every remaining disk is
 // on the base or held in equilibrium by two supports.
 //
 // Guarantees:
-//  - Follows SPEC section 2 to the letter, including its three traps and the
+//  - Follows docs/protocol.md section 2 to the letter, including its three traps and the
 //    documented sweep order (disks unstable at the start of a sweep, lowest
 //    center first, one step each, states updated at once).
 //  - Contacts are topology recorded when made; the tolerance policy is in

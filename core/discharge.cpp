@@ -25,9 +25,9 @@ Discharge_result discharge(Packing& packing, double aperture, const Deposition_o
   result.aperture = aperture;
   result.initial = packing.size();
   packing.container.aperture = aperture;
-  // SPEC section 4: the base exists wherever the aperture is not, so a disk on
+  // docs/protocol.md section 4: the base exists wherever the aperture is not, so a disk on
   // the base over the opening holds nothing. Its dependents keep it as a support
-  // until it moves (SPEC section 2: supports are lost after a move).
+  // until it moves (docs/protocol.md section 2: supports are lost after a move).
   for (std::size_t i = 0; i < packing.size(); ++i) {
     if (packing.s1[i] == support_base && packing.container.is_over_aperture(packing.x[i])) {
       packing.s1[i] = support_none;

@@ -1,6 +1,6 @@
-// Discharge through a centered aperture in the base (SPEC section 4): from a
+// Discharge through a centered aperture in the base (docs/protocol.md section 4): from a
 // stored deposit, open an aperture of width D and let the pseudo-dynamics of
-// SPEC section 2 run until every remaining disk is stable.
+// docs/protocol.md section 2 run until every remaining disk is stable.
 //
 // Guarantees:
 //  - The aperture is the open interval (W/2 - D/2, W/2 + D/2) of the base line
@@ -38,7 +38,7 @@ void validate_aperture(double aperture, double width);
 
 // Discharges `packing` (a stored deposit) in place through a centered aperture of width `aperture`:
 // sets container.aperture, releases the disks resting on the base over the
-// opening, and deposits (SPEC section 4). On return `packing` holds the final
+// opening, and deposits (docs/protocol.md section 4). On return `packing` holds the final
 // arrangement with its supports (removed disks erased, survivors renumbered in
 // order). Metadata is left as it was. Throws silo::Error on a bad aperture or if
 // the engine stops making progress.

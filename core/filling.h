@@ -1,4 +1,4 @@
-// The random initial filling (SPEC section 2): N disks placed uniformly at random
+// The random initial filling (docs/protocol.md section 2): N disks placed uniformly at random
 // without overlap in a box of the container's width above the base, tall enough
 // for the requested packing fraction (default 0.3, see docs/model.md) of disks
 // inflated by half the clearance. Disks keep

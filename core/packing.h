@@ -1,5 +1,5 @@
 // Packing state: structure-of-arrays centers, radii and the two supports of every
-// disk (SPEC section 2), plus the container. Ids are array slots 0..n-1.
+// disk (docs/protocol.md section 2), plus the container. Ids are array slots 0..n-1.
 //
 // A support is an int32: a disk id (>= 0) or one of the negative codes below.
 #pragma once

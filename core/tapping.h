@@ -1,4 +1,4 @@
-// Tapping (SPEC section 3): one tap expands the deposit vertically by the
+// Tapping (docs/protocol.md section 3): one tap expands the deposit vertically by the
 // amplitude A (every center's y, measured from the base y = 0, is multiplied by
 // A), shakes it with Monte Carlo sweeps of random displacements that never
 // create an overlap, then clears every support and deposits again with the
@@ -43,7 +43,7 @@ struct Tap_stats {
 // Throws silo::Error naming the offending value if the options cannot be used.
 void validate_tap_options(const Tap_options& options);
 
-// Multiplies every center's y by `amplitude` (SPEC section 3: y measured from the base).
+// Multiplies every center's y by `amplitude` (docs/protocol.md section 3: y measured from the base).
 void expand_vertically(Packing& packing, double amplitude);
 
 // Largest radius of the packing (0 if empty).

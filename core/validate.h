@@ -43,7 +43,7 @@ inline constexpr std::int64_t max_count = 1'000'000'000;
 // beyond it OpenMP runtimes abort while creating the team.
 inline constexpr std::int64_t max_threads = 1024;
 
-// Longest step of falls and rolls, in diameters (SPEC section 2: delta << d).
+// Longest step of falls and rolls, in diameters (docs/protocol.md section 2: delta << d).
 inline constexpr double max_delta = 1.0;
 
 // Most independent chains per amplitude (each holds a packing in memory).
@@ -62,13 +62,13 @@ double require_finite(double v, std::string_view name);
 double require_positive(double v, std::string_view name);
 // v is finite and >= 0.
 double require_non_negative(double v, std::string_view name);
-// Tap amplitude: finite, A > 1 (SPEC section 3) and A <= max_tap_amplitude
+// Tap amplitude: finite, A > 1 (docs/protocol.md section 3) and A <= max_tap_amplitude
 // (docs/tapping.md: expanded coordinates stay below ~1e4 diameters, where
 // rounding is far inside the contact tolerance; a larger dilation is a new
 // deposit from a dilute gas, not a tap).
 inline constexpr double max_tap_amplitude = 100;
 double require_amplitude(double a, std::string_view name);
-// Aperture: finite and 0 < D < width (SPEC section 4).
+// Aperture: finite and 0 < D < width (docs/protocol.md section 4).
 double require_aperture(double d, double width, std::string_view name);
 // Fraction in the closed interval [0, 1].
 double require_fraction(double f, std::string_view name);

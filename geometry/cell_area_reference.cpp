@@ -217,7 +217,7 @@ std::vector<Cell_shape> random_validation_cells(std::size_t count, std::uint64_t
       c.theta_lo = uniform(-360, 360);
       c.theta_hi = c.theta_lo + uniform(0.1, 400);
     } else {
-      // A cell of one of the five density families (SPEC section 6), random parameters.
+      // A cell of one of the five density families (docs/protocol.md section 6), random parameters.
       const double w = uniform(10, 40), h = uniform(5, 80), rho = uniform(0.3, 3);
       const double dtheta = 180.0 / (1 + below(180));
       c.ox = w / 2, c.oy = 0, c.x_lo = 0, c.x_hi = w, c.y_lo = 0, c.y_hi = h;

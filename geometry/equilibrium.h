@@ -1,4 +1,4 @@
-// The equilibrium test of SPEC section 2: a disk at c with two contacts is held
+// The equilibrium test of docs/protocol.md section 2: a disk at c with two contacts is held
 // iff the upward vertical lies in the closed cone spanned by the two contact
 // normals (pointing from the obstacle toward c). Every sign is decided exactly
 // from the input doubles (geometry/predicates.h), so "exactly above its support"

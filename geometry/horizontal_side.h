@@ -1,5 +1,5 @@
 // Exact horizontal side of one point relative to the vertical line through another
-// (the "left/right of its center" question of SPEC section 5).
+// (the "left/right of its center" question of docs/protocol.md section 5).
 //
 // Guarantee: the answer is exact for finite doubles. Comparing two doubles is exact,
 // and in a periodic strip the only rounded step is the choice of the nearest image,

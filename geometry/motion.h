@@ -1,4 +1,4 @@
-// Constructions of the pseudo-dynamic moves (SPEC section 2): where a falling
+// Constructions of the pseudo-dynamic moves (docs/protocol.md section 2): where a falling
 // disk meets an obstacle, and where a disk rolling on a circle about its support
 // meets another disk, a wall or a horizontal line. Constructions only: every
 // yes/no decision is made by the caller through predicates and the tolerance

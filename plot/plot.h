@@ -1,4 +1,4 @@
-// Figures (SPEC section 7) drawn with cairo: line/scatter plots with error bars,
+// Figures (docs/protocol.md section 7) drawn with cairo: line/scatter plots with error bars,
 // bar charts for distributions, and snapshots of a packing. Each figure is drawn
 // once into a cairo context and written as PNG and optionally SVG, so both files
 // show the same picture. API and conventions: docs/figures.md.

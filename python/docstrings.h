@@ -144,7 +144,7 @@ Packing
 
 inline constexpr const char* tap = R"(Tap a deposit `taps` times; return the final deposit.
 
-One tap (SPEC section 3): every y is multiplied by the amplitude, `mc_sweeps`
+One tap (docs/protocol.md section 3): every y is multiplied by the amplitude, `mc_sweeps`
 Monte Carlo sweeps shake the disks with steps up to amplitude - 1, then the
 supports are cleared and the packing deposits again. The same as `silo tap`:
 the same packing, bit for bit, with header keys amplitude, taps (added to the
@@ -172,7 +172,7 @@ Packing
 inline constexpr const char* discharge = R"(Open a centered aperture under a deposit and drain it.
 
 Disks whose center is over the aperture fall through; the engine runs until
-every remaining disk is stable (SPEC section 4). The same as `silo discharge`.
+every remaining disk is stable (docs/protocol.md section 4). The same as `silo discharge`.
 The input is not changed.
 
 Parameters

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Times one reference deposit (N = 1500, W = 24.78) with silo and with the DEM
-# code LAMMPS (Debian package lammps, input ../shared/peers/lammps/in.deposit2d)
+# code LAMMPS (Debian package lammps, input bench/lammps/in.deposit2d)
 # in the same run on the same machine, and prints the ratio.
 # Usage: scripts/bench-vs-lammps.sh [LAMMPS_INPUT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-input=${1:-../shared/peers/lammps/in.deposit2d}
+input=${1:-bench/lammps/in.deposit2d}
 [ -f "$input" ] || { echo "bench-vs-lammps: $input not found (give the LAMMPS input as the first argument)" >&2; exit 1; }
 command -v lmp >/dev/null || { echo "bench-vs-lammps: lmp not found (apt-get install lammps)" >&2; exit 1; }
 work=$(mktemp -d)

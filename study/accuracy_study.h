@@ -1,4 +1,4 @@
-// Speed against accuracy (SPEC section 8): the same small ensemble run under
+// Speed against accuracy (docs/protocol.md section 8): the same small ensemble run under
 // several engine settings (step delta, numeric mode, spatial index), with the
 // cost and the measured observables of each, compared with the most accurate
 // setting. No I/O here: format_accuracy_csv and format_accuracy_markdown give
@@ -29,7 +29,7 @@ struct Accuracy_setting {
   Deposition_options engine;
 };
 
-// The settings of SPEC section 8 without duplicates: delta in {0.1 ... 0.001}
+// The settings of docs/protocol.md section 8 without duplicates: delta in {0.1 ... 0.001}
 // (filtered, grid), numeric double and extended at 0.0062, the Delaunay index at
 // 0.0062, and the reference (delta 0.001, extended, grid), last.
 std::vector<Accuracy_setting> default_accuracy_settings();

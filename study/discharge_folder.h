@@ -1,4 +1,4 @@
-// Discharges on files (SPEC section 4, CONTRACT `silo discharge`): the metadata a
+// Discharges on files (docs/protocol.md section 4, docs/formats.md `silo discharge`): the metadata a
 // discharged packing carries, and the resumable ensemble discharge that the
 // `discharge-ensemble` command and the scene runner share.
 //

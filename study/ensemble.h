@@ -1,4 +1,4 @@
-// Steady-state ensembles by tapping (SPEC section 3): independent chains, one per
+// Steady-state ensembles by tapping (docs/protocol.md section 3): independent chains, one per
 // (amplitude, replica), each starting from an initial deposit, then
 // `equilibration_taps` taps to reach the steady state and `production_taps`
 // taps of which every `save_every`-th deposit is stored. The packing fraction

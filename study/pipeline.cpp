@@ -4,9 +4,9 @@
 //   scene.toml          the effective scene (a rerun with another scene is refused)
 //   ensembles/          tapping ensembles (study/ensemble_folder.h layout); or deposits/ without tapping
 //   discharges/A<A>/    discharged states and manifests per aperture (study/discharge_folder.h)
-//   density/            density CSVs, clogged runs, before and after (CONTRACT columns + stage)
+//   density/            density CSVs, clogged runs, before and after (columns of docs/formats.md + stage)
 //   structure/          per-configuration structure and its distributions ([structure] only)
-//   figures/            PNG and SVG figures of SPEC section 7
+//   figures/            PNG and SVG figures of docs/protocol.md section 7
 //   summary.json        per amplitude and aperture
 //   index.html          the report
 #include "study/pipeline.h"

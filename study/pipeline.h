@@ -156,7 +156,7 @@ void read_amplitude_deposits(Study& study, std::size_t amplitude);
 // The options of analysis::analyse_structure that a [structure] section gives.
 analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& structure);
 
-// 6. Figures of SPEC section 7 (figures/, PNG and SVG); fills study.figures. The figures
+// 6. Figures of docs/protocol.md section 7 (figures/, PNG and SVG); fills study.figures. The figures
 // are drawn in parallel on study_threads(study, control); the files do not depend on the count.
 // Figures are numbered in report order; only those with number % part.count ==
 // part.index are drawn (and none without part.draw), every one is listed: several

@@ -1,4 +1,4 @@
-// Figures (SPEC section 7), summary.json and index.html of a finished study.
+// Figures (docs/protocol.md section 7), summary.json and index.html of a finished study.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -217,7 +217,7 @@ void replica_json(nlohmann::json& j, const analysis::Replica_analysis& r) {
                         {"i2", to_json_or_null(r.heterogeneity.i2)}};
 }
 
-// The fields of silo stats (CONTRACT.md) for one observable of the stored deposits.
+// The fields of silo stats (docs/formats.md) for one observable of the stored deposits.
 nlohmann::json observable_json(const Observable_statistics& o) {
   nlohmann::json j;
   const auto& r = o.stats;

@@ -1,4 +1,4 @@
-// The JSON objects that the commands print (shared/CONTRACT.md), built in one
+// The JSON objects that the commands print (docs/formats.md), built in one
 // place for the command line (apps/cmd_check.cpp, cmd_arches.cpp,
 // cmd_discharge.cpp) and the Python module (python/, which turns them into
 // dicts), so that both report the same keys and the same values. The command

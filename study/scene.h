@@ -1,7 +1,7 @@
 // A scene: everything `silo run` needs to reproduce a study (container, particles,
 // deposition, tapping protocol, discharges, density analysis, per-grain structure,
 // run settings).
-// Pure data with the defaults of shared/CONTRACT.md and SPEC.md; loading and
+// Pure data with the defaults of docs/formats.md and docs/protocol.md; loading and
 // writing TOML lives in study/scene_io.h. Lengths are in disk diameters except
 // the [analysis] lengths, which are in `Scene_analysis::unit`.
 #pragma once
@@ -64,7 +64,7 @@ struct Scene_tapping {
 
 struct Scene_analysis {
   enum class Unit { d, au };
-  static constexpr double au_per_d = analysis::au_per_diameter;  // SPEC section 1: d = 1.61 a.u.
+  static constexpr double au_per_d = analysis::au_per_diameter;  // docs/protocol.md section 1: d = 1.61 a.u.
   static constexpr const char* all_families[5] = {"rings", "sectors", "cone-rings", "semicircle-sectors", "column"};
   Unit unit = Unit::d;
   // Lengths below are in `unit`; to_d() converts to disk diameters.

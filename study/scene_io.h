@@ -1,4 +1,4 @@
-// Scene files (TOML, shared/CONTRACT.md "Scene file"): loading with strict
+// Scene files (TOML, docs/formats.md section 5): loading with strict
 // validation and writing back a complete, re-loadable scene. toml++ stays inside
 // scene_io.cpp. Every error is one line naming the file and the key:
 //   FILE:LINE: <TOML syntax error>

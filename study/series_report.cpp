@@ -132,7 +132,7 @@ analysis::Series_options region_options(const Series_report_options& o, const Se
   return so;
 }
 
-// The fields of one analysed chain (the CONTRACT ones first).
+// The fields of one analysed chain (those of docs/formats.md first).
 nlohmann::json series_json(const analysis::Series_analysis& a, const Series& s, analysis::Verdict verdict,
                            std::size_t acf_lags) {
   nlohmann::json j;

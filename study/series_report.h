@@ -1,4 +1,4 @@
-// The report of `silo stats` (CONTRACT.md): one time series of a CSV file (one row per
+// The report of `silo stats` (docs/formats.md): one time series of a CSV file (one row per
 // tap or per stored deposit), or the chains of one file (--replica-column), analysed by
 // analysis/statistics.h: n, t0, g, n_eff, mean, sem, sem_corrected, verdict and the tests
 // behind it, as one JSON object. Options as the flags of `silo stats`; estimators in

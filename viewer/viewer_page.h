@@ -3,7 +3,7 @@
 // element that embeds it, and whole self-contained pages. The viewer's JavaScript and CSS
 // (viewer/web/) are compiled into the library, so a page is one file that works offline from
 // file:// and needs nothing else. Once drawn, the viewer element carries
-// data-silo-viewer="ready" (CONTRACT.md).
+// data-silo-viewer="ready" (docs/formats.md).
 //
 // Guarantees: positions, radii and cell values are written in shortest round-trip form
 // (a disk's position in the page is its position in the packing); NaN values are written as

@@ -19,7 +19,7 @@ inline std::vector<std::string> split_csv_line(const std::string& line) {
   return fields;
 }
 
-// A decimal or hexadecimal ("0x1.8p+1", CONTRACT.md) floating-point number with
+// A decimal or hexadecimal ("0x1.8p+1", docs/formats.md) floating-point number with
 // an optional sign; nothing else in the field (no spaces). nan and inf parse: callers
 // that need finite values check.
 inline bool parse_double(std::string_view field, double& out) {

@@ -1,4 +1,4 @@
-// Packing file, text version 1 (shared/CONTRACT.md):
+// Packing file, text version 1 (docs/formats.md):
 //   # silo-packing 1
 //   # width=24.78 aperture=0 periodic=0 [key=value ...]
 //   id,x,y,r,s1,s2

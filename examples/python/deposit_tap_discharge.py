@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Deposit, tap and discharge a 2D silo from Python, then plot a snapshot and
-the density of disk centers against the ring radius (SPEC sections 2-7).
+the density of disk centers against the ring radius (docs/protocol.md sections 2-7).
 
 After the README's build:
 
@@ -75,7 +75,7 @@ def main():
               f"clogged {report['clogged']}")
 
     clogged = [run for run in runs if run[2]["clogged"]]
-    # SPEC section 6 averages over the clogged runs; with none, over all runs.
+    # docs/protocol.md section 6 averages over the clogged runs; with none, over all runs.
     sample = clogged or runs
     before_maps = silo.density([run[0] for run in sample], "rings")
     after_maps = silo.density([run[1] for run in sample], "rings")

@@ -1,4 +1,4 @@
-// Arches of hand-built packings whose arches are known (SPEC section 5,
+// Arches of hand-built packings whose arches are known (docs/protocol.md section 5,
 // docs/arches.md). Positions are exact contacts built from angles, and every disk is
 // in equilibrium on its recorded supports, so each packing is one the engine could write.
 #include <gtest/gtest.h>

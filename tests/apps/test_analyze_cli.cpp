@@ -1,5 +1,5 @@
 // End-to-end tests of `silo analyze` and `silo validate-areas` through the built binary:
-// a CSV with the CONTRACT columns on good input; on bad input a non-zero exit, one line on
+// a CSV with the columns of docs/formats.md on good input; on bad input a non-zero exit, one line on
 // stderr naming the flag or file, and no output file.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // End-to-end tests of `silo discharge` and `silo discharge-ensemble`
-// (CONTRACT.md): JSON on stdout, output header, one-line errors with no output
+// (docs/formats.md): JSON on stdout, output header, one-line errors with no output
 // file, thread-count independence and resumption of the ensemble.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

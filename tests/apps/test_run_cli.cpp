@@ -44,7 +44,7 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
   ASSERT_FALSE(summary["results"].empty());
-  // The chain statistics of every amplitude (CONTRACT: the fields of silo stats).
+  // The chain statistics of every amplitude (docs/formats.md: the fields of silo stats).
   for (const auto& a : summary["amplitudes"]) {
     for (const char* k : {"n", "t0", "g", "tau_int", "n_eff", "mean", "sem", "sem_corrected", "verdict", "warnings",
                           "statistics", "chains", "production_start"})

@@ -1,4 +1,4 @@
-// End-to-end test of `silo stats`: the CONTRACT fields for a series file, the verdicts
+// End-to-end test of `silo stats`: the fields of docs/formats.md for a series file, the verdicts
 // (stationary, drifting with the tap of the jump, frozen by values and by positions), the
 // same numbers as the library, and one-line errors naming the file, line or column.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// End-to-end test of `silo structure`: the files and columns of CONTRACT.md, values that
+// End-to-end test of `silo structure`: the files and columns of docs/formats.md, values that
 // agree with the packing (cell areas tile the region, local_phi = pi r^2 / cell_area,
 // coordination equals a brute-force pair count), and one-line errors with nothing written.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Discharge through the aperture (SPEC section 4): hand-built scenes with known
+// Discharge through the aperture (docs/protocol.md section 4): hand-built scenes with known
 // outcomes, conservation and validity on real deposits, determinism.
 #include <gtest/gtest.h>
 
@@ -192,7 +192,7 @@ TEST(Discharge, DiskOnAFallingDiskRollsToTheBase) {
   }
 }
 
-// SPEC section 4: a disk rolling over small disks in and beside the opening
+// docs/protocol.md section 4: a disk rolling over small disks in and beside the opening
 // meets the base beside it, an ordinary base contact. Opening (4.7, 5.3); a
 // small arch A, j, B (r = 0.2) blocks it; a unit disk dropped left of j's top
 // lands on j, rolls onto A (lower than j), and reaches the base level y = 0.5

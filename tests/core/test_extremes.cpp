@@ -1,4 +1,4 @@
-// Stability at the extremes (SPEC section 8): tiny and large delta, amplitudes
+// Stability at the extremes (docs/protocol.md section 8): tiny and large delta, amplitudes
 // close to 1 and large, apertures barely wider than a disk and nearly the whole
 // base, a single column, a very tall bed, exactly tangent and exactly stacked
 // disks, coordinates far from the origin. Each must finish (no hang), keep every

@@ -108,7 +108,7 @@ TEST(Lockstep, DischargesMatchEagerAfterTaps) {
   }
 }
 
-// SPEC section 8 (very tall packings): a lone disk at y = 1e13 over a small bed.
+// docs/protocol.md section 8 (very tall packings): a lone disk at y = 1e13 over a small bed.
 // Its fall takes 1.6e15 sweeps; the lazy run examines it a few dozen times
 // (each examination halves its distance) instead of moving it.
 TEST(Lockstep, LoneDiskFarAboveCostsFewExaminations) {

@@ -1,4 +1,4 @@
-// Each move of SPEC section 2 against hand-computed positions, and the three
+// Each move of docs/protocol.md section 2 against hand-computed positions, and the three
 // traps, one step at a time through Single_stepper.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Tapping (SPEC section 3): expansion from the base, Monte Carlo moves that never
+// Tapping (docs/protocol.md section 3): expansion from the base, Monte Carlo moves that never
 // create overlaps, a tap that keeps every disk and ends in a valid deposit.
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // Every element <div class="silo-viewer"> holds its data in a child
 // <script type="application/json" class="silo-viewer-data"> (the data model of docs/viewer.md).
 // Once the first snapshot has been drawn and painted, the element gets
-// data-silo-viewer="ready" (CONTRACT.md); on bad data it gets data-silo-viewer="error" and
+// data-silo-viewer="ready" (docs/formats.md); on bad data it gets data-silo-viewer="error" and
 // shows the message. Hand-written, no dependencies: the page works offline from file://.
 //
 // Why a canvas and not SVG: with 6000 disks, panning an SVG drawing cost 60-76 ms of CPU per
