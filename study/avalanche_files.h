@@ -1,0 +1,69 @@
+// The files of an avalanche sequence (`silo avalanches`, docs/clogging.md): the
+// sequence of core/unclog.h run on a deposit, one row per avalanche with the
+// geometry of the arch that ended it, written to a folder:
+//   DIR/avalanches.csv      one row per avalanche (avalanches_csv_header)
+//   DIR/sequence.json       the summary (sequence_json), also the last line on stdout
+//   DIR/state_0001.packing  with save_states: the bed after the first clog, ...
+// Every file is written atomically; the CSV and the JSON at the end, so a
+// folder with avalanches.csv holds a finished sequence.
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/clogging.h"
+#include "core/packing.h"
+#include "core/unclog.h"
+
+namespace silo::study {
+
+struct Avalanche_run {
+  Sequence_options options;
+  std::string source;  // the deposit's file, for the summary
+  bool save_states = false;
+};
+
+struct Avalanche_row {
+  Avalanche avalanche;
+  analysis::Arch_geometry arch;  // the blocking arch of the clog that ended it (disks = 0: none)
+  double bed_height = 0;         // analysis::bed_height of the bed the avalanche started from
+  std::size_t clogs = 0;         // clogs so far, this one included
+  std::string state_file;        // with save_states and a clog: its file name in the folder
+};
+
+struct Avalanche_sequence {
+  std::size_t initial = 0;  // disks of the deposit
+  std::vector<Avalanche_row> rows;
+  Sequence_end end = Sequence_end::clogs;
+};
+
+// "state_0001.packing" for the first clog.
+std::string state_file_name(std::size_t clog);
+
+// Refuses (silo::Error naming `name` and the path) a folder that holds the files
+// of a sequence (avalanches.csv, sequence.json, state_*.packing) or a path that
+// is not a folder; creates it if missing.
+void require_fresh_sequence_folder(const std::filesystem::path& dir, const std::string& name);
+
+// Runs the sequence on `packing` (in place) and writes the folder. `row_done` is
+// called after every avalanche (progress; it may throw to stop).
+Avalanche_sequence run_avalanche_folder(Packing& packing, const Avalanche_run& run, const std::filesystem::path& dir,
+                                        const std::function<void(const Avalanche_row&)>& row_done = {});
+
+// The same without files (states not written): the rows of the sequence.
+Avalanche_sequence run_avalanche_rows(Packing& packing, const Avalanche_run& run,
+                                      const std::function<void(const Avalanche_row&, const Packing&)>& row_done = {});
+
+extern const char* const avalanches_csv_header;
+std::string avalanches_csv(const Avalanche_sequence& sequence);
+// The rows read back from avalanches.csv (the fields the statistics use); throws
+// silo::Error "FILE:LINE: ..." on a malformed file.
+std::vector<Avalanche_row> read_avalanches_csv(const std::filesystem::path& file);
+
+// The summary: parameters, counts, end, and the statistics of the sequence.
+nlohmann::json sequence_json(const Avalanche_sequence& sequence, const Avalanche_run& run);
+
+}  // namespace silo::study
