@@ -38,7 +38,7 @@ struct Ensemble_args {
   double bulk_margin = 2.0;
   std::string out;
   bool quiet = false;
-  long long stop_after_taps = -1, abort_after_taps = -1;
+  long long stop_after_taps = -1;
   Engine_flags engine;
 };
 
@@ -96,7 +96,6 @@ study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
     o.start_description = "random filling";
   }
   o.stop_after_taps = a.stop_after_taps;
-  o.abort_after_taps = a.abort_after_taps;
   return o;
 }
 
@@ -164,7 +163,6 @@ void setup(CLI::App& cmd) {
   cmd.add_option("--out", a->out, "ensemble folder (created, or resumed if it exists)")->required();
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd.add_option("--stop-after-taps", a->stop_after_taps, "test hook: stop each chain after N taps")->group("");
-  cmd.add_option("--abort-after-taps", a->abort_after_taps, "test hook: die (like SIGKILL) after N taps")->group("");
   a->engine.add_to(cmd);
   cmd.callback([a] { run(*a); });
 }

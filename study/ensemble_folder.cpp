@@ -5,7 +5,6 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -315,9 +314,7 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
 
   Chain_callbacks cb;
   cb.tap_done = [&](const Chain_id&, const Tap_record&) {
-    const std::int64_t done = ++taps_here;
-    if (o.abort_after_taps >= 0 && done >= o.abort_after_taps) std::_Exit(137);
-    bar.advance(static_cast<double>(done));
+    bar.advance(static_cast<double>(++taps_here));
   };
   // The chains' files are written (and synced) in order on the writer's thread while
   // the chains tap on; every one is in place when this call returns.

@@ -38,8 +38,7 @@ struct Ensemble_folder_options {
   std::string start_description;
   // Indices (Chain_id::index) of the chains this call runs; empty = all.
   std::vector<std::size_t> chains;
-  std::int64_t stop_after_taps = -1;   // test hook: each chain stops after this many taps in this run
-  std::int64_t abort_after_taps = -1;  // test hook: the process dies (_Exit 137) after this many taps
+  std::int64_t stop_after_taps = -1;  // test hook: each chain stops after this many taps in this run
 };
 
 struct Chain_summary {
@@ -58,7 +57,9 @@ struct Ensemble_folder_result {
 };
 
 // Runs (or resumes) the ensemble, or the chains it selects, into options.out.
-// Progress: one task "ensemble" counting taps. A stop request ends every chain
+// Progress: one task "ensemble" counting taps, advanced (on the tapping chain's
+// thread, under the task's lock) right after each tap and before that tap's files
+// are written; nothing here ends the process. A stop request ends every chain
 // after its current tap (checkpoint written); the result is then incomplete.
 Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& options, const Run_control& control = {});
 

@@ -32,6 +32,13 @@ foreach(layer geometry core analysis plot viewer study apps)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${slow_labels})
   endif()
 endforeach()
+# The crash hook of the kill-and-resume test of the study layer is a program of its own
+# (tests/study/helpers/kill_after_taps.cpp): no library ends the process.
+add_executable(kill_after_taps ${CMAKE_CURRENT_SOURCE_DIR}/study/helpers/kill_after_taps.cpp)
+silo_configure_target(kill_after_taps)
+target_link_libraries(kill_after_taps PRIVATE silo_study)
+add_dependencies(test_study kill_after_taps)
+target_compile_definitions(test_study PRIVATE SILO_KILL_AFTER_TAPS="$<TARGET_FILE:kill_after_taps>")
 # The SIGINT handler and the progress printer are part of the tool, not of a library: their unit tests compile them in.
 target_sources(test_apps PRIVATE ${PROJECT_SOURCE_DIR}/apps/stop_signal.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
 

@@ -159,16 +159,6 @@ TEST_F(TapCli, EnsembleIsTheSameForOneAndTwoThreadsAndAfterResume) {
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(tree(d / "resumed"), reference);
 
-  // Killed (no checkpoint for the last taps, as after SIGKILL) twice, then resumed.
-  const Cli_run killed = silo(ensemble_args + " --threads 2 --abort-after-taps 7 --out " + (d / "killed").string(), d);
-  EXPECT_EQ(killed.status, 137);
-  const Cli_run killed2 =
-      silo(ensemble_args + " --threads 1 --abort-after-taps 11 --out " + (d / "killed").string(), d);
-  EXPECT_EQ(killed2.status, 137);
-  const Cli_run finished = silo(ensemble_args + " --threads 2 --out " + (d / "killed").string(), d);
-  ASSERT_EQ(finished.status, 0) << finished.err;
-  EXPECT_EQ(tree(d / "killed"), reference);
-
   // A finished folder run again stays the same; other parameters are refused.
   EXPECT_EQ(silo(ensemble_args + " --out " + (d / "one").string(), d).status, 0);
   EXPECT_EQ(tree(d / "one"), reference);
