@@ -18,7 +18,11 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "core/validate.h"
-#include "core/wake_queue.h"
+#include "core/engine/free_fall_group.h"
+#include "core/engine/index_view.h"
+#include "core/engine/near_lists.h"
+#include "core/engine/turn.h"
+#include "core/engine/types.h"
 #include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
@@ -28,20 +32,11 @@ namespace silo {
 namespace {
 
 using geo::Point;
+using engine::Candidate, engine::Event, engine::Event_angle, engine::Free_fall_group, engine::Generic_index,
+    engine::Grid_index_view, engine::Growing_buffer, engine::Near_list, engine::Sweep_key, engine::Turn,
+    engine::Verdict, engine::key_less, engine::precedes, engine::rests, engine::stale_sweep, engine::turn_verdict;
 
 constexpr double two_pi = 2.0 * M_PI;
-
-enum class Event { none, step, support_end, disk, wall, base };
-
-struct Candidate {
-  int id;
-  double shift;
-};
-
-// The canonical order of candidates (id, then image shift). Events at the same
-// parameter go to the earlier candidate in this order, so the result does not
-// depend on the order in which an index backend reports them (and needs no sort).
-bool precedes(const Candidate& a, const Candidate& b) { return a.id < b.id || (a.id == b.id && a.shift < b.shift); }
 
 // Numeric policies (Deposition_options::numeric): the number type of the
 // constructions and whether the predicates fall back to exact arithmetic.
@@ -56,67 +51,6 @@ struct Plain_policy {
 struct Extended_policy {
   using Real = long double;
   static constexpr bool exact = true;
-};
-
-// Position in the sweep order: center height at the start of the sweep, then id.
-struct Sweep_key {
-  double y;
-  int id;
-};
-// A disk with these supports is stable: on the base, or on two supports.
-bool rests(Support s1, Support s2) { return s1 == support_base || (s1 != support_none && s2 != support_none); }
-
-bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.id < b.id); }
-
-// A sequence whose storage only grows (the engine's per-sweep lists): size
-// changes write no elements and free nothing, and push_back's capacity check is
-// inline with its growth out of line.
-template <class T>
-struct Growing_buffer {
-  std::vector<T> buf;
-  std::size_t n = 0;
-  T* data() { return buf.data(); }
-  const T* data() const { return buf.data(); }
-  T* begin() { return buf.data(); }
-  T* end() { return buf.data() + n; }
-  const T* begin() const { return buf.data(); }
-  const T* end() const { return buf.data() + n; }
-  std::size_t size() const { return n; }
-  bool empty() const { return n == 0; }
-  T& operator[](std::size_t k) { return buf[k]; }
-  const T& operator[](std::size_t k) const { return buf[k]; }
-  // m elements; those beyond the old size are unspecified (to be written).
-  void resize(std::size_t m) {
-    if (buf.size() < m) grow(m);
-    n = m;
-  }
-  void push_back(const T& v) {
-    if (n == buf.size()) grow(n + 1);
-    buf[n++] = v;
-  }
-  [[gnu::noinline]] void grow(std::size_t m) { buf.resize(std::max<std::size_t>({m, 2 * buf.size(), 64})); }
-};
-
-constexpr std::int64_t stale_sweep = std::numeric_limits<std::int64_t>::min() / 4;
-
-// Per disk (one cache line): its near list, entries[0, n) (gather; entries
-// only grows), the sweep it was built (lists built before the engine's
-// near_epoch_ are stale), the disk's moves so far, the list's own skin and the
-// last count moves + sweep it serves for (limit, from the skin: serving_count).
-struct alignas(64) Near_list {
-  std::int64_t built = stale_sweep;
-  std::int64_t moves = 0, limit = 0;
-  double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild_near_list)
-  std::size_t n = 0;
-  std::vector<Candidate> entries;
-  std::span<const Candidate> list() const { return {entries.data(), n}; }
-  // A new list's state, keeping the entries' storage.
-  void clear() {
-    built = stale_sweep;
-    moves = limit = 0;
-    skin = 0;
-    n = 0;
-  }
 };
 
 // Storage one engine run hands on to the next on the same thread (a chain of
@@ -141,250 +75,6 @@ geo::Cell_grid take_grid(double width, bool periodic, double cell, std::size_t n
 // (The last grid given is the first taken.)
 void give_grid(geo::Cell_grid&& g) {
   if (engine_spares.grids.size() < 4) engine_spares.grids.push_back(std::move(g));
-}
-
-// The engine's view of an index backend: the grid is used directly (inline
-// queries); any other backend through the Spatial_index interface.
-class Generic_index {
- public:
-  explicit Generic_index(std::unique_ptr<geo::Spatial_index> index) : index_(std::move(index)) {}
-  void insert(int id, Point p) { index_->insert(id, p); }
-  void move(int id, Point p) { index_->move(id, p); }
-  void remove(int id) { index_->remove(id); }
-  // Calls f(id, shift) for every stored point within radius of p (f must not query again).
-  template <class F>
-  void for_each_within(Point p, double radius, F&& f, int near_id = -1) const {
-    buffer_.clear();
-    index_->query(p, radius, near_id, buffer_);
-    for (const auto& nb : buffer_) f(nb.id, nb.shift_x);
-  }
-  // The same, returning a distance that every point not reported is beyond
-  // (Cell_grid::for_each_within_clear; here only the radius is known).
-  template <class F>
-  double for_each_within_clear(Point p, double radius, F&& f, int near_id = -1) const {
-    for_each_within(p, radius, f, near_id);
-    return radius;
-  }
-
- private:
-  std::unique_ptr<geo::Spatial_index> index_;
-  mutable std::vector<geo::Neighbor> buffer_;
-};
-
-struct Grid_index_view : geo::Cell_grid {
-  using geo::Cell_grid::Cell_grid;
-  explicit Grid_index_view(geo::Cell_grid&& g) : geo::Cell_grid(std::move(g)) {}
-  template <class F>
-  void for_each_within(Point p, double radius, F&& f, int /*near_id*/ = -1) const {
-    geo::Cell_grid::for_each_within(p, radius, f);
-  }
-  template <class F>
-  double for_each_within_clear(Point p, double radius, F&& f, int /*near_id*/ = -1) const {
-    return geo::Cell_grid::for_each_within_clear(p, radius, f);
-  }
-};
-
-// The lock-step free-fall group: disks in free fall that the sweeps do not move.
-// A member that started its fall (anchor a, step count 0) at sweep `base` is at
-// a - (s - base) delta at the start of sweep s: the eager fall's own formula.
-// Members are kept at fixed positions in a frame that falls delta per sweep
-// (frame y = y + s delta), where they do not move; the group keeps the wake-up
-// schedule (core/wake_queue.h: (sweep, id) smallest first, stale entries skipped).
-class Free_fall_group {
- public:
-  Free_fall_group(geo::Cell_grid&& frame, std::size_t n)
-      : frame_(std::move(frame)), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
-  // The frame's grid, for the spares (the group is not used after this).
-  geo::Cell_grid&& release_frame() { return std::move(frame_); }
-
-  bool contains(int g) const { return member_[g] != 0; }
-  std::size_t size() const { return count_; }
-  bool empty() const { return count_ == 0; }
-  std::int64_t base_sweep(int g) const { return base_[g]; }
-
-  void join(int g, std::int64_t base, Point frame_position) {
-    member_[g] = 1;
-    base_[g] = base;
-    scheduled_[g] = std::numeric_limits<std::int64_t>::max();
-    frame_.insert(g, frame_position);
-    ++count_;
-  }
-  void leave(int g) {
-    member_[g] = 0;
-    frame_.remove(g);
-    --count_;
-  }
-  // Examine member g at the start of `sweep` at the latest.
-  void schedule_by(int g, std::int64_t sweep) {
-    if (sweep >= scheduled_[g]) return;
-    scheduled_[g] = sweep;
-    queue_.push(sweep, g);
-  }
-  // The next member due for examination at `sweep` (false if none).
-  bool pop_due(std::int64_t sweep, int& g) {
-    Wake_queue::Wake w;
-    while (queue_.pop(sweep, w)) {
-      if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
-      scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
-      g = w.id;
-      return true;
-    }
-    return false;
-  }
-  // Earliest scheduled examination (the largest sweep if none is queued).
-  std::int64_t next_due() const {
-    return queue_.min_sweep();
-  }
-  // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
-  template <class F>
-  void for_each_near(Point p, double radius, F&& f) const {
-    frame_.for_each_within(p, radius, f);
-  }
-
- private:
-  geo::Cell_grid frame_;
-  std::vector<std::int64_t> base_, scheduled_;
-  std::vector<char> member_;
-  Wake_queue queue_;
-  std::size_t count_ = 0;
-};
-
-// The order of crossing angles without atan2 (find_roll_event). swept_angle(v,
-// w, dir) is a = atan2(y, x), y = cross(v, w) dir, x = dot(v, w), plus 2 pi if
-// negative; the roll search only compares such angles (with each other, with
-// the step's angle a_step < 1 and with the tangent tolerance), and nothing after
-// it reads the event's angle. For x > 0 the tangent t = |y| / x orders them:
-//  - ahead (y >= 0, -0 included): a = atan2(y, x) in [0, pi/2], a = atan(y / x)
-//    within an ulp (glibc's atan2 and tan are accurate to about an ulp);
-//  - behind (y < 0): a = fl(2 pi - atan(t)) in [3 pi / 2, 2 pi], above any
-//    angle of the step (< 1); dist0(a) = 2 pi - a is exact (Sterbenz) and
-//    within 2^-51 (half an ulp of 2 pi) of atan(t), times 1 +- 2^-52;
-//  - x <= 0 (or t too small to be normal): unknown, atan2 decides.
-// t itself is y / x to half an ulp. Decisions (turn_verdict) are taken only
-// where the tangents differ by far more than these errors (relative margin
-// turn_mu where both sides are angles known to an ulp relative: atan is
-// increasing and, on [0, 1.6], its slope 1 / (1 + t^2) is at least 1 / 3.6, so
-// a relative gap mu in t leaves a relative gap of at least mu / 3.6 in the
-// angles, far above 2 ulps; absolute margin turn_tau where an angle is known
-// only to 2^-51 absolute, the tangents then being at most 1, slope at least
-// 1 / 2). In between atan2 is computed and compared exactly as before, so every
-// decision, ties (which need equal angles, so fall in between) included, is the
-// atan2 comparison's.
-template <class Real>
-struct Turn {
-  Real t = 0;
-  int kind = 0;  // +1 ahead, -1 behind, 0 unknown
-  static Turn of(geo::Vec<Real> v, geo::Vec<Real> w, int dir) {
-    const Real cross = v.x * w.y - v.y * w.x;  // (swept_angle's expressions)
-    const Real dot = v.x * w.x + v.y * w.y;
-    const Real y = cross * dir, x = dot;
-    Turn r;
-    if (x > 0) {
-      if (y >= 0) {
-        r.t = y / x;
-        r.kind = 1;
-      } else {
-        r.t = -y / x;
-        r.kind = r.t >= std::numeric_limits<Real>::min() ? -1 : 0;
-      }
-    }
-    return r;
-  }
-};
-constexpr double turn_mu = 1e-12, turn_tau = 1e-13;
-
-// The event angle of the roll search as far as it is known: `tan`, the tangent
-// of its angle (t above; NaN: none, comparisons go to atan2), and whether
-// e.angle holds the angle itself (else w is the offset of the crossing taken,
-// whose swept_angle gives it: settle, when a comparison needs it).
-template <class Real>
-struct Event_angle {
-  Real tan;
-  bool is_known = true;
-  geo::Vec<Real> w;
-  Real t_P = 0, t_Q = 0;  // the tangents of the crossings of the last turn_verdict
-  void take(geo::Vec<Real> w_taken, Real t) {
-    w = w_taken;
-    tan = t;
-    is_known = false;
-  }
-  void set_known(const Turn<Real>& k) {
-    tan = k.kind > 0 ? k.t : std::numeric_limits<Real>::quiet_NaN();
-    is_known = true;
-  }
-  void settle(geo::Vec<Real> v, int dir, Real& angle) {
-    if (is_known) return;
-    angle = geo::swept_angle<Real>(v, w, dir);
-    is_known = true;
-  }
-  // +1: the crossing's angle certainly exceeds the event's; -1: certainly below it; 0: unknown.
-  int versus(const Turn<Real>& k) const {
-    if (k.kind < 0) return 1;  // behind: above the step's angle
-    if (k.kind == 0) return 0;
-    if (k.t > tan * Real(1 + turn_mu) + std::numeric_limits<Real>::min()) return 1;
-    if (k.t < tan * Real(1 - turn_mu)) return -1;
-    return 0;
-  }
-};
-
-enum class Verdict { reject, take_P, take_Q, exact };
-
-// What the atan2 comparisons of find_roll_event decide for the crossings P, Q
-// (offsets oP, oQ from the support's center) of one candidate, when that is
-// certain (see Turn); exact: compute the angles. Only for a step angle below 1
-// (then every event angle is below 1, below any angle behind or with x <= 0).
-//  - Touching: the crossing with the larger dist0 (tangents apart by turn_tau,
-//    both at most 1); skipped if behind (dist0 within the tangent tolerance or
-//    its angle above the event's) or if its dist0 is certainly within the
-//    tangent tolerance; else it must be certainly beyond the tolerance (atan t
-//    >= t - t^3 / 3) and certainly below or above the event's angle.
-//  - Not touching: the crossings not far (chord) certainly above the event's
-//    angle are dropped; of the rest, one certainly below it is taken; two
-//    certainly below it are ordered by their tangents (margin turn_mu: the
-//    smaller angle, so never a tie).
-template <class Real>
-Verdict turn_verdict(bool touching, bool far_P, bool far_Q, geo::Vec<Real> v, geo::Vec<Real> oP, geo::Vec<Real> oQ,
-                     int dir, Real tangent_angle, Event_angle<Real>& ev) {
-  if (touching) {
-    const Turn<Real> p = Turn<Real>::of(v, oP, dir), q = Turn<Real>::of(v, oQ, dir);
-    if (p.kind == 0 || q.kind == 0 || p.t > 1 || q.t > 1) return Verdict::exact;
-    bool P_farther;
-    if (p.t > q.t + Real(turn_tau))
-      P_farther = true;
-    else if (q.t > p.t + Real(turn_tau))
-      P_farther = false;
-    else
-      return Verdict::exact;
-    const Turn<Real>& k = P_farther ? p : q;
-    if (k.kind < 0 || k.t + Real(turn_tau) < tangent_angle) return Verdict::reject;
-    if (!(k.t - k.t * k.t * k.t / 3 - Real(turn_tau) > tangent_angle)) return Verdict::exact;
-    const int r = ev.versus(k);
-    if (r > 0) return Verdict::reject;
-    if (r == 0) return Verdict::exact;
-    ev.t_P = p.t;
-    ev.t_Q = q.t;
-    return P_farther ? Verdict::take_P : Verdict::take_Q;
-  }
-  if (far_P || far_Q) {  // (not both: the caller skips those)
-    const Turn<Real> k = Turn<Real>::of(v, far_P ? oQ : oP, dir);
-    const int r = ev.versus(k);
-    if (r > 0) return Verdict::reject;
-    if (r == 0) return Verdict::exact;
-    ev.t_P = ev.t_Q = k.t;
-    return far_P ? Verdict::take_Q : Verdict::take_P;
-  }
-  const Turn<Real> p = Turn<Real>::of(v, oP, dir), q = Turn<Real>::of(v, oQ, dir);
-  const int rp = ev.versus(p), rq = ev.versus(q);
-  ev.t_P = p.t;
-  ev.t_Q = q.t;
-  if (rp > 0 && rq > 0) return Verdict::reject;
-  if (rp > 0) return rq < 0 ? Verdict::take_Q : Verdict::exact;
-  if (rq > 0) return rp < 0 ? Verdict::take_P : Verdict::exact;
-  if (rp < 0 && rq < 0) {
-    if (p.t < q.t * Real(1 - turn_mu)) return Verdict::take_P;
-    if (p.t > q.t * Real(1 + turn_mu)) return Verdict::take_Q;
-  }
-  return Verdict::exact;
 }
 
 // The first event of a roll (find_roll_event) and what it does (apply_roll).
@@ -693,7 +383,7 @@ class Engine final : public Engine_base {
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
       if (member[i]) {
-        group_->join(id, 0, center(id));
+        group_->add_member(id, 0, center(id));
         dormant_.push_back({p_.y[i] - p_.r[i], id});
       } else {
         index_.insert(id, center(id));
@@ -872,7 +562,7 @@ class Engine final : public Engine_base {
     const std::int64_t base = group_->base_sweep(g);
     p_.y[g] = member_y(g, sweep_);
     steps_[g] = sweep_ - base;
-    group_->leave(g);
+    group_->remove_member(g);
     index_.insert(g, center(g));
     on_insert(g);
     activate(g);
@@ -1334,7 +1024,7 @@ class Engine final : public Engine_base {
     }
     const double y_new = event == Event::step ? target : event == Event::base ? ri : contact_y;
     if (over_hole && y_new < ri) {
-      leave(i);
+      exit_through_aperture(i);
       return false;
     }
     const int hit_id = hit ? hit->id : -1;
@@ -1651,7 +1341,7 @@ class Engine final : public Engine_base {
     // Blocked at once: no displacement, so nobody is released (trap 1).
     if (e.base_block) {
       if (over_aperture(xi))
-        leave(i);
+        exit_through_aperture(i);
       else {
         p_.s1[i] = support_base;
         p_.s2[i] = support_none;
@@ -1688,7 +1378,7 @@ class Engine final : public Engine_base {
       ny = static_cast<double>(e.hit_pos.y);
     }
     if (e.event == Event::base && over_aperture(nx)) {
-      leave(i);
+      exit_through_aperture(i);
       return;
     }
     if (periodic_) nx -= width_ * std::floor(nx / width_);
@@ -1752,7 +1442,7 @@ class Engine final : public Engine_base {
     activate(d);
   }
 
-  void leave(int i) {
+  void exit_through_aperture(int i) {
     removed_[i] = 1;
     lockstep_[i] = 0;
     moved_this_sweep_ = true;

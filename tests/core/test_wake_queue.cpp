@@ -1,4 +1,4 @@
-// The lock-step group's wake-up schedule (core/wake_queue.h) takes entries out
+// The lock-step group's wake-up schedule (core/engine/wake_queue.h) takes entries out
 // in exactly the order of a binary heap under (sweep, id), and reports the
 // same smallest sweep, over random pushes (near, far, into the sweep being
 // taken out, before it), takes and jumps.
@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "core/random.h"
-#include "core/wake_queue.h"
+#include "core/engine/wake_queue.h"
 
 namespace silo {
 namespace {
+
+using engine::Wake_queue;
 
 struct Heap_queue {
   std::vector<Wake_queue::Wake> q;

@@ -1,4 +1,4 @@
-// The wake-up schedule of the lock-step group (core/deposition.cpp,
+// The wake-up schedule of the lock-step group (core/engine/free_fall_group.h,
 // Free_fall_group): a multiset of (sweep, id) entries taken out smallest first
 // (by sweep, then id), exactly as a binary heap under that order would give
 // them, but with a bucket per sweep for the next `span` sweeps (a push there is
@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-namespace silo {
+namespace silo::engine {
 
 class Wake_queue {
  public:
@@ -117,4 +117,4 @@ class Wake_queue {
   std::vector<Wake> far_;                       // heap: the other entries
 };
 
-}  // namespace silo
+}  // namespace silo::engine

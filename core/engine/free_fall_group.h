@@ -1,0 +1,83 @@
+// The lock-step scheduler: the free-fall group and its wake-up schedule
+// (core/engine/wake_queue.h). The engine's examinations of its members are in
+// core/deposition.cpp (examine_due_members, wake, on_deviation); docs/model.md,
+// "Lock-step free fall", proves the lazy run gives the eager run's bits.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/engine/wake_queue.h"
+#include "geometry/cell_grid.h"
+
+namespace silo::engine {
+
+using geo::Point;
+
+// The lock-step free-fall group: disks in free fall that the sweeps do not move.
+// A member that started its fall (anchor a, step count 0) at sweep `base` is at
+// a - (s - base) delta at the start of sweep s: the eager fall's own formula.
+// Members are kept at fixed positions in a frame that falls delta per sweep
+// (frame y = y + s delta), where they do not move; the group keeps the wake-up
+// schedule (core/engine/wake_queue.h: (sweep, id) smallest first, stale entries skipped).
+class Free_fall_group {
+ public:
+  Free_fall_group(geo::Cell_grid&& frame, std::size_t n)
+      : frame_(std::move(frame)), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
+  // The frame's grid, for the spares (the group is not used after this).
+  geo::Cell_grid&& release_frame() { return std::move(frame_); }
+
+  bool contains(int g) const { return member_[g] != 0; }
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  std::int64_t base_sweep(int g) const { return base_[g]; }
+
+  void add_member(int g, std::int64_t base, Point frame_position) {
+    member_[g] = 1;
+    base_[g] = base;
+    scheduled_[g] = std::numeric_limits<std::int64_t>::max();
+    frame_.insert(g, frame_position);
+    ++count_;
+  }
+  void remove_member(int g) {
+    member_[g] = 0;
+    frame_.remove(g);
+    --count_;
+  }
+  // Examine member g at the start of `sweep` at the latest.
+  void schedule_by(int g, std::int64_t sweep) {
+    if (sweep >= scheduled_[g]) return;
+    scheduled_[g] = sweep;
+    queue_.push(sweep, g);
+  }
+  // The next member due for examination at `sweep` (false if none).
+  bool pop_due(std::int64_t sweep, int& g) {
+    Wake_queue::Wake w;
+    while (queue_.pop(sweep, w)) {
+      if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
+      scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
+      g = w.id;
+      return true;
+    }
+    return false;
+  }
+  // Earliest scheduled examination (the largest sweep if none is queued).
+  std::int64_t next_due() const {
+    return queue_.min_sweep();
+  }
+  // Calls f(id, shift) for the members whose frame position lies within `radius` of frame point p.
+  template <class F>
+  void for_each_near(Point p, double radius, F&& f) const {
+    frame_.for_each_within(p, radius, f);
+  }
+
+ private:
+  geo::Cell_grid frame_;
+  std::vector<std::int64_t> base_, scheduled_;
+  std::vector<char> member_;
+  Wake_queue queue_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace silo::engine
