@@ -9,6 +9,7 @@
 #include "analysis/packing_fraction.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/csv.h"
 #include "core/io/packing_io.h"
 
 namespace silo::study {
@@ -111,15 +112,6 @@ std::string avalanches_csv(const Avalanche_sequence& seq) {
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 template <class T>
 T parse_integer(const std::string& s, const std::string& where) {
   T v{};
@@ -131,8 +123,7 @@ T parse_integer(const std::string& s, const std::string& where) {
 double parse_number(const std::string& s, const std::string& where) {
   if (s.empty()) return NAN;
   double v = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
+  if (!io::parse_double(s, v) || !std::isfinite(v))
     throw Error(where + ": '" + s + "' is not a finite number");
   return v;
 }
@@ -151,7 +142,7 @@ std::vector<Avalanche_row> read_avalanches_csv(const fs::path& file) {
     ++number;
     if (line.empty()) continue;
     const std::string where = file.string() + ":" + std::to_string(number);
-    const auto f = split(line);
+    const auto f = io::split_csv_line(line);
     if (f.size() != 15) throw Error(where + ": " + std::to_string(f.size()) + " fields, expected 15");
     Avalanche_row row;
     Avalanche& a = row.avalanche;
