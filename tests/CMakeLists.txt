@@ -85,3 +85,8 @@ if(SILO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
     set_tests_properties(mpi_${case} PROPERTIES LABELS "apps;mpi" TIMEOUT 300)
   endforeach()
 endif()
+
+# The docs stand on their own (label `docs`): nothing refers outside the repository, links
+# between docs and the paths they name resolve, docs/ARCHITECTURE.md keeps short paragraphs.
+add_test(NAME docs_standalone COMMAND ${SILO_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_standalone PROPERTIES LABELS docs TIMEOUT 60)
