@@ -1,4 +1,4 @@
-// Discharge benchmarks (docs/performance-discharge.md): one discharge of the
+// Discharge benchmarks (docs/performance-tapping.md): one discharge of the
 // reference deposit (N = 1500, W = 24.78, random filling, seed 1) at D = 2.5,
 // and the same for a 6000-disk silo of the same width, reported per removed
 // disk so that the cost of the static bulk far above the outlet shows; plus the

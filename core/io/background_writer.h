@@ -3,7 +3,7 @@
 // syncs. A tapping chain stores a deposit, its records and its checkpoint every
 // save_every taps, each synced (about 4 ms of waiting per file on the study's VM):
 // written from the chain's thread, that waiting left a core idle
-// (docs/performance-tapping.md, branch pipe2).
+// (docs/performance-tapping.md, "Decisions: around the engine").
 //
 // Guarantees:
 //  - the files are written one at a time in the order of write(): a file is
