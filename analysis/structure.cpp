@@ -264,9 +264,11 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
     }
   }
   s.psi6.resize(n);
+  s.psi6_complex.resize(n);
   std::complex<double> total = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::complex<double> psi = weight[i] > 0 ? sum[i] / weight[i] : 0.0;
+    s.psi6_complex[i] = psi;
     s.psi6[i] = std::abs(psi);
     total += psi;
   }

@@ -18,6 +18,7 @@
 // an impossible request: no disks, a disk outside the region, y_top below the highest disk top,
 // or overlapping disks that hide a cell.
 #pragma once
+#include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
@@ -99,7 +100,8 @@ struct Packing_structure {
   bool periodic = false;
 
   // Per disk (index = disk id).
-  std::vector<double> cell_area, local_phi, psi6;
+  std::vector<double> cell_area, local_phi, psi6;  // psi6: |psi6_i|
+  std::vector<std::complex<double>> psi6_complex;  // psi6_i itself (0 for a disk without neighbours)
   std::vector<std::uint8_t> free_surface;  // 1 if the cell has an edge on y = y_top
   std::vector<int> coordination;           // disk-disk contacts
   std::vector<int> wall_contacts;          // contacts with the left or right wall (0..2)

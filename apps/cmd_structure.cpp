@@ -21,13 +21,8 @@ struct Structure_flags {
 };
 
 void run_structure(const Structure_flags& f) {
-  analysis::Structure_options o;
-  o.psi6 = analysis::parse_psi6_weighting(f.psi6, "--psi6");
-  if (!std::isnan(f.y_top)) o.y_top = require_positive(f.y_top, "--y-top");
-  o.contact_tolerance = require_non_negative(f.contact_tolerance, "--contact-tolerance");
-  o.wall_band = require_non_negative(f.wall_band, "--wall-band");
-  o.bulk_margin = require_non_negative(f.bulk_margin, "--bulk-margin");
-
+  const analysis::Structure_options o = study::structure_options(f.psi6, f.y_top, f.contact_tolerance, f.wall_band,
+                                                                 f.bulk_margin, Parameter_style::flag);
   study::write_structure_report(f.in, o, f.out);
 }
 

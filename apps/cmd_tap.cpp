@@ -25,15 +25,26 @@ struct Tap_args {
   std::string in, out;
   double bulk_margin = 2.0;
   bool quiet = false;
+  bool continue_chain = false;
   Engine_flags engine;
 };
 
-void run_tap(const Tap_args& a) {
+// --continue: the chain of the input goes on (study::continue_tap_chain); the flags
+// not given are the chain's, those given must match it.
+void run_tap(const Tap_args& a, const CLI::App& cmd) {
   study::Tap_parameters parameters = a.parameters;
   parameters.engine = a.engine.settings;
-  Tap_options options = study::checked_tap_options(parameters, Parameter_style::flag);
+  auto given = [&cmd](const char* flag) { return cmd.get_option(flag)->count() > 0; };
+  if (a.continue_chain && given("--seed"))
+    throw Error("--seed and --continue: a continued chain keeps the seed of its header; leave out one of them");
+  study::checked_tap_options(parameters, Parameter_style::flag);
   require_non_negative(a.bulk_margin, "--bulk-margin");
   Packing p = io::read_admissible_packing(a.in);
+  if (a.continue_chain)
+    parameters = study::continue_tap_chain(
+        p, parameters, {given("--mc-sweeps"), given("--delta"), given("--index"), given("--numeric"), given("--eager")},
+        a.in, Parameter_style::flag);
+  Tap_options options = study::checked_tap_options(parameters, Parameter_style::flag);
 
   install_stop_on_sigint();
   options.deposition.stop = &stop_flag();  // a long tap (many MC sweeps, many disks) stops within a sweep
@@ -79,8 +90,10 @@ void setup(CLI::App& cmd) {
   cmd.add_option("--bulk-margin", a->bulk_margin, "bulk window margin from base, walls and surface (diameters)")
       ->capture_default_str();
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd.add_flag("--continue", a->continue_chain,
+               "go on with the chain of --in (a packing written by tap): its seed, random stream and settings");
   a->engine.add_to(cmd);
-  cmd.callback([a] { run_tap(*a); });
+  cmd.callback([a, &cmd] { run_tap(*a, cmd); });
 }
 
 Command_registration reg{"tap", "Tap a deposit K times: expand by A, Monte Carlo shake, redeposit", 20, setup};

@@ -13,6 +13,7 @@
 //  - silo::File_error becomes OSError (FileNotFoundError, PermissionError),
 //    every other silo::Error ValueError, with the message of the command line
 //    (parameters named as Python keywords).
+#include <pybind11/complex.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -21,16 +22,20 @@
 #include <cerrno>
 #include <chrono>
 #include <climits>
+#include <complex>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/arches.h"
 #include "analysis/density.h"
+#include "analysis/export.h"
 #include "analysis/packing_fraction.h"
+#include "analysis/structure.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
@@ -38,6 +43,8 @@
 #include "core/io/packing_io.h"
 #include "python/glue.h"
 #include "study/commands.h"
+#include "study/ensemble.h"
+#include "study/structure_report.h"
 #include "study/reports.h"
 #include "study/run_control.h"
 
@@ -51,19 +58,8 @@ constexpr Parameter_style keyword = Parameter_style::keyword;
 
 // ----- arguments ---------------------------------------------------------------
 
-// A Python int as an integer of the engine; a value out of range is a ValueError
-// naming the parameter (pybind11's own conversion would raise TypeError).
-std::int64_t int64_argument(const py::int_& value, const char* name) {
-  int overflow = 0;
-  const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
-  if (overflow != 0 || (v == -1 && PyErr_Occurred())) {
-    PyErr_Clear();
-    throw Error(std::string(name) + " = " + py::str(py::handle(value)).cast<std::string>() + " is out of range");
-  }
-  return v;
-}
-
-std::uint64_t seed_argument(const py::int_& value) {
+std::uint64_t seed_argument(const py::handle& object) {
+  const py::int_ value = index_argument(object, "seed");
   const unsigned long long v = PyLong_AsUnsignedLongLong(value.ptr());
   if (PyErr_Occurred()) {
     PyErr_Clear();
@@ -120,6 +116,26 @@ py::array readonly_view(const std::vector<T>& v, py::handle owner) {
   return a;
 }
 
+template <typename F>
+py::array_t<bool> bool_array(std::size_t n, F&& value) {
+  py::array_t<bool> a(static_cast<py::ssize_t>(n));
+  for (std::size_t i = 0; i < n; ++i) a.mutable_data()[i] = value(i);
+  return a;
+}
+
+// What bounds a cell edge, as silo.structure gives it: a disk id, SUPPORT_LEFT,
+// SUPPORT_RIGHT, SUPPORT_BASE (the bottom of the region) or CELL_TOP.
+constexpr std::int32_t cell_top = -5;
+std::int32_t cell_bound_code(int bound) {
+  switch (bound) {
+    case geo::side_left: return support_left;
+    case geo::side_right: return support_right;
+    case geo::side_bottom: return support_base;
+    case geo::side_top: return cell_top;
+    default: return bound;
+  }
+}
+
 // ----- interruption --------------------------------------------------------------
 
 // Called by the engine (without the GIL) between sweeps and between taps:
@@ -129,6 +145,7 @@ py::array readonly_view(const std::vector<T>& v, py::handle owner) {
 class Signal_check {
  public:
   void operator()() {
+    throw_if_exiting();
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(20)) return;
     last_ = now;
@@ -150,7 +167,7 @@ study::Engine_settings engine_settings(double delta, const std::string& index, c
 
 // ----- commands ------------------------------------------------------------------
 
-Packing deposit_command(const py::int_& n, double width, double delta, const py::int_& seed,
+Packing deposit_command(const py::object& n, double width, double delta, const py::object& seed,
                         const std::optional<std::string>& distribution, double radius, double radius2, double fraction2,
                         double radius_min, double radius_max, double sigma, double fill_fraction, bool periodic,
                         const std::string& index, const std::string& numeric, bool eager) {
@@ -169,30 +186,63 @@ Packing deposit_command(const py::int_& n, double width, double delta, const py:
   a.seed = seed_argument(seed);
   a.engine = engine_settings(delta, index, numeric, eager);
   Signal_check signals;
-  py::gil_scoped_release release;
+  Released_call release;
   return study::deposit_filling(a, keyword, signals.on_progress()).packing;
 }
 
-Packing tap_command(const Packing& packing, double amplitude, const py::int_& taps, const py::int_& mc_sweeps,
-                    const py::int_& seed, double delta, const std::string& index, const std::string& numeric,
-                    bool eager) {
+// silo.tap: a new chain from `seed`, or (seed None) the chain of the packing
+// continued, its settings taken for those left at None (study::continue_tap_chain).
+py::object tap_command(const Packing& packing, double amplitude, const py::object& taps, const py::object& mc_sweeps,
+                       const py::object& seed, std::optional<double> delta, const std::optional<std::string>& index,
+                       const std::optional<std::string>& numeric, std::optional<bool> eager, bool report,
+                       const py::object& callback, double bulk_margin) {
   study::Tap_parameters a;
   a.amplitude = amplitude;
   a.taps = int64_argument(taps, "taps");
-  a.mc_sweeps = int64_argument(mc_sweeps, "mc_sweeps");
-  a.seed = seed_argument(seed);
-  a.engine = engine_settings(delta, index, numeric, eager);
+  if (!mc_sweeps.is_none()) a.mc_sweeps = int64_argument(mc_sweeps, "mc_sweeps");
+  if (!seed.is_none()) a.seed = seed_argument(seed);
+  const study::Engine_settings defaults;
+  a.engine = engine_settings(delta.value_or(defaults.delta), index.value_or(defaults.index),
+                             numeric.value_or(defaults.numeric), eager.value_or(defaults.eager));
+  require_non_negative(bulk_margin, "bulk_margin");
+  if (!callback.is_none() && !PyCallable_Check(callback.ptr()))
+    throw Error("callback: expected a callable or None, got " +
+                py::str(py::type::of(callback).attr("__name__")).cast<std::string>());
+  study::checked_tap_options(a, keyword);  // the values given, before the chain's
+  if (seed.is_none())
+    a = study::continue_tap_chain(packing, a,
+                                  {!mc_sweeps.is_none(), delta.has_value(), index.has_value(), numeric.has_value(),
+                                   eager.has_value()},
+                                  "packing", keyword);
   Tap_options options = study::checked_tap_options(a, keyword);
   Signal_check signals;
   options.deposition.progress = signals.on_progress();
+  options.deposition.stop = &exit_registry().exiting;  // a long Monte Carlo phase stops within a sweep
   Packing p = packing;
-  py::gil_scoped_release release;
-  io::require_inside_and_disjoint(p, "packing");
-  study::tap_series(p, a, options, "packing", [&](std::int64_t) { signals(); });
-  return p;
+  const std::int64_t chain_before = a.continues ? a.continues->taps : 0;
+  const bool measure = report || !callback.is_none();
+  std::vector<double> phi_bulk, acceptance;
+  {
+    Released_call release;
+    io::require_inside_and_disjoint(p, "packing");
+    study::tap_series(
+        p, a, options, "packing", [&](std::int64_t) { signals(); },
+        [&](std::int64_t k, const Tap_stats& s) {
+          if (!measure) return;
+          phi_bulk.push_back(study::measure_deposit(p, k + 1, bulk_margin).phi_bulk);
+          acceptance.push_back(s.mc_trials > 0 ? static_cast<double>(s.mc_accepted) / static_cast<double>(s.mc_trials)
+                                               : 0.0);
+          if (callback.is_none()) return;
+          py::gil_scoped_acquire gil;
+          callback(py::dict("tap"_a = k + 1, "chain_taps"_a = chain_before + k + 1, "phi_bulk"_a = phi_bulk.back(),
+                            "mc_acceptance"_a = acceptance.back()));
+        });
+  }
+  if (!report) return py::cast(std::move(p));
+  return py::make_tuple(std::move(p), py::dict("phi_bulk"_a = array_copy(phi_bulk), "mc_acceptance"_a = array_copy(acceptance)));
 }
 
-py::tuple discharge_command(const Packing& packing, double aperture, const py::int_& seed, double delta,
+py::tuple discharge_command(const Packing& packing, double aperture, const py::object& seed, double delta,
                             const std::string& index, const std::string& numeric, bool eager) {
   Deposition_options options =
       study::engine_options(engine_settings(delta, index, numeric, eager), seed_argument(seed), keyword);
@@ -201,7 +251,7 @@ py::tuple discharge_command(const Packing& packing, double aperture, const py::i
   Packing p = packing;
   nlohmann::json report;
   {
-    py::gil_scoped_release release;
+    Released_call release;
     io::require_inside_and_disjoint(p, "packing");
     const auto t0 = std::chrono::steady_clock::now();
     const Discharge_result res = study::discharge_deposit(p, aperture, options, "packing", keyword);
@@ -215,7 +265,7 @@ py::dict check_command(const Packing& packing, double tolerance) {
   require_check_tolerance(tolerance, "tolerance");  // the bound of --tolerance
   nlohmann::json report;
   {
-    py::gil_scoped_release release;
+    Released_call release;
     report = study::check_json(packing, check_packing(packing, tolerance));
   }
   return to_python(report);
@@ -225,7 +275,7 @@ py::dict arches_command(const Packing& packing) {
   nlohmann::json report;
   std::vector<int> labels;
   {
-    py::gil_scoped_release release;
+    Released_call release;
     const analysis::Arch_report arches = analysis::analyse_arches(packing);
     report = study::arches_json(packing, arches);
     labels = analysis::arch_labels(arches, packing.size());
@@ -265,10 +315,22 @@ py::dict density_command(const py::object& packings_arg, const std::string& fami
   }
   analysis::Density_map map;
   {
-    py::gil_scoped_release release;
+    Released_call release;
     map = analysis::density_of_packings(packings, sources, checked, keyword);
   }
   return table_dict(map, checked.length_scale);
+}
+
+// The bulk window, refused (ValueError) when the margin leaves none: its packing
+// fraction would be NaN.
+Window checked_bulk_window(const Packing& packing, double margin) {
+  require_non_negative(margin, "margin");
+  const Window w = bulk_window(packing, margin);
+  if (!(w.x0 < w.x1) || !(w.y0 < w.y1))
+    throw Error("margin = " + value_text(margin) + " leaves no bulk window in a packing of width " +
+                io::format_double(packing.container.width) + " (x " + io::format_double(w.x0) + " to " +
+                io::format_double(w.x1) + ", y " + io::format_double(w.y0) + " to " + io::format_double(w.y1) + ")");
+  return w;
 }
 
 double packing_fraction_command(const Packing& packing, const py::object& window, double margin) {
@@ -277,15 +339,84 @@ double packing_fraction_command(const Packing& packing, const py::object& window
     const auto name = window.cast<std::string>();
     if (name == "global") return global_packing_fraction(packing);
     if (name != "bulk") throw Error("window = '" + name + "' must be 'bulk', 'global' or (x0, x1, y0, y1)");
-    py::gil_scoped_release release;
-    return bulk_packing_fraction(packing, margin);
+    const Window w = checked_bulk_window(packing, margin);
+    Released_call release;
+    return packing_fraction_in(packing, w);
   }
   const auto v = real_vector(window, "window");
   if (v.size() != 4) throw Error("window: expected (x0, x1, y0, y1), got " + std::to_string(v.size()) + " numbers");
   for (const double c : v) require_finite(c, "window");
   if (!(v[0] < v[1]) || !(v[2] < v[3])) throw Error("window: (x0, x1, y0, y1) needs x0 < x1 and y0 < y1");
-  py::gil_scoped_release release;
+  Released_call release;
   return packing_fraction_in(packing, {v[0], v[1], v[2], v[3]});
+}
+
+// silo.structure: the arrays of `silo structure`'s CSVs and its structure.json.
+py::dict structure_command(const Packing& packing, const std::string& psi6, std::optional<double> y_top,
+                           double contact_tolerance, double wall_band, double bulk_margin) {
+  const analysis::Structure_options o =
+      study::structure_options(psi6, y_top.value_or(std::numeric_limits<double>::quiet_NaN()), contact_tolerance,
+                               wall_band, bulk_margin, keyword);
+  analysis::Packing_structure s;
+  nlohmann::json summary;
+  {
+    Released_call release;
+    io::require_inside_and_disjoint(packing, "packing");
+    const analysis::Arch_report arches = analysis::analyse_arches(packing);
+    s = study::checked_structure(packing, arches, o, "packing", keyword);
+    summary = study::structure_json("packing", packing, s, arches, o);
+  }
+  summary.erase("file");
+  const std::size_t n = packing.size();
+  py::dict out;
+  out["cell_area"] = array_copy(s.cell_area);
+  out["local_phi"] = array_copy(s.local_phi);
+  out["free_surface"] = bool_array(n, [&](std::size_t i) { return s.free_surface[i] != 0; });
+  out["coordination"] = array_copy(s.coordination);
+  out["wall_contacts"] = array_copy(s.wall_contacts);
+  out["base_contacts"] = array_copy(s.base_contacts);
+  out["psi6"] = array_copy(s.psi6_complex);
+  out["arch"] = array_copy(s.arch);
+  for (const analysis::Structure_region r : {analysis::Structure_region::bulk, analysis::Structure_region::cone,
+                                             analysis::Structure_region::walls})
+    out[py::str(std::string(analysis::region_name(r)))] =
+        bool_array(n, [&](std::size_t i) { return (s.region_mask[i] >> static_cast<int>(r)) & 1; });
+
+  // contacts.csv's rows: disk-disk, then the walls and the base (j a SUPPORT_* code).
+  std::vector<std::int64_t> ci;
+  std::vector<std::int32_t> cj;
+  std::vector<double> shift, nx, ny, px, py_, gap;
+  for (const auto* list : {&s.contacts, &s.boundary_contacts})
+    for (const analysis::Contact& c : *list) {
+      ci.push_back(static_cast<std::int64_t>(c.i));
+      cj.push_back(c.j);
+      shift.push_back(c.shift_x);
+      nx.push_back(c.nx);
+      ny.push_back(c.ny);
+      px.push_back(c.px);
+      py_.push_back(c.py);
+      gap.push_back(c.gap);
+    }
+  out["contacts"] = py::dict("i"_a = array_copy(ci), "j"_a = array_copy(cj), "shift_x"_a = array_copy(shift),
+                             "nx"_a = array_copy(nx), "ny"_a = array_copy(ny), "px"_a = array_copy(px),
+                             "py"_a = array_copy(py_), "gap"_a = array_copy(gap));
+
+  // cells.csv: cell k's vertices are [offset[k], offset[k + 1]); bound as a SUPPORT_* code or CELL_TOP.
+  const geo::Power_cells& c = s.cells;
+  std::vector<std::int64_t> offset(c.offset.begin(), c.offset.end());
+  std::vector<double> vx, vy;
+  std::vector<std::int32_t> bound;
+  for (std::size_t v = 0; v < c.vertex.size(); ++v) {
+    vx.push_back(c.vertex[v].x);
+    vy.push_back(c.vertex[v].y);
+    bound.push_back(cell_bound_code(c.edge_bound[v]));
+  }
+  out["cells"] = py::dict("offset"_a = array_copy(offset), "x"_a = array_copy(vx), "y"_a = array_copy(vy),
+                          "bound"_a = array_copy(bound));
+  py::dict summary_dict = to_python(summary);
+  out["regions"] = summary_dict["regions"];
+  out["summary"] = summary_dict;
+  return out;
 }
 
 Packing from_arrays(const py::object& x, const py::object& y, const py::object& r, double width, double aperture,
@@ -350,6 +481,7 @@ PYBIND11_MODULE(_silo, m) {
   m.attr("SUPPORT_BASE") = support_base;
   m.attr("SUPPORT_LEFT") = support_left;
   m.attr("SUPPORT_RIGHT") = support_right;
+  m.attr("CELL_TOP") = cell_top;
 
   py::register_exception_translator([](std::exception_ptr e) {
     try {
@@ -358,6 +490,11 @@ PYBIND11_MODULE(_silo, m) {
       PyErr_SetString(os_error_type(error.error_number()), error.what());
     } catch (const Error& error) {
       PyErr_SetString(PyExc_ValueError, error.what());
+    } catch (const Interpreter_exit& exiting) {
+      PyErr_SetString(PyExc_SystemExit, exiting.what());
+    } catch (const Interrupted& interrupted) {
+      // Only the exit handler sets the engine's stop flag of a Python call.
+      PyErr_SetString(exit_registry().exiting ? PyExc_SystemExit : PyExc_KeyboardInterrupt, interrupted.what());
     } catch (const study::Stopped& stopped) {
       // A stop request (Ctrl-C) that reached C++ without a Python exception
       // behind it: finished work is kept, as the message says.
@@ -365,7 +502,8 @@ PYBIND11_MODULE(_silo, m) {
     }
   });
 
-  py::class_<Packing>(m, "Packing", doc::packing)
+  py::class_<Packing> packing_class(m, "Packing", doc::packing);
+  packing_class
       .def_property_readonly(
           "x", [](py::object self) { return readonly_view(self.cast<const Packing&>().x, self); }, doc::x)
       .def_property_readonly(
@@ -411,7 +549,7 @@ PYBIND11_MODULE(_silo, m) {
           "write",
           [](const Packing& p, const std::filesystem::path& path) {
             const std::string text = io::format_packing(p);
-            py::gil_scoped_release release;
+            Released_call release;
             io::write_file_atomically(path, text);
           },
           "path"_a, doc::write)
@@ -424,13 +562,57 @@ PYBIND11_MODULE(_silo, m) {
                     " aperture=" + io::format_double(p.container.aperture) + (p.container.periodic ? " periodic" : "") +
                     ">";
            })
-      .def(py::pickle([](const Packing& p) { return py::bytes(io::format_packing(p)); },
-                      [](const py::bytes& text) { return io::parse_packing(std::string(text), "pickle"); }));
+      // Equal when the packing files are: the same disks, supports, container and header.
+      .def(
+          "__eq__",
+          [](const Packing& a, const py::object& b) -> py::object {
+            if (!py::isinstance<Packing>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(io::format_packing(a) == io::format_packing(b.cast<const Packing&>()));
+          },
+          py::is_operator())
+      .def("__hash__",
+           [](const Packing& p) { return py::hash(py::bytes(io::format_packing(p))); })
+      // Pickled as the exact text of the packing file, through a function of the module,
+      // so every protocol works (0 and 1 included) and nothing calls __new__.
+      .def("__reduce__",
+           [](const Packing& p) {
+             return py::make_tuple(py::module_::import("silo").attr("_packing_from_text"), py::make_tuple(py::bytes(io::format_packing(p))));
+           });
+  // Named otherwise in C++: pybind11 takes any function named __setstate__ for a
+  // constructor and ignores it on a made object.
+  packing_class.attr("__setstate__") = py::cpp_function(
+      [](const Packing&, const py::object& state) {
+        if (!py::isinstance<py::bytes>(state))
+          throw py::type_error("Packing.__setstate__: expected the bytes of a packing file, got " +
+                               py::str(py::type::of(state).attr("__name__")).cast<std::string>());
+        io::parse_packing(std::string(state.cast<py::bytes>()), "__setstate__");  // ValueError naming the line
+        throw py::type_error("Packing.__setstate__: a Packing never changes; unpickle it with pickle.loads");
+      },
+      py::name("setstate"), py::is_method(packing_class), "state"_a,
+      "Refuses: a Packing never changes (ValueError for bytes that are no packing file, TypeError otherwise).");
+  m.def(
+      "_support_bonds",
+      [](const Packing& p) {
+        std::vector<std::int64_t> a, b;
+        std::vector<std::int32_t> type;
+        for (const analysis::Support_bond& bond : analysis::support_bonds(p)) {
+          a.push_back(bond.a);
+          b.push_back(bond.b);
+          type.push_back(static_cast<std::int32_t>(bond.type));
+        }
+        return py::make_tuple(array_copy(a), array_copy(b), array_copy(type));
+      },
+      "packing"_a,
+      "The bonds of `silo export`: disk pairs joined by a recorded support, (a, b, type), type 1 support, 2 arch, "
+      "3 blocking arch.");
+  m.def("_packing_from_text", [](const py::bytes& text) { return io::parse_packing(std::string(text), "pickle"); },
+        "text"_a, "A Packing from the text of its packing file (what a pickled Packing holds).");
+  forbid_new(packing_class, "use silo.read_packing, silo.deposit or silo.Packing.from_arrays");
 
   m.def(
       "read_packing",
       [](const std::filesystem::path& path) {
-        py::gil_scoped_release release;
+        Released_call release;
         return io::read_packing(path);
       },
       "path"_a, doc::read_packing);
@@ -438,8 +620,11 @@ PYBIND11_MODULE(_silo, m) {
         "distribution"_a = py::none(), "radius"_a = 0.5, "radius2"_a = 0.0, "fraction2"_a = 0.0, "radius_min"_a = 0.0,
         "radius_max"_a = 0.0, "sigma"_a = 0.0, "fill_fraction"_a = 0.3, "periodic"_a = false, "index"_a = "grid",
         "numeric"_a = "filtered", "eager"_a = false, doc::deposit);
-  m.def("tap", &tap_command, "packing"_a, "amplitude"_a, "taps"_a, "mc_sweeps"_a = 20, "seed"_a = 1, py::kw_only(),
-        "delta"_a = 0.0062, "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::tap);
+  m.def("tap", &tap_command, "packing"_a, "amplitude"_a, "taps"_a, "mc_sweeps"_a = py::none(), "seed"_a = 1,
+        py::kw_only(), "delta"_a = py::none(), "index"_a = py::none(), "numeric"_a = py::none(),
+        "eager"_a = py::none(), "report"_a = false, "callback"_a = py::none(), "bulk_margin"_a = 2.0, doc::tap);
+  m.def("structure", &structure_command, "packing"_a, "psi6"_a = "cell-edges", py::kw_only(), "y_top"_a = py::none(),
+        "contact_tolerance"_a = 1e-9, "wall_band"_a = 2.0, "bulk_margin"_a = 2.0, doc::structure);
   m.def("discharge", &discharge_command, "packing"_a, "aperture"_a, "seed"_a = 1, py::kw_only(), "delta"_a = 0.0062,
         "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::discharge);
   m.def("check", &check_command, "packing"_a, "tolerance"_a = 1e-9, doc::check);
@@ -451,11 +636,13 @@ PYBIND11_MODULE(_silo, m) {
   m.def(
       "bulk_window",
       [](const Packing& p, double margin) {
-        require_non_negative(margin, "margin");
-        const Window w = bulk_window(p, margin);
+        const Window w = checked_bulk_window(p, margin);
         return py::make_tuple(w.x0, w.x1, w.y0, w.y1);
       },
       "packing"_a, "margin"_a = 2.0, doc::bulk_window);
 
   bind_study(m);
+  add_text_signatures(m);
+  py::module_::import("atexit").attr("register")(py::cpp_function(&stop_calls_in_flight));
+  for (const char* cls : {"Packing", "Scene", "Study"}) add_text_signatures(m.attr(cls));
 }

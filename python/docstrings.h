@@ -148,7 +148,16 @@ One tap (SPEC section 3): every y is multiplied by the amplitude, `mc_sweeps`
 Monte Carlo sweeps shake the disks with steps up to amplitude - 1, then the
 supports are cleared and the packing deposits again. The same as `silo tap`:
 the same packing, bit for bit, with header keys amplitude, taps (added to the
-input's), mc_sweeps, seed and delta. The input is not changed.
+input's), mc_sweeps, seed, delta and the chain (chain_seed, chain_taps,
+chain_rng, chain_engine: docs/formats.md). The input is not changed.
+
+A chain continues: with seed=None the taps go on from the packing's chain (a
+packing returned by tap, or read from a file `silo tap` wrote), with its seed,
+random stream and settings, so k calls of one tap equal one call of k taps,
+byte for byte (as `silo tap --continue`). A packing without a chain is then
+a ValueError; so is an amplitude, mc_sweeps or engine setting given that
+differs from the chain's (those left at None are the chain's). A seed starts
+a new chain from the packing, as the command line does.
 
 Parameters
 ----------
@@ -157,16 +166,89 @@ packing : Packing
 amplitude : float
     Tap amplitude A > 1.
 taps : int
-    Number of taps (>= 0).
-mc_sweeps : int, default 20
-    Monte Carlo sweeps per tap (>= 0).
-seed : int, default 1
-delta, index, numeric, eager :
-    Engine settings, as for deposit.
+    Number of taps (>= 0; any integer, NumPy's too, not bool).
+mc_sweeps : int, optional
+    Monte Carlo sweeps per tap (>= 0); None: 20, or the chain's when continuing.
+seed : int or None, default 1
+    Seed of a new chain (0 <= seed < 2**64); None: continue the packing's chain.
+delta, index, numeric, eager : optional
+    Engine settings, as for deposit; None: deposit's defaults, or the chain's.
+report : bool, default False
+    Also return {"phi_bulk": array, "mc_acceptance": array}, one value per tap
+    (phi_bulk as packing_fraction(..., margin=bulk_margin), the acceptance of
+    that tap's Monte Carlo moves).
+callback : callable, optional
+    Called after each tap with a dict: tap (1, 2, ... in this call),
+    chain_taps, phi_bulk, mc_acceptance. An exception it raises stops the call.
+bulk_margin : float, default 2.0
+    Margin of the bulk window of the report's phi_bulk (as --bulk-margin).
 
 Returns
 -------
-Packing
+Packing, or (Packing, dict) with report=True
+
+Examples
+--------
+>>> import silo
+>>> p = silo.deposit(60, 6.0, seed=2)
+>>> q, rep = silo.tap(p, 1.5, 3, seed=9, report=True)
+>>> len(rep["phi_bulk"]), q.metadata["chain_taps"]
+(3, '3')
+>>> r = silo.tap(silo.tap(p, 1.5, 2, seed=9), 1.5, 1, seed=None)
+>>> r == q
+True
+)";
+
+inline constexpr const char* structure = R"(The structure of one packing, as `silo structure` computes it.
+
+Power (radical Voronoi) cells clipped to [0, width] x [0, y_top], local
+packing fractions, contacts, bond order and fabric (docs/structure.md). The
+arrays equal the columns of the command's CSVs, the summaries its
+structure.json.
+
+Parameters
+----------
+packing : Packing
+    No overlaps, inside the walls.
+psi6 : {'cell-edges', 'cell-neighbors', 'contacts'}, default 'cell-edges'
+    Weights of the neighbours in psi6.
+y_top : float, optional
+    Top of the tessellated region (default: the highest disk top).
+contact_tolerance : float, default 1e-9
+    Largest surface gap counted as a contact (d).
+wall_band : float, default 2.0
+    Width of the near-wall regions (d).
+bulk_margin : float, default 2.0
+    Margin of the bulk window (d).
+
+Returns
+-------
+dict
+    Per disk (arrays of shape (n,), disks.csv's columns): cell_area,
+    local_phi, free_surface (bool), coordination, wall_contacts,
+    base_contacts (int32), psi6 (complex128: psi6_i itself; disks.csv's psi6
+    is abs(psi6)), arch (int32, -1: none), bulk, cone, walls (bool: the
+    center lies in that region).
+    contacts: dict of arrays, one entry per row of contacts.csv: i, j (a disk
+    id, or SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_BASE), shift_x, nx, ny (unit
+    normal from i), px, py (contact point), gap.
+    cells: dict, the polygons of cells.csv as flat arrays: the vertices of
+    cell k are x[offset[k]:offset[k + 1]], y[...] (counter-clockwise), and
+    bound[v] says what bounds the edge from vertex v to the next: a disk id,
+    SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_BASE (the bottom) or CELL_TOP.
+    regions: {"all", "bulk", "cone", "walls"}: the region aggregates of
+    structure.json (disks, mean_coordination, psi6_mean, mean_local_phi,
+    phi, fabric, ...).
+    summary: structure.json itself (without "file").
+
+Examples
+--------
+>>> import numpy as np, silo
+>>> s = silo.structure(silo.deposit(100, 8.0, seed=3))
+>>> bool(np.isclose(s["cell_area"].sum(), s["summary"]["cell_area_sum"]))
+True
+>>> len(s["cells"]["offset"]) == 100 + 1
+True
 )";
 
 inline constexpr const char* discharge = R"(Open a centered aperture under a deposit and drain it.
@@ -247,14 +329,25 @@ Parameters
 packing : Packing
 window : 'bulk', 'global' or (x0, x1, y0, y1), default 'bulk'
     'bulk': the bulk window, `margin` away from the base, the walls and the
-    free surface (NaN when the bed is too small for one; the phi_bulk of
-    `silo tap`); 'global': disk area / (width * highest top) (phi_global);
+    free surface (a ValueError when the bed is too small for one; the
+    phi_bulk of `silo tap`, which writes NaN then); 'global': disk area / (width * highest top) (phi_global);
     a tuple: that rectangle.
 margin : float, default 2.0
     Margin of the bulk window, in diameters.
 )";
 
-inline constexpr const char* bulk_window = R"(The bulk window (x0, x1, y0, y1) of a packing (see packing_fraction).)";
+inline constexpr const char* bulk_window = R"(The bulk window (x0, x1, y0, y1) of a packing (see packing_fraction).
+
+`margin` away from the walls (not in a periodic container), the base and the
+lowest column top. A margin that leaves no window (x0 >= x1 or y0 >= y1) is a
+ValueError, as for packing_fraction(packing, "bulk", margin).
+
+Examples
+--------
+>>> import silo
+>>> silo.bulk_window(silo.deposit(200, 10.0, seed=7))[:3]
+(2.0, 8.0, 2.0)
+)";
 
 // ----- scenes and silo.run (study_bindings.cpp) -----
 

@@ -22,6 +22,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -34,6 +35,7 @@
 #include "core/validate.h"
 #include "python/docstrings.h"
 #include "python/glue.h"
+#include "study/analysis_cache.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
 
@@ -97,7 +99,7 @@ study::Scene scene_argument(const py::object& scene) {
   if (py::isinstance<study::Scene>(scene)) return scene.cast<study::Scene>();
   if (py::isinstance<py::str>(scene) || py::hasattr(scene, "__fspath__")) {
     const std::filesystem::path path = py::module_::import("os").attr("fspath")(scene).cast<std::string>();
-    py::gil_scoped_release release;
+    Released_call release;
     return study::load_scene(path);
   }
   throw Error("scene: expected a silo.Scene or the path of a scene file, got " +
@@ -105,8 +107,10 @@ study::Scene scene_argument(const py::object& scene) {
 }
 
 std::shared_ptr<study::Study> run_command(const py::object& scene, const std::optional<std::filesystem::path>& out,
-                                          const py::object& progress, std::int64_t threads) {
+                                          const py::object& progress, const py::object& threads_arg) {
+  const std::int64_t threads = int64_argument(threads_arg, "threads");
   require_thread_count(threads, "threads");  // the bound of --threads
+  const Call_in_flight in_flight;
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw Error("progress: expected a callable or None, got " +
                 py::str(py::type::of(progress).attr("__name__")).cast<std::string>());
@@ -138,6 +142,7 @@ std::shared_ptr<study::Study> run_command(const py::object& scene, const std::op
     {
       py::gil_scoped_release release;
       closed = queue.take(events, std::chrono::milliseconds(50));
+      if (exit_registry().exiting) stop = true;
     }
     if (python_error) continue;  // stopping: drain the events, call nothing more
     try {
@@ -165,6 +170,7 @@ std::shared_ptr<study::Study> run_command(const py::object& scene, const std::op
     }
     throw std::move(*python_error);
   }
+  if (failure && exit_registry().exiting) throw Interpreter_exit();
   if (failure) std::rethrow_exception(failure);
   return st;
 }
@@ -173,6 +179,33 @@ std::shared_ptr<study::Study> run_command(const py::object& scene, const std::op
 double length_scale(const study::Scene& scene) {
   return scene.analysis && scene.analysis->unit == study::Scene_analysis::Unit::au ? study::Scene_analysis::au_per_d
                                                                                    : 1.0;
+}
+
+// A structure ensemble (structure/configurations.csv's values, per region): the
+// per-configuration series as arrays, the counts and the local_phi histogram.
+py::dict ensemble_dict(const analysis::Structure_ensemble& e) {
+  py::dict regions;
+  for (const analysis::Structure_region r : analysis::structure_regions) {
+    const analysis::Structure_region_statistics& s = e.region(r);
+    const analysis::Histogram& h = s.local_phi;
+    regions[py::str(std::string(analysis::region_name(r)))] = py::dict(
+        "disks"_a = s.disks, "contacts"_a = s.contacts, "mean_coordination"_a = array_copy(s.mean_coordination),
+        "psi6_mean"_a = array_copy(s.psi6_mean), "mean_local_phi"_a = array_copy(s.mean_local_phi),
+        "phi"_a = array_copy(s.phi), "anisotropy"_a = array_copy(s.anisotropy),
+        "fabric_major"_a = array_copy(s.fabric_major),
+        "coordination_counts"_a =
+            array_copy(std::vector<std::int64_t>(s.coordination_counts.begin(), s.coordination_counts.end())),
+        "local_phi_histogram"_a =
+            py::dict("lo"_a = h.lo, "hi"_a = h.hi,
+                     "counts"_a = array_copy(std::vector<std::int64_t>(h.counts.begin(), h.counts.end())),
+                     "below"_a = h.below, "above"_a = h.above));
+  }
+  return py::dict("configurations"_a = e.configurations, "psi6_global"_a = array_copy(e.psi6_global),
+                  "regions"_a = regions);
+}
+
+py::object optional_ensemble(const std::optional<analysis::Structure_ensemble>& e) {
+  return e ? py::object(ensemble_dict(*e)) : py::object(py::none());
 }
 
 py::list results_of(const study::Study& st) {
@@ -219,10 +252,13 @@ py::list results_of(const study::Study& st) {
             py::dict("before"_a = table_dict(maps.before, scale), "after"_a = table_dict(maps.after, scale));
       d["density"] = density;
       d["density_csvs"] = py::cast(r.density_csvs);
+      d["structure_before"] = optional_ensemble(r.structure_before);
+      d["structure_after"] = optional_ensemble(r.structure_after);
       apertures.append(d);
     }
     entry["apertures"] = apertures;
     if (!plain_density.empty()) entry["density"] = plain_density;
+    entry["structure"] = optional_ensemble(a.structure);
     amplitudes.append(entry);
   }
   return amplitudes;
@@ -237,18 +273,52 @@ const study::Amplitude_results& amplitude_at(const study::Study& st, std::size_t
 
 // The stored packings of `files` (they stay on disk during the run: study/pipeline.h).
 std::vector<Packing> read_packings(const std::vector<std::filesystem::path>& files) {
-  py::gil_scoped_release release;
+  Released_call release;
   std::vector<Packing> packings;
   packings.reserve(files.size());
   for (const auto& f : files) packings.push_back(io::read_packing(f));
   return packings;
 }
 
+// A Study pickled: its scene, folder, figures and each amplitude's results as the
+// bytes of its analysis file (study/analysis_cache.h), so nothing is run again.
+py::tuple study_state(const study::Study& st) {
+  py::list amplitudes;
+  for (std::size_t k = 0; k < st.amplitudes.size(); ++k) {
+    std::vector<std::string> files;
+    for (const auto& f : st.amplitudes[k].deposit_files) files.push_back(f.string());
+    amplitudes.append(
+        py::make_tuple(st.amplitudes[k].amplitude, files, py::bytes(study::encode_analysis(st, k))));
+  }
+  return py::make_tuple(study::scene_to_toml(st.scene), st.out.string(), st.figures, st.captions, amplitudes);
+}
+
+std::shared_ptr<study::Study> study_from_state(const py::tuple& state) {
+  if (state.size() != 5) throw Error("Study pickle: expected 5 fields, got " + std::to_string(state.size()));
+  auto st = std::make_shared<study::Study>();
+  st->scene = study::parse_scene(state[0].cast<std::string>(), "pickle");
+  st->out = state[1].cast<std::string>();
+  st->figures = state[2].cast<std::vector<std::string>>();
+  st->captions = state[3].cast<std::map<std::string, std::string>>();
+  for (const py::handle item : state[4].cast<py::list>()) {
+    const auto entry = item.cast<py::tuple>();
+    study::Amplitude_results a;
+    a.amplitude = entry[0].cast<double>();
+    for (const auto& f : entry[1].cast<std::vector<std::string>>()) a.deposit_files.emplace_back(f);
+    st->amplitudes.push_back(std::move(a));
+    if (!study::decode_analysis(*st, st->amplitudes.size() - 1, std::string(entry[2].cast<py::bytes>()), "pickle"))
+      throw Error("Study pickle: the results of amplitude " + std::to_string(st->amplitudes.size() - 1) +
+                  " are not of this scene or of this version");
+  }
+  return st;
+}
+
 }  // namespace
 
 void bind_study(py::module_& m) {
   namespace doc = silo::python::doc;
-  py::class_<study::Scene>(m, "Scene", doc::scene)
+  py::class_<study::Scene> scene_class(m, "Scene", doc::scene);
+  scene_class
       .def_static(
           "from_toml",
           [](const std::string& text, const std::string& source) { return study::parse_scene(text, source); }, "text"_a,
@@ -263,17 +333,24 @@ void bind_study(py::module_& m) {
                     std::to_string(s.tapping.amplitudes.size()) + " amplitudes, " +
                     std::to_string(s.container.apertures.size()) + " apertures>";
            })
-      .def(py::pickle([](const study::Scene& s) { return study::scene_to_toml(s); },
-                      [](const std::string& text) { return study::parse_scene(text, "pickle"); }));
+      .def("__reduce__",
+           [](const study::Scene& s) {
+             return py::make_tuple(py::module_::import("silo").attr("_scene_from_toml"), py::make_tuple(study::scene_to_toml(s)));
+           });
+  m.def(
+      "_scene_from_toml", [](const std::string& text) { return study::parse_scene(text, "pickle"); }, "text"_a,
+      "A Scene from its scene file's text (what a pickled Scene holds).");
+  forbid_new(scene_class, "use silo.load_scene, silo.Scene.from_dict or silo.Scene.from_toml");
   m.def(
       "load_scene",
       [](const std::filesystem::path& path) {
-        py::gil_scoped_release release;
+        Released_call release;
         return study::load_scene(path);
       },
       "path"_a, doc::load_scene);
 
-  py::class_<study::Study, std::shared_ptr<study::Study>>(m, "Study", doc::study)
+  py::class_<study::Study, std::shared_ptr<study::Study>> study_class(m, "Study", doc::study);
+  study_class
       .def_property_readonly(
           "scene", [](const study::Study& st) { return st.scene; }, doc::study_scene)
       .def_property_readonly(
@@ -300,14 +377,15 @@ void bind_study(py::module_& m) {
       .def_property_readonly("results", &results_of, doc::study_results)
       .def(
           "deposits",
-          [](const study::Study& st, std::size_t amplitude) {
-            return read_packings(amplitude_at(st, amplitude).deposit_files);
+          [](const study::Study& st, const py::object& amplitude) {
+            return read_packings(amplitude_at(st, position_argument(amplitude, "amplitude")).deposit_files);
           },
           "amplitude"_a = 0, doc::study_deposits)
       .def(
           "discharged",
-          [](const study::Study& st, std::size_t amplitude, std::size_t aperture) {
-            const auto& a = amplitude_at(st, amplitude);
+          [](const study::Study& st, const py::object& amplitude_arg, const py::object& aperture_arg) {
+            const auto& a = amplitude_at(st, position_argument(amplitude_arg, "amplitude"));
+            const std::size_t aperture = position_argument(aperture_arg, "aperture");
             if (aperture >= a.apertures.size() || a.apertures[aperture].outcomes.empty())
               throw Error("aperture = " + std::to_string(aperture) + " is not an index of the scene's " +
                           std::to_string(st.scene.container.apertures.size()) + " apertures");
@@ -315,7 +393,13 @@ void bind_study(py::module_& m) {
           },
           "amplitude"_a = 0, "aperture"_a = 0, doc::study_discharged)
       .def("__repr__",
-           [](const study::Study& st) { return "<silo.Study " + st.scene.run.name + " in " + st.out.string() + ">"; });
+           [](const study::Study& st) { return "<silo.Study " + st.scene.run.name + " in " + st.out.string() + ">"; })
+      .def("__reduce__", [](const study::Study& st) {
+        return py::make_tuple(py::module_::import("silo").attr("_study_from_state"), py::make_tuple(study_state(st)));
+      });
+  m.def("_study_from_state", &study_from_state, "state"_a,
+        "A Study from its pickled state (scene, folder, figures, results).");
+  forbid_new(study_class, "silo.run returns one");
 
   m.def("run", &run_command, "scene"_a, "out"_a = py::none(), py::kw_only(), "progress"_a = py::none(), "threads"_a = 0,
         doc::run);

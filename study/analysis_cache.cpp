@@ -226,7 +226,7 @@ fs::path analysis_cache_file(const Study& st, std::size_t amplitude) {
   return st.out / "analysis" / (amplitude_label(st.amplitudes.at(amplitude).amplitude) + ".bin");
 }
 
-void write_analysis_cache(const Study& st, std::size_t amplitude) {
+std::string encode_analysis(const Study& st, std::size_t amplitude) {
   Amplitude_results& a = const_cast<Amplitude_results&>(st.amplitudes.at(amplitude));  // only read
   Writer w;
   w.bytes = magic;
@@ -240,16 +240,25 @@ void write_analysis_cache(const Study& st, std::size_t amplitude) {
     for (const auto& f : r.discharged_files) files.push_back(relative_name(st, f));
     aperture_fields(w, r, files);
   }
+  return std::move(w.bytes);
+}
+
+void write_analysis_cache(const Study& st, std::size_t amplitude) {
   const fs::path file = analysis_cache_file(st, amplitude);
   io::create_folder(file.parent_path());
-  io::write_file_atomically(file, w.bytes);
+  io::write_file_atomically(file, encode_analysis(st, amplitude));
 }
 
 bool read_analysis_cache(Study& st, std::size_t amplitude) {
   const fs::path file = analysis_cache_file(st, amplitude);
   std::ifstream in(file, std::ios::binary);
   if (!in) return false;
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return decode_analysis(st, amplitude, bytes, file.string());
+}
+
+bool decode_analysis(Study& st, std::size_t amplitude, const std::string& bytes, const std::string& source) {
+  const fs::path file = source;
   const std::string head = magic;
   if (bytes.compare(0, head.size(), head) != 0) return false;
   Reader r(bytes.substr(head.size()), file);

@@ -34,6 +34,11 @@ void write_analysis_cache(const Study& study, std::size_t amplitude);
 // scene and these deposits. Throws silo::Error naming the file if it is truncated.
 bool read_analysis_cache(Study& study, std::size_t amplitude);
 
+// The bytes of that file, and their inverse on study.amplitudes[amplitude] (its
+// deposit_files set; `source` names the bytes in errors): what silo.Study pickles.
+std::string encode_analysis(const Study& study, std::size_t amplitude);
+bool decode_analysis(Study& study, std::size_t amplitude, const std::string& bytes, const std::string& source);
+
 // Removes OUT/analysis/ (after the study's final files are written).
 void remove_analysis_caches(const Study& study);
 

@@ -1,7 +1,11 @@
 #include "study/commands.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string_view>
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
@@ -111,18 +115,148 @@ Tap_options checked_tap_options(const Tap_parameters& a, Parameter_style style) 
   return options;
 }
 
+namespace {
+
+constexpr const char* chain_keys[] = {"chain_seed", "chain_taps", "chain_rng", "chain_engine"};
+
+std::string engine_text(const Engine_settings& e) {
+  return e.index + "," + e.numeric + "," + (e.eager ? "eager" : "lock-step");
+}
+
+// The whole of `text` as an unsigned integer in `base`; nothing else.
+template <typename T>
+bool parse_whole(std::string_view text, T& value, int base = 10) {
+  if (text.empty() || text.front() == '+' || text.front() == '-') return false;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value, base);
+  return ec == std::errc() && end == text.data() + text.size();
+}
+
+}  // namespace
+
+std::optional<Tap_chain> read_tap_chain(const Packing& p, const std::string& source) {
+  bool any = false;
+  for (const char* key : chain_keys) any = any || !p.meta(key).empty();
+  if (!any) return std::nullopt;
+  auto value = [&](const std::string& key) {
+    const std::string v = p.meta(key);
+    if (v.empty()) throw Error(source + ": header has chain_ keys but no " + key + "=; it was not written by tap");
+    return v;
+  };
+  auto bad = [&](const std::string& key) {
+    return Error(source + ": header " + key + "=" + p.meta(key) + " is not a chain's value");
+  };
+  Tap_chain c;
+  if (!parse_whole(value("chain_seed"), c.seed)) throw bad("chain_seed");
+  if (!parse_whole(value("chain_taps"), c.taps)) throw bad("chain_taps");
+  {
+    const std::string rng = value("chain_rng");
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::size_t end = k < 3 ? rng.find(',', at) : rng.size();
+      if (end == std::string::npos || end - at != 16 || !parse_whole(std::string_view(rng).substr(at, 16), c.rng[k], 16))
+        throw bad("chain_rng");
+      at = end + 1;
+    }
+    if (c.rng == Rng::State{}) throw bad("chain_rng");  // xoshiro's one state that never leaves zero
+  }
+  {
+    const std::string engine = value("chain_engine");
+    const std::size_t a = engine.find(','), b = a == std::string::npos ? a : engine.find(',', a + 1);
+    if (b == std::string::npos) throw bad("chain_engine");
+    c.engine.index = engine.substr(0, a);
+    c.engine.numeric = engine.substr(a + 1, b - a - 1);
+    const std::string mode = engine.substr(b + 1);
+    if (mode != "eager" && mode != "lock-step") throw bad("chain_engine");
+    c.engine.eager = mode == "eager";
+  }
+  auto number = [&](const std::string& key) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (end != v.c_str() + v.size() || !std::isfinite(d)) throw bad(key);
+    return d;
+  };
+  c.amplitude = number("amplitude");
+  c.engine.delta = number("delta");
+  if (!parse_whole(value("mc_sweeps"), c.mc_sweeps)) throw bad("mc_sweeps");
+  try {
+    Tap_parameters check;
+    check.amplitude = c.amplitude;
+    check.mc_sweeps = c.mc_sweeps;
+    check.engine = c.engine;
+    checked_tap_options(check, Parameter_style::keyword);
+  } catch (const Error& e) {
+    throw Error(source + ": the chain of its header cannot be continued: " + e.what());
+  }
+  return c;
+}
+
+void write_tap_chain(Packing& p, const Tap_chain& c) {
+  p.set_meta("amplitude", io::format_double(c.amplitude));
+  p.set_meta("mc_sweeps", std::to_string(c.mc_sweeps));
+  p.set_meta("delta", io::format_double(c.engine.delta));
+  p.set_meta("chain_seed", std::to_string(c.seed));
+  p.set_meta("chain_taps", std::to_string(c.taps));
+  std::string rng;
+  for (const std::uint64_t word : c.rng) {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(word));
+    rng += (rng.empty() ? "" : ",") + std::string(hex);
+  }
+  p.set_meta("chain_rng", rng);
+  p.set_meta("chain_engine", engine_text(c.engine));
+}
+
+void erase_tap_chain(Packing& p) {
+  std::erase_if(p.metadata, [](const auto& kv) {
+    return std::find(std::begin(chain_keys), std::end(chain_keys), kv.first) != std::end(chain_keys);
+  });
+}
+
+Tap_parameters continue_tap_chain(const Packing& p, Tap_parameters a, const Tap_given& given,
+                                  const std::string& source, Parameter_style style) {
+  auto name = [style](std::string_view field) { return parameter_name(field, style); };
+  const std::optional<Tap_chain> chain = read_tap_chain(p, source);
+  if (!chain)
+    throw Error(source + ": carries no chain to continue (no chain_seed= in its header: it was not written by tap); " +
+                (style == Parameter_style::flag ? "give --seed instead of --continue" : "give a seed"));
+  auto refuse = [&](std::string_view field, const std::string& yours, const std::string& chains) {
+    return Error(name(field) + " = " + yours + " differs from the chain's " + chains + " (" + source +
+                 "); a continued chain keeps its settings, a new seed starts a new chain");
+  };
+  if (a.amplitude != chain->amplitude)
+    throw refuse("amplitude", value_text(a.amplitude), io::format_double(chain->amplitude));
+  if (given.mc_sweeps && a.mc_sweeps != chain->mc_sweeps)
+    throw refuse("mc_sweeps", std::to_string(a.mc_sweeps), std::to_string(chain->mc_sweeps));
+  if (given.delta && a.engine.delta != chain->engine.delta)
+    throw refuse("delta", value_text(a.engine.delta), io::format_double(chain->engine.delta));
+  if (given.index && a.engine.index != chain->engine.index) throw refuse("index", a.engine.index, chain->engine.index);
+  if (given.numeric && a.engine.numeric != chain->engine.numeric)
+    throw refuse("numeric", a.engine.numeric, chain->engine.numeric);
+  if (given.eager && a.engine.eager != chain->engine.eager)
+    throw refuse("eager", a.engine.eager ? "true" : "false", chain->engine.eager ? "true" : "false");
+  a.mc_sweeps = chain->mc_sweeps;
+  a.engine = chain->engine;
+  a.seed = chain->seed;
+  a.continues = chain;
+  return a;
+}
+
 Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const Tap_options& options,
-                            const std::string& source, const std::function<void(std::int64_t)>& between_taps) {
+                            const std::string& source, const std::function<void(std::int64_t)>& between_taps,
+                            const std::function<void(std::int64_t, const Tap_stats&)>& after_tap) {
   if (p.size() == 0) throw Error(source + ": has no disks");
   if (p.container.aperture > 0)
     throw Error(source + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
   Rng rng(parameters.seed, 0);
+  if (parameters.continues) rng.set_state(parameters.continues->rng);
   Tap_series_stats stats;
   for (std::int64_t k = 0; k < parameters.taps; ++k) {
     if (between_taps) between_taps(k);
     const Tap_stats s = tap(p, options, rng);
     stats.mc_trials += s.mc_trials;
     stats.mc_accepted += s.mc_accepted;
+    if (after_tap) after_tap(k, s);
   }
   long long before = 0;
   try {
@@ -135,6 +269,15 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
   p.set_meta("mc_sweeps", std::to_string(options.mc_sweeps));
   p.set_meta("seed", std::to_string(parameters.seed));
   p.set_meta("delta", io::format_double(options.deposition.delta));
+  Tap_chain chain;
+  chain.seed = parameters.seed;
+  chain.taps = (parameters.continues ? parameters.continues->taps : 0) + parameters.taps;
+  chain.rng = rng.state();
+  chain.amplitude = options.amplitude;
+  chain.mc_sweeps = options.mc_sweeps;
+  chain.engine = parameters.engine;
+  chain.engine.delta = options.deposition.delta;
+  write_tap_chain(p, chain);
   return stats;
 }
 

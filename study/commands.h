@@ -10,11 +10,13 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/packing.h"
+#include "core/random.h"
 #include "core/scenes.h"
 #include "core/tapping.h"
 #include "core/validate.h"
@@ -67,6 +69,32 @@ struct Deposit_outcome {
 Deposit_outcome deposit_filling(const Deposit_parameters& parameters, Parameter_style style,
                                 const std::function<void(const Deposition_progress&)>& progress = {});
 
+// The chain of taps a packing written by `silo tap` (or silo.tap) carries, so that
+// another call can go on with it: k calls of one tap then equal one call of k taps,
+// byte for byte. Header keys (docs/formats.md), besides the amplitude=, mc_sweeps= and
+// delta= that every tap writes and that belong to the chain:
+//   chain_seed=S      the seed the chain started from
+//   chain_taps=K      taps done since then
+//   chain_rng=H,H,H,H the random stream's position after them (the xoshiro256** state
+//                     words, 16 hex digits each)
+//   chain_engine=INDEX,NUMERIC,lock-step|eager  the engine options of the redepositions
+struct Tap_chain {
+  std::uint64_t seed = 1;
+  std::int64_t taps = 0;
+  Rng::State rng{};
+  double amplitude = 0;
+  std::int64_t mc_sweeps = 0;
+  Engine_settings engine;
+};
+
+// The chain of `packing`, or nothing if it carries none (no chain_ keys). Throws
+// silo::Error naming `source` and the key if the keys are incomplete or malformed.
+std::optional<Tap_chain> read_tap_chain(const Packing& packing, const std::string& source);
+// Writes the chain_ keys (and amplitude=, mc_sweeps=, delta=) of `chain`.
+void write_tap_chain(Packing& packing, const Tap_chain& chain);
+// Removes the chain_ keys (a discharged packing is no longer a chain: it cannot be tapped).
+void erase_tap_chain(Packing& packing);
+
 // The parameters of `silo tap`.
 struct Tap_parameters {
   double amplitude = 1.1;
@@ -74,7 +102,22 @@ struct Tap_parameters {
   std::int64_t mc_sweeps = 20;
   std::uint64_t seed = 1;
   Engine_settings engine;
+  // Set by continue_tap_chain: the chain this series goes on with (its stream and
+  // taps), instead of a new chain from Rng(seed, 0).
+  std::optional<Tap_chain> continues;
 };
+
+// Which of the parameters the caller gave explicitly (the others are the chain's).
+struct Tap_given {
+  bool mc_sweeps = false, delta = false, index = false, numeric = false, eager = false;
+};
+
+// `parameters` made to continue the chain of `packing` (`source` in messages): its seed,
+// its stream; mc_sweeps and the engine settings not `given` are the chain's, and those
+// given must equal the chain's, as must the amplitude (silo::Error naming the parameter
+// otherwise). A packing without a chain is an error saying to give a seed.
+Tap_parameters continue_tap_chain(const Packing& packing, Tap_parameters parameters, const Tap_given& given,
+                                  const std::string& source, Parameter_style style);
 
 // The checked options of one tap (amplitude > 1, mc_sweeps >= 0, taps >= 0, engine).
 Tap_options checked_tap_options(const Tap_parameters& parameters, Parameter_style style);
@@ -88,12 +131,15 @@ struct Tap_series_stats {
 };
 
 // Taps `packing` parameters.taps times with `options` (from checked_tap_options),
-// drawing from Rng(seed, 0); `source` names the packing in errors (no disks, an
-// open base). `between_taps(k)` runs before tap k (k = 0, 1, ...) and may throw
-// to stop; the packing is then left between taps. On success the packing carries
-// the header keys amplitude, taps (added to an earlier taps=), mc_sweeps, seed, delta.
+// drawing from Rng(seed, 0), or from the stream of parameters.continues; `source`
+// names the packing in errors (no disks, an open base). `between_taps(k)` runs
+// before tap k (k = 0, 1, ...) and may throw to stop; the packing is then left
+// between taps. `after_tap(k, stats)` runs after tap k with that tap's counts. On
+// success the packing carries the header keys amplitude, taps (added to an earlier
+// taps=), mc_sweeps, seed, delta and its chain (write_tap_chain).
 Tap_series_stats tap_series(Packing& packing, const Tap_parameters& parameters, const Tap_options& options,
-                            const std::string& source, const std::function<void(std::int64_t)>& between_taps = {});
+                            const std::string& source, const std::function<void(std::int64_t)>& between_taps = {},
+                            const std::function<void(std::int64_t, const Tap_stats&)>& after_tap = {});
 
 // Checks 0 < aperture < width of the packing (the message names the parameter
 // and `source`), discharges it (core/discharge.h) with `options` and records the

@@ -13,6 +13,7 @@
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
+#include "study/commands.h"
 #include "study/manifest.h"
 
 namespace silo::study {
@@ -94,6 +95,7 @@ std::string relative_to(const std::filesystem::path& file, const std::filesystem
 }  // namespace
 
 void record_discharge(Packing& discharged, const Discharge_result& result, std::uint64_t seed) {
+  erase_tap_chain(discharged);  // an open silo cannot be tapped: the chain ends here
   discharged.set_meta("removed", std::to_string(result.avalanche()));
   discharged.set_meta("clogged", result.clogged ? "1" : "0");
   discharged.set_meta("initial", std::to_string(result.initial));

@@ -32,6 +32,8 @@ nlohmann::json region_json(const analysis::Region_summary& r) {
           {"fabric", fabric_json(r.fabric)}};
 }
 
+}  // namespace
+
 nlohmann::json structure_json(const std::string& source, const Packing& p, const analysis::Packing_structure& s,
                               const analysis::Arch_report& arches, const analysis::Structure_options& o) {
   using analysis::Structure_region;
@@ -71,26 +73,41 @@ nlohmann::json structure_json(const std::string& source, const Packing& p, const
   return j;
 }
 
-}  // namespace
+analysis::Structure_options structure_options(const std::string& psi6, double y_top, double contact_tolerance,
+                                              double wall_band, double bulk_margin, Parameter_style style) {
+  auto name = [style](std::string_view field) { return parameter_name(field, style); };
+  analysis::Structure_options o;
+  o.psi6 = analysis::parse_psi6_weighting(psi6, name("psi6"));
+  if (!std::isnan(y_top)) o.y_top = require_positive(y_top, name("y_top"));
+  o.contact_tolerance = require_non_negative(contact_tolerance, name("contact_tolerance"));
+  o.wall_band = require_non_negative(wall_band, name("wall_band"));
+  o.bulk_margin = require_non_negative(bulk_margin, name("bulk_margin"));
+  return o;
+}
+
+analysis::Packing_structure checked_structure(const Packing& p, const analysis::Arch_report& arches,
+                                              const analysis::Structure_options& o, const std::string& source,
+                                              Parameter_style style) {
+  if (!std::isnan(o.y_top)) {
+    double top = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + p.r[i]);
+    if (o.y_top < top)
+      throw Error(parameter_name("y_top", style) + " = " + value_text(o.y_top) + " is below the highest disk top " +
+                  value_text(top) + " of " + source);
+  }
+  try {
+    return analysis::analyse_structure(p, arches, o);
+  } catch (const Error& e) {
+    throw Error(source + ": " + e.what());
+  }
+}
 
 void write_structure_report(const std::string& in, const analysis::Structure_options& o,
                             const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   const Packing p = io::read_admissible_packing(in);
-  if (!std::isnan(o.y_top)) {
-    double top = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + p.r[i]);
-    if (o.y_top < top)
-      throw Error("--y-top = " + value_text(o.y_top) + " is below the highest disk top " + value_text(top) + " of " +
-                  in);
-  }
   const analysis::Arch_report arches = analysis::analyse_arches(p);
-  analysis::Packing_structure s;
-  try {
-    s = analysis::analyse_structure(p, arches, o);
-  } catch (const Error& e) {
-    throw Error(in + ": " + e.what());
-  }
+  const analysis::Packing_structure s = checked_structure(p, arches, o, in, Parameter_style::flag);
   const std::string disks = analysis::format_structure_disks_csv(p, s);
   const std::string contacts = analysis::format_structure_contacts_csv(s);
   const std::string cells = analysis::format_structure_cells_csv(s);

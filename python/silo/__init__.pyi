@@ -2,7 +2,7 @@
 # tests/python/test_stubs.py checks that every signature here matches the module.
 import os
 import pathlib
-from typing import Any, Callable, Iterable, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Iterable, Literal, Mapping, Optional, Sequence, SupportsIndex, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -12,8 +12,10 @@ SUPPORT_NONE: int
 SUPPORT_BASE: int
 SUPPORT_LEFT: int
 SUPPORT_RIGHT: int
+CELL_TOP: int
 
 _Path = Union[str, os.PathLike[str]]
+_Int = SupportsIndex  # int, NumPy integers (bool is refused)
 _Index = Literal["grid", "delaunay"]
 _Numeric = Literal["filtered", "double", "extended"]
 _Family = Literal["rings", "sectors", "cone-rings", "semicircle-sectors", "column"]
@@ -46,6 +48,8 @@ class Packing:
     @property
     def metadata(self) -> dict[str, str]: ...
     def __len__(self) -> int: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
     def write(self, path: _Path) -> None: ...
     @staticmethod
     def from_arrays(
@@ -63,10 +67,10 @@ class Packing:
 
 def read_packing(path: _Path) -> Packing: ...
 def deposit(
-    n: int,
+    n: _Int,
     width: float,
     delta: float = 0.0062,
-    seed: int = 1,
+    seed: _Int = 1,
     *,
     distribution: Optional[Literal["mono", "bidisperse", "uniform", "gaussian"]] = None,
     radius: float = 0.5,
@@ -84,19 +88,22 @@ def deposit(
 def tap(
     packing: Packing,
     amplitude: float,
-    taps: int,
-    mc_sweeps: int = 20,
-    seed: int = 1,
+    taps: _Int,
+    mc_sweeps: Optional[_Int] = None,
+    seed: Optional[_Int] = 1,
     *,
-    delta: float = 0.0062,
-    index: _Index = "grid",
-    numeric: _Numeric = "filtered",
-    eager: bool = False,
-) -> Packing: ...
+    delta: Optional[float] = None,
+    index: Optional[_Index] = None,
+    numeric: Optional[_Numeric] = None,
+    eager: Optional[bool] = None,
+    report: bool = False,
+    callback: Optional[Callable[[dict[str, Any]], object]] = None,
+    bulk_margin: float = 2.0,
+) -> Union[Packing, Tuple[Packing, dict[str, npt.NDArray[np.float64]]]]: ...
 def discharge(
     packing: Packing,
     aperture: float,
-    seed: int = 1,
+    seed: _Int = 1,
     *,
     delta: float = 0.0062,
     index: _Index = "grid",
@@ -120,6 +127,25 @@ def packing_fraction(
     margin: float = 2.0,
 ) -> float: ...
 def bulk_window(packing: Packing, margin: float = 2.0) -> Tuple[float, float, float, float]: ...
+def structure(
+    packing: Packing,
+    psi6: Literal["cell-edges", "cell-neighbors", "contacts"] = "cell-edges",
+    *,
+    y_top: Optional[float] = None,
+    contact_tolerance: float = 1e-09,
+    wall_band: float = 2.0,
+    bulk_margin: float = 2.0,
+) -> dict[str, Any]: ...
+def write_gsd(
+    path: _Path,
+    packings: Union[Packing, Iterable[Packing]],
+    *,
+    height: Optional[float] = None,
+    margin: float = 2.0,
+    phi_bulk: Optional[Sequence[float]] = None,
+    amplitude: Optional[Sequence[float]] = None,
+    bonds: Literal["supports", "contacts"] = "supports",
+) -> None: ...
 
 class Scene:
     """A scene: everything `silo run` needs to reproduce a study (valid by construction)."""
@@ -148,8 +174,8 @@ class Study:
     def figures(self) -> list[pathlib.Path]: ...
     @property
     def results(self) -> list[dict[str, Any]]: ...
-    def deposits(self, amplitude: int = 0) -> list[Packing]: ...
-    def discharged(self, amplitude: int = 0, aperture: int = 0) -> list[Packing]: ...
+    def deposits(self, amplitude: _Int = 0) -> list[Packing]: ...
+    def discharged(self, amplitude: _Int = 0, aperture: _Int = 0) -> list[Packing]: ...
 
 def load_scene(path: _Path) -> Scene: ...
 def run(
@@ -157,5 +183,5 @@ def run(
     out: Optional[_Path] = None,
     *,
     progress: Optional[Callable[[dict[str, Any]], object]] = None,
-    threads: int = 0,
+    threads: _Int = 0,
 ) -> Study: ...

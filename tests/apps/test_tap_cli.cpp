@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -98,6 +100,52 @@ TEST_F(TapCli, TapWritesAValidDepositAndPrintsJson) {
            d);
   ASSERT_EQ(again.status, 0);
   EXPECT_EQ(slurp(d / "u.csv"), text);
+}
+
+// --continue: three calls of 1 tap write the bytes of one call of 3 taps; the file of the
+// three carries its chain; continuing a deposit, or with a seed or other settings, is refused.
+TEST_F(TapCli, ContinuedTapsWriteTheBytesOfOneSeries) {
+  const fs::path d = scratch("continue");
+  const std::string common = " --amplitude 1.5 --mc-sweeps 6 --quiet";
+  ASSERT_EQ(silo("tap --in " + deposit().string() + common + " --taps 3 --seed 5 --out " + (d / "three.csv").string(), d)
+                .status,
+            0);
+  ASSERT_EQ(silo("tap --in " + deposit().string() + common + " --taps 1 --seed 5 --out " + (d / "one.csv").string(), d)
+                .status,
+            0);
+  for (int k = 0; k < 2; ++k) {
+    const Cli_run r = silo("tap --in " + (d / "one.csv").string() + " --continue --amplitude 1.5 --taps 1 --quiet --out " +
+                               (d / "one.csv").string(),
+                           d);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const std::string three = slurp(d / "three.csv");
+  EXPECT_EQ(slurp(d / "one.csv"), three);
+  EXPECT_NE(three.find("\n# chain_seed=5\n# chain_taps=3\n# chain_rng="), std::string::npos);
+  EXPECT_NE(three.find("\n# chain_engine=grid,filtered,lock-step\nid,x,y,r,s1,s2\n"), std::string::npos);
+  // A discharge of it has no chain lines.
+  ASSERT_EQ(silo("discharge --in " + (d / "three.csv").string() + " --aperture 2 --quiet --out " +
+                     (d / "open.csv").string(),
+                 d)
+                .status,
+            0);
+  EXPECT_EQ(slurp(d / "open.csv").find("chain_"), std::string::npos);
+  const std::string out = " --quiet --out " + (d / "x.csv").string();
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"tap --in " + deposit().string() + " --continue --amplitude 1.5 --taps 1" + out,
+            ": carries no chain to continue"},
+           {"tap --in " + (d / "three.csv").string() + " --continue --seed 5 --amplitude 1.5 --taps 1" + out,
+            "--seed and --continue"},
+           {"tap --in " + (d / "three.csv").string() + " --continue --amplitude 1.5 --taps 1 --mc-sweeps 7" + out,
+            "--mc-sweeps = 7 differs from the chain's 6"},
+           {"tap --in " + (d / "three.csv").string() + " --continue --amplitude 1.5 --taps 1 --index delaunay" + out,
+            "--index = delaunay differs from the chain's grid"}}) {
+    const Cli_run r = silo(args, d);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(count_lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "x.csv")) << args;
+  }
 }
 
 TEST_F(TapCli, BadInputGivesOneLineErrorAndWritesNothing) {

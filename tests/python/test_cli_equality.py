@@ -187,4 +187,8 @@ def test_packing_fraction_windows(deposit_file):
     # The whole box up to the highest top: the global packing fraction.
     top = float(np.max(p.y + p.r))
     assert silo.packing_fraction(p, (0, p.width, 0, top)) == pytest.approx(silo.packing_fraction(p, "global"))
-    assert math.isnan(silo.packing_fraction(p, margin=50))
+    # A margin that leaves no window is refused (the command line writes NaN for its phi_bulk).
+    with pytest.raises(ValueError, match=r"margin = 50 leaves no bulk window"):
+        silo.packing_fraction(p, margin=50)
+    with pytest.raises(ValueError, match=r"margin = 100 leaves no bulk window"):
+        silo.bulk_window(p, margin=100)

@@ -22,12 +22,19 @@ def parameters(function: ast.FunctionDef):
 
 
 def runtime_signature(obj):
-    """The signature pybind11 writes on the first line of the docstring, parsed."""
-    first = obj.__doc__.splitlines()[0]
-    match = re.match(r"^(\w+)\((.*)\) -> .*$", first)
-    assert match, first
-    tree = ast.parse(f"def {match.group(1)}({match.group(2)}): pass")
-    return parameters(tree.body[0])
+    """The signature inspect.signature() reads from the module (pybind11's text signatures,
+    python/glue.h add_text_signatures), self left out."""
+    out = []
+    for p in inspect.signature(obj).parameters.values():
+        if p.name == "self":
+            continue
+        default = None if p.default is inspect.Parameter.empty else p.default
+        out.append((p.name, p.kind is inspect.Parameter.KEYWORD_ONLY, default))
+    return out
+
+
+def is_overload(node):
+    return any(isinstance(d, ast.Name) and d.id == "overload" for d in node.decorator_list)
 
 
 def stub_tree():
@@ -49,10 +56,28 @@ def test_the_stubs_name_every_public_name():
 def test_function_signatures_match():
     checked = 0
     for node in stub_tree().body:
-        if isinstance(node, ast.FunctionDef):
+        if isinstance(node, ast.FunctionDef) and not is_overload(node):
             assert parameters(node) == runtime_signature(getattr(silo, node.name)), node.name
             checked += 1
-    assert checked == 11  # 9 calls of phase 1, load_scene and run
+    assert checked == 13  # 9 calls of phase 1, load_scene, run, structure, write_gsd
+
+
+def test_every_signature_is_introspectable():
+    """inspect.signature works on every function and method, as on Python functions."""
+    sig = inspect.signature(silo.deposit)
+    assert list(sig.parameters)[:4] == ["n", "width", "delta", "seed"]
+    assert sig.parameters["seed"].default == 1
+    assert sig.parameters["eager"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert str(inspect.signature(silo.tap)).startswith("(packing, amplitude, taps, mc_sweeps=None, seed=1, *,")
+    assert list(inspect.signature(silo.Packing.write).parameters) == ["self", "path"]
+    assert list(inspect.signature(silo.deposit(20, 4.0).write).parameters) == ["path"]
+    assert "x" in inspect.signature(silo.Packing.from_arrays).parameters
+    for name in silo.__all__:
+        obj = getattr(silo, name)
+        if callable(obj) and not isinstance(obj, type):
+            inspect.signature(obj)
+    # The docstring no longer starts with pybind11's signature line, but with the text.
+    assert silo.deposit.__doc__.startswith("Fill a box")
 
 
 def test_packing_members_match():

@@ -166,3 +166,87 @@ TEST(Commands, FileErrorsKeepTheirErrno) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace silo;
+using namespace silo::study;
+using silo::test::error_message;
+using ::testing::HasSubstr;
+
+Packing small_deposit() {
+  Deposit_parameters a;
+  a.n = 80;
+  a.width = 6;
+  return deposit_filling(a, Parameter_style::flag).packing;
+}
+
+Tap_parameters tap_parameters(std::int64_t taps) {
+  Tap_parameters t;
+  t.amplitude = 1.4;
+  t.taps = taps;
+  t.mc_sweeps = 3;
+  t.seed = 11;
+  return t;
+}
+
+TEST(Commands, ContinuedChainsEqualOneSeriesByteForByte) {
+  const Packing start = small_deposit();
+  Packing whole = start;
+  tap_series(whole, tap_parameters(5), checked_tap_options(tap_parameters(5), Parameter_style::flag), "p");
+  Packing step = start;
+  tap_series(step, tap_parameters(1), checked_tap_options(tap_parameters(1), Parameter_style::flag), "p");
+  for (int k = 1; k < 5; ++k) {
+    step = io::parse_packing(io::format_packing(step), "step");  // through the file, as silo tap --continue
+    const Tap_parameters t = continue_tap_chain(step, tap_parameters(1), {}, "step", Parameter_style::flag);
+    EXPECT_EQ(t.continues->taps, k);
+    tap_series(step, t, checked_tap_options(t, Parameter_style::flag), "step");
+  }
+  EXPECT_EQ(io::format_packing(step), io::format_packing(whole));
+  const auto chain = read_tap_chain(whole, "whole");
+  ASSERT_TRUE(chain);
+  EXPECT_EQ(chain->seed, 11u);
+  EXPECT_EQ(chain->taps, 5);
+  EXPECT_EQ(chain->mc_sweeps, 3);
+  EXPECT_EQ(chain->amplitude, 1.4);
+  EXPECT_EQ(whole.meta("chain_engine"), "grid,filtered,lock-step");
+  // The stream's position: a generator of seed 11 after the draws of 5 taps differs from a fresh one.
+  EXPECT_NE(chain->rng, Rng(11, 0).state());
+}
+
+TEST(Commands, ChainsAreRefusedWhenMissingMalformedOrOfOtherSettings) {
+  const Packing start = small_deposit();
+  EXPECT_FALSE(read_tap_chain(start, "d"));
+  EXPECT_THAT(error_message([&] { continue_tap_chain(start, tap_parameters(1), {}, "d.packing", Parameter_style::flag); }),
+              HasSubstr("d.packing: carries no chain to continue"));
+  Packing p = start;
+  tap_series(p, tap_parameters(1), checked_tap_options(tap_parameters(1), Parameter_style::flag), "p");
+  Tap_parameters other = tap_parameters(1);
+  other.mc_sweeps = 4;
+  EXPECT_EQ(error_message([&] { continue_tap_chain(p, other, {.mc_sweeps = true}, "q", Parameter_style::keyword); }),
+            "mc_sweeps = 4 differs from the chain's 3 (q); a continued chain keeps its settings, a new seed starts a "
+            "new chain");
+  // Not given: the chain's value is taken.
+  EXPECT_EQ(continue_tap_chain(p, other, {}, "q", Parameter_style::keyword).mc_sweeps, 3);
+  other = tap_parameters(1);
+  other.amplitude = 1.5;
+  EXPECT_THAT(error_message([&] { continue_tap_chain(p, other, {}, "q", Parameter_style::flag); }),
+              HasSubstr("--amplitude = 1.5 differs from the chain's 1.4"));
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"chain_rng", "1,2,3,4"}, {"chain_taps", "-1"}, {"chain_seed", "x"}, {"chain_engine", "grid,filtered"}}) {
+    Packing bad = p;
+    bad.set_meta(key, value);
+    EXPECT_EQ(error_message([&] { read_tap_chain(bad, "b"); }),
+              "b: header " + key + "=" + value + " is not a chain's value");
+  }
+  Packing partial = p;
+  std::erase_if(partial.metadata, [](const auto& kv) { return kv.first == "chain_rng"; });
+  EXPECT_THAT(error_message([&] { read_tap_chain(partial, "b"); }), HasSubstr("no chain_rng="));
+  // A discharge ends the chain.
+  Packing open = p;
+  discharge_deposit(open, 2.0, engine_options({}, 1, Parameter_style::flag), "p", Parameter_style::flag);
+  EXPECT_FALSE(read_tap_chain(open, "open"));
+  EXPECT_EQ(open.meta("amplitude"), "1.4");
+}
+
+}  // namespace
