@@ -9,6 +9,7 @@
 #include "core/io/atomic_file.h"
 #include "core/parallel.h"
 #include "core/validate.h"
+#include "geometry/disk_rectangle.h"
 
 namespace silo::analysis {
 
@@ -162,10 +163,13 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
   return cells;
 }
 
-std::vector<std::int64_t> count_centers(const Density_parameters& params, std::span<const Density_cell> cells,
-                                        const Packing& packing) {
-  std::vector<std::int64_t> counts(cells.size(), 0);
-  if (cells.empty()) return counts;
+namespace {
+
+// The cell of every disk center (-1 for none), as count_centers decides it.
+std::vector<int> locate_centers(const Density_parameters& params, std::span<const Density_cell> cells,
+                                const Packing& packing) {
+  std::vector<int> cell_of(packing.size(), -1);
+  if (cells.empty()) return cell_of;
   std::vector<geo::Prepared_cell> prepared;
   prepared.reserve(cells.size());
   for (const auto& c : cells) prepared.emplace_back(c.shape);
@@ -198,12 +202,204 @@ std::vector<std::int64_t> count_centers(const Density_parameters& params, std::s
     for (int j : {k, k - 1, k + 1}) {
       if (j < 0 || j >= n) continue;
       if (prepared[j].contains(x, y)) {
-        ++counts[j];
+        cell_of[i] = j;
         break;
       }
     }
   }
+  return cell_of;
+}
+
+// The boundaries of a family's cells, for the coverage's closed forms (add_coverage): ring
+// radii (boundary b is cell b's r_in, boundary n the last r_out) or sector rays (cell b's
+// theta_lo, boundary n its last theta_hi) as unit normals, pointing counter-clockwise.
+struct Coverage_plan {
+  std::vector<double> radii;
+  std::vector<geo::Vector_2d> normals;
+  geo::Vector_2d cone_lo, cone_hi;  // the cone rings' 60 and 120 degree rays, as normals
+};
+
+geo::Vector_2d unit_normal(double theta) {
+  const geo::Vector_2d d = geo::ray_direction(theta);
+  const double length = std::sqrt(d.x * d.x + d.y * d.y);
+  return {-d.y / length, d.x / length};
+}
+
+Coverage_plan make_coverage_plan(const Density_parameters& params, std::span<const Density_cell> cells) {
+  Coverage_plan plan;
+  if (cells.empty()) return plan;
+  if (is_ring_family(params.family)) {
+    for (const auto& c : cells) plan.radii.push_back(c.shape.r_in);
+    plan.radii.push_back(cells.back().shape.r_out);
+  }
+  if (is_sector_family(params.family)) {
+    for (const auto& c : cells) plan.normals.push_back(unit_normal(c.shape.theta_lo));
+    plan.normals.push_back(unit_normal(cells.back().shape.theta_hi));
+  }
+  plan.cone_lo = unit_normal(60.0);
+  plan.cone_hi = unit_normal(120.0);
+  return plan;
+}
+
+// Signed distance of (dx, dy) = p - O from the line through O of unit normal n (positive on
+// the normal's side, counter-clockwise of the ray).
+double distance_along(geo::Vector_2d n, double dx, double dy) { return n.x * dx + n.y * dy; }
+
+// How far a disk may poke out of S and still take the closed forms: the sliver it leaves
+// out has an area below 1e-13 of the disk's (a disk resting on a wall within the tolerance).
+constexpr double poke = 1e-9;
+
+// Adds the area of the disk (x, y, r) in each cell to `coverage`. A disk inside S whose cells
+// differ only by the family's own coordinate across it (rings: the radius; sectors: the angle,
+// the disk in y >= 0 so that it sees the rays within 0..180; the column: y) takes the closed
+// forms: its part within radius R (a lens) or clockwise of the ray at theta (a segment) at each
+// boundary it crosses, found by walking from its center's cell, a cell's part the difference of
+// its two boundaries', so the cells split the disk exactly. Any other disk (across the top of S
+// or a wall, a cone ray or the semicircle) takes geo::disk_cell_area on each cell it can meet.
+void add_coverage(const Density_parameters& params, std::span<const Density_cell> cells, const Coverage_plan& plan,
+                  double x, double y, double r, std::vector<double>& coverage) {
+  const int n = static_cast<int>(cells.size());
+  const geo::Cell_shape& s0 = cells.front().shape;
+  const double dx = x - s0.ox, dy = y - s0.oy;
+  if (params.family == Density_family::column) {
+    if (x + r <= s0.x_lo || x - r >= s0.x_hi) return;
+    const int k0 = std::max(0, static_cast<int>(std::floor((y - r) / params.rho)) - 1);
+    const int k1 = std::min(n - 1, static_cast<int>(std::floor((y + r) / params.rho)) + 1);
+    if (x - r >= s0.x_lo && x + r <= s0.x_hi && y - r >= 0.0 && y + r <= cells.back().shape.y_hi) {
+      // Between the column's sides: the disk's part below each cell boundary y = Y is one segment.
+      auto below = [&](double boundary) { return geo::disk_area_beyond_line(y - boundary, r); };
+      for (int k = k0; k <= k1; ++k) {
+        const auto& c = cells[k].shape;
+        coverage[k] += std::max(0.0, below(c.y_hi) - below(c.y_lo));
+      }
+      return;
+    }
+    for (int k = k0; k <= k1; ++k) {
+      const auto& c = cells[k].shape;
+      coverage[k] += geo::disk_rectangle_area(x, y, r, c.x_lo, c.x_hi, c.y_lo, c.y_hi);
+    }
+    return;
+  }
+  const double slack = poke * r;
+  const bool inside_s = x - r >= s0.x_lo - slack && x + r <= s0.x_hi + slack && y - r >= s0.y_lo - slack &&
+                        y + r <= s0.y_hi + slack;
+  // Cells k0..k1, through the general closed form: those between the boundaries b0 < b1 that
+  // the walks below find clear of the disk (a boundary's own test, not a rounded index).
+  auto general = [&](int k0, int k1) {
+    for (int k = std::max(0, k0); k <= std::min(n - 1, k1); ++k)
+      coverage[k] += geo::disk_cell_area(cells[k].shape, x, y, r);
+  };
+  if (is_ring_family(params.family)) {
+    const double d = std::sqrt(dx * dx + dy * dy);
+    // Boundaries b0 < b1 with the disk between them: cells b0 .. b1 - 1.
+    int b0 = std::min(n - 1, static_cast<int>(d / params.rho)), b1 = b0 + 1;
+    while (b0 > 0 && plan.radii[b0] > d - r) --b0;
+    while (b1 < n && plan.radii[b1] < d + r) ++b1;
+    if (!inside_s) return general(b0, b1 - 1);
+    if (params.family == Density_family::cone_rings) {
+      const double s_lo = distance_along(plan.cone_lo, dx, dy), s_hi = distance_along(plan.cone_hi, dx, dy);
+      if (s_lo <= -r || s_hi >= r) return;                    // wholly outside the cone
+      if (!(s_lo >= r && s_hi <= -r)) return general(b0, b1 - 1);  // across a ray of the cone
+    }
+    double below = plan.radii[b0] > 0.0 ? geo::lens_area(d, r, plan.radii[b0]) : 0.0;
+    for (int k = b0; k < b1; ++k) {
+      const double above = geo::lens_area(d, r, plan.radii[k + 1]);
+      coverage[k] += std::max(0.0, above - below);
+      below = above;
+    }
+    return;
+  }
+  // Sectors: boundaries b0 < b1 (rays) with the disk between them.
+  double theta = std::atan2(dy, dx) * (180.0 / pi);
+  if (theta < -90.0) theta += 360.0;
+  int b0 = std::clamp(static_cast<int>(std::floor(theta / params.dtheta)), 0, n - 1), b1 = b0 + 1;
+  while (b0 > 0 && distance_along(plan.normals[b0], dx, dy) < r) --b0;
+  while (b1 < n && distance_along(plan.normals[b1], dx, dy) > -r) ++b1;
+  if (!inside_s || dy - r < -slack) return general(b0, b1 - 1);  // below the base line: rays beyond 180
+  if (params.family == Density_family::semicircle_sectors) {
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (d - r >= s0.r_out) return;
+    if (d + r > s0.r_out) return general(b0, b1 - 1);
+  }
+  // The disk's part clockwise of ray b: beyond the line at distance s on the clockwise side.
+  double below = geo::disk_area_beyond_line(distance_along(plan.normals[b0], dx, dy), r);
+  for (int k = b0; k < b1; ++k) {
+    const double above = geo::disk_area_beyond_line(distance_along(plan.normals[k + 1], dx, dy), r);
+    coverage[k] += std::max(0.0, above - below);
+    below = above;
+  }
+}
+
+}  // namespace
+
+std::vector<std::int64_t> count_centers(const Density_parameters& params, std::span<const Density_cell> cells,
+                                        const Packing& packing) {
+  std::vector<std::int64_t> counts(cells.size(), 0);
+  for (const int k : locate_centers(params, cells, packing))
+    if (k >= 0) ++counts[static_cast<std::size_t>(k)];
   return counts;
+}
+
+double segregation_index(std::span<const double> radii, std::span<const int> cell_of) {
+  double n = 0, sum = 0;
+  int top = -1;
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    if (cell_of[i] < 0) continue;
+    n += 1, sum += radii[i];
+    top = std::max(top, cell_of[i]);
+  }
+  if (n < 2) return nan;
+  const double mean = sum / n;
+  std::vector<double> cell_n(static_cast<std::size_t>(top + 1), 0.0), cell_dev(cell_n.size(), 0.0);
+  double total = 0;
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    if (cell_of[i] < 0) continue;
+    const double dev = radii[i] - mean;
+    total += dev * dev;
+    cell_n[static_cast<std::size_t>(cell_of[i])] += 1;
+    cell_dev[static_cast<std::size_t>(cell_of[i])] += dev;
+  }
+  double between = 0, occupied = 0;
+  for (std::size_t c = 0; c < cell_n.size(); ++c) {
+    if (cell_n[c] == 0) continue;
+    occupied += 1;
+    between += cell_dev[c] * cell_dev[c] / cell_n[c];
+  }
+  if (!(total > 0.0) || occupied >= n) return nan;
+  const double expected = (occupied - 1) / (n - 1);
+  return (between / total - expected) / (1.0 - expected);
+}
+
+Cell_measures measure_cells(const Density_parameters& params, std::span<const Density_cell> cells,
+                            const Packing& packing) {
+  Cell_measures m;
+  const std::size_t n = cells.size();
+  m.counts.assign(n, 0);
+  m.disk_area.assign(n, 0.0);
+  m.radius_sum.assign(n, 0.0);
+  m.coverage.assign(n, 0.0);
+  const std::vector<int> cell_of = locate_centers(params, cells, packing);
+  for (std::size_t i = 0; i < packing.size(); ++i) {
+    if (cell_of[i] < 0) continue;
+    const auto k = static_cast<std::size_t>(cell_of[i]);
+    const double r = packing.r[i];
+    ++m.counts[k];
+    m.disk_area[k] += pi * r * r;
+    m.radius_sum[k] += r;
+  }
+  m.segregation = segregation_index(packing.r, cell_of);
+  if (n == 0) return m;
+  const Coverage_plan plan = make_coverage_plan(params, cells);
+  const double w = packing.container.width;
+  for (std::size_t i = 0; i < packing.size(); ++i) {
+    const double x = packing.x[i], y = packing.y[i], r = packing.r[i];
+    add_coverage(params, cells, plan, x, y, r, m.coverage);
+    if (!packing.container.periodic) continue;
+    // The images that reach into [0, W].
+    if (x - r < 0.0) add_coverage(params, cells, plan, x + w, y, r, m.coverage);
+    if (x + r > w) add_coverage(params, cells, plan, x - w, y, r, m.coverage);
+  }
+  return m;
 }
 
 double default_sampling_height(std::span<const Packing> packings) {
@@ -226,32 +422,64 @@ Density_accumulator::Density_accumulator(const Density_parameters& params, const
   map_.container = container;
   map_.height = height;
   map_.cells = std::move(cells);
-  mean_.assign(map_.cells.size(), 0.0);
-  m2_.assign(map_.cells.size(), 0.0);
+  const std::size_t n = map_.cells.size();
+  for (auto* v : {&mean_, &m2_, &area_mean_, &area_m2_, &coverage_mean_, &coverage_m2_, &n_sum_, &q_sum_, &nn_sum_,
+                  &p_sum_, &s_sum_})
+    v->assign(n, 0.0);
 }
 
-void Density_accumulator::add(const Packing& packing) { add(packing, cell_counts(packing)); }
+void Density_accumulator::add(const Packing& packing) { add(packing, measure(packing)); }
 
-std::vector<std::int64_t> Density_accumulator::cell_counts(const Packing& packing) const {
-  return count_centers(map_.params, map_.cells, packing);
+Cell_measures Density_accumulator::measure(const Packing& packing) const {
+  return measure_cells(map_.params, map_.cells, packing);
 }
 
-void Density_accumulator::add(const Packing& packing, std::span<const std::int64_t> counts) {
+namespace {
+
+// One step of Welford's running mean and second moment, the n-th value x.
+void welford(double x, std::size_t n, double& mean, double& m2) {
+  const double delta = x - mean;
+  mean += delta / static_cast<double>(n);
+  m2 += delta * (x - mean);
+}
+
+}  // namespace
+
+void Density_accumulator::add(const Packing& packing, const Cell_measures& measures) {
   if (packing.container.width != map_.container.width)
     throw Error("packing " + std::to_string(n_) + ": width " + number(packing.container.width) + " differs from " +
                 number(map_.container.width));
-  if (counts.size() != map_.cells.size())
-    throw Error("density: " + std::to_string(counts.size()) + " cell counts for " + std::to_string(map_.cells.size()) +
+  const std::size_t m = map_.cells.size();
+  if (measures.counts.size() != m || measures.disk_area.size() != m || measures.radius_sum.size() != m ||
+      measures.coverage.size() != m)
+    throw Error("density: " + std::to_string(measures.counts.size()) + " cell counts for " + std::to_string(m) +
                 " cells");
   ++n_;
-  // Welford's running mean and variance of each cell's density over configurations.
-  for (std::size_t c = 0; c < map_.cells.size(); ++c) {
-    if (!(map_.cells[c].area > 0.0)) continue;
-    const double density = static_cast<double>(counts[c]) / map_.cells[c].area;
-    const double delta = density - mean_[c];
-    mean_[c] += delta / static_cast<double>(n_);
-    m2_[c] += delta * (density - mean_[c]);
+  if (!has_r_ref_ && packing.size() > 0) r_ref_ = packing.r.front(), has_r_ref_ = true;
+  // Welford's running mean and variance of each cell's values over configurations.
+  for (std::size_t c = 0; c < m; ++c) {
+    const double area = map_.cells[c].area;
+    const double count = static_cast<double>(measures.counts[c]);
+    if (count > 0.0) {
+      const double q = measures.radius_sum[c] - r_ref_ * count;
+      const double ratio_before = n_sum_[c] > 0.0 ? q_sum_[c] / n_sum_[c] : 0.0;
+      n_sum_[c] += count, q_sum_[c] += q;
+      const double ratio = q_sum_[c] / n_sum_[c], shift = ratio - ratio_before;
+      // The earlier configurations' sums about the new ratio, then this one's residual.
+      s_sum_[c] += shift * (shift * nn_sum_[c] - 2.0 * p_sum_[c]);
+      p_sum_[c] -= shift * nn_sum_[c];
+      const double residual = q - ratio * count;
+      s_sum_[c] += residual * residual;
+      p_sum_[c] += count * residual;
+      nn_sum_[c] += count * count;
+    }
+    if (!(area > 0.0)) continue;
+    welford(count / area, n_, mean_[c], m2_[c]);
+    welford(measures.disk_area[c] / area, n_, area_mean_[c], area_m2_[c]);
+    welford(measures.coverage[c] / area, n_, coverage_mean_[c], coverage_m2_[c]);
   }
+  if (std::isfinite(measures.segregation))
+    welford(measures.segregation, ++segregation_n_, segregation_mean_, segregation_m2_);
   for (double r : packing.r) disk_area_sum_ += pi * r * r;
   disk_count_ += packing.size();
 }
@@ -262,16 +490,16 @@ void accumulate_density(std::size_t count, const std::function<Packing(std::size
   // (a study's units each read on one thread, several at a time), not the ensemble.
   const std::size_t block = 32 * static_cast<std::size_t>(threads > 0 ? threads : omp_get_max_threads());
   std::vector<Packing> held(std::min(block, count));
-  std::vector<std::vector<std::vector<std::int64_t>>> counts(held.size());
+  std::vector<std::vector<Cell_measures>> measures(held.size());
   run_in_ordered_blocks(
       count, threads, block,
       [&](std::size_t i, std::size_t k) {
         held[k] = load(i);
-        counts[k].clear();
-        for (const Density_accumulator* acc : accumulators) counts[k].push_back(acc->cell_counts(held[k]));
+        measures[k].clear();
+        for (const Density_accumulator* acc : accumulators) measures[k].push_back(acc->measure(held[k]));
       },
       [&](std::size_t, std::size_t k) {
-        for (std::size_t a = 0; a < accumulators.size(); ++a) accumulators[a]->add(held[k], counts[k][a]);
+        for (std::size_t a = 0; a < accumulators.size(); ++a) accumulators[a]->add(held[k], measures[k][a]);
       });
 }
 
@@ -281,17 +509,40 @@ Density_map Density_accumulator::map() const {
   const std::size_t m = map.cells.size(), n = n_;
   map.mean_disk_area = disk_count_ > 0 ? disk_area_sum_ / static_cast<double>(disk_count_) : 0.0;
   map.stats.resize(m);
+  const auto sem = [n](double m2) {
+    return n >= 2 ? std::sqrt(m2 / static_cast<double>(n - 1) / static_cast<double>(n)) : nan;
+  };
   for (std::size_t c = 0; c < m; ++c) {
     Cell_statistics& s = map.stats[c];
     s.n_configs = n;
+    // The pooled mean radius R / N and the ratio estimator's standard error,
+    // sqrt(sum_k (R_k - r N_k)^2 / (n (n - 1))) / mean N, in R' = R - r_ref N.
+    if (n_sum_[c] > 0.0) {
+      s.r_mean = r_ref_ + q_sum_[c] / n_sum_[c];
+      const double spread = std::max(0.0, s_sum_[c]);
+      const double mean_n = n_sum_[c] / static_cast<double>(n);
+      s.r_mean_sem = n >= 2 ? std::sqrt(spread / static_cast<double>(n - 1) / static_cast<double>(n)) / mean_n : nan;
+    } else {
+      s.r_mean = s.r_mean_sem = nan;
+    }
     if (!(map.cells[c].area > 0.0)) {
       s.density = s.density_sem = s.phi = nan;
+      s.phi_area = s.phi_area_sem = s.phi_coverage = s.phi_coverage_sem = nan;
       continue;
     }
     s.density = mean_[c];
-    s.density_sem = n >= 2 ? std::sqrt(m2_[c] / static_cast<double>(n - 1) / static_cast<double>(n)) : nan;
+    s.density_sem = sem(m2_[c]);
     s.phi = s.density * map.mean_disk_area;
+    s.phi_area = area_mean_[c];
+    s.phi_area_sem = sem(area_m2_[c]);
+    s.phi_coverage = coverage_mean_[c];
+    s.phi_coverage_sem = sem(coverage_m2_[c]);
   }
+  map.segregation_configs = segregation_n_;
+  map.segregation = segregation_n_ > 0 ? segregation_mean_ : nan;
+  map.segregation_sem = segregation_n_ >= 2 ? std::sqrt(segregation_m2_ / static_cast<double>(segregation_n_ - 1) /
+                                                        static_cast<double>(segregation_n_))
+                                            : nan;
   return map;
 }
 
@@ -334,6 +585,12 @@ Density_table density_table(const Density_map& map, double s) {
     t.density.push_back(st.density / s2);
     t.density_sem.push_back(st.density_sem / s2);
     t.phi.push_back(st.phi);
+    t.phi_area.push_back(st.phi_area);
+    t.phi_area_sem.push_back(st.phi_area_sem);
+    t.phi_coverage.push_back(st.phi_coverage);
+    t.phi_coverage_sem.push_back(st.phi_coverage_sem);
+    t.r_mean.push_back(st.r_mean * s);
+    t.r_mean_sem.push_back(st.r_mean_sem * s);
   }
   return t;
 }
@@ -399,14 +656,21 @@ void append_rows(std::string& out, const Density_map& map, double s, std::string
            std::to_string(t.n_configs[c]) + "," + number(t.density[c]) + "," + number(t.density_sem[c]) + "," +
            number(t.phi[c]);
     if (!stage.empty()) out += "," + std::string(stage);
+    for (const auto* column : {&t.phi_area, &t.phi_area_sem, &t.phi_coverage, &t.phi_coverage_sem, &t.r_mean,
+                               &t.r_mean_sem})
+      out += "," + number((*column)[c]);
     out += "\n";
   }
 }
 
 }  // namespace
 
+// The columns after the first ones (and after `stage`).
+constexpr std::string_view csv_size_columns = ",phi_area,phi_area_sem,phi_coverage,phi_coverage_sem,r_mean,r_mean_sem";
+
 std::string format_density_csv(const Density_map& map, double length_scale) {
   std::string out(csv_columns);
+  out += csv_size_columns;
   out += "\n";
   append_rows(out, map, length_scale, "");
   return out;
@@ -431,7 +695,9 @@ Density_before_after compute_density_before_after(std::span<const Packing> befor
 
 std::string format_density_csv(const Density_before_after& maps, double length_scale) {
   std::string out(csv_columns);
-  out += ",stage\n";
+  out += ",stage";
+  out += csv_size_columns;
+  out += "\n";
   append_rows(out, maps.before, length_scale, "before");
   append_rows(out, maps.after, length_scale, "after");
   return out;

@@ -81,6 +81,29 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
 std::vector<std::int64_t> count_centers(const Density_parameters& params, std::span<const Density_cell> cells,
                                         const Packing& packing);
 
+// What one packing puts in each cell (same order as the cells): the centers of count_centers,
+// the sums of pi r^2 and of r over the disks whose centers they are, and the coverage, the
+// exact area of the union of disk ∩ cell over every disk (geo::disk_cell_area; the disks
+// overlap only within the tolerance, so it is the sum of the intersections). In a periodic
+// container a disk across x = 0 or x = W covers its image's cells too.
+struct Cell_measures {
+  std::vector<std::int64_t> counts;
+  std::vector<double> disk_area, radius_sum, coverage;
+  // The segregation index of this packing on these cells (segregation_index), NaN when it is
+  // undefined (one radius, or a disk per occupied cell).
+  double segregation = 0.0;
+};
+Cell_measures measure_cells(const Density_parameters& params, std::span<const Density_cell> cells,
+                            const Packing& packing);
+
+// Lacey's segregation index of the radii over cells (docs/density.md): with N disks counted in
+// C occupied cells, T = sum (r_i - <r>)^2 over the disks and B = sum_c N_c (<r>_c - <r>)^2 over
+// the cells, S = (B / T - e) / (1 - e) where e = (C - 1) / (N - 1) is the expectation of B / T
+// when the radii are shuffled among the disks. S is 0 (on average) for a random mixture and 1
+// when every cell holds one radius. `cell_of[i]` is disk i's cell, or -1 for none. NaN when T = 0
+// or C = N.
+double segregation_index(std::span<const double> radii, std::span<const int> cell_of);
+
 // Default sampling height for an ensemble: the lowest of the packings' tops (top = highest
 // y + r of a packing). Throws silo::Error if there are no packings or a packing is empty.
 double default_sampling_height(std::span<const Packing> packings);
@@ -90,6 +113,13 @@ struct Cell_statistics {
   double density = 0.0;      // mean centers per unit area (NaN for a zero-area cell)
   double density_sem = 0.0;  // standard error of that mean (NaN below 2 configurations)
   double phi = 0.0;          // density * mean disk area
+  // Mean over configurations of (sum of pi r^2 over the centers in the cell) / area, and of the
+  // coverage / area (Cell_measures), with their standard errors (NaN below 2 configurations).
+  double phi_area = 0.0, phi_area_sem = 0.0;
+  double phi_coverage = 0.0, phi_coverage_sem = 0.0;
+  // Mean radius of the disks whose centers are in the cell, pooled over configurations
+  // (sum of r / number of centers), and the ratio estimator's standard error; NaN without disks.
+  double r_mean = 0.0, r_mean_sem = 0.0;
 };
 
 struct Density_map {
@@ -99,6 +129,10 @@ struct Density_map {
   double mean_disk_area = 0.0;  // pi r^2 averaged over every disk of every configuration
   std::vector<Density_cell> cells;
   std::vector<Cell_statistics> stats;  // one per cell
+  // The segregation index (Cell_measures) averaged over the configurations where it is
+  // defined, their number and the standard error (NaN below 2 of them; the mean NaN for none).
+  double segregation = 0.0, segregation_sem = 0.0;
+  std::size_t segregation_configs = 0;
 };
 
 // Averages over the packings (all must share the container width). `height`: H, or the
@@ -119,6 +153,8 @@ struct Density_table {
   std::vector<double> r_in, r_out, theta_lo, theta_hi, x_lo, x_hi, y_lo, y_hi, area;
   std::vector<std::size_t> n_configs;
   std::vector<double> density, density_sem, phi;
+  // The columns after the first ones (after `stage` in a before/after CSV).
+  std::vector<double> phi_area, phi_area_sem, phi_coverage, phi_coverage_sem, r_mean, r_mean_sem;
   std::size_t size() const { return index.size(); }
 };
 Density_table density_table(const Density_map& map, double length_scale = 1.0);
@@ -159,16 +195,27 @@ class Density_accumulator {
   // Throws silo::Error if the packing's width differs from the container's.
   void add(const Packing& packing);
   // add() in two steps, for packings measured in parallel and added in order:
-  // cell_counts() changes nothing (any thread), add(packing, cell_counts(packing)) is add(packing).
-  std::vector<std::int64_t> cell_counts(const Packing& packing) const;
-  void add(const Packing& packing, std::span<const std::int64_t> counts);
+  // measure() changes nothing (any thread), add(packing, measure(packing)) is add(packing).
+  Cell_measures measure(const Packing& packing) const;
+  void add(const Packing& packing, const Cell_measures& measures);
   std::size_t count() const { return n_; }
   // Throws silo::Error if no packing was added.
   Density_map map() const;
 
  private:
   Density_map map_;  // parameters, container, height and cells; stats filled by map()
-  std::vector<double> mean_, m2_;
+  // Welford's running means and second moments over configurations: densities, phi_area,
+  // phi_coverage (per cell) and the segregation index.
+  std::vector<double> mean_, m2_, area_mean_, area_m2_, coverage_mean_, coverage_m2_;
+  double segregation_mean_ = 0.0, segregation_m2_ = 0.0;
+  std::size_t segregation_n_ = 0;
+  // The mean radius per cell, over configurations k: the sums of N_k, R'_k and N_k^2, with
+  // R'_k = (sum of r) - r_ref N_k about the first disk's radius r_ref (exact zeros for equal
+  // disks), and, about the running ratio q = sum R' / sum N, updated as it moves (so that
+  // equal ratios give exact zeros too), P = sum N_k (R'_k - q N_k), S = sum (R'_k - q N_k)^2.
+  std::vector<double> n_sum_, q_sum_, nn_sum_, p_sum_, s_sum_;
+  double r_ref_ = 0.0;
+  bool has_r_ref_ = false;
   double disk_area_sum_ = 0.0;
   std::size_t disk_count_ = 0, n_ = 0;
 };
@@ -182,6 +229,7 @@ void accumulate_density(std::size_t count, const std::function<Packing(std::size
 
 // CSV text with the columns of docs/formats.md, lengths scaled by `length_scale`:
 // family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi
+// then phi_area,phi_area_sem,phi_coverage,phi_coverage_sem,r_mean,r_mean_sem (docs/density.md).
 std::string format_density_csv(const Density_map& map, double length_scale = 1.0);
 // Writes format_density_csv to `path` atomically (throws silo::Error on I/O failure).
 void write_density_csv(const std::filesystem::path& path, const Density_map& map, double length_scale = 1.0);
@@ -194,7 +242,8 @@ struct Density_before_after {
 Density_before_after compute_density_before_after(std::span<const Packing> before, std::span<const Packing> after,
                                                   const Density_parameters& params,
                                                   std::optional<double> height = std::nullopt);
-// One CSV: the columns of docs/formats.md plus a last column `stage` (before|after); before rows first.
+// One CSV: the first columns of docs/formats.md, a column `stage` (before|after), then the
+// columns from phi_area on; before rows first.
 std::string format_density_csv(const Density_before_after& maps, double length_scale = 1.0);
 // Writes that CSV to `path` atomically (throws silo::Error on I/O failure).
 void write_density_csv(const std::filesystem::path& path, const Density_before_after& maps, double length_scale = 1.0);

@@ -1,6 +1,7 @@
 // Density analysis of 500 configurations of 1500 disks for each of the five families
 // (docs/protocol.md section 6), on one core. Positions are random non-overlapping-ish centers in a
 // 24.78 x ~60 box (no engine needed): a jittered triangular lattice.
+// The maps include the columns phi_area, phi_coverage and r_mean (docs/density.md).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -21,10 +22,11 @@ const std::vector<silo::Packing>& ensemble() {
       silo::Packing p;
       p.container.width = 24.78;
       p.container.aperture = 2.5;
-      // 24 disks per row, rows 0.866 apart, 63 rows ~ 1512 slots; keep 1500.
+      // 24 disks per row, rows 0.95 apart, 63 rows ~ 1512 slots; keep 1500. Every disk lies
+      // between the walls (x - r >= 0, x + r <= W), as in a packing.
       for (int row = 0; row < 63 && p.size() < 1500; ++row)
         for (int i = 0; i < 24 && p.size() < 1500; ++i)
-          p.add_disk(0.55 + i * 1.02 + 0.5 * (row % 2) * 0.98 + jitter(rng), 0.5 + row * 0.95 + jitter(rng), 0.5);
+          p.add_disk(0.54 + i * 1.0 + 0.5 * (row % 2) * 0.98 + jitter(rng), 0.5 + row * 0.95 + jitter(rng), 0.5);
       out.push_back(std::move(p));
     }
     return out;

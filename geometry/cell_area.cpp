@@ -204,6 +204,9 @@ double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
 
 // A circle bounding the region of annulus_polygon_disk_area: the region lies inside it
 // (orientation +1, its arcs counter-clockwise) or outside it (-1, arcs clockwise).
+// |(x, y)| without hypot's care for overflow (not needed here, and slow).
+double norm(double x, double y) { return std::sqrt(x * x + y * y); }
+
 struct Bound_circle {
   P2 center;
   double r;
@@ -213,7 +216,7 @@ struct Bound_circle {
 
 bool satisfies(const Bound_circle& c, P2 q) {
   const P2 v = q - c.center;
-  const double d = std::hypot(v.x, v.y);
+  const double d = norm(v.x, v.y);
   return c.orientation > 0 ? d < c.r : d > c.r;
 }
 
@@ -223,9 +226,9 @@ bool satisfies(const Bound_circle& c, P2 q) {
 // has the touch there.
 void add_circle_crossings(Bound_circle& a, Bound_circle& b) {
   const P2 u = b.center - a.center;
-  const double d = std::hypot(u.x, u.y);
+  const double d = norm(u.x, u.y);
   // Rounding of the centers and radii, as a distance: a sagitta below it is a touch.
-  const double slack = 64.0 * eps * (std::hypot(a.center.x, a.center.y) + std::hypot(b.center.x, b.center.y) + a.r + b.r);
+  const double slack = 64.0 * eps * (norm(a.center.x, a.center.y) + norm(b.center.x, b.center.y) + a.r + b.r);
   if (!(d > 0.0) || d > a.r + b.r + slack || d < std::abs(a.r - b.r) - slack) return;
   // x: distance from a's center to the chord, along u; h^2 = a.r^2 - x^2 without cancellation:
   // a.r - x = (b.r^2 - (d - a.r)^2) / (2 d).
@@ -282,10 +285,10 @@ double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, doubl
       const P2 a_rel = a - circle.center, b_rel = b - circle.center;
       roots[j] = circle_roots(a_rel, e, circle.r);
       // A sagitta within the rounding of the coordinates (relative to O) is a touch too.
-      const double slack = 64.0 * eps * (std::max(std::hypot(a.x, a.y), std::hypot(b.x, b.y)) + circle.r);
+      const double slack = 64.0 * eps * (std::max(norm(a.x, a.y), norm(b.x, b.y)) + circle.r);
       const double s0 = -dot(a_rel, e) / dot(e, e);
       const P2 foot = a_rel + s0 * e;
-      const double h = std::hypot(foot.x, foot.y);
+      const double h = norm(foot.x, foot.y);
       if (roots[j].crosses && circle.r - h <= slack) roots[j].crosses = false;
       if (!roots[j].crosses) {
         // A touch within the edge splits the circle's arcs there (see add_circle_crossings).
@@ -295,7 +298,7 @@ double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, doubl
         }
         continue;
       }
-      const double scale = std::hypot(a_rel.x, a_rel.y) + std::hypot(b_rel.x, b_rel.y);
+      const double scale = norm(a_rel.x, a_rel.y) + norm(b_rel.x, b_rel.y);
       const double tol = 16.0 * eps * (scale + circle.r) / e_len;
       for (const double t : {roots[j].t1, roots[j].t2}) {
         if (t < -tol || t > 1.0 + tol) continue;
@@ -359,9 +362,9 @@ double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, doubl
 double segment_beyond(double s, double r) {
   if (s >= r) return 0.0;
   if (s <= -r) return pi * r * r;
-  const double phi = 2.0 * std::acos(std::abs(s) / r);
-  const double small = 0.5 * r * r * phi_minus_sin(phi);
-  return s >= 0.0 ? small : pi * r * r - small;
+  // r^2 (acos(u) - u sqrt(1 - u^2)), the angle from atan2 (well conditioned near u = 1).
+  const double u = s / r, w = std::sqrt((1.0 - u) * (1.0 + u));
+  return r * r * (std::atan2(w, u) - u * w);
 }
 
 // Exact sign of a * (b - c) + d * (e - f) for doubles: a floating-point filter with a
@@ -521,7 +524,7 @@ double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r) {
   const double y_lo = std::max(cell.y_lo, cy - box), y_hi = std::min(cell.y_hi, cy + box);
   if (!(x_hi > x_lo) || !(y_hi > y_lo)) return 0.0;
   const P2 c{cx - cell.ox, cy - cell.oy};
-  const double d = std::hypot(c.x, c.y);
+  const double d = norm(c.x, c.y);
   const double r_in = std::max(0.0, cell.r_in);
   if (d + r <= r_in || d - r >= cell.r_out) return 0.0;
   const std::vector<P2> rect{{x_lo - cell.ox, y_lo - cell.oy},
@@ -541,29 +544,22 @@ double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r) {
   return area;
 }
 
-double disk_within_radius_area(double cx, double cy, double r, double ox, double oy, double radius) {
+double lens_area(double d, double r, double radius) {
   if (!(r > 0.0) || !(radius > 0.0)) return 0.0;
-  const double d = std::hypot(cx - ox, cy - oy);
   if (d + r <= radius) return pi * r * r;
   if (d >= radius + r) return 0.0;
   if (d + radius <= r) return pi * radius * radius;
-  // The chord at distance x from O (along O -> c); the lens is the segment of the circle of
-  // `radius` beyond the chord plus the segment of the disk on O's side, both without cancellation.
+  // The chord at distance x from the point (towards the center); the lens is the segment of the
+  // circle of `radius` beyond the chord plus the disk's segment on the point's side.
   const double x = (d * d + (radius - r) * (radius + r)) / (2.0 * d);
   const double g = d - radius;
   const double radius_minus_x = (r - g) * (r + g) / (2.0 * d);
   const double h = std::sqrt(std::max(0.0, radius_minus_x * (radius + x)));
   const double phi_big = 2.0 * std::atan2(h, x);
-  const double phi_disk = 2.0 * std::atan2(h, d - x);
-  return 0.5 * radius * radius * phi_minus_sin(phi_big) + 0.5 * r * r * phi_minus_sin(phi_disk);
+  // The disk's segment on the point's side: beyond the chord, at distance d - x from its center.
+  return 0.5 * radius * radius * phi_minus_sin(phi_big) + segment_beyond(d - x, r);
 }
 
-double disk_right_of_ray_area(double cx, double cy, double r, double ox, double oy, Vector_2d direction) {
-  if (!(r > 0.0)) return 0.0;
-  const double length = std::hypot(direction.x, direction.y);
-  // Signed distance of the center from the line, positive to its left.
-  const double s = cross(direction, P2{cx - ox, cy - oy}) / length;
-  return segment_beyond(s, r);
-}
+double disk_area_beyond_line(double s, double r) { return r > 0.0 ? segment_beyond(s, r) : 0.0; }
 
 }  // namespace silo::geo

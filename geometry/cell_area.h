@@ -53,11 +53,13 @@ double cell_area(const Cell_shape& cell);
 double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r);
 
 // The closed forms of the common cases of disk_cell_area, for cells bounded by one boundary
-// only across the disk: the area of the disk within `radius` of O (a lens of two circles, two
-// circular segments without cancellation), and the area of the disk on the clockwise (right)
-// side of the line through O along `direction` (one circular segment).
-double disk_within_radius_area(double cx, double cy, double r, double ox, double oy, double radius);
-double disk_right_of_ray_area(double cx, double cy, double r, double ox, double oy, Vector_2d direction);
+// only across the disk (a disk of radius r):
+//  - lens_area: its area within `radius` of a point at distance d from its center (a lens of
+//    two circles: two circular segments, r^2/2 (phi - sin phi) without cancellation);
+//  - disk_area_beyond_line: its area beyond a line at signed distance s from its center
+//    (s > 0: the center on the near side; one circular segment).
+double lens_area(double d, double r, double radius);
+double disk_area_beyond_line(double s, double r);
 
 // Half-open membership with exact predicates (see the header comment).
 bool is_in_cell(const Cell_shape& cell, double px, double py);

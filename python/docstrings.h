@@ -303,7 +303,10 @@ inline constexpr const char* density = R"(Density of disk centers in exact sampl
 
 The same as `silo analyze`: returns the columns of its CSV as arrays, one entry
 per cell: family (str), index, r_in, r_out, theta_lo, theta_hi, x_lo, x_hi,
-y_lo, y_hi, area, n_configs, density, density_sem, phi. Lengths in `unit`.
+y_lo, y_hi, area, n_configs, density, density_sem, phi, phi_area,
+phi_area_sem, phi_coverage, phi_coverage_sem, r_mean, r_mean_sem (docs/density.md:
+the disks' area per cell by their centres, the area they cover, the mean
+radius). Lengths in `unit`.
 
 Parameters
 ----------

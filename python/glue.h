@@ -109,6 +109,10 @@ inline py::dict table_dict(const analysis::Density_map& map, double length_scale
   out["density"] = array_copy(table.density);
   out["density_sem"] = array_copy(table.density_sem);
   out["phi"] = array_copy(table.phi);
+  const std::pair<const char*, const std::vector<double>*> sizes[] = {
+      {"phi_area", &table.phi_area},         {"phi_area_sem", &table.phi_area_sem}, {"phi_coverage", &table.phi_coverage},
+      {"phi_coverage_sem", &table.phi_coverage_sem}, {"r_mean", &table.r_mean},     {"r_mean_sem", &table.r_mean_sem}};
+  for (const auto& [name, column] : sizes) out[name] = array_copy(*column);
   return out;
 }
 

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* magic = "silo-analysis 1\n";
+constexpr const char* magic = "silo-analysis 2\n";
 constexpr std::uint32_t byte_order_mark = 0x01020304;
 
 // The key a file is made for: the effective scene without the thread count.
@@ -56,12 +56,14 @@ void fields(Ar& ar, analysis::Density_cell& c) {
 }
 template <class Ar>
 void fields(Ar& ar, analysis::Cell_statistics& c) {
-  ar(c.n_configs, c.density, c.density_sem, c.phi);
+  ar(c.n_configs, c.density, c.density_sem, c.phi, c.phi_area, c.phi_area_sem, c.phi_coverage, c.phi_coverage_sem,
+     c.r_mean, c.r_mean_sem);
 }
 template <class Ar>
 void fields(Ar& ar, analysis::Density_map& m) {
   ar(m.params.family, m.params.rho, m.params.dtheta, m.params.aperture, m.container.width, m.container.aperture,
-     m.container.periodic, m.container.origin_x, m.container.origin_y, m.height, m.mean_disk_area, m.cells, m.stats);
+     m.container.periodic, m.container.origin_x, m.container.origin_y, m.height, m.mean_disk_area, m.cells, m.stats,
+     m.segregation, m.segregation_sem, m.segregation_configs);
 }
 template <class Ar>
 void fields(Ar& ar, analysis::Density_before_after& d) {

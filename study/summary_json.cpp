@@ -177,6 +177,21 @@ nlohmann::json structure_json_or_null(const std::optional<analysis::Structure_en
   return e && e->configurations > 0 ? structure_json(*e) : nlohmann::json(nullptr);
 }
 
+// The segregation index of the radii (docs/density.md) before and after the discharge, on the
+// cells of the rings map (else the first map by name); null without maps.
+nlohmann::json segregation_json(const Amplitude_results::Aperture_results& r) {
+  if (r.density.empty()) return nullptr;
+  const auto it = r.density.count("rings") ? r.density.find("rings") : r.density.begin();
+  nlohmann::json j;
+  j["cells"] = it->first;
+  for (const auto& [name, map] : {std::pair{"before", &it->second.before}, std::pair{"after", &it->second.after}}) {
+    j[name] = to_json_or_null(map->segregation);
+    j[std::string(name) + "_sem"] = to_json_or_null(map->segregation_sem);
+    j[std::string(name) + "_configurations"] = map->segregation_configs;
+  }
+  return j;
+}
+
 }  // namespace
 
 void write_study_summary(const Study& st) {
@@ -235,6 +250,7 @@ void write_study_summary(const Study& st) {
       e["avalanche_n_eff"] = av["n_eff"];
       e["avalanche_statistics"] = av;
       e["density_csvs"] = r.density_csvs;
+      if (sc.particles.distribution != Scene_particles::Distribution::mono) e["segregation"] = segregation_json(r);
       if (sc.structure) {
         e["structure_before"] = structure_json_or_null(r.structure_before);
         e["structure_after"] = structure_json_or_null(r.structure_after);

@@ -254,7 +254,8 @@ TEST(DensityCsv, ContractColumnsUnitsAndBeforeAfter) {
   std::string header, row;
   std::getline(in, header);
   EXPECT_EQ(header,
-            "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi");
+            "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi,"
+            "phi_area,phi_area_sem,phi_coverage,phi_coverage_sem,r_mean,r_mean_sem");
   std::getline(in, row);
   EXPECT_EQ(row.rfind("rings,0,0,1,0,360,0,24.78,0,", 0), 0u) << row;
   // In a.u. lengths scale by 1.61, areas by 1.61^2, densities by 1 / 1.61^2; phi is unchanged.
@@ -275,12 +276,13 @@ TEST(DensityCsv, ContractColumnsUnitsAndBeforeAfter) {
   const std::string both = format_density_csv(ba);
   EXPECT_EQ(
       both.substr(0, both.find('\n')),
-      "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi,stage");
+      "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi,stage,"
+      "phi_area,phi_area_sem,phi_coverage,phi_coverage_sem,r_mean,r_mean_sem");
   const auto n_rows = static_cast<std::size_t>(std::count(both.begin(), both.end(), '\n'));
   EXPECT_EQ(n_rows, 1 + 2 * ba.before.cells.size());
   EXPECT_NE(both.find(",2,"), std::string::npos);
-  EXPECT_NE(both.find(",after\n"), std::string::npos);
-  EXPECT_NE(both.find(",before\n"), std::string::npos);
+  EXPECT_NE(both.find(",after,"), std::string::npos);
+  EXPECT_NE(both.find(",before,"), std::string::npos);
 }
 
 TEST(DensityTable, IsTheCsvAsNumbers) {
@@ -336,6 +338,222 @@ TEST(DensityRequest, ChecksAndDefaults) {
   } catch (const silo::Error& e) {
     EXPECT_EQ(std::string(e.what()), "b: width 20 differs from 24.78 of a");
   }
+}
+
+}  // namespace
+
+// phi_area, phi_coverage, the mean radius and the segregation index.
+namespace {
+
+const std::vector<Density_family> all_families{Density_family::rings, Density_family::sectors,
+                                               Density_family::cone_rings, Density_family::semicircle_sectors,
+                                               Density_family::column};
+
+// A bidisperse bed: disks of radius 0.5 and 0.3 on a jittered lattice of pitch 1.05, none
+// overlapping, all inside [0, W] x [0, height]; every third one small.
+Packing bidisperse_packing(double height, std::uint64_t seed) {
+  Packing p;
+  p.container.width = width;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+  int k = 0;
+  for (double y = 0.5; y + 0.5 <= height; y += 1.05)
+    for (double x = 0.5; x + 0.5 <= width; x += 1.05, ++k) p.add_disk(x + jitter(rng) * (x > 0.6), y + jitter(rng) * (y > 0.6), k % 3 == 0 ? 0.3 : 0.5);
+  return p;
+}
+
+TEST(DensityCoverage, BidispersePhiAreaAndMeanRadiusByHandFromTheCenters) {
+  const Packing p = bidisperse_packing(30, 5);
+  for (const auto f : all_families) {
+    const auto params = params_of(f, 1.242, 10, 2.5);
+    const Density_map map = compute_density_map(std::vector<Packing>{p}, params, 25.0);
+    for (std::size_t k = 0; k < map.cells.size(); ++k) {
+      double disk_area = 0, radius_sum = 0, n = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!silo::geo::is_in_cell(map.cells[k].shape, p.x[i], p.y[i])) continue;
+        disk_area += pi * p.r[i] * p.r[i], radius_sum += p.r[i], n += 1;
+      }
+      const auto& s = map.stats[k];
+      if (!(map.cells[k].area > 0)) {
+        EXPECT_TRUE(std::isnan(s.phi_area));
+        continue;
+      }
+      EXPECT_NEAR(s.phi_area, disk_area / map.cells[k].area, 1e-14) << family_name(f) << " cell " << k;
+      if (n > 0)
+        EXPECT_NEAR(s.r_mean, radius_sum / n, 1e-15) << family_name(f) << " cell " << k;
+      else
+        EXPECT_TRUE(std::isnan(s.r_mean));
+      EXPECT_TRUE(std::isnan(s.phi_area_sem));  // one configuration
+    }
+  }
+  // The CSV's phi_area column (the 16th) is the hand value, written shortest round trip.
+  {
+    const auto params = params_of(Density_family::rings, 1.0);
+    const Density_map map = compute_density_map(std::vector<Packing>{p}, params, 25.0);
+    std::istringstream in(format_density_csv(map));
+    std::string row;
+    std::getline(in, row);
+    for (std::size_t k = 0; std::getline(in, row); ++k) {
+      std::vector<std::string> fields;
+      std::stringstream ss(row);
+      for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+      ASSERT_EQ(fields.size(), 21u) << row;
+      double disk_area = 0;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (silo::geo::is_in_cell(map.cells[k].shape, p.x[i], p.y[i])) disk_area += pi * p.r[i] * p.r[i];
+      if (!(map.cells[k].area > 0)) continue;
+      EXPECT_NEAR(std::stod(fields[15]), disk_area / map.cells[k].area, 1e-14) << row;
+      EXPECT_EQ(fields[15], silo::io::format_double(map.stats[k].phi_area));
+    }
+  }
+  // phi counts one mean disk area: biased where the sizes differ from the mean, phi_area is not.
+  const auto rings = compute_density_map(std::vector<Packing>{p}, params_of(Density_family::rings), 25.0);
+  double most = 0;
+  for (const auto& s : rings.stats)
+    if (std::isfinite(s.phi)) most = std::max(most, std::abs(s.phi - s.phi_area));
+  EXPECT_GT(most, 1e-3);
+}
+
+TEST(DensityCoverage, TilingFamiliesCoverExactlyTheDisksInsideTheRegion) {
+  // Every disk inside S = [0, W] x [0, 25]: the rings and the sectors tile S, so their covered
+  // areas sum to the total disk area, known exactly.
+  Packing p = bidisperse_packing(25, 8);
+  double total = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) total += pi * p.r[i] * p.r[i];
+  for (const auto& params : {params_of(Density_family::rings, 1.0), params_of(Density_family::rings, 0.37),
+                             params_of(Density_family::sectors, 1, 1), params_of(Density_family::sectors, 1, 10)}) {
+    const Density_map map = compute_density_map(std::vector<Packing>{p}, params, 25.0);
+    double covered = 0;
+    for (std::size_t k = 0; k < map.cells.size(); ++k)
+      if (map.cells[k].area > 0) covered += map.stats[k].phi_coverage * map.cells[k].area;
+    EXPECT_NEAR(covered, total, 1e-10 * total) << family_name(params.family) << " " << params.dtheta;
+  }
+}
+
+// The closed forms of the common cases (lenses, segments, rectangles) against the general
+// disk_cell_area of every disk on every cell, in every family, with disks across the top of S,
+// the walls of a periodic container (the images cover the other side), cone rays and the
+// semicircle.
+TEST(DensityCoverage, EveryFamilyIsTheSumOfTheDiskCellAreas) {
+  for (const bool periodic : {false, true}) {
+    Packing p = bidisperse_packing(30, 9);
+    p.container.periodic = periodic;
+    if (periodic) p.add_disk(0.1, 20.3, 0.5), p.add_disk(width - 0.2, 12.2, 0.3);
+    for (const auto f : all_families) {
+      const auto params = params_of(f, 1.242, f == Density_family::sectors ? 1 : 10, 2.5);
+      const auto cells = make_density_cells(params, p.container, 25.3);
+      const Cell_measures m = measure_cells(params, cells, p);
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        double expected = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          for (const double shift : {0.0, width, -width}) {
+            if (shift != 0 && !periodic) continue;
+            expected += silo::geo::disk_cell_area(cells[k].shape, p.x[i] + shift, p.y[i], p.r[i]);
+          }
+        }
+        EXPECT_NEAR(m.coverage[k], expected, 1e-12 * std::max(1.0, expected))
+            << family_name(f) << " cell " << k << " periodic " << periodic;
+      }
+    }
+  }
+}
+
+TEST(DensityCoverage, ADiskAcrossCellBoundariesIsSplitAmongThem) {
+  Packing p;
+  p.container.width = width;
+  const double r = 0.5, ox = width / 2;
+  p.add_disk(ox + 2.3, 2.2, r);  // across a ring radius (|c - O| = 3.18) and sector rays
+  p.add_disk(1.0, 30.0, r);      // keeps the sampling height above
+  for (const auto f : {Density_family::rings, Density_family::sectors}) {
+    const auto params = params_of(f, 1.0, 10);
+    const Density_map map = compute_density_map(std::vector<Packing>{p}, params, 20.0);
+    double covered = 0;
+    int cells_touched = 0;
+    for (std::size_t k = 0; k < map.cells.size(); ++k) {
+      const double part = map.stats[k].phi_coverage * map.cells[k].area;
+      if (!(part > 0)) continue;
+      covered += part;
+      ++cells_touched;
+      EXPECT_LT(part, pi * r * r);
+    }
+    EXPECT_GE(cells_touched, 2) << family_name(f);
+    EXPECT_NEAR(covered, pi * r * r, 1e-14) << family_name(f);
+  }
+}
+
+TEST(DensityCoverage, EqualDisksHaveExactlyTheirRadiusAndPhiArea) {
+  std::vector<Packing> ens{random_packing(400, 30, 3), random_packing(400, 30, 4), random_packing(400, 30, 5)};
+  const auto map = compute_density_map(ens, params_of(Density_family::rings), 25.0);
+  for (std::size_t k = 0; k < map.cells.size(); ++k) {
+    const auto& s = map.stats[k];
+    if (!(map.cells[k].area > 0)) continue;
+    EXPECT_NEAR(s.phi_area, s.phi, 1e-14);
+    EXPECT_NEAR(s.phi_area_sem, s.density_sem * pi * 0.25, 1e-14);
+    if (std::isnan(s.r_mean)) continue;
+    EXPECT_EQ(s.r_mean, 0.5);
+    EXPECT_EQ(s.r_mean_sem, 0.0);
+  }
+  EXPECT_TRUE(std::isnan(map.segregation));  // one radius: no segregation to measure
+  EXPECT_EQ(map.segregation_configs, 0u);
+}
+
+TEST(DensityCoverage, EnsembleMeansAndErrorsOfTheNewColumns) {
+  // Two packings: a cell's phi_coverage is the mean of the two single-packing values, its
+  // error half their difference; the mean radius pools the disks of both.
+  std::vector<Packing> ens{bidisperse_packing(25, 1), bidisperse_packing(25, 2)};
+  ens[1].add_disk(width / 2, 24.4, 0.3);
+  const auto params = params_of(Density_family::sectors, 1, 10);
+  const auto both = compute_density_map(ens, params, 25.0);
+  const auto one = compute_density_map(std::vector<Packing>{ens[0]}, params, 25.0);
+  const auto two = compute_density_map(std::vector<Packing>{ens[1]}, params, 25.0);
+  for (std::size_t k = 0; k < both.cells.size(); ++k) {
+    const auto &a = one.stats[k], &b = two.stats[k], &s = both.stats[k];
+    EXPECT_NEAR(s.phi_coverage, 0.5 * (a.phi_coverage + b.phi_coverage), 1e-15);
+    EXPECT_NEAR(s.phi_coverage_sem, 0.5 * std::abs(a.phi_coverage - b.phi_coverage), 1e-15);
+    EXPECT_NEAR(s.phi_area_sem, 0.5 * std::abs(a.phi_area - b.phi_area), 1e-15);
+    const auto counts0 = count_centers(params, both.cells, ens[0])[k], counts1 = count_centers(params, both.cells, ens[1])[k];
+    const double n0 = static_cast<double>(counts0), n1 = static_cast<double>(counts1);
+    if (n0 + n1 == 0) continue;
+    const double r0 = n0 > 0 ? a.r_mean * n0 : 0, r1 = n1 > 0 ? b.r_mean * n1 : 0;
+    EXPECT_NEAR(s.r_mean, (r0 + r1) / (n0 + n1), 1e-14);
+    // Ratio estimator: sqrt(sum_k (R_k - r N_k)^2 / 2) / mean N.
+    const double spread = std::pow(r0 - s.r_mean * n0, 2) + std::pow(r1 - s.r_mean * n1, 2);
+    EXPECT_NEAR(s.r_mean_sem, std::sqrt(spread / 2) / ((n0 + n1) / 2), 1e-13);
+  }
+  EXPECT_EQ(both.segregation_configs, 2u);
+  EXPECT_NEAR(both.segregation, 0.5 * (one.segregation + two.segregation), 1e-15);
+  EXPECT_NEAR(both.segregation_sem, 0.5 * std::abs(one.segregation - two.segregation), 1e-15);
+}
+
+TEST(SegregationIndex, HandComputedCases) {
+  const std::vector<double> radii{0.4, 0.4, 0.6, 0.6};
+  // Each cell holds one radius: T = 4 * 0.01, B = T, e = 1/3: S = 1.
+  EXPECT_NEAR(segregation_index(radii, std::vector<int>{0, 0, 1, 1}), 1.0, 1e-14);
+  // Each cell holds one of each: B = 0, S = -e / (1 - e) = -1/2.
+  EXPECT_NEAR(segregation_index(radii, std::vector<int>{0, 1, 0, 1}), -0.5, 1e-14);
+  // A disk outside every cell is left out: three disks in two cells {0.4, 0.6 | 0.6}.
+  // mean 1.6/3, T = 0.08/3, B = 2 (0.5 - 1.6/3)^2 + (0.6 - 1.6/3)^2 = 0.02/3, e = 1/2: S = (1/4 - 1/2) / (1/2).
+  EXPECT_NEAR(segregation_index(radii, std::vector<int>{0, -1, 0, 1}), -0.5, 1e-14);
+  // Undefined: one radius, or one disk per cell.
+  EXPECT_TRUE(std::isnan(segregation_index(std::vector<double>{0.5, 0.5, 0.5}, std::vector<int>{0, 0, 1})));
+  EXPECT_TRUE(std::isnan(segregation_index(radii, std::vector<int>{0, 1, 2, 3})));
+}
+
+TEST(SegregationIndex, SizesSortedByHeightSegregateInRingsShuffledOnesDoNot) {
+  // The small disks at the bottom: S near 1 on the rings; the same sizes shuffled: S near 0.
+  Packing sorted = bidisperse_packing(30, 4), shuffled = sorted;
+  std::vector<double> radii = sorted.r;
+  std::sort(radii.begin(), radii.end());
+  std::vector<std::size_t> order(sorted.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sorted.y[a] < sorted.y[b]; });
+  Packing by_height;
+  by_height.container = sorted.container;
+  for (std::size_t k = 0; k < order.size(); ++k) by_height.add_disk(sorted.x[order[k]], sorted.y[order[k]], radii[k]);
+  const auto params = params_of(Density_family::rings, 1.0);
+  const auto cells = make_density_cells(params, sorted.container, 25.0);
+  EXPECT_GT(measure_cells(params, cells, by_height).segregation, 0.5);
+  EXPECT_LT(std::abs(measure_cells(params, cells, shuffled).segregation), 0.1);
 }
 
 }  // namespace

@@ -44,6 +44,7 @@ TEST(RunCli, TinySceneProducesEveryPromisedFile) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto summary = nlohmann::json::parse(test::slurp(out / "summary.json"));
   ASSERT_FALSE(summary["results"].empty());
+  for (const auto& e : summary["results"]) EXPECT_FALSE(e.contains("segregation"));  // equal disks: no key
   // The chain statistics of every amplitude (docs/formats.md: the fields of silo stats).
   for (const auto& a : summary["amplitudes"]) {
     for (const char* k : {"n", "t0", "g", "tau_int", "n_eff", "mean", "sem", "sem_corrected", "verdict", "warnings",
@@ -167,6 +168,15 @@ TEST(RunCli, BidisperseSceneRunsTheWholePipeline) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto summary = nlohmann::json::parse(test::slurp(dir / "o" / "summary.json"));
   EXPECT_FALSE(summary["results"].empty());
+  // A size distribution: the segregation index before and after the discharge, on the rings.
+  for (const auto& e : summary["results"]) {
+    ASSERT_TRUE(e.contains("segregation")) << e.dump();
+    const auto& s = e["segregation"];
+    EXPECT_EQ(s["cells"], "rings");
+    for (const char* k : {"before", "before_sem", "before_configurations", "after", "after_sem", "after_configurations"})
+      EXPECT_TRUE(s.contains(k)) << k;
+    if (s["before"].is_number()) EXPECT_LE(std::abs(s["before"].get<double>()), 1.0);
+  }
   int big = 0, files = 0;
   for (const auto& e : fs::recursive_directory_iterator(dir / "o" / "ensembles")) {
     if (e.path().filename().string().rfind("deposit_", 0) != 0) continue;

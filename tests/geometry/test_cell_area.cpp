@@ -253,14 +253,16 @@ TEST(DiskCellArea, ClosedFormsOfTheCommonCasesMatchTheGeneralOne) {
     for (const double radius : {0.2, 1.0, 5.0, std::hypot(cx - ox, cy), 60.0, 123.9}) {
       Cell_shape disk = big;
       disk.r_out = radius;
-      EXPECT_NEAR(silo::geo::disk_within_radius_area(cx, cy, r, ox, 0, radius), disk_cell_area(disk, cx, cy, r),
+      EXPECT_NEAR(silo::geo::lens_area(std::hypot(cx - ox, cy), r, radius), disk_cell_area(disk, cx, cy, r),
                   1e-13 * pi * r * r)
           << i << " " << radius;
     }
     for (const double theta : {0.0, 1.0, 37.0, 90.0, 133.0, 179.0}) {
       Cell_shape below = big;  // the clockwise side of the ray: angles [theta - 180, theta)
       below.theta_lo = theta - 180, below.theta_hi = theta;
-      EXPECT_NEAR(silo::geo::disk_right_of_ray_area(cx, cy, r, ox, 0, silo::geo::ray_direction(theta)),
+      const auto d = silo::geo::ray_direction(theta);
+      const double s = (d.x * cy - d.y * (cx - ox)) / std::hypot(d.x, d.y);  // left of the ray: > 0
+      EXPECT_NEAR(silo::geo::disk_area_beyond_line(s, r),
                   disk_cell_area(below, cx, cy, r), 1e-13 * pi * r * r)
           << i << " " << theta;
     }
