@@ -218,7 +218,7 @@ void amplitude_fields(Ar& ar, Amplitude_results& a) {
      a.structure, a.structure_rows.configurations, a.structure_rows.distributions);
 }
 
-std::string amplitude_label(double a) { return a > 0 ? "A" + io::format_double(a) : "deposits"; }
+std::string amplitude_label(double a) { return "A" + io::format_double(a); }
 
 }  // namespace
 

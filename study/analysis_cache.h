@@ -4,7 +4,7 @@
 // processes drawing the figures and writing the report and summary read it back
 // instead of analysing again, and so that a killed run resumes without redoing it.
 //
-// File: OUT/analysis/<A<A> | deposits>.bin, binary (the doubles as their bits, in
+// File: OUT/analysis/A<A>.bin, binary (the doubles as their bits, in
 // the machine's byte order: every process of a job runs on the same kind of machine).
 // It starts with the effective scene it was made for (run.threads aside); a file of
 // another scene, of another format version, or of another byte order counts as

@@ -273,6 +273,13 @@ std::int64_t prepare_ensemble_folder(const Ensemble_folder_options& o, const Run
   return taps;
 }
 
+Chain_state finished_chain_state(const Ensemble_folder_options& o, const Chain_id& chain) {
+  const fs::path dir = o.out / chain_folder_name(chain);
+  std::optional<Chain_state> s = read_checkpoint(dir, o.protocol);
+  if (!s || !s->ended) throw Error(dir.string() + ": the chain has not finished");
+  return std::move(*s);
+}
+
 Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
   const std::vector<Chain_id> chains = validate_options(o, control);
   std::vector<Chain_id> selected;

@@ -71,6 +71,12 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& option
 // checkpoints already hold (what a run then adds is the rest).
 std::int64_t prepare_ensemble_folder(const Ensemble_folder_options& options, const Run_control& control = {});
 
+// The state a finished chain of the ensemble recorded in its checkpoint: its
+// stored taps (`stored`) and the records of every tap (`history`), the values
+// the ensemble's manifest copies. Throws silo::Error naming the chain's folder
+// if the chain has not finished (or its files cannot be read).
+Chain_state finished_chain_state(const Ensemble_folder_options& options, const Chain_id& chain);
+
 // Folder of a chain inside the ensemble folder, e.g. "A1.1_r0".
 std::string chain_folder_name(const Chain_id& chain);
 

@@ -2,7 +2,7 @@
 //
 // Output folder:
 //   scene.toml          the effective scene (a rerun with another scene is refused)
-//   ensembles/          tapping ensembles (study/ensemble_folder.h layout); or deposits/ without tapping
+//   ensembles/          tapping ensembles (study/ensemble_folder.h layout)
 //   discharges/A<A>/    discharged states and manifests per aperture (study/discharge_folder.h)
 //   density/            density CSVs, clogged runs, before and after (CONTRACT columns + stage)
 //   structure/          per-configuration structure and its distributions ([structure] only)
@@ -99,65 +99,7 @@ Ensemble_folder_options tapping_folder(const Study& st) {
   throw Stopped("stopped; finished work is kept in " + st.out.string() + " (run the same command again to resume)");
 }
 
-std::size_t plain_deposit_count(const Scene& sc) {
-  return static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
-}
-
-fs::path plain_deposit_file(const Study& st, std::size_t k) {
-  char name[64];
-  std::snprintf(name, sizeof name, "deposit_%06zu.csv", k);
-  return st.out / "deposits" / name;
-}
-
-void make_plain_deposit(const Study& st, std::size_t k) {
-  const fs::path file = plain_deposit_file(st, k);
-  if (fs::exists(file)) return;
-  const Scene& sc = st.scene;
-  Filling_spec f = filling_spec(sc);
-  f.seed = sc.run.seed * 1000003 + k;
-  Packing p = make_filling(f);
-  Deposition_options o = deposition_options(sc);
-  o.seed = f.seed;
-  deposit(p, o);
-  p.set_meta("seed", std::to_string(f.seed));
-  io::write_packing(file, p);
-}
-
-// The columns of plain deposits (no chains): replica 0, "tap" k for the k-th deposit.
-void list_plain_deposits(Amplitude_results& a, std::size_t count) {
-  a.replicas.assign(count, 0);
-  a.taps.resize(count);
-  std::iota(a.taps.begin(), a.taps.end(), std::int64_t{0});
-}
-
-// Without tapping: `replicas` deposits from independent random fillings.
-void run_plain_deposits(Study& st, const Run_control& control) {
-  io::create_folder(st.out / "deposits");
-  const std::size_t count = plain_deposit_count(st.scene);
-  Amplitude_results res;
-  list_plain_deposits(res, count);
-  for (std::size_t k = 0; k < count; ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
-  Progress_task bar(control, "deposits", "deposits", static_cast<double>(count));
-  std::atomic<bool> skipped{false};
-  std::size_t done = 0;
-  run_jobs_in_parallel(count, study_threads(st, control), [&](std::size_t k) {
-    if (control.stop_requested()) {
-      skipped = true;
-      return;
-    }
-    make_plain_deposit(st, k);
-#pragma omp critical(silo_plain_deposit_progress)
-    bar.advance(static_cast<double>(++done));
-  });
-  if (skipped) {
-    bar.finish("(stopped)");
-    stopped(st);
-  }
-  bar.finish();
-  st.amplitudes.push_back(std::move(res));
-}
-
-std::string amplitude_label(double a) { return a > 0 ? "A" + num(a) : "deposits"; }
+std::string amplitude_label(double a) { return "A" + num(a); }
 
 Ensemble_discharge_options discharge_options(const Study& st, double aperture, double amplitude) {
   Ensemble_discharge_options o;
@@ -350,7 +292,6 @@ void load_amplitude_deposits(Amplitude_results& a) {
     a.bed_heights.push_back(bed_height(p));
     // The lowest top over the deposits, as default_sampling_height of them all.
     a.sampling_height = std::min(a.sampling_height, analysis::default_sampling_height(std::span(&p, 1)));
-    if (a.amplitude <= 0) continue;  // plain deposits: no chains
     const auto r = static_cast<std::size_t>(a.replicas.at(k));
     if (r >= a.chain_positions.size()) a.chain_positions.resize(r + 1);
     try {
@@ -391,24 +332,17 @@ void run_amplitude_discharges(const Study& st, Amplitude_results& a, const Run_c
 
 }  // namespace
 
-void run_density(Study& st, const Run_control& control) {
-  const int threads = study_threads(st, control);
-  for (auto& a : st.amplitudes) run_amplitude_density(st, a, threads);
-}
-
 int study_threads(const Study& st, const Run_control& control) {
   return control.threads > 0 ? control.threads : static_cast<int>(st.scene.run.threads);
 }
 
 void prepare_folder(const Study& st) {
-  validate_scene(st.scene, st.scene.run.name.empty() ? "scene" : st.scene.run.name);
   io::create_folder(st.out);
   record_scene(st);
 }
 
 void run_deposits(Study& st, const Run_control& control) {
   st.amplitudes.clear();
-  if (st.scene.tapping.amplitudes.empty()) return run_plain_deposits(st, control);
   Run_control c = control;
   c.threads = study_threads(st, control);
   const Ensemble_folder_result res = run_ensemble_folder(tapping_folder(st), c);
@@ -416,22 +350,11 @@ void run_deposits(Study& st, const Run_control& control) {
   read_tapping_manifest(st.out / "ensembles", st);
 }
 
-void load_deposits(Study& st) {
-  for (auto& a : st.amplitudes) load_amplitude_deposits(a);
-}
-
-void run_discharges(Study& st, const Run_control& control) {
-  Run_control c = control;
-  c.threads = study_threads(st, control);
-  for (auto& a : st.amplitudes) run_amplitude_discharges(st, a, c);
-}
-
 void analyse_chains(Study& st) {
   const fs::path phi_csv = st.out / "ensembles" / "phi_vs_tap.csv";
   std::optional<Csv_table> history;
   for (auto& a : st.amplitudes) {
     a.statistics = {};
-    if (a.amplitude <= 0) continue;  // plain deposits: independent by construction
     if (!history) history = Csv_table::read(phi_csv);
     const Csv_table& t = *history;
     const std::size_t ca = t.column("amplitude"), cr = t.column("replica"), ct = t.column("tap"),
@@ -492,12 +415,10 @@ std::vector<std::string> study_warnings(const Study& st) {
 }
 
 void run_study(Study& st, const Run_control& control) {
-  // The scene is checked whole before the job is planned from it (nothing is written
-  // for a refused scene); the job's `prepare` checks it again, under the folder's lock.
-  validate_scene(st.scene, st.scene.run.name.empty() ? "scene" : st.scene.run.name);
   // The units of the study on the threads of this process (study/job_runner.h): one
   // run per folder (the job locks it before it touches anything, and clears the
-  // temporary files of a killed run), the same files as the stages in order.
+  // temporary files of a killed run). The job checks the scene whole before it is
+  // planned, so nothing is written for a refused scene.
   Work_job job = study_work_job(st, &st);
   job.threads = study_threads(st, control);
   run_job(job, control);
@@ -530,60 +451,38 @@ void analyse_study(Study& st, const Run_control& control, bool write_structure) 
   }
 }
 
-void run_study_stages(Study& st, const Run_control& control) {
-  prepare_folder(st);
-  const auto check_stop = [&] {
-    if (control.stop_requested()) stopped(st);
-  };
-  run_deposits(st, control);
-  check_stop();
-  analyse_study(st, control);
-  check_stop();
-  if (st.scene.figures.enabled) write_study_figures(st, {}, control);
-  check_stop();
-  write_study_summary(st);
-  write_study_report(st);
-  remove_analysis_caches(st);
-}
-
 void read_amplitude_deposits(Study& st, std::size_t amplitude) {
   Amplitude_results& a = st.amplitudes.at(amplitude);
-  if (a.amplitude <= 0) return list_plain_deposits(a, a.deposit_files.size());
-  const Ensemble_protocol protocol = tapping_folder(st).protocol;
-  if (!protocol.is_fixed_schedule())
-    throw Error("A = " + num(a.amplitude) + ": its deposits are known only after every chain ended");
+  const Ensemble_folder_options folder = tapping_folder(st);
+  const std::vector<fs::path> planned = std::move(a.deposit_files);
+  a.deposit_files.clear();
   a.phi_bulk.clear();
   a.phi_global.clear();
   a.replicas.clear();
   a.taps.clear();
-  // The records of each chain of this amplitude: the values ensembles/manifest.csv copies.
-  for (const Chain_id& c : ensemble_chains({a.amplitude}, static_cast<int>(st.scene.tapping.replicas))) {
-    const fs::path file = st.out / "ensembles" / chain_folder_name(c) / "phi_vs_tap.csv";
-    const Csv_table t = Csv_table::read(file);
-    const std::size_t ct = t.column("tap"), cb = t.column("phi_bulk"), cg = t.column("phi_global");
-    std::size_t row = 0;
-    for (std::int64_t tap = 0; tap <= protocol.total_taps(); ++tap) {
-      if (!protocol.is_stored_tap(tap)) continue;
-      while (row < t.size() && t.integer(row, ct) != tap) ++row;
-      if (row == t.size()) throw Error(file.string() + ": no record of stored tap " + std::to_string(tap));
-      a.phi_bulk.push_back(t.number(row, cb));
-      a.phi_global.push_back(t.number(row, cg));
+  // Each finished chain's checkpoint records the taps it stored and the values
+  // ensembles/manifest.csv copies.
+  for (const Chain_id& c : ensemble_chains({a.amplitude}, folder.replicas)) {
+    const Chain_state s = finished_chain_state(folder, c);
+    for (const std::int64_t tap : s.stored) {
+      const Tap_record& r = s.history.at(static_cast<std::size_t>(tap));
+      a.deposit_files.push_back(folder.out / chain_folder_name(c) / deposit_file_name(tap));
+      a.phi_bulk.push_back(r.phi_bulk);
+      a.phi_global.push_back(r.phi_global);
       a.replicas.push_back(c.replica);
       a.taps.push_back(tap);
     }
   }
-  if (a.taps.size() != a.deposit_files.size())
-    throw Error("A = " + num(a.amplitude) + ": " + std::to_string(a.taps.size()) + " stored deposits in the records, " +
-                std::to_string(a.deposit_files.size()) + " planned");
+  if (!planned.empty() && planned != a.deposit_files)
+    throw Error("A = " + num(a.amplitude) + ": " + std::to_string(a.deposit_files.size()) +
+                " stored deposits in the chains' records, unlike the " + std::to_string(planned.size()) + " planned");
 }
 
 std::vector<Chain_id> tapping_chains(const Scene& scene) {
-  if (scene.tapping.amplitudes.empty()) return {};
   return ensemble_chains(scene.tapping.amplitudes, static_cast<int>(scene.tapping.replicas));
 }
 
 bool run_tapping_chains(const Study& st, const std::vector<std::size_t>& chains, const Run_control& control) {
-  if (st.scene.tapping.amplitudes.empty()) throw Error(st.scene.run.name + ": the scene has no tapping amplitudes");
   if (chains.empty()) throw Error("no tapping chain selected");
   Ensemble_folder_options eo = tapping_folder(st);
   eo.chains = chains;
@@ -612,23 +511,9 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   return discharge_one(a.deposit_files[deposit], dir, names[deposit], o, deposit);
 }
 
-void run_one_plain_deposit(const Study& st, std::size_t deposit) {
-  if (!st.scene.tapping.amplitudes.empty()) throw Error(st.scene.run.name + ": the scene's deposits come from tapping");
-  if (deposit >= plain_deposit_count(st.scene))
-    throw Error("deposit index " + std::to_string(deposit) + " out of range");
-  io::create_folder(st.out / "deposits");
-  make_plain_deposit(st, deposit);
-}
-
 void plan_deposits(Study& st) {
   const Scene& sc = st.scene;
   st.amplitudes.clear();
-  if (sc.tapping.amplitudes.empty()) {
-    Amplitude_results res;
-    for (std::size_t k = 0; k < plain_deposit_count(sc); ++k) res.deposit_files.push_back(plain_deposit_file(st, k));
-    st.amplitudes.push_back(std::move(res));
-    return;
-  }
   const Ensemble_protocol protocol = tapping_folder(st).protocol;
   // Stored deposits in all (the fixed schedule stores every save_every-th production tap).
   const double stored = static_cast<double>(sc.tapping.amplitudes.size()) *

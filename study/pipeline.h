@@ -11,11 +11,12 @@
 //  - Nothing is written before the scene is known to be valid (load_scene
 //    validates the whole scene) and the folder is free or holds this scene.
 //
-// A front end runs the whole study with run_study(), or the stages one by one
-// in the order below (each needs the ones before it, run here or elsewhere on
-// the same folder), or single units of work: run_tapping_chains() for some
-// chains, run_one_discharge() for one stored deposit (study/work_job.h spreads
-// them over processes).
+// A front end runs the whole study with run_study(), which runs the units of
+// study_work_job() (study/work_job.h: the one orchestration, whose units call
+// the functions below in the order of docs/run.md), or single units of work:
+// run_tapping_chains() for some chains, run_one_discharge() for one stored
+// deposit, analyse_amplitude() for one amplitude (study/mpi spreads them over
+// processes).
 #pragma once
 #include <atomic>
 #include <filesystem>
@@ -48,15 +49,15 @@ struct Structure_rows {
 // (memory does not grow with the ensemble): the stages read them one at a time
 // and keep only what is derived from them.
 struct Amplitude_results {
-  double amplitude = 0;  // 0 when the scene has no tapping (plain deposits)
+  double amplitude = 0;
   std::vector<std::filesystem::path> deposit_files;
   std::vector<double> phi_bulk, phi_global;
-  // Per stored deposit: its chain (replica) and tap (0 and the index for plain deposits).
+  // Per stored deposit: its chain (replica) and tap.
   std::vector<int> replicas;
   std::vector<std::int64_t> taps;
-  // analysis::default_sampling_height of the deposits (set by load_deposits).
+  // analysis::default_sampling_height of the deposits (set by analyse_amplitude).
   double sampling_height = 0;
-  // Set by load_deposits as the deposits stream by: the height of each bed, and
+  // Set by analyse_amplitude as the deposits stream by: the height of each bed, and
   // per replica the positions test of its stored deposits (chain statistics).
   std::vector<double> bed_heights;
   std::vector<analysis::Cage_tracker> chain_positions;
@@ -74,7 +75,7 @@ struct Amplitude_results {
   std::vector<Aperture_results> apertures;
   std::vector<analysis::Arch_summary> arches_before;
   // Equilibration, correlation-corrected errors, verdict and warnings of the
-  // chains (analyse_chains; not computed for plain deposits, which are independent).
+  // chains (analyse_chains).
   Amplitude_statistics statistics;
   std::optional<analysis::Structure_ensemble> structure;  // [structure] only: every stored deposit
   Structure_rows structure_rows;                          // [structure] only
@@ -93,50 +94,38 @@ struct Study {
 // The threads a stage uses: control.threads if > 0, else the scene's run.threads (0 = all cores).
 int study_threads(const Study& study, const Run_control& control);
 
-// 1. Creates the folder and records the effective scene in scene.toml; refuses
+// 1. Creates the folder and records the effective scene in scene.toml (the scene
+//    validated: validate_scene, as study_work_job does before it plans); refuses
 //    (silo::Error, nothing written) a folder that holds a run of another scene.
 void prepare_folder(const Study& study);
 
-// 2. The deposits: the tapping ensembles (ensembles/), or without amplitudes
-//    `tapping.replicas` plain deposits (deposits/). Fills study.amplitudes with
-//    the stored deposit files and their packing fractions. Throws Stopped on a
-//    stop request (checkpoints written).
+// 2. The deposits, read: the tapping ensemble (ensembles/), every chain found
+//    finished (or run to its end here), its manifest written and read. Fills
+//    study.amplitudes with the stored deposit files and their packing
+//    fractions. Throws Stopped on a stop request (checkpoints written).
 void run_deposits(Study& study, const Run_control& control = {});
-
-// 3. Reads the stored deposits one at a time: their arches, their packing
-//    fractions (if the manifest had none) and the sampling height.
-void load_deposits(Study& study);
-
-// 4. Discharges every stored deposit through every aperture (discharges/A<A>/),
-//    with the arches of the discharged states. Throws Stopped on a stop request.
-void run_discharges(Study& study, const Run_control& control = {});
 
 // 4b. The statistics of the tapping chains (study/chain_statistics.h): fills
 //    every amplitude's `statistics` from the per-tap histories (ensembles/),
-//    the stored deposits and their discharges. Needs stages 2-4.
+//    the stored deposits and their discharges. Needs every amplitude analysed.
 void analyse_chains(Study& study);
 
 // Warnings of every amplitude, in order (empty for healthy chains).
 std::vector<std::string> study_warnings(const Study& study);
 
-// 5. Density maps of the clogged runs, before and after (density/); nothing
-//    without an [analysis] section.
-void run_density(Study& study, const Run_control& control = {});
-
-// 5b. Per-grain structure (only with a [structure] section; docs/structure.md):
-//    of every stored deposit, and of the clogged runs before and after each
-//    discharge; fills the structure ensembles and writes structure/configurations.csv
-//    (one row per configuration and region) and structure/distributions.csv.
-void run_structure(Study& study, const Run_control& control = {});
-
-// The same for one amplitude (after its stages 3-5): fills its structure ensembles
-// and returns its rows; and the two files from the rows of every amplitude.
+// Per-grain structure (only with a [structure] section; docs/structure.md) of
+// one amplitude (after its arches, discharges and density maps): of every stored
+// deposit, and of the clogged runs before and after each discharge; fills its
+// structure ensembles and returns its rows of structure/configurations.csv (one
+// row per configuration and region) and structure/distributions.csv; and the
+// two files from the rows of every amplitude.
 Structure_rows run_amplitude_structure(const Study& study, Amplitude_results& amplitude, int threads);
 void write_structure_files(const Study& study, const std::vector<Structure_rows>& amplitudes);
 
-// Stages 3-5b for one amplitude (an index into study.amplitudes, its deposits
-// listed by run_deposits or plan_deposits): its deposits, discharges (run or
-// resumed), density maps and structure, as the whole stages compute them for it.
+// Stages 3-4b for one amplitude (an index into study.amplitudes, its deposits
+// listed by run_deposits or read_amplitude_deposits): the arches and packing
+// fractions of its deposits, its discharges (run or resumed, with the arches of
+// the discharged states), density maps (nothing without [analysis]) and structure.
 // Then the result is stored in OUT/analysis/ (study/analysis_cache.h). Throws
 // Stopped on a stop request.
 void analyse_amplitude(Study& study, std::size_t amplitude, const Run_control& control = {});
@@ -146,11 +135,12 @@ void analyse_amplitude(Study& study, std::size_t amplitude, const Run_control& c
 // structure files. What the figures, the summary and the report need.
 void analyse_study(Study& study, const Run_control& control = {}, bool write_structure = true);
 
-// Without running anything: fills study.amplitudes[amplitude] with the deposits the
-// scene's fixed schedule stores (plan_deposits) and their manifest columns (phi,
-// replica, tap) read from the chains' own folders, once these chains finished:
-// what run_deposits gives for this amplitude, before the other amplitudes' chains
-// ended. Throws silo::Error if a chain's records lack a stored tap.
+// Without running anything: fills study.amplitudes[amplitude] with the deposits its
+// chains stored and their manifest columns (phi, replica, tap), read from the
+// chains' own checkpoints once these chains finished: what run_deposits gives for
+// this amplitude, before the other amplitudes' chains ended. Throws silo::Error if
+// a chain has not finished, or if the amplitude had planned deposits
+// (plan_deposits) other than those stored.
 void read_amplitude_deposits(Study& study, std::size_t amplitude);
 
 // The options of analysis::analyse_structure that a [structure] section gives.
@@ -176,16 +166,13 @@ void write_study_summary(const Study& study);
 void write_study_report_viewer(const Study& study, const std::filesystem::path& file);
 void write_study_report(const Study& study, const std::optional<std::filesystem::path>& viewer_file = std::nullopt);
 
-// All stages in order (figures only if scene.figures.enabled), holding the
-// folder's lock (io::Folder_lock: a second run on the folder is refused) after
-// removing the temporary files a killed run left.
+// The whole study: the units of study_work_job on the threads of this process
+// (study/job_runner.h), holding the folder's lock (io::Folder_lock: a second run
+// on the folder is refused) after removing the temporary files a killed run
+// left; figures only if scene.figures.enabled. Validates the scene first.
 void run_study(Study& study, const Run_control& control = {});
 
-// The stages of run_study without the lock and the clean-up: for a caller that
-// holds the folder's lock itself (the coordinator of an MPI job, study/work_job.h).
-void run_study_stages(Study& study, const Run_control& control = {});
-
-// Units of work. The tapping chains of the scene (empty without amplitudes):
+// Units of work. The tapping chains of the scene:
 std::vector<Chain_id> tapping_chains(const Scene& scene);
 // Runs (or resumes) only these chains (indices into tapping_chains) into the
 // study's ensemble folder; true if afterwards every chain of the ensemble is
@@ -194,14 +181,11 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // Discharge of stored deposit `deposit` of amplitude `amplitude` (indices into
 // study.amplitudes and its deposit_files, after run_deposits) through aperture
 // `aperture` (an index into scene.container.apertures), written into the folder
-// run_discharges reads; returns its manifest row. With `stop`, it is checked
+// analyse_amplitude reads; returns its manifest row. With `stop`, it is checked
 // during the discharge (silo::Interrupted is thrown, nothing written). With
 // `writer`, the output is queued there (Run_control::writer) instead of written at once.
 Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
                                    const std::atomic<bool>* stop = nullptr, io::Background_writer* writer = nullptr);
-// Without amplitudes: plain deposit number `deposit` (0..replicas-1) into
-// deposits/, unless it exists.
-void run_one_plain_deposit(const Study& study, std::size_t deposit);
 // Fills study.amplitudes with the deposit files the scene's deposits stage
 // will store (names and order of its manifest), without running or reading
 // anything: what run_one_discharge needs before the deposits stage ended.
@@ -209,7 +193,8 @@ void run_one_plain_deposit(const Study& study, std::size_t deposit);
 // "decorrelated", a target_sem), nothing is known in advance and the
 // amplitudes' deposit_files stay empty; so they do when the schedule stores
 // more than max_planned_deposits in all (a plan of units that long would cost
-// more memory than the run; the stages then discharge them in order).
+// more memory than the run; the analysis unit of each amplitude then
+// discharges its deposits).
 inline constexpr std::int64_t max_planned_deposits = 20000;
 void plan_deposits(Study& study);
 

@@ -195,6 +195,7 @@ void validate(const Scene& s, const std::string& source, const Scene_keys& keys)
   require_delta(s.deposition.delta, name("deposition.delta"));
 
   const auto& tap = s.tapping;
+  if (tap.amplitudes.empty()) fail("tapping.amplitudes must list at least one amplitude");
   for (std::size_t i = 0; i < tap.amplitudes.size(); ++i) {
     require_amplitude(tap.amplitudes[i], name(indexed("tapping.amplitudes", i)));
     if (std::find(tap.amplitudes.begin(), tap.amplitudes.begin() + static_cast<std::ptrdiff_t>(i), tap.amplitudes[i]) !=
@@ -424,7 +425,6 @@ void read_tapping(const Scene_reader& in, const toml::table& root, Scene& s) {
                          "equilibration", "store", "target_sem"});
   auto& tap = s.tapping;
   tap.amplitudes = in.numbers(in.required(t, "tapping", "amplitudes"), "tapping.amplitudes", false);
-  if (tap.amplitudes.empty()) in.fail("tapping.amplitudes must list at least one amplitude");
   tap.mc_sweeps = in.integer_or(t, "tapping", "mc_sweeps", tap.mc_sweeps);
   tap.equilibration_taps = in.integer_or(t, "tapping", "equilibration_taps", tap.equilibration_taps);
   tap.production_taps = in.integer_or(t, "tapping", "production_taps", tap.production_taps);

@@ -156,17 +156,4 @@ void write_structure_files(const Study& st, const std::vector<Structure_rows>& a
   io::write_file_atomically(dir / "distributions.csv", distributions);
 }
 
-void run_structure(Study& st, const Run_control& control) {
-  if (!st.scene.structure) return;
-  const int threads = study_threads(st, control);
-  std::vector<Structure_rows> rows;
-  Progress_task bar(control, "structure", "amplitudes", static_cast<double>(st.amplitudes.size()));
-  for (auto& a : st.amplitudes) {
-    rows.push_back(run_amplitude_structure(st, a, threads));
-    bar.advance(static_cast<double>(rows.size()));
-  }
-  bar.finish();
-  write_structure_files(st, rows);
-}
-
 }  // namespace silo::study

@@ -8,6 +8,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "study/analysis_cache.h"
+#include "study/scene_io.h"
 
 namespace silo::study {
 
@@ -84,17 +85,17 @@ fs::path viewer_file(const Study& st) { return st.out / "analysis" / "viewer.htm
 }  // namespace
 
 Work_job study_work_job(const Study& study, Study* finished) {
+  validate_scene(study.scene, study.scene.run.name.empty() ? "scene" : study.scene.run.name);
   auto st = std::make_shared<Study>();
   st->scene = study.scene;
   st->out = study.out;
-  plan_deposits(*st);  // the files the deposits stage will store, for the discharge units
+  plan_deposits(*st);  // the files the chains will store, where the schedule says so in advance
   const Scene& sc = st->scene;
-  const bool tapping = !sc.tapping.amplitudes.empty();
-  const auto replicas = static_cast<std::size_t>(std::max<std::int64_t>(1, sc.tapping.replicas));
+  const auto replicas = static_cast<std::size_t>(sc.tapping.replicas);
 
   Work_job job;
   struct Unit {
-    enum class Kind { chain, plain_deposit, discharge, analysis, report, figures } kind;
+    enum class Kind { chain, discharge, analysis, report, figures } kind;
     std::size_t index = 0, amplitude = 0, aperture = 0;
   };
   auto units = std::make_shared<std::vector<Unit>>();
@@ -105,60 +106,51 @@ Work_job study_work_job(const Study& study, Study* finished) {
     job.progress.push_back(std::move(progress));
     return units->size() - 1;
   };
-  // The tasks the stages in order report (run_deposits, discharge_ensemble).
+
+  // 1. Deposits: one unit per tapping chain, longest first (a tap costs more at a larger
+  //    amplitude, docs/performance-tapping.md), so the cheap ones fill the end.
   const double chain_taps = static_cast<double>(sc.tapping.equilibration_taps + sc.tapping.production_taps);
-  std::vector<std::size_t> source_unit;  // per amplitude and replica, the unit storing its deposits
-  if (tapping) {
-    // Longest first: a tap costs more at a larger amplitude (docs/performance-tapping.md), so
-    // the chains of the largest amplitude are handed out first and the cheap ones fill the end.
-    std::vector<Chain_id> chains = tapping_chains(sc);
-    std::stable_sort(chains.begin(), chains.end(),
-                     [](const Chain_id& a, const Chain_id& b) { return a.amplitude > b.amplitude; });
-    source_unit.resize(chains.size());  // chain index = amplitude * replicas + replica
-    for (const Chain_id& c : chains)
-      source_unit[c.index] = add({Unit::Kind::chain, c.index, 0, 0}, "chain " + chain_folder_name(c), {},
-                                 {"ensemble", "taps", chain_taps});
-  } else {
-    for (std::size_t k = 0; k < replicas; ++k)
-      source_unit.push_back(
-          add({Unit::Kind::plain_deposit, k, 0, 0}, "deposit " + std::to_string(k), {}, {"deposits", "deposits", 1}));
-  }
-  // Per amplitude, the units its analysis needs: its chains (or plain deposits) and its discharges.
+  std::vector<Chain_id> chains = tapping_chains(sc);
+  std::stable_sort(chains.begin(), chains.end(),
+                   [](const Chain_id& a, const Chain_id& b) { return a.amplitude > b.amplitude; });
+  std::vector<std::size_t> chain_unit(chains.size());  // by chain index = amplitude * replicas + replica
+  for (const Chain_id& c : chains)
+    chain_unit[c.index] =
+        add({Unit::Kind::chain, c.index, 0, 0}, "chain " + chain_folder_name(c), {}, {"ensemble", "taps", chain_taps});
+
+  // 2. Discharges: one unit per planned stored deposit and aperture, needing the chain
+  //    that stores it. An amplitude whose chains decide what they store (plan_deposits
+  //    lists nothing) is discharged by its analysis unit.
   std::vector<std::vector<std::size_t>> analysis_needs(st->amplitudes.size());
   for (std::size_t a = 0; a < st->amplitudes.size(); ++a) {
-    const std::size_t count = st->amplitudes[a].deposit_files.size();
-    const std::size_t per_source = tapping ? count / replicas : 1;  // stored deposits per chain
-    for (std::size_t k = 0; k < (tapping ? replicas : source_unit.size()); ++k)
-      analysis_needs[a].push_back(tapping ? source_unit[a * replicas + k] : source_unit[k]);
+    const Amplitude_results& amp = st->amplitudes[a];
+    for (std::size_t r = 0; r < replicas; ++r) analysis_needs[a].push_back(chain_unit[a * replicas + r]);
+    const std::size_t per_chain = amp.deposit_files.size() / replicas;
     for (std::size_t d = 0; d < sc.container.apertures.size(); ++d) {
-      const std::string task = "discharge " +
-                               (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
-                               " D=" + num(sc.container.apertures[d]);
-      for (std::size_t k = 0; k < count; ++k)
+      const std::string task = "discharge A" + num(amp.amplitude) + " D=" + num(sc.container.apertures[d]);
+      for (std::size_t k = 0; k < amp.deposit_files.size(); ++k)
         analysis_needs[a].push_back(add({Unit::Kind::discharge, k, a, d}, task + " #" + std::to_string(k),
-                                        {tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]},
-                                        {task, "discharges", 1}));
+                                        {chain_unit[a * replicas + k / per_chain]}, {task, "discharges", 1}));
     }
   }
-  // With a fixed schedule, the analysis of each amplitude, then the report and the
-  // figures in parts are units too; `finish` reads their results and writes the summary.
-  const bool analysis_units = std::all_of(st->amplitudes.begin(), st->amplitudes.end(),
-                                          [](const Amplitude_results& a) { return !a.deposit_files.empty(); });
+
+  // 3-4b. Arches, discharges read back (or run), density maps and structure: one unit
+  //    per amplitude, its result kept in OUT/analysis/ (study/analysis_cache.h).
+  std::vector<std::size_t> analysed;
+  for (std::size_t a = 0; a < st->amplitudes.size(); ++a)
+    analysed.push_back(add({Unit::Kind::analysis, 0, a, 0}, "analysis A" + num(st->amplitudes[a].amplitude),
+                           analysis_needs[a], {"analysis", "amplitudes", 1}));
+
+  // 5 and 8. The viewer section of index.html, and the figures in parts.
+  add({Unit::Kind::report, 0, 0, 0}, "report", analysed, {"report and figures", "parts", 1});
   auto figure_parts = std::make_shared<std::size_t>(0);
-  if (analysis_units) {
-    std::vector<std::size_t> analysed;
-    for (std::size_t a = 0; a < st->amplitudes.size(); ++a)
-      analysed.push_back(add({Unit::Kind::analysis, 0, a, 0},
-                             "analysis " + (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")),
-                             analysis_needs[a], {"analysis", "amplitudes", 1}));
-    add({Unit::Kind::report, 0, 0, 0}, "report", analysed, {"report and figures", "parts", 1});
-    if (sc.figures.enabled) {
-      *figure_parts = std::max<std::size_t>(2, 2 * st->amplitudes.size());
-      for (std::size_t g = 0; g < *figure_parts; ++g)
-        add({Unit::Kind::figures, g, 0, 0}, "figures " + std::to_string(g + 1) + "/" + std::to_string(*figure_parts),
-            analysed, {"report and figures", "parts", 1});
-    }
+  if (sc.figures.enabled) {
+    *figure_parts = std::max<std::size_t>(2, 2 * st->amplitudes.size());
+    for (std::size_t g = 0; g < *figure_parts; ++g)
+      add({Unit::Kind::figures, g, 0, 0}, "figures " + std::to_string(g + 1) + "/" + std::to_string(*figure_parts),
+          analysed, {"report and figures", "parts", 1});
   }
+
   job.lock_folder = st->out;
   job.prepare = [st] {
     io::remove_stale_temporaries(st->out);
@@ -171,12 +163,11 @@ Work_job study_work_job(const Study& study, Study* finished) {
         run_tapping_chains(*st, {unit.index}, control);
         if (control.stop_requested()) stopped_in(st->out);
         break;
-      case Unit::Kind::plain_deposit: run_one_plain_deposit(*st, unit.index); break;
       case Unit::Kind::discharge:
         if (!run_discharge_unit(*st, unit.amplitude, unit.aperture, unit.index, control)) stopped_in(st->out);
         break;
       case Unit::Kind::analysis: {
-        Study one = *st;  // the planned deposits; this amplitude's manifest columns from its chains
+        Study one = *st;  // this amplitude's stored deposits and their manifest columns, from its chains
         read_amplitude_deposits(one, unit.amplitude);
         if (!read_analysis_cache(one, unit.amplitude)) analyse_amplitude(one, unit.amplitude, control);
         break;
@@ -192,24 +183,12 @@ Work_job study_work_job(const Study& study, Study* finished) {
       }
     }
   };
-  job.finish = [st, finished, analysis_units](const Run_control& control) {
-    Study whole;
-    if (analysis_units) {
-      whole = analysed_study(*st, control, true, true);
-      write_study_summary(whole);
-      write_study_report(whole, viewer_file(whole));
-      remove_analysis_caches(whole);
-    } else {
-      whole.scene = st->scene;
-      whole.out = st->out;
-      // Every chain finished as a unit: the stages' (empty) tapping task is not shown again.
-      Run_control stages = control;
-      if (control.progress)
-        stages.progress = [show = control.progress](const Progress_event& e) {
-          if (e.task != "ensemble") show(e);
-        };
-      run_study_stages(whole, stages);
-    }
+  // 6-8. Chain statistics, summary.json and index.html, from the units' files.
+  job.finish = [st, finished](const Run_control& control) {
+    Study whole = analysed_study(*st, control, true, true);
+    write_study_summary(whole);
+    write_study_report(whole, viewer_file(whole));
+    remove_analysis_caches(whole);
     if (finished) *finished = std::move(whole);
   };
   return job;

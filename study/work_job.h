@@ -75,14 +75,19 @@ class Unit_scheduler {
   std::size_t first_waiting_ = 0;
 };
 
-// The job of `silo run`: one unit per tapping chain (or plain deposit without
-// amplitudes), then one per discharge of a stored deposit through an aperture,
-// each needing the chain that stores its deposit (when the chains decide what
-// they store, plan_deposits() knows no deposit in advance: the discharges then
-// run in `finish`, on the coordinator's threads); prepare = the clean-up of
-// run_study and prepare_folder, finish = run_study_stages (everything found
-// done; density, figures, summary, report), which then stores the finished
-// study (its amplitudes, statistics and figures) in *finished if given.
+// The job of `silo run`, the one orchestration of a study (run_study runs it in
+// one process, study/mpi over ranks), its units in the order of docs/run.md:
+//  1. one unit per tapping chain, the largest amplitudes first;
+//  2. one per discharge of a stored deposit through an aperture, needing the
+//     chain that stores it (only where plan_deposits() knows the deposits in
+//     advance; else the amplitude's analysis unit discharges them);
+//  3-4b. one analysis per amplitude (arches, discharges, density, structure),
+//     needing its chains and discharges, kept in OUT/analysis/;
+//  5, 8. the report's viewer section and the figures in parts, needing every analysis;
+// prepare = the clean-up of a killed run and prepare_folder; finish = chain
+// statistics, summary.json and index.html from the units' files (6-8), after
+// which the finished study (its amplitudes, statistics and figures) is stored in
+// *finished if given. Validates the scene (validate_scene) before planning.
 Work_job study_work_job(const Study& study, Study* finished = nullptr);
 
 // The job of `silo ensemble`: one unit per chain; finish runs the whole folder

@@ -221,23 +221,36 @@ TEST(RunCli, ReplicasDischargeEveryDepositOfEveryReplica) {
   fs::remove_all(dir);
 }
 
-// Chains that decide what they store: the discharges run in the final step, after the
-// chains' units; the tapping task is reported once, not again (empty) by that step.
-TEST(RunCli, AutoEquilibrationReportsTheTappingTaskOnce) {
+// Chains that decide what they store: each amplitude's analysis unit discharges what
+// its chains stored; the tapping task is reported once, and the files do not depend
+// on the thread count.
+TEST(RunCli, AutoEquilibrationDischargesInTheAnalysisUnits) {
   const auto dir = test::temp_dir("run-auto");
   std::string text = test::slurp(tiny);
   text.replace(text.find("equilibration_taps = 2"), 22, "equilibration_taps = 20");
   text.replace(text.find("save_every = 2"), 14, "save_every = 2\nequilibration = \"auto\"");
   text.replace(text.find("enabled = true"), 14, "enabled = false");
   std::ofstream(dir / "auto.toml") << text;
-  const auto r = test::run_silo("run " + (dir / "auto.toml").string() + " --out " + (dir / "o").string());
+  const auto r = test::run_silo("run " + (dir / "auto.toml").string() + " --out " + (dir / "o").string() +
+                                " --threads 1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::size_t count = 0;
   for (std::size_t at = r.err.find("ensemble: done"); at != std::string::npos;
        at = r.err.find("ensemble: done", at + 1))
     ++count;
   EXPECT_EQ(count, 1u) << r.err;
-  EXPECT_NE(r.err.find("discharge A1.5 D=2.5: done"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("analysis: done"), std::string::npos) << r.err;
+  // Every stored deposit was discharged once.
+  const auto summary = nlohmann::json::parse(test::slurp(dir / "o" / "summary.json"));
+  const auto& res = summary["results"][0];
+  EXPECT_GT(res["deposits"].get<int>(), 0);
+  EXPECT_EQ(res["discharges"], res["deposits"]);
+  EXPECT_EQ(study::read_deposit_list(dir / "o" / "ensembles" / "manifest.csv").size(),
+            res["deposits"].get<std::size_t>());
+  const auto two = test::run_silo("run " + (dir / "auto.toml").string() + " --out " + (dir / "two").string() +
+                                  " --threads 2 --quiet");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(test::folder_files(dir / "two"), test::folder_files(dir / "o"));
   fs::remove_all(dir);
 }
 

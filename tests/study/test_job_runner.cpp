@@ -1,5 +1,5 @@
 // The threaded runner of work jobs (study/job_runner.h), which is run_study():
-// the folder of the stages in order whatever the thread count, a stop after
+// the folder of one thread whatever the thread count, a stop after
 // some units that a rerun resumes without redoing them, a failing unit named
 // in one message, and the progress tasks of the stages.
 #include <gtest/gtest.h>
@@ -14,7 +14,6 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/background_writer.h"
-#include "core/io/folder_lock.h"
 #include "study/job_runner.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
@@ -40,12 +39,11 @@ Study small_study(const fs::path& out, bool figures) {
   return st;
 }
 
-// The stages one after the other on one thread, as run_study did before it ran units.
-void run_stages_in_order(Study& st) {
-  const io::Folder_lock lock(st.out);
+// The whole study on one thread: the folder every other thread count must give.
+void run_on_one_thread(Study& st) {
   Run_control one;
   one.threads = 1;
-  run_study_stages(st, one);
+  run_study(st, one);
 }
 
 ino_t inode(const fs::path& p) {
@@ -54,22 +52,22 @@ ino_t inode(const fs::path& p) {
   return s.st_ino;
 }
 
-TEST(JobRunner, AnyThreadCountGivesTheFolderOfTheStagesInOrder) {
+TEST(JobRunner, AnyThreadCountGivesTheFolderOfOneThread) {
   const fs::path dir = test::temp_dir("job_runner_threads");
   for (const bool figures : {false, true}) {  // the figures (slower) on 3 threads only
     const std::string stages = figures ? "stages_figures" : "stages";
     Study ref = small_study(dir / stages, figures);
-    run_stages_in_order(ref);
+    run_on_one_thread(ref);
     const auto expected = test::folder_files(dir / stages);
     ASSERT_TRUE(expected.count("summary.json") && expected.count("index.html"));
     EXPECT_EQ(expected.count("figures/phi_vs_tap.png"), figures ? 1u : 0u);
-    for (const int threads : figures ? std::vector<int>{3} : std::vector<int>{1, 2, 3}) {
+    for (const int threads : figures ? std::vector<int>{3} : std::vector<int>{2, 3}) {
       Study st = small_study(dir / (stages + std::to_string(threads)), figures);
       Run_control control;
       control.threads = threads;
       run_study(st, control);
       EXPECT_EQ(test::folder_files(st.out), expected) << threads << " threads";
-      // The finished study is returned as the stages return it.
+      // The finished study is returned whatever the thread count.
       ASSERT_EQ(st.amplitudes.size(), ref.amplitudes.size());
       EXPECT_EQ(st.amplitudes[1].phi_bulk, ref.amplitudes[1].phi_bulk);
       EXPECT_EQ(st.figures, ref.figures);
@@ -80,7 +78,7 @@ TEST(JobRunner, AnyThreadCountGivesTheFolderOfTheStagesInOrder) {
 TEST(JobRunner, AStopAfterSomeUnitsResumesWithoutRedoingThem) {
   const fs::path dir = test::temp_dir("job_runner_stop");
   Study ref = small_study(dir / "whole", false);
-  run_stages_in_order(ref);
+  run_on_one_thread(ref);
 
   Study st = small_study(dir / "parts", false);
   Work_job job = study_work_job(st);

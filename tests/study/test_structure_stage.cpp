@@ -163,13 +163,14 @@ TEST(StructureStage, SummaryAgreesWithBruteForceOverTheRunsPackings) {
   EXPECT_NE(test::slurp(st.out / "index.html").find("<h2>Structure</h2>"), std::string::npos);
 
   // The same files on two threads.
-  const std::string one = test::slurp(st.out / "structure" / "configurations.csv");
-  const std::string dist_one = test::slurp(st.out / "structure" / "distributions.csv");
+  Study two_threads;
+  two_threads.scene = st.scene;
+  two_threads.out = dir / "two";
   Run_control two;
   two.threads = 2;
-  run_structure(st, two);
-  EXPECT_EQ(test::slurp(st.out / "structure" / "configurations.csv"), one);
-  EXPECT_EQ(test::slurp(st.out / "structure" / "distributions.csv"), dist_one);
+  run_study(two_threads, two);
+  for (const char* file : {"configurations.csv", "distributions.csv"})
+    EXPECT_EQ(test::slurp(two_threads.out / "structure" / file), test::slurp(st.out / "structure" / file)) << file;
   fs::remove_all(dir);
 }
 

@@ -175,7 +175,7 @@ TEST(PlanDeposits, NamesTheFilesOfTheManifestInItsOrder) {
   EXPECT_EQ(st.amplitudes[0].deposit_files, expect);
 }
 
-TEST(StudyWorkJob, ChainsThatDecideWhatTheyStoreLeaveTheDischargesToTheEnd) {
+TEST(StudyWorkJob, ChainsThatDecideWhatTheyStoreLeaveTheDischargesToTheAnalysisUnits) {
   for (int variant = 0; variant < 3; ++variant) {
     Study st;
     st.scene.tapping.amplitudes = {1.5, 2.0};
@@ -187,15 +187,35 @@ TEST(StudyWorkJob, ChainsThatDecideWhatTheyStoreLeaveTheDischargesToTheEnd) {
     st.scene.tapping.decorrelated_store = variant == 1;
     st.scene.tapping.target_sem = variant == 2 ? 1e-3 : 0;
     st.scene.container.apertures = {2.5};
+    st.scene.figures.enabled = false;
     st.out = "unused";
     plan_deposits(st);
     ASSERT_EQ(st.amplitudes.size(), 2u);
     for (const auto& a : st.amplitudes) EXPECT_TRUE(a.deposit_files.empty());
-    // Only the 4 chains are units; the final stage discharges what they stored.
+    // The 4 chains, no discharge unit; each amplitude's analysis needs its own 2 chains
+    // (it discharges what they stored); the report needs both analyses.
     const Work_job job = study_work_job(st);
-    ASSERT_EQ(job.units.size(), 4u) << "variant " << variant;
-    for (const auto& u : job.units) EXPECT_EQ(u.rfind("chain ", 0), 0u) << u;
+    const std::vector<std::string> units{"chain A2_r0",  "chain A2_r1", "chain A1.5_r0", "chain A1.5_r1",
+                                         "analysis A1.5", "analysis A2", "report"};
+    ASSERT_EQ(job.units, units) << "variant " << variant;
+    EXPECT_EQ(job.needs[4], (std::vector<std::size_t>{2, 3}));
+    EXPECT_EQ(job.needs[5], (std::vector<std::size_t>{0, 1}));
+    EXPECT_EQ(job.needs[6], (std::vector<std::size_t>{4, 5}));
   }
+}
+
+// A study always taps: a scene built in code without amplitudes is refused before
+// anything is planned, with the message of a scene file without them.
+TEST(StudyWorkJob, ASceneWithoutAmplitudesIsRefused) {
+  Study st;
+  st.out = "unused";
+  try {
+    study_work_job(st);
+    FAIL() << "a scene without amplitudes was planned";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "scene: tapping.amplitudes must list at least one amplitude");
+  }
+  EXPECT_FALSE(std::filesystem::exists("unused"));
 }
 
 TEST(ChainUnits, ADamagedCheckpointIsReportedByItsOwnChainsUnit) {
