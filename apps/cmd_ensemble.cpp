@@ -69,9 +69,8 @@ study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
   o.out = a.out;
   o.amplitudes = a.amplitudes;
   o.replicas = static_cast<int>(a.replicas);
-  o.protocol.tap.mc_sweeps = static_cast<int>(a.mc_sweeps);
-  o.protocol.tap.amplitude = a.amplitudes.front();
-  o.protocol.tap.deposition = a.engine.options(a.seed);
+  o.protocol.mc_sweeps = static_cast<int>(a.mc_sweeps);
+  o.protocol.deposition = a.engine.options(a.seed);
   o.protocol.equilibration_taps = a.equilibration;
   o.protocol.production_taps = a.production;
   o.protocol.save_every = a.save_every;

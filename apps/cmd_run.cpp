@@ -10,6 +10,7 @@
 #include "study/mpi/mpi_runner.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
+#include "study/scene_schema.h"
 #include "study/work_job.h"
 
 namespace silo::app {
@@ -20,6 +21,7 @@ struct Run_args {
   std::string out;
   long long threads = 0;
   bool quiet = false;
+  bool list_keys = false;
 };
 
 study::Study load(const Run_args& a) {
@@ -74,11 +76,19 @@ void run(const Run_args& a) {
 
 void setup(CLI::App& cmd) {
   auto a = std::make_shared<Run_args>();
-  cmd.add_option("scene", a->scene, "scene file (TOML)")->required();
+  cmd.add_option("scene", a->scene, "scene file (TOML)");
   cmd.add_option("--out", a->out, "output folder (default out/<scene name>)");
   cmd.add_option("--threads", a->threads, "threads (default: the scene's run.threads; 0 = all cores)");
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
-  cmd.callback([a] { run(*a); });
+  cmd.add_flag("--list-keys", a->list_keys, "print the table of scene keys (Markdown, as in docs/run.md) and exit");
+  cmd.callback([a] {
+    if (a->list_keys) {
+      std::fputs(study::scene_keys_markdown().c_str(), stdout);
+      return;
+    }
+    if (a->scene.empty()) throw CLI::RequiredError("scene");
+    run(*a);
+  });
 }
 
 Command_registration reg{"run", "Run the whole study of a scene: tapping, discharges, arches, density maps, figures", 5,

@@ -381,6 +381,10 @@ std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng
 
 Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
   validate_tap_options(options);
+  return tap_validated(p, options, rng);
+}
+
+Tap_stats tap_validated(Packing& p, const Tap_options& options, Rng& rng) {
   if (p.container.aperture > 0)
     throw Error("tapping needs a closed base, but the packing has aperture " + value_text(p.container.aperture));
   Tap_stats stats;

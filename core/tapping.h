@@ -64,4 +64,8 @@ std::int64_t monte_carlo_sweep(Packing& packing, Mc_index& index, double max_ste
 // supports cleared, deposition.
 Tap_stats tap(Packing& packing, const Tap_options& options, Rng& rng);
 
+// tap() without validate_tap_options: for the taps of one chain, whose options
+// the caller validated once (study/ensemble.h run_chain). The same results.
+Tap_stats tap_validated(Packing& packing, const Tap_options& options, Rng& rng);
+
 }  // namespace silo

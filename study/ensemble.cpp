@@ -40,7 +40,8 @@ bool Ensemble_protocol::is_stored_tap(std::int64_t t) const {
 }
 
 void Ensemble_protocol::validate() const {
-  validate_tap_options(tap);
+  require_non_negative_count(mc_sweeps, "mc_sweeps");
+  require_delta(deposition.delta, "delta");
   require_non_negative_count(equilibration_taps, "equilibration_taps");
   require_stored_deposits(production_taps, save_every, "production_taps", "save_every");
   require_non_negative_count(checkpoint_every, "checkpoint_every");
@@ -112,7 +113,7 @@ Chain_state initial_chain_state(const Chain_id& chain, const Ensemble_protocol& 
   } else {
     Filling_options fill;
     fill.packing_fraction = start.fill_fraction;
-    fill.clearance = 2 * protocol.tap.deposition.delta + 1e-6;
+    fill.clearance = 2 * protocol.deposition.delta + 1e-6;
     std::vector<double> radii(start.n, start.radius);
     if (start.sizes) {
       Filling_spec sizes = *start.sizes;
@@ -121,7 +122,7 @@ Chain_state initial_chain_state(const Chain_id& chain, const Ensemble_protocol& 
     }
     s.packing = random_filling(start.container, radii, fill, rng);
   }
-  Deposition_options d = protocol.tap.deposition;
+  Deposition_options d = protocol.deposition;
   d.seed = rng.next();
   const Deposition_result res = deposit(s.packing, d);
   if (!res.removed.empty()) throw Error("the initial deposit lost disks through an aperture");
@@ -137,8 +138,8 @@ Chain_state initial_chain_state(const Chain_id& chain, const Ensemble_protocol& 
 
 Chain_status run_chain(const Chain_id& chain, Chain_state& state, const Ensemble_protocol& protocol,
                        const Chain_callbacks& cb, std::int64_t max_taps) {
-  Tap_options options = protocol.tap;
-  options.amplitude = chain.amplitude;
+  const Tap_options options = protocol.tap_options(chain.amplitude);
+  validate_tap_options(options);  // once for the chain: its taps use tap_validated
   const std::int64_t checkpoint_every = protocol.checkpoint_every > 0 ? protocol.checkpoint_every : protocol.save_every;
   Rng rng;
   rng.set_state(state.rng);
@@ -149,7 +150,7 @@ Chain_status run_chain(const Chain_id& chain, Chain_state& state, const Ensemble
       if (cb.checkpoint) cb.checkpoint(chain, state);
       return Chain_status::stopped;
     }
-    tap(state.packing, options, rng);
+    tap_validated(state.packing, options, rng);
     ++done_here;
     const std::int64_t t = ++state.taps_done;
     state.rng = rng.state();
@@ -205,11 +206,7 @@ std::vector<Chain_status> run_ensemble(const std::vector<Chain_id>& chains, cons
                                        const std::function<std::optional<Chain_state>(const Chain_id&)>& resume,
                                        const Chain_callbacks& callbacks, int threads, std::int64_t max_taps) {
   protocol.validate();
-  for (const Chain_id& c : chains) {
-    Tap_options o = protocol.tap;
-    o.amplitude = c.amplitude;
-    validate_tap_options(o);
-  }
+  for (const Chain_id& c : chains) require_amplitude(c.amplitude, "amplitude");
   std::vector<Chain_status> status(chains.size(), Chain_status::stopped);
   std::atomic<bool> failed{false};
   std::exception_ptr error;

@@ -73,7 +73,9 @@ inline constexpr double target_sem_n_eff = 20;
 struct Ensemble_protocol {
   enum class Equilibration { fixed, automatic };
   enum class Store { every, decorrelated };
-  Tap_options tap;  // amplitude is set per chain
+  // The taps' settings but the amplitude, which is the chain's (tap_options).
+  int mc_sweeps = 20;              // Monte Carlo sweeps per tap
+  Deposition_options deposition;  // engine settings of the redepositions
   std::int64_t equilibration_taps = 1000;
   std::int64_t production_taps = 5000;
   std::int64_t save_every = 10;
@@ -86,6 +88,8 @@ struct Ensemble_protocol {
   double bulk_margin = 2.0;
   std::uint64_t seed = 1;
 
+  // The options of a tap of a chain at `amplitude`.
+  Tap_options tap_options(double amplitude) const { return {amplitude, mc_sweeps, deposition}; }
   // The most taps a chain makes (equilibration and production at their caps).
   std::int64_t total_taps() const { return equilibration_taps + production_taps; }
   // Whether every chain follows the fixed schedule (fixed equilibration, every

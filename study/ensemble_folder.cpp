@@ -42,7 +42,7 @@ constexpr const char* chain_phi_header = "tap,phi_bulk,phi_global\n";
 
 json parameters(const Ensemble_folder_options& o) {
   const Ensemble_protocol& p = o.protocol;
-  const Deposition_options& d = p.tap.deposition;
+  const Deposition_options& d = p.deposition;
   json j;
   j["format"] = "silo-ensemble 1";
   j["amplitudes"] = o.amplitudes;
@@ -51,7 +51,7 @@ json parameters(const Ensemble_folder_options& o) {
   j["production_taps"] = p.production_taps;
   j["save_every"] = p.save_every;
   j["checkpoint_every"] = p.checkpoint_every;
-  j["mc_sweeps"] = p.tap.mc_sweeps;
+  j["mc_sweeps"] = p.mc_sweeps;
   j["bulk_margin"] = p.bulk_margin;
   j["seed"] = p.seed;
   j["delta"] = d.delta;
@@ -243,9 +243,7 @@ std::vector<Chain_id> validate_options(const Ensemble_folder_options& o, const R
   if (o.amplitudes.empty()) throw Error("no amplitude given");
   require_replicas(o.replicas, "replicas");
   for (std::size_t a = 0; a < o.amplitudes.size(); ++a) {
-    Tap_options t = o.protocol.tap;
-    t.amplitude = o.amplitudes[a];
-    validate_tap_options(t);
+    require_amplitude(o.amplitudes[a], "amplitude");
     for (std::size_t b = 0; b < a; ++b)
       if (o.amplitudes[b] == o.amplitudes[a])
         throw Error("amplitude " + io::format_double(o.amplitudes[a]) + " is given twice");

@@ -69,28 +69,12 @@ void read_tapping_manifest(const fs::path& dir, Study& st) {
 }
 
 Ensemble_folder_options tapping_folder(const Study& st) {
-  const Scene& sc = st.scene;
   Ensemble_folder_options eo;
   eo.out = st.out / "ensembles";
-  eo.amplitudes = sc.tapping.amplitudes;
-  eo.replicas = static_cast<int>(sc.tapping.replicas);
-  eo.protocol.tap.mc_sweeps = static_cast<int>(sc.tapping.mc_sweeps);
-  eo.protocol.tap.deposition = deposition_options(sc);
-  eo.protocol.equilibration_taps = sc.tapping.equilibration_taps;
-  eo.protocol.production_taps = sc.tapping.production_taps;
-  eo.protocol.save_every = sc.tapping.save_every;
-  using Protocol = Ensemble_protocol;
-  eo.protocol.equilibration =
-      sc.tapping.auto_equilibration ? Protocol::Equilibration::automatic : Protocol::Equilibration::fixed;
-  eo.protocol.store = sc.tapping.decorrelated_store ? Protocol::Store::decorrelated : Protocol::Store::every;
-  eo.protocol.target_sem = sc.tapping.target_sem;
-  eo.protocol.seed = sc.run.seed;
-  eo.start.n = static_cast<std::size_t>(sc.particles.count);
-  eo.start.container.width = sc.container.width;
-  eo.start.container.periodic = sc.container.periodic;
-  eo.start.radius = sc.particles.radius;
-  eo.start.fill_fraction = sc.deposition.fill_fraction;
-  if (sc.particles.distribution != Scene_particles::Distribution::mono) eo.start.sizes = filling_spec(sc);
+  eo.amplitudes = st.scene.tapping.amplitudes;
+  eo.replicas = static_cast<int>(st.scene.tapping.replicas);
+  eo.protocol = ensemble_protocol(st.scene);
+  eo.start = chain_start(st.scene);
   eo.start_description = "random filling";
   return eo;
 }
@@ -105,7 +89,7 @@ Ensemble_discharge_options discharge_options(const Study& st, double aperture, d
   Ensemble_discharge_options o;
   o.aperture = aperture;
   o.engine = deposition_options(st.scene);
-  o.seed = st.scene.run.seed;
+  o.seed = static_cast<std::uint64_t>(st.scene.run.seed);
   o.task = "discharge " + amplitude_label(amplitude) + " D=" + num(aperture);
   return o;
 }

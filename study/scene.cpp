@@ -1,4 +1,4 @@
-// Derived quantities and enumeration names of a scene.
+// The engine's settings of a scene.
 #include "study/scene.h"
 
 namespace silo::study {
@@ -8,77 +8,57 @@ Filling_spec filling_spec(const Scene& sc) {
   f.n = static_cast<std::size_t>(sc.particles.count);
   f.width = sc.container.width;
   f.periodic = sc.container.periodic;
-  f.radius = sc.particles.radius;
-  switch (sc.particles.distribution) {
-    case Scene_particles::Distribution::mono: f.distribution = Size_distribution::mono; break;
-    case Scene_particles::Distribution::bidisperse:
-      f.distribution = Size_distribution::bidisperse;
-      f.radius2 = sc.particles.radius2;
-      f.fraction2 = sc.particles.fraction2;
-      break;
-    case Scene_particles::Distribution::uniform:
-      f.distribution = Size_distribution::uniform;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
-    case Scene_particles::Distribution::gaussian:
-      f.distribution = Size_distribution::gaussian;
-      f.radius = sc.particles.mean;
-      f.sigma = sc.particles.sigma;
-      f.radius_min = sc.particles.radius_min;
-      f.radius_max = sc.particles.radius_max;
-      break;
+  f.distribution = sc.particles.distribution;
+  f.radius = sc.particles.distribution == Size_distribution::gaussian ? sc.particles.mean : sc.particles.radius;
+  if (sc.particles.distribution == Size_distribution::bidisperse) {
+    f.radius2 = sc.particles.radius2;
+    f.fraction2 = sc.particles.fraction2;
   }
+  if (sc.particles.distribution == Size_distribution::uniform ||
+      sc.particles.distribution == Size_distribution::gaussian) {
+    f.radius_min = sc.particles.radius_min;
+    f.radius_max = sc.particles.radius_max;
+  }
+  if (sc.particles.distribution == Size_distribution::gaussian) f.sigma = sc.particles.sigma;
   f.fill_fraction = sc.deposition.fill_fraction;
   f.delta = sc.deposition.delta;
-  f.seed = sc.run.seed;
+  f.seed = static_cast<std::uint64_t>(sc.run.seed);
   return f;
 }
 
 Deposition_options deposition_options(const Scene& sc) {
   Deposition_options o;
   o.delta = sc.deposition.delta;
-  o.index =
-      sc.deposition.index == Scene_deposition::Index::delaunay ? geo::Index_kind::delaunay : geo::Index_kind::grid;
-  switch (sc.deposition.numeric) {
-    case Scene_deposition::Numeric::filtered: o.numeric = geo::Numeric_mode::filtered; break;
-    case Scene_deposition::Numeric::plain_double: o.numeric = geo::Numeric_mode::plain_double; break;
-    case Scene_deposition::Numeric::extended: o.numeric = geo::Numeric_mode::extended; break;
-  }
-  o.seed = sc.run.seed;
+  o.index = sc.deposition.index;
+  o.numeric = sc.deposition.numeric;
+  o.seed = static_cast<std::uint64_t>(sc.run.seed);
   return o;
 }
 
-const char* to_string(Scene_particles::Distribution d) {
-  switch (d) {
-    case Scene_particles::Distribution::mono: return "mono";
-    case Scene_particles::Distribution::bidisperse: return "bidisperse";
-    case Scene_particles::Distribution::uniform: return "uniform";
-    case Scene_particles::Distribution::gaussian: return "gaussian";
-  }
-  return "?";
+Ensemble_protocol ensemble_protocol(const Scene& sc) {
+  const Scene_tapping& t = sc.tapping;
+  Ensemble_protocol p;
+  p.mc_sweeps = static_cast<int>(t.mc_sweeps);
+  p.deposition = deposition_options(sc);
+  p.equilibration_taps = t.equilibration_taps;
+  p.production_taps = t.production_taps;
+  p.save_every = t.save_every;
+  p.equilibration = t.equilibration;
+  p.store = t.store;
+  p.target_sem = t.target_sem.value_or(0);
+  p.seed = static_cast<std::uint64_t>(sc.run.seed);
+  return p;
 }
 
-const char* to_string(Scene_deposition::Index i) { return i == Scene_deposition::Index::grid ? "grid" : "delaunay"; }
-
-const char* to_string(Scene_deposition::Numeric n) {
-  switch (n) {
-    case Scene_deposition::Numeric::filtered: return "filtered";
-    case Scene_deposition::Numeric::plain_double: return "double";
-    case Scene_deposition::Numeric::extended: return "extended";
-  }
-  return "?";
-}
-
-const char* to_string(Scene_analysis::Unit u) { return u == Scene_analysis::Unit::d ? "d" : "au"; }
-
-const char* to_string(Scene_structure::Psi6 p) {
-  switch (p) {
-    case Scene_structure::Psi6::cell_edges: return "cell-edges";
-    case Scene_structure::Psi6::cell_neighbors: return "cell-neighbors";
-    case Scene_structure::Psi6::contacts: return "contacts";
-  }
-  return "cell-edges";
+Chain_start chain_start(const Scene& sc) {
+  Chain_start c;
+  c.n = static_cast<std::size_t>(sc.particles.count);
+  c.container.width = sc.container.width;
+  c.container.periodic = sc.container.periodic;
+  c.radius = sc.particles.radius;
+  c.fill_fraction = sc.deposition.fill_fraction;
+  if (sc.particles.distribution != Size_distribution::mono) c.sizes = filling_spec(sc);
+  return c;
 }
 
 }  // namespace silo::study

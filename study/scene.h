@@ -1,9 +1,11 @@
 // A scene: everything `silo run` needs to reproduce a study (container, particles,
 // deposition, tapping protocol, discharges, density analysis, per-grain structure,
 // run settings).
-// Pure data with the defaults of shared/CONTRACT.md and SPEC.md; loading and
-// writing TOML lives in study/scene_io.h. Lengths are in disk diameters except
-// the [analysis] lengths, which are in `Scene_analysis::unit`.
+// Pure data; each key of the TOML scene is declared once, in study/scene_schema.cpp
+// (its name, type, default, bounds and meaning, and the field it fills here), which
+// drives loading, validation and writing (study/scene_io.h) and the key table of
+// docs/run.md. The enumerations are the engine's own. Lengths are in disk diameters
+// except the [analysis] lengths, which are in `Scene_analysis::unit`.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -11,8 +13,10 @@
 #include <vector>
 
 #include "analysis/density.h"
+#include "analysis/structure.h"
 #include "core/deposition.h"
 #include "core/scenes.h"
+#include "study/ensemble.h"
 
 namespace silo::study {
 
@@ -24,9 +28,8 @@ struct Scene_container {
 };
 
 struct Scene_particles {
-  enum class Distribution { mono, bidisperse, uniform, gaussian };
   std::int64_t count = 1500;
-  Distribution distribution = Distribution::mono;
+  Size_distribution distribution = Size_distribution::mono;
   double radius = 0.5;      // mono: every disk; bidisperse: the first species
   double radius2 = 0.0;     // bidisperse: the second species
   double fraction2 = 0.0;   // bidisperse: number fraction of the second species
@@ -38,12 +41,10 @@ struct Scene_particles {
 };
 
 struct Scene_deposition {
-  enum class Index { grid, delaunay };
-  enum class Numeric { filtered, plain_double, extended };  // TOML: "filtered", "double", "extended"
   double delta = 0.0062;
   double fill_fraction = 0.3;  // packing fraction of the initial random filling
-  Index index = Index::grid;
-  Numeric numeric = Numeric::filtered;
+  geo::Index_kind index = geo::Index_kind::grid;
+  geo::Numeric_mode numeric = geo::Numeric_mode::filtered;  // TOML: "filtered", "double", "extended"
   bool operator==(const Scene_deposition&) const = default;
 };
 
@@ -54,11 +55,11 @@ struct Scene_tapping {
   std::int64_t production_taps = 5000;
   std::int64_t save_every = 10;
   std::int64_t replicas = 1;  // independent runs (own initial deposit) per amplitude
-  // Protocol options (docs/statistics.md). auto_equilibration: equilibration_taps
-  // is the cap of the detection; target_sem > 0: production_taps is the cap.
-  bool auto_equilibration = false;  // TOML equilibration = "fixed" | "auto"
-  bool decorrelated_store = false;  // TOML store = "every" | "decorrelated"
-  double target_sem = 0;            // 0 = absent
+  // Protocol options (docs/statistics.md). Equilibration "auto": equilibration_taps
+  // is the cap of the detection; a target_sem: production_taps is the cap.
+  Ensemble_protocol::Equilibration equilibration = Ensemble_protocol::Equilibration::fixed;  // "fixed" | "auto"
+  Ensemble_protocol::Store store = Ensemble_protocol::Store::every;  // "every" | "decorrelated"
+  std::optional<double> target_sem;
   bool operator==(const Scene_tapping&) const = default;
 };
 
@@ -84,8 +85,7 @@ struct Scene_analysis {
 // every clogged discharged state, aggregated per amplitude and aperture. The
 // keys are the options of `silo structure`; lengths in disk diameters.
 struct Scene_structure {
-  enum class Psi6 { cell_edges, cell_neighbors, contacts };  // TOML: "cell-edges", "cell-neighbors", "contacts"
-  Psi6 psi6 = Psi6::cell_edges;
+  analysis::Psi6_weighting psi6 = analysis::Psi6_weighting::cell_edges;  // "cell-edges", "cell-neighbors", "contacts"
   double contact_tolerance = 1e-9;    // largest surface gap that is a contact
   double wall_band = 2.0;             // width of the near-wall regions
   double bulk_margin = 2.0;           // margin of the bulk window
@@ -95,7 +95,7 @@ struct Scene_structure {
 };
 
 struct Scene_run {
-  std::uint64_t seed = 1;
+  std::int64_t seed = 1;
   std::int64_t threads = 0;  // 0 = all hardware threads
   std::string name;          // label of the run; load_scene defaults it to the file's stem
   bool operator==(const Scene_run&) const = default;
@@ -119,16 +119,12 @@ struct Scene {
 };
 
 // The engine's own settings of a scene (the conversions every stage uses):
-// the random initial filling (n, width, sizes, fill fraction, delta, seed) and
-// the deposition options (delta, index, numeric mode, seed).
+// the random initial filling (n, width, sizes, fill fraction, delta, seed), the
+// deposition options (delta, index, numeric mode, seed), and the tapping
+// protocol and start of its chains.
 Filling_spec filling_spec(const Scene& scene);
 Deposition_options deposition_options(const Scene& scene);
-
-// TOML spellings of the enumerations.
-const char* to_string(Scene_particles::Distribution d);
-const char* to_string(Scene_deposition::Index i);
-const char* to_string(Scene_deposition::Numeric n);
-const char* to_string(Scene_analysis::Unit u);
-const char* to_string(Scene_structure::Psi6 p);
+Ensemble_protocol ensemble_protocol(const Scene& scene);
+Chain_start chain_start(const Scene& scene);
 
 }  // namespace silo::study

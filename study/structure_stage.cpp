@@ -72,11 +72,7 @@ void append_distribution_rows(std::string& csv, const std::string& prefix, const
 
 analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& sc) {
   analysis::Structure_ensemble_options o;
-  switch (sc.psi6) {
-    case Scene_structure::Psi6::cell_edges: o.structure.psi6 = analysis::Psi6_weighting::cell_edges; break;
-    case Scene_structure::Psi6::cell_neighbors: o.structure.psi6 = analysis::Psi6_weighting::cell_neighbors; break;
-    case Scene_structure::Psi6::contacts: o.structure.psi6 = analysis::Psi6_weighting::contacts; break;
-  }
+  o.structure.psi6 = sc.psi6;
   o.structure.contact_tolerance = sc.contact_tolerance;
   o.structure.wall_band = sc.wall_band;
   o.structure.bulk_margin = sc.bulk_margin;

@@ -32,7 +32,7 @@ Ensemble_protocol small_protocol() {
   pr.production_taps = 4;
   pr.save_every = 2;
   pr.seed = 17;
-  pr.tap.mc_sweeps = 5;
+  pr.mc_sweeps = 5;
   return pr;
 }
 

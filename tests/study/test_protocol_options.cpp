@@ -27,7 +27,7 @@ Ensemble_protocol options_protocol() {
   pr.production_taps = 120;
   pr.save_every = 2;
   pr.seed = 5;
-  pr.tap.mc_sweeps = 2;
+  pr.mc_sweeps = 2;
   return pr;
 }
 
@@ -86,7 +86,7 @@ TEST(ProtocolOptions, TargetSemStopsProductionEarly) {
   pr.production_taps = 400;
   pr.save_every = 1;
   pr.seed = 5;
-  pr.tap.mc_sweeps = 2;
+  pr.mc_sweeps = 2;
   pr.target_sem = 1.0;  // any corrected error reaches it: stop once 20 effective samples are stored
   Chain_state s = initial_chain_state(chain, pr, small_start());
   ASSERT_EQ(run_chain(chain, s, pr, {}), Chain_status::finished);

@@ -69,17 +69,17 @@ TEST(Scene, ReferenceSceneIsTheStudyProtocol) {
   EXPECT_DOUBLE_EQ(s.analysis->column_rho * silo::study::Scene_analysis::au_per_d, 2.0);
   EXPECT_EQ(s.analysis->families.size(), 5u);
   ASSERT_TRUE(s.structure.has_value());  // the study explains its maps by order: it computes the structure
-  EXPECT_EQ(s.structure->psi6, silo::study::Scene_structure::Psi6::cell_edges);
+  EXPECT_EQ(s.structure->psi6, silo::analysis::Psi6_weighting::cell_edges);
 }
 
 TEST(Scene, DefaultsOfAMinimalScene) {
   const Scene s = parse_scene(minimal, "min.toml");
   EXPECT_EQ(s.particles.radius, 0.5);
-  EXPECT_EQ(s.particles.distribution, silo::study::Scene_particles::Distribution::mono);
+  EXPECT_EQ(s.particles.distribution, silo::Size_distribution::mono);
   EXPECT_EQ(s.deposition.delta, 0.0062);
   EXPECT_EQ(s.deposition.fill_fraction, 0.3);
-  EXPECT_EQ(s.deposition.index, silo::study::Scene_deposition::Index::grid);
-  EXPECT_EQ(s.deposition.numeric, silo::study::Scene_deposition::Numeric::filtered);
+  EXPECT_EQ(s.deposition.index, silo::geo::Index_kind::grid);
+  EXPECT_EQ(s.deposition.numeric, silo::geo::Numeric_mode::filtered);
   EXPECT_EQ(s.tapping.mc_sweeps, 20);
   EXPECT_EQ(s.tapping.equilibration_taps, 1000);
   EXPECT_EQ(s.tapping.save_every, 10);
@@ -238,7 +238,7 @@ TEST(SceneErrors, WholeSceneIsValidatedAtLoad) {
   // Scenes built in code go through the same check (run_study calls it before writing).
   Scene s = parse_scene(minimal, "ok.toml");
   EXPECT_NO_THROW(silo::study::validate_scene(s, "code"));
-  s.particles.distribution = silo::study::Scene_particles::Distribution::gaussian;
+  s.particles.distribution = silo::Size_distribution::gaussian;
   s.particles.mean = 0.5, s.particles.radius_min = 0.4, s.particles.radius_max = 0.6, s.particles.sigma = 0;
   EXPECT_THAT(error_message([&] { silo::study::validate_scene(s, "code"); }),
               StartsWith("code: particles.sigma = 0 must be > 0"));
@@ -298,7 +298,7 @@ TEST(Scene, StructureSectionIsOptionalWithTheDefaultsOfSiloStructure) {
   EXPECT_FALSE(parse_scene(minimal, "a").structure.has_value());
   const Scene s = parse_scene(minimal + "[structure]\n", "a");
   ASSERT_TRUE(s.structure.has_value());
-  EXPECT_EQ(s.structure->psi6, silo::study::Scene_structure::Psi6::cell_edges);
+  EXPECT_EQ(s.structure->psi6, silo::analysis::Psi6_weighting::cell_edges);
   EXPECT_EQ(s.structure->contact_tolerance, 1e-9);
   EXPECT_EQ(s.structure->wall_band, 2.0);
   EXPECT_EQ(s.structure->bulk_margin, 2.0);
@@ -307,7 +307,7 @@ TEST(Scene, StructureSectionIsOptionalWithTheDefaultsOfSiloStructure) {
                                   "[structure]\npsi6 = \"contacts\"\ncontact_tolerance = 0.05\nwall_band = 0\n"
                                   "bulk_margin = 3\nlocal_phi_bins = 40\n",
                               "a");
-  EXPECT_EQ(t.structure->psi6, silo::study::Scene_structure::Psi6::contacts);
+  EXPECT_EQ(t.structure->psi6, silo::analysis::Psi6_weighting::contacts);
   EXPECT_EQ(t.structure->contact_tolerance, 0.05);
   EXPECT_EQ(t.structure->wall_band, 0.0);
   EXPECT_EQ(t.structure->bulk_margin, 3.0);
@@ -359,8 +359,8 @@ TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
   Scene s = parse_scene(minimal, "a");
   s.container.periodic = true;
   s.container.apertures = {0.1, 2.5, 9.999999999999998};
-  s.deposition = {1e-5, 0.25, silo::study::Scene_deposition::Index::delaunay,
-                  silo::study::Scene_deposition::Numeric::extended};
+  s.deposition = {1e-5, 0.25, silo::geo::Index_kind::delaunay,
+                  silo::geo::Numeric_mode::extended};
   s.tapping.amplitudes = {1.0000000000000002, 3};
   s.tapping.equilibration_taps = 0;
   s.tapping.mc_sweeps = 0;
@@ -371,8 +371,8 @@ TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
   a.height = 33.3;
   a.families = {"column", "rings"};
   s.analysis = a;
-  s.structure = silo::study::Scene_structure{silo::study::Scene_structure::Psi6::cell_neighbors, 0.0625, 1.5, 0, 7};
-  using D = silo::study::Scene_particles::Distribution;
+  s.structure = silo::study::Scene_structure{silo::analysis::Psi6_weighting::cell_neighbors, 0.0625, 1.5, 0, 7};
+  using D = silo::Size_distribution;
   for (D d : {D::mono, D::bidisperse, D::uniform, D::gaussian}) {
     s.particles = silo::study::Scene_particles{};
     s.particles.count = 77;
@@ -381,7 +381,7 @@ TEST(SceneRoundTrip, EveryDistributionAndOptionalKey) {
     if (d == D::uniform) s.particles.radius_min = 0.4, s.particles.radius_max = 0.6;
     if (d == D::gaussian)
       s.particles.mean = 0.5, s.particles.sigma = 0.05, s.particles.radius_min = 0.4, s.particles.radius_max = 0.6;
-    SCOPED_TRACE(silo::study::to_string(d));
+    SCOPED_TRACE(silo::to_string(d));
     const std::string text = scene_to_toml(s);
     EXPECT_EQ(parse_scene(text, "roundtrip.toml"), s) << text;
   }
@@ -395,15 +395,16 @@ namespace {
 // back, and rejected with the file and the key before any output.
 TEST(SceneProtocolOptions, LoadAndRoundTrip) {
   const Scene plain = parse_scene(minimal, "a");
-  EXPECT_FALSE(plain.tapping.auto_equilibration);
-  EXPECT_FALSE(plain.tapping.decorrelated_store);
-  EXPECT_EQ(plain.tapping.target_sem, 0);
+  using Protocol = silo::study::Ensemble_protocol;
+  EXPECT_EQ(plain.tapping.equilibration, Protocol::Equilibration::fixed);
+  EXPECT_EQ(plain.tapping.store, Protocol::Store::every);
+  EXPECT_FALSE(plain.tapping.target_sem.has_value());
   const Scene s = parse_scene(
       replaced(minimal, "production_taps = 20",
                "production_taps = 20\nequilibration = \"auto\"\nstore = \"decorrelated\"\ntarget_sem = 2e-4"),
       "a");
-  EXPECT_TRUE(s.tapping.auto_equilibration);
-  EXPECT_TRUE(s.tapping.decorrelated_store);
+  EXPECT_EQ(s.tapping.equilibration, Protocol::Equilibration::automatic);
+  EXPECT_EQ(s.tapping.store, Protocol::Store::decorrelated);
   EXPECT_EQ(s.tapping.target_sem, 2e-4);
   EXPECT_EQ(parse_scene(scene_to_toml(s), "roundtrip.toml"), s);
   EXPECT_EQ(parse_scene(scene_to_toml(plain), "roundtrip.toml"), plain);

@@ -183,9 +183,10 @@ TEST(StudyWorkJob, ChainsThatDecideWhatTheyStoreLeaveTheDischargesToTheAnalysisU
     st.scene.tapping.equilibration_taps = 40;
     st.scene.tapping.production_taps = 40;
     st.scene.tapping.save_every = 2;
-    st.scene.tapping.auto_equilibration = variant == 0;
-    st.scene.tapping.decorrelated_store = variant == 1;
-    st.scene.tapping.target_sem = variant == 2 ? 1e-3 : 0;
+    using Protocol = Ensemble_protocol;
+    if (variant == 0) st.scene.tapping.equilibration = Protocol::Equilibration::automatic;
+    if (variant == 1) st.scene.tapping.store = Protocol::Store::decorrelated;
+    if (variant == 2) st.scene.tapping.target_sem = 1e-3;
     st.scene.container.apertures = {2.5};
     st.scene.figures.enabled = false;
     st.out = "unused";
@@ -227,7 +228,7 @@ TEST(ChainUnits, ADamagedCheckpointIsReportedByItsOwnChainsUnit) {
   o.protocol.equilibration_taps = 1;
   o.protocol.production_taps = 2;
   o.protocol.save_every = 1;
-  o.protocol.tap.mc_sweeps = 2;
+  o.protocol.mc_sweeps = 2;
   o.start.n = 30;
   o.start.container.width = 6;
   o.start_description = "random filling";

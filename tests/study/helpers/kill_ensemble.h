@@ -12,8 +12,8 @@ inline study::Ensemble_folder_options kill_test_ensemble(const std::filesystem::
   o.out = out;
   o.amplitudes = {1.2, 1.8};
   o.replicas = 2;
-  o.protocol.tap.mc_sweeps = 5;
-  o.protocol.tap.deposition.seed = 9;
+  o.protocol.mc_sweeps = 5;
+  o.protocol.deposition.seed = 9;
   o.protocol.equilibration_taps = 3;
   o.protocol.production_taps = 6;
   o.protocol.save_every = 2;
