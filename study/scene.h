@@ -1,11 +1,12 @@
 // A scene: everything `silo run` needs to reproduce a study (container, particles,
 // deposition, tapping protocol, discharges, density analysis, per-grain structure,
 // run settings).
-// Pure data; each key of the TOML scene is declared once, in study/scene_schema.cpp
-// (its name, type, default, bounds and meaning, and the field it fills here), which
-// drives loading, validation and writing (study/scene_io.h) and the key table of
-// docs/run.md. The enumerations are the engine's own. Lengths are in disk diameters
-// except the [analysis] lengths, which are in `Scene_analysis::unit`.
+// Pure data with the defaults of docs/formats.md and docs/protocol.md; each key of
+// the TOML scene is declared once, in study/scene_schema.cpp (its name, type,
+// default, bounds and meaning, and the field it fills here), which drives loading,
+// validation and writing (study/scene_io.h) and the key table of docs/run.md. The
+// enumerations are the engine's own. Lengths are in disk diameters except the
+// [analysis] lengths, which are in `Scene_analysis::unit`.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -65,7 +66,7 @@ struct Scene_tapping {
 
 struct Scene_analysis {
   enum class Unit { d, au };
-  static constexpr double au_per_d = analysis::au_per_diameter;  // SPEC section 1: d = 1.61 a.u.
+  static constexpr double au_per_d = analysis::au_per_diameter;  // docs/protocol.md section 1: d = 1.61 a.u.
   static constexpr const char* all_families[5] = {"rings", "sectors", "cone-rings", "semicircle-sectors", "column"};
   Unit unit = Unit::d;
   // Lengths below are in `unit`; to_d() converts to disk diameters.
