@@ -393,7 +393,7 @@ summary : dict
 figures : list of pathlib.Path
     The PNG figures, in the report's order (each with an SVG next to it).
 results : list of dict
-    One dict per amplitude (one with amplitude None for plain deposits):
+    One dict per amplitude:
     amplitude, deposit_files, and per stored deposit (NumPy arrays) phi_bulk,
     phi_global, fraction_in_arches; `apertures`, one dict per aperture of the
     scene with aperture, clogging_fraction, and per deposit removed (int64),

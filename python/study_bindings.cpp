@@ -213,7 +213,7 @@ py::list results_of(const study::Study& st) {
   py::list amplitudes;
   for (const auto& a : st.amplitudes) {
     py::dict entry;
-    entry["amplitude"] = a.amplitude > 0 ? py::object(py::float_(a.amplitude)) : py::object(py::none());
+    entry["amplitude"] = a.amplitude;
     entry["deposit_files"] = py::cast(a.deposit_files);
     entry["phi_bulk"] = array_copy(a.phi_bulk);
     entry["phi_global"] = array_copy(a.phi_global);
