@@ -376,6 +376,7 @@ py::dict structure_command(const Packing& packing, const std::string& psi6, std:
   out["wall_contacts"] = array_copy(s.wall_contacts);
   out["base_contacts"] = array_copy(s.base_contacts);
   out["psi6"] = array_copy(s.psi6_complex);
+  out["psi6_abs"] = array_copy(s.psi6);  // disks.csv's psi6 (np.abs may round its last bit otherwise)
   out["arch"] = array_copy(s.arch);
   for (const analysis::Structure_region r : {analysis::Structure_region::bulk, analysis::Structure_region::cone,
                                              analysis::Structure_region::walls})

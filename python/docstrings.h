@@ -140,6 +140,15 @@ eager : bool, default False
 Returns
 -------
 Packing
+
+Examples
+--------
+>>> import numpy as np, silo
+>>> p = silo.deposit(np.int64(100), 8.0, seed=3)
+>>> p.n, p.width, p.metadata["seed"]
+(100, 8.0, '3')
+>>> bool(np.all(p.y >= p.r))
+True
 )";
 
 inline constexpr const char* tap = R"(Tap a deposit `taps` times; return the final deposit.
@@ -226,8 +235,8 @@ Returns
 dict
     Per disk (arrays of shape (n,), disks.csv's columns): cell_area,
     local_phi, free_surface (bool), coordination, wall_contacts,
-    base_contacts (int32), psi6 (complex128: psi6_i itself; disks.csv's psi6
-    is abs(psi6)), arch (int32, -1: none), bulk, cone, walls (bool: the
+    base_contacts (int32), psi6 (complex128: psi6_i itself), psi6_abs
+    (disks.csv's psi6, |psi6_i| as C++ rounds it), arch (int32, -1: none), bulk, cone, walls (bool: the
     center lies in that region).
     contacts: dict of arrays, one entry per row of contacts.csv: i, j (a disk
     id, or SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_BASE), shift_x, nx, ny (unit
@@ -302,8 +311,11 @@ each disk's arch in arches, -1 for disks in no arch.
 inline constexpr const char* density = R"(Density of disk centers in exact sampling cells, averaged over packings.
 
 The same as `silo analyze`: returns the columns of its CSV as arrays, one entry
-per cell: family (str), index, r_in, r_out, theta_lo, theta_hi, x_lo, x_hi,
-y_lo, y_hi, area, n_configs, density, density_sem, phi. Lengths in `unit`.
+per cell: family (str), index (int32), r_in, r_out, theta_lo, theta_hi, x_lo,
+x_hi, y_lo, y_hi, area (float64), n_configs (int64), density, density_sem, phi
+(float64). Lengths in `unit`. The columns a family does not bound hold the
+whole range: sectors have r_in = 0 and r_out = inf (a sector runs out to the
+walls and the sampling height, which y_hi gives), rings theta 0 to 180.
 
 Parameters
 ----------

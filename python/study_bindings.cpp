@@ -106,6 +106,22 @@ study::Scene scene_argument(const py::object& scene) {
               py::str(py::type::of(scene).attr("__name__")).cast<std::string>());
 }
 
+// The pipeline's error with the output folder named as silo.run's `out`, not as the
+// command line's --out (the same class: File_error stays an OSError).
+[[noreturn]] void rethrow_in_python_terms(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const Error& e) {
+    std::string message = e.what();
+    bool changed = false;
+    for (std::size_t at; (at = message.find("choose another --out")) != std::string::npos; changed = true)
+      message.replace(at, 20, "choose another out");
+    if (!changed) throw;
+    if (const auto* file = dynamic_cast<const File_error*>(&e)) throw File_error(message, file->error_number());
+    throw Error(message);
+  }
+}
+
 std::shared_ptr<study::Study> run_command(const py::object& scene, const std::optional<std::filesystem::path>& out,
                                           const py::object& progress, const py::object& threads_arg) {
   const std::int64_t threads = int64_argument(threads_arg, "threads");
@@ -171,7 +187,7 @@ std::shared_ptr<study::Study> run_command(const py::object& scene, const std::op
     throw std::move(*python_error);
   }
   if (failure && exit_registry().exiting) throw Interpreter_exit();
-  if (failure) std::rethrow_exception(failure);
+  if (failure) rethrow_in_python_terms(failure);
   return st;
 }
 

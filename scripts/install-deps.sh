@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libcairo2-dev libpng-dev libomp-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-nbconvert python3-ipykernel
+  python3-gsd python3-venv python3-pip python3-setuptools python3-wheel python3-build
   libopenmpi-dev openmpi-bin
   chromium chromium-driver python3-selenium python3-pil
 )

@@ -92,7 +92,7 @@ Job_coordinator::Job_coordinator(const std::function<Work_job()>& make_job, cons
   } catch (const Stopped& e) {
     stop_note_ = e.what();
   } catch (const std::exception& e) {
-    error_ = e.what();
+    record_error(e);
   }
   const bool started = error_.empty() && stop_note_.empty();
   scheduler_.emplace(started ? job_->needs : std::vector<std::vector<std::size_t>>{});
@@ -352,7 +352,7 @@ int Job_coordinator::conclude() {
     try {
       writer_->flush();
     } catch (const std::exception& e) {
-      if (error_.empty()) error_ = e.what();
+      if (error_.empty()) record_error(e);
     }
   }
   status_ = !error_.empty() ? 1 : !stop_note_.empty() ? 130 : 0;
@@ -373,7 +373,7 @@ int Job_coordinator::conclude() {
       stop_note_ = e.what();
       status_ = e.status();
     } catch (const std::exception& e) {
-      error_ = e.what();
+      record_error(e);
       status_ = 1;
     }
   } else {
@@ -384,7 +384,14 @@ int Job_coordinator::conclude() {
   return status_;
 }
 
+void Job_coordinator::record_error(const std::exception& e) {
+  error_ = e.what();
+  const auto* file = dynamic_cast<const File_error*>(&e);
+  error_number_ = file ? file->error_number() : 0;
+}
+
 void Job_coordinator::throw_outcome() const {
+  if (!error_.empty() && error_number_ != 0) throw File_error(error_, error_number_);  // an OSError in Python
   if (!error_.empty()) throw Error(error_);
   if (status_ != 0) throw Stopped(stop_note_.empty() ? stop_message() : stop_note_, status_);
 }

@@ -203,6 +203,8 @@ class Job_coordinator {
   int ranks_heard_ = 1;
   std::vector<Unit_time> times_;
   std::string error_, stop_note_;
+  int error_number_ = 0;  // errno of error_ when it came from a silo::File_error (rethrown as one)
+  void record_error(const std::exception& e);
   int status_ = 0;
   bool aborting_ = false;
   // Progress: one task per Work_job::progress name (one process), else "units".

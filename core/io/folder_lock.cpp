@@ -23,13 +23,14 @@ void create_folder(const fs::path& dir) {
     const auto st = fs::symlink_status(p, ec);
     if (!ec && fs::exists(st)) {
       if (!fs::is_directory(fs::status(p, ec)))
-        throw Error(dir.string() + ": cannot create folder: " + p.string() + " exists and is not a folder");
+        throw File_error(dir.string() + ": cannot create folder: " + p.string() + " exists and is not a folder",
+                         ENOTDIR);
       break;
     }
     if (p == p.parent_path()) break;
   }
   fs::create_directories(dir, ec);
-  if (ec) throw Error(dir.string() + ": cannot create folder: " + ec.message());
+  if (ec) throw File_error(dir.string() + ": cannot create folder: " + ec.message(), ec.value());
 }
 
 Folder_lock::Folder_lock(const fs::path& dir) {

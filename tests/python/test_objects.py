@@ -170,3 +170,11 @@ def test_a_damaged_study_pickle_raises(structure_run):
     damaged = state[:4] + ([(a, files, b"x" + data[1:]) for a, files, data in state[4]],)
     with pytest.raises(ValueError, match=r"results of amplitude 0 are not of this scene"):
         silo._study_from_state(damaged)
+
+
+def test_an_output_that_is_no_folder_is_an_os_error(tmp_path):
+    with pytest.raises(NotADirectoryError, match=r"^/dev/null: cannot create folder: /dev/null exists and is not a folder"):
+        silo.run(TINY, "/dev/null")
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OSError, match=r"exists and is not a folder"):
+        silo.run(TINY, tmp_path / "file" / "run")

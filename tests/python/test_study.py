@@ -159,8 +159,10 @@ def test_a_folder_of_another_scene_is_refused(tiny_runs):
     _, py_out, _, _ = tiny_runs
     other = silo.load_scene(TINY).replace({"run": {"seed": 8}})
     before = (py_out / "summary.json").read_bytes()
-    with pytest.raises(ValueError, match="holds a run of another scene"):
+    with pytest.raises(ValueError, match="holds a run of another scene") as refused:
         silo.run(other, py_out)
+    # Named in Python's terms, not the command line's --out.
+    assert str(refused.value).endswith("; choose another out or remove it")
     assert (py_out / "summary.json").read_bytes() == before
 
 
