@@ -315,7 +315,7 @@ per cell: family (str), index (int32), r_in, r_out, theta_lo, theta_hi, x_lo,
 x_hi, y_lo, y_hi, area (float64), n_configs (int64), density, density_sem, phi
 (float64). Lengths in `unit`. The columns a family does not bound hold the
 whole range: sectors have r_in = 0 and r_out = inf (a sector runs out to the
-walls and the sampling height, which y_hi gives), rings theta 0 to 180.
+walls and the sampling height, which y_hi gives), rings theta 0 to 360.
 
 Parameters
 ----------
