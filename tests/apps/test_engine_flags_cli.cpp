@@ -60,7 +60,14 @@ TEST_P(Engine_flags_cli, StepChangesTheResultAndTheIndexDoesNot) {
   ASSERT_EQ(run_silo(command_prefix(GetParam(), delaunay) + " --index delaunay").exit_code, 0);
   ASSERT_EQ(run_silo(command_prefix(GetParam(), exact) + " --numeric extended").exit_code, 0);
   EXPECT_NE(slurp(base), slurp(coarse));
-  EXPECT_EQ(slurp(base), slurp(delaunay));  // the backends give identical packings
+  // The backends give identical packings; a tapped one records its chain's index (chain_engine=).
+  auto without_chain_engine = [](std::string text) {
+    const std::size_t at = text.find("# chain_engine=");
+    if (at != std::string::npos) text.erase(at, text.find('\n', at) + 1 - at);
+    return text;
+  };
+  EXPECT_EQ(without_chain_engine(slurp(base)), without_chain_engine(slurp(delaunay)));
+  EXPECT_EQ(slurp(base) == slurp(delaunay), GetParam() != "tap");
   EXPECT_FALSE(slurp(exact).empty());
 }
 
