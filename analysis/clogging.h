@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "analysis/arches.h"
+#include "analysis/statistics.h"
 #include "core/packing.h"
 
 namespace silo::analysis {
@@ -39,5 +40,122 @@ struct Arch_geometry {
 // The blocking arch of a packing over its aperture (analyse_arches), or disks = 0.
 Arch_geometry blocking_arch_geometry(const Packing& packing);
 Arch_geometry arch_geometry(const Packing& packing, const Arch& arch);
+
+// ---- One aperture ----------------------------------------------------------------
+
+// The avalanches of a sequence (or of several at one aperture, in order) that the
+// statistics use: the complete ones, after an unclogging and ended by a clog
+// (the opening of the outlet under the deposit starts from another bed and is left
+// out), and the disks of a last avalanche that emptied the silo (censored: the
+// silo ran out, not the avalanche).
+struct Sequence_sample {
+  std::vector<double> sizes;  // complete avalanches, in order
+  double censored = 0;        // disks of the censored avalanches (0: none)
+};
+
+struct Sequence_statistics {
+  std::size_t clogs = 0;           // complete avalanches
+  double mean_size = NAN;          // mean of the complete avalanches
+  double sem = NAN;                // its error, corrected for the correlation of successive avalanches
+  double sem_naive = NAN;          // s / sqrt(n)
+  double g = NAN, n_eff = NAN;     // statistical inefficiency (Geyer) and n / g
+  // Exponential tail: the sizes s >= tail_from (the median) give the excesses s -
+  // tail_from, geometric with ratio q = m / (1 + m) for their mean m; exp_rate = -ln q
+  // per disk, its error (1 - q) / sqrt(tail_n q) times sqrt(g).
+  double tail_from = NAN;
+  std::size_t tail_n = 0;
+  double exp_rate = NAN, exp_rate_error = NAN;
+  // Kolmogorov-Smirnov distance to the geometric law P(s) = p (1 - p)^(s - 1), s >= 1,
+  // of the same mean (p = 1 / mean), and its p-value by a parametric bootstrap
+  // (ks_bootstrap samples of the same size from that law, p refitted to each, Rng(seed,
+  // ks_stream)): p = (1 + #{D* >= D}) / (1 + B).
+  double ks_d = NAN, ks_p = NAN;
+  std::size_t ks_bootstrap = 0;
+  // Clogging probability per disk passing the outlet: the maximum-likelihood p of the
+  // geometric law with the censored avalanche, clogs / (disks out of the complete and
+  // censored avalanches), and its error p sqrt((1 - p) g / clogs).
+  double clog_probability_per_disk = NAN, clog_probability_error = NAN;
+};
+
+inline constexpr std::uint64_t ks_stream = 0x6b5b0075ull;
+
+// Needs no minimum: fields that need more avalanches stay NaN (2 for the errors, 1
+// for the rest).
+Sequence_statistics sequence_statistics(const Sequence_sample& sample, std::uint64_t seed,
+                                        std::size_t bootstrap = 999);
+
+// The Kolmogorov-Smirnov distance sup_s |F_n(s) - F(s)| between the sizes' empirical
+// law and the geometric law of ratio 1 - p on s >= 1 (both step functions jump at the
+// integers only, so the supremum is over integers).
+double ks_distance_geometric(std::span<const double> sizes, double p);
+
+// ---- Over apertures --------------------------------------------------------------
+
+struct Fit_parameter {
+  std::string name;
+  double value = NAN, error = NAN;  // error from the covariance (J^T W J)^-1, not rescaled
+};
+
+struct Model_fit {
+  std::string model;  // "power_law" or "exponential"
+  bool converged = false;
+  std::vector<Fit_parameter> parameters;
+  double chi2 = NAN;
+  std::size_t points = 0;
+  int dof = 0;
+  double aic = NAN;  // chi2 + 2 k (Gaussian errors of known size)
+};
+
+// Weighted nonlinear least squares (Levenberg-Marquardt) of mean(D) with errors sem:
+//  - power_law: mean = A (Dc - D)^-gamma, Dc > max D (parameters A, Dc, gamma);
+//  - exponential: mean = A exp(B D^2) (parameters A, B).
+// Needs at least 3 points with finite positive means and errors (the power law then
+// has 0 degrees of freedom and fits them exactly); otherwise converged = false.
+Model_fit fit_power_law(std::span<const double> apertures, std::span<const double> means,
+                        std::span<const double> sems);
+Model_fit fit_exponential(std::span<const double> apertures, std::span<const double> means,
+                          std::span<const double> sems);
+
+struct Clogging_fit {
+  Model_fit power_law, exponential;
+  std::string preferred;       // the model of the lower AIC ("" when a fit failed)
+  double delta_aic = NAN;      // AIC(other) - AIC(preferred) >= 0
+  double relative_likelihood = NAN;  // exp(-delta_aic / 2): how probable the other is relative to it
+};
+Clogging_fit fit_clogging(std::span<const double> apertures, std::span<const double> means,
+                          std::span<const double> sems);
+
+// ---- Arch geometry ---------------------------------------------------------------
+
+// One clog: the arch that ended an avalanche, and what followed it.
+struct Clog_record {
+  Arch_geometry arch;
+  double next_size = NAN;   // the avalanche after its unclogging (NaN: none, or censored)
+  int next_attempts = 0;    // unclogging attempts it took (0: none followed)
+};
+
+struct Histogram {
+  double bin_width = 1, from = 0;  // bin k is [from + k w, from + (k + 1) w)
+  std::vector<std::size_t> counts;
+};
+
+struct Angle_bin {
+  double lo = 0, hi = 0;  // [lo, hi) degrees
+  std::size_t arches = 0;
+  Mean_sem next_size;      // the avalanches after these arches (complete ones)
+  Mean_sem next_attempts;  // the unclogging attempts they took
+};
+
+struct Arch_distributions {
+  std::size_t clogs = 0;         // clogs given
+  std::size_t without_arch = 0;  // of which with no arch spanning the outlet
+  std::vector<std::size_t> size_counts;  // size_counts[s]: blocking arches of s disks
+  Histogram span;                        // bins of 0.25 d from 0
+  Histogram max_angle;                   // bins of 5 degrees from 90
+  std::vector<Angle_bin> by_angle;       // bins of 10 degrees from 90 to 180 (the last closed)
+  // Pearson correlation of the max angle with the next avalanche (NaN below 3 pairs).
+  double angle_next_size_correlation = NAN;
+};
+Arch_distributions arch_distributions(std::span<const Clog_record> clogs);
 
 }  // namespace silo::analysis

@@ -1,6 +1,7 @@
 #include "study/avalanche_files.h"
 
 #include <cerrno>
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -191,7 +192,165 @@ nlohmann::json sequence_json(const Avalanche_sequence& seq, const Avalanche_run&
   j["removed_total"] = removed;
   j["remaining"] = seq.initial - removed;
   j["end"] = to_string(seq.end);
+  j["statistics"] = statistics_json(analysis::sequence_statistics(sequence_sample(seq.rows), o.seed));
+  j["arches"] = arches_json(analysis::arch_distributions(clog_records(seq.rows)));
   return j;
+}
+
+analysis::Sequence_sample sequence_sample(const std::vector<Avalanche_row>& rows) {
+  analysis::Sequence_sample sample;
+  for (const Avalanche_row& row : rows) {
+    if (row.avalanche.index < 2) continue;  // the opening under the deposit
+    if (row.avalanche.clogged)
+      sample.sizes.push_back(static_cast<double>(row.avalanche.size));
+    else
+      sample.censored += static_cast<double>(row.avalanche.size);
+  }
+  return sample;
+}
+
+std::vector<analysis::Clog_record> clog_records(const std::vector<Avalanche_row>& rows) {
+  std::vector<analysis::Clog_record> clogs;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (!rows[k].avalanche.clogged) continue;
+    analysis::Clog_record c;
+    c.arch = rows[k].arch;
+    if (k + 1 < rows.size()) {
+      const Avalanche& next = rows[k + 1].avalanche;
+      if (next.clogged) c.next_size = static_cast<double>(next.size);
+      c.next_attempts = next.attempts;
+    }
+    clogs.push_back(c);
+  }
+  return clogs;
+}
+
+nlohmann::json statistics_json(const analysis::Sequence_statistics& s) {
+  nlohmann::json j;
+  j["clogs"] = s.clogs;
+  j["mean_size"] = s.mean_size;
+  j["sem"] = s.sem;
+  j["sem_naive"] = s.sem_naive;
+  j["g"] = s.g;
+  j["n_eff"] = s.n_eff;
+  j["exp_rate"] = s.exp_rate;
+  j["exp_rate_error"] = s.exp_rate_error;
+  j["tail_from"] = s.tail_from;
+  j["tail_n"] = s.tail_n;
+  j["ks_d"] = s.ks_d;
+  j["ks_p"] = s.ks_p;
+  j["ks_bootstrap"] = s.ks_bootstrap;
+  j["clog_probability_per_disk"] = s.clog_probability_per_disk;
+  j["clog_probability_error"] = s.clog_probability_error;
+  return j;
+}
+
+namespace {
+
+nlohmann::json histogram_json(const analysis::Histogram& h) {
+  return {{"from", h.from}, {"bin_width", h.bin_width}, {"counts", h.counts}};
+}
+
+nlohmann::json mean_sem_json(const analysis::Mean_sem& m) {
+  return {{"n", m.n}, {"mean", m.mean}, {"sem", m.sem}};
+}
+
+}  // namespace
+
+nlohmann::json arches_json(const analysis::Arch_distributions& a) {
+  nlohmann::json j;
+  j["clogs"] = a.clogs;
+  j["without_arch"] = a.without_arch;
+  j["size_counts"] = a.size_counts;
+  j["span"] = histogram_json(a.span);
+  j["max_angle"] = histogram_json(a.max_angle);
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : a.by_angle)
+    bins.push_back({{"lo", b.lo},
+                    {"hi", b.hi},
+                    {"arches", b.arches},
+                    {"next_size", mean_sem_json(b.next_size)},
+                    {"next_attempts", mean_sem_json(b.next_attempts)}});
+  j["by_max_angle"] = bins;
+  j["angle_next_size_correlation"] = a.angle_next_size_correlation;
+  return j;
+}
+
+namespace {
+
+nlohmann::json model_json(const analysis::Model_fit& f) {
+  nlohmann::json j;
+  j["converged"] = f.converged;
+  for (const auto& p : f.parameters) j[p.name] = {{"value", p.value}, {"error", p.error}};
+  j["chi2"] = f.chi2;
+  j["points"] = f.points;
+  j["dof"] = f.dof;
+  j["aic"] = f.aic;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json clogging_fit_json(const analysis::Clogging_fit& f) {
+  nlohmann::json j;
+  j["power_law"] = model_json(f.power_law);
+  j["exponential"] = model_json(f.exponential);
+  j["preferred"] = f.preferred.empty() ? nlohmann::json() : nlohmann::json(f.preferred);
+  j["delta_aic"] = f.delta_aic;
+  j["relative_likelihood"] = f.relative_likelihood;
+  return j;
+}
+
+nlohmann::json avalanche_statistics_json(const std::vector<fs::path>& folders, std::size_t bootstrap,
+                                         std::uint64_t seed) {
+  struct Pool {
+    double aperture;
+    std::vector<std::string> folders;
+    std::vector<Avalanche_row> rows;  // for the arches: each folder's rows in turn
+    analysis::Sequence_sample sample;
+    std::vector<analysis::Clog_record> clogs;
+  };
+  std::vector<Pool> pools;
+  for (const fs::path& dir : folders) {
+    const fs::path summary = dir / "sequence.json";
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(io::read_file(summary));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(summary.string() + ": not a sequence summary (" + e.what() + ")");
+    }
+    if (!j.contains("aperture") || !j["aperture"].is_number())
+      throw Error(summary.string() + ": no aperture");
+    const double d = j["aperture"].get<double>();
+    const auto rows = read_avalanches_csv(dir / "avalanches.csv");
+    auto it = std::find_if(pools.begin(), pools.end(), [d](const Pool& p) { return p.aperture == d; });
+    if (it == pools.end()) it = pools.insert(pools.end(), Pool{d, {}, {}, {}, {}});
+    it->folders.push_back(dir.string());
+    const analysis::Sequence_sample s = sequence_sample(rows);
+    it->sample.sizes.insert(it->sample.sizes.end(), s.sizes.begin(), s.sizes.end());
+    it->sample.censored += s.censored;
+    const auto c = clog_records(rows);
+    it->clogs.insert(it->clogs.end(), c.begin(), c.end());
+  }
+  std::sort(pools.begin(), pools.end(), [](const Pool& a, const Pool& b) { return a.aperture < b.aperture; });
+  nlohmann::json out;
+  nlohmann::json per = nlohmann::json::array();
+  std::vector<double> d, mean, sem;
+  for (const Pool& p : pools) {
+    const analysis::Sequence_statistics st = analysis::sequence_statistics(p.sample, seed, bootstrap);
+    nlohmann::json j;
+    j["aperture"] = p.aperture;
+    j["folders"] = p.folders;
+    j["sequence"] = statistics_json(st);
+    j["arches"] = arches_json(analysis::arch_distributions(p.clogs));
+    per.push_back(j);
+    d.push_back(p.aperture);
+    mean.push_back(st.mean_size);
+    sem.push_back(st.sem);
+  }
+  out["apertures"] = per;
+  out["clogging_fit"] = clogging_fit_json(analysis::fit_clogging(d, mean, sem));
+  return out;
 }
 
 }  // namespace silo::study

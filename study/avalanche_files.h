@@ -63,7 +63,24 @@ std::string avalanches_csv(const Avalanche_sequence& sequence);
 // silo::Error "FILE:LINE: ..." on a malformed file.
 std::vector<Avalanche_row> read_avalanches_csv(const std::filesystem::path& file);
 
-// The summary: parameters, counts, end, and the statistics of the sequence.
+// What the statistics use of the rows (analysis/clogging.h): the complete avalanches
+// (after an unclogging, ended by a clog), the censored last one, and per clog its arch
+// and the complete avalanche that followed it.
+analysis::Sequence_sample sequence_sample(const std::vector<Avalanche_row>& rows);
+std::vector<analysis::Clog_record> clog_records(const std::vector<Avalanche_row>& rows);
+
+nlohmann::json statistics_json(const analysis::Sequence_statistics& statistics);
+nlohmann::json arches_json(const analysis::Arch_distributions& arches);
+nlohmann::json clogging_fit_json(const analysis::Clogging_fit& fit);
+
+// The summary: parameters, counts, end, and the statistics of the sequence
+// (`statistics`: sequence_statistics with the sequence's seed; `arches`).
 nlohmann::json sequence_json(const Avalanche_sequence& sequence, const Avalanche_run& run);
+
+// The statistics of several sequence folders (each with avalanches.csv and
+// sequence.json), pooled per aperture in the order given, and the fits of the mean
+// avalanche against the aperture over the apertures (`silo avalanche-stats`).
+nlohmann::json avalanche_statistics_json(const std::vector<std::filesystem::path>& folders, std::size_t bootstrap,
+                                         std::uint64_t seed);
 
 }  // namespace silo::study

@@ -82,6 +82,45 @@ TEST(AvalanchesCli, StatesPassCheckAndCountsAddUp) {
   EXPECT_NE(r3.err.find("already holds a sequence"), std::string::npos) << r3.err;
 }
 
+// avalanche-stats over three apertures: per aperture the statistics of the
+// complete avalanches (after an unclogging, ended by a clog), and both fits.
+TEST(AvalanchesCli, StatisticsOverAperturesCountTheCompleteAvalanches) {
+  std::string folders;
+  std::vector<std::size_t> complete;
+  for (const char* d : {"2.4", "2.7", "3"}) {
+    const fs::path dir = work() / (std::string("stats-D") + d);
+    const auto r = run_silo("avalanches --in " + deposit().string() + " --aperture " + d +
+                            " --unclog tap --unclog-amplitude 1.5 --max-avalanches 8 --quiet --out " + dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::size_t n = 0;
+    for (const auto& row : silo::study::read_avalanches_csv(dir / "avalanches.csv"))
+      n += row.avalanche.index >= 2 && row.avalanche.clogged;
+    complete.push_back(n);
+    EXPECT_EQ(last_line_json(r.out)["statistics"]["clogs"].get<std::size_t>(), n);
+    folders += " " + dir.string();
+  }
+  const auto r = run_silo("avalanche-stats --bootstrap 99 --in" + folders);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["apertures"].size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& a = j["apertures"][k];
+    EXPECT_EQ(a["sequence"]["clogs"].get<std::size_t>(), complete[k]);
+    EXPECT_EQ(a["arches"]["clogs"].get<std::size_t>(), complete[k] + 1);  // the opening's clog has an arch too
+    if (complete[k] >= 2) {
+      EXPECT_GT(a["sequence"]["mean_size"].get<double>(), 0);
+      EXPECT_GT(a["sequence"]["ks_p"].get<double>(), 0);
+      EXPECT_LE(a["sequence"]["ks_p"].get<double>(), 1);
+    }
+  }
+  EXPECT_DOUBLE_EQ(j["apertures"][0]["aperture"].get<double>(), 2.4);
+  EXPECT_TRUE(j["clogging_fit"].contains("power_law"));
+  EXPECT_TRUE(j["clogging_fit"].contains("exponential"));
+  const auto bad = run_silo("avalanche-stats --in " + (work() / "missing").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(silo::test::count_lines(bad.err), 1);
+}
+
 TEST(AvalanchesCli, BadFlagsAreOneLineErrorsWithoutOutput) {
   const std::string in = "avalanches --in " + deposit().string();
   const struct {
