@@ -135,6 +135,13 @@ Sequence_statistics sequence_statistics(const Sequence_sample& sample, std::uint
       ++st.tail_n;
     }
   const double m = excess / static_cast<double>(st.tail_n);
+  if (st.tail_n >= 2 && excess > 0) {
+    double ss = 0;
+    for (double x : sorted)
+      if (x >= st.tail_from) ss += (x - st.tail_from - excess / static_cast<double>(st.tail_n)) *
+                                   (x - st.tail_from - excess / static_cast<double>(st.tail_n));
+    st.tail_cv = std::sqrt(ss / static_cast<double>(st.tail_n - 1)) / (excess / static_cast<double>(st.tail_n));
+  }
   if (m > 0) {
     const double q = m / (1 + m);
     st.exp_rate = -std::log(q);
@@ -162,6 +169,8 @@ Sequence_statistics sequence_statistics(const Sequence_sample& sample, std::uint
     const double pc = static_cast<double>(st.clogs) / passed;
     st.clog_probability_per_disk = pc;
     st.clog_probability_error = pc * std::sqrt((1 - pc) * g / static_cast<double>(st.clogs));
+    st.mean_size_censored = 1 / pc;
+    st.mean_size_censored_error = st.clog_probability_error / (pc * pc);
   }
   return st;
 }
@@ -252,9 +261,11 @@ bool levenberg_marquardt(const Model& m, const Data& data, Eigen::VectorXd& thet
     jtj += data.w[ii] * gr * gr.transpose();
   }
   Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
-  if (!lu.isInvertible()) return false;
-  covariance = lu.inverse();
-  return converged && std::isfinite(chi2);
+  if (lu.isInvertible())
+    covariance = lu.inverse();
+  else
+    covariance = Eigen::MatrixXd::Constant(k, k, NAN);
+  return converged && lu.isInvertible() && std::isfinite(chi2);
 }
 
 // Weighted straight line y = a + b x with weights w: (a, b).
@@ -289,7 +300,7 @@ Model_fit finish_fit(const std::string& name, const Model& m, const Data& data, 
   Eigen::MatrixXd cov;
   double chi2 = NAN;
   fit.converged = levenberg_marquardt(m, data, theta, cov, chi2);
-  if (!fit.converged) return fit;
+  if (!std::isfinite(chi2)) return fit;
   fit.chi2 = chi2;
   fit.aic = chi2 + 2.0 * static_cast<double>(theta.size());
   for (Eigen::Index j = 0; j < theta.size(); ++j) {
@@ -367,7 +378,14 @@ Model_fit fit_power_law(std::span<const double> apertures, std::span<const doubl
       best = t;
     }
   }
-  return finish_fit("power_law", m, data, best, {"A", "Dc", "gamma"});
+  Model_fit fit = finish_fit("power_law", m, data, best, {"A", "Dc", "gamma"});
+  const double d_min = *std::min_element(data.d.begin(), data.d.end());
+  if (!fit.converged && fit.parameters.size() == 3 && fit.parameters[1].value > d_max + 10 * (d_max - d_min)) {
+    fit.runaway = true;
+    const double d_mean = std::accumulate(data.d.begin(), data.d.end(), 0.0) / static_cast<double>(data.d.size());
+    fit.limit_rate = fit.parameters[2].value / (fit.parameters[1].value - d_mean);
+  }
+  return fit;
 }
 
 Clogging_fit fit_clogging(std::span<const double> apertures, std::span<const double> means,
@@ -375,7 +393,9 @@ Clogging_fit fit_clogging(std::span<const double> apertures, std::span<const dou
   Clogging_fit f;
   f.power_law = fit_power_law(apertures, means, sems);
   f.exponential = fit_exponential(apertures, means, sems);
-  if (f.power_law.converged && f.exponential.converged) {
+  if (f.power_law.runaway && f.exponential.converged) {
+    f.preferred = "none";
+  } else if (f.power_law.converged && f.exponential.converged) {
     const bool power = f.power_law.aic < f.exponential.aic;
     f.preferred = power ? "power_law" : "exponential";
     f.delta_aic = std::abs(f.power_law.aic - f.exponential.aic);

@@ -65,6 +65,9 @@ struct Sequence_statistics {
   double tail_from = NAN;
   std::size_t tail_n = 0;
   double exp_rate = NAN, exp_rate_error = NAN;
+  // Standard deviation over mean of the excesses: 1 / sqrt(q) ~ 1 for an exponential
+  // (geometric) tail, above 1 for a broader one.
+  double tail_cv = NAN;
   // Kolmogorov-Smirnov distance to the geometric law P(s) = p (1 - p)^(s - 1), s >= 1,
   // of the same mean (p = 1 / mean), and its p-value by a parametric bootstrap
   // (ks_bootstrap samples of the same size from that law, p refitted to each, Rng(seed,
@@ -75,6 +78,10 @@ struct Sequence_statistics {
   // geometric law with the censored avalanche, clogs / (disks out of the complete and
   // censored avalanches), and its error p sqrt((1 - p) g / clogs).
   double clog_probability_per_disk = NAN, clog_probability_error = NAN;
+  // The mean of that geometric law, 1 / p, with error sigma_p / p^2: the mean avalanche
+  // with the censored ones counted (the mean of the complete ones is biased low when the
+  // avalanches are not small against the silo's content).
+  double mean_size_censored = NAN, mean_size_censored_error = NAN;
 };
 
 inline constexpr std::uint64_t ks_stream = 0x6b5b0075ull;
@@ -104,6 +111,13 @@ struct Model_fit {
   std::size_t points = 0;
   int dof = 0;
   double aic = NAN;  // chi2 + 2 k (Gaussian errors of known size)
+  // Power law only: the fit did not converge because Dc ran off (beyond max D + 10
+  // (max D - min D)), lowering chi2 all the way: no finite divergence fits better than
+  // the limit Dc -> infinity, gamma / Dc -> c, which is exponential growth A' exp(c D).
+  bool runaway = false;
+  // runaway: gamma / (Dc - mean D) where it stopped, the slope d ln<s> / dD at the mean
+  // aperture (the c of the limit)
+  double limit_rate = NAN;
 };
 
 // Weighted nonlinear least squares (Levenberg-Marquardt) of mean(D) with errors sem:
@@ -118,7 +132,9 @@ Model_fit fit_exponential(std::span<const double> apertures, std::span<const dou
 
 struct Clogging_fit {
   Model_fit power_law, exponential;
-  std::string preferred;       // the model of the lower AIC ("" when a fit failed)
+  // The model of the lower AIC; "none" when the power law ran away (no finite Dc: the
+  // divergence is not supported, and its limit is exponential growth); "" when a fit failed.
+  std::string preferred;
   double delta_aic = NAN;      // AIC(other) - AIC(preferred) >= 0
   double relative_likelihood = NAN;  // exp(-delta_aic / 2): how probable the other is relative to it
 };

@@ -237,11 +237,14 @@ nlohmann::json statistics_json(const analysis::Sequence_statistics& s) {
   j["exp_rate_error"] = s.exp_rate_error;
   j["tail_from"] = s.tail_from;
   j["tail_n"] = s.tail_n;
+  j["tail_cv"] = s.tail_cv;
   j["ks_d"] = s.ks_d;
   j["ks_p"] = s.ks_p;
   j["ks_bootstrap"] = s.ks_bootstrap;
   j["clog_probability_per_disk"] = s.clog_probability_per_disk;
   j["clog_probability_error"] = s.clog_probability_error;
+  j["mean_size_censored"] = s.mean_size_censored;
+  j["mean_size_censored_error"] = s.mean_size_censored_error;
   return j;
 }
 
@@ -286,6 +289,10 @@ nlohmann::json model_json(const analysis::Model_fit& f) {
   j["points"] = f.points;
   j["dof"] = f.dof;
   j["aic"] = f.aic;
+  if (f.model == "power_law") {
+    j["runaway"] = f.runaway;
+    j["limit_rate"] = f.limit_rate;
+  }
   return j;
 }
 
@@ -335,7 +342,7 @@ nlohmann::json avalanche_statistics_json(const std::vector<fs::path>& folders, s
   std::sort(pools.begin(), pools.end(), [](const Pool& a, const Pool& b) { return a.aperture < b.aperture; });
   nlohmann::json out;
   nlohmann::json per = nlohmann::json::array();
-  std::vector<double> d, mean, sem;
+  std::vector<double> d, mean, sem, mean_c, sem_c;
   for (const Pool& p : pools) {
     const analysis::Sequence_statistics st = analysis::sequence_statistics(p.sample, seed, bootstrap);
     nlohmann::json j;
@@ -347,9 +354,12 @@ nlohmann::json avalanche_statistics_json(const std::vector<fs::path>& folders, s
     d.push_back(p.aperture);
     mean.push_back(st.mean_size);
     sem.push_back(st.sem);
+    mean_c.push_back(st.mean_size_censored);
+    sem_c.push_back(st.mean_size_censored_error);
   }
   out["apertures"] = per;
   out["clogging_fit"] = clogging_fit_json(analysis::fit_clogging(d, mean, sem));
+  out["clogging_fit_censored"] = clogging_fit_json(analysis::fit_clogging(d, mean_c, sem_c));
   return out;
 }
 

@@ -115,6 +115,7 @@ TEST(SequenceStatistics, GeometricSizesGiveTheirRateMeanAndANonSmallKsP) {
   EXPECT_NEAR(st.exp_rate, -std::log1p(-p), 3 * st.exp_rate_error);
   EXPECT_NEAR(st.clog_probability_per_disk, p, 3 * st.clog_probability_error);
   EXPECT_GT(st.ks_p, 0.01);
+  EXPECT_NEAR(st.tail_cv, 1.0, 0.15);  // an exponential tail
   EXPECT_EQ(st.ks_bootstrap, 199u);
   // The same seed, the same p-value.
   EXPECT_EQ(sequence_statistics(sample, 3, 199).ks_p, st.ks_p);
@@ -192,6 +193,19 @@ TEST(CloggingFit, NoisyDataRecoverTheirParametersWithinTheirErrors) {
     EXPECT_NEAR(param(g, "A"), 1.5, 3 * param(g, "A", true)) << seed;
     EXPECT_LT(param(g, "B", true), 0.05) << seed;
   }
+}
+
+// Exponential growth in D has no finite divergence: the power law's Dc runs off
+// (its limit Dc -> infinity with gamma / Dc -> c is that growth) and no model is
+// declared the winner.
+TEST(CloggingFit, GrowthWithoutDivergenceMakesThePowerLawRunAway) {
+  const Law_data ex = sample_law([](double d) { return 2.0 * std::exp(1.5 * d); }, 0, 1);
+  const Clogging_fit f = fit_clogging(ex.d, ex.mean, ex.sem);
+  EXPECT_TRUE(f.power_law.runaway);
+  EXPECT_FALSE(f.power_law.converged);
+  EXPECT_NEAR(f.power_law.limit_rate, 1.5, 0.1);
+  EXPECT_EQ(f.preferred, "none");
+  EXPECT_FALSE(fit_clogging(ex.d, ex.mean, ex.sem).power_law.converged);
 }
 
 TEST(CloggingFit, TooFewPointsDoNotFit) {
