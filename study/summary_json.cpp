@@ -30,7 +30,7 @@ void replica_json(nlohmann::json& j, const analysis::Replica_analysis& r) {
                         {"i2", to_json_or_null(r.heterogeneity.i2)}};
 }
 
-// The fields of silo stats (CONTRACT.md) for one observable of the stored deposits.
+// The fields of silo stats (docs/formats.md) for one observable of the stored deposits.
 nlohmann::json observable_json(const Observable_statistics& o) {
   nlohmann::json j;
   const auto& r = o.stats;
