@@ -21,6 +21,7 @@
 #include "core/engine/free_fall_group.h"
 #include "core/engine/index_view.h"
 #include "core/engine/near_lists.h"
+#include "core/engine/roll.h"
 #include "core/engine/turn.h"
 #include "core/engine/types.h"
 #include "geometry/cell_grid.h"
@@ -77,32 +78,6 @@ void give_grid(geo::Cell_grid&& g) {
   if (engine_spares.grids.size() < 4) engine_spares.grids.push_back(std::move(g));
 }
 
-// The first event of a roll (find_roll_event) and what it does (apply_roll).
-// find_roll_event sets j, xj, side, dir, cj, v, t, R and angle, and hit_pos with
-// every event that reads it (disk, wall, base): those are left uninitialised
-// here, which saves zeroing them for each of the millions of rolls of a tap.
-template <class Real>
-struct Roll_event {
-  int j;      // the support rolled on
-  double xj;  // x of its image nearest to the rolling disk
-  int side;   // +1: the disk is right of the support, -1 left
-  int dir;    // -1 clockwise, +1 counter-clockwise
-  geo::Vec<Real> cj, v, t;
-  Real R;
-  // Obstacles touched at the start that the motion goes into (no displacement).
-  bool base_block = false, wall_block = false;
-  int blocker = -1, eq_blocker = -1;
-  Support wall = support_none;  // the wall the roll moves toward
-  // Otherwise the first event along the arc. (angle: its angle where the search
-  // needed it; an event taken on a certain comparison leaves it as it was,
-  // turn_verdict. Nothing after the search reads it.)
-  Event event = Event::step;
-  Real angle;
-  int hit = -1;
-  double hit_shift = 0;
-  geo::Vec<Real> hit_pos;
-};
-
 }  // namespace
 
 namespace detail {
@@ -117,17 +92,16 @@ template <class Policy, class Index>
 class Engine final : public Engine_base {
   using Real = typename Policy::Real;
   static constexpr bool exact = Policy::exact;
+  using Rule = engine::Roll_rule<Policy>;
+  template <class R>
+  using Roll_event = engine::Roll_event<R>;
 
  public:
   Engine(Packing& p, const Deposition_options& o)
-      : p_(p), o_(o), rng_(o.seed, 0x5e1f), index_(make_engine_index(p, o)) {
+      : p_(p), o_(o), rng_(o.seed, 0x5e1f), index_(make_engine_index(p, o)), rule_(p, o) {
     const std::size_t n = p_.size();
     width_ = p_.container.width;
     periodic_ = p_.container.periodic;
-    if (p_.container.aperture > 0.0) {
-      hole_lo_ = p_.container.aperture_lo();
-      hole_hi_ = p_.container.aperture_hi();
-    }
     r_max_ = 0;
     double y_max = 1;
     for (std::size_t i = 0; i < n; ++i) {
@@ -142,6 +116,7 @@ class Engine final : public Engine_base {
     step_bound_ = o_.delta + slack_;
     margin_ = 2 * tol_ + 1e-9 + slack_;
     zone_reach_ = std::max(zone_reach_min, 2 * step_bound_ + 2 * margin_);
+    rule_.set_bounds(slack_, r_max_);
     anchor_.assign(n, 0.0);
     steps_.assign(n, 0);
     removed_.assign(n, 0);
@@ -235,8 +210,6 @@ class Engine final : public Engine_base {
   // ----- state ------------------------------------------------------------
   bool is_stable(int i) const { return rests(p_.s1[i], p_.s2[i]); }
   Point center(int i) const { return {p_.x[i], p_.y[i]}; }
-  // p_.container.is_over_aperture(x), its bounds computed once (no aperture: nothing is over it).
-  bool over_aperture(double x) const { return x > hole_lo_ && x < hole_hi_; }
 
   void activate(int i) {
     if (!in_active_[i]) {
@@ -650,22 +623,21 @@ class Engine final : public Engine_base {
   void gather(int i) {
     const double radius = p_.r[i] + reach_;
     if (!near_cache_) {
-      cand_.buf.clear();
-      query_within(i, radius, cand_.buf);
-      cand_.n = cand_.buf.size();
+      cand_.resize(0);
+      query_within(i, radius, cand_);
       return;
     }
     Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
     // (closing(nl) > nl.skin, counted in whole moves and sweeps: see rebuild_near_list)
     if (nl.built < near_epoch_ || nl.moves + sweep_ > nl.limit) rebuild_near_list(i, radius);
     const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
-    Candidate* out = cand_.buf.data();
+    Candidate* out = cand_.data();
     for (const Candidate& c : nl.list()) {
       const double dx = p_.x[c.id] + c.shift - xi, dy = p_.y[c.id] - yi;
       *out = c;  // (kept or overwritten: no branch on the distance)
       out += dx * dx + dy * dy <= r2;
     }
-    cand_.n = static_cast<std::size_t>(out - cand_.buf.data());
+    cand_.n = static_cast<std::size_t>(out - cand_.data());
     if (verify_) verify_candidates(i);
   }
   // i's near list anew: every disk of the index (but i) within `radius` + skin
@@ -696,7 +668,7 @@ class Engine final : public Engine_base {
     nl.n = n;
     nl.skin = std::max(skin_, std::min(skin_cap_, clear - radius - 1e-9 - slack_));
     nl.limit = serving_count(nl.skin) + at_build + nl.built - 1;
-    if (cand_.buf.size() < n) cand_.buf.resize(n);
+    cand_.reserve(n);
   }
   // The largest count c >= 0 with c step_bound_ <= k (0 if none).
   std::int64_t serving_count(double k) const {
@@ -709,7 +681,8 @@ class Engine final : public Engine_base {
   // i's near list (see gather).
   std::span<const Candidate> near_list(int i) const { return near_lists_[static_cast<std::size_t>(i)].list(); }
   // Appends to `out` every disk of the index (but i) within `radius` of i's center.
-  void query_within(int i, double radius, std::vector<Candidate>& out) const {
+  template <class Out>
+  void query_within(int i, double radius, Out& out) const {
     index_.for_each_within(
         center(i), radius,
         [&](int k, double shift) {
@@ -871,27 +844,18 @@ class Engine final : public Engine_base {
   [[gnu::noinline]] bool certified_roll(int i, int j, double xj) {
     if (!certificate_holds(i, j) || cert_[static_cast<std::size_t>(i)].shift != xj - p_.x[j]) return false;
     Roll_event<Real> e;
-    const int side = roll_frame(i, j, xj, e);
+    const int side = rule_.frame(i, j, xj, e);
     if (side == 0) return false;  // the full search draws a side at random
-    const int dir = side > 0 ? -1 : 1;
-    e.dir = dir;
+    e.dir = side > 0 ? -1 : 1;
     const Real vlen = std::sqrt(e.v.x * e.v.x + e.v.y * e.v.y);
-    if (!short_of_support_end(e.v, vlen, step_angle(e.R))) return false;
-    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
-    const double far = step_bound_ + tol_ + margin_;
-    if (!periodic_) {  // the wall the roll moves toward (as find_roll_event)
-      const double xw = dir < 0 ? width_ - ri : ri;
-      const double gap = dir < 0 ? xw - xi : xi - xw;
-      if (!(gap > tol_) || (std::fabs(xw - xj) <= static_cast<double>(e.R) && !(gap > far))) return false;
-    }
-    const double gap = yi - ri;  // the base (as find_roll_event)
-    if (!(gap > tol_) || (p_.y[j] < ri && !(gap > far))) return false;
+    // The support's end, the wall and the base (as the full search).
+    if (!rule_.plain_step_ahead(i, e, vlen, step_bound_ + tol_ + margin_)) return false;
     // The watched disks, by the search's own tests (watched_pass); -1: the full path.
     const Certificate& c = cert_[static_cast<std::size_t>(i)];
-    const int watched_candidates = Watch ? watched_pass(i, j, xj, e, vlen, c) : 0;
+    const int watched_candidates = Watch ? watched_pass(i, e, vlen, c) : 0;
     if (watched_candidates < 0) return false;
     double nx, ny;
-    step_end(e, nx, ny);
+    rule_.step_end(e, nx, ny);
     if (periodic_) nx -= width_ * std::floor(nx / width_);
     move_to(i, nx, ny);
     // The support alone may depend on i (release_dependents over the full path's candidates, {j}),
@@ -904,19 +868,14 @@ class Engine final : public Engine_base {
   }
   // The watched disks of i's certificate pass the event search of the roll
   // framed in e (dir, v, R set; vlen = |v|): each is either no candidate
-  // (gather's test) or one the search passes over without effect: touching, not
-  // moved into, its crossings apart (crossings_apart); or not touching and
-  // culled by the arc's reach. Returns -1 if one does not, else the bits of
-  // the watched disks that are candidates.
-  [[gnu::noinline]] int watched_pass(int i, int j, double xj, const Roll_event<Real>& e, Real vlen,
-                                     const Certificate& c) {
-    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i], yj = p_.y[j];
-    const double radius = ri + reach_, r2 = radius * radius;
-    const Step_angle& sa = step_angle(e.R);
-    const auto& v = e.v;
-    const int dir = e.dir;
-    const geo::Vec<Real> t =
-        dir < 0 ? geo::Vec<Real>{v.y / vlen, -v.x / vlen} : geo::Vec<Real>{-v.y / vlen, v.x / vlen};
+  // (gather's test) or one the search passes over without effect
+  // (Roll_rule::passes_over). Returns -1 if one does not, else the bits of the
+  // watched disks that are candidates.
+  [[gnu::noinline]] int watched_pass(int i, const Roll_event<Real>& e, Real vlen, const Certificate& c) {
+    const double xi = p_.x[i], yi = p_.y[i], yj = p_.y[e.j];
+    const double radius = p_.r[i] + reach_, r2 = radius * radius;
+    const engine::Step_angle<Real>& sa = rule_.step_angle(e.R);
+    const geo::Vec<Real> t = Rule::tangent(e.v, vlen, e.dir);
     const double tx = static_cast<double>(t.x), ty = static_cast<double>(t.y);
     int candidates = 0;
     for (int w = 0; w < c.watched; ++w) {
@@ -929,23 +888,7 @@ class Engine final : public Engine_base {
         if (!(dx * dx + dy * dy <= r2)) continue;  // (gather's filter)
       }
       candidates |= 1 << w;
-      const double Rk = ri + p_.r[k];
-      const double touch = Rk + tol_;
-      if (geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0) {
-        const double wx = xk - xi, wy = yk - yi;
-        const double dot = (tx * wx + ty * wy) / std::sqrt(wx * wx + wy * wy);
-        if (dot > o_.tolerances.direction) return -1;
-        if (sa.away && geo::crossings_apart({static_cast<double>(v.x), static_cast<double>(v.y)}, {wx, wy},
-                                            static_cast<double>(e.R), Rk, away_e, sa.chord))
-          continue;
-        return -1;
-      }
-      if (!sa.filter) return -1;
-      const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
-      const double R_d = static_cast<double>(e.R), half_step = 0.5 * o_.delta;
-      const double mx = xj + R_d * ux + half_step * tx, my = yj + R_d * uy + half_step * ty;
-      const double mkx = xk - mx, mky = yk - my, lim = Rk + sa.arc_pad;
-      if (!(mkx * mkx + mky * mky > lim * lim)) return -1;
+      if (!rule_.passes_over(i, e.xj, yj, k, xk, yk, e, tx, ty, sa)) return -1;
     }
     return candidates;
   }
@@ -976,7 +919,7 @@ class Engine final : public Engine_base {
     const Candidate* blocker = nullptr;
     double blocker_dot = -1;
     bool blocked_by_base = false;
-    const bool over_hole = over_aperture(xi);
+    const bool over_hole = rule_.over_aperture(xi);
     if (!over_hole) {
       const double gap = yi - ri;
       if (gap <= tol_)
@@ -1024,11 +967,11 @@ class Engine final : public Engine_base {
     }
     const double y_new = event == Event::step ? target : event == Event::base ? ri : contact_y;
     if (over_hole && y_new < ri) {
-      exit_through_aperture(i);
+      exit_through_aperture(i, cand_.contents());
       return false;
     }
     const int hit_id = hit ? hit->id : -1;
-    displace(i, xi, y_new);
+    displace(i, xi, y_new, cand_.contents());
     if (event == Event::step) {
       ++steps_[i];
       return true;
@@ -1036,13 +979,6 @@ class Engine final : public Engine_base {
     p_.s1[i] = event == Event::base ? support_base : hit_id;
     return false;
   }
-
-  // The contact normal of support s (a disk: its image shifted by `shift` in x).
-  geo::Contact_normal normal_of(Support s, double shift) const {
-    return support_normal(p_, s, is_disk(s) ? p_.x[s] + shift : 0.0);
-  }
-  // Shift of the image of disk j nearest to x.
-  double image_shift(int j, double x) const { return p_.container.nearest_image_x(p_.x[j], x) - p_.x[j]; }
 
   void roll(int i) {
     const int j = p_.s1[i];
@@ -1061,356 +997,29 @@ class Engine final : public Engine_base {
     gather(i);
     cert_[static_cast<std::size_t>(i)].until = stale;
     if (certify_ && cand_.size() <= 1) certify(i, j, xj - p_.x[j]);
-    apply_roll(i, find_roll_event(i, j, xj));
+    apply_roll(i, rule_.find_event(i, j, xj, cand_, rng_));
   }
 
-  static Real sq(Real a) { return a * a; }
-  static Real dist0(Real a) { return std::min(a, Real(two_pi) - a); }
-  static constexpr double away_e = 1e-9;
-
-  // The step's angle on a circle of radius R, with its sine and cosine and the
-  // chord thresholds of find_roll_event (memoized: monodisperse beds have one R).
-  struct Step_angle {
-    Real R = -1, angle = 0, sin_step = 0, cos_step = 1, tan_step = 0;
-    Real near_chord2 = 0, far_chord2 = 0;  // squared chords just below and well above the step's
-    bool filter = false;                   // thresholds usable (the step is well below a half turn)
-    double arc_pad = 0;                    // the arc's reach from its tangent midpoint (find_roll_event)
-    bool away = false;                     // the pre-test of touching candidates usable (find_roll_event)
-    double chord = 0;                      // the step's chord (double)
-  };
-  const Step_angle& step_angle(Real R) {
-    if (R == step_angle_.R) return step_angle_;
-    using std::cos, std::sin, std::tan;
-    Step_angle& a = step_angle_;
-    a.R = R;
-    a.angle = Real(o_.delta) / R;
-    a.sin_step = sin(a.angle);
-    a.cos_step = cos(a.angle);
-    a.tan_step = tan(a.angle);
-    const Real half = 2 * R * sin(a.angle / 2);  // the step's chord
-    a.near_chord2 = sq(half * Real(1 + 1e-7));
-    a.far_chord2 = sq(half * Real(1 + 1e-5));
-    a.filter = a.angle < Real(1);
-    const double ang = static_cast<double>(a.angle);
-    a.arc_pad = 0.5 * o_.delta * (1 + ang * ang) + 1e-9 + slack_;
-    a.chord = static_cast<double>(half);
-    a.away =
-        a.filter && geo::crossings_apart_usable(static_cast<double>(R), 2 * r_max_, a.chord, away_e, 1e-9 + slack_);
-    return a;
-  }
-
-  // The circle of a roll of i on the image of j at xj: sets e.j, xj, R, cj and v;
-  // returns the side (compare_x; 0: exactly above).
-  int roll_frame(int i, int j, double xj, Roll_event<Real>& e) const {
-    const double xi = p_.x[i], yi = p_.y[i], yj = p_.y[j];
-    e.j = j;
-    e.xj = xj;
-    e.R = Real(p_.r[i]) + Real(p_.r[j]);
-    e.cj = {Real(xj), Real(yj)};
-    e.v = {Real(xi) - e.cj.x, Real(yi) - e.cj.y};
-    return geo::compare_x({xi, yi}, {xj, yj});
-  }
-  // The support's center height is certainly not reached within the step:
-  // sin(a_end) = v.y / |v| exceeds sin(a_step) by far more than rounding.
-  static bool short_of_support_end(const geo::Vec<Real>& v, Real vlen, const Step_angle& sa) {
-    return v.y > vlen * sa.sin_step * Real(1 + 1e-9) && sa.filter;
-  }
-  // Where a step of the full angle ends (Event::step).
-  [[gnu::always_inline]] void step_end(const Roll_event<Real>& e, double& nx, double& ny) {
-    using std::sqrt;
-    const Step_angle& sa = step_angle(e.R);
-    const auto w = geo::rotate<Real>(e.v, sa.cos_step, sa.sin_step, e.dir);
-    const Real wl = sqrt(w.x * w.x + w.y * w.y);
-    nx = static_cast<double>(e.cj.x + e.R * w.x / wl);
-    ny = static_cast<double>(e.cj.y + e.R * w.y / wl);
-  }
-
-  // The first event of a roll of i on j (at x image xj): obstacles touched at
-  // the start that the motion goes into, else the first crossing along the arc
-  // of length delta (ties: lowest candidate, then disk before wall before base).
-  Roll_event<Real> find_roll_event(int i, int j, double xj) {
-    Roll_event<Real> e;
-    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i], yj = p_.y[j];
-    const double shift_j = xj - p_.x[j];
-    int side = roll_frame(i, j, xj, e);
-    if (side == 0) side = rng_.coin() ? 1 : -1;  // exactly above: a side at random
-    e.side = side;
-    e.dir = side > 0 ? -1 : 1;  // right: clockwise; left: counter-clockwise
-    const int dir = e.dir;
-    const auto& v = e.v;
-    using std::atan2, std::sqrt;
-    const Real vlen = sqrt(v.x * v.x + v.y * v.y);
-    e.t = dir < 0 ? geo::Vec<Real>{v.y / vlen, -v.x / vlen} : geo::Vec<Real>{-v.y / vlen, v.x / vlen};
-    const Step_angle& sa = step_angle(e.R);
-    const Real a_step = sa.angle;
-    e.angle = a_step;
-    // The support's center height is reached within this step iff a_end <= a_step,
-    // a_end in (0, pi/2]: certainly not when sin(a_end) = v.y / |v| exceeds
-    // sin(a_step) by far more than rounding (then atan2 is not needed).
-    if (!short_of_support_end(v, vlen, sa)) {
-      const Real a_end = dir < 0 ? atan2(v.y, v.x) : atan2(v.y, -v.x);
-      if (a_end <= a_step) {
-        e.angle = a_end;
-        e.event = Event::support_end;
-      }
-    }
-    // The event angle's tangent for turn_verdict: a_step's, or a_end's = atan2(v.y, x).
-    Event_angle<Real> order;
-    order.tan = sa.tan_step;
-    if (e.event == Event::support_end) {
-      const Real x = dir < 0 ? v.x : -v.x;
-      order.tan = x > 0 && v.y >= 0 ? v.y / x : std::numeric_limits<Real>::quiet_NaN();
-    }
-    const Real tangent_angle = Real(o_.tolerances.tangent_angle);
-    const Candidate* hit = nullptr;
-    const Candidate* blocker = nullptr;
-    const Candidate* eq_blocker = nullptr;
-    const double dir_tol = o_.tolerances.direction;
-    const double tx = static_cast<double>(e.t.x), ty = static_cast<double>(e.t.y);
-    // Candidates the step's arc cannot reach. The arc is q(th) = cj + R u(th),
-    // th in [0, a_step], u(0) = v / |v|; with m = q(0) + (delta / 2) t (delta =
-    // R a_step), |q(th) - m|^2 = R^2 ((sin th - a/2)^2 + (1 - cos th)^2) <=
-    // (delta / 2)^2 (1 + a^2) for a = a_step < 1 (then 0 <= sin th <= a and
-    // 1 - cos th <= a^2 / 2), so every arc point is within arc_pad - 1e-9 - slack_
-    // of m. The crossings circle_intersections computes lie within a few ulps of
-    // both circles (the half chord's rounding moves them along the common
-    // tangent; the clamp of a tangent pair moves them by ulps), and swept_angle
-    // gives their angle to a few ulps. So for a candidate not touching i whose
-    // center is farther than Rk + arc_pad from m, no crossing has an angle in
-    // [0, a_step]: every angle swept_angle gives exceeds a_step >= e.angle, and
-    // the loop below would `continue` or not take it either way. Such a
-    // candidate is skipped before circle_intersections; the event is the same.
-    // (m is computed at the first candidate that needs it: most rolls have none.)
-    const bool cull = sa.filter;
-    bool have_m = false;
-    double mx = 0, my = 0;
-    if (defer_.size() < cand_.size()) defer_.resize(cand_.size());  // (grows only: no capacity checks below)
-    Deferred* deferred_end = defer_.data();
-    for (const auto& c : cand_) {
-      const int k = c.id;
-      if (k == j && c.shift == shift_j) continue;
-      const double xk = p_.x[k] + c.shift, yk = p_.y[k];
-      const double Rk = ri + p_.r[k];
-      const double touch = Rk + tol_;
-      const bool touching = geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0;
-      if (touching) {
-        const double wx = xk - xi, wy = yk - yi;
-        const double dot = (tx * wx + ty * wy) / std::sqrt(wx * wx + wy * wy);
-        if (dot > dir_tol) {
-          if ((!eq_blocker || precedes(c, *eq_blocker)) &&
-              geo::is_held_by_disks<exact>({xi, yi}, {p_.x[j] + shift_j, yj}, {xk, yk}))
-            eq_blocker = &c;
-          if (!blocker || precedes(c, *blocker)) blocker = &c;
-          continue;
-        }
-        // Moving away from k (or along it): its crossings lie one near the
-        // start and one beyond the step (geo::crossings_apart), so the loop
-        // below would take the `touching` continue (docs/model.md).
-        if (sa.away && geo::crossings_apart({static_cast<double>(v.x), static_cast<double>(v.y)}, {wx, wy},
-                                            static_cast<double>(e.R), Rk, away_e, sa.chord))
-          continue;
-      }
-      *deferred_end++ = {&c, touching};
-    }
-    // A roll blocked at once does not move (apply_roll reads the blockers, the
-    // wall and the base, never the event on the arc): with a blocker the
-    // crossings of the other candidates cannot change the move.
-    if (blocker) deferred_end = defer_.data();
-    for (const Deferred* dp = defer_.data(); dp != deferred_end; ++dp) {
-      const Deferred& dc = *dp;
-      const Candidate& c = *dc.c;
-      const bool touching = dc.touching;
-      const int k = c.id;
-      const double xk = p_.x[k] + c.shift, yk = p_.y[k];
-      const double Rk = ri + p_.r[k];
-      if (!touching && cull) {
-        if (!have_m) {
-          const double ux = dir < 0 ? -ty : ty, uy = dir < 0 ? tx : -tx;  // v / |v|
-          const double R_d = static_cast<double>(e.R), half_step = 0.5 * o_.delta;
-          mx = xj + R_d * ux + half_step * tx;
-          my = yj + R_d * uy + half_step * ty;
-          have_m = true;
-        }
-        const double mkx = xk - mx, mky = yk - my, lim = Rk + sa.arc_pad;
-        if (mkx * mkx + mky * mky > lim * lim) continue;
-      }
-      // The crossings of the rolling circle with k's reach. Outside it now, the
-      // first crossing along the roll enters it; touching it (tangent or moving
-      // away), only the far crossing counts, unless it is the near crossing of a
-      // tangent contact.
-      geo::Vec<Real> P, Q;
-      const geo::Vec<Real> ck{Real(xk), Real(yk)};
-      if (!geo::circle_intersections<Real>(e.cj, e.R, ck, Real(Rk), P, Q)) continue;
-      const geo::Vec<Real> oP{P.x - e.cj.x, P.y - e.cj.y}, oQ{Q.x - e.cj.x, Q.y - e.cj.y};
-      // A crossing whose chord from the start is longer than the step's (by far
-      // more than rounding) lies at an angle beyond a_step either way round: it
-      // cannot be the event, and its angle (an atan2) is not needed. The choice
-      // between the two crossings is then the same as with both angles known.
-      const Real chord_P = sq(P.x - Real(xi)) + sq(P.y - Real(yi)), chord_Q = sq(Q.x - Real(xi)) + sq(Q.y - Real(yi));
-      const bool far_P = sa.filter && chord_P > sa.far_chord2, far_Q = sa.filter && chord_Q > sa.far_chord2;
-      if (far_P && far_Q) continue;
-      // Touching: only the crossing farther from the start (either way round) counts.
-      if (touching && ((far_P && chord_Q <= sa.near_chord2) || (far_Q && chord_P <= sa.near_chord2))) continue;
-      bool take_P;
-      if (sa.filter) {  // the decision without atan2 where it is certain (see Turn)
-        const Verdict d = turn_verdict(touching, far_P, far_Q, v, oP, oQ, dir, tangent_angle, order);
-        if (d == Verdict::reject) continue;
-        if (d != Verdict::exact) {
-          take_P = d == Verdict::take_P;
-          e.event = Event::disk;
-          hit = &c;
-          e.hit_pos = take_P ? P : Q;
-          order.take(take_P ? oP : oQ, take_P ? order.t_P : order.t_Q);
-          continue;
-        }
-      }
-      order.settle(v, dir, e.angle);
-      Real aP, aQ;
-      if (touching) {
-        aP = geo::swept_angle<Real>(v, oP, dir);
-        aQ = geo::swept_angle<Real>(v, oQ, dir);
-        take_P = dist0(aP) > dist0(aQ);
-      } else if (far_P) {
-        aQ = geo::swept_angle<Real>(v, oQ, dir);
-        aP = aQ;
-        take_P = false;
-      } else if (far_Q) {
-        aP = geo::swept_angle<Real>(v, oP, dir);
-        aQ = aP;
-        take_P = true;
-      } else {
-        aP = geo::swept_angle<Real>(v, oP, dir);
-        aQ = geo::swept_angle<Real>(v, oQ, dir);
-        take_P = aP <= aQ;
-      }
-      const Real a = take_P ? aP : aQ;
-      if (touching && dist0(a) <= Real(o_.tolerances.tangent_angle)) continue;
-      if (a < e.angle || (a == e.angle && e.event == Event::disk && precedes(c, *hit))) {
-        e.angle = a;
-        e.event = Event::disk;
-        hit = &c;
-        e.hit_pos = take_P ? P : Q;
-        order.set_known(Turn<Real>::of(v, take_P ? oP : oQ, dir));
-      }
-    }
-    if (hit) {
-      e.hit = hit->id;
-      e.hit_shift = hit->shift;
-    }
-    if (blocker) e.blocker = blocker->id;
-    if (eq_blocker) e.eq_blocker = eq_blocker->id;
-    // Walls: the one the roll moves toward.
-    if (!periodic_) {
-      const double xw = dir < 0 ? width_ - ri : ri;
-      const double gap = dir < 0 ? xw - xi : xi - xw;
-      const double into = dir < 0 ? tx : -tx;
-      if (gap <= tol_) {
-        if (into > dir_tol) e.wall_block = true;
-      } else if (std::fabs(xw - xj) <= static_cast<double>(e.R)) {
-        const auto o = geo::circle_at_x<Real>(e.cj, e.R, Real(xw));
-        const Real a = geo::swept_angle<Real>(v, o, dir);
-        order.settle(v, dir, e.angle);
-        if (a < e.angle) {
-          e.angle = a;
-          e.event = Event::wall;
-          e.hit_pos = {Real(xw), e.cj.y + o.y};
-        }
-      }
-      e.wall = dir < 0 ? support_right : support_left;
-    }
-    // The base level y = r_i, reachable only when the support's center is below it.
-    const double gap = yi - ri;
-    if (gap <= tol_) {
-      if (-ty > dir_tol) e.base_block = true;
-    } else if (yj < ri) {
-      const auto o = geo::circle_at_y<Real>(e.cj, e.R, Real(ri), side);
-      const Real a = geo::swept_angle<Real>(v, o, dir);
-      order.settle(v, dir, e.angle);
-      if (a < e.angle) {
-        e.angle = a;
-        e.event = Event::base;
-        e.hit_pos = {e.cj.x + o.x, Real(ri)};
-      }
-    }
-    return e;
-  }
-
+  // What the roll's event e does (Roll_rule::apply), done.
   void apply_roll(int i, const Roll_event<Real>& e) {
-    const double xi = p_.x[i], yi = p_.y[i];
-    const int j = e.j;
-    // Blocked at once: no displacement, so nobody is released (trap 1).
-    if (e.base_block) {
-      if (over_aperture(xi))
-        exit_through_aperture(i);
-      else {
-        p_.s1[i] = support_base;
-        p_.s2[i] = support_none;
-      }
-      return;
-    }
-    if (e.eq_blocker >= 0) {
-      p_.s2[i] = e.eq_blocker;
-      return;
-    }
-    if (e.wall_block && geo::is_in_equilibrium<exact>({xi, yi}, normal_of(j, e.xj - p_.x[j]), normal_of(e.wall, 0))) {
-      p_.s2[i] = e.wall;
-      return;
-    }
-    if (e.blocker >= 0) {
-      // Trap 3: continue on the disk that blocks, not on the one that is blocked.
-      p_.s1[i] = e.blocker;
-      p_.s2[i] = support_none;
-      return;
-    }
-    if (e.wall_block) {
-      start_fall(i);  // a wall alone holds nothing
-      return;
-    }
-    // Move to the first event on the arc.
-    double nx, ny;
-    if (e.event == Event::step) {
-      step_end(e, nx, ny);
-    } else if (e.event == Event::support_end) {
-      nx = static_cast<double>(e.cj.x + e.R * e.side);
-      ny = p_.y[j];
-    } else {
-      nx = static_cast<double>(e.hit_pos.x);
-      ny = static_cast<double>(e.hit_pos.y);
-    }
-    if (e.event == Event::base && over_aperture(nx)) {
-      exit_through_aperture(i);
-      return;
-    }
-    if (periodic_) nx -= width_ * std::floor(nx / width_);
-    displace(i, nx, ny);
-    switch (e.event) {
-      case Event::support_end: start_fall(i); break;
-      case Event::base:
-        p_.s1[i] = support_base;
-        p_.s2[i] = support_none;
-        break;
-      case Event::wall:
-        if (geo::is_in_equilibrium<exact>({nx, ny}, normal_of(j, image_shift(j, nx)), normal_of(e.wall, 0)))
-          p_.s2[i] = e.wall;
-        break;
-      case Event::disk: {
-        const double xk = p_.x[e.hit] + e.hit_shift;
-        if (geo::is_held_by_disks<exact>({nx, ny}, {p_.x[j] + image_shift(j, nx), p_.y[j]}, {xk, p_.y[e.hit]})) {
-          p_.s2[i] = e.hit;
-        } else if (geo::compare_y({xk, p_.y[e.hit]}, {e.xj, p_.y[j]}) < 0) {
-          p_.s1[i] = e.hit;  // the lower of the two carries the roll on
-        }
-        break;
-      }
-      default: break;
-    }
+    struct Effects {
+      Engine& en;
+      int i;
+      void exit() { en.exit_through_aperture(i, en.cand_.contents()); }
+      void move(double nx, double ny) { en.displace(i, nx, ny, en.cand_.contents()); }
+      void fall() { en.start_fall(i); }
+      void set_s1(Support s) { en.p_.s1[i] = s; }
+      void set_s2(Support s) { en.p_.s2[i] = s; }
+    };
+    rule_.apply(i, e, Effects{*this, i});
   }
 
   // Moves disk i and releases the disks it supported (SPEC: after every move,
-  // each disk that had the moved disk as a support loses that support).
-  void displace(int i, double nx, double ny) {
+  // each disk that had the moved disk as a support loses that support); cand:
+  // the candidates of the move (gather), among which they are.
+  void displace(int i, double nx, double ny, std::span<const Candidate> cand) {
     move_to(i, nx, ny);
-    release_dependents(i);
+    release_dependents(i, cand);
   }
   // The move alone (a certified step: i supports nothing, see certify).
   void move_to(int i, double nx, double ny) {
@@ -1425,9 +1034,9 @@ class Engine final : public Engine_base {
     index_.move(i, {nx, ny});
   }
 
-  // The dependents of i are among its candidates (they touch it).
-  void release_dependents(int i) {
-    for (const auto& c : cand_)
+  // The dependents of i are among its candidates `cand` (they touch it).
+  void release_dependents(int i, std::span<const Candidate> cand) {
+    for (const auto& c : cand)
       if (p_.s1[c.id] == i || p_.s2[c.id] == i) release(c.id, i);
   }
   // Disk d loses its support i.
@@ -1442,13 +1051,14 @@ class Engine final : public Engine_base {
     activate(d);
   }
 
-  void exit_through_aperture(int i) {
+  // Disk i leaves the silo through the aperture in its move (cand: the move's candidates, gather).
+  void exit_through_aperture(int i, std::span<const Candidate> cand) {
     removed_[i] = 1;
     lockstep_[i] = 0;
     moved_this_sweep_ = true;
     removed_order_.push_back(i);
     index_.remove(i);
-    release_dependents(i);
+    release_dependents(i, cand);
     if (near_cache_) forget_removed(i);
   }
   // Disk i has left the index: the near lists that could still serve with i in
@@ -1538,8 +1148,8 @@ class Engine final : public Engine_base {
   double skin_ = skin, skin_cap_ = skin_cap;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
-  double hole_lo_ = std::numeric_limits<double>::infinity(), hole_hi_ = -std::numeric_limits<double>::infinity();
   Index index_;
+  Rule rule_;  // the roll rule (core/engine/roll.h)
   std::vector<double> anchor_;
   std::vector<std::int64_t> steps_;
   // removed_: left through the aperture; lockstep_: falling in lock-step since
@@ -1556,23 +1166,10 @@ class Engine final : public Engine_base {
   double front_ = 0;                // see wake_dormant
   std::vector<Sweep_key> dormant_;  // members by initial bottom (y - r), then id
   std::size_t next_dormant_ = 0;    // dormant_[0, next_dormant_) are no longer dormant
-  Step_angle step_angle_;
   std::int64_t sweep_ = 0;
   // The candidates of the move being made (gather): a buffer that only grows,
   // so the near-list filter writes into it without capacity checks.
-  struct Candidates {
-    std::vector<Candidate> buf;
-    std::size_t n = 0;
-    const Candidate* begin() const { return buf.data(); }
-    const Candidate* end() const { return buf.data() + n; }
-    std::size_t size() const { return n; }
-  };
-  Candidates cand_;
-  struct Deferred {
-    const Candidate* c;
-    bool touching;
-  };
-  std::vector<Deferred> defer_;  // find_roll_event's candidates whose crossings are searched
+  Growing_buffer<Candidate> cand_;
   std::vector<Candidate> near_;
   std::vector<Near_list> near_lists_;
   std::int64_t near_epoch_ = 0;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "core/packing.h"
@@ -51,6 +52,11 @@ struct Growing_buffer {
   bool empty() const { return n == 0; }
   T& operator[](std::size_t k) { return buf[k]; }
   const T& operator[](std::size_t k) const { return buf[k]; }
+  std::span<const T> contents() const { return {buf.data(), n}; }
+  // Room for m elements (the size unchanged).
+  void reserve(std::size_t m) {
+    if (buf.size() < m) grow(m);
+  }
   // m elements; those beyond the old size are unspecified (to be written).
   void resize(std::size_t m) {
     if (buf.size() < m) grow(m);
