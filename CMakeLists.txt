@@ -92,7 +92,7 @@ if(SILO_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
-# Installation: headers of the library layers under include/silo/<layer>/, the
+# Installation: the public headers of the library layers under include/silo/<layer>/, the
 # static libraries as exported targets silo::geometry, silo::core,
 # silo::analysis, silo::plot, silo::viewer, silo::study, the `silo` tool, and a package
 # configuration so that find_package(silo) works (docs/library.md). The
@@ -106,9 +106,11 @@ install(TARGETS ${SILO_LAYER_TARGETS} EXPORT siloTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS silo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The engine's internals (core/engine/: the rule kernel and its accelerators,
+# included only by core/deposition.cpp and the tests) are not installed.
 foreach(layer ${SILO_LAYERS})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/silo/${layer}
-    FILES_MATCHING PATTERN "*.h")
+    FILES_MATCHING PATTERN "*.h" REGEX "/core/engine$" EXCLUDE)
 endforeach()
 install(EXPORT siloTargets NAMESPACE silo:: DESTINATION ${SILO_INSTALL_CMAKEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/siloConfig.cmake.in

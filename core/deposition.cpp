@@ -1,9 +1,9 @@
-// The deposition engine (SPEC section 2). Layout: per-disk state lives in the
-// Packing's arrays (x, y, r, s1, s2) plus the engine's fall anchors and flags;
-// the active set holds the disks the sweeps move; the lock-step group
-// (Free_fall_group) holds free-falling disks that are not moved at all until
-// something that does not fall in lock-step can reach them (docs/model.md,
-// "Lock-step free fall", has the proof that this gives the eager run's bits).
+// The deposition engine (SPEC section 2): the state, the sweep loop, the fall,
+// the release of dependents and the dispatch of each move. Per-disk state lives
+// in the Packing's arrays (x, y, r, s1, s2) plus the engine's fall anchors and
+// flags; the active set holds the disks the sweeps move. The roll rule and the
+// accelerators (the lock-step group, the near lists, the clearance
+// certificates) are in core/engine/ (docs/ARCHITECTURE.md).
 #include "core/deposition.h"
 
 #include <algorithm>
@@ -15,15 +15,16 @@
 #include <type_traits>
 
 #include "core/check.h"
-#include "core/error.h"
-#include "core/random.h"
-#include "core/validate.h"
+#include "core/engine/certificates.h"
+#include "core/engine/checks.h"
 #include "core/engine/free_fall_group.h"
 #include "core/engine/index_view.h"
 #include "core/engine/near_lists.h"
 #include "core/engine/roll.h"
-#include "core/engine/turn.h"
 #include "core/engine/types.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "core/validate.h"
 #include "geometry/cell_grid.h"
 #include "geometry/equilibrium.h"
 #include "geometry/motion.h"
@@ -33,11 +34,9 @@ namespace silo {
 namespace {
 
 using geo::Point;
-using engine::Candidate, engine::Event, engine::Event_angle, engine::Free_fall_group, engine::Generic_index,
-    engine::Grid_index_view, engine::Growing_buffer, engine::Near_list, engine::Sweep_key, engine::Turn,
-    engine::Verdict, engine::key_less, engine::precedes, engine::rests, engine::stale_sweep, engine::turn_verdict;
-
-constexpr double two_pi = 2.0 * M_PI;
+using engine::Candidate, engine::Certificate, engine::Event, engine::Free_fall_group, engine::Generic_index,
+    engine::Grid_index_view, engine::Growing_buffer, engine::Near_list, engine::Sweep_key, engine::key_less,
+    engine::precedes, engine::rests;
 
 // Numeric policies (Deposition_options::numeric): the number type of the
 // constructions and whether the predicates fall back to exact arithmetic.
@@ -122,20 +121,15 @@ class Engine final : public Engine_base {
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
-    near_lists_ = std::move(engine_spares.near_lists);
-    for (Near_list& nl : near_lists_) nl.clear();
-    near_lists_.resize(n);
-    verify_ = o_.verify_near_lists;
-    skin_ = p_.container.aperture > 0.0 ? discharge_skin : skin;
-    skin_cap_ = p_.container.aperture > 0.0 ? discharge_skin_cap : skin_cap;
-    cert_.assign(n, Certificate{});
+    near_lists_.start(std::move(engine_spares.near_lists), n, p_.container.aperture > 0.0, step_bound_, slack_);
+    cert_.start(n);
   }
 
   ~Engine() override {
     // (LIFO: the grids go back in the order the next run takes them, index last.)
     if (group_) give_grid(group_->release_frame());
     if constexpr (std::is_same_v<Index, Grid_index_view>) give_grid(std::move(static_cast<geo::Cell_grid&>(index_)));
-    engine_spares.near_lists = std::move(near_lists_);
+    engine_spares.near_lists = near_lists_.storage();
   }
 
   // The engine's index, with cells as large as a candidate query's radius.
@@ -160,7 +154,7 @@ class Engine final : public Engine_base {
   Deposition_result run() {
     setup();
     near_cache_ = true;  // sweeps bound every disk's moves (single steps do not)
-    certify_ = o_.clearance_certificates && dependents_touch();
+    certify_ = checks_.certificates && engine::dependents_touch(p_, step_bound_);
     Deposition_result result;
     std::int64_t idle = 0;
     while (true) {
@@ -188,7 +182,7 @@ class Engine final : public Engine_base {
         } else {
           current_ = visit[k++];
         }
-        if (o_.verify_sweep_sets) verify_mover(current_.id);
+        if (checks_.sweep_sets) engine::check_mover(p_, removed_.data(), current_.id, sweep_);
         step(current_.id);
       }
       stats_.lazy_moves += static_cast<std::int64_t>(group_left);
@@ -202,7 +196,7 @@ class Engine final : public Engine_base {
     if (o_.progress) o_.progress(progress());
     result.stats = stats_;
     result.removed = removed_order_;
-    compact();
+    if (!removed_order_.empty()) engine::erase_removed(p_, removed_);
     return result;
   }
 
@@ -269,56 +263,13 @@ class Engine final : public Engine_base {
     if (kept_sorted < kept) {
       const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
       std::sort(mid, visit_.end(), Key_less{});
-      merge_new_part(kept_sorted);
+      engine::merge_sorted_parts(visit_.data(), kept_sorted, visit_.size(), merge_buf_);
     }
     active_.resize(kept);
     int* const out = active_.data();
     for (std::size_t k = 0; k < kept; ++k) out[k] = keys[k].id;
     sorted_ = kept;
-    if (o_.verify_sweep_sets) verify_sweep_set();
-  }
-  // Merges the sorted parts visit_[0, mid) and visit_[mid, end) (what
-  // std::inplace_merge does, without its temporary buffer each sweep): the new
-  // part is copied to merge_buf_ (it only grows) and merged from the back, so
-  // the old part moves only above the least new key. (y, id) is a strict total
-  // order: every merge gives the same sequence.
-  void merge_new_part(std::size_t mid) {
-    const std::size_t n = visit_.size();
-    if (mid == 0 || mid == n) return;
-    const std::size_t n_new = n - mid;
-    if (merge_buf_.size() < n_new) merge_buf_.resize(std::max(n_new, 2 * merge_buf_.size()));
-    Sweep_key* const v = visit_.data();
-    const Sweep_key* const b = merge_buf_.data();
-    std::copy(v + mid, v + n, merge_buf_.data());
-    Sweep_key* out = v + n;
-    Sweep_key* a = v + mid;  // the old part's unmerged end
-    const Sweep_key* e = b + n_new;  // the new part's
-    while (e != b) {
-      if (a != v && key_less(*(e - 1), *(a - 1)))
-        *--out = *--a;
-      else
-        *--out = *--e;
-    }
-  }
-  // visit_ holds exactly the disks that are unstable, present and not in the
-  // group, in the order of their keys (a test's check, see collect_active).
-  [[gnu::noinline]] void verify_sweep_set() const {
-    std::vector<Sweep_key> all;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      const int id = static_cast<int>(i);
-      if (!removed_[i] && !is_stable(id) && !(group_ && group_->contains(id))) all.push_back({p_.y[i], id});
-    }
-    std::sort(all.begin(), all.end(), Key_less{});
-    const auto same = [](const Sweep_key& a, const Sweep_key& b) { return a.y == b.y && a.id == b.id; };
-    if (!std::equal(all.begin(), all.end(), visit_.begin(), visit_.end(), same))
-      throw Error("sweep " + std::to_string(sweep_) + ": " + std::to_string(visit_.size()) +
-                  " disks to move, a scan finds " + std::to_string(all.size()) + " unstable");
-  }
-  // A disk whose turn has come is unstable and present (see collect_active).
-  [[gnu::noinline]] void verify_mover(int i) const {
-    if (removed_[i] || is_stable(i))
-      throw Error("sweep " + std::to_string(sweep_) + ": disk " + std::to_string(i) + " is " +
-                  (removed_[i] ? "removed" : "stable") + " at its turn");
+    if (checks_.sweep_sets) engine::check_sweep_set(p_, removed_.data(), group_ ? &*group_ : nullptr, visit_.contents(), sweep_);
   }
   struct Key_less {
     bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(a, b); }
@@ -351,7 +302,7 @@ class Engine final : public Engine_base {
       }
       give_grid(std::move(all));
     }
-    if (group_) compute_far_tops(member);
+    if (group_) far_top_ = engine::far_tops(p_, member, slack_);
     front_ = 0;  // the base
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
@@ -400,53 +351,9 @@ class Engine final : public Engine_base {
     return k >= 9e15 ? static_cast<std::int64_t>(9e15) : std::max<std::int64_t>(0, static_cast<std::int64_t>(k));
   }
 
-  // For each member m, the highest top (y + r) of the disks that are not
-  // entirely above it (bottom <= top of m). A disk entirely above m stays so (it
-  // falls at most delta per sweep, m exactly delta), and no top ever rises, so
-  // only disks with a top below far_top_[m] can ever reach m: the vertical gap
-  // bottom(m) - far_top_[m] bounds its gap to all of them, and closes by delta
-  // per sweep. O(n log n): disks sorted by bottom, prefix maxima of the tops.
-  void compute_far_tops(const std::vector<char>& member) {
-    const std::size_t n = p_.size();
-    std::vector<int> by_bottom(n);
-    for (std::size_t i = 0; i < n; ++i) by_bottom[i] = static_cast<int>(i);
-    auto bottom = [&](int i) { return p_.y[i] - p_.r[i]; };
-    std::sort(by_bottom.begin(), by_bottom.end(), [&](int a, int b) { return bottom(a) < bottom(b); });
-    struct Top2 {
-      double first, second;
-      int first_id;
-    };
-    std::vector<Top2> prefix(n);
-    Top2 t{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), -1};
-    for (std::size_t k = 0; k < n; ++k) {
-      const int i = by_bottom[k];
-      const double top = p_.y[i] + p_.r[i];
-      if (top > t.first)
-        t = {top, t.first, i};
-      else if (top > t.second)
-        t.second = top;
-      prefix[k] = t;
-    }
-    far_top_.assign(n, std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!member[i]) continue;
-      const double limit = p_.y[i] + p_.r[i] + slack_;
-      const auto end =
-          std::upper_bound(by_bottom.begin(), by_bottom.end(), limit, [&](double v, int b) { return v < bottom(b); });
-      if (end == by_bottom.begin()) {
-        far_top_[i] = -std::numeric_limits<double>::infinity();
-        continue;
-      }
-      const Top2& q = prefix[static_cast<std::size_t>(end - by_bottom.begin() - 1)];
-      far_top_[i] = q.first_id == static_cast<int>(i) ? q.second : q.first;
-    }
-  }
-
-  static double gap_between_centers(double dx, double dy, double ra, double rb) {
-    return std::sqrt(dx * dx + dy * dy) - ra - rb;
-  }
   double gap_between(int a, double xa, double ya, int b, double xb, double yb) const {
-    return gap_between_centers(xb - xa, yb - ya, p_.r[a], p_.r[b]);
+    const double dx = xb - xa, dy = yb - ya;
+    return std::sqrt(dx * dx + dy * dy) - p_.r[a] - p_.r[b];
   }
 
   // Height of member g at the start of sweep s.
@@ -601,25 +508,8 @@ class Engine final : public Engine_base {
     }
   }
 
-  // The candidates of a move of i: every disk of the index within r_i + reach_.
-  // In a run they are read from i's near list (near_lists_): the disks within
-  // r_i + reach_ + skin when it was built, filtered with the index's own test,
-  // so cand_ is exactly the set the query gives (in another order, which no
-  // move depends on). A list built at sweep b (before i's move in it) serves
-  // i's move in sweep s while (m + (s - b) + 1) step_bound_ <= its skin (skin,
-  // or more where the build saw nothing farther: rebuild_near_list), where m is
-  // the number of moves i has made since the build (Near_list::moves): every move is
-  // at most step_bound_ long, and any other disk has moved at most s - b + 1
-  // times since the build (once per sweep: after i in sweep b, in the sweeps
-  // between, before i in sweep s), so the distance between i and a disk that
-  // was beyond the list's radius has shrunk by at most that much, and no disk
-  // can have come from beyond the list's radius into the query's. (m <= s - b;
-  // a disk resting or blocked between its moves keeps its list longer than the
-  // rule m = s - b would.) Disks entering the index (woken members) and moves
-  // longer than a step (a periodic wrap) make the lists they could affect stale
-  // (on_insert, move_to), and so do disks leaving it (forget_removed). The
-  // list's own data (built, moves, entries) sits in one cache line per disk
-  // (Near_list); the rebuild is out of line.
+  // The candidates of a move of i into cand_: every disk of the index within r_i
+  // + reach_; in a run from i's near list (core/engine/near_lists.h).
   void gather(int i) {
     const double radius = p_.r[i] + reach_;
     if (!near_cache_) {
@@ -627,59 +517,11 @@ class Engine final : public Engine_base {
       query_within(i, radius, cand_);
       return;
     }
-    Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    // (closing(nl) > nl.skin, counted in whole moves and sweeps: see rebuild_near_list)
-    if (nl.built < near_epoch_ || nl.moves + sweep_ > nl.limit) rebuild_near_list(i, radius);
-    const double r2 = radius * radius, xi = p_.x[i], yi = p_.y[i];
-    Candidate* out = cand_.data();
-    for (const Candidate& c : nl.list()) {
-      const double dx = p_.x[c.id] + c.shift - xi, dy = p_.y[c.id] - yi;
-      *out = c;  // (kept or overwritten: no branch on the distance)
-      out += dx * dx + dy * dy <= r2;
-    }
-    cand_.n = static_cast<std::size_t>(out - cand_.data());
-    if (verify_) verify_candidates(i);
+    Near_list& nl = near_lists_[i];
+    if (!near_lists_.serves(nl, sweep_)) near_lists_.rebuild(i, index_, center(i), radius, sweep_, cand_);
+    near_lists_.read(nl, p_, p_.x[i], p_.y[i], radius, cand_);
+    if (checks_.near_lists) verify_candidates(i, radius);
   }
-  // i's near list anew: every disk of the index (but i) within `radius` + skin
-  // + 1e-9 of i (radius = r_i + reach_). Its skin: the index's disks beyond
-  // that are at least `clear` from i (for_each_within_clear), so the list
-  // serves while closing <= clear - radius - 1e-9 - slack_ (the same margin
-  // for rounding as skin's 1e-9, and slack_ for the ulps of the cell bounds),
-  // at least skin and at most skin_cap (forget_removed, on_insert).
-  // The list serves while c step_bound_ <= its skin, c = moves - (moves at the
-  // build) + (sweep_ - built) + 1 the count of closing; that holds exactly for
-  // c <= serving_count(skin) (a product with a positive double is monotone in
-  // c), so gather compares moves + sweep_ with limit = serving_count(skin) +
-  // (moves at the build) + built - 1. The candidate buffer is made as long as
-  // the list here (gather writes into it without a check; it only grows).
-  [[gnu::noinline]] void rebuild_near_list(int i, double radius) {
-    Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    const std::int64_t at_build = nl.moves;
-    nl.built = sweep_;
-    std::size_t n = 0;
-    const double clear = index_.for_each_within_clear(
-        center(i), radius + skin_ + 1e-9,
-        [&](int k, double shift) {
-          if (k == i) return;
-          if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(16, 2 * n));
-          nl.entries[n++] = {k, shift};
-        },
-        i);
-    nl.n = n;
-    nl.skin = std::max(skin_, std::min(skin_cap_, clear - radius - 1e-9 - slack_));
-    nl.limit = serving_count(nl.skin) + at_build + nl.built - 1;
-    cand_.reserve(n);
-  }
-  // The largest count c >= 0 with c step_bound_ <= k (0 if none).
-  std::int64_t serving_count(double k) const {
-    const double q = std::floor(k / step_bound_);
-    auto c = static_cast<std::int64_t>(std::clamp(q, 0.0, 9e15));
-    while (static_cast<double>(c + 1) * step_bound_ <= k) ++c;
-    while (c > 0 && static_cast<double>(c) * step_bound_ > k) --c;
-    return c;
-  }
-  // i's near list (see gather).
-  std::span<const Candidate> near_list(int i) const { return near_lists_[static_cast<std::size_t>(i)].list(); }
   // Appends to `out` every disk of the index (but i) within `radius` of i's center.
   template <class Out>
   void query_within(int i, double radius, Out& out) const {
@@ -691,150 +533,38 @@ class Engine final : public Engine_base {
         i);
   }
   // The candidates read from i's near list are the index query's (a test's check).
-  [[gnu::noinline]] void verify_candidates(int i) const {
+  [[gnu::noinline]] void verify_candidates(int i, double radius) const {
     std::vector<Candidate> query;
-    query_within(i, p_.r[i] + reach_, query);
-    std::vector<Candidate> got(cand_.begin(), cand_.end());
-    std::sort(query.begin(), query.end(), precedes);
-    std::sort(got.begin(), got.end(), precedes);
-    const auto same = [](const Candidate& a, const Candidate& b) { return a.id == b.id && a.shift == b.shift; };
-    if (!std::equal(query.begin(), query.end(), got.begin(), got.end(), same))
-      throw Error("near list of disk " + std::to_string(i) + " at sweep " + std::to_string(sweep_) + ": " +
-                  std::to_string(got.size()) + " candidates, the index query gives " + std::to_string(query.size()));
-  }
-
-  // How much the gap from i to any disk outside its near list can have closed
-  // since the list was built (see gather).
-  double list_closing(int i) const { return closing(near_lists_[static_cast<std::size_t>(i)]); }
-  double closing(const Near_list& nl) const {
-    return static_cast<double>(nl.moves + sweep_ - nl.limit + serving_count(nl.skin)) * step_bound_;
+    query_within(i, radius, query);
+    engine::check_candidates(i, cand_.contents(), std::move(query), sweep_);
   }
 
   // Disk g has entered the index: the near lists that could need it are stale
   // (their owners within r_max + reach_ + skin_cap of it, see gather).
   // The same disks' clearance certificates are void (certify: g was not counted).
   void on_insert(int g) {
-    near_lists_[static_cast<std::size_t>(g)].built = stale;
-    cert_[static_cast<std::size_t>(g)].until = stale;
+    near_lists_.make_stale(g);
+    cert_.void_one(g);
     if (!near_cache_ && !certify_) return;
-    index_.for_each_within(center(g), r_max_ + reach_ + skin_cap_, [&](int k, double) {
-      near_lists_[static_cast<std::size_t>(k)].built = stale;
-      cert_[static_cast<std::size_t>(k)].until = stale;
+    index_.for_each_within(center(g), r_max_ + reach_ + near_lists_.skin_cap_now(), [&](int k, double) {
+      near_lists_.make_stale(k);
+      cert_.void_one(k);
     });
   }
 
-  // ----- clearance certificates ---------------------------------------------
-  // A roll of i whose disk is clear of every disk but its support always ends
-  // as a plain step (Event::step, nothing blocking, nothing released); the
-  // certificate lets such rolls skip gather, the event search and the release
-  // of dependents. The rule (docs/model.md, "Clearance certificates"):
-  //  - At a full event search of i in sweep s0 (before its move), C is the least
-  //    gap from i to the index's disks other than the support's image rolled on
-  //    (support, shift): exactly over i's near list, and for the disks outside
-  //    it reach_ + k - r_max_ - (m + (s0 - b) + 1) step_bound_ (the list,
-  //    built at sweep b with its skin k, had no other disk within r_i + reach_
-  //    + k; m: i's moves since; counting as in gather, list_closing). Disks
-  //    enter the index only by wake (on_insert voids the certificates within
-  //    r_max_ + reach_ + skin_cap, so a disk entering farther away starts at
-  //    least reach_ + skin_cap - r_max_ >= reach_ + k - r_max_ from i); removed
-  //    disks only add clearance.
-  //  - Every move is at most step_bound_ long and each disk moves at most once
-  //    per sweep, so before i's move in sweep s > s0 every gap counted is at
-  //    least C - (2 (s - s0) + 1) step_bound_. The certificate covers the sweeps
-  //    in which that exceeds step_bound_ + tol_ + margin_. Then along the step
-  //    (at most step_bound_ long) no disk comes within tol_ + margin_ of i: no
-  //    candidate touches i or is crossed, and margin_ is far above the rounding
-  //    of every test of the search, so the disk part of the search returns
-  //    nothing, bit for bit.
-  //  - No dependents: a disk that has i as a support touched i when the support
-  //    was recorded, and stays so until i moves (which releases it) or it rolls
-  //    on i (staying in contact); so while the certificate holds only the
-  //    support itself can depend on i, and the certified step releases it as
-  //    the full path does (dependents_touch checks the supports given at the
-  //    start).
-  //  - The rest of the search is cheap and done each certified step with the
-  //    current positions (certified_roll): the side (0: the full search draws a
-  //    coin), the support's end, walls and base; anything that could be an
-  //    event takes the full path. The position is computed by the full path's
-  //    own code (step_end), so the bits are the same.
-  //  - Watched disks: up to max_watched disks of the near list too near to be
-  //    counted in C are left out of it and put through the search's own tests at
-  //    every certified step instead (watched_pass); a watched disk that was a
-  //    candidate and depends on i is released (release_watched).
-  //  - Void: the support or its image changed (checked), a move longer than a
-  //    step (a periodic wrap: near_epoch_), a disk entering the index nearby
-  //    (on_insert), every full search (made anew). Only run() makes and uses
-  //    certificates (its sweeps bound every disk's moves; single steps do not).
-  static constexpr int max_watched = 2;
-  struct Certificate {
-    std::int64_t until = stale;      // the last sweep whose move it covers
-    std::int64_t built = stale;      // the sweep it was made (void if before near_epoch_)
-    double shift = 0;                // the image shift of the support excluded
-    Support support = support_none;  // the support excluded
-    int watched = 0;                 // watch[0, watched): near-list disks not counted in C
-    Candidate watch[max_watched];
-  };
-
-  // Every disk support recorded at the start is within step_bound_ of the disk
-  // (supports the engine records touch; a file could give others).
-  bool dependents_touch() const {
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      for (const Support s : {p_.s1[i], p_.s2[i]}) {
-        if (!is_disk(s)) continue;
-        const double xs = p_.container.nearest_image_x(p_.x[s], p_.x[i]);
-        if (!(gap_between(static_cast<int>(i), p_.x[i], p_.y[i], s, xs, p_.y[s]) <= step_bound_)) return false;
-      }
-    return true;
-  }
-
+  // ----- clearance certificates (core/engine/certificates.h) ----------------
   // The certificate of i, made at a full search (after gather) before its move
-  // whose only candidate is the support (roll voids i's certificate first, and
-  // calls this only then: any other candidate is within reach_ - r_k of i, a
-  // small gap unless radii differ widely).
+  // whose only candidate is the support (roll voids i's certificate first).
   [[gnu::noinline]] void certify(int i, Support support, double shift) {
-    Certificate& c = cert_[static_cast<std::size_t>(i)];
-    // (Rebuilding an aged list to lengthen the certificate costs more than it saves.)
-    const double clear = list_clearance(i, support, shift, outside_clearance(i), c);
-    // Sweeps s > s0 with clear - (2 (s - s0) + 1) step_bound_ > step_bound_ + tol_ + margin_.
-    const double x = (clear - 2 * step_bound_ - tol_ - margin_) / (2 * step_bound_);
-    if (!(x > 1)) return;
-    c.until = sweep_ + static_cast<std::int64_t>(std::ceil(x)) - 1;
-    c.built = sweep_;
-    c.support = support;
-    c.shift = shift;
-  }
-  // min(bound, the least gap from i to the disks of its near list, the
-  // support's image and the watched disks aside); 0 as soon as a gap is too
-  // small for a certificate. The disks of the list nearer than too_small (at
-  // most max_watched of them) are watched instead: c.watch, checked at every
-  // certified step by the search's own tests (certified_roll).
-  double list_clearance(int i, Support support, double shift, double bound, Certificate& c) const {
-    const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
-    const double too_small = 4 * step_bound_ + tol_ + margin_;  // (covers no sweep)
-    double clear = bound;
-    int watched = 0;
-    for (const Candidate& k : near_list(i)) {
-      if ((k.id == support && k.shift == shift) || removed_[k.id]) continue;
-      const double dx = p_.x[k.id] + k.shift - xi, dy = p_.y[k.id] - yi, R = ri + p_.r[k.id];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 <= (R + too_small) * (R + too_small)) {
-        if (watched == max_watched) return 0;
-        c.watch[watched++] = k;
-        continue;
-      }
-      if (d2 < (R + clear) * (R + clear)) clear = std::min(clear, std::sqrt(d2) - R);
-    }
-    c.watched = watched;
-    return clear;
+    cert_.make(i, support, shift, near_lists_.list(i), outside_clearance(i), p_, removed_.data(),
+               {step_bound_, tol_, margin_}, sweep_);
   }
   // A lower bound on the gap from i to the index's disks outside its near list.
   double outside_clearance(int i) const {
-    const Near_list& nl = near_lists_[static_cast<std::size_t>(i)];
-    return reach_ + nl.skin - r_max_ - closing(nl);
+    return reach_ + near_lists_[i].skin - r_max_ - near_lists_.closing(i, sweep_);
   }
   bool certificate_holds(int i, Support support) const {
-    const Certificate& c = cert_[static_cast<std::size_t>(i)];
-    return c.until >= sweep_ && c.built >= near_epoch_ && c.support == support;
+    return cert_.holds(i, support, sweep_, near_lists_.epoch());
   }
 
   // A certified roll step of i on the image of j at xj (false: take the full path).
@@ -842,7 +572,7 @@ class Engine final : public Engine_base {
   // one has nothing more to do than before watched disks.)
   template <bool Watch>
   [[gnu::noinline]] bool certified_roll(int i, int j, double xj) {
-    if (!certificate_holds(i, j) || cert_[static_cast<std::size_t>(i)].shift != xj - p_.x[j]) return false;
+    if (!certificate_holds(i, j) || cert_[i].shift != xj - p_.x[j]) return false;
     Roll_event<Real> e;
     const int side = rule_.frame(i, j, xj, e);
     if (side == 0) return false;  // the full search draws a side at random
@@ -851,8 +581,9 @@ class Engine final : public Engine_base {
     // The support's end, the wall and the base (as the full search).
     if (!rule_.plain_step_ahead(i, e, vlen, step_bound_ + tol_ + margin_)) return false;
     // The watched disks, by the search's own tests (watched_pass); -1: the full path.
-    const Certificate& c = cert_[static_cast<std::size_t>(i)];
-    const int watched_candidates = Watch ? watched_pass(i, e, vlen, c) : 0;
+    const Certificate& c = cert_[i];
+    const int watched_candidates =
+        Watch ? engine::watched_pass(rule_, c, p_, removed_.data(), i, e, vlen, p_.r[i] + reach_) : 0;
     if (watched_candidates < 0) return false;
     double nx, ny;
     rule_.step_end(e, nx, ny);
@@ -865,32 +596,6 @@ class Engine final : public Engine_base {
     ++stats_.certified_rolls;
     if (Watch) ++stats_.watched_rolls;
     return true;
-  }
-  // The watched disks of i's certificate pass the event search of the roll
-  // framed in e (dir, v, R set; vlen = |v|): each is either no candidate
-  // (gather's test) or one the search passes over without effect
-  // (Roll_rule::passes_over). Returns -1 if one does not, else the bits of the
-  // watched disks that are candidates.
-  [[gnu::noinline]] int watched_pass(int i, const Roll_event<Real>& e, Real vlen, const Certificate& c) {
-    const double xi = p_.x[i], yi = p_.y[i], yj = p_.y[e.j];
-    const double radius = p_.r[i] + reach_, r2 = radius * radius;
-    const engine::Step_angle<Real>& sa = rule_.step_angle(e.R);
-    const geo::Vec<Real> t = Rule::tangent(e.v, vlen, e.dir);
-    const double tx = static_cast<double>(t.x), ty = static_cast<double>(t.y);
-    int candidates = 0;
-    for (int w = 0; w < c.watched; ++w) {
-      const Candidate& cw = c.watch[w];
-      const int k = cw.id;
-      if (removed_[k]) continue;
-      const double xk = p_.x[k] + cw.shift, yk = p_.y[k];
-      {
-        const double dx = xk - xi, dy = yk - yi;
-        if (!(dx * dx + dy * dy <= r2)) continue;  // (gather's filter)
-      }
-      candidates |= 1 << w;
-      if (!rule_.passes_over(i, e.xj, yj, k, xk, yk, e, tx, ty, sa)) return -1;
-    }
-    return candidates;
   }
   // The watched disks of i's certificate that were candidates of the step (bits) lose i as a support.
   [[gnu::noinline]] void release_watched(int i, const Certificate& c, int candidates) {
@@ -992,10 +697,10 @@ class Engine final : public Engine_base {
     }
     ++stats_.rolls;
     // (The tests that fail most often inline, the rest out of line: most rolls take the full path.)
-    const Certificate& c = cert_[static_cast<std::size_t>(i)];
+    const Certificate& c = cert_[i];
     if (c.until >= sweep_ && (c.watched > 0 ? certified_roll<true>(i, j, xj) : certified_roll<false>(i, j, xj))) return;
     gather(i);
-    cert_[static_cast<std::size_t>(i)].until = stale;
+    cert_.void_one(i);
     if (certify_ && cand_.size() <= 1) certify(i, j, xj - p_.x[j]);
     apply_roll(i, rule_.find_event(i, j, xj, cand_, rng_));
   }
@@ -1027,10 +732,10 @@ class Engine final : public Engine_base {
     const double d2 = dx * dx + dy * dy;
     if (d2 > 1e-24) moved_this_sweep_ = true;
     // Longer than a step (a periodic wrap): every near list is stale (gather).
-    if (d2 > step_bound_ * step_bound_) near_epoch_ = sweep_ + 1;
+    if (d2 > step_bound_ * step_bound_) near_lists_.void_all_from(sweep_ + 1);
     p_.x[i] = nx;
     p_.y[i] = ny;
-    ++near_lists_[static_cast<std::size_t>(i)].moves;
+    near_lists_.moved(i);
     index_.move(i, {nx, ny});
   }
 
@@ -1068,8 +773,8 @@ class Engine final : public Engine_base {
   // + s - b + 1) step_bound_ <= its skin <= skin_cap (gather): so k is now within
   // r_max_ + reach_ + skin + skin_cap + 1e-9 of i if its list can still serve.
   [[gnu::noinline]] void forget_removed(int i) {
-    index_.for_each_within(center(i), r_max_ + reach_ + skin_ + skin_cap_ + 2e-9,
-                           [&](int k, double) { near_lists_[static_cast<std::size_t>(k)].built = stale; });
+    index_.for_each_within(center(i), r_max_ + reach_ + near_lists_.skin_now() + near_lists_.skin_cap_now() + 2e-9,
+                           [&](int k, double) { near_lists_.make_stale(k); });
   }
 
   [[noreturn]] void report_stall() const {
@@ -1100,41 +805,6 @@ class Engine final : public Engine_base {
     return pr;
   }
 
-  // Erases removed disks, renumbering the rest and remapping their supports.
-  void compact() {
-    if (removed_order_.empty()) return;
-    const std::size_t n = p_.size();
-    std::vector<int> new_id(n, -1);
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!removed_[i]) new_id[i] = static_cast<int>(m++);
-    auto remap = [&](Support s) { return is_disk(s) ? static_cast<Support>(new_id[s]) : s; };
-    for (std::size_t i = 0; i < n; ++i) {
-      if (removed_[i]) continue;
-      const auto k = static_cast<std::size_t>(new_id[i]);
-      p_.x[k] = p_.x[i];
-      p_.y[k] = p_.y[i];
-      p_.r[k] = p_.r[i];
-      p_.s1[k] = remap(p_.s1[i]);
-      p_.s2[k] = remap(p_.s2[i]);
-    }
-    p_.x.resize(m);
-    p_.y.resize(m);
-    p_.r.resize(m);
-    p_.s1.resize(m);
-    p_.s2.resize(m);
-  }
-
-  // Extra radius of the near lists (diameters): a list serves 7 sweeps at delta = 0.0062.
-  static constexpr double skin = 0.1;
-  // The most a near list's own skin can be (rebuild_near_list).
-  static constexpr double skin_cap = 0.3;
-  // The same for a discharge (an aperture in the base): its flow rebuilds the
-  // lists less often with a wider skin (docs/performance-tapping.md, branch disc).
-  static constexpr double discharge_skin = 0.3;
-  static constexpr double discharge_skin_cap = 0.6;
-  static_assert(skin <= skin_cap && discharge_skin <= discharge_skin_cap);
-  static constexpr std::int64_t stale = stale_sweep;
   // How far an examination looks for obstacles (diameters).
   static constexpr double wake_reach = 0.5;
   // How close to front_ a dormant member comes before it is examined (diameters).
@@ -1143,9 +813,8 @@ class Engine final : public Engine_base {
 
   Packing& p_;
   const Deposition_options& o_;
+  const engine::Checks checks_ = engine::checks();  // (test-only switches, core/engine/checks.h)
   Rng rng_;
-  // The near lists' skin and its cap (skin, skin_cap; for a discharge discharge_skin, discharge_skin_cap).
-  double skin_ = skin, skin_cap_ = skin_cap;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
   Index index_;
@@ -1162,7 +831,7 @@ class Engine final : public Engine_base {
   std::vector<Sweep_key> late_, merge_buf_;
   Sweep_key current_{0, -1};
   std::optional<Free_fall_group> group_;
-  std::vector<double> far_top_;     // per member: see compute_far_tops
+  std::vector<double> far_top_;     // per member: see engine::far_tops
   double front_ = 0;                // see wake_dormant
   std::vector<Sweep_key> dormant_;  // members by initial bottom (y - r), then id
   std::size_t next_dormant_ = 0;    // dormant_[0, next_dormant_) are no longer dormant
@@ -1171,12 +840,10 @@ class Engine final : public Engine_base {
   // so the near-list filter writes into it without capacity checks.
   Growing_buffer<Candidate> cand_;
   std::vector<Candidate> near_;
-  std::vector<Near_list> near_lists_;
-  std::int64_t near_epoch_ = 0;
+  engine::Near_lists near_lists_;
   bool near_cache_ = false;
-  bool verify_ = false;  // o_.verify_near_lists
   // Per disk: its clearance certificate (certify); certify_: made and used.
-  std::vector<Certificate> cert_;
+  engine::Certificates cert_;
   bool certify_ = false;
   bool moved_this_sweep_ = false;
   bool set_up_ = false;
@@ -1211,6 +878,7 @@ std::unique_ptr<Engine_base> make_engine(Packing& packing, const Deposition_opti
 }
 
 }  // namespace detail
+
 
 Single_stepper::Single_stepper(Packing& packing, const Deposition_options& options) : options_(options) {
   options_.lazy_free_fall = false;

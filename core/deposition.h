@@ -55,18 +55,9 @@ struct Deposition_options {
   geo::Index_kind index = geo::Index_kind::grid;
   geo::Numeric_mode numeric = geo::Numeric_mode::filtered;
   Tolerances tolerances;
+  // Free-falling disks move lazily in lock-step (false: every disk moves every
+  // sweep, --eager; the same bits either way, docs/model.md "Lock-step free fall").
   bool lazy_free_fall = true;
-  // Clearance certificates (docs/model.md, "Clearance certificates"): a move of a
-  // disk provably clear of every disk but its support skips the event search.
-  // Scheduling only: the results are the same bits either way (off: for tests).
-  bool clearance_certificates = true;
-  // Check every near-list candidate set against a query of the index (throws
-  // silo::Error on a difference; docs/model.md, "Near lists"). Slow: for tests.
-  bool verify_near_lists = false;
-  // Check every sweep's set of movers against a scan of all disks, and every
-  // mover for being unstable at its turn (throws silo::Error on a difference;
-  // docs/model.md, "The sweep's movers"). Slow: for tests.
-  bool verify_sweep_sets = false;
   std::uint64_t seed = 1;  // random side for a disk exactly above its support
   // Sweeps in a row without any displacement before giving up with an error.
   std::int64_t max_idle_sweeps = 2000;

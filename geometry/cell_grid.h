@@ -185,7 +185,7 @@ class Cell_grid {
   struct Block {
     std::int64_t row_lo, row_hi, col_lo, col_hi;
   };
-  Block block_of(Point p, double radius) const {
+  [[gnu::always_inline]] Block block_of(Point p, double radius) const {
     Block b{row_of(p.y - radius), row_of(p.y + radius), col_index(p.x - radius), col_index(p.x + radius)};
     if (!periodic_) {
       b.col_lo = std::max<std::int64_t>(b.col_lo, 0);

@@ -75,7 +75,7 @@ bool circle_intersections(Vec<Real> c0, Real R0, Vec<Real> c1, Real R1, Vec<Real
   return true;
 }
 
-// A pre-test for a disk touching a rolling one (find_roll_event, docs/model.md
+// A pre-test for a disk touching a rolling one (core/engine/roll.h, docs/model.md
 // "Touching candidates a roll moves away from"): the start s of the roll lies
 // on the rolling circle (center c, radius R) and on the circle of radius Rk
 // about c_k up to the checked amounts; v = s - c, w = c_k - s. True only if

@@ -14,6 +14,8 @@ for f in include/silo/core/deposition.h include/silo/geometry/spatial_index.h in
          lib/cmake/silo/siloConfig.cmake lib/cmake/silo/siloTargets.cmake; do
   [[ -f "$work/prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
+# The engine's internals are not installed.
+[[ ! -e "$work/prefix/include/silo/core/engine" ]] || { echo "installed: include/silo/core/engine"; exit 1; }
 # The example must not see the source or build tree: copy it away.
 cp -r "$source/examples" "$work/examples"
 cmake -S "$work/examples" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" \

@@ -3,12 +3,14 @@
 // core/deposition.cpp (examine_due_members, wake, on_deviation); docs/model.md,
 // "Lock-step free fall", proves the lazy run gives the eager run's bits.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "core/engine/wake_queue.h"
+#include "core/packing.h"
 #include "geometry/cell_grid.h"
 
 namespace silo::engine {
@@ -79,5 +81,50 @@ class Free_fall_group {
   Wake_queue queue_;
   std::size_t count_ = 0;
 };
+
+// For each member m (member[m] set), the highest top (y + r) of the disks that
+// are not entirely above it (bottom <= top of m + slack); the others +infinity.
+// A disk entirely above m stays so (it falls at most delta per sweep, m
+// exactly delta), and no top ever rises, so only disks with a top below
+// far_top[m] can ever reach m: the vertical gap bottom(m) - far_top[m] bounds
+// its gap to all of them, and closes by delta per sweep (Engine::
+// examine_due_members). O(n log n): disks sorted by bottom, prefix maxima of
+// the tops.
+inline std::vector<double> far_tops(const Packing& p, const std::vector<char>& member, double slack) {
+  const std::size_t n = p.size();
+  std::vector<int> by_bottom(n);
+  for (std::size_t i = 0; i < n; ++i) by_bottom[i] = static_cast<int>(i);
+  auto bottom = [&](int i) { return p.y[i] - p.r[i]; };
+  std::sort(by_bottom.begin(), by_bottom.end(), [&](int a, int b) { return bottom(a) < bottom(b); });
+  struct Top2 {
+    double first, second;
+    int first_id;
+  };
+  std::vector<Top2> prefix(n);
+  Top2 t{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), -1};
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = by_bottom[k];
+    const double top = p.y[i] + p.r[i];
+    if (top > t.first)
+      t = {top, t.first, i};
+    else if (top > t.second)
+      t.second = top;
+    prefix[k] = t;
+  }
+  std::vector<double> far_top(n, std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!member[i]) continue;
+    const double limit = p.y[i] + p.r[i] + slack;
+    const auto end =
+        std::upper_bound(by_bottom.begin(), by_bottom.end(), limit, [&](double v, int b) { return v < bottom(b); });
+    if (end == by_bottom.begin()) {
+      far_top[i] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const Top2& q = prefix[static_cast<std::size_t>(end - by_bottom.begin() - 1)];
+    far_top[i] = q.first_id == static_cast<int>(i) ? q.second : q.first;
+  }
+  return far_top;
+}
 
 }  // namespace silo::engine

@@ -8,6 +8,10 @@
 #include "geometry/spatial_index.h"
 
 namespace silo::engine {
+// (Internal linkage: the engine's templates instantiated with these views, the
+// near lists' rebuild for one, are local to the engine's file, and inline there
+// as they would within one class.)
+namespace {
 
 using geo::Point;
 
@@ -52,4 +56,5 @@ struct Grid_index_view : geo::Cell_grid {
   }
 };
 
+}  // namespace
 }  // namespace silo::engine

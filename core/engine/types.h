@@ -69,6 +69,52 @@ struct Growing_buffer {
   [[gnu::noinline]] void grow(std::size_t m) { buf.resize(std::max<std::size_t>({m, 2 * buf.size(), 64})); }
 };
 
+// Merges the sorted parts v[0, mid) and v[mid, n) (what std::inplace_merge
+// does, without its temporary buffer each sweep): the new part is copied to buf
+// (it only grows) and merged from the back, so the old part moves only above
+// the least new key. (y, id) is a strict total order: every merge gives the
+// same sequence.
+inline void merge_sorted_parts(Sweep_key* v, std::size_t mid, std::size_t n, std::vector<Sweep_key>& buf) {
+  if (mid == 0 || mid == n) return;
+  const std::size_t n_new = n - mid;
+  if (buf.size() < n_new) buf.resize(std::max(n_new, 2 * buf.size()));
+  const Sweep_key* const b = buf.data();
+  std::copy(v + mid, v + n, buf.data());
+  Sweep_key* out = v + n;
+  Sweep_key* a = v + mid;          // the old part's unmerged end
+  const Sweep_key* e = b + n_new;  // the new part's
+  while (e != b) {
+    if (a != v && key_less(*(e - 1), *(a - 1)))
+      *--out = *--a;
+    else
+      *--out = *--e;
+  }
+}
+
+// Erases the disks marked removed, renumbering the rest (in order) and remapping their supports.
+inline void erase_removed(Packing& p, const std::vector<char>& removed) {
+  const std::size_t n = p.size();
+  std::vector<int> new_id(n, -1);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!removed[i]) new_id[i] = static_cast<int>(m++);
+  auto remap = [&](Support s) { return is_disk(s) ? static_cast<Support>(new_id[s]) : s; };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (removed[i]) continue;
+    const auto k = static_cast<std::size_t>(new_id[i]);
+    p.x[k] = p.x[i];
+    p.y[k] = p.y[i];
+    p.r[k] = p.r[i];
+    p.s1[k] = remap(p.s1[i]);
+    p.s2[k] = remap(p.s2[i]);
+  }
+  p.x.resize(m);
+  p.y.resize(m);
+  p.r.resize(m);
+  p.s1.resize(m);
+  p.s2.resize(m);
+}
+
 // The sweep of a near list or certificate that is void (before any real sweep).
 constexpr std::int64_t stale_sweep = std::numeric_limits<std::int64_t>::min() / 4;
 

@@ -12,6 +12,7 @@
 #include "core/check.h"
 #include "core/deposition.h"
 #include "core/discharge.h"
+#include "core/engine/checks.h"
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
 #include "core/tapping.h"
@@ -20,10 +21,13 @@
 namespace silo {
 namespace {
 
-Deposition_options without_certificates() {
-  Deposition_options o;
-  o.clearance_certificates = false;
-  return o;
+// f() run with the certificates off (core/engine/checks.h).
+template <class F>
+auto without_certificates(F&& f) {
+  engine::Checks off;
+  off.certificates = false;
+  const engine::Scoped_checks set(off);
+  return f();
 }
 
 void expect_same_work(const Deposition_stats& a, const Deposition_stats& b) {
@@ -39,11 +43,10 @@ void expect_taps_and_discharge_match(Packing with, std::uint64_t seed, bool disc
   Packing without = with;
   Tap_options on, off;
   on.amplitude = off.amplitude = 2.0;
-  off.deposition = without_certificates();
   Rng rng_on(seed, 0), rng_off(seed, 0);
   std::int64_t certified = 0;
   for (int k = 0; k < 3; ++k) {
-    const Tap_stats a = tap(with, on, rng_on), b = tap(without, off, rng_off);
+    const Tap_stats a = tap(with, on, rng_on), b = without_certificates([&] { return tap(without, off, rng_off); });
     ASSERT_EQ(io::format_packing(with), io::format_packing(without)) << "tap " << k;
     expect_same_work(a.deposition, b.deposition);
     EXPECT_EQ(b.deposition.certified_rolls, 0);
@@ -52,7 +55,8 @@ void expect_taps_and_discharge_match(Packing with, std::uint64_t seed, bool disc
   }
   EXPECT_GT(certified, 0);  // the fast path was taken
   if (!discharge_too) return;
-  const Discharge_result a = discharge(with, 2.5, {}), b = discharge(without, 2.5, without_certificates());
+  const Discharge_result a = discharge(with, 2.5, {}),
+                         b = without_certificates([&] { return discharge(without, 2.5, {}); });
   EXPECT_EQ(a.removed, b.removed);
   EXPECT_EQ(io::format_packing(with), io::format_packing(without));
   expect_same_work(a.stats, b.stats);
@@ -85,7 +89,7 @@ TEST(Certificates, WokenMemberLandingNextToACertifiedRoller) {
     p.add_disk(5.2, 0.5 + std::sqrt(1.0 - 0.04), 0.5, 0);
     p.add_disk(5.9 + 0.04 * k, 2.6 + 0.05 * k, 0.5);
     Packing without = p;
-    const Deposition_result a = deposit(p, {}), b = deposit(without, without_certificates());
+    const Deposition_result a = deposit(p, {}), b = without_certificates([&] { return deposit(without, {}); });
     ASSERT_EQ(io::format_packing(p), io::format_packing(without)) << "drop " << k;
     expect_same_work(a.stats, b.stats);
     EXPECT_GT(a.stats.certified_rolls, 0) << "drop " << k;
@@ -123,7 +127,7 @@ TEST(Certificates, WatchedDisksNextToACertifiedRoller) {
       p.add_disk(xi - d * std::sin(phi), yi + d * std::cos(phi), 0.5);
     }
     Packing without = p;
-    const Deposition_result a = deposit(p, {}), b = deposit(without, without_certificates());
+    const Deposition_result a = deposit(p, {}), b = without_certificates([&] { return deposit(without, {}); });
     ASSERT_EQ(io::format_packing(p), io::format_packing(without)) << "case " << k;
     expect_same_work(a.stats, b.stats);
     EXPECT_TRUE(check_packing(p).valid()) << "case " << k;

@@ -1,7 +1,7 @@
 // Near lists (docs/model.md, "Near lists"): the candidates of a move are read
 // from the mover's near list, which serves while its moves since the build plus
 // the sweeps since the build bound how far any disk can have come. With
-// verify_near_lists every candidate set is checked against a query of the
+// engine::Checks::near_lists every candidate set is checked against a query of the
 // index (a difference throws), on taps, a discharge (disks resting between
 // moves keep their lists longest) and a polydisperse periodic bed (wraps make
 // every list stale); the check itself must not change a bit.
@@ -9,6 +9,7 @@
 
 #include "core/deposition.h"
 #include "core/discharge.h"
+#include "core/engine/checks.h"
 #include "core/io/packing_io.h"
 #include "core/scenes.h"
 #include "core/tapping.h"
@@ -18,10 +19,10 @@
 namespace silo {
 namespace {
 
-Deposition_options verified() {
-  Deposition_options o;
-  o.verify_near_lists = true;
-  return o;
+engine::Checks verified() {
+  engine::Checks c;
+  c.near_lists = true;
+  return c;
 }
 
 TEST(NearLists, TapsAndADischargeGiveTheIndexQuerysCandidates) {
@@ -32,7 +33,10 @@ TEST(NearLists, TapsAndADischargeGiveTheIndexQuerysCandidates) {
 
 TEST(NearLists, PolydispersePeriodicTapsGiveTheIndexQuerysCandidates) {
   Packing p = test::polydisperse_periodic_filling();
-  ASSERT_NO_THROW(deposit(p, verified()));
+  {
+    const engine::Scoped_checks set(verified());
+    ASSERT_NO_THROW(deposit(p, {}));
+  }
   test::expect_checked_taps_match(p, verified(), 2.0, 6, 2);
 }
 

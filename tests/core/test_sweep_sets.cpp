@@ -2,7 +2,7 @@
 // only by a disk's own move, by release (unstable) and by leave (its own move),
 // so the disks unstable at the start of a sweep are still unstable and present
 // at their turn, and the visit loop moves them without testing. With
-// verify_sweep_sets every sweep's set is checked against a scan of all disks
+// engine::Checks::sweep_sets every sweep's set is checked against a scan of all disks
 // and every mover at its turn (a difference throws), on taps at a low and a
 // high amplitude, discharges and a polydisperse periodic bed; the check itself
 // must not change a bit.
@@ -10,6 +10,7 @@
 
 #include "core/deposition.h"
 #include "core/discharge.h"
+#include "core/engine/checks.h"
 #include "core/io/packing_io.h"
 #include "core/tapping.h"
 #include "support/checked_runs.h"
@@ -18,10 +19,10 @@
 namespace silo {
 namespace {
 
-Deposition_options verified() {
-  Deposition_options o;
-  o.verify_sweep_sets = true;
-  return o;
+engine::Checks verified() {
+  engine::Checks c;
+  c.sweep_sets = true;
+  return c;
 }
 
 TEST(SweepSets, TapsAndDischargesMoveExactlyTheUnstableDisks) {
@@ -35,7 +36,10 @@ TEST(SweepSets, TapsAndDischargesMoveExactlyTheUnstableDisks) {
 TEST(SweepSets, PolydispersePeriodicDepositAndTapsMoveExactlyTheUnstableDisks) {
   Packing p = test::polydisperse_periodic_filling();
   Packing plain = p;
-  ASSERT_NO_THROW(deposit(p, verified()));
+  {
+    const engine::Scoped_checks set(verified());
+    ASSERT_NO_THROW(deposit(p, {}));
+  }
   deposit(plain, {});
   ASSERT_EQ(io::format_packing(p), io::format_packing(plain));
   test::expect_checked_taps_match(p, verified(), 1.5, 6, 2);
