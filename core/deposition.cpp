@@ -1,9 +1,9 @@
-// The deposition engine (SPEC section 2): the state, the sweep loop, the fall,
-// the release of dependents and the dispatch of each move. Per-disk state lives
-// in the Packing's arrays (x, y, r, s1, s2) plus the engine's fall anchors and
-// flags; the active set holds the disks the sweeps move. The roll rule and the
-// accelerators (the lock-step group, the near lists, the clearance
-// certificates) are in core/engine/ (docs/ARCHITECTURE.md).
+// The deposition engine (docs/protocol.md section 2): the state, the sweep
+// loop, the fall, the release of dependents and the dispatch of each move.
+// Per-disk state lives in the Packing's arrays (x, y, r, s1, s2) plus the
+// engine's fall anchors and flags; the active set holds the disks the sweeps
+// move. The roll rule and the accelerators (the lock-step group, the near
+// lists, the clearance certificates) are in core/engine/ (docs/ARCHITECTURE.md).
 #include "core/deposition.h"
 
 #include <algorithm>
@@ -373,7 +373,7 @@ class Engine final : public Engine_base {
 
   // Examination of a member at the start of the sweep: it stays in the group
   // for every sweep in which neither the base nor a disk that is not falling in
-  // lock-step can reach it (SPEC 2 moves are at most delta long), else it wakes.
+  // lock-step can reach it (the moves of docs/protocol.md section 2 are at most delta long), else it wakes.
   //  - The base: the member alone approaches it, by delta per sweep.
   //  - A disk of the index that is not in lock-step: both may move, but no disk
   //    moves up, so the gap closes by at most sqrt(2) step_bound_ per sweep
@@ -719,9 +719,9 @@ class Engine final : public Engine_base {
     rule_.apply(i, e, Effects{*this, i});
   }
 
-  // Moves disk i and releases the disks it supported (SPEC: after every move,
-  // each disk that had the moved disk as a support loses that support); cand:
-  // the candidates of the move (gather), among which they are.
+  // Moves disk i and releases the disks it supported (docs/protocol.md section
+  // 2: after every move, each disk that had the moved disk as a support loses
+  // that support); cand: the candidates of the move (gather), among which they are.
   void displace(int i, double nx, double ny, std::span<const Candidate> cand) {
     move_to(i, nx, ny);
     release_dependents(i, cand);

@@ -454,7 +454,7 @@ class Roll_rule {
     return e;
   }
 
-  // What the event e of a roll of i does (SPEC section 2, traps 1 and 3), told
+  // What the event e of a roll of i does (docs/protocol.md section 2, traps 1 and 3), told
   // to fx: exit() (it leaves through the aperture), move(x, y) (wrapped into
   // the period; the dependents released), fall() (it starts to fall), set_s1,
   // set_s2 (its supports). Blocked at once, it does not move.
