@@ -7,7 +7,7 @@
 
 namespace silo::engine {
 
-// The order of crossing angles without atan2 (find_roll_event). swept_angle(v,
+// The order of crossing angles without atan2 (Roll_rule::find_event). swept_angle(v,
 // w, dir) is a = atan2(y, x), y = cross(v, w) dir, x = dot(v, w), plus 2 pi if
 // negative; the roll search only compares such angles (with each other, with
 // the step's angle a_step < 1 and with the tangent tolerance), and nothing after
@@ -87,7 +87,7 @@ struct Event_angle {
 
 enum class Verdict { reject, take_P, take_Q, exact };
 
-// What the atan2 comparisons of find_roll_event decide for the crossings P, Q
+// What the atan2 comparisons of Roll_rule::find_event decide for the crossings P, Q
 // (offsets oP, oQ from the support's center) of one candidate, when that is
 // certain (see Turn); exact: compute the angles. Only for a step angle below 1
 // (then every event angle is below 1, below any angle behind or with x <= 0).
