@@ -64,7 +64,7 @@ class Near_lists {
   // The most a near list's own skin can be (rebuild).
   static constexpr double skin_cap = 0.3;
   // The same for a discharge (an aperture in the base): its flow rebuilds the
-  // lists less often with a wider skin (docs/performance-tapping.md, branch disc).
+  // lists less often with a wider skin (docs/performance-tapping.md, "Decisions: the candidates of a move").
   static constexpr double discharge_skin = 0.3;
   static constexpr double discharge_skin_cap = 0.6;
   static_assert(skin <= skin_cap && discharge_skin <= discharge_skin_cap);
