@@ -250,7 +250,7 @@ void write_study_summary(const Study& st) {
       e["avalanche_n_eff"] = av["n_eff"];
       e["avalanche_statistics"] = av;
       e["density_csvs"] = r.density_csvs;
-      if (sc.particles.distribution != Scene_particles::Distribution::mono) e["segregation"] = segregation_json(r);
+      if (sc.particles.distribution != Size_distribution::mono) e["segregation"] = segregation_json(r);
       if (sc.structure) {
         e["structure_before"] = structure_json_or_null(r.structure_before);
         e["structure_after"] = structure_json_or_null(r.structure_after);
