@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/parallel.h"
+#include "core/stop.h"
 #include "core/validate.h"
 
 namespace silo::analysis {
@@ -116,6 +117,7 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
   base.x_lo = 0.0, base.x_hi = w, base.y_lo = 0.0, base.y_hi = h;
   std::vector<Density_cell> cells;
   auto push = [&](const geo::Cell_shape& shape) {
+    poll_process_stop(cells.size());  // a million exact areas take seconds: Ctrl-C is heard
     cells.push_back({static_cast<int>(cells.size()), shape, geo::cell_area(shape)});
   };
   const double rho = params.rho;
@@ -168,7 +170,10 @@ std::vector<std::int64_t> count_centers(const Density_parameters& params, std::s
   if (cells.empty()) return counts;
   std::vector<geo::Prepared_cell> prepared;
   prepared.reserve(cells.size());
-  for (const auto& c : cells) prepared.emplace_back(c.shape);
+  for (const auto& c : cells) {
+    poll_process_stop(prepared.size());
+    prepared.emplace_back(c.shape);
+  }
   const auto& s0 = cells.front().shape;
   const double ox = s0.ox, oy = s0.oy;
   const int n = static_cast<int>(cells.size());
@@ -282,6 +287,7 @@ Density_map Density_accumulator::map() const {
   map.mean_disk_area = disk_count_ > 0 ? disk_area_sum_ / static_cast<double>(disk_count_) : 0.0;
   map.stats.resize(m);
   for (std::size_t c = 0; c < m; ++c) {
+    poll_process_stop(c);
     Cell_statistics& s = map.stats[c];
     s.n_configs = n;
     if (!(map.cells[c].area > 0.0)) {
@@ -393,6 +399,7 @@ constexpr std::string_view csv_columns =
 void append_rows(std::string& out, const Density_map& map, double s, std::string_view stage) {
   const Density_table t = density_table(map, s);
   for (std::size_t c = 0; c < t.size(); ++c) {
+    poll_process_stop(c);
     out += t.family + "," + std::to_string(t.index[c]) + "," + number(t.r_in[c]) + "," + number(t.r_out[c]) + "," +
            number(t.theta_lo[c]) + "," + number(t.theta_hi[c]) + "," + number(t.x_lo[c]) + "," + number(t.x_hi[c]) +
            "," + number(t.y_lo[c]) + "," + number(t.y_hi[c]) + "," + number(t.area[c]) + "," +

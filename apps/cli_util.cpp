@@ -36,6 +36,15 @@ void require_plain_numbers(CLI::App& cmd) {
             return std::string();
           },
           "", "finite");
+    } else if (type == "TEXT") {
+      // An empty path or name is a mistake of the shell ($UNSET), never a choice: `--out ''` used
+      // to write hidden files ".dump", ".vtp" in the current folder, or the default folder.
+      opt->check(
+          [name](const std::string& text) {
+            if (text.empty()) throw Error(name + " = '' must not be empty");
+            return std::string();
+          },
+          "", "non-empty");
     }
   }
 }

@@ -20,7 +20,8 @@ struct Engine_flags {
 // Every integer option of `cmd` reads decimal digits only, within int64 (and >= 0
 // for unsigned ones): "010" is ten, never octal eight; "-1" is refused for a seed
 // instead of wrapping to 2^64 - 1; "0x10" and 2^64 are refused. Every floating-point
-// option must be finite (nan and inf are refused). Violations throw silo::Error
+// option must be finite (nan and inf are refused), and no text option or argument may be empty
+// (`--out ''`, `--distribution ''`). Violations throw silo::Error
 // "--flag = VALUE must be ...". The bounds of each value are the validate.h helpers.
 void require_plain_numbers(CLI::App& cmd);
 

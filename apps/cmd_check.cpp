@@ -23,7 +23,11 @@ void run_check(const std::string& in, double tolerance) {
   if (!rep.valid()) {
     // Amounts in shortest round-trip form (8.9e-16 stays 8.9e-16, 1e308 stays short), with the disks named.
     std::string why;
-    if (rep.max_overlap > tolerance) {
+    if (rep.nested_inner >= 0) {
+      why = "the center of disk " + std::to_string(rep.nested_inner) + " lies inside disk " +
+            std::to_string(rep.nested_outer) + " (radii " + io::format_double(p.r[rep.nested_inner]) + " and " +
+            io::format_double(p.r[rep.nested_outer]) + ")";
+    } else if (rep.max_overlap > tolerance) {
       why = "overlap " + io::format_double(rep.max_overlap) + " ";
       if (rep.worst_overlap_a < 0)
         why += "of the container";

@@ -1,6 +1,7 @@
 // silo: command-line front end. Parses arguments, dispatches to a subcommand,
 // and turns any silo::Error into one line on stderr and a non-zero exit.
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -47,6 +48,9 @@ int report(std::string_view message, int status) {
 
 int main(int argc, char** argv) {
   using namespace silo::app;
+  // Beyond the file size limit (ulimit -f) a write fails with EFBIG, reported with the file's
+  // name and its temporary file removed, instead of the signal ending the process silently.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "silo: pseudo-dynamic packings of hard disks in a 2D silo (deposition, tapping, discharge, "
       "arches, density maps)"};
@@ -74,8 +78,12 @@ int main(int argc, char** argv) {
     // A path the user gave that the system refuses is a user error, not an internal one.
     const std::string path = e.path1().empty() ? std::string("a file") : e.path1().string();
     return report(path + ": " + e.code().message(), 1);
-  } catch (const std::bad_alloc&) {
-    return report("out of memory (the input asks for more than this machine has)", 1);
+  } catch (const std::bad_alloc& e) {
+    return report(silo::describe(e), 1);
+  } catch (const std::system_error& e) {
+    // A thread that could not start (memory or process limits) is a limit of the machine.
+    if (e.code() == std::errc::resource_unavailable_try_again) return report(silo::describe(e), 1);
+    return report(std::string("internal error: ") + e.what(), 3);
   } catch (const std::exception& e) {
     return report(std::string("internal error: ") + e.what(), 3);
   }

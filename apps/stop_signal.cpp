@@ -6,6 +6,8 @@
 #include <csignal>
 #include <cstdint>
 
+#include "core/stop.h"
+
 namespace silo::app {
 
 namespace {
@@ -45,6 +47,7 @@ void install_stop_on_sigint() {
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_RESTART;
     sigaction(SIGINT, &sa, nullptr);
+    set_process_stop_flag(&stop_requested);  // the loops without a Run_control poll it too
     return true;
   }();
   (void)installed;

@@ -48,7 +48,12 @@ Check_report check_packing(const Packing& p, double tolerance) {
     for (const auto& nb : near) {
       if (nb.id <= id) continue;
       const double dx = p.x[nb.id] + nb.shift_x - x, dy = p.y[nb.id] - y;
-      note_overlap(r + p.r[nb.id] - std::sqrt(dx * dx + dy * dy), id, nb.id);
+      const double distance = std::sqrt(dx * dx + dy * dy);
+      note_overlap(r + p.r[nb.id] - distance, id, nb.id);
+      if (rep.nested_inner < 0 && distance < std::max(r, p.r[nb.id])) {
+        rep.nested_inner = r <= p.r[nb.id] ? id : nb.id;
+        rep.nested_outer = r <= p.r[nb.id] ? nb.id : id;
+      }
     }
     // Recorded supports must touch.
     for (const Support s : {p.s1[i], p.s2[i]}) {

@@ -17,7 +17,13 @@ struct Check_report {
   std::vector<int> unstable;                       // disks neither on the base nor in equilibrium on two supports
   int worst_overlap_a = -1, worst_overlap_b = -1;  // disks of the largest overlap (b = -1: container)
   int worst_gap_disk = -1;
-  bool valid() const { return max_overlap <= tolerance && max_support_gap <= tolerance && unstable.empty(); }
+  // A disk whose center lies inside another (their overlap exceeds the smaller radius): never a
+  // packing, whatever the tolerance (disks smaller than it would otherwise pass on top of each
+  // other). -1 when there is none.
+  int nested_inner = -1, nested_outer = -1;
+  bool valid() const {
+    return max_overlap <= tolerance && max_support_gap <= tolerance && unstable.empty() && nested_inner < 0;
+  }
 };
 
 // Checks every pair of disks (nearest x-images when periodic), every disk

@@ -52,15 +52,18 @@ const char* to_string(Size_distribution kind) {
 }
 
 void validate_size_distribution(const Filling_spec& spec, const Filling_names& names) {
-  require_positive(spec.radius, names.radius);
+  const bool gaussian = spec.distribution == Size_distribution::gaussian;
+  if (gaussian)
+    require_positive(spec.radius, names.radius);  // the mean: not a radius, it may lie outside the range
+  else
+    require_radius(spec.radius, names.radius);
   if (is_bidisperse(spec)) {
     require_fraction(spec.fraction2, names.fraction2);
-    require_positive(spec.radius2, names.radius2);
+    require_radius(spec.radius2, names.radius2);
   }
-  const bool gaussian = spec.distribution == Size_distribution::gaussian;
   if (spec.distribution == Size_distribution::uniform || gaussian) {
-    require_positive(spec.radius_min, names.radius_min);
-    require_positive(spec.radius_max, names.radius_max);
+    require_radius(spec.radius_min, names.radius_min);
+    require_radius(spec.radius_max, names.radius_max);
     if (!(spec.radius_min <= spec.radius_max) || (gaussian && !(spec.radius_min < spec.radius_max)))
       throw Error(names.radius_min + " = " + value_text(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") + " " +
                   std::string(bare_name(names.radius_max)) + " = " + value_text(spec.radius_max));
@@ -70,6 +73,21 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
       throw Error(names.sigma + " = " + value_text(spec.sigma) +
                   " must be > 0 (a gaussian of zero width is distribution mono with radius = the mean)");
     require_positive(spec.sigma, names.sigma);
+    if (!(spec.sigma >= min_sigma))
+      throw Error(names.sigma + " = " + value_text(spec.sigma) + " must be >= " + value_text(min_sigma) +
+                  " (radii closer than the contact band are not told apart: use distribution mono)");
+    // The sampler draws uniformly over the range clipped to 9 sigma around the mode and accepts
+    // with the density relative to the mode's: with the mean 9 sigma beyond the range, about one
+    // draw in 80 is kept; further out the acceptance falls as exp(-distance^2 / 2 sigma^2)
+    // (a mean of 1e300 never returned) and the bed is the end of the range in effect.
+    const double outside = spec.radius < spec.radius_min   ? spec.radius_min - spec.radius
+                           : spec.radius > spec.radius_max ? spec.radius - spec.radius_max
+                                                           : 0.0;
+    if (!(outside <= 9 * spec.sigma))
+      throw Error(names.radius + " = " + value_text(spec.radius) + " must lie within 9 " +
+                  std::string(bare_name(names.sigma)) + " = " + value_text(9 * spec.sigma) + " of [" +
+                  value_text(spec.radius_min) + ", " + value_text(spec.radius_max) +
+                  "] (further out nearly every radius drawn is rejected: the sampler would not finish)");
   }
 }
 
@@ -78,6 +96,25 @@ void validate_filling(const Filling_spec& spec, const Filling_names& names) {
   require_fill_fraction(spec.fill_fraction, names.fill_fraction);
   require_fillable(static_cast<std::int64_t>(std::min<std::size_t>(spec.n, INT64_MAX)), spec.width, max_radius(spec),
                    names.n, names.width);
+  // Every coordinate of the filling resolves a step: the width and the height the disks are
+  // placed in (their area over width times fill fraction) at most 2^48 delta. With a delta the
+  // caller refuses itself (require_delta), there is no step to resolve: nothing to check here.
+  if (!(spec.delta >= min_delta && spec.delta <= max_delta)) return;
+  const double limit = max_resolved_coordinate(spec.delta);
+  const std::string why = "2^48 delta: beyond, a step of delta = " + value_text(spec.delta) +
+                          " is less than 16 units in the last place of a coordinate and a deposit need not end";
+  if (!(spec.width <= limit))
+    throw Error(names.width + " = " + value_text(spec.width) + " must be <= " + value_text(limit) + " (" + why + ")");
+  if (spec.distribution == Size_distribution::gaussian && !(spec.sigma <= spec.width))
+    throw Error(names.sigma + " = " + value_text(spec.sigma) + " must be <= " + std::string(bare_name(names.width)) +
+                " = " + value_text(spec.width) + " (a wider gaussian is uniform over the range in effect)");
+  const double r = max_radius(spec) + 2 * spec.delta;  // the filling's clearance included
+  const double area = static_cast<double>(spec.n) * M_PI * r * r;
+  const double height = area / (spec.width * spec.fill_fraction);
+  if (!(height <= limit))
+    throw Error(names.fill_fraction + " = " + value_text(spec.fill_fraction) + " must be >= " +
+                value_text(area / (spec.width * limit)) + " (the initial filling would be " + value_text(height) +
+                " diameters high; heights must stay <= " + value_text(limit) + ", " + why + ")");
 }
 
 double max_radius(const Filling_spec& spec) {

@@ -117,7 +117,20 @@ std::int64_t require_seed(std::int64_t seed, std::string_view name) {
 double require_delta(double delta, std::string_view name) {
   require_positive(delta, name);
   if (!(delta <= max_delta)) reject(name, value_text(delta), "<= " + value_text(max_delta) + " (diameter)");
+  if (!(delta >= min_delta))
+    reject(name, value_text(delta),
+           ">= " + value_text(min_delta) + " (the work of a deposit grows as 1/delta: at 1e-6 a deposit of 1500 disks takes minutes)");
   return delta;
+}
+
+double max_resolved_coordinate(double delta) { return std::ldexp(delta, 48); }
+
+double require_radius(double r, std::string_view name) {
+  require_positive(r, name);
+  if (!(r >= min_radius))
+    reject(name, value_text(r),
+           ">= " + value_text(min_radius) + " (four orders above the contact band of 1e-10 diameters)");
+  return r;
 }
 
 double require_check_tolerance(double tolerance, std::string_view name) {

@@ -4,12 +4,15 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <png.h>
+#include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -162,8 +165,52 @@ std::string renumber_svg_surfaces(const std::string& svg) {
   return out;
 }
 
+// Bytes of address space the process may still map under its limits (ulimit -v against VmSize,
+// ulimit -d against VmData), or the largest value when no limit is set.
+std::uint64_t address_space_left() {
+  std::uint64_t left = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t size_kb = 0, data_kb = 0;
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmSize:", 0) == 0) size_kb = std::strtoull(line.c_str() + 7, nullptr, 10);
+    if (line.rfind("VmData:", 0) == 0) data_kb = std::strtoull(line.c_str() + 7, nullptr, 10);
+  }
+  const auto limit = [&](int resource, std::uint64_t used_kb) {
+    rlimit r{};
+    if (::getrlimit(resource, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return;
+    const std::uint64_t used = used_kb * 1024;
+    left = std::min<std::uint64_t>(left, r.rlim_cur > used ? r.rlim_cur - used : 0);
+  };
+  limit(RLIMIT_AS, size_kb);
+  limit(RLIMIT_DATA, data_kb);
+  return left;
+}
+
+// Address space the first text of a process needs: fontconfig and FreeType load the font
+// configuration and caches, and die with SIGSEGV, not an error, when an allocation fails on the
+// way (docs/reliability.md). Measured under ulimit -v on Debian 12: 21 MB left was too little
+// (SIGSEGV in FcInitLoadConfigAndFonts), 36 MB enough.
+constexpr std::uint64_t font_loading_reserve = 40ull << 20;
+// Beyond the pixels (the canvas, the PNG encoder's rows and output: three times the canvas),
+// what a figure needs once the fonts are loaded.
+constexpr std::uint64_t drawing_reserve = 4ull << 20;
+std::atomic<bool> fonts_loaded{false};
+
+// Refuses to draw when the limits leave less than the drawing needs: the failure is then one
+// line naming the figure, not a crash inside the font library.
+void require_drawing_memory(int w, int h, const fs::path& figure) {
+  const std::uint64_t need = (fonts_loaded.load() ? drawing_reserve : font_loading_reserve) +
+                             3ull * 4 * static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+  const std::uint64_t left = address_space_left();
+  if (left < need)
+    throw Error(figure.string() + ": cannot draw figure: out of memory (" + std::to_string(left >> 20) +
+                " MB of address space left under the process's limit, ulimit -v; drawing needs " +
+                std::to_string(need >> 20) + " MB)");
+}
+
 // Draws with `draw` onto a white w x h canvas, once per requested format.
 void render(int w, int h, const Draw& draw, const fs::path& png, const fs::path* svg) {
+  require_drawing_memory(w, h, png);
   {
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
         cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h), cairo_surface_destroy);
@@ -173,6 +220,7 @@ void render(int w, int h, const Draw& draw, const fs::path& png, const fs::path*
     const auto status = cairo_status(cr);
     cairo_destroy(cr);
     check(status, png);
+    fonts_loaded = true;  // every figure has text
     std::string bytes;
     bytes = encode_png(surface.get(), png.string());
     io::write_file_atomically(png, bytes);
@@ -646,10 +694,18 @@ void draw_plot(cairo_t* cr, const Plot& plot) {
   }
 }
 
-// A scratch context for measuring text before the canvas size is known.
+// A scratch context for measuring text before the canvas size is known (the first text of a
+// process loads the fonts: the memory is checked first, as for a canvas).
 struct Measure {
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
-  cairo_t* cr = cairo_create(surface);
+  explicit Measure(const fs::path& figure) {
+    require_drawing_memory(1, 1, figure);
+    surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+    cr = cairo_create(surface);
+  }
+  Measure(const Measure&) = delete;
+  Measure& operator=(const Measure&) = delete;
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = nullptr;
   ~Measure() {
     cairo_destroy(cr);
     cairo_surface_destroy(surface);
@@ -741,8 +797,9 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
   const double title_size = 16, caption_size = 12, margin = 16;
   double text_w;
   {
-    Measure m;
+    Measure m(png);
     text_w = std::max(text_width(m.cr, options.title, title_size, true), text_width(m.cr, caption, caption_size));
+    fonts_loaded = true;  // the first text loaded the fonts
   }
   const double title_h = options.title.empty() ? 0 : title_size + 12;
   const double bar_h = options.colour_by ? 52 : 0;  // colour bar, its ticks and its title

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian packages silo needs to build, test and plot (the browser tests of the
-# viewer need chromium, chromium-driver, python3-selenium and python3-pil).
+# viewer need chromium, chromium-driver, python3-selenium and python3-pil; ccache speeds up rebuilds).
 # Idempotent: installs only what is missing; `apt-get update` runs only if something is.
 set -euo pipefail
 packages=(
-  g++ cmake make pkg-config git
+  g++ cmake make pkg-config git ccache
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev

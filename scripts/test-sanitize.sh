@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 # -O1 with line tables: fast enough to run the whole suite, cheap to compile,
 # and sanitizer reports still name file and line.
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DSILO_SANITIZE=ON \
+source scripts/compiler-launcher.sh
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=None "${silo_launcher[@]}" -DCMAKE_CXX_FLAGS="-O1 -g1" -DSILO_SANITIZE=ON \
   -DSILO_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1

@@ -63,8 +63,10 @@ void Unit_slot::start(std::size_t unit, const std::string& counts) {
       if (control_.writer) outcome_.files_queued = control_.writer->queued();
     } catch (const Stopped& e) {
       outcome_ = {unit, Unit_outcome::Status::stopped, e.what(), 0};
+    } catch (const Interrupted&) {  // a loop that polls the process's stop flag (core/stop.h)
+      outcome_ = {unit, Unit_outcome::Status::stopped, "", 0};
     } catch (const std::exception& e) {
-      outcome_ = {unit, Unit_outcome::Status::failed, e.what(), 0};
+      outcome_ = {unit, Unit_outcome::Status::failed, describe(e), 0};
     } catch (...) {
       outcome_ = {unit, Unit_outcome::Status::failed, "unknown error", 0};
     }
@@ -92,7 +94,7 @@ Job_coordinator::Job_coordinator(const std::function<Work_job()>& make_job, cons
   } catch (const Stopped& e) {
     stop_note_ = e.what();
   } catch (const std::exception& e) {
-    error_ = e.what();
+    error_ = describe(e);
   }
   const bool started = error_.empty() && stop_note_.empty();
   scheduler_.emplace(started ? job_->needs : std::vector<std::vector<std::size_t>>{});
@@ -231,7 +233,7 @@ void Job_coordinator::mark_written() {
       try {
         std::rethrow_exception(failure);
       } catch (const std::exception& e) {
-        error_ = job_->units.at(writing_.front().unit) + ": " + e.what();
+        error_ = job_->units.at(writing_.front().unit) + ": " + describe(e);
       }
     }
     writing_.clear();
@@ -352,7 +354,7 @@ int Job_coordinator::conclude() {
     try {
       writer_->flush();
     } catch (const std::exception& e) {
-      if (error_.empty()) error_ = e.what();
+      if (error_.empty()) error_ = describe(e);
     }
   }
   status_ = !error_.empty() ? 1 : !stop_note_.empty() ? 130 : 0;
@@ -373,8 +375,14 @@ int Job_coordinator::conclude() {
       stop_note_ = e.what();
       status_ = e.status();
     } catch (const std::exception& e) {
-      error_ = e.what();
+      error_ = describe(e);
       status_ = 1;
+    }
+    // A Ctrl-C during the final step (the summary and the page) still ends the run non-zero,
+    // as one before it does: the files are complete, but the user asked to stop.
+    if (status_ == 0 && control_.stop_requested()) {
+      stop_note_ = stop_message();
+      status_ = 130;
     }
   } else {
     if (bar_) bar_->finish("(stopped)");

@@ -16,6 +16,7 @@ nlohmann::json check_json(const Packing& p, const Check_report& rep) {
   std::vector<int> first(rep.unstable.begin(), rep.unstable.begin() + std::min<std::size_t>(rep.unstable.size(), 20));
   j["unstable_disks"] = first;
   if (rep.worst_overlap_a >= 0) j["worst_overlap"] = {rep.worst_overlap_a, rep.worst_overlap_b};
+  if (rep.nested_inner >= 0) j["nested"] = {rep.nested_inner, rep.nested_outer};
   j["packing_fraction"] = global_packing_fraction(p);
   return j;
 }

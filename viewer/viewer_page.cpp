@@ -117,19 +117,22 @@ json density_json(const Density_overlay& d) {
   return j;
 }
 
-// "</" inside a <script> element could end it: written as "<\/", the same JSON string.
-// Applied piece by piece as the text goes out (a "</" may span two pieces).
+// Inside a <script> element "</" could end it, and "<!--" followed by "<script" makes the parser
+// skip the element's own "</script>" (the page then fails: a label "<!--<script>" did it). Every
+// such pair is written with the character after the "<" escaped, "<\/" and "<\u0021", "<\u0073"
+// ("<\u0053" for "S"): the same JSON strings (a "<" occurs only inside strings), never a tag.
+// Applied piece by piece as the text goes out (a pair may span two pieces).
 class Script_safe_sink {
  public:
   explicit Script_safe_sink(const Text_sink& out) : out_(out) {}
   void operator()(std::string_view text) {
     std::size_t from = 0;
     for (std::size_t i = 0; i < text.size(); ++i) {
-      if (text[i] == '/' && (i > 0 ? text[i - 1] == '<' : last_ == '<')) {
-        out_(text.substr(from, i - from));
-        out_("\\");
-        from = i;
-      }
+      const char c = text[i];
+      if ((c != '/' && c != '!' && c != 's' && c != 'S') || (i > 0 ? text[i - 1] : last_) != '<') continue;
+      out_(text.substr(from, i - from));
+      out_(c == '/' ? "\\/" : c == '!' ? "\\u0021" : c == 's' ? "\\u0073" : "\\u0053");
+      from = i + 1;
     }
     out_(text.substr(from));
     if (!text.empty()) last_ = text.back();

@@ -28,7 +28,9 @@ std::atomic<unsigned> temp_counter{0};
 
 // The errno is kept, so the Python module raises the matching OSError.
 [[noreturn]] void fail_to_write(const fs::path& path, int error) {
-  throw File_error(path.string() + ": cannot write: " + std::strerror(error), error);
+  throw File_error(path.string() + ": cannot write: " + std::strerror(error) +
+                       (error == EFBIG ? " (beyond the file size limit: ulimit -f)" : ""),
+                   error);
 }
 
 const std::string& host_name() {
@@ -194,16 +196,30 @@ std::size_t remove_stale_temporaries(const fs::path& dir) {
 }
 
 std::string read_file(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw File_error(path.string() + ": is a folder, not a file", EISDIR);
+  // O_NONBLOCK: opening a FIFO without a writer must not wait for one (it is refused below);
+  // it changes nothing for a regular file.
+  errno = 0;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw File_error(path.string() + ": cannot open file", errno);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int error = errno;
+    ::close(fd);
+    throw File_error(path.string() + ": cannot read file", error);
+  }
+  // Only regular files have an end: /dev/zero, /dev/urandom or a FIFO would be read without limit
+  // (or wait for a writer forever). An input from a pipe goes through a file first.
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    if (S_ISDIR(st.st_mode)) throw File_error(path.string() + ": is a folder, not a file", EISDIR);
+    throw File_error(path.string() + ": is a " + kind_of(st.st_mode) +
+                         ", not a regular file; refusing to read it (give a regular file)",
+                     EINVAL);
+  }
   // Read straight into the string (through a stream buffer it was copied twice: about
   // 0.4 M instructions per packing file, read tens of thousands of times by `silo run`).
-  errno = 0;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw File_error(path.string() + ": cannot open file", errno);
   std::string text;
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) text.reserve(static_cast<std::size_t>(st.st_size));
+  if (st.st_size > 0) text.reserve(static_cast<std::size_t>(st.st_size));
   char chunk[1 << 16];
   while (true) {
     const ssize_t got = ::read(fd, chunk, sizeof chunk);

@@ -12,7 +12,9 @@ namespace silo::io {
 class Folder_lock {
  public:
   // Creates `dir` if needed and takes its lock; throws silo::Error
-  // "DIR: in use by another silo process (...)" if another process holds it.
+  // "DIR: in use by another silo process (...)" if another process holds it, or holds the lock
+  // of a folder above `dir` or below it ("DIR: lies inside OTHER, in use by ..."). Released, a
+  // lock whose folder it created and in which nothing else was written removes the folder.
   explicit Folder_lock(const std::filesystem::path& dir);
   ~Folder_lock();
   Folder_lock(const Folder_lock&) = delete;
@@ -21,6 +23,10 @@ class Folder_lock {
   static constexpr const char* file_name = ".silo.lock";
 
  private:
+  void release();
+
+  std::filesystem::path dir_;
+  bool created_ = false;
   int fd_ = -1;
 };
 

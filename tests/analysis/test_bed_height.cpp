@@ -2,6 +2,8 @@
 // bulk window's surface as the lowest of the same tops.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "analysis/packing_fraction.h"
 
 namespace silo {
@@ -36,6 +38,21 @@ TEST(Bed_height, NarrowContainerHasOneColumn) {
   p.add_disk(0.6, 1.5, 0.5);
   EXPECT_EQ(column_tops(p).size(), 1u);
   EXPECT_DOUBLE_EQ(bed_height(p), 2.0);
+}
+
+// A container a trillion diameters wide has 1e12 columns, nearly all empty: the mean and the
+// surface count them (the tops were a dense vector, 8 GB at W = 1e9, and at W = 1e12 the
+// column count overflowed an int into one column: the bed height was the highest top).
+TEST(Bed_height, AContainerATrillionDiametersWideCountsItsEmptyColumns) {
+  Packing p;
+  p.container.width = 1e12;
+  p.add_disk(0.5, 0.5, 0.5);
+  p.add_disk(0.5, 1.5, 0.5);  // the same column: its top is 2
+  p.add_disk(5e11, 0.5, 0.5);
+  p.add_disk(1e12 - 0.5, 0.5, 0.5);
+  EXPECT_DOUBLE_EQ(bed_height(p), (2.0 + 1.0 + 1.0) / 1e12);
+  EXPECT_DOUBLE_EQ(bulk_window(p, 0.5).y1, -0.5);
+  EXPECT_TRUE(std::isnan(bulk_packing_fraction(p)));
 }
 
 }  // namespace
