@@ -11,6 +11,7 @@
 #include "apps/commands.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
+#include "core/error_text.h"
 #include "core/io/atomic_file.h"
 #include "study/run_control.h"
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/error.h"
+#include "core/bounds.h"
 #include "core/validate.h"
 
 namespace silo {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/bounds.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 

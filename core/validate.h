@@ -46,26 +46,6 @@ inline constexpr std::int64_t max_threads = 1024;
 // Longest step of falls and rolls, in diameters (SPEC section 2: delta << d).
 inline constexpr double max_delta = 1.0;
 
-// Shortest step (docs/reliability.md, "Bounds the engine can finish"): a deposit's work grows
-// as 1/delta (a roll of one diameter is 1/delta steps), so at 1e-6 a deposit of 30 disks takes
-// seconds and one of 1500 about ten minutes; below, hours. The step also stays four orders above
-// the contact band (1e-10 d), which the tolerance policy needs far below delta.
-inline constexpr double min_delta = 1e-6;
-
-// Smallest disk radius, in diameters: four orders above the contact band (1e-10 d), so that a
-// contact is resolved to 1e-4 of the smallest disk. Disks of 1e-308 used to be "deposited" on
-// top of each other (and `check` called that valid).
-inline constexpr double min_radius = 1e-6;
-
-// Smallest gaussian sigma: the contact band (1e-10 d). Radii that differ by less are not told
-// apart by any contact test: such a spread is the monodisperse bed.
-inline constexpr double min_sigma = 1e-10;
-
-// Largest coordinate the engine resolves with steps of `delta`: 2^48 delta, where a step is
-// still 16 units in the last place of the coordinate (beyond, a step can leave a disk where it
-// was, and a deposit never ends). Bounds the width and the height of the initial filling.
-double max_resolved_coordinate(double delta);
-
 // Most independent chains per amplitude (each holds a packing in memory).
 inline constexpr std::int64_t max_replicas = 100'000;
 
@@ -106,7 +86,7 @@ std::int64_t require_replicas(std::int64_t n, std::string_view name);
 std::int64_t require_thread_count(std::int64_t n, std::string_view name);
 // Seed: 0 <= seed <= max_seed.
 std::int64_t require_seed(std::int64_t seed, std::string_view name);
-// Step length of falls and rolls: finite, min_delta <= delta <= max_delta.
+// Step length of falls and rolls: finite, 0 < delta <= max_delta.
 double require_delta(double delta, std::string_view name);
 // Tolerance of the packing check: finite, 0 <= tolerance <= max_check_tolerance.
 double require_check_tolerance(double tolerance, std::string_view name);
@@ -116,8 +96,6 @@ double require_check_tolerance(double tolerance, std::string_view name);
 std::int64_t parse_decimal_integer(std::string_view text, std::string_view name);
 // Disk count: 1 <= n <= max_disk_count.
 std::int64_t require_disk_count(std::int64_t n, std::string_view name);
-// A disk radius: finite, min_radius <= r (the upper bound is the container's: require_fillable).
-double require_radius(double r, std::string_view name);
 // Packing fraction of the initial random filling: 0 < phi <= max_fill_fraction.
 double require_fill_fraction(double phi, std::string_view name);
 

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/error_text.h"
 #include "core/io/atomic_file.h"
 
 namespace silo::study {

@@ -54,8 +54,7 @@ std::filesystem::path output_target(const std::filesystem::path& path);
 // of another host sharing the folder, are kept. Returns how many were removed.
 std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 
-// Reads a whole regular file; throws silo::File_error naming the path if it cannot be read or is
-// not a regular file (a device or a FIFO has no end: /dev/zero would be read without limit).
+// Reads a whole file; throws silo::Error naming the path if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
 // Shortest decimal text that reads back as exactly the same double.

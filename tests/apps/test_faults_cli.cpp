@@ -42,7 +42,7 @@ class Faults : public ::testing::Test {
 
 // Every command that reads a file, with INPUT where the file goes. A FIFO without a writer used
 // to block the open forever; /dev/zero and /dev/urandom were read without limit (1.2 GB in 6 s).
-std::vector<std::string> reading_commands(const fs::path& dir, const fs::path& packing) {
+std::vector<std::string> reading_commands(const fs::path& dir) {
   const std::string out = (dir / "out").string();
   const fs::path series = dir / "series.csv";
   std::ofstream(series) << "tap,phi\n0,0.8\n1,0.81\n2,0.8\n3,0.82\n";
@@ -66,7 +66,7 @@ std::string with_input(std::string command, const std::string& input) {
 TEST_F(Faults, EveryReaderRefusesAFifoAtOnceNamingIt) {
   const fs::path fifo = dir / "pipe.csv";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
-  for (const auto& command : reading_commands(dir, deposit("p.csv"))) {
+  for (const auto& command : reading_commands(dir)) {
     const auto r = silo(with_input(command, fifo.string()), 10);
     EXPECT_EQ(r.exit_code, 1) << command << ": " << r.err;
     EXPECT_EQ(r.err, "silo: " + fifo.string() + ": is a FIFO, not a regular file; refusing to read it (give a regular file)\n")
@@ -77,9 +77,8 @@ TEST_F(Faults, EveryReaderRefusesAFifoAtOnceNamingIt) {
 }
 
 TEST_F(Faults, EveryReaderRefusesEndlessDevicesNamingThem) {
-  const fs::path packing = deposit("p.csv");
   for (const std::string device : {"/dev/zero", "/dev/urandom"})
-    for (const auto& command : reading_commands(dir, packing)) {
+    for (const auto& command : reading_commands(dir)) {
       const auto r = silo(with_input(command, device), 10);
       EXPECT_EQ(r.exit_code, 1) << command << ": " << r.err;
       EXPECT_EQ(r.err, "silo: " + device + ": is a character device, not a regular file; refusing to read it (give a regular file)\n")
@@ -124,7 +123,7 @@ TEST_F(Faults, FileSizeLimitIsReportedNamingTheFileAndLeavesNoTemporary) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.err, "silo: " + out.string() + ": cannot write: File too large (beyond the file size limit: ulimit -f)\n");
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_THAT(temporaries(dir), testing::IsEmpty());
+  EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
   // A study under the limit fails in one line naming a file, and leaves no temporary either.
   const fs::path study = dir / "study";
   const auto s = limited("-f 16", "run " + tiny + " --quiet --out " + study.string());
@@ -132,7 +131,7 @@ TEST_F(Faults, FileSizeLimitIsReportedNamingTheFileAndLeavesNoTemporary) {
   ASSERT_EQ(error_lines(s.err).size(), 1u) << s.err;
   EXPECT_THAT(s.err, HasSubstr(": cannot write: File too large (beyond the file size limit: ulimit -f)"));
   EXPECT_THAT(s.err, HasSubstr(study.string() + "/"));
-  EXPECT_THAT(temporaries(study), testing::IsEmpty());
+  EXPECT_EQ(temporaries(study), std::vector<std::string>{});
 }
 
 // Under ulimit -v every stage that runs out of address space ends in one line (a thread that
@@ -151,17 +150,18 @@ TEST_F(Faults, AddressSpaceLimitsEndEveryStageInOneLine) {
     ++failed;
     const auto lines = error_lines(r.err);
     ASSERT_EQ(lines.size(), 1u) << mb << " MB: " << r.err;
-    EXPECT_THAT(lines[0], testing::StartsWith("silo: ")) << mb << " MB";
-    EXPECT_THAT(lines[0], testing::AnyOf(HasSubstr("out of memory"), HasSubstr("cannot start a thread")))
+    EXPECT_EQ(lines[0].rfind("silo: ", 0), 0u) << mb << " MB";
+    EXPECT_TRUE(lines[0].find("out of memory") != std::string::npos ||
+                lines[0].find("cannot start a thread") != std::string::npos)
         << mb << " MB: " << lines[0];
-    EXPECT_THAT(temporaries(study), testing::IsEmpty()) << mb << " MB";
+    EXPECT_EQ(temporaries(study), std::vector<std::string>{}) << mb << " MB";
   }
   EXPECT_GT(failed, 0);  // the sweep reaches the limits it is about
   EXPECT_GT(finished, 0);
   // A request larger than the limit ends at the allocation, in one line.
   const auto big = limited("-v 200000", "deposit --n 10000000 --width 3000 --quiet --out " + (dir / "d.csv").string());
   EXPECT_EQ(big.exit_code, 1) << big.err;
-  EXPECT_THAT(big.err, testing::StartsWith("silo: out of memory ("));
+  EXPECT_EQ(big.err.rfind("silo: out of memory (", 0), 0u) << big.err;
   EXPECT_EQ(test::count_lines(big.err), 1);
 }
 
