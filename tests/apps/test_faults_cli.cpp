@@ -139,7 +139,7 @@ TEST_F(Faults, FileSizeLimitIsReportedNamingTheFileAndLeavesNoTemporary) {
 // with SIGSEGV between about 50 and 70 MB.
 TEST_F(Faults, AddressSpaceLimitsEndEveryStageInOneLine) {
   int failed = 0, finished = 0;
-  for (int mb = 30; mb <= 150; mb += 6) {
+  for (int mb = 40; mb <= 200; mb += 8) {
     const fs::path study = dir / ("v" + std::to_string(mb));
     const auto r = limited("-v " + std::to_string(mb * 1024), "run " + tiny + " --quiet --out " + study.string());
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << mb << " MB: exit " << r.exit_code << ": " << r.err;
@@ -230,6 +230,65 @@ TEST_F(Faults, CheckRefusesADiskWhoseCenterLiesInsideAnother) {
                        "(tolerance 1e-09)\n");
   EXPECT_THAT(r.out, HasSubstr("\"nested\":[1,2]"));
   EXPECT_THAT(r.out, HasSubstr("\"valid\":false"));
+}
+
+// ---- Smaller ones -------------------------------------------------------------------
+
+// An empty text is a shell's unset variable, never a choice: `--distribution ''` was mono,
+// `run --out ''` the default folder, `export --out ''` wrote ".dump" and ".vtp" here.
+TEST_F(Faults, EmptyTextsAreRefusedNamingTheOption) {
+  const std::string p = deposit("p.csv").string();
+  for (const auto& [command, name] : std::vector<std::pair<std::string, std::string>>{
+           {"deposit --n 30 --width 6 --distribution '' --out " + (dir / "q.csv").string(), "--distribution"},
+           {"deposit --n 30 --width 6 --out ''", "--out"},
+           {"export --in " + p + " --out ''", "--out"},
+           {"run " + tiny + " --out ''", "--out"},
+           {"view " + p + " --out ''", "--out"}}) {
+    const auto r = silo(command);
+    EXPECT_EQ(r.exit_code, 1) << command << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(name + " = '' must not be empty")) << command;
+  }
+  EXPECT_FALSE(fs::exists(dir / "q.csv"));
+  EXPECT_FALSE(fs::exists(".dump"));
+  EXPECT_FALSE(fs::exists(".vtp"));
+}
+
+// A command refused after it took its folder's lock removes the folder it created (it used to
+// leave NEW/.silo.lock alone in it); a folder that existed keeps its lock file.
+TEST_F(Faults, ARefusedCommandLeavesNoFolderBehind) {
+  const fs::path fresh = dir / "new";
+  const auto r = silo("discharge-ensemble --in " + (dir / "missing.csv").string() + " --aperture 2 --out " + fresh.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_FALSE(fs::exists(fresh));
+  const fs::path p = deposit("p.csv");
+  const auto s = silo("discharge-ensemble --in " + p.string() + " --aperture 20 --out " + fresh.string());
+  EXPECT_EQ(s.exit_code, 1) << s.err;
+  EXPECT_FALSE(fs::exists(fresh));
+}
+
+// A second writer inside a running study's folder (or a study around a running writer) is
+// refused at once: the lock covers the folders above and below.
+TEST_F(Faults, TheFolderLockCoversSubfolders) {
+  const fs::path study = dir / "study";
+  fs::create_directories(study / "ensembles");
+  const std::string holder = "exec 9>" + (study / ".silo.lock").string() + "; flock -x 9; ";
+  // A shell holds the study's lock as a running `silo run` would.
+  const std::string inside = "ensemble --n 30 --width 6 --amplitude 1.5 --equilibration 1 --production 2 "
+                             "--save-every 1 --quiet --out " + (study / "ensembles").string();
+  const auto r = test::run_silo_with_prefix("sh -c '" + holder + "exec \"$0\" \"$@\"' ", inside);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr((study / "ensembles").string() + ": lies inside " + fs::weakly_canonical(study).string() +
+                               ", in use by another silo process"));
+  EXPECT_FALSE(fs::exists(study / "ensembles" / "manifest.csv"));
+  // The other way round: a writer holds a subfolder, a run on the folder around it is refused.
+  const std::string sub = "exec 9>" + (study / "ensembles" / ".silo.lock").string() + "; flock -x 9; ";
+  const auto s = test::run_silo_with_prefix("sh -c '" + sub + "exec \"$0\" \"$@\"' ",
+                                            "run " + tiny + " --quiet --out " + study.string());
+  EXPECT_EQ(s.exit_code, 1) << s.err;
+  EXPECT_THAT(s.err, HasSubstr(study.string() + ": holds " + fs::weakly_canonical(study / "ensembles").string() +
+                               ", in use by another silo process"));
+  // Without holders both run.
+  EXPECT_EQ(silo(inside).exit_code, 0);
 }
 
 }  // namespace
