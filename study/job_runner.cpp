@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/error_text.h"
 #include "core/io/atomic_file.h"
 
 namespace silo::study {
@@ -63,8 +64,10 @@ void Unit_slot::start(std::size_t unit, const std::string& counts) {
       if (control_.writer) outcome_.files_queued = control_.writer->queued();
     } catch (const Stopped& e) {
       outcome_ = {unit, Unit_outcome::Status::stopped, e.what(), 0};
+    } catch (const Interrupted&) {  // a loop that polls the process's stop flag (core/stop.h)
+      outcome_ = {unit, Unit_outcome::Status::stopped, "", 0};
     } catch (const std::exception& e) {
-      outcome_ = {unit, Unit_outcome::Status::failed, e.what(), 0};
+      outcome_ = {unit, Unit_outcome::Status::failed, describe(e), 0};
     } catch (...) {
       outcome_ = {unit, Unit_outcome::Status::failed, "unknown error", 0};
     }
@@ -231,7 +234,7 @@ void Job_coordinator::mark_written() {
       try {
         std::rethrow_exception(failure);
       } catch (const std::exception& e) {
-        error_ = job_->units.at(writing_.front().unit) + ": " + e.what();
+        error_ = job_->units.at(writing_.front().unit) + ": " + describe(e);
       }
     }
     writing_.clear();
@@ -376,6 +379,12 @@ int Job_coordinator::conclude() {
       record_error(e);
       status_ = 1;
     }
+    // A Ctrl-C during the final step (the summary and the page) still ends the run non-zero,
+    // as one before it does: the files are complete, but the user asked to stop.
+    if (status_ == 0 && control_.stop_requested()) {
+      stop_note_ = stop_message();
+      status_ = 130;
+    }
   } else {
     if (bar_) bar_->finish("(stopped)");
     for (auto& t : tasks_)
@@ -385,7 +394,7 @@ int Job_coordinator::conclude() {
 }
 
 void Job_coordinator::record_error(const std::exception& e) {
-  error_ = e.what();
+  error_ = describe(e);
   const auto* file = dynamic_cast<const File_error*>(&e);
   error_number_ = file ? file->error_number() : 0;
 }
