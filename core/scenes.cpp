@@ -77,16 +77,17 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
     if (!(spec.sigma >= min_sigma))
       throw Error(names.sigma + " = " + value_text(spec.sigma) + " must be >= " + value_text(min_sigma) +
                   " (radii closer than the contact band are not told apart: use distribution mono)");
-    // The sampler draws uniformly over the range clipped to 9 sigma around the mode and accepts
-    // with the density relative to the mode's: with the mean 9 sigma beyond the range, about one
-    // draw in 80 is kept; further out the acceptance falls as exp(-distance^2 / 2 sigma^2)
-    // (a mean of 1e300 never returned) and the bed is the end of the range in effect.
+    // The sampler draws uniformly over the range clipped to 9 sigma around the mode (the range's
+    // end nearest the mean) and accepts with the density relative to the mode's. With the mean a
+    // distance d >> sigma beyond the range about sigma / (9 d) of the draws are kept; with d = 1000
+    // sigma about one in 9000, a few milliseconds a radius. Further out the work grows as d / sigma
+    // and the squares in the acceptance overflow (a mean of 1e300 never returned a radius).
     const double outside = spec.radius < spec.radius_min   ? spec.radius_min - spec.radius
                            : spec.radius > spec.radius_max ? spec.radius - spec.radius_max
                                                            : 0.0;
-    if (!(outside <= 9 * spec.sigma))
-      throw Error(names.radius + " = " + value_text(spec.radius) + " must lie within 9 " +
-                  std::string(bare_name(names.sigma)) + " = " + value_text(9 * spec.sigma) + " of [" +
+    if (!(outside <= 1000 * spec.sigma))
+      throw Error(names.radius + " = " + value_text(spec.radius) + " must lie within 1000 " +
+                  std::string(bare_name(names.sigma)) + " = " + value_text(1000 * spec.sigma) + " of [" +
                   value_text(spec.radius_min) + ", " + value_text(spec.radius_max) +
                   "] (further out nearly every radius drawn is rejected: the sampler would not finish)");
   }

@@ -218,8 +218,8 @@ void Job_coordinator::handle(int rank, std::int64_t slot, const Unit_outcome& o)
       if (error_.empty()) error_ = where + ": " + o.message;
       abort_all();
       break;
-    case Unit_outcome::Status::stopped:
-      if (stop_note_.empty()) stop_note_ = o.message;
+    case Unit_outcome::Status::stopped:  // an Interrupted unit carries no message of its own
+      if (stop_note_.empty()) stop_note_ = o.message.empty() ? stop_message() : o.message;
       abort_all();
       break;
   }

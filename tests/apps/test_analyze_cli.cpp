@@ -71,7 +71,8 @@ TEST_F(AnalyzeCli, WritesTheContractColumnsForEveryFamily) {
     std::string header, row;
     std::getline(in, header);
     EXPECT_EQ(header,
-              "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi");
+              "family,index,r_in,r_out,theta_lo,theta_hi,x_lo,x_hi,y_lo,y_hi,area,n_configs,density,density_sem,phi,"
+              "phi_area,phi_area_sem,phi_coverage,phi_coverage_sem,r_mean,r_mean_sem");  // new columns after the old
     std::getline(in, row);
     EXPECT_EQ(row.rfind(family + ",0,", 0), 0u) << row;
   }

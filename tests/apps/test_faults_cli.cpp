@@ -45,7 +45,11 @@ class Faults : public ::testing::Test {
 std::vector<std::string> reading_commands(const fs::path& dir) {
   const std::string out = (dir / "out").string();
   const fs::path series = dir / "series.csv";
-  std::ofstream(series) << "tap,phi\n0,0.8\n1,0.81\n2,0.8\n3,0.82\n";
+  {  // long enough for silo stats (at least 10 values), so that the deposits are read
+    std::ofstream f(series);
+    f << "tap,phi\n";
+    for (int t = 0; t < 12; ++t) f << t << "," << (t % 2 ? "0.81" : "0.8") << "\n";
+  }
   return {
       "check --in INPUT",
       "run INPUT --out " + out,
@@ -138,6 +142,9 @@ TEST_F(Faults, FileSizeLimitIsReportedNamingTheFileAndLeavesNoTemporary) {
 // cannot start, an allocation, a figure), never a signal: the figures used to die in fontconfig
 // with SIGSEGV between about 50 and 70 MB.
 TEST_F(Faults, AddressSpaceLimitsEndEveryStageInOneLine) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: no build under it starts below ulimit -v";
+#endif
   int failed = 0, finished = 0;
   for (int mb = 40; mb <= 200; mb += 8) {
     const fs::path study = dir / ("v" + std::to_string(mb));
@@ -179,7 +186,7 @@ TEST_F(Faults, ValuesTheEngineCannotFinishAreRefusedNamingTheFlag) {
        "--delta = 1e-17 must be >= 1e-06"},
       {gaussian + "--radius 0.5 --sigma 1e-300", "--sigma = 1e-300 must be >= 1e-10"},
       {gaussian + "--radius 1e300 --sigma 0.05",
-       "--radius = 1e+300 must lie within 9 sigma = 0.45 of [0.4, 0.6] (further out nearly every radius drawn is rejected"},
+       "--radius = 1e+300 must lie within 1000 --sigma = 50 of [0.4, 0.6] (further out nearly every radius drawn is rejected"},
       {"deposit --n 30 --width 6 --fill-fraction 1e-308", "--fill-fraction = 1e-308 must be >= 2.3"},
       {"deposit --n 30 --width 6 --distribution bidisperse --radius2 1e-308 --fraction2 0.5",
        "--radius2 = 1e-308 must be >= 1e-06 (four orders above the contact band"},
@@ -194,7 +201,7 @@ TEST_F(Faults, ValuesTheEngineCannotFinishAreRefusedNamingTheFlag) {
   }
   // The same bounds in a scene, with the scene's keys, before anything is written.
   std::string scene = test::slurp(tiny);
-  scene.replace(scene.find("[deposition]"), 12, "[deposition]\ndelta = 1e-17");
+  scene.replace(scene.find("delta = 0.01"), 12, "delta = 1e-17");
   std::ofstream(dir / "s.toml") << scene;
   const auto r = silo("run " + (dir / "s.toml").string() + " --out " + (dir / "o").string(), 20);
   EXPECT_EQ(r.exit_code, 1) << r.err;

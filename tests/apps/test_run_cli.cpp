@@ -176,7 +176,9 @@ TEST(RunCli, BidisperseSceneRunsTheWholePipeline) {
     EXPECT_EQ(s["cells"], "rings");
     for (const char* k : {"before", "before_sem", "before_configurations", "after", "after_sem", "after_configurations"})
       EXPECT_TRUE(s.contains(k)) << k;
-    if (s["before"].is_number()) EXPECT_LE(std::abs(s["before"].get<double>()), 1.0);
+    if (s["before"].is_number()) {
+      EXPECT_LE(std::abs(s["before"].get<double>()), 1.0);
+    }
   }
   int big = 0, files = 0;
   for (const auto& e : fs::recursive_directory_iterator(dir / "o" / "ensembles")) {

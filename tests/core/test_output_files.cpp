@@ -187,6 +187,11 @@ TEST(FolderLock, SecondHolderIsRefusedUntilTheFirstEnds) {
     EXPECT_THAT(error_message([&] { io::Folder_lock second(dir); }),
                 HasSubstr(dir.string() + ": in use by another silo process (pid " + std::to_string(::getpid())));
   }
+  // The first lock created the folder and nothing else was written in it: it is gone with the
+  // lock. A lock taken on a folder that holds other files leaves its lock file, emptied.
+  EXPECT_FALSE(fs::exists(dir));
+  fs::create_directories(dir);
+  std::ofstream(dir / "result.csv") << "x";
   EXPECT_NO_THROW(io::Folder_lock again(dir));
   EXPECT_EQ(fs::file_size(dir / io::Folder_lock::file_name), 0u);  // emptied at the end
   fs::remove_all(dir.parent_path());

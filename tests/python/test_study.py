@@ -82,7 +82,7 @@ def test_results_are_the_summary_as_arrays(tiny_runs):
         header = rows[0].split(",")
         maps = d["density"][Path(f).stem.split("_D2.5_", 1)[1]]
         for stage in ("before", "after"):
-            values = [dict(zip(header, r.split(","))) for r in rows[1:] if r.split(",")[-1] == stage]
+            values = [v for v in (dict(zip(header, r.split(","))) for r in rows[1:]) if v["stage"] == stage]
             m = maps[stage]
             assert len(values) == len(m["density"]) > 0
             # Shortest round-trip decimals read back: the same doubles (nan where a cell has no area).
