@@ -103,6 +103,19 @@ struct Piece {
   double extra;  // circular-segment term of an arc, 0 for a straight piece
 };
 
+// Green's theorem over a closed boundary made of pieces: the chords' shoelace sum about the first
+// piece's start, plus the arcs' circular segments, plus the circles that lie whole inside.
+double area_of_pieces(const std::vector<Piece>& pieces, double full_circles) {
+  if (pieces.empty()) return std::max(0.0, full_circles);
+  const P2 o = pieces.front().from;
+  double twice_chords = 0.0, segments = 0.0;
+  for (const Piece& piece : pieces) {
+    twice_chords += cross(piece.from - o, piece.to - o);
+    segments += piece.extra;
+  }
+  return std::max(0.0, 0.5 * twice_chords + segments + full_circles);
+}
+
 // The arcs between consecutive events (sorted here by angle) of the circle of radius r about
 // `center` whose middle point passes `keep`, as pieces: counter-clockwise with their circular
 // segment for orientation +1, clockwise with it subtracted for -1.
@@ -192,14 +205,7 @@ double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
   if (has_outer) add_arcs(outer_events, r_out, +1);
   if (has_inner) add_arcs(inner_events, r_in, -1);
 
-  if (pieces.empty()) return std::max(0.0, full_circles);
-  const P2 c = pieces.front().from;
-  double twice_chords = 0.0, segments = 0.0;
-  for (const Piece& piece : pieces) {
-    twice_chords += cross(piece.from - c, piece.to - c);
-    segments += piece.extra;
-  }
-  return std::max(0.0, 0.5 * twice_chords + segments + full_circles);
+  return area_of_pieces(pieces, full_circles);
 }
 
 // A circle bounding the region of annulus_polygon_disk_area: the region lies inside it
@@ -347,14 +353,7 @@ double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, doubl
     add_arc_pieces(events, circle.center, r, circle.orientation, inside_others, pieces);
   }
 
-  if (pieces.empty()) return std::max(0.0, full_circles);
-  const P2 o = pieces.front().from;
-  double twice_chords = 0.0, segments = 0.0;
-  for (const Piece& piece : pieces) {
-    twice_chords += cross(piece.from - o, piece.to - o);
-    segments += piece.extra;
-  }
-  return std::max(0.0, 0.5 * twice_chords + segments + full_circles);
+  return area_of_pieces(pieces, full_circles);
 }
 
 // Area of the part of a disk of radius r beyond a line at signed distance s from its center
