@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/validate.h"
+#include "core/walls.h"
 #include "geometry/equilibrium.h"
 #include "geometry/spatial_index.h"
 
@@ -13,6 +15,15 @@ geo::Contact_normal support_normal(const Packing& p, Support s, double xs) {
   if (s == support_left) return geo::Contact_normal::axis(1, 0);
   if (s == support_right) return geo::Contact_normal::axis(-1, 0);
   if (s == support_base) return geo::Contact_normal::axis(0, 1);
+  if (is_slope(s)) {
+    const Slopes walls = slopes_of(p.container);
+    const Slope& w = walls.of(s);
+    return geo::Contact_normal::vector(w.nx, w.ny);
+  }
+  if (is_obstacle(s)) {
+    const Obstacle& o = p.container.obstacles[static_cast<std::size_t>(obstacle_index(s))];
+    return geo::Contact_normal::disk({o.x, o.y});
+  }
   return geo::Contact_normal::disk({xs, p.y[s]});
 }
 
@@ -35,6 +46,8 @@ Check_report check_packing(const Packing& p, double tolerance) {
     }
   };
   std::vector<geo::Neighbor> near;
+  const Slopes walls = slopes_of(p.container);
+  const auto& obstacles = p.container.obstacles;
   for (std::size_t i = 0; i < n; ++i) {
     const int id = static_cast<int>(i);
     const double x = p.x[i], y = p.y[i], r = p.r[i];
@@ -43,6 +56,11 @@ Check_report check_packing(const Packing& p, double tolerance) {
       note_overlap(r - x, id, -1);
       note_overlap(x + r - W, id, -1);
     }
+    // The hopper walls (where the disk's foot is on the wall) and the obstacles.
+    if (walls.on)
+      for (const Slope& w : walls.wall)
+        if (w.along(x, y) >= 0) note_overlap(r - w.gap(x, y), id, -1);
+    for (const Obstacle& o : obstacles) note_overlap(r + o.radius - std::hypot(x - o.x, y - o.y), id, -1);
     near.clear();
     index->query({x, y}, r + r_max, id, near);
     for (const auto& nb : near) {
@@ -65,7 +83,13 @@ Check_report check_packing(const Packing& p, double tolerance) {
         gap = std::fabs(x - r);
       else if (s == support_right)
         gap = std::fabs(W - r - x);
-      else {
+      else if (is_slope(s))
+        gap = walls.on ? std::fabs(walls.of(s).gap(x, y) - r) : std::numeric_limits<double>::infinity();
+      else if (is_obstacle(s)) {
+        const auto k = static_cast<std::size_t>(obstacle_index(s));
+        gap = k < obstacles.size() ? std::fabs(std::hypot(x - obstacles[k].x, y - obstacles[k].y) - r - obstacles[k].radius)
+                                   : std::numeric_limits<double>::infinity();
+      } else {
         const double dx = p.container.nearest_image_x(p.x[s], x) - x, dy = p.y[s] - y;
         gap = std::fabs(std::sqrt(dx * dx + dy * dy) - r - p.r[s]);
       }
@@ -74,12 +98,15 @@ Check_report check_packing(const Packing& p, double tolerance) {
         rep.worst_gap_disk = id;
       }
     }
-    // Stability.
+    // Stability (a support the container does not have holds nothing).
+    const auto known = [&](Support s) {
+      return is_obstacle(s) ? static_cast<std::size_t>(obstacle_index(s)) < obstacles.size() : !is_slope(s) || walls.on;
+    };
     const Support a = p.s1[i], b = p.s2[i];
     bool stable = false;
     if (a == support_base)
       stable = !p.container.is_over_aperture(x);
-    else if (a != support_none && b != support_none) {
+    else if (a != support_none && b != support_none && known(a) && known(b)) {
       auto normal = [&](Support s) {
         return support_normal(p, s, is_disk(s) ? p.container.nearest_image_x(p.x[s], x) : 0.0);
       };

@@ -20,6 +20,7 @@
 #include "core/engine/free_fall_group.h"
 #include "core/engine/index_view.h"
 #include "core/engine/near_lists.h"
+#include "core/engine/policies.h"
 #include "core/engine/roll.h"
 #include "core/engine/types.h"
 #include "core/error.h"
@@ -38,20 +39,7 @@ using engine::Candidate, engine::Certificate, engine::Event, engine::Free_fall_g
     engine::Grid_index_view, engine::Growing_buffer, engine::Near_list, engine::Sweep_key, engine::key_less,
     engine::precedes, engine::rests;
 
-// Numeric policies (Deposition_options::numeric): the number type of the
-// constructions and whether the predicates fall back to exact arithmetic.
-struct Filtered_policy {
-  using Real = double;
-  static constexpr bool exact = true;
-};
-struct Plain_policy {
-  using Real = double;
-  static constexpr bool exact = false;
-};
-struct Extended_policy {
-  using Real = long double;
-  static constexpr bool exact = true;
-};
+using engine::Filtered_policy, engine::Plain_policy, engine::Extended_policy;
 
 // Storage one engine run hands on to the next on the same thread (a chain of
 // taps deposits once per tap): the grids' cells and the near lists' entries
@@ -154,7 +142,7 @@ class Engine final : public Engine_base {
   Deposition_result run() {
     setup();
     near_cache_ = true;  // sweeps bound every disk's moves (single steps do not)
-    certify_ = checks_.certificates && engine::dependents_touch(p_, step_bound_);
+    certify_ = checks_.certificates && !rule_.slopes().on() && engine::dependents_touch(p_, step_bound_);
     Deposition_result result;
     std::int64_t idle = 0;
     while (true) {
@@ -303,7 +291,7 @@ class Engine final : public Engine_base {
       give_grid(std::move(all));
     }
     if (group_) far_top_ = engine::far_tops(p_, member, slack_);
-    front_ = 0;  // the base
+    front_ = rule_.slopes().top();  // the base (and the hopper walls)
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
       if (member[i]) {
@@ -395,8 +383,9 @@ class Engine final : public Engine_base {
       // Beyond the query every gap exceeds wake_reach and closes by at most
       // sqrt(2) step_bound_ per sweep (the largest closing rate below, in any
       // direction; a lock-step disk reports itself within wake_reach, on_deviation).
+      const double floor_gap = rule_.slopes().on() ? rule_.slopes().floor_gap(xg, y, rg) : y - rg;
       std::int64_t safe =
-          std::min(safe_sweeps(y - rg, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
+          std::min(safe_sweeps(floor_gap, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
       // The least (gap - margin_) / closing over the disks found: the minimum of
       // their safe_sweeps, floored once (floor and the cap are monotone, so the
       // floor of the minimum is the minimum of the floors: the same schedule).
@@ -427,7 +416,7 @@ class Engine final : public Engine_base {
       else if (q < std::numeric_limits<double>::infinity())
         safe = std::min(safe, floor_sweeps(q));
       if (c >= wake_reach)  // nothing near: the vertical bound may go farther
-        safe = std::min(safe_sweeps(y - rg, step_bound_),
+        safe = std::min(safe_sweeps(floor_gap, step_bound_),
                         std::max(safe, safe_sweeps(y - rg - far_top_[g] - slack_, step_bound_)));
       if (safe >= 1)
         group_->schedule_by(g, sweep_ + safe);
@@ -502,6 +491,9 @@ class Engine final : public Engine_base {
     const Support s = p_.s1[i];
     if (is_disk(s)) {
       roll(i);
+    } else if (is_slope(s)) {
+      gather(i);
+      rule_.slopes().apply_slide(i, rule_.slopes().find_slide(i, s, cand_), Effects{*this, i});
     } else {
       if (s != support_none) start_fall(i);  // a wall alone holds nothing
       fall(i);
@@ -635,6 +627,8 @@ class Engine final : public Engine_base {
       }
     }
     double contact_y = 0;
+    Support slope = support_none, slope_block = support_none;
+    if (rule_.slopes().on()) slope_block = rule_.slopes().fall_ahead(xi, yi, ri, travel, event, contact_y, slope);
     for (const auto& c : cand_) {
       const int k = c.id;
       const double xk = p_.x[k] + c.shift, yk = p_.y[k];
@@ -665,8 +659,8 @@ class Engine final : public Engine_base {
       p_.s2[i] = support_none;
       return false;
     }
-    if (blocker) {
-      p_.s1[i] = blocker->id;
+    if (blocker || slope_block != support_none) {
+      p_.s1[i] = blocker ? blocker->id : slope_block;
       p_.s2[i] = support_none;
       return false;
     }
@@ -681,7 +675,7 @@ class Engine final : public Engine_base {
       ++steps_[i];
       return true;
     }
-    p_.s1[i] = event == Event::base ? support_base : hit_id;
+    p_.s1[i] = event == Event::base ? support_base : event == Event::slope ? slope : hit_id;
     return false;
   }
 
@@ -705,19 +699,17 @@ class Engine final : public Engine_base {
     apply_roll(i, rule_.find_event(i, j, xj, cand_, rng_));
   }
 
-  // What the roll's event e does (Roll_rule::apply), done.
-  void apply_roll(int i, const Roll_event<Real>& e) {
-    struct Effects {
-      Engine& en;
-      int i;
-      void exit() { en.exit_through_aperture(i, en.cand_.contents()); }
-      void move(double nx, double ny) { en.displace(i, nx, ny, en.cand_.contents()); }
-      void fall() { en.start_fall(i); }
-      void set_s1(Support s) { en.p_.s1[i] = s; }
-      void set_s2(Support s) { en.p_.s2[i] = s; }
-    };
-    rule_.apply(i, e, Effects{*this, i});
-  }
+  // What a roll's event does (Roll_rule::apply) or a slide's (Slope_rule::apply_slide), done.
+  struct Effects {
+    Engine& en;
+    int i;
+    void exit() { en.exit_through_aperture(i, en.cand_.contents()); }
+    void move(double nx, double ny) { en.displace(i, nx, ny, en.cand_.contents()); }
+    void fall() { en.start_fall(i); }
+    void set_s1(Support s) { en.p_.s1[i] = s; }
+    void set_s2(Support s) { en.p_.s2[i] = s; }
+  };
+  void apply_roll(int i, const Roll_event<Real>& e) { rule_.apply(i, e, Effects{*this, i}); }
 
   // Moves disk i and releases the disks it supported (docs/protocol.md section
   // 2: after every move, each disk that had the moved disk as a support loses
@@ -882,6 +874,7 @@ std::unique_ptr<Engine_base> make_engine(Packing& packing, const Deposition_opti
 
 Single_stepper::Single_stepper(Packing& packing, const Deposition_options& options) : options_(options) {
   options_.lazy_free_fall = false;
+  obstacles_ = std::make_unique<engine::Obstacles_in_run>(packing);
   engine_ = detail::make_engine(packing, options_);
 }
 Single_stepper::~Single_stepper() = default;
@@ -890,6 +883,7 @@ void Single_stepper::step(int i) { engine_->single_step(i); }
 Deposition_result deposit(Packing& packing, const Deposition_options& options) {
   require_delta(options.delta, "delta");
   if (packing.size() == 0) return {};
+  engine::Obstacles_in_run obstacles(packing);  // (none in a box: nothing done)
   switch (options.numeric) {
     case geo::Numeric_mode::plain_double: return detail::run_engine<Plain_policy>(packing, options);
     case geo::Numeric_mode::extended: return detail::run_engine<Extended_policy>(packing, options);

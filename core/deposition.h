@@ -99,11 +99,15 @@ Deposition_result deposit(Packing& packing, const Deposition_options& options);
 namespace detail {
 class Engine_base;
 }
+namespace engine {
+class Obstacles_in_run;
+}
 
 // Moves single disks one step at a time with the engine's rules (lazy free fall
 // off; the numeric mode of the options is honoured): for tests of individual
 // moves and for diagnostics. The packing is updated in place after every step;
-// removed disks stay in it (and are never moved again).
+// removed disks stay in it (and are never moved again). The container's obstacles
+// are its last disks while the stepper lives (core/engine/walls.h).
 class Single_stepper {
  public:
   Single_stepper(Packing& packing, const Deposition_options& options);
@@ -112,6 +116,7 @@ class Single_stepper {
 
  private:
   Deposition_options options_;
+  std::unique_ptr<engine::Obstacles_in_run> obstacles_;
   std::unique_ptr<detail::Engine_base> engine_;
 };
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/walls.h"
 #include "geometry/spatial_index.h"
 
 namespace silo {
@@ -31,7 +32,19 @@ Packing random_filling(const Container& container, const std::vector<double>& ra
   // filling stays feasible whatever the clearance (large steps delta).
   std::vector<double> inflated(radii);
   for (double& r : inflated) r += 0.5 * gap;
-  const double height = std::max(filling_height(inflated, W, options.packing_fraction), 2 * r_max + 2 * gap);
+  double height = std::max(filling_height(inflated, W, options.packing_fraction), 2 * r_max + 2 * gap);
+  // A hopper or obstacles: the box grows by the area they take (the filling's fraction is of the free area).
+  const Slopes walls = slopes_of(container);
+  if (walls.on) height += 0.5 * (walls.wall[0].x0 * walls.wall[0].top + (W - walls.wall[1].x0) * walls.wall[1].top) / W;
+  for (const Obstacle& o : container.obstacles) height += M_PI * o.radius * o.radius / W;
+  const auto clear_of_container = [&](double x, double y, double r) {
+    for (const Slope& w : walls.wall)
+      if (walls.on && w.gap(x, y) < r + gap) return false;
+    for (const Obstacle& o : container.obstacles)
+      if (std::hypot(x - o.x, y - o.y) < r + o.radius + gap) return false;
+    return true;
+  };
+  const bool box = container.is_box();
   auto index = geo::make_grid_index(W, container.periodic, 2 * r_max + gap + 1e-9, n);
   std::vector<geo::Neighbor> near;
   p.x.reserve(n);
@@ -41,6 +54,7 @@ Packing random_filling(const Container& container, const std::vector<double>& ra
     for (int attempt = 0; attempt < options.max_attempts_per_disk && !placed; ++attempt) {
       const double x = container.periodic ? rng.uniform(0, W) : rng.uniform(r, W - r);
       const double y = rng.uniform(r + gap, std::max(r + gap, height - r));
+      if (!box && !clear_of_container(x, y, r)) continue;
       near.clear();
       index->query({x, y}, r + r_max + gap, -1, near);
       bool free = true;

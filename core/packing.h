@@ -17,10 +17,19 @@ inline constexpr Support support_none = -1;
 inline constexpr Support support_base = -2;
 inline constexpr Support support_left = -3;
 inline constexpr Support support_right = -4;
+// The walls of a hopper (core/walls.h) and the container's fixed obstacle disks:
+// obstacle K (its index in Container::obstacles) is support_obstacle_0 - K.
+inline constexpr Support support_hopper_left = -5;
+inline constexpr Support support_hopper_right = -6;
+inline constexpr Support support_obstacle_0 = -7;
 
 // A support code names a disk (an id) or a wall.
 inline bool is_disk(Support s) { return s >= 0; }
 inline bool is_wall(Support s) { return s == support_left || s == support_right; }
+inline bool is_slope(Support s) { return s == support_hopper_left || s == support_hopper_right; }
+inline bool is_obstacle(Support s) { return s <= support_obstacle_0; }
+inline Support obstacle_support(int k) { return support_obstacle_0 - k; }
+inline int obstacle_index(Support s) { return support_obstacle_0 - s; }
 
 struct Packing {
   Container container;

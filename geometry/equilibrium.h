@@ -9,14 +9,18 @@
 namespace silo::geo {
 
 // A contact normal: either from an obstacle center toward the disk center, or a
-// fixed axis direction (walls: (+1,0) left wall, (-1,0) right wall; base (0,1)).
+// fixed axis direction (walls: (+1,0) left wall, (-1,0) right wall; base (0,1)),
+// or a fixed vector of two doubles taken as exact (an inclined wall's normal).
 struct Contact_normal {
   bool from_point = true;
   Point obstacle;      // used when from_point
   int fx = 0, fy = 0;  // used otherwise, components in {-1, 0, 1}
+  bool is_vector = false;
+  Point v;  // used when is_vector (then from_point is false)
 
-  static Contact_normal disk(Point center) { return {true, center, 0, 0}; }
-  static Contact_normal axis(int fx, int fy) { return {false, {}, fx, fy}; }
+  static Contact_normal disk(Point center) { return {true, center, 0, 0, false, {}}; }
+  static Contact_normal axis(int fx, int fy) { return {false, {}, fx, fy, false, {}}; }
+  static Contact_normal vector(double vx, double vy) { return {false, {}, 0, 0, true, {vx, vy}}; }
 };
 
 // True iff (0, 1) lies in the closed cone {s a + t b : s, t >= 0}. `Exact`

@@ -23,6 +23,9 @@ namespace detail {
 int orientation_exact(Point p, Point q, Point r);
 int compare_squared_distance_exact(Point p, Point q, double d2);
 int dot_sign_exact(Point apex, Point p, Point q);
+// Exact signs of cross(a1 - a0, b1 - b0) and dot(a1 - a0, b1 - b0) (rational arithmetic).
+int cross_of_differences(Point a1, Point a0, Point b1, Point b0);
+int dot_of_differences(Point a1, Point a0, Point b1, Point b0);
 inline int sign(double v) { return (v > 0) - (v < 0); }
 }  // namespace detail
 

@@ -18,6 +18,7 @@
 #include "core/check.h"
 #include "core/deposition.h"
 #include "core/engine/turn.h"
+#include "core/engine/walls.h"
 #include "core/engine/types.h"
 #include "core/packing.h"
 #include "core/random.h"
@@ -47,6 +48,9 @@ struct Roll_event {
   bool base_block = false, wall_block = false;
   int blocker = -1, eq_blocker = -1;
   Support wall = support_none;  // the wall the roll moves toward
+  // A hopper wall touched that the motion goes into, or met on the arc (core/engine/walls.h).
+  bool slope_block = false;
+  Support slope = support_none;
   // Otherwise the first event along the arc. (angle: its angle where the search
   // needed it; an event taken on a certain comparison leaves it as it was,
   // turn_verdict. Nothing after the search reads it.)
@@ -127,7 +131,7 @@ class Roll_rule {
   Roll_rule(const Packing& p, const Deposition_options& o)
       : p_(p), tol_(o.tolerances.contact), dir_tol_(o.tolerances.direction),
         tangent_angle_(o.tolerances.tangent_angle), delta_(o.delta), width_(p.container.width),
-        periodic_(p.container.periodic) {
+        periodic_(p.container.periodic), slopes_(p, o) {
     if (p.container.aperture > 0.0) {
       hole_lo_ = p.container.aperture_lo();
       hole_hi_ = p.container.aperture_hi();
@@ -138,6 +142,9 @@ class Roll_rule {
     slack_ = slack;
     r_max_ = r_max;
   }
+
+  // The hopper walls' part of the moves (core/engine/walls.h).
+  const Slope_rule<Policy>& slopes() const { return slopes_; }
 
   // p_.container.is_over_aperture(x), its bounds computed once (no aperture: nothing is over it).
   bool over_aperture(double x) const { return x > hole_lo_ && x < hole_hi_; }
@@ -437,6 +444,7 @@ class Roll_rule {
       }
       e.wall = dir < 0 ? support_right : support_left;
     }
+    if (slopes_.on()) slopes_.roll_ahead(xi, yi, ri, e, tx, ty, order);
     // The base level y = r_i, reachable only when the support's center is below it.
     const Base_ahead b = base_ahead(yi, ri);
     if (b.touching) {
@@ -480,9 +488,18 @@ class Roll_rule {
       fx.set_s2(e.wall);
       return;
     }
+    if (e.slope_block && geo::is_in_equilibrium<exact>({xi, yi}, normal_of(j, e.xj - p_.x[j]), normal_of(e.slope, 0))) {
+      fx.set_s2(e.slope);
+      return;
+    }
     if (e.blocker >= 0) {
       // Trap 3: continue on the disk that blocks, not on the one that is blocked.
       fx.set_s1(e.blocker);
+      fx.set_s2(support_none);
+      return;
+    }
+    if (e.slope_block) {  // it slides down the hopper wall
+      fx.set_s1(e.slope);
       fx.set_s2(support_none);
       return;
     }
@@ -517,6 +534,10 @@ class Roll_rule {
         if (geo::is_in_equilibrium<exact>({nx, ny}, normal_of(j, image_shift(j, nx)), normal_of(e.wall, 0)))
           fx.set_s2(e.wall);
         break;
+      case Event::slope:  // not held: it keeps j, and the next roll, blocked by the wall, slides
+        if (geo::is_in_equilibrium<exact>({nx, ny}, normal_of(j, image_shift(j, nx)), normal_of(e.slope, 0)))
+          fx.set_s2(e.slope);
+        break;
       case Event::disk: {
         const double xk = p_.x[e.hit] + e.hit_shift;
         if (geo::is_held_by_disks<exact>({nx, ny}, {p_.x[j] + image_shift(j, nx), p_.y[j]}, {xk, p_.y[e.hit]})) {
@@ -543,6 +564,7 @@ class Roll_rule {
   bool periodic_;
   double slack_ = 0, r_max_ = 0;
   double hole_lo_ = std::numeric_limits<double>::infinity(), hole_hi_ = -std::numeric_limits<double>::infinity();
+  Slope_rule<Policy> slopes_;
   Step_angle<Real> step_angle_;
   std::vector<Deferred> defer_;  // the candidates whose crossings find_event searches (it only grows)
 };

@@ -13,7 +13,7 @@
 
 namespace silo::engine {
 
-enum class Event { none, step, support_end, disk, wall, base };
+enum class Event { none, step, support_end, disk, wall, base, slope };  // slope: a hopper wall
 
 struct Candidate {
   int id;

@@ -1,0 +1,213 @@
+// Containers beyond the flat box (docs/containers.md): hopper walls and fixed
+// obstacles in the engine, against hand-computed positions, and the closed-cone
+// test with a wall's normal at its boundary cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/deposition.h"
+#include "core/discharge.h"
+#include "core/filling.h"
+#include "core/random.h"
+#include "core/walls.h"
+#include "geometry/equilibrium.h"
+
+namespace silo {
+namespace {
+
+constexpr double delta = 0.0062;
+
+Deposition_options opts() {
+  Deposition_options o;
+  o.delta = delta;
+  return o;
+}
+
+// Width 10, a 45-degree hopper whose flat bottom (3, 7) is closed.
+Packing hopper45() {
+  Packing p;
+  p.container.width = 10;
+  p.container.wall_angle = 45;
+  p.container.hopper_outlet = 4;
+  return p;
+}
+
+TEST(Hopper, WallsOfTheContainer) {
+  const Slopes s = slopes_of(hopper45().container);
+  ASSERT_TRUE(s.on);
+  EXPECT_EQ(s.wall[0].x0, 3.0);
+  EXPECT_EQ(s.wall[1].x0, 7.0);
+  EXPECT_NEAR(s.wall[0].top, 3.0, 1e-15);
+  EXPECT_NEAR(s.wall[0].ux, std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(s.wall[1].ux, -std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(s.wall[0].dx, std::sqrt(0.5), 1e-15);   // down the left wall: to the right
+  EXPECT_NEAR(s.wall[1].dx, -std::sqrt(0.5), 1e-15);  // down the right wall: to the left
+  EXPECT_NEAR(s.wall[0].gap(2, 1), 0.0, 1e-15);       // (2, 1) is on the left wall
+  EXPECT_FALSE(slopes_of(Packing{}.container).on);
+}
+
+// The corner of the flat bottom and a 45-degree wall: y = r, x = xl + r tan(22.5 deg).
+void expect_in_left_corner(const Packing& p, int i) {
+  EXPECT_NEAR(p.x[i], 3 + 0.5 * std::tan(M_PI / 8), 1e-12);
+  EXPECT_EQ(p.y[i], 0.5);
+  EXPECT_EQ(p.s1[i], support_base);
+}
+
+TEST(Hopper, ADiskSlidingDownA45DegreeWallStopsInTheCorner) {
+  Packing p = hopper45();
+  const double c = std::sqrt(0.5);
+  // On the left wall, its foot 2 up the wall from the lower end (3, 0).
+  p.add_disk(3 - 2 * c + 0.5 * c, 2 * c + 0.5 * c, 0.5, support_hopper_left);
+  const auto res = deposit(p, opts());
+  ASSERT_EQ(p.size(), 1u);
+  expect_in_left_corner(p, 0);
+  // About (2 - r tan(22.5 deg)) / delta slides.
+  EXPECT_NEAR(static_cast<double>(res.stats.moves), (2 - 0.5 * std::tan(M_PI / 8)) / delta, 3);
+  EXPECT_TRUE(check_packing(p).valid());
+}
+
+TEST(Hopper, AFallMeetsTheWallAndSlides) {
+  Packing p = hopper45();
+  p.add_disk(2, 5, 0.5);
+  Single_stepper s(p, opts());
+  // The wall's contact line (x - 3) c + y c = 0.5 at x = 2: y = 1 + 0.5 sqrt(2).
+  for (int k = 0; k < 2000 && p.s1[0] == support_none; ++k) s.step(0);
+  EXPECT_EQ(p.s1[0], support_hopper_left);
+  EXPECT_EQ(p.x[0], 2.0);
+  EXPECT_NEAR(p.y[0], 1 + 0.5 * std::sqrt(2.0), 1e-14);
+  for (int k = 0; k < 2000 && p.s1[0] != support_base; ++k) s.step(0);
+  expect_in_left_corner(p, 0);
+}
+
+TEST(Hopper, HeldByTheWallAndADisk) {
+  Packing p = hopper45();
+  p.add_disk(3 + 0.5 * std::tan(M_PI / 8), 0.5, 0.5, support_base);  // in the corner
+  p.add_disk(1.2, 3.0, 0.5);
+  deposit(p, opts());
+  // On the wall's contact line x + y = 3 + 0.5 sqrt(2), at distance 1 from disk 0.
+  const double a = 3 + 0.5 * std::sqrt(2.0), x0 = p.x[0], y0 = 0.5;
+  // x + y = a, (x - x0)^2 + (y - y0)^2 = 1: with u = x - x0, u^2 + (a - x0 - y0 - u)^2 = 1.
+  const double k = a - x0 - y0, u = (k - std::sqrt(2 - k * k)) / 2;
+  EXPECT_NEAR(p.x[1], x0 + u, 1e-9);
+  EXPECT_NEAR(p.y[1], a - x0 - u, 1e-9);
+  EXPECT_EQ(p.s1[1], support_hopper_left);
+  EXPECT_EQ(p.s2[1], 0);
+  EXPECT_TRUE(check_packing(p).valid());
+}
+
+TEST(Hopper, OutletTheWholeBottomLetsDisksOut) {
+  Packing p = hopper45();
+  p.container.aperture = 4;  // D = b: the walls end at the outlet's edges
+  p.add_disk(2, 5, 0.5);
+  p.add_disk(8.5, 6, 0.5);
+  const auto res = deposit(p, opts());
+  EXPECT_EQ(p.size(), 0u);
+  EXPECT_EQ(res.removed.size(), 2u);
+}
+
+TEST(Obstacle, ADiskFallingOnItsTopRollsOffTheSideItIsOn) {
+  for (const double dx : {0.1, -0.1}) {
+    Packing p;
+    p.container.width = 10;
+    p.container.obstacles.push_back({5, 2, 0.5});
+    p.add_disk(5 + dx, 6, 0.5);
+    deposit(p, opts());
+    ASSERT_EQ(p.size(), 1u);
+    // It leaves the obstacle at its center height, R = 1 to the side, and falls to the base.
+    EXPECT_EQ(p.x[0], dx > 0 ? 6.0 : 4.0);
+    EXPECT_EQ(p.y[0], 0.5);
+    EXPECT_EQ(p.s1[0], support_base);
+    EXPECT_EQ(p.container.obstacles.size(), 1u);
+  }
+}
+
+TEST(Obstacle, RestsOnTwoObstaclesWithTheirSupportCodes) {
+  Packing p;
+  p.container.width = 10;
+  p.container.obstacles.push_back({4.2, 1, 0.5});
+  p.container.obstacles.push_back({5.8, 1, 0.5});
+  p.add_disk(5, 4, 0.5);
+  deposit(p, opts());
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.x[0], 5.0);
+  EXPECT_NEAR(p.y[0], 1.6, 1e-14);  // 1 + sqrt(1 - 0.8^2)
+  EXPECT_EQ(p.s1[0], obstacle_support(0));
+  EXPECT_EQ(p.s2[0], obstacle_support(1));
+  EXPECT_TRUE(check_packing(p).valid());
+  // A redeposit keeps it: the codes read back as the obstacles, which hold it.
+  const double y = p.y[0];
+  const auto res = deposit(p, opts());
+  EXPECT_EQ(res.stats.moves, 0);
+  EXPECT_EQ(p.y[0], y);
+  EXPECT_EQ(p.s1[0], obstacle_support(0));
+}
+
+TEST(Obstacle, CheckSeesAnOverlap) {
+  Packing p;
+  p.container.width = 10;
+  p.container.obstacles.push_back({5, 2, 0.5});
+  p.add_disk(5.5, 2, 0.5, support_base);
+  const Check_report rep = check_packing(p);
+  EXPECT_NEAR(rep.max_overlap, 0.5, 1e-15);
+  EXPECT_FALSE(rep.valid());
+}
+
+// The closed cone of a hopper wall's normal (exact vector) and a disk's: a disk
+// on the left wall is held by a support whose normal is vertical or tilted left.
+TEST(HopperCone, BoundaryCasesWithAWallAndADisk) {
+  const Slopes s = slopes_of(hopper45().container);
+  const auto wall = geo::Contact_normal::vector(s.wall[0].nx, s.wall[0].ny);
+  const geo::Point c{4, 2};
+  const auto below = [&](double x) { return geo::Contact_normal::disk({x, 1}); };
+  EXPECT_TRUE(geo::is_in_equilibrium(c, wall, below(4)));                          // exactly below: closed cone
+  EXPECT_TRUE(geo::is_in_equilibrium(c, wall, below(std::nextafter(4.0, 5.0))));   // normal tilted left
+  EXPECT_FALSE(geo::is_in_equilibrium(c, wall, below(std::nextafter(4.0, 3.0))));  // tilted right, by an ulp
+  EXPECT_TRUE(geo::is_in_equilibrium(c, below(4), wall));                          // either order
+  // The right wall's normal tilts the other way.
+  const auto right = geo::Contact_normal::vector(s.wall[1].nx, s.wall[1].ny);
+  EXPECT_TRUE(geo::is_in_equilibrium(c, right, below(4)));
+  EXPECT_TRUE(geo::is_in_equilibrium(c, right, below(std::nextafter(4.0, 3.0))));
+  EXPECT_FALSE(geo::is_in_equilibrium(c, right, below(std::nextafter(4.0, 5.0))));
+  // Both walls: held (a disk wedged between them).
+  EXPECT_TRUE(geo::is_in_equilibrium(c, wall, right));
+  // The wall and the base: held; the wall and its own direction's parallel: a ray, not vertical.
+  EXPECT_TRUE(geo::is_in_equilibrium(c, wall, geo::Contact_normal::axis(0, 1)));
+  EXPECT_FALSE(geo::is_in_equilibrium(c, wall, geo::Contact_normal::vector(2 * s.wall[0].nx, 2 * s.wall[0].ny)));
+  // Normals exactly opposite span a line, not vertical (the wall is inclined).
+  EXPECT_FALSE(geo::is_in_equilibrium(c, wall, geo::Contact_normal::vector(-s.wall[0].nx, -s.wall[0].ny)));
+}
+
+// A small hopper with an obstacle over the outlet: the deposit is a valid
+// packing (walls and obstacle included); opening the outlet lets disks out and
+// the rest is valid again; the obstacle never moves.
+TEST(Containers, HopperWithAnObstacleDepositsAndDischarges) {
+  Container c;
+  c.width = 12;
+  c.wall_angle = 30;
+  c.hopper_outlet = 3;
+  c.aperture_x = 5.5;
+  c.obstacles.push_back({5.5, 2.2, 0.6});
+  Rng rng(3, 0);
+  Packing p = random_filling(c, std::vector<double>(150, 0.5), Filling_options{}, rng);
+  ASSERT_EQ(p.size(), 150u);
+  deposit(p, opts());
+  const Check_report rep = check_packing(p);
+  EXPECT_TRUE(rep.valid()) << rep.max_overlap << " " << rep.max_support_gap << " " << rep.unstable.size();
+  int on_walls = 0, on_obstacle = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (const Support s : {p.s1[i], p.s2[i]}) {
+      on_walls += is_slope(s);
+      on_obstacle += s == obstacle_support(0);
+    }
+  EXPECT_GT(on_walls, 0);
+  EXPECT_GT(on_obstacle, 0);
+  const auto res = discharge(p, 3, opts());
+  EXPECT_GT(res.removed.size(), 0u);
+  EXPECT_EQ(p.size() + res.removed.size(), 150u);
+  EXPECT_TRUE(check_packing(p).valid());
+  EXPECT_EQ(p.container.obstacles[0].y, 2.2);
+}
+
+}  // namespace
+}  // namespace silo
