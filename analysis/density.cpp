@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/parallel.h"
 #include "core/validate.h"
@@ -17,12 +18,6 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double infinity = std::numeric_limits<double>::infinity();
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return io::format_double(v);
-}
 
 // Number of steps of `step` covering [0, range): the last one may be partial.
 int steps_covering(double range, double step) {
@@ -73,7 +68,7 @@ double require_sector_opening(double dtheta, std::string_view name) {
   require_positive(dtheta, name);
   const double n = 180.0 / dtheta;
   if (n > 1e6 || std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n))
-    throw Error(std::string(name) + " = " + number(dtheta) +
+    throw Error(std::string(name) + " = " + format_number(dtheta) +
                 " must divide 180 degrees into a whole number of sectors (at most 1000000)");
   return dtheta;
 }
@@ -82,17 +77,17 @@ void check_density_parameters(const Density_parameters& params, const Container&
                               Parameter_style style) {
   auto name = [style](std::string_view field) { return parameter_name(field, style); };
   if (!(container.width > 0.0) || !std::isfinite(container.width))
-    throw Error("width " + number(container.width) + " is not a positive number");
+    throw Error("width " + format_number(container.width) + " is not a positive number");
   if (!(height > 0.0) || !std::isfinite(height))
-    throw Error(name("height") + ": sampling height " + number(height) + " is not a positive number");
+    throw Error(name("height") + ": sampling height " + format_number(height) + " is not a positive number");
   if (is_ring_family(params.family) || params.family == Density_family::column) {
     if (!(params.rho > 0.0) || !std::isfinite(params.rho))
-      throw Error(name("rho") + ": " + number(params.rho) + " is not a positive number");
+      throw Error(name("rho") + ": " + format_number(params.rho) + " is not a positive number");
   }
   if (is_sector_family(params.family)) require_sector_opening(params.dtheta, name("dtheta"));
   if (params.family == Density_family::column) {
     if (!(params.aperture > 0.0) || !std::isfinite(params.aperture))
-      throw Error(name("aperture") + ": column width " + number(params.aperture) + " is not a positive number");
+      throw Error(name("aperture") + ": column width " + format_number(params.aperture) + " is not a positive number");
   }
   // The work and memory of a map follow its cell count: bound it before building anything.
   if (is_ring_family(params.family) || params.family == Density_family::column) {
@@ -101,9 +96,9 @@ void check_density_parameters(const Density_parameters& params, const Container&
                                                                        : height;
     const double cells = std::ceil(range / params.rho);
     if (!(cells <= static_cast<double>(max_density_cells)))
-      throw Error(name("rho") + ": " + number(params.rho) + " gives " + number(cells) + " cells over " + number(range) +
-                  " (at most " + std::to_string(max_density_cells) + "); use " + name("rho") +
-                  " >= " + number(range / static_cast<double>(max_density_cells)));
+      throw Error(name("rho") + ": " + format_number(params.rho) + " gives " + format_number(cells) + " cells over " +
+                  format_number(range) + " (at most " + std::to_string(max_density_cells) + "); use " + name("rho") +
+                  " >= " + format_number(range / static_cast<double>(max_density_cells)));
   }
 }
 
@@ -238,8 +233,8 @@ std::vector<std::int64_t> Density_accumulator::cell_counts(const Packing& packin
 
 void Density_accumulator::add(const Packing& packing, std::span<const std::int64_t> counts) {
   if (packing.container.width != map_.container.width)
-    throw Error("packing " + std::to_string(n_) + ": width " + number(packing.container.width) + " differs from " +
-                number(map_.container.width));
+    throw Error("packing " + std::to_string(n_) + ": width " + format_number(packing.container.width) +
+                " differs from " + format_number(map_.container.width));
   if (counts.size() != map_.cells.size())
     throw Error("density: " + std::to_string(counts.size()) + " cell counts for " + std::to_string(map_.cells.size()) +
                 " cells");
@@ -344,7 +339,7 @@ Checked_density_request check_density_request(const Density_request& request, Pa
   c.params.family = parse_density_family(request.family, style);
   c.length_scale = length_scale_of_unit(request.unit, style);
   auto positive = [&](const std::optional<double>& v, std::string_view field) {
-    if (v && !(*v > 0.0)) throw Error(name(field) + ": " + io::format_double(*v) + " is not a positive number");
+    if (v && !(*v > 0.0)) throw Error(name(field) + ": " + format_double(*v) + " is not a positive number");
   };
   positive(request.rho, "rho");
   // dtheta is checked with the sectors' other rules (require_sector_opening), only where it is used.
@@ -365,11 +360,11 @@ Density_map density_of_packings(std::span<const Packing> packings, std::span<con
     // One ensemble, one container: every packing must have the first one's.
     const Container &c = packings[k].container, &c0 = packings.front().container;
     if (c.width != c0.width)
-      throw Error(sources[k] + ": width " + io::format_double(c.width) + " differs from " +
-                  io::format_double(c0.width) + " of " + sources.front());
+      throw Error(sources[k] + ": width " + format_double(c.width) + " differs from " + format_double(c0.width) +
+                  " of " + sources.front());
     if (c.aperture != c0.aperture)
-      throw Error(sources[k] + ": aperture " + io::format_double(c.aperture) + " differs from " +
-                  io::format_double(c0.aperture) + " of " + sources.front() + " (average one aperture at a time)");
+      throw Error(sources[k] + ": aperture " + format_double(c.aperture) + " differs from " +
+                  format_double(c0.aperture) + " of " + sources.front() + " (average one aperture at a time)");
     if (c.periodic != c0.periodic)
       throw Error(sources[k] + ": periodic=" + (c.periodic ? "1" : "0") + " differs from " + sources.front());
   }
@@ -393,11 +388,11 @@ constexpr std::string_view csv_columns =
 void append_rows(std::string& out, const Density_map& map, double s, std::string_view stage) {
   const Density_table t = density_table(map, s);
   for (std::size_t c = 0; c < t.size(); ++c) {
-    out += t.family + "," + std::to_string(t.index[c]) + "," + number(t.r_in[c]) + "," + number(t.r_out[c]) + "," +
-           number(t.theta_lo[c]) + "," + number(t.theta_hi[c]) + "," + number(t.x_lo[c]) + "," + number(t.x_hi[c]) +
-           "," + number(t.y_lo[c]) + "," + number(t.y_hi[c]) + "," + number(t.area[c]) + "," +
-           std::to_string(t.n_configs[c]) + "," + number(t.density[c]) + "," + number(t.density_sem[c]) + "," +
-           number(t.phi[c]);
+    out += t.family + "," + std::to_string(t.index[c]) + "," + format_number(t.r_in[c]) + "," +
+           format_number(t.r_out[c]) + "," + format_number(t.theta_lo[c]) + "," + format_number(t.theta_hi[c]) + "," +
+           format_number(t.x_lo[c]) + "," + format_number(t.x_hi[c]) + "," + format_number(t.y_lo[c]) + "," +
+           format_number(t.y_hi[c]) + "," + format_number(t.area[c]) + "," + std::to_string(t.n_configs[c]) + "," +
+           format_number(t.density[c]) + "," + format_number(t.density_sem[c]) + "," + format_number(t.phi[c]);
     if (!stage.empty()) out += "," + std::string(stage);
     out += "\n";
   }

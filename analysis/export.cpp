@@ -4,13 +4,12 @@
 #include <map>
 
 #include "analysis/arches.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 
 namespace silo::analysis {
 
 namespace {
-
-using io::format_double;
 
 double top_of(const Packing& p) {
   double top = 1.0;

@@ -11,7 +11,7 @@
 
 #include "analysis/packing_fraction.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/validate.h"
 #include "geometry/cell_area.h"
 
@@ -83,15 +83,16 @@ void check_region(const Packing& p, const Structure_options& o, Region_box& box)
   if (!std::isnan(o.y_top)) {
     y_top = require_finite(o.y_top, "structure: y_top");
     if (y_top < top)
-      throw Error("structure: y_top = " + value_text(y_top) + " is below the highest disk top " + value_text(top));
+      throw Error("structure: y_top = " + format_number(y_top) + " is below the highest disk top " +
+                  format_number(top));
   }
   box = {0.0, p.container.width, 0.0, y_top};
   for (std::size_t i = 0; i < n; ++i) {
     const bool x_inside = p.container.periodic || (p.x[i] >= 0 && p.x[i] <= p.container.width);
     if (!std::isfinite(p.x[i]) || !x_inside || !(p.y[i] >= 0) || !(p.r[i] > 0))
-      throw Error("structure: disk " + std::to_string(i) + " (x = " + value_text(p.x[i]) +
-                  ", y = " + value_text(p.y[i]) + ", r = " + value_text(p.r[i]) + ") does not lie in the region [0, " +
-                  value_text(box.x_hi) + "] x [0, " + value_text(box.y_hi) + "]");
+      throw Error("structure: disk " + std::to_string(i) + " (x = " + format_number(p.x[i]) + ", y = " +
+                  format_number(p.y[i]) + ", r = " + format_number(p.r[i]) + ") does not lie in the region [0, " +
+                  format_number(box.x_hi) + "] x [0, " + format_number(box.y_hi) + "]");
   }
 }
 
@@ -316,8 +317,6 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
 
 namespace {
 
-std::string number(double v) { return std::isnan(v) ? "nan" : io::format_double(v); }
-
 std::string body_name(Support j) {
   if (j == support_left) return "left";
   if (j == support_right) return "right";
@@ -343,11 +342,11 @@ std::string format_structure_disks_csv(const Packing& p, const Packing_structure
          "walls\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto m = s.region_mask[i];
-    out << i << ',' << number(p.x[i]) << ',' << number(p.y[i]) << ',' << number(p.r[i]) << ',' << number(s.cell_area[i])
-        << ',' << number(s.local_phi[i]) << ',' << int(s.free_surface[i]) << ',' << s.coordination[i] << ','
-        << s.wall_contacts[i] << ',' << s.base_contacts[i] << ',' << number(s.psi6[i]) << ',' << s.arch[i] << ','
-        << ((m & bit(Structure_region::bulk)) ? 1 : 0) << ',' << ((m & bit(Structure_region::cone)) ? 1 : 0) << ','
-        << ((m & bit(Structure_region::walls)) ? 1 : 0) << '\n';
+    out << i << ',' << format_number(p.x[i]) << ',' << format_number(p.y[i]) << ',' << format_number(p.r[i]) << ','
+        << format_number(s.cell_area[i]) << ',' << format_number(s.local_phi[i]) << ',' << int(s.free_surface[i]) << ','
+        << s.coordination[i] << ',' << s.wall_contacts[i] << ',' << s.base_contacts[i] << ','
+        << format_number(s.psi6[i]) << ',' << s.arch[i] << ',' << ((m & bit(Structure_region::bulk)) ? 1 : 0) << ','
+        << ((m & bit(Structure_region::cone)) ? 1 : 0) << ',' << ((m & bit(Structure_region::walls)) ? 1 : 0) << '\n';
   }
   return out.str();
 }
@@ -357,8 +356,9 @@ std::string format_structure_contacts_csv(const Packing_structure& s) {
   out << "i,j,shift_x,nx,ny,px,py,gap\n";
   for (const auto* list : {&s.contacts, &s.boundary_contacts})
     for (const Contact& c : *list)
-      out << c.i << ',' << body_name(c.j) << ',' << number(c.shift_x) << ',' << number(c.nx) << ',' << number(c.ny)
-          << ',' << number(c.px) << ',' << number(c.py) << ',' << number(c.gap) << '\n';
+      out << c.i << ',' << body_name(c.j) << ',' << format_number(c.shift_x) << ',' << format_number(c.nx) << ','
+          << format_number(c.ny) << ',' << format_number(c.px) << ',' << format_number(c.py) << ','
+          << format_number(c.gap) << '\n';
   return out.str();
 }
 
@@ -368,8 +368,8 @@ std::string format_structure_cells_csv(const Packing_structure& s) {
   const geo::Power_cells& c = s.cells;
   for (std::size_t k = 0; k < c.size(); ++k)
     for (std::size_t v = c.offset[k]; v < c.offset[k + 1]; ++v)
-      out << k << ',' << (v - c.offset[k]) << ',' << number(c.vertex[v].x) << ',' << number(c.vertex[v].y) << ','
-          << side_name(c.edge_bound[v]) << '\n';
+      out << k << ',' << (v - c.offset[k]) << ',' << format_number(c.vertex[v].x) << ',' << format_number(c.vertex[v].y)
+          << ',' << side_name(c.edge_bound[v]) << '\n';
   return out.str();
 }
 

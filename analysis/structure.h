@@ -126,7 +126,7 @@ Packing_structure analyse_structure(const Packing& packing, const Arch_report& a
                                     const Structure_options& options = {});
 Packing_structure analyse_structure(const Packing& packing, const Structure_options& options = {});
 
-// CSV text, numbers round-trip exact (io::format_double), NaN written as "nan":
+// CSV text, numbers round-trip exact (format_double), NaN written as "nan":
 // disks:    id,x,y,r,cell_area,local_phi,free_surface,coordination,wall_contacts,base_contacts,psi6,arch,
 //           bulk,cone,walls   (the last three: 1 if the center lies in that region)
 // contacts: i,j,shift_x,nx,ny,px,py,gap   (j a disk id, or left / right / base)

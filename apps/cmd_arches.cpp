@@ -10,7 +10,7 @@
 #include "apps/commands.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
-#include "study/reports.h"
+#include "study/command_json.h"
 
 namespace silo::app {
 

@@ -5,10 +5,10 @@
 #include "apps/commands.h"
 #include "core/check.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/packing_io.h"
 #include "core/validate.h"
-#include "study/reports.h"
+#include "study/command_json.h"
 
 namespace silo::app {
 namespace {
@@ -24,7 +24,7 @@ void run_check(const std::string& in, double tolerance) {
     // Amounts in shortest round-trip form (8.9e-16 stays 8.9e-16, 1e308 stays short), with the disks named.
     std::string why;
     if (rep.max_overlap > tolerance) {
-      why = "overlap " + io::format_double(rep.max_overlap) + " ";
+      why = "overlap " + format_double(rep.max_overlap) + " ";
       if (rep.worst_overlap_a < 0)
         why += "of the container";
       else if (rep.worst_overlap_b < 0)
@@ -32,11 +32,11 @@ void run_check(const std::string& in, double tolerance) {
       else
         why += "between disks " + std::to_string(rep.worst_overlap_a) + " and " + std::to_string(rep.worst_overlap_b);
     } else if (rep.max_support_gap > tolerance) {
-      why = "support gap " + io::format_double(rep.max_support_gap) + " at disk " + std::to_string(rep.worst_gap_disk);
+      why = "support gap " + format_double(rep.max_support_gap) + " at disk " + std::to_string(rep.worst_gap_disk);
     } else {
       why = std::to_string(rep.unstable.size()) + " unstable disk(s), first " + std::to_string(rep.unstable[0]);
     }
-    throw Error(in + ": invalid packing: " + why + " (tolerance " + io::format_double(tolerance) + ")");
+    throw Error(in + ": invalid packing: " + why + " (tolerance " + format_double(tolerance) + ")");
   }
 }
 

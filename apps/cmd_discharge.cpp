@@ -9,8 +9,8 @@
 #include "apps/progress.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "study/command_json.h"
 #include "study/commands.h"
-#include "study/reports.h"
 
 namespace silo::app {
 namespace {

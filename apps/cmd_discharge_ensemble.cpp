@@ -1,7 +1,6 @@
 // silo discharge-ensemble: discharge every stored deposit of an ensemble once,
 // in parallel and resumably (study/discharge_folder.h); writes the outputs and a
 // manifest CSV into --out, prints the ensemble statistics as JSON on stdout.
-#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +13,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/validate.h"
+#include "study/command_json.h"
 #include "study/discharge_folder.h"
 #include "study/mpi/mpi_runner.h"
 #include "study/work_job.h"
@@ -33,11 +33,14 @@ struct Ensemble_args {
   Engine_flags engine;
 };
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 nlohmann::json to_json(const Avalanche_statistics& s) {
-  return {{"runs", s.runs}, {"mean", number_or_null(s.mean)}, {"sem", number_or_null(s.sem)}, {"min", s.min},
-          {"max", s.max},   {"bin_width", s.bin_width},       {"histogram", s.histogram}};
+  return {{"runs", s.runs},
+          {"mean", study::number_or_null(s.mean)},
+          {"sem", study::number_or_null(s.sem)},
+          {"min", s.min},
+          {"max", s.max},
+          {"bin_width", s.bin_width},
+          {"histogram", s.histogram}};
 }
 
 struct Discharge_inputs {
@@ -97,7 +100,7 @@ void run_ensemble(const Ensemble_args& a) {
   j["runs"] = st.runs;
   j["resumed"] = resumed;
   j["clogged"] = st.clogged;
-  j["clogging_fraction"] = number_or_null(st.clogging_fraction);
+  j["clogging_fraction"] = study::number_or_null(st.clogging_fraction);
   j["avalanche"] = to_json(st.all);
   j["avalanche_clogged"] = to_json(st.clogged_runs);
   std::cout << j.dump() << "\n";

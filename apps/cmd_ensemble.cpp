@@ -9,11 +9,12 @@
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/validate.h"
 #include "study/ensemble_folder.h"
 #include "study/mpi/mpi_runner.h"
@@ -84,7 +85,7 @@ study::Ensemble_folder_options folder_options(const Ensemble_args& a) {
     if (p.size() == 0) throw Error(a.in + ": has no disks");
     io::require_inside_and_disjoint(p, a.in);  // the chains move these disks: the strict tolerance
     if (p.container.aperture > 0)
-      throw Error(a.in + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
+      throw Error(a.in + ": has aperture " + format_double(p.container.aperture) + "; tapping needs a closed base");
     o.start_description = "file fnv1a=" + io::content_hash(text);
     o.start.packing = std::move(p);
   } else {

@@ -12,20 +12,20 @@
 #include <memory>
 
 #include "apps/commands.h"
-#include "study/series_report.h"
+#include "study/csv_series_stats.h"
 
 namespace silo::app {
 
 namespace {
 
-void run_stats(const study::Series_report_options& o) {
-  const study::Series_report r = study::series_report(o);
+void run_stats(const study::Csv_series_options& o) {
+  const study::Csv_series_stats r = study::csv_series_stats(o);
   for (const auto& w : r.warnings) std::cerr << w << "\n";
   std::cout << r.json << "\n";
 }
 
 void setup(CLI::App& app) {
-  auto o = std::make_shared<study::Series_report_options>();
+  auto o = std::make_shared<study::Csv_series_options>();
   app.add_option("--in", o->input, "CSV file: a header row, then one row per tap or stored deposit")->required();
   app.add_option("--column", o->column, "Column to analyse (e.g. phi_bulk)")->required();
   app.add_option("--tap-column", o->tap_column,

@@ -1,5 +1,5 @@
 // `silo structure --in PACKING --out DIR`: the per-disk structure of one packing
-// (study/structure_report.h: the files written; docs/structure.md).
+// (study/packing_structure_files.h: the files written; docs/structure.md).
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -8,7 +8,7 @@
 #include "analysis/structure.h"
 #include "apps/commands.h"
 #include "core/validate.h"
-#include "study/structure_report.h"
+#include "study/packing_structure_files.h"
 
 namespace silo::app {
 
@@ -28,7 +28,7 @@ void run_structure(const Structure_flags& f) {
   o.wall_band = require_non_negative(f.wall_band, "--wall-band");
   o.bulk_margin = require_non_negative(f.bulk_margin, "--bulk-margin");
 
-  study::write_structure_report(f.in, o, f.out);
+  study::write_packing_structure_files(f.in, o, f.out);
 }
 
 void setup(CLI::App& cmd) {

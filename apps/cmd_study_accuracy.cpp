@@ -10,6 +10,7 @@
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "study/accuracy_study.h"
 
@@ -29,10 +30,10 @@ struct Study_args {
 std::string command_line(const Study_args& a) {
   const auto& s = a.study;
   std::ostringstream c;
-  c << "silo study-accuracy --n " << s.n << " --width " << io::format_double(s.width) << " --deposits " << s.chains
-    << " --taps " << s.taps << " --skip-taps " << s.skip_taps << " --amplitude " << io::format_double(s.amplitude)
-    << " --aperture " << io::format_double(s.aperture) << " --seed " << s.seed << " --threads " << s.threads
-    << " --out " << a.out;
+  c << "silo study-accuracy --n " << s.n << " --width " << format_double(s.width) << " --deposits " << s.chains
+    << " --taps " << s.taps << " --skip-taps " << s.skip_taps << " --amplitude " << format_double(s.amplitude)
+    << " --aperture " << format_double(s.aperture) << " --seed " << s.seed << " --threads " << s.threads << " --out "
+    << a.out;
   if (!a.csv.empty()) c << " --csv " << a.csv;
   if (a.update) c << " --update";
   return c.str();

@@ -10,7 +10,7 @@
 #include "apps/commands.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "study/run_control.h"
 
 namespace silo::app {
@@ -31,7 +31,7 @@ std::string one_line(std::string_view message) {
   while (i < message.size()) {
     const std::size_t end = std::min(message.find_first_of(" \n\r\t", i), message.size());
     const std::string_view word = message.substr(i, end - i);
-    out += word.size() > 200 ? silo::io::excerpt(word, 120) : silo::io::excerpt(word, word.size() + 24);
+    out += word.size() > 200 ? silo::excerpt(word, 120) : silo::excerpt(word, word.size() + 24);
     if (end < message.size()) out += ' ';
     i = end + 1;
   }

@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/deposition.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 namespace {
 

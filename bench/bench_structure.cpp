@@ -10,7 +10,7 @@
 
 #include "analysis/structure.h"
 #include "core/deposition.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "geometry/power_cells.h"
 
 namespace {

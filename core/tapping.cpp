@@ -17,6 +17,7 @@
 #endif
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/validate.h"
 
 namespace silo {
@@ -382,7 +383,7 @@ std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng
 Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
   validate_tap_options(options);
   if (p.container.aperture > 0)
-    throw Error("tapping needs a closed base, but the packing has aperture " + value_text(p.container.aperture));
+    throw Error("tapping needs a closed base, but the packing has aperture " + format_number(p.container.aperture));
   Tap_stats stats;
   expand_vertically(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {

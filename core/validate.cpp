@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 
 namespace silo {
 
@@ -31,47 +31,41 @@ std::string_view bare_name(std::string_view name) {
   return colon == std::string_view::npos ? name : name.substr(colon + 2);
 }
 
-std::string value_text(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return io::format_double(value);
-}
-
 double require_finite(double v, std::string_view name) {
-  if (!std::isfinite(v)) reject(name, value_text(v), "a finite number");
+  if (!std::isfinite(v)) reject(name, format_number(v), "a finite number");
   return v;
 }
 
 double require_positive(double v, std::string_view name) {
   require_finite(v, name);
-  if (!(v > 0)) reject(name, value_text(v), "> 0");
+  if (!(v > 0)) reject(name, format_number(v), "> 0");
   return v;
 }
 
 double require_non_negative(double v, std::string_view name) {
   require_finite(v, name);
-  if (!(v >= 0)) reject(name, value_text(v), ">= 0");
+  if (!(v >= 0)) reject(name, format_number(v), ">= 0");
   return v;
 }
 
 double require_amplitude(double a, std::string_view name) {
   require_finite(a, name);
-  if (!(a > 1)) reject(name, value_text(a), "> 1 (a tap lifts every disk by the factor A)");
+  if (!(a > 1)) reject(name, format_number(a), "> 1 (a tap lifts every disk by the factor A)");
   if (!(a <= max_tap_amplitude))
-    reject(name, value_text(a),
-           "<= " + value_text(max_tap_amplitude) + " (beyond, the bed is a dilute gas: a new deposit, not a tap)");
+    reject(name, format_number(a),
+           "<= " + format_number(max_tap_amplitude) + " (beyond, the bed is a dilute gas: a new deposit, not a tap)");
   return a;
 }
 
 double require_aperture(double d, double width, std::string_view name) {
   require_finite(d, name);
-  if (!(d > 0 && d < width)) reject(name, value_text(d), "> 0 and < the container width " + value_text(width));
+  if (!(d > 0 && d < width)) reject(name, format_number(d), "> 0 and < the container width " + format_number(width));
   return d;
 }
 
 double require_fraction(double f, std::string_view name) {
   require_finite(f, name);
-  if (!(f >= 0 && f <= 1)) reject(name, value_text(f), "in [0, 1]");
+  if (!(f >= 0 && f <= 1)) reject(name, format_number(f), "in [0, 1]");
   return f;
 }
 
@@ -116,14 +110,14 @@ std::int64_t require_seed(std::int64_t seed, std::string_view name) {
 
 double require_delta(double delta, std::string_view name) {
   require_positive(delta, name);
-  if (!(delta <= max_delta)) reject(name, value_text(delta), "<= " + value_text(max_delta) + " (diameter)");
+  if (!(delta <= max_delta)) reject(name, format_number(delta), "<= " + format_number(max_delta) + " (diameter)");
   return delta;
 }
 
 double require_check_tolerance(double tolerance, std::string_view name) {
   require_finite(tolerance, name);
   if (!(tolerance >= 0 && tolerance <= max_check_tolerance))
-    reject(name, value_text(tolerance), "in [0, " + value_text(max_check_tolerance) + "] (diameters)");
+    reject(name, format_number(tolerance), "in [0, " + format_number(max_check_tolerance) + "] (diameters)");
   return tolerance;
 }
 
@@ -156,8 +150,8 @@ std::int64_t require_disk_count(std::int64_t n, std::string_view name) {
 double require_fill_fraction(double phi, std::string_view name) {
   require_finite(phi, name);
   if (!(phi > 0 && phi <= max_fill_fraction))
-    reject(name, value_text(phi),
-           "> 0 and <= " + value_text(max_fill_fraction) + " (random non-overlapping placement jams near 0.547)");
+    reject(name, format_number(phi),
+           "> 0 and <= " + format_number(max_fill_fraction) + " (random non-overlapping placement jams near 0.547)");
   return phi;
 }
 
@@ -167,7 +161,7 @@ void require_fillable(std::int64_t count, double width, double max_radius, std::
   require_positive(width, width_name);
   require_positive(max_radius, "disk radius");
   if (width < 2 * max_radius)
-    reject(width_name, value_text(width), ">= the largest disk diameter " + value_text(2 * max_radius));
+    reject(width_name, format_number(width), ">= the largest disk diameter " + format_number(2 * max_radius));
 }
 
 }  // namespace silo

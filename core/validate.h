@@ -30,9 +30,6 @@ std::string parameter_name(std::string_view field, Parameter_style style);
 // for a second name in one message.
 std::string_view bare_name(std::string_view name);
 
-// The value as it appears in messages: shortest round-trip decimal, "nan", "inf".
-std::string value_text(double value);
-
 // Largest repetition count (taps, Monte Carlo sweeps, replicas, checkpoints):
 // a billion taps of the smallest bed take decades, so a larger count is a typo;
 // the bound also keeps every sum and product of counts far from int64 overflow

@@ -9,7 +9,7 @@
 #include "silo/analysis/packing_fraction.h"
 #include "silo/core/check.h"
 #include "silo/core/deposition.h"
-#include "silo/core/scenes.h"
+#include "silo/core/size_distributions.h"
 
 int main(int argc, char** argv) {
   bool periodic = false;

@@ -1,5 +1,4 @@
 #include "plot/plot.h"
-#include "plot/png.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -19,7 +18,9 @@
 
 #include "analysis/arches.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
+#include "plot/png.h"
 
 namespace silo::plot {
 
@@ -737,7 +738,7 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
   std::snprintf(caption, sizeof caption, "%zu disk%s, %zu arch%s (%.1f%% of disks), W = %.4g d%s", p.size(),
                 p.size() == 1 ? "" : "s", arches.arches.size(), arches.arches.size() == 1 ? "" : "es",
                 100 * arches.fraction_in_arches, W,
-                p.container.aperture > 0 ? (", D = " + io::format_double(p.container.aperture) + " d").c_str() : "");
+                p.container.aperture > 0 ? (", D = " + format_double(p.container.aperture) + " d").c_str() : "");
   const double title_size = 16, caption_size = 12, margin = 16;
   double text_w;
   {
@@ -749,8 +750,7 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
   const double caption_h = caption_size + 12 + bar_h;
   const double scale = std::min((options.max_width - 2 * margin) / W,
                                 (options.max_height - 2 * margin - title_h - caption_h) / (top + below));
-  if (!(scale > 0))
-    throw Error(png.string() + ": snapshot box too small for a container of width " + io::format_double(W));
+  if (!(scale > 0)) throw Error(png.string() + ": snapshot box too small for a container of width " + format_double(W));
   const int width = static_cast<int>(std::ceil(std::max(W * scale + 2 * margin, text_w + 2 * margin)));
   const int height = static_cast<int>(std::ceil((top + below) * scale + 2 * margin + title_h + caption_h));
   const double ox = 0.5 * (width - W * scale), oy = margin + title_h + top * scale;  // pixel of (0, 0)

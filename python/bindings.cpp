@@ -1,7 +1,7 @@
 // The Python module `silo` (its compiled part, silo._silo; python/silo/__init__.py
 // re-exports it). Thin glue over the libraries: every call is the library
 // function the command of the same name calls (study/commands.h,
-// study/reports.h, analysis/density.h), so the same seed gives the same bits.
+// study/command_json.h, analysis/density.h), so the same seed gives the same bits.
 //
 // Guarantees (docs/python.md):
 //  - Packing.x, .y, .r, .s1, .s2 are read-only NumPy views of the C++ arrays
@@ -33,12 +33,13 @@
 #include "analysis/packing_fraction.h"
 #include "core/check.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "python/glue.h"
+#include "study/command_json.h"
 #include "study/commands.h"
-#include "study/reports.h"
 #include "study/run_control.h"
 
 namespace py = pybind11;
@@ -420,8 +421,8 @@ PYBIND11_MODULE(_silo, m) {
                   doc::from_arrays)
       .def("__repr__",
            [](const Packing& p) {
-             return "<silo.Packing n=" + std::to_string(p.size()) + " width=" + io::format_double(p.container.width) +
-                    " aperture=" + io::format_double(p.container.aperture) + (p.container.periodic ? " periodic" : "") +
+             return "<silo.Packing n=" + std::to_string(p.size()) + " width=" + format_double(p.container.width) +
+                    " aperture=" + format_double(p.container.aperture) + (p.container.periodic ? " periodic" : "") +
                     ">";
            })
       .def(py::pickle([](const Packing& p) { return py::bytes(io::format_packing(p)); },

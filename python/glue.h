@@ -18,7 +18,7 @@ namespace silo::python {
 
 namespace py = pybind11;
 
-// A JSON value (the reports of study/reports.h, summary.json) as dicts, lists,
+// A JSON value (the reports of study/command_json.h, summary.json) as dicts, lists,
 // str, int, float, bool and None.
 inline py::object to_python(const nlohmann::json& j) {
   switch (j.type()) {

@@ -15,10 +15,10 @@
 #include "core/discharge.h"
 #include "core/error.h"
 #include "core/filling.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/parallel.h"
 #include "core/random.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 #include "core/validate.h"
 #include "study/run_control.h"
@@ -260,14 +260,13 @@ std::string format_accuracy_csv(const std::vector<Accuracy_row>& rows) {
     std::istringstream parts(label);
     std::string d, numeric, index;
     parts >> d >> numeric >> index;
-    c << r.setting.group << ',' << io::format_double(e.delta) << ',' << numeric << ',' << index << ",\"" << label
-      << "\"," << r.chains.size() << ',' << io::format_double(r.ms_per_deposit) << ','
-      << io::format_double(r.ms_per_tap) << ',' << io::format_double(r.phi_mean) << ',' << io::format_double(r.phi_sem)
-      << ',' << io::format_double(r.z_phi) << ',' << io::format_double(r.avalanche_mean) << ','
-      << io::format_double(r.avalanche_sem) << ',' << io::format_double(r.z_avalanche) << ','
-      << io::format_double(r.fraction_in_arches) << ',' << io::format_double(r.clog_fraction) << ','
-      << io::format_double(r.max_overlap) << ',' << io::format_double(r.max_support_gap) << ',' << r.invalid_packings
-      << ',' << r.packings << ',' << io::format_double(r.wall_seconds) << '\n';
+    c << r.setting.group << ',' << format_double(e.delta) << ',' << numeric << ',' << index << ",\"" << label << "\","
+      << r.chains.size() << ',' << format_double(r.ms_per_deposit) << ',' << format_double(r.ms_per_tap) << ','
+      << format_double(r.phi_mean) << ',' << format_double(r.phi_sem) << ',' << format_double(r.z_phi) << ','
+      << format_double(r.avalanche_mean) << ',' << format_double(r.avalanche_sem) << ',' << format_double(r.z_avalanche)
+      << ',' << format_double(r.fraction_in_arches) << ',' << format_double(r.clog_fraction) << ','
+      << format_double(r.max_overlap) << ',' << format_double(r.max_support_gap) << ',' << r.invalid_packings << ','
+      << r.packings << ',' << format_double(r.wall_seconds) << '\n';
   }
   return c.str();
 }
@@ -286,12 +285,11 @@ std::string format_accuracy_markdown(const Accuracy_study_options& s, const std:
     << "## The ensemble\n\n"
     << s.chains << " independent chains per setting (chain k uses Rng stream k of seed " << s.seed
     << ", the same seeds under every setting). Each chain: random filling (fill fraction "
-    << io::format_double(s.fill_fraction) << ") of N = " << s.n
-    << " monodisperse disks in W = " << io::format_double(s.width) << ", deposit; " << s.taps
-    << " taps at A = " << io::format_double(s.amplitude) << " (" << s.mc_sweeps
-    << " Monte Carlo sweeps each), the bulk packing fraction (margin " << io::format_double(s.bulk_margin)
+    << format_double(s.fill_fraction) << ") of N = " << s.n << " monodisperse disks in W = " << format_double(s.width)
+    << ", deposit; " << s.taps << " taps at A = " << format_double(s.amplitude) << " (" << s.mc_sweeps
+    << " Monte Carlo sweeps each), the bulk packing fraction (margin " << format_double(s.bulk_margin)
     << ") and the fraction of disks in arches of taps " << s.skip_taps + 1 << ".." << s.taps
-    << " recorded; then one discharge of the final deposit through D = " << io::format_double(s.aperture) << ".\n\n"
+    << " recorded; then one discharge of the final deposit through D = " << format_double(s.aperture) << ".\n\n"
     << "- *ms/deposit*: CPU time of the initial deposit (thread CPU time, mean over chains); *ms/tap*: CPU time "
        "per tap (expansion, Monte Carlo, redeposition).\n"
     << "- *phi*: mean over chains of each chain's mean bulk packing fraction, +- its standard error (chains are "

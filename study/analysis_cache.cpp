@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
+#include "study/labels.h"
 #include "study/scene_io.h"
 
 namespace silo::study {
@@ -218,12 +220,10 @@ void amplitude_fields(Ar& ar, Amplitude_results& a) {
      a.structure, a.structure_rows.configurations, a.structure_rows.distributions);
 }
 
-std::string amplitude_label(double a) { return a > 0 ? "A" + io::format_double(a) : "deposits"; }
-
 }  // namespace
 
 fs::path analysis_cache_file(const Study& st, std::size_t amplitude) {
-  return st.out / "analysis" / (amplitude_label(st.amplitudes.at(amplitude).amplitude) + ".bin");
+  return st.out / "analysis" / (amplitude_stem(st.amplitudes.at(amplitude).amplitude) + ".bin");
 }
 
 void write_analysis_cache(const Study& st, std::size_t amplitude) {

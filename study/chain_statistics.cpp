@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
+#include "study/labels.h"
 
 namespace silo::study {
 
@@ -56,7 +57,7 @@ Observable_statistics observable_statistics(const std::string& name, const std::
 Amplitude_statistics amplitude_statistics(const Amplitude_input& in) {
   Amplitude_statistics s;
   s.computed = true;
-  const std::string label = "A = " + io::format_double(in.amplitude);
+  const std::string label = amplitude_name(in.amplitude);
 
   // Per-tap production regions: the verdict and the warnings.
   std::vector<std::vector<double>> values(in.chains.size()), taps(in.chains.size());

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/random.h"
 #include "study/discharge_folder.h"
 
@@ -74,7 +74,7 @@ Filling_spec checked_filling_spec(const Deposit_parameters& a, Parameter_style s
   spec.periodic = a.periodic;
   spec.fill_fraction = a.fill_fraction;
   spec.seed = a.seed;
-  // The one check of a filling (core/scenes.h), with the parameters named in `style`.
+  // The one check of a filling (core/size_distributions.h), with the parameters named in `style`.
   const Filling_names names{name("n"),          name("width"),     name("radius"),
                             name("radius2"),    name("fraction2"), name("radius_min"),
                             name("radius_max"), name("sigma"),     name("fill_fraction")};
@@ -94,8 +94,8 @@ Deposit_outcome deposit_filling(const Deposit_parameters& parameters, Parameter_
   options.progress = progress;
   out.result = deposit(out.packing, options);
   out.packing.set_meta("seed", std::to_string(parameters.seed));
-  out.packing.set_meta("delta", io::format_double(options.delta));
-  out.packing.set_meta("fill_fraction", io::format_double(parameters.fill_fraction));
+  out.packing.set_meta("delta", format_double(options.delta));
+  out.packing.set_meta("fill_fraction", format_double(parameters.fill_fraction));
   return out;
 }
 
@@ -115,7 +115,7 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
                             const std::string& source, const std::function<void(std::int64_t)>& between_taps) {
   if (p.size() == 0) throw Error(source + ": has no disks");
   if (p.container.aperture > 0)
-    throw Error(source + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
+    throw Error(source + ": has aperture " + format_double(p.container.aperture) + "; tapping needs a closed base");
   Rng rng(parameters.seed, 0);
   Tap_series_stats stats;
   for (std::int64_t k = 0; k < parameters.taps; ++k) {
@@ -130,11 +130,11 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
   } catch (...) {
     before = 0;
   }
-  p.set_meta("amplitude", io::format_double(options.amplitude));
+  p.set_meta("amplitude", format_double(options.amplitude));
   p.set_meta("taps", std::to_string(before + parameters.taps));
   p.set_meta("mc_sweeps", std::to_string(options.mc_sweeps));
   p.set_meta("seed", std::to_string(parameters.seed));
-  p.set_meta("delta", io::format_double(options.deposition.delta));
+  p.set_meta("delta", format_double(options.deposition.delta));
   return stats;
 }
 

@@ -15,7 +15,7 @@
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/packing.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 #include "core/validate.h"
 

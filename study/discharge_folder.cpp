@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
@@ -36,7 +37,7 @@ std::vector<std::pair<std::string, std::string>> inputs_of(const std::string& de
   return {{"discharge_source", io::content_hash(deposit_text)},
           {"discharge_base_seed", std::to_string(options.seed)},
           {"discharge_index", std::to_string(index)},
-          {"discharge_delta", io::format_double(options.engine.delta)},
+          {"discharge_delta", format_double(options.engine.delta)},
           {"discharge_numeric", numeric_name(options.engine.numeric)}};
 }
 
@@ -67,13 +68,13 @@ Discharge_record read_back(const std::filesystem::path& output, const std::strin
     throw Error(output.string() + ": existing output lacks valid removed=/clogged= header keys (not a discharge?)");
   rec.clogged = clogged == "1";
   if (rec.aperture != aperture)
-    throw Error(output.string() + ": existing output has aperture=" + io::format_double(rec.aperture) +
-                ", not the requested " + io::format_double(aperture));
+    throw Error(output.string() + ": existing output has aperture=" + format_double(rec.aperture) +
+                ", not the requested " + format_double(aperture));
   for (const auto& [key, value] : inputs) {
     const std::string was = p.meta(key);
     if (was != value)
       throw Error(output.string() + ": existing output was made with other inputs: " + described(key) + " was " +
-                  (was.empty() ? "not recorded" : "'" + io::excerpt(was) + "'") + ", now '" + value + "' (key " + key +
+                  (was.empty() ? "not recorded" : "'" + excerpt(was) + "'") + ", now '" + value + "' (key " + key +
                   "); remove the output folder or choose another --out");
   }
   if (options.on_read_back) options.on_read_back(index, p);
@@ -106,10 +107,10 @@ void record_discharge(Packing& discharged, const Discharge_result& result, std::
 }
 
 std::string discharge_output_name(const std::filesystem::path& deposit, double aperture) {
-  return deposit.stem().string() + ".discharge-D" + io::format_double(aperture) + ".packing";
+  return deposit.stem().string() + ".discharge-D" + format_double(aperture) + ".packing";
 }
 
-std::string discharge_manifest_name(double aperture) { return "discharge-D" + io::format_double(aperture) + ".csv"; }
+std::string discharge_manifest_name(double aperture) { return "discharge-D" + format_double(aperture) + ".csv"; }
 
 std::vector<std::string> discharge_output_names(const std::vector<std::filesystem::path>& deposits, double aperture) {
   std::vector<std::string> names;
@@ -168,7 +169,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
                                                  const Run_control& control) {
   const double aperture = options.aperture;
   if (!std::isfinite(aperture) || !(aperture > 0))
-    throw Error("aperture " + io::format_double(aperture) + " must be a finite number > 0");
+    throw Error("aperture " + format_double(aperture) + " must be a finite number > 0");
   const std::vector<std::string> names = discharge_output_names(deposits, aperture);
   io::create_folder(out_dir);
   io::remove_stale_temporaries(out_dir);
@@ -208,7 +209,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
 std::string format_discharge_manifest(const std::vector<Discharge_record>& records) {
   std::string out = "deposit_file,aperture,removed,clogged,remaining,output_file\n";
   for (const auto& r : records) {
-    out += r.deposit_file + "," + io::format_double(r.aperture) + "," + std::to_string(r.removed) + "," +
+    out += r.deposit_file + "," + format_double(r.aperture) + "," + std::to_string(r.removed) + "," +
            (r.clogged ? "1" : "0") + "," + std::to_string(r.remaining) + "," + r.output_file + "\n";
   }
   return out;

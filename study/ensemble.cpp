@@ -12,7 +12,7 @@
 #include "core/check.h"
 #include "core/error.h"
 #include "core/filling.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/validate.h"
 
 namespace silo::study {
@@ -98,7 +98,7 @@ void fixed_schedule_decisions(Chain_state& s, const Ensemble_protocol& p) {
 }
 
 static void label(Packing& p, const Chain_id& c, const Ensemble_protocol& protocol, std::int64_t tap) {
-  p.set_meta("amplitude", io::format_double(c.amplitude));
+  p.set_meta("amplitude", format_double(c.amplitude));
   p.set_meta("replica", std::to_string(c.replica));
   p.set_meta("tap", std::to_string(tap));
   p.set_meta("seed", std::to_string(protocol.seed));

@@ -26,7 +26,7 @@
 
 #include "core/packing.h"
 #include "core/random.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 
 namespace silo::study {

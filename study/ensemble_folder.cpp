@@ -11,11 +11,13 @@
 
 #include "analysis/statistics.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "core/validate.h"
+#include "study/labels.h"
 #include "study/manifest.h"
 
 namespace silo::study {
@@ -24,7 +26,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::string chain_folder_name(const Chain_id& c) {
-  return "A" + io::format_double(c.amplitude) + "_r" + std::to_string(c.replica);
+  return amplitude_stem(c.amplitude) + "_r" + std::to_string(c.replica);
 }
 
 std::string deposit_file_name(std::int64_t tap) {
@@ -134,9 +136,9 @@ void append_records(std::string& out, const std::vector<Tap_record>& h, std::siz
     const Tap_record& r = h[k];
     out += std::to_string(r.tap);
     out += ',';
-    out += io::format_double(r.phi_bulk);
+    out += format_double(r.phi_bulk);
     out += ',';
-    out += io::format_double(r.phi_global);
+    out += format_double(r.phi_global);
     out += '\n';
   }
 }
@@ -248,7 +250,7 @@ std::vector<Chain_id> validate_options(const Ensemble_folder_options& o, const R
     validate_tap_options(t);
     for (std::size_t b = 0; b < a; ++b)
       if (o.amplitudes[b] == o.amplitudes[a])
-        throw Error("amplitude " + io::format_double(o.amplitudes[a]) + " is given twice");
+        throw Error("amplitude " + format_double(o.amplitudes[a]) + " is given twice");
   }
   require_thread_count(control.threads, "threads");
   const std::vector<Chain_id> chains = ensemble_chains(o.amplitudes, o.replicas);
@@ -383,12 +385,12 @@ Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, con
   std::string schedule = "amplitude,replica,taps,production_start,stats_start,stored\n";
   const std::string seed = std::to_string(o.protocol.seed);
   for (const Chain_id& c : chains) {
-    const std::string a = io::format_double(c.amplitude), rep = std::to_string(c.replica);
+    const std::string a = format_double(c.amplitude), rep = std::to_string(c.replica);
     const Chain_state& s = last[c.index];
     schedule += a + "," + rep + "," + std::to_string(s.taps_done) + "," + std::to_string(s.production_start) + "," +
                 std::to_string(s.stats_start) + "," + std::to_string(s.stored.size()) + "\n";
     for (const Tap_record& r : s.history) {
-      const std::string values = io::format_double(r.phi_bulk) + "," + io::format_double(r.phi_global);
+      const std::string values = format_double(r.phi_bulk) + "," + format_double(r.phi_global);
       phi += a + "," + rep + "," + std::to_string(r.tap) + "," + values + "\n";
       if (contains(s.stored, r.tap))
         manifest += a + "," + rep + "," + std::to_string(r.tap) + "," + chain_folder_name(c) + "/" +

@@ -10,7 +10,7 @@
 #include "analysis/statistics.h"
 #include "analysis/structure_ensemble.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
@@ -23,7 +23,6 @@
 namespace silo::study {
 
 namespace fs = std::filesystem;
-using io::format_double;
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 
 namespace silo::study {
 
@@ -336,7 +336,7 @@ void write_unit_log(const std::string& file, const std::vector<std::string>& nam
                     double finish_start, double finish_end, double finish_cpu) {
   std::ofstream out(file);
   out << "unit,rank,slot,start_s,end_s,cpu_s\n";
-  const auto field = [](double v) { return io::format_double(std::round(v * 1e4) / 1e4); };
+  const auto field = [](double v) { return format_double(std::round(v * 1e4) / 1e4); };
   for (std::size_t u = 0; u < names.size(); ++u)
     out << names[u] << "," << times[u].rank << "," << times[u].slot << "," << field(times[u].start) << ","
         << field(times[u].end) << "," << field(times[u].cpu) << "\n";

@@ -1,7 +1,7 @@
 // How a study names a tap amplitude: in titles, legends and messages
 // ("A = 1.5") and in file and folder names ("A1.5"); an amplitude of 0 (plain
 // deposits, a scene without tapping) is "deposits" in both. The number is the
-// shortest text that reads back as the same double (io::format_double).
+// shortest text that reads back as the same double (format_double).
 #pragma once
 #include <string>
 

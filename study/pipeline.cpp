@@ -26,14 +26,16 @@
 #include "analysis/packing_fraction.h"
 #include "core/check.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "core/parallel.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "study/analysis_cache.h"
 #include "study/ensemble_folder.h"
 #include "study/job_runner.h"
+#include "study/labels.h"
 #include "study/manifest.h"
 #include "study/scene_io.h"
 #include "study/work_job.h"
@@ -43,8 +45,6 @@ namespace silo::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string num(double v) { return io::format_double(v); }
 
 // Rows of ensembles/manifest.csv grouped by amplitude, in file order.
 void read_tapping_manifest(const fs::path& dir, Study& st) {
@@ -157,18 +157,16 @@ void run_plain_deposits(Study& st, const Run_control& control) {
   st.amplitudes.push_back(std::move(res));
 }
 
-std::string amplitude_label(double a) { return a > 0 ? "A" + num(a) : "deposits"; }
-
 Ensemble_discharge_options discharge_options(const Study& st, double aperture, double amplitude) {
   Ensemble_discharge_options o;
   o.aperture = aperture;
   o.engine = deposition_options(st.scene);
   o.seed = st.scene.run.seed;
-  o.task = "discharge " + amplitude_label(amplitude) + " D=" + num(aperture);
+  o.task = "discharge " + amplitude_stem(amplitude) + " D=" + format_double(aperture);
   return o;
 }
 
-fs::path discharge_dir(const Study& st, double amplitude) { return st.out / "discharges" / amplitude_label(amplitude); }
+fs::path discharge_dir(const Study& st, double amplitude) { return st.out / "discharges" / amplitude_stem(amplitude); }
 
 struct Family_job {
   std::string stem;
@@ -199,7 +197,7 @@ std::vector<Family_job> family_jobs(const Scene_analysis& an, double aperture) {
       case analysis::Density_family::semicircle_sectors:
         for (const double dt : an.dtheta) {
           p.dtheta = dt;
-          jobs.push_back({name + "_dtheta" + num(dt), p});
+          jobs.push_back({name + "_dtheta" + format_double(dt), p});
         }
         break;
     }
@@ -231,12 +229,12 @@ std::string first_difference(const Scene& was, const Scene& now) {
   const auto a = scene_keys(scene_to_toml(was)), b = scene_keys(scene_to_toml(now));
   for (const auto& [key, value] : b) {
     const auto it = std::find_if(a.begin(), a.end(), [&k = key](const auto& kv) { return kv.first == k; });
-    if (it == a.end()) return "key '" + key + "' was not set, now " + io::excerpt(value);
-    if (it->second != value) return "key '" + key + "' was " + io::excerpt(it->second) + ", now " + io::excerpt(value);
+    if (it == a.end()) return "key '" + key + "' was not set, now " + excerpt(value);
+    if (it->second != value) return "key '" + key + "' was " + excerpt(it->second) + ", now " + excerpt(value);
   }
   for (const auto& [key, value] : a)
     if (std::none_of(b.begin(), b.end(), [&k = key](const auto& kv) { return kv.first == k; }))
-      return "key '" + key + "' was " + io::excerpt(value) + ", now not set";
+      return "key '" + key + "' was " + excerpt(value) + ", now not set";
   return "the scenes differ";
 }
 
@@ -306,7 +304,7 @@ void run_amplitude_density(const Study& st, Amplitude_results& a, int threads) {
     Amplitude_results::Aperture_results r;
     for (auto& m : maps) {
       const auto map = m.before.map();
-      const std::string file = amplitude_label(a.amplitude) + "_" + m.job.stem + ".csv";
+      const std::string file = amplitude_stem(a.amplitude) + "_" + m.job.stem + ".csv";
       analysis::write_density_csv(dir / file, map, scale);
       r.density_csvs.push_back(file);
       r.density[m.job.stem] = {map, map};
@@ -324,7 +322,8 @@ void run_amplitude_density(const Study& st, Amplitude_results& a, int threads) {
     if (maps.empty() || maps.front().before.count() == 0) continue;
     for (auto& m : maps) {
       analysis::Density_before_after both{m.before.map(), m.after.map()};
-      const std::string file = amplitude_label(a.amplitude) + "_D" + num(r.aperture) + "_" + m.job.stem + ".csv";
+      const std::string file =
+          amplitude_stem(a.amplitude) + "_D" + format_double(r.aperture) + "_" + m.job.stem + ".csv";
       analysis::write_density_csv(dir / file, both, scale);
       r.density_csvs.push_back(file);
       r.density[m.job.stem] = std::move(both);
@@ -551,7 +550,7 @@ void read_amplitude_deposits(Study& st, std::size_t amplitude) {
   if (a.amplitude <= 0) return list_plain_deposits(a, a.deposit_files.size());
   const Ensemble_protocol protocol = tapping_folder(st).protocol;
   if (!protocol.is_fixed_schedule())
-    throw Error("A = " + num(a.amplitude) + ": its deposits are known only after every chain ended");
+    throw Error(amplitude_name(a.amplitude) + ": its deposits are known only after every chain ended");
   a.phi_bulk.clear();
   a.phi_global.clear();
   a.replicas.clear();
@@ -573,8 +572,8 @@ void read_amplitude_deposits(Study& st, std::size_t amplitude) {
     }
   }
   if (a.taps.size() != a.deposit_files.size())
-    throw Error("A = " + num(a.amplitude) + ": " + std::to_string(a.taps.size()) + " stored deposits in the records, " +
-                std::to_string(a.deposit_files.size()) + " planned");
+    throw Error(amplitude_name(a.amplitude) + ": " + std::to_string(a.taps.size()) +
+                " stored deposits in the records, " + std::to_string(a.deposit_files.size()) + " planned");
 }
 
 std::vector<Chain_id> tapping_chains(const Scene& scene) {

@@ -9,6 +9,7 @@
 #include "analysis/statistics.h"
 #include "analysis/structure_ensemble.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
 #include "study/labels.h"
@@ -20,7 +21,6 @@
 namespace silo::study {
 
 namespace fs = std::filesystem;
-using io::format_double;
 
 namespace {
 

@@ -12,7 +12,7 @@
 
 #include "analysis/density.h"
 #include "core/deposition.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 namespace silo::study {
 

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/validate.h"
 #include "study/ensemble.h"
@@ -199,7 +200,7 @@ void validate(const Scene& s, const std::string& source, const Scene_keys& keys)
     require_amplitude(tap.amplitudes[i], name(indexed("tapping.amplitudes", i)));
     if (std::find(tap.amplitudes.begin(), tap.amplitudes.begin() + static_cast<std::ptrdiff_t>(i), tap.amplitudes[i]) !=
         tap.amplitudes.begin() + static_cast<std::ptrdiff_t>(i))
-      fail(indexed("tapping.amplitudes", i) + " = " + value_text(tap.amplitudes[i]) + " is listed twice");
+      fail(indexed("tapping.amplitudes", i) + " = " + format_number(tap.amplitudes[i]) + " is listed twice");
   }
   require_non_negative_count(tap.mc_sweeps, name("tapping.mc_sweeps"));
   require_non_negative_count(tap.equilibration_taps, name("tapping.equilibration_taps"));
@@ -500,7 +501,7 @@ void read_figures(const Scene_reader& in, const toml::table& root, Scene& s) {
 
 // TOML text of a double: shortest round-trip digits, always recognisable as a float.
 std::string toml_number(double v) {
-  std::string s = io::format_double(v);
+  std::string s = format_double(v);
   if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
   return s;
 }

@@ -15,9 +15,11 @@
 
 #include "analysis/structure_ensemble.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
+#include "study/labels.h"
 #include "study/pipeline.h"
 
 namespace silo::study {
@@ -26,10 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double v) { return io::format_double(v); }
-
-std::string amplitude_text(double a) { return a > 0 ? num(a) : ""; }
-std::string label(double a) { return a > 0 ? " of A = " + num(a) : ""; }
+std::string amplitude_text(double a) { return a > 0 ? format_double(a) : ""; }
+std::string label(double a) { return a > 0 ? " of " + amplitude_name(a) : ""; }
 
 const char* const configuration_header =
     "amplitude,aperture,stage,configuration,region,disks,contacts,mean_coordination,psi6_mean,mean_local_phi,phi,"
@@ -40,10 +40,11 @@ void append_configuration_rows(std::string& csv, const std::string& prefix, std:
   for (analysis::Structure_region r : analysis::structure_regions) {
     const analysis::Region_summary& sum = s.summary(r);
     csv += prefix + std::to_string(configuration) + "," + std::string(analysis::region_name(r)) + "," +
-           std::to_string(sum.disks) + "," + std::to_string(sum.fabric.contacts) + "," + num(sum.mean_coordination) +
-           "," + num(sum.psi6_mean) + "," + num(sum.mean_local_phi) + "," + num(sum.phi) + "," +
-           num(sum.fabric.anisotropy) + "," + num(sum.fabric.major) + "," + num(sum.fabric.direction_deg) + "," +
-           num(s.psi6_global) + "\n";
+           std::to_string(sum.disks) + "," + std::to_string(sum.fabric.contacts) + "," +
+           format_double(sum.mean_coordination) + "," + format_double(sum.psi6_mean) + "," +
+           format_double(sum.mean_local_phi) + "," + format_double(sum.phi) + "," +
+           format_double(sum.fabric.anisotropy) + "," + format_double(sum.fabric.major) + "," +
+           format_double(sum.fabric.direction_deg) + "," + format_double(s.psi6_global) + "\n";
   }
 }
 
@@ -56,14 +57,14 @@ void append_distribution_rows(std::string& csv, const std::string& prefix, const
     for (std::size_t z = 0; z < st.coordination_counts.size(); ++z)
       csv += head + "coordination," + std::to_string(z) + "," + std::to_string(z) + "," +
              std::to_string(st.coordination_counts[z]) + "," +
-             num(static_cast<double>(st.coordination_counts[z]) / static_cast<double>(disks)) + "\n";
+             format_double(static_cast<double>(st.coordination_counts[z]) / static_cast<double>(disks)) + "\n";
     const auto& h = st.local_phi;
     const double cells = static_cast<double>(h.total());
     for (std::size_t k = 0; k < h.counts.size(); ++k) {
       const double lo = h.lo + h.bin_width() * static_cast<double>(k);
       const double hi = k + 1 == h.counts.size() ? h.hi : h.lo + h.bin_width() * static_cast<double>(k + 1);
-      csv += head + "local_phi," + num(lo) + "," + num(hi) + "," + std::to_string(h.counts[k]) + "," +
-             num(static_cast<double>(h.counts[k]) / cells) + "\n";
+      csv += head + "local_phi," + format_double(lo) + "," + format_double(hi) + "," + std::to_string(h.counts[k]) +
+             "," + format_double(static_cast<double>(h.counts[k]) / cells) + "\n";
     }
   }
 }
@@ -123,7 +124,7 @@ Structure_rows run_amplitude_structure(const Study& st, Amplitude_results& a, in
     std::vector<std::size_t> clogged;
     for (std::size_t k = 0; k < r->outcomes.size(); ++k)
       if (r->outcomes[k].clogged) clogged.push_back(k);
-    const std::string prefix = amp + num(r->aperture) + ",after,";
+    const std::string prefix = amp + format_double(r->aperture) + ",after,";
     try {
       analysis::for_each_structure(
           clogged.size(), [&](std::size_t c) { return io::read_packing(r->discharged_files[clogged[c]]); }, o.structure,
@@ -133,10 +134,10 @@ Structure_rows run_amplitude_structure(const Study& st, Amplitude_results& a, in
             append_configuration_rows(configurations, prefix, clogged[c], s);
           });
     } catch (const Error& e) {
-      throw Error("structure of the clogged discharges" + label(a.amplitude) + " through D = " + num(r->aperture) +
-                  " (configurations counted among the clogged runs): " + e.what());
+      throw Error("structure of the clogged discharges" + label(a.amplitude) + " through D = " +
+                  format_double(r->aperture) + " (configurations counted among the clogged runs): " + e.what());
     }
-    append_distribution_rows(distributions, amp + num(r->aperture) + ",before,", *r->structure_before);
+    append_distribution_rows(distributions, amp + format_double(r->aperture) + ",before,", *r->structure_before);
     append_distribution_rows(distributions, prefix, *r->structure_after);
   }
   return rows;

@@ -8,6 +8,7 @@
 #include "analysis/statistics.h"
 #include "analysis/structure_ensemble.h"
 #include "core/io/atomic_file.h"
+#include "study/command_json.h"
 #include "study/pipeline.h"
 #include "study/report_values.h"
 
@@ -17,17 +18,15 @@ namespace {
 
 using analysis::Structure_region;
 
-nlohmann::json to_json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 // Replicas combined (k >= 2), the fields of `silo stats --replica-column`: split R-hat,
 // Cochran's test of the replica means, the error from their spread, and whether they agree.
 void replica_json(nlohmann::json& j, const analysis::Replica_analysis& r) {
-  j["rhat"] = to_json_or_null(r.rhat);
+  j["rhat"] = number_or_null(r.rhat);
   j["replicas_agree"] = r.replicas_agree;
-  j["sem_between"] = to_json_or_null(r.sem_between);
-  j["heterogeneity"] = {{"q", to_json_or_null(r.heterogeneity.q)},
-                        {"p_value", to_json_or_null(r.heterogeneity.p_value)},
-                        {"i2", to_json_or_null(r.heterogeneity.i2)}};
+  j["sem_between"] = number_or_null(r.sem_between);
+  j["heterogeneity"] = {{"q", number_or_null(r.heterogeneity.q)},
+                        {"p_value", number_or_null(r.heterogeneity.p_value)},
+                        {"i2", number_or_null(r.heterogeneity.i2)}};
 }
 
 // The fields of silo stats (CONTRACT.md) for one observable of the stored deposits.
@@ -36,12 +35,12 @@ nlohmann::json observable_json(const Observable_statistics& o) {
   const auto& r = o.stats;
   j["analysed"] = o.analysed;
   j["n"] = r.n;
-  j["mean"] = to_json_or_null(r.mean);
-  j["sem"] = to_json_or_null(r.sem);
-  j["g"] = to_json_or_null(r.g);
-  j["tau_int"] = to_json_or_null(r.g / 2);
-  j["n_eff"] = to_json_or_null(r.n_eff);
-  j["sem_corrected"] = to_json_or_null(r.sem_corrected);
+  j["mean"] = number_or_null(r.mean);
+  j["sem"] = number_or_null(r.sem);
+  j["g"] = number_or_null(r.g);
+  j["tau_int"] = number_or_null(r.g / 2);
+  j["n_eff"] = number_or_null(r.n_eff);
+  j["sem_corrected"] = number_or_null(r.sem_corrected);
   j["verdict"] = o.analysed ? nlohmann::json(analysis::to_string(r.verdict)) : nlohmann::json(nullptr);
   if (r.replicas.size() >= 2) replica_json(j, r);
   return j;
@@ -53,12 +52,12 @@ nlohmann::json independent_json(const std::vector<double>& v) {
   nlohmann::json j;
   j["analysed"] = m.n >= 2;
   j["n"] = m.n;
-  j["mean"] = to_json_or_null(m.mean);
-  j["sem"] = to_json_or_null(m.sem);
+  j["mean"] = number_or_null(m.mean);
+  j["sem"] = number_or_null(m.sem);
   j["g"] = 1.0;
   j["tau_int"] = 0.5;
   j["n_eff"] = m.n;
-  j["sem_corrected"] = to_json_or_null(m.sem);
+  j["sem_corrected"] = number_or_null(m.sem);
   j["verdict"] = "stationary";
   return j;
 }
@@ -88,10 +87,10 @@ void statistics_json(nlohmann::json& ja, const Amplitude_results& a) {
   double t0 = NAN;
   for (const auto& c : s.chains)
     if (c.analysed) t0 = std::isfinite(t0) ? std::max(t0, c.t0_tap) : c.t0_tap;
-  ja["t0"] = to_json_or_null(t0);
+  ja["t0"] = number_or_null(t0);
   ja["production_start"] = s.chains.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.chains[0].production_start);
-  ja["g_per_tap"] = to_json_or_null(s.g_per_tap);
-  ja["tau_int_taps"] = to_json_or_null(s.g_per_tap / 2);
+  ja["g_per_tap"] = number_or_null(s.g_per_tap);
+  ja["tau_int_taps"] = number_or_null(s.g_per_tap / 2);
   ja["verdict"] = s.analysed ? nlohmann::json(analysis::to_string(s.verdict)) : nlohmann::json(nullptr);
   nlohmann::json chains = nlohmann::json::array();
   for (const auto& c : s.chains) {
@@ -103,10 +102,10 @@ void statistics_json(nlohmann::json& ja, const Amplitude_results& a) {
       const auto& p = c.production;
       jc["t0"] = c.t0_tap;
       jc["production_taps"] = p.region.n;
-      jc["mean"] = to_json_or_null(p.region.mean);
-      jc["g_per_tap"] = to_json_or_null(p.region.g);
-      jc["n_eff"] = to_json_or_null(p.region.n_eff);
-      jc["sem_corrected"] = to_json_or_null(p.region.sem_corrected);
+      jc["mean"] = number_or_null(p.region.mean);
+      jc["g_per_tap"] = number_or_null(p.region.g);
+      jc["n_eff"] = number_or_null(p.region.n_eff);
+      jc["sem_corrected"] = number_or_null(p.region.sem_corrected);
       jc["verdict"] = analysis::to_string(c.verdict);
       jc["verdict_values"] = analysis::to_string(p.verdict);
       nlohmann::json changes = nlohmann::json::array();
@@ -115,16 +114,16 @@ void statistics_json(nlohmann::json& ja, const Amplitude_results& a) {
         changes.push_back({{"tap", c.change_taps[q]},
                            {"mean_before", ch.mean_before},
                            {"mean_after", ch.mean_after},
-                           {"p_value", to_json_or_null(ch.p_value)}});
+                           {"p_value", number_or_null(ch.p_value)}});
       }
       jc["change_points"] = changes;
-      jc["thirds_p_value"] = to_json_or_null(p.thirds.p_value);
+      jc["thirds_p_value"] = number_or_null(p.thirds.p_value);
       jc["repeat_fraction"] = p.repeats;
     }
     if (c.positions)
       jc["positions"] = {{"deposits", c.positions->deposits()},
-                         {"max_escaped_fraction", to_json_or_null(c.positions->max_escaped_fraction())},
-                         {"last_mean_displacement", to_json_or_null(c.positions->last_mean_displacement())},
+                         {"max_escaped_fraction", number_or_null(c.positions->max_escaped_fraction())},
+                         {"last_mean_displacement", number_or_null(c.positions->last_mean_displacement())},
                          {"frozen", c.positions->is_frozen()}};
     chains.push_back(jc);
   }
@@ -142,8 +141,8 @@ nlohmann::json structure_json(const analysis::Structure_ensemble& e) {
   nlohmann::json j;
   j["configurations"] = e.configurations;
   const auto g = analysis::finite_mean_sem(e.psi6_global);
-  j["psi6_global"] = to_json_or_null(g.mean);
-  j["psi6_global_sem"] = to_json_or_null(g.sem);
+  j["psi6_global"] = number_or_null(g.mean);
+  j["psi6_global_sem"] = number_or_null(g.sem);
   nlohmann::json regions;
   for (const Structure_region r : analysis::structure_regions) {
     const auto& rs = e.region(r);
@@ -159,8 +158,8 @@ nlohmann::json structure_json(const analysis::Structure_ensemble& e) {
                                                                          {"fabric_major", &rs.fabric_major}};
     for (const auto& [name, values] : series) {
       const auto m = analysis::finite_mean_sem(*values);
-      jr[name] = to_json_or_null(m.mean);
-      jr[std::string(name) + "_sem"] = to_json_or_null(m.sem);
+      jr[name] = number_or_null(m.mean);
+      jr[std::string(name) + "_sem"] = number_or_null(m.sem);
     }
     double disks = 0;
     for (std::size_t n : rs.coordination_counts) disks += static_cast<double>(n);
@@ -194,11 +193,11 @@ void write_study_summary(const Study& st) {
     nlohmann::json ja;
     ja["amplitude"] = a.amplitude > 0 ? nlohmann::json(a.amplitude) : nlohmann::json(nullptr);
     ja["deposits"] = a.deposit_files.size();
-    ja["packing_fraction_mean"] = to_json_or_null(b.mean);
-    ja["packing_fraction_sem"] = to_json_or_null(b.sem);
-    ja["packing_fraction_global_mean"] = to_json_or_null(g.mean);
-    ja["packing_fraction_global_sem"] = to_json_or_null(g.sem);
-    ja["fraction_in_arches"] = to_json_or_null(fa.mean);
+    ja["packing_fraction_mean"] = number_or_null(b.mean);
+    ja["packing_fraction_sem"] = number_or_null(b.sem);
+    ja["packing_fraction_global_mean"] = number_or_null(g.mean);
+    ja["packing_fraction_global_sem"] = number_or_null(g.sem);
+    ja["fraction_in_arches"] = number_or_null(fa.mean);
     statistics_json(ja, a);
     if (sc.structure) ja["structure"] = structure_json_or_null(a.structure);
     nlohmann::json jd = nlohmann::json::array();
@@ -216,15 +215,15 @@ void write_study_summary(const Study& st) {
       e["deposits"] = a.deposit_files.size();
       e["discharges"] = r.stats.runs;
       e["clogged"] = r.stats.clogged;
-      e["clogging_fraction"] = to_json_or_null(r.stats.clogging_fraction);
-      e["mean_avalanche"] = to_json_or_null(r.stats.all.mean);
-      e["avalanche_sem"] = to_json_or_null(r.stats.all.sem);
-      e["mean_avalanche_clogged"] = to_json_or_null(r.stats.clogged_runs.mean);
+      e["clogging_fraction"] = number_or_null(r.stats.clogging_fraction);
+      e["mean_avalanche"] = number_or_null(r.stats.all.mean);
+      e["avalanche_sem"] = number_or_null(r.stats.all.sem);
+      e["mean_avalanche_clogged"] = number_or_null(r.stats.clogged_runs.mean);
       e["packing_fraction_mean"] = ja["packing_fraction_mean"];
       e["packing_fraction_sem"] = ja["packing_fraction_sem"];
       e["fraction_in_arches"] = ja["fraction_in_arches"];
-      e["fraction_in_arches_after"] = to_json_or_null(fafter.mean);
-      e["blocking_arch_mean_size"] = to_json_or_null(analysis::finite_mean_sem(blocking).mean);
+      e["fraction_in_arches_after"] = number_or_null(fafter.mean);
+      e["blocking_arch_mean_size"] = number_or_null(analysis::finite_mean_sem(blocking).mean);
       e["packing_fraction_sem_corrected"] = ja["sem_corrected"];
       e["verdict"] = ja["verdict"];
       std::vector<double> sizes;

@@ -5,9 +5,11 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "study/analysis_cache.h"
+#include "study/labels.h"
 
 namespace silo::study {
 
@@ -43,8 +45,6 @@ void Unit_scheduler::done(std::size_t unit) {
 }
 
 namespace {
-
-std::string num(double v) { return io::format_double(v); }
 
 [[noreturn]] void stopped_in(const fs::path& out) {
   throw Stopped("stopped; finished work is kept in " + out.string() + " (run the same command again to resume)");
@@ -131,9 +131,8 @@ Work_job study_work_job(const Study& study, Study* finished) {
     for (std::size_t k = 0; k < (tapping ? replicas : source_unit.size()); ++k)
       analysis_needs[a].push_back(tapping ? source_unit[a * replicas + k] : source_unit[k]);
     for (std::size_t d = 0; d < sc.container.apertures.size(); ++d) {
-      const std::string task = "discharge " +
-                               (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")) +
-                               " D=" + num(sc.container.apertures[d]);
+      const std::string task =
+          "discharge " + amplitude_stem(st->amplitudes[a].amplitude) + " D=" + format_double(sc.container.apertures[d]);
       for (std::size_t k = 0; k < count; ++k)
         analysis_needs[a].push_back(add({Unit::Kind::discharge, k, a, d}, task + " #" + std::to_string(k),
                                         {tapping ? source_unit[a * replicas + k / per_source] : source_unit[k]},
@@ -148,8 +147,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
   if (analysis_units) {
     std::vector<std::size_t> analysed;
     for (std::size_t a = 0; a < st->amplitudes.size(); ++a)
-      analysed.push_back(add({Unit::Kind::analysis, 0, a, 0},
-                             "analysis " + (tapping ? "A" + num(st->amplitudes[a].amplitude) : std::string("deposits")),
+      analysed.push_back(add({Unit::Kind::analysis, 0, a, 0}, "analysis " + amplitude_stem(st->amplitudes[a].amplitude),
                              analysis_needs[a], {"analysis", "amplitudes", 1}));
     add({Unit::Kind::report, 0, 0, 0}, "report", analysed, {"report and figures", "parts", 1});
     if (sc.figures.enabled) {
@@ -244,7 +242,7 @@ Work_job ensemble_work_job(const Ensemble_folder_options& options, Ensemble_fold
 Work_job discharge_work_job(const std::vector<fs::path>& deposits, const fs::path& out_dir,
                             const Ensemble_discharge_options& options, std::vector<Discharge_record>* records) {
   if (!std::isfinite(options.aperture) || !(options.aperture > 0))
-    throw Error("aperture " + num(options.aperture) + " must be a finite number > 0");
+    throw Error("aperture " + format_double(options.aperture) + " must be a finite number > 0");
   struct Shared {
     std::vector<fs::path> deposits;
     fs::path out;

@@ -9,6 +9,7 @@
 #include "analysis/arches.h"
 #include "analysis/structure.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
 #include "viewer/viewer_assets.h"  // generated from viewer/web by viewer/embed_assets.cmake
@@ -184,11 +185,11 @@ std::string density_overlay_name(const analysis::Density_parameters& params) {
   std::string name(analysis::family_name(params.family));
   switch (params.family) {
     case Density_family::rings:
-    case Density_family::cone_rings: return name + " (rho = " + io::format_double(params.rho) + ")";
+    case Density_family::cone_rings: return name + " (rho = " + format_double(params.rho) + ")";
     case Density_family::sectors:
-    case Density_family::semicircle_sectors: return name + " (dtheta = " + io::format_double(params.dtheta) + ")";
+    case Density_family::semicircle_sectors: return name + " (dtheta = " + format_double(params.dtheta) + ")";
     case Density_family::column:
-      return name + " (D = " + io::format_double(params.aperture) + ", rho = " + io::format_double(params.rho) + ")";
+      return name + " (D = " + format_double(params.aperture) + ", rho = " + format_double(params.rho) + ")";
   }
   return name;
 }

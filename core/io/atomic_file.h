@@ -57,14 +57,7 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 // Reads a whole file; throws silo::Error naming the path if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
-// Shortest decimal text that reads back as exactly the same double.
-std::string format_double(double value);
-
 // 64-bit FNV-1a hash of a text, as 16 hex digits: identifies an input file's content.
 std::string content_hash(std::string_view text);
-
-// `text` for a one-line message: at most `max` characters (longer text keeps its
-// start and end around "...[N characters]..."), control characters as \xNN.
-std::string excerpt(std::string_view text, std::size_t max = 80);
 
 }  // namespace silo::io

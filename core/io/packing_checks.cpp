@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/packing_io.h"
 
 namespace silo::io {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
 

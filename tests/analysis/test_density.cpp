@@ -10,7 +10,7 @@
 
 #include "analysis/density.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 
 namespace {
 
@@ -259,10 +259,10 @@ TEST(DensityCsv, ContractColumnsUnitsAndBeforeAfter) {
   EXPECT_EQ(row.rfind("rings,0,0,1,0,360,0,24.78,0,", 0), 0u) << row;
   // In a.u. lengths scale by 1.61, areas by 1.61^2, densities by 1 / 1.61^2; phi is unchanged.
   const auto au = format_density_csv(map, au_per_diameter);
-  const std::string w_au = silo::io::format_double(width * au_per_diameter);
+  const std::string w_au = silo::format_double(width * au_per_diameter);
   EXPECT_NE(au.find("rings,0,0,1.61,0,360,0," + w_au + ",0,"), std::string::npos) << au.substr(0, 300);
   const double area0 = map.cells[0].area * (au_per_diameter * au_per_diameter);
-  EXPECT_NE(au.find("," + silo::io::format_double(area0) + ",2,"), std::string::npos);
+  EXPECT_NE(au.find("," + silo::format_double(area0) + ",2,"), std::string::npos);
   // Sector rows with an unbounded radius print r_out = inf.
   const auto sectors = compute_density_map(before, params_of(Density_family::sectors, 1, 10));
   EXPECT_NE(format_density_csv(sectors).find("sectors,0,0,inf,0,10,"), std::string::npos);
@@ -294,8 +294,8 @@ TEST(DensityTable, IsTheCsvAsNumbers) {
     std::getline(in, row);
     for (std::size_t c = 0; c < t.size(); ++c) {
       std::getline(in, row);
-      const std::string expected = t.family + "," + std::to_string(t.index[c]) + "," +
-                                   silo::io::format_double(t.r_in[c]) + "," + silo::io::format_double(t.r_out[c]);
+      const std::string expected = t.family + "," + std::to_string(t.index[c]) + "," + silo::format_double(t.r_in[c]) +
+                                   "," + silo::format_double(t.r_out[c]);
       EXPECT_EQ(row.rfind(expected, 0), 0u) << row;
       EXPECT_NE(row.find("," + std::to_string(t.n_configs[c]) + ","), std::string::npos);
       EXPECT_EQ(t.area[c], map.cells[c].area * (scale * scale));

@@ -12,7 +12,7 @@
 #include "analysis/structure.h"
 #include "core/deposition.h"
 #include "core/error.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "support/exact_power_cells.h"
 
 namespace silo::analysis {

@@ -9,7 +9,7 @@
 #include "analysis/structure_ensemble.h"
 #include "core/deposition.h"
 #include "core/error.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 namespace silo::analysis {
 namespace {

@@ -11,7 +11,7 @@
 #include "analysis/export.h"
 #include "core/deposition.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "support/test_util.h"
 
 namespace silo {

@@ -14,7 +14,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_io.h"
 #include "support/test_util.h"
@@ -36,7 +36,7 @@ void write_text(const fs::path& p, const std::string& text) { std::ofstream(p, s
 // A packing file from rows "x,y,r" (no supports), width W, aperture D.
 fs::path packing_file(const fs::path& p, double W, double D, const std::vector<std::string>& rows) {
   std::string t =
-      "# silo-packing 1\n# width=" + io::format_double(W) + " aperture=" + io::format_double(D) + "\nid,x,y,r,s1,s2\n";
+      "# silo-packing 1\n# width=" + format_double(W) + " aperture=" + format_double(D) + "\nid,x,y,r,s1,s2\n";
   for (std::size_t i = 0; i < rows.size(); ++i) t += std::to_string(i) + "," + rows[i] + ",,\n";
   write_text(p, t);
   return p;

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "analysis/statistics.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/packing_io.h"
 #include "core/random.h"
 #include "support/synthetic_series.h"
@@ -33,8 +33,8 @@ std::vector<double> chain(std::uint64_t seed, std::size_t n, double level) {
 std::string series_csv(const std::vector<double>& phi, std::size_t first_tap = 0) {
   std::string s = "tap,phi_bulk,phi_global\n";
   for (std::size_t i = 0; i < phi.size(); ++i)
-    s += std::to_string(first_tap + i) + "," + silo::io::format_double(phi[i]) + "," +
-         silo::io::format_double(phi[i] - 0.04) + "\n";
+    s += std::to_string(first_tap + i) + "," + silo::format_double(phi[i]) + "," + silo::format_double(phi[i] - 0.04) +
+         "\n";
   return s;
 }
 
@@ -126,8 +126,8 @@ TEST_F(Stats_cli, SelectKeepsOneChainOfAnEnsembleFile) {
   const auto a = chain(3, 500, 0.85), b = chain(4, 500, 0.88);
   std::string s = "amplitude,replica,tap,phi_bulk,phi_global\n";
   for (std::size_t i = 0; i < a.size(); ++i) {
-    s += "1.1,0," + std::to_string(i) + "," + silo::io::format_double(a[i]) + ",0.8\n";
-    s += "1.5,0," + std::to_string(i) + "," + silo::io::format_double(b[i]) + ",0.8\n";
+    s += "1.1,0," + std::to_string(i) + "," + silo::format_double(a[i]) + ",0.8\n";
+    s += "1.5,0," + std::to_string(i) + "," + silo::format_double(b[i]) + ",0.8\n";
   }
   const auto f = write("ensemble.csv", s);
   const json j = stats("--in " + f.string() + " --column phi_bulk --select amplitude=1.5 --select replica=0");
@@ -145,8 +145,7 @@ TEST_F(Stats_cli, ReplicasAreAnalysedAndCombined) {
   const std::vector<std::vector<double>> chains = {chain(6, 800, 0.849), chain(7, 800, 0.849), chain(8, 800, 0.880)};
   for (std::size_t r = 0; r < chains.size(); ++r)
     for (std::size_t i = 0; i < chains[r].size(); ++i)
-      s +=
-          "1.1," + std::to_string(r) + "," + std::to_string(i) + "," + silo::io::format_double(chains[r][i]) + ",0.8\n";
+      s += "1.1," + std::to_string(r) + "," + std::to_string(i) + "," + silo::format_double(chains[r][i]) + ",0.8\n";
   const auto f = write("replicas.csv", s);
   const auto r = run_silo("stats --in " + f.string() + " --column phi_bulk --replica-column replica --from 100");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -168,7 +167,7 @@ TEST_F(Stats_cli, ReplicasAreAnalysedAndCombined) {
   std::string two = "replica,tap,phi_bulk\n";
   for (std::size_t r2 = 0; r2 < 2; ++r2)
     for (std::size_t i = 0; i < chains[r2].size(); ++i)
-      two += std::to_string(r2) + "," + std::to_string(i) + "," + silo::io::format_double(chains[r2][i]) + "\n";
+      two += std::to_string(r2) + "," + std::to_string(i) + "," + silo::format_double(chains[r2][i]) + "\n";
   const json a = stats("--in " + write("two.csv", two).string() + " --column phi_bulk --replica-column replica");
   EXPECT_TRUE(a["replicas_agree"].get<bool>());
   EXPECT_LT(a["rhat"].get<double>(), 1.1);

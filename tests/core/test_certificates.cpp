@@ -13,7 +13,7 @@
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 #include "support/deposits.h"
 

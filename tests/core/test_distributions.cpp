@@ -10,7 +10,7 @@
 #include "core/deposition.h"
 #include "core/error.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 namespace silo {
 namespace {

@@ -12,9 +12,9 @@
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 
 namespace silo {
@@ -66,7 +66,7 @@ TEST(Extremes, TapAmplitudeCloseToOneAndLarge) {
     Rng rng(3, 0);
     for (int t = 0; t < 2; ++t) tap(p, o, rng);
     EXPECT_EQ(p.size(), bed.size());
-    expect_sound(p, "A = " + io::format_double(amplitude));
+    expect_sound(p, "A = " + format_double(amplitude));
   }
 }
 
@@ -77,7 +77,7 @@ TEST(Extremes, ApertureBarelyWiderThanADiskAndNearlyTheWholeBase) {
     Packing p = bed;
     const Discharge_result r = discharge(p, aperture, {});
     EXPECT_EQ(p.size() + r.avalanche(), bed.size());
-    expect_sound(p, "D = " + io::format_double(aperture));
+    expect_sound(p, "D = " + format_double(aperture));
     if (aperture > 9) {
       // Only the disks resting on the last 0.005 beside each wall can stay.
       EXPECT_FALSE(r.clogged);

@@ -12,7 +12,7 @@
 #include "core/discharge.h"
 #include "core/filling.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 #include "support/deposits.h"
 

@@ -16,11 +16,12 @@
 
 #include "core/deposition.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/background_writer.h"
 #include "core/io/folder_lock.h"
 #include "core/io/packing_checks.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "support/error_message.h"
 #include "support/test_util.h"
 
@@ -204,11 +205,11 @@ TEST(FolderLock, CreateFolderNamesWhatIsInTheWay) {
 
 TEST(Messages, ExcerptBoundsHugeFieldsAndEscapesControls) {
   const std::string huge(5'000'000, '7');
-  const std::string e = io::excerpt(huge);
+  const std::string e = excerpt(huge);
   EXPECT_LE(e.size(), 120u);
   EXPECT_THAT(e, HasSubstr("...[5000000 characters]..."));
-  EXPECT_EQ(io::excerpt("a\nb"), "a\\x0ab");
-  EXPECT_EQ(io::excerpt("short"), "short");
+  EXPECT_EQ(excerpt("a\nb"), "a\\x0ab");
+  EXPECT_EQ(excerpt("short"), "short");
 }
 
 TEST(PackingBounds, CoordinatesBeyondTheResolvableRangeAreRefused) {

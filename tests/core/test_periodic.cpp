@@ -8,7 +8,7 @@
 #include "core/check.h"
 #include "core/deposition.h"
 #include "core/io/packing_io.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 namespace silo {
 namespace {

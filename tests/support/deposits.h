@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "core/deposition.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 namespace silo::test {
 

@@ -14,7 +14,7 @@
 #include "core/discharge.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "support/deposits.h"
 #include "support/test_util.h"
 #include "viewer/viewer_page.h"

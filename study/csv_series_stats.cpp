@@ -1,5 +1,5 @@
-// The report of `silo stats` (see series_report.h).
-#include "study/series_report.h"
+// The report of `silo stats` (see csv_series_stats.h).
+#include "study/csv_series_stats.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,9 +11,11 @@
 
 #include "analysis/statistics.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
 #include "core/io/packing_io.h"
+#include "study/command_json.h"
 
 namespace silo::study {
 
@@ -52,7 +54,7 @@ std::size_t column_index(const std::vector<std::string>& columns, const std::str
 // Header row (after any '#' comment lines), then one row per value; every row has the
 // header's number of fields and a finite number in each column used.
 // With --replica-column, one series per value of that column, in order of appearance.
-std::vector<Series> read_series(const Series_report_options& o) {
+std::vector<Series> read_series(const Csv_series_options& o) {
   std::istringstream in(io::read_file(o.input));
   std::string line;
   std::size_t line_no = 0;
@@ -107,18 +109,16 @@ std::vector<Series> read_series(const Series_report_options& o) {
   for (const Series& g : groups)
     if (g.values.size() < min_values)
       throw Error(o.input + ": " + std::to_string(g.values.size()) + " values in column '" + o.column + "'" +
-                  (o.replica_column.empty() ? "" : " for " + o.replica_column + " " + io::format_double(g.replica)) +
+                  (o.replica_column.empty() ? "" : " for " + o.replica_column + " " + format_double(g.replica)) +
                   (selections.empty() ? "" : " after --select") + "; silo stats needs at least " +
                   std::to_string(min_values));
   return groups;
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 double tap_of(const Series& s, std::size_t i) { return s.taps.empty() ? static_cast<double>(i) : s.taps[i]; }
 
 // The region of --from: the first row whose tap is at least TAP.
-analysis::Series_options region_options(const Series_report_options& o, const Series& s) {
+analysis::Series_options region_options(const Csv_series_options& o, const Series& s) {
   analysis::Series_options so;
   if (o.from.empty()) return so;
   double from = 0;
@@ -176,7 +176,7 @@ nlohmann::json series_json(const analysis::Series_analysis& a, const Series& s, 
 
 }  // namespace
 
-Series_report series_report(const Series_report_options& o) {
+Csv_series_stats csv_series_stats(const Csv_series_options& o) {
   const std::vector<Series> groups = read_series(o);
   if (groups.size() > 1 && !o.deposits.empty())
     throw Error("--deposits: one chain's deposits; with --replica-column " + o.replica_column + " the file holds " +

@@ -1,5 +1,5 @@
-// The report of `silo structure` (see structure_report.h).
-#include "study/structure_report.h"
+// The report of `silo structure` (see packing_structure_files.h).
+#include "study/packing_structure_files.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +7,7 @@
 
 #include "analysis/arches.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/validate.h"
@@ -73,16 +74,16 @@ nlohmann::json structure_json(const std::string& source, const Packing& p, const
 
 }  // namespace
 
-void write_structure_report(const std::string& in, const analysis::Structure_options& o,
-                            const std::filesystem::path& dir) {
+void write_packing_structure_files(const std::string& in, const analysis::Structure_options& o,
+                                   const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   const Packing p = io::read_admissible_packing(in);
   if (!std::isnan(o.y_top)) {
     double top = 0;
     for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + p.r[i]);
     if (o.y_top < top)
-      throw Error("--y-top = " + value_text(o.y_top) + " is below the highest disk top " + value_text(top) + " of " +
-                  in);
+      throw Error("--y-top = " + format_number(o.y_top) + " is below the highest disk top " + format_number(top) +
+                  " of " + in);
   }
   const analysis::Arch_report arches = analysis::analyse_arches(p);
   analysis::Packing_structure s;

@@ -17,7 +17,7 @@ namespace silo::study {
 // Reads the packing `in` (admissible: inside the container, no overlap), analyses it with
 // `options` (its y_top, if set, must not be below the highest disk top) and writes `dir`.
 // Throws silo::Error naming the file.
-void write_structure_report(const std::string& in, const analysis::Structure_options& options,
-                            const std::filesystem::path& dir);
+void write_packing_structure_files(const std::string& in, const analysis::Structure_options& options,
+                                   const std::filesystem::path& dir);
 
 }  // namespace silo::study

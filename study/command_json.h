@@ -13,6 +13,9 @@
 
 namespace silo::study {
 
+// A number, or null when it is not finite (JSON has no NaN or infinity).
+nlohmann::json number_or_null(double value);
+
 // `silo check`: valid, disks, tolerance, max_overlap, max_support_gap, unstable
 // (a count), unstable_disks (the first 20), worst_overlap (a pair; the second -1
 // for the container; only when some overlap was measured), packing_fraction.

@@ -1,7 +1,8 @@
-// Standard scenes, built in one place and shared by the commands, the tests and
-// the benchmarks: the random initial filling of a container with radii drawn
-// from a size distribution (monodisperse, bidisperse, uniform, truncated
-// Gaussian; docs/library.md).
+// The size distributions of the disks (monodisperse, bidisperse, uniform,
+// truncated Gaussian; docs/library.md), their one check, and the standard random
+// initial filling of a container with radii drawn from one (Filling_spec,
+// make_filling), built in one place and shared by the commands, the scene, the
+// tests and the benchmarks.
 //
 // Guarantees: the radii and the filling depend only on the spec (seed
 // included), on every platform: they are drawn with silo::Rng, never with the

@@ -1,9 +1,12 @@
-#include "study/reports.h"
+#include "study/command_json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace silo::study {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json check_json(const Packing& p, const Check_report& rep) {
   nlohmann::json j;

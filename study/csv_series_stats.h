@@ -10,7 +10,7 @@
 
 namespace silo::study {
 
-struct Series_report_options {
+struct Csv_series_options {
   std::string input;           // the CSV file: '#' comment lines, a header row, then one row per value
   std::string column;          // the column analysed
   std::string tap_column;      // tap numbers for t0 and change points (empty: "tap" if present, else row index)
@@ -21,12 +21,12 @@ struct Series_report_options {
   std::size_t acf_lags = 0;             // > 0: also the autocorrelation function up to this lag
 };
 
-struct Series_report {
+struct Csv_series_stats {
   std::string json;                   // one JSON object (its "warnings" included)
   std::vector<std::string> warnings;  // one line each, for stderr
 };
 
 // Throws silo::Error naming the file, line, column or option.
-Series_report series_report(const Series_report_options& options);
+Csv_series_stats csv_series_stats(const Csv_series_options& options);
 
 }  // namespace silo::study

@@ -1,10 +1,11 @@
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/validate.h"
 
 namespace silo {
@@ -62,12 +63,12 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
     require_positive(spec.radius_min, names.radius_min);
     require_positive(spec.radius_max, names.radius_max);
     if (!(spec.radius_min <= spec.radius_max) || (gaussian && !(spec.radius_min < spec.radius_max)))
-      throw Error(names.radius_min + " = " + value_text(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") + " " +
-                  std::string(bare_name(names.radius_max)) + " = " + value_text(spec.radius_max));
+      throw Error(names.radius_min + " = " + format_number(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") +
+                  " " + std::string(bare_name(names.radius_max)) + " = " + format_number(spec.radius_max));
   }
   if (gaussian) {
     if (!(spec.sigma > 0))
-      throw Error(names.sigma + " = " + value_text(spec.sigma) +
+      throw Error(names.sigma + " = " + format_number(spec.sigma) +
                   " must be > 0 (a gaussian of zero width is distribution mono with radius = the mean)");
     require_positive(spec.sigma, names.sigma);
   }
