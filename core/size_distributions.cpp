@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/bounds.h"
 #include "core/validate.h"
 
 namespace silo {
@@ -53,15 +54,18 @@ const char* to_string(Size_distribution kind) {
 }
 
 void validate_size_distribution(const Filling_spec& spec, const Filling_names& names) {
-  require_positive(spec.radius, names.radius);
+  const bool gaussian = spec.distribution == Size_distribution::gaussian;
+  if (gaussian)
+    require_positive(spec.radius, names.radius);  // the mean: not a radius, it may lie outside the range
+  else
+    require_radius(spec.radius, names.radius);
   if (is_bidisperse(spec)) {
     require_fraction(spec.fraction2, names.fraction2);
-    require_positive(spec.radius2, names.radius2);
+    require_radius(spec.radius2, names.radius2);
   }
-  const bool gaussian = spec.distribution == Size_distribution::gaussian;
   if (spec.distribution == Size_distribution::uniform || gaussian) {
-    require_positive(spec.radius_min, names.radius_min);
-    require_positive(spec.radius_max, names.radius_max);
+    require_radius(spec.radius_min, names.radius_min);
+    require_radius(spec.radius_max, names.radius_max);
     if (!(spec.radius_min <= spec.radius_max) || (gaussian && !(spec.radius_min < spec.radius_max)))
       throw Error(names.radius_min + " = " + format_number(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") +
                   " " + std::string(bare_name(names.radius_max)) + " = " + format_number(spec.radius_max));
@@ -71,6 +75,22 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
       throw Error(names.sigma + " = " + format_number(spec.sigma) +
                   " must be > 0 (a gaussian of zero width is distribution mono with radius = the mean)");
     require_positive(spec.sigma, names.sigma);
+    if (!(spec.sigma >= min_sigma))
+      throw Error(names.sigma + " = " + format_number(spec.sigma) + " must be >= " + format_number(min_sigma) +
+                  " (radii closer than the contact band are not told apart: use distribution mono)");
+    // The sampler draws uniformly over the range clipped to 9 sigma around the mode (the range's
+    // end nearest the mean) and accepts with the density relative to the mode's. With the mean a
+    // distance d >> sigma beyond the range about sigma / (9 d) of the draws are kept; with d = 1000
+    // sigma about one in 9000, a few milliseconds a radius. Further out the work grows as d / sigma
+    // and the squares in the acceptance overflow (a mean of 1e300 never returned a radius).
+    const double outside = spec.radius < spec.radius_min   ? spec.radius_min - spec.radius
+                           : spec.radius > spec.radius_max ? spec.radius - spec.radius_max
+                                                           : 0.0;
+    if (!(outside <= 1000 * spec.sigma))
+      throw Error(names.radius + " = " + format_number(spec.radius) + " must lie within 1000 " +
+                  std::string(bare_name(names.sigma)) + " = " + format_number(1000 * spec.sigma) + " of [" +
+                  format_number(spec.radius_min) + ", " + format_number(spec.radius_max) +
+                  "] (further out nearly every radius drawn is rejected: the sampler would not finish)");
   }
 }
 
@@ -79,6 +99,26 @@ void validate_filling(const Filling_spec& spec, const Filling_names& names) {
   require_fill_fraction(spec.fill_fraction, names.fill_fraction);
   require_fillable(static_cast<std::int64_t>(std::min<std::size_t>(spec.n, INT64_MAX)), spec.width, max_radius(spec),
                    names.n, names.width);
+  // Every coordinate of the filling resolves a step: the width and the height the disks are
+  // placed in (their area over width times fill fraction) at most 2^48 delta. With a delta the
+  // caller refuses itself (require_delta), there is no step to resolve: nothing to check here.
+  if (!(spec.delta >= min_delta && spec.delta <= max_delta)) return;
+  const double limit = max_resolved_coordinate(spec.delta);
+  const std::string why = "2^48 delta: beyond, a step of delta = " + format_number(spec.delta) +
+                          " is less than 16 units in the last place of a coordinate and a deposit need not end";
+  if (!(spec.width <= limit))
+    throw Error(names.width + " = " + format_number(spec.width) + " must be <= " + format_number(limit) + " (" + why +
+                ")");
+  if (spec.distribution == Size_distribution::gaussian && !(spec.sigma <= spec.width))
+    throw Error(names.sigma + " = " + format_number(spec.sigma) + " must be <= " + std::string(bare_name(names.width)) +
+                " = " + format_number(spec.width) + " (a wider gaussian is uniform over the range in effect)");
+  const double r = max_radius(spec) + 2 * spec.delta;  // the filling's clearance included
+  const double area = static_cast<double>(spec.n) * M_PI * r * r;
+  const double height = area / (spec.width * spec.fill_fraction);
+  if (!(height <= limit))
+    throw Error(names.fill_fraction + " = " + format_number(spec.fill_fraction) + " must be >= " +
+                format_number(area / (spec.width * limit)) + " (the initial filling would be " + format_number(height) +
+                " diameters high; heights must stay <= " + format_number(limit) + ", " + why + ")");
 }
 
 double max_radius(const Filling_spec& spec) {

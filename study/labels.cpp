@@ -4,8 +4,8 @@
 
 namespace silo::study {
 
-std::string amplitude_name(double amplitude) { return amplitude > 0 ? "A = " + format_double(amplitude) : "deposits"; }
+std::string amplitude_name(double amplitude) { return "A = " + format_double(amplitude); }
 
-std::string amplitude_stem(double amplitude) { return amplitude > 0 ? "A" + format_double(amplitude) : "deposits"; }
+std::string amplitude_stem(double amplitude) { return "A" + format_double(amplitude); }
 
 }  // namespace silo::study

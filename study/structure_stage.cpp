@@ -73,11 +73,7 @@ void append_distribution_rows(std::string& csv, const std::string& prefix, const
 
 analysis::Structure_ensemble_options structure_ensemble_options(const Scene_structure& sc) {
   analysis::Structure_ensemble_options o;
-  switch (sc.psi6) {
-    case Scene_structure::Psi6::cell_edges: o.structure.psi6 = analysis::Psi6_weighting::cell_edges; break;
-    case Scene_structure::Psi6::cell_neighbors: o.structure.psi6 = analysis::Psi6_weighting::cell_neighbors; break;
-    case Scene_structure::Psi6::contacts: o.structure.psi6 = analysis::Psi6_weighting::contacts; break;
-  }
+  o.structure.psi6 = sc.psi6;
   o.structure.contact_tolerance = sc.contact_tolerance;
   o.structure.wall_band = sc.wall_band;
   o.structure.bulk_margin = sc.bulk_margin;
@@ -155,19 +151,6 @@ void write_structure_files(const Study& st, const std::vector<Structure_rows>& a
   io::create_folder(dir);
   io::write_file_atomically(dir / "configurations.csv", configurations);
   io::write_file_atomically(dir / "distributions.csv", distributions);
-}
-
-void run_structure(Study& st, const Run_control& control) {
-  if (!st.scene.structure) return;
-  const int threads = study_threads(st, control);
-  std::vector<Structure_rows> rows;
-  Progress_task bar(control, "structure", "amplitudes", static_cast<double>(st.amplitudes.size()));
-  for (auto& a : st.amplitudes) {
-    rows.push_back(run_amplitude_structure(st, a, threads));
-    bar.advance(static_cast<double>(rows.size()));
-  }
-  bar.finish();
-  write_structure_files(st, rows);
 }
 
 }  // namespace silo::study

@@ -82,7 +82,7 @@ def test_results_are_the_summary_as_arrays(tiny_runs):
         header = rows[0].split(",")
         maps = d["density"][Path(f).stem.split("_D2.5_", 1)[1]]
         for stage in ("before", "after"):
-            values = [dict(zip(header, r.split(","))) for r in rows[1:] if r.split(",")[-1] == stage]
+            values = [v for v in (dict(zip(header, r.split(","))) for r in rows[1:]) if v["stage"] == stage]
             m = maps[stage]
             assert len(values) == len(m["density"]) > 0
             # Shortest round-trip decimals read back: the same doubles (nan where a cell has no area).
@@ -159,8 +159,10 @@ def test_a_folder_of_another_scene_is_refused(tiny_runs):
     _, py_out, _, _ = tiny_runs
     other = silo.load_scene(TINY).replace({"run": {"seed": 8}})
     before = (py_out / "summary.json").read_bytes()
-    with pytest.raises(ValueError, match="holds a run of another scene"):
+    with pytest.raises(ValueError, match="holds a run of another scene") as refused:
         silo.run(other, py_out)
+    # Named in Python's terms, not the command line's --out.
+    assert str(refused.value).endswith("; choose another out or remove it")
     assert (py_out / "summary.json").read_bytes() == before
 
 
