@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/deposition.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 #include "core/unclog.h"
 

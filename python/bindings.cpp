@@ -1,7 +1,7 @@
 // The Python module `silo` (its compiled part, silo._silo; python/silo/__init__.py
 // re-exports it). Thin glue over the libraries: every call is the library
 // function the command of the same name calls (study/commands.h,
-// study/reports.h, analysis/density.h), so the same seed gives the same bits.
+// study/command_json.h, analysis/density.h), so the same seed gives the same bits.
 //
 // Guarantees (docs/python.md):
 //  - Packing.x, .y, .r, .s1, .s2 are read-only NumPy views of the C++ arrays
@@ -38,14 +38,15 @@
 #include "analysis/structure.h"
 #include "core/check.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "python/glue.h"
+#include "study/command_json.h"
 #include "study/commands.h"
 #include "study/ensemble.h"
-#include "study/structure_report.h"
-#include "study/reports.h"
+#include "study/packing_structure_files.h"
 #include "study/run_control.h"
 
 namespace py = pybind11;
@@ -327,9 +328,9 @@ Window checked_bulk_window(const Packing& packing, double margin) {
   require_non_negative(margin, "margin");
   const Window w = bulk_window(packing, margin);
   if (!(w.x0 < w.x1) || !(w.y0 < w.y1))
-    throw Error("margin = " + value_text(margin) + " leaves no bulk window in a packing of width " +
-                io::format_double(packing.container.width) + " (x " + io::format_double(w.x0) + " to " +
-                io::format_double(w.x1) + ", y " + io::format_double(w.y0) + " to " + io::format_double(w.y1) + ")");
+    throw Error("margin = " + format_number(margin) + " leaves no bulk window in a packing of width " +
+                format_double(packing.container.width) + " (x " + format_double(w.x0) + " to " +
+                format_double(w.x1) + ", y " + format_double(w.y0) + " to " + format_double(w.y1) + ")");
   return w;
 }
 
@@ -559,8 +560,8 @@ PYBIND11_MODULE(_silo, m) {
                   doc::from_arrays)
       .def("__repr__",
            [](const Packing& p) {
-             return "<silo.Packing n=" + std::to_string(p.size()) + " width=" + io::format_double(p.container.width) +
-                    " aperture=" + io::format_double(p.container.aperture) + (p.container.periodic ? " periodic" : "") +
+             return "<silo.Packing n=" + std::to_string(p.size()) + " width=" + format_double(p.container.width) +
+                    " aperture=" + format_double(p.container.aperture) + (p.container.periodic ? " periodic" : "") +
                     ">";
            })
       // Equal when the packing files are: the same disks, supports, container and header.

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/error_text.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 
 namespace silo::study {
@@ -339,7 +340,7 @@ void write_unit_log(const std::string& file, const std::vector<std::string>& nam
                     double finish_start, double finish_end, double finish_cpu) {
   std::ofstream out(file);
   out << "unit,rank,slot,start_s,end_s,cpu_s\n";
-  const auto field = [](double v) { return io::format_double(std::round(v * 1e4) / 1e4); };
+  const auto field = [](double v) { return format_double(std::round(v * 1e4) / 1e4); };
   for (std::size_t u = 0; u < names.size(); ++u)
     out << names[u] << "," << times[u].rank << "," << times[u].slot << "," << field(times[u].start) << ","
         << field(times[u].end) << "," << field(times[u].cpu) << "\n";

@@ -5,9 +5,11 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 #include "study/analysis_cache.h"
+#include "study/labels.h"
 #include "study/scene_io.h"
 
 namespace silo::study {
@@ -44,8 +46,6 @@ void Unit_scheduler::done(std::size_t unit) {
 }
 
 namespace {
-
-std::string num(double v) { return io::format_double(v); }
 
 [[noreturn]] void stopped_in(const fs::path& out) {
   throw Stopped("stopped; finished work is kept in " + out.string() + " (run the same command again to resume)");
@@ -127,7 +127,8 @@ Work_job study_work_job(const Study& study, Study* finished) {
     for (std::size_t r = 0; r < replicas; ++r) analysis_needs[a].push_back(chain_unit[a * replicas + r]);
     const std::size_t per_chain = amp.deposit_files.size() / replicas;
     for (std::size_t d = 0; d < sc.container.apertures.size(); ++d) {
-      const std::string task = "discharge A" + num(amp.amplitude) + " D=" + num(sc.container.apertures[d]);
+      const std::string task =
+          "discharge " + amplitude_stem(amp.amplitude) + " D=" + format_double(sc.container.apertures[d]);
       for (std::size_t k = 0; k < amp.deposit_files.size(); ++k)
         analysis_needs[a].push_back(add({Unit::Kind::discharge, k, a, d}, task + " #" + std::to_string(k),
                                         {chain_unit[a * replicas + k / per_chain]}, {task, "discharges", 1}));
@@ -138,7 +139,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
   //    per amplitude, its result kept in OUT/analysis/ (study/analysis_cache.h).
   std::vector<std::size_t> analysed;
   for (std::size_t a = 0; a < st->amplitudes.size(); ++a)
-    analysed.push_back(add({Unit::Kind::analysis, 0, a, 0}, "analysis A" + num(st->amplitudes[a].amplitude),
+    analysed.push_back(add({Unit::Kind::analysis, 0, a, 0}, "analysis " + amplitude_stem(st->amplitudes[a].amplitude),
                            analysis_needs[a], {"analysis", "amplitudes", 1}));
 
   // 5 and 8. The viewer section of index.html, and the figures in parts.
@@ -223,7 +224,7 @@ Work_job ensemble_work_job(const Ensemble_folder_options& options, Ensemble_fold
 Work_job discharge_work_job(const std::vector<fs::path>& deposits, const fs::path& out_dir,
                             const Ensemble_discharge_options& options, std::vector<Discharge_record>* records) {
   if (!std::isfinite(options.aperture) || !(options.aperture > 0))
-    throw Error("aperture " + num(options.aperture) + " must be a finite number > 0");
+    throw Error("aperture " + format_double(options.aperture) + " must be a finite number > 0");
   struct Shared {
     std::vector<fs::path> deposits;
     fs::path out;
