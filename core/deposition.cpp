@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <type_traits>
 
 #include "core/check.h"
@@ -80,6 +81,7 @@ class Engine final : public Engine_base {
   using Real = typename Policy::Real;
   static constexpr bool exact = Policy::exact;
   using Rule = engine::Roll_rule<Policy>;
+  using Fall_hit = typename engine::Slope_rule<Policy>::Fall_hit;
   template <class R>
   using Roll_event = engine::Roll_event<R>;
 
@@ -383,9 +385,9 @@ class Engine final : public Engine_base {
       // Beyond the query every gap exceeds wake_reach and closes by at most
       // sqrt(2) step_bound_ per sweep (the largest closing rate below, in any
       // direction; a lock-step disk reports itself within wake_reach, on_deviation).
-      const double floor_gap = rule_.slopes().on() ? rule_.slopes().floor_gap(xg, y, rg) : y - rg;
+      const double floor = rule_.slopes().on() ? rule_.slopes().floor_gap(xg, y, rg) : y - rg;
       std::int64_t safe =
-          std::min(safe_sweeps(floor_gap, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
+          std::min(safe_sweeps(floor, step_bound_), safe_sweeps(wake_reach, M_SQRT2 * step_bound_ * (1 + 1e-12) + slack_));
       // The least (gap - margin_) / closing over the disks found: the minimum of
       // their safe_sweeps, floored once (floor and the cap are monotone, so the
       // floor of the minimum is the minimum of the floors: the same schedule).
@@ -416,7 +418,7 @@ class Engine final : public Engine_base {
       else if (q < std::numeric_limits<double>::infinity())
         safe = std::min(safe, floor_sweeps(q));
       if (c >= wake_reach)  // nothing near: the vertical bound may go farther
-        safe = std::min(safe_sweeps(floor_gap, step_bound_),
+        safe = std::min(safe_sweeps(floor, step_bound_),
                         std::max(safe, safe_sweeps(y - rg - far_top_[g] - slack_, step_bound_)));
       if (safe >= 1)
         group_->schedule_by(g, sweep_ + safe);
@@ -492,8 +494,7 @@ class Engine final : public Engine_base {
     if (is_disk(s)) {
       roll(i);
     } else if (is_slope(s)) {
-      gather(i);
-      rule_.slopes().apply_slide(i, rule_.slopes().find_slide(i, s, cand_), Effects{*this, i});
+      slide(i);
     } else {
       if (s != support_none) start_fall(i);  // a wall alone holds nothing
       fall(i);
@@ -502,7 +503,7 @@ class Engine final : public Engine_base {
 
   // The candidates of a move of i into cand_: every disk of the index within r_i
   // + reach_; in a run from i's near list (core/engine/near_lists.h).
-  void gather(int i) {
+  [[gnu::always_inline]] void gather(int i) {
     const double radius = p_.r[i] + reach_;
     if (!near_cache_) {
       cand_.resize(0);
@@ -606,7 +607,7 @@ class Engine final : public Engine_base {
 
   // One fall of disk i; returns true if it was a free step of delta (the
   // lock-step move), false if it met or was blocked by something.
-  bool fall_step(int i) {
+  [[gnu::always_inline]] bool fall_step(int i) {
     gather(i);
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i];
     const double target = anchor_[i] - static_cast<double>(steps_[i] + 1) * o_.delta;
@@ -627,8 +628,8 @@ class Engine final : public Engine_base {
       }
     }
     double contact_y = 0;
-    Support slope = support_none, slope_block = support_none;
-    if (rule_.slopes().on()) slope_block = rule_.slopes().fall_ahead(xi, yi, ri, travel, event, contact_y, slope);
+    const auto wall = rule_.slopes().on() ? rule_.slopes().fall_ahead(xi, yi, ri, travel) : Fall_hit{};
+    if (wall.wall != support_none) std::tie(travel, event, contact_y) = std::tuple(wall.travel, Event::slope, wall.y);
     for (const auto& c : cand_) {
       const int k = c.id;
       const double xk = p_.x[k] + c.shift, yk = p_.y[k];
@@ -659,8 +660,8 @@ class Engine final : public Engine_base {
       p_.s2[i] = support_none;
       return false;
     }
-    if (blocker || slope_block != support_none) {
-      p_.s1[i] = blocker ? blocker->id : slope_block;
+    if (blocker || wall.block != support_none) {
+      p_.s1[i] = blocker ? blocker->id : wall.block;
       p_.s2[i] = support_none;
       return false;
     }
@@ -675,7 +676,7 @@ class Engine final : public Engine_base {
       ++steps_[i];
       return true;
     }
-    p_.s1[i] = event == Event::base ? support_base : event == Event::slope ? slope : hit_id;
+    p_.s1[i] = event == Event::base ? support_base : event == Event::slope ? wall.wall : hit_id;
     return false;
   }
 
@@ -710,6 +711,10 @@ class Engine final : public Engine_base {
     void set_s2(Support s) { en.p_.s2[i] = s; }
   };
   void apply_roll(int i, const Roll_event<Real>& e) { rule_.apply(i, e, Effects{*this, i}); }
+  [[gnu::noinline]] void slide(int i) {  // down a hopper wall (core/engine/walls.h)
+    gather(i);
+    rule_.slopes().apply_slide(i, rule_.slopes().find_slide(i, p_.s1[i], cand_), Effects{*this, i});
+  }
 
   // Moves disk i and releases the disks it supported (docs/protocol.md section
   // 2: after every move, each disk that had the moved disk as a support loses

@@ -388,6 +388,8 @@ Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
 Tap_stats tap_validated(Packing& p, const Tap_options& options, Rng& rng) {
   if (p.container.aperture > 0)
     throw Error("tapping needs a closed base, but the packing has aperture " + format_number(p.container.aperture));
+  if (p.container.has_hopper() || !p.container.obstacles.empty())
+    throw Error("tapping a hopper or obstacles is not supported yet (docs/containers.md)");
   Tap_stats stats;
   expand_vertically(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {

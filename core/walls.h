@@ -21,7 +21,7 @@ namespace silo {
 
 struct Slope {
   Support code = support_none;
-  double x0 = 0;         // the lower end (x0, 0)
+  double x0 = 0;          // the lower end (x0, 0)
   double nx = 0, ny = 0;  // the inward normal vector (exact doubles)
   double ux = 0, uy = 1;  // the unit normal
   double dx = 0, dy = 0;  // the unit direction down the wall

@@ -152,8 +152,11 @@ class Roll_rule {
   static Real sq(Real a) { return a * a; }
   static Real dist0(Real a) { return std::min(a, Real(two_pi) - a); }
 
-  const Step_angle<Real>& step_angle(Real R) {
+  [[gnu::always_inline]] const Step_angle<Real>& step_angle(Real R) {
     if (R == step_angle_.R) return step_angle_;
+    return new_step_angle(R);
+  }
+  [[gnu::noinline]] const Step_angle<Real>& new_step_angle(Real R) {
     using std::cos, std::sin, std::tan;
     Step_angle<Real>& a = step_angle_;
     a.R = R;
@@ -444,7 +447,21 @@ class Roll_rule {
       }
       e.wall = dir < 0 ? support_right : support_left;
     }
-    if (slopes_.on()) slopes_.roll_ahead(xi, yi, ri, e, tx, ty, order);
+    if (slopes_.on()) {
+      const auto h = slopes_.roll_ahead(xi, yi, ri, e, tx, ty);
+      if (h.block != support_none) {
+        e.slope_block = true;
+        e.slope = h.block;
+      } else if (h.wall != support_none) {
+        order.settle(v, dir, e.angle);
+        if (h.angle < e.angle) {
+          e.angle = h.angle;
+          e.event = Event::slope;
+          e.slope = h.wall;
+          e.hit_pos = h.pos;
+        }
+      }
+    }
     // The base level y = r_i, reachable only when the support's center is below it.
     const Base_ahead b = base_ahead(yi, ri);
     if (b.touching) {

@@ -81,7 +81,10 @@ class Slope_rule {
   static constexpr bool exact = Policy::exact;
 
   Slope_rule(const Packing& p, const Deposition_options& o)
-      : p_(p), s_(slopes_of(p.container)), tol_(o.tolerances.contact), dir_tol_(o.tolerances.direction),
+      : p_(p),
+        s_(slopes_of(p.container)),
+        tol_(o.tolerances.contact),
+        dir_tol_(o.tolerances.direction),
         delta_(o.delta) {}
   bool on() const { return s_.on; }
   double top() const { return s_.top; }
@@ -93,45 +96,55 @@ class Slope_rule {
     return g;
   }
 
-  // The walls against a fall of (xi, yi, ri) by up to `travel`: returns the wall
-  // that blocks it at once (touching on the wall, the fall going into it), else
-  // support_none, having set travel, event = Event::slope, y_hit and which for
-  // a wall met first (strictly: a tie goes to the base found before; the disks,
-  // searched after, take the event only when strictly nearer).
-  Support fall_ahead(double xi, double yi, double ri, double& travel, Event& event, double& y_hit, Support& which) const {
-    Support block = support_none;
+  // The walls against a fall of (xi, yi, ri) by up to `travel`: the wall that
+  // blocks it at once (touching on the wall, the fall going into it), else the
+  // wall met first within travel (strictly: a tie goes to the base found before;
+  // the disks, searched after, take the event only when strictly nearer).
+  // (Out of line, its results by value: the fall's locals stay in registers.)
+  struct Fall_hit {
+    Support block = support_none, wall = support_none;
+    double travel = 0, y = 0;
+  };
+  [[gnu::noinline]] Fall_hit fall_ahead(double xi, double yi, double ri, double travel) const {
+    Fall_hit h;
+    h.travel = travel;
     for (const Slope& w : s_.wall) {
       const double g = w.gap(xi, yi) - ri;
       if (g <= tol_) {
-        if (block == support_none && w.along(xi, yi) >= 0 && w.uy > dir_tol_) block = w.code;
+        if (h.block == support_none && w.along(xi, yi) >= 0 && w.uy > dir_tol_) h.block = w.code;
         continue;
       }
       const double yc = (ri - (xi - w.x0) * w.ux) / w.uy;  // gap(xi, yc) = ri
       const double t = yi - yc;
-      if (t < travel && w.along(xi, yc) >= 0) {
-        travel = t;
-        event = Event::slope;
-        y_hit = yc;
-        which = w.code;
+      if (t < h.travel && w.along(xi, yc) >= 0) {
+        h.travel = t;
+        h.y = yc;
+        h.wall = w.code;
       }
     }
-    return block;
+    return h;
   }
 
   // The walls against the roll framed in e (cj, R, v, dir; (tx, ty) its unit
   // tangent) of a disk at (xi, yi) of radius ri: a wall touched that the motion
-  // goes into sets e.slope_block, else the first crossing of the rolling circle
-  // with a wall's contact line (on the wall) before e.angle is the event.
-  template <class Roll_event, class Order>
-  void roll_ahead(double xi, double yi, double ri, Roll_event& e, double tx, double ty, Order& order) const {
+  // goes into (block), and the first crossing of the rolling circle with a
+  // wall's contact line (on the wall): Roll_rule::find_event compares its angle
+  // with the event's. (Out of line, by value, as fall_ahead.)
+  struct Roll_hit {
+    Support block = support_none, wall = support_none;
+    Real angle = 0;
+    geo::Vec<Real> pos{0, 0};
+  };
+  template <class Roll_event>
+  [[gnu::noinline]] Roll_hit roll_ahead(double xi, double yi, double ri, const Roll_event& e, double tx,
+                                        double ty) const {
     using std::abs, std::sqrt;
+    Roll_hit hit;
     for (const Slope& w : s_.wall) {
       const double g = w.gap(xi, yi) - ri;
       if (g <= tol_) {
-        if (!e.slope_block && w.along(xi, yi) >= 0 && -(tx * w.ux + ty * w.uy) > dir_tol_) {
-          e.slope_block = true;
-          e.slope = w.code;
-        }
+        if (hit.block == support_none && w.along(xi, yi) >= 0 && -(tx * w.ux + ty * w.uy) > dir_tol_)
+          hit.block = w.code;
         continue;  // touching and leaving it (or along it): nothing ahead
       }
       const Real ux = Real(w.ux), uy = Real(w.uy);
@@ -145,21 +158,20 @@ class Slope_rule {
       const Real a = std::min(aP, aQ);
       const double hx = static_cast<double>(e.cj.x + o.x), hy = static_cast<double>(e.cj.y + o.y);
       if (w.along(hx, hy) < 0) continue;  // past the wall's end
-      order.settle(e.v, e.dir, e.angle);
-      if (a < e.angle) {
-        e.angle = a;
-        e.event = Event::slope;
-        e.slope = w.code;
-        e.hit_pos = {e.cj.x + o.x, e.cj.y + o.y};
+      if (hit.wall == support_none || a < hit.angle) {
+        hit.wall = w.code;
+        hit.angle = a;
+        hit.pos = {e.cj.x + o.x, e.cj.y + o.y};
       }
     }
+    return hit;
   }
 
   // The slide of disk i down the wall s (its only support) among the candidates
   // `cand`: what blocks it at once, else the first event within delta: a disk,
   // the other wall or a side wall, the base level y = r_i (ties: lowest
   // candidate, then disk before wall before base); else the step of delta.
-  Slide_event find_slide(int i, Support s, const Growing_buffer<Candidate>& cand) const {
+  [[gnu::noinline]] Slide_event find_slide(int i, Support s, const Growing_buffer<Candidate>& cand) const {
     Slide_event e;
     e.wall = s;
     const Slope& w = s_.of(s);
@@ -219,7 +231,8 @@ class Slope_rule {
     const double W = p_.container.width;
     const double side_gap = ux > 0 ? W - ri - xi : xi - ri;
     if (side_gap <= tol_) {
-      if (std::fabs(ux) > dir_tol_ && e.wall_block == support_none) e.wall_block = ux > 0 ? support_right : support_left;
+      if (std::fabs(ux) > dir_tol_ && e.wall_block == support_none)
+        e.wall_block = ux > 0 ? support_right : support_left;
     } else if (side_gap < best * std::fabs(ux)) {
       best = side_gap / std::fabs(ux);
       e.event = Event::wall;
@@ -244,7 +257,7 @@ class Slope_rule {
 
   // What the slide e of disk i does, told to fx as Roll_rule::apply tells its effects.
   template <class Effects>
-  void apply_slide(int i, const Slide_event& e, Effects&& fx) const {
+  [[gnu::noinline]] void apply_slide(int i, const Slide_event& e, Effects&& fx) const {
     const double xi = p_.x[i], yi = p_.y[i];
     if (e.off) {
       fx.fall();

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/container_checks.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/io/atomic_file.h"
@@ -71,7 +72,8 @@ bool parse_id(std::string_view field, long long& out) {
 std::string quote_field(std::string_view s) { return "'" + excerpt(s, 80) + "'"; }
 
 bool is_reserved_header_key(std::string_view key) {
-  return key == "width" || key == "aperture" || key == "periodic" || key == "n" || key == "base_x" || key == "base_y";
+  return key == "width" || key == "aperture" || key == "periodic" || key == "n" || key == "base_x" || key == "base_y" ||
+         key == "aperture_x" || key == "wall_angle" || key == "hopper_outlet" || key == "obstacles";
 }
 
 // A metadata key or value that the reader splits back unchanged: no spaces or
@@ -92,7 +94,11 @@ char* write_support(char* at, char* end, Support s) {
     case support_base: return std::copy_n("base", 4, at);
     case support_left: return std::copy_n("left", 4, at);
     case support_right: return std::copy_n("right", 5, at);
-    default: return std::to_chars(at, end, s).ptr;
+    case support_hopper_left: return std::copy_n("hopper-left", 11, at);
+    case support_hopper_right: return std::copy_n("hopper-right", 12, at);
+    default:
+      if (is_obstacle(s)) return std::to_chars(std::copy_n("obstacle-", 9, at), end, obstacle_index(s)).ptr;
+      return std::to_chars(at, end, s).ptr;
   }
 }
 }  // namespace
@@ -112,6 +118,14 @@ std::string format_packing(const Packing& p) {
   // origin is byte for byte what it was before origins existed.
   const double ox = p.container.origin_x, oy = p.container.origin_y;
   if (ox != 0 || oy != 0) out += " base_x=" + format_double(ox) + " base_y=" + format_double(oy);
+  // So is the container beyond the box (docs/containers.md), in container coordinates.
+  const Container& c = p.container;
+  if (c.off_centre()) out += " aperture_x=" + format_double(c.aperture_x);
+  if (c.has_hopper())
+    out += " wall_angle=" + format_double(c.wall_angle) + " hopper_outlet=" + format_double(c.hopper_outlet);
+  for (std::size_t k = 0; k < c.obstacles.size(); ++k)
+    out += (k == 0 ? " obstacles=" : ";") + format_double(c.obstacles[k].x) + "," + format_double(c.obstacles[k].y) +
+           "," + format_double(c.obstacles[k].radius);
   out += "\n";
   for (const auto& [k, v] : p.metadata) {
     if (is_reserved_header_key(k))
@@ -211,6 +225,21 @@ Packing parse_packing(std::string_view text, const std::string& source) {
             double& origin = key == "base_x" ? p.container.origin_x : p.container.origin_y;
             if (!parse_double(value, origin) || !std::isfinite(origin))
               fail(source, line_no, std::string(key) + " " + quote_field(value) + " is not a finite number");
+          } else if (key == "aperture_x" || key == "wall_angle" || key == "hopper_outlet") {
+            double& v = key == "aperture_x" ? p.container.aperture_x
+                        : key == "wall_angle" ? p.container.wall_angle
+                                              : p.container.hopper_outlet;
+            if (!parse_double(value, v) || !std::isfinite(v))
+              fail(source, line_no, key + " " + quote_field(value) + " is not a finite number");
+          } else if (key == "obstacles") {
+            for (auto item : split(value, ';')) {
+              const auto f = split(item, ',');
+              Obstacle o;
+              if (f.size() != 3 || !parse_double(f[0], o.x) || !parse_double(f[1], o.y) ||
+                  !parse_double(f[2], o.radius))
+                fail(source, line_no, "obstacles " + quote_field(item) + " is not x,y,radius");
+              p.container.obstacles.push_back(o);
+            }
           } else if (key == "n") {
             if (!parse_int(value, declared_n) || declared_n < 0)
               fail(source, line_no, "n " + quote_field(value) + " is not a count");
@@ -266,6 +295,7 @@ Packing parse_packing(std::string_view text, const std::string& source) {
     fail(source, header_line,
          "aperture '" + format_double(p.container.aperture) + "' must be smaller than the width " +
              format_double(p.container.width));
+  if (const std::string problem = container_problem(p.container); !problem.empty()) fail(source, header_line, problem);
   // A cut inside the last row can leave a valid-looking shorter number, so a
   // missing final line end is a truncation even when the row count matches.
   if (!ended_with_newline && p.size() > 0) fail(source, line_no, "truncated packing file: last row has no line end");
@@ -288,10 +318,20 @@ Packing parse_packing(std::string_view text, const std::string& source) {
         s = support_left;
       else if (f == "right")
         s = support_right;
-      else {
+      else if (f == "hopper-left" || f == "hopper-right") {
+        if (!p.container.has_hopper())
+          fail(source, pending[i].line, "support " + quote_field(f) + ": the container has no hopper");
+        s = f == "hopper-left" ? support_hopper_left : support_hopper_right;
+      } else if (f.starts_with("obstacle-")) {
+        long long k = 0;
+        if (!parse_id(f.substr(9), k) || k >= static_cast<long long>(p.container.obstacles.size()))
+          fail(source, pending[i].line, "support " + quote_field(f) + " names no obstacle of the container");
+        s = obstacle_support(static_cast<int>(k));
+      } else {
         long long id = 0;
         if (!parse_int(f, id))
-          fail(source, pending[i].line, "support " + quote_field(f) + " is not a disk id, base, left or right");
+          fail(source, pending[i].line,
+               "support " + quote_field(f) + " is not a disk id, base, left, right, hopper-left, hopper-right or obstacle-K");
         if (id < 0 || id >= n) fail(source, pending[i].line, "support " + quote_field(f) + " names no disk");
         if (id == static_cast<long long>(i))
           fail(source, pending[i].line, "disk " + std::to_string(i) + " names itself as support");

@@ -9,6 +9,9 @@
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/filling.h"
+#include "core/io/packing_io.h"
+#include "core/container_checks.h"
+#include "core/error.h"
 #include "core/random.h"
 #include "core/walls.h"
 #include "geometry/equilibrium.h"
@@ -207,6 +210,70 @@ TEST(Containers, HopperWithAnObstacleDepositsAndDischarges) {
   EXPECT_EQ(p.size() + res.removed.size(), 150u);
   EXPECT_TRUE(check_packing(p).valid());
   EXPECT_EQ(p.container.obstacles[0].y, 2.2);
+}
+
+// The container and the new supports in a packing file: written only when set
+// (an old box file is unchanged), read back exactly; bad values refused in one line.
+TEST(ContainerFile, RoundTripAndRefusals) {
+  Packing box;
+  box.container.width = 10;
+  box.add_disk(5, 0.5, 0.5, support_base);
+  EXPECT_EQ(io::format_packing(box).find("wall_angle"), std::string::npos);
+  Packing p = hopper45();
+  p.container.aperture_x = 5;
+  p.container.aperture = 2;
+  p.container.obstacles.push_back({5, 3, 0.5});
+  p.container.obstacles.push_back({8.5, 6.25, 0.25});
+  p.add_disk(5, 4, 0.5, obstacle_support(0), support_hopper_right);
+  p.add_disk(2, 2, 0.5, support_hopper_left, obstacle_support(1));
+  const std::string text = io::format_packing(p);
+  EXPECT_NE(text.find(" aperture_x=5 wall_angle=45 hopper_outlet=4 obstacles=5,3,0.5;8.5,6.25,0.25"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("obstacle-0,hopper-right"), std::string::npos);
+  const Packing q = io::parse_packing(text, "p.csv");
+  EXPECT_EQ(q.container.aperture_x, 5.0);
+  EXPECT_EQ(q.container.wall_angle, 45.0);
+  EXPECT_EQ(q.container.hopper_outlet, 4.0);
+  ASSERT_EQ(q.container.obstacles.size(), 2u);
+  EXPECT_EQ(q.container.obstacles[1].radius, 0.25);
+  EXPECT_EQ(q.s1[0], obstacle_support(0));
+  EXPECT_EQ(q.s2[0], support_hopper_right);
+  EXPECT_EQ(q.s1[1], support_hopper_left);
+  EXPECT_EQ(q.s2[1], obstacle_support(1));
+  EXPECT_EQ(io::format_packing(q), text);
+  const auto refused = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    try {
+      io::parse_packing(t, "p.csv");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refused("wall_angle=45", "wall_angle=90").find("p.csv:2: wall_angle 90 must be in [0, 90)"),
+            std::string::npos);
+  EXPECT_NE(refused("aperture=2", "aperture=5").find("wider than the hopper's bottom"), std::string::npos);
+  EXPECT_NE(refused("8.5,6.25,0.25", "5.2,3,0.25").find("overlaps obstacle 0"), std::string::npos);
+  EXPECT_NE(refused("8.5,6.25,0.25", "1,0.5,0.25").find("solid below the hopper-left wall"), std::string::npos);
+  EXPECT_NE(refused("obstacle-0,", "obstacle-2,").find("names no obstacle"), std::string::npos);
+}
+
+TEST(ContainerFile, ProblemsNameTheKey) {
+  Container c;
+  c.width = 10;
+  EXPECT_EQ(container_problem(c), "");
+  c.aperture_x = 9.5;
+  c.aperture = 2;
+  EXPECT_NE(container_problem(c).find("aperture_x 9.5"), std::string::npos);
+  c.aperture_x = 5;
+  c.wall_angle = 30;
+  c.hopper_outlet = 12;
+  EXPECT_NE(container_problem(c).find("hopper_outlet 12"), std::string::npos);
+  c.hopper_outlet = 3;
+  EXPECT_EQ(container_problem(c), "");
+  c.periodic = true;
+  EXPECT_NE(container_problem(c).find("periodic"), std::string::npos);
 }
 
 }  // namespace

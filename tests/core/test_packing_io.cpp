@@ -144,7 +144,7 @@ TEST(PackingErrors, SupportNamingNoDisk) {
   EXPECT_EQ(parse_error(header + "0,1,0.5,0.5,base,\n1,2,0.5,0.5,7,\n"), "p.csv:5: support '7' names no disk");
   EXPECT_EQ(parse_error(header + "0,1,0.5,0.5,-1,\n"), "p.csv:4: support '-1' names no disk");
   EXPECT_EQ(parse_error(header + "0,1,0.5,0.5,floor,\n"),
-            "p.csv:4: support 'floor' is not a disk id, base, left or right");
+            "p.csv:4: support 'floor' is not a disk id, base, left, right, hopper-left, hopper-right or obstacle-K");
 }
 
 TEST(PackingErrors, SupportNamingTheDiskItself) {
