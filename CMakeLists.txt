@@ -106,11 +106,20 @@ install(TARGETS ${SILO_LAYER_TARGETS} EXPORT siloTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS silo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The engine's internals (core/engine/: the rule kernel and its accelerators,
-# included only by core/deposition.cpp and the tests) are not installed.
+# Internal headers are not installed: the engine's (core/engine/: the rule kernel and
+# its accelerators, included only by core/deposition.cpp and the tests) and those that
+# no public header includes, used only inside their layer, the tests and benchmarks
+# (scripts/test-install-example.sh checks that every installed header's includes are
+# installed too).
+set(SILO_INTERNAL_HEADERS core/mc_index.h geometry/cell_grid.h plot/png.h study/analysis_cache.h
+  study/job_runner.h study/labels.h study/report_values.h)
+set(silo_internal_excludes REGEX "/core/engine$" EXCLUDE)
+foreach(header ${SILO_INTERNAL_HEADERS})
+  list(APPEND silo_internal_excludes REGEX "/${header}$" EXCLUDE)
+endforeach()
 foreach(layer ${SILO_LAYERS})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/silo/${layer}
-    FILES_MATCHING PATTERN "*.h" REGEX "/core/engine$" EXCLUDE)
+    FILES_MATCHING PATTERN "*.h" ${silo_internal_excludes})
 endforeach()
 install(EXPORT siloTargets NAMESPACE silo:: DESTINATION ${SILO_INSTALL_CMAKEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/siloConfig.cmake.in

@@ -11,6 +11,7 @@
 
 #include "core/deposition.h"
 #include "core/filling.h"
+#include "core/mc_index.h"
 #include "core/tapping.h"
 
 namespace {

@@ -16,6 +16,9 @@
 // max_block_side cells per side (radii too unequal), or more cells than a
 // budget proportional to the disks (a packing spread very high; also when a
 // move would need such a row: the index then turns into a Cell_grid).
+//
+// Internal to core/ (tapping.cpp, unclog.cpp), the tests and the benchmarks: not
+// installed. The Monte Carlo moves over it are declared here too.
 #pragma once
 #include <algorithm>
 #include <cstddef>
@@ -25,6 +28,7 @@
 #include <vector>
 
 #include "core/packing.h"
+#include "core/random.h"
 #include "geometry/cell_grid.h"
 
 namespace silo {
@@ -128,5 +132,16 @@ class Mc_index {
   std::vector<std::int64_t> where_;  // per disk: its cell
   std::unique_ptr<geo::Cell_grid> grid_;
 };
+
+// Moves disk i by (dx, dy) if the new position overlaps no other disk, wall or
+// base (the guarantees of core/tapping.h); updates the packing and the index (built
+// over the packing, core/mc_index.h) and returns true, or leaves both unchanged
+// and returns false.
+bool try_displacement(Packing& packing, Mc_index& index, std::size_t i, double dx, double dy);
+
+// One Monte Carlo sweep: every disk tried once, in an order shuffled with the
+// Rng (Fisher-Yates), each with a displacement of length uniform in
+// (0, max_step) and uniformly random direction. Returns the accepted moves.
+std::int64_t monte_carlo_sweep(Packing& packing, Mc_index& index, double max_step, Rng& rng);
 
 }  // namespace silo

@@ -18,6 +18,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/mc_index.h"
 #include "core/validate.h"
 
 namespace silo {

@@ -20,7 +20,6 @@
 #include <cstdint>
 
 #include "core/deposition.h"
-#include "core/mc_index.h"
 #include "core/packing.h"
 #include "core/random.h"
 
@@ -48,17 +47,6 @@ void expand_vertically(Packing& packing, double amplitude);
 
 // Largest radius of the packing (0 if empty).
 double max_radius(const Packing& packing);
-
-// Moves disk i by (dx, dy) if the new position overlaps no other disk, wall or
-// base (see the guarantees above); updates the packing and the index (built
-// over the packing, core/mc_index.h) and returns true, or leaves both unchanged
-// and returns false.
-bool try_displacement(Packing& packing, Mc_index& index, std::size_t i, double dx, double dy);
-
-// One Monte Carlo sweep: every disk tried once, in an order shuffled with the
-// Rng (Fisher-Yates), each with a displacement of length uniform in
-// (0, max_step) and uniformly random direction. Returns the accepted moves.
-std::int64_t monte_carlo_sweep(Packing& packing, Mc_index& index, double max_step, Rng& rng);
 
 // One full tap: expansion, options.mc_sweeps sweeps with max_step A - 1,
 // supports cleared, deposition.

@@ -14,8 +14,18 @@ for f in include/silo/core/deposition.h include/silo/geometry/spatial_index.h in
          lib/cmake/silo/siloConfig.cmake lib/cmake/silo/siloTargets.cmake; do
   [[ -f "$work/prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
-# The engine's internals are not installed.
+# The engine's internals and the other internal headers are not installed; every
+# header that is installed finds each of its includes of silo among the installed.
 [[ ! -e "$work/prefix/include/silo/core/engine" ]] || { echo "installed: include/silo/core/engine"; exit 1; }
+for f in core/mc_index.h geometry/cell_grid.h plot/png.h study/analysis_cache.h study/job_runner.h study/labels.h \
+         study/report_values.h; do
+  [[ ! -e "$work/prefix/include/silo/$f" ]] || { echo "installed: include/silo/$f"; exit 1; }
+done
+while read -r header; do
+  while read -r included; do
+    [[ -f "$work/prefix/include/silo/$included" ]] || { echo "$header includes $included, not installed"; exit 1; }
+  done < <(sed -n 's/^#include "\(.*\)"$/\1/p' "$header")
+done < <(find "$work/prefix/include/silo" -name '*.h')
 # The example must not see the source or build tree: copy it away.
 cp -r "$source/examples" "$work/examples"
 cmake -S "$work/examples" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" \

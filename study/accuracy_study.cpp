@@ -159,11 +159,12 @@ Chain_measurement run_accuracy_chain(const Deposition_options& engine, const Acc
   tap_options.amplitude = o.amplitude;
   tap_options.mc_sweeps = o.mc_sweeps;
   tap_options.deposition = d;
+  validate_tap_options(tap_options);  // once for the chain: its taps use tap_validated
   double phi_sum = 0, arch_sum = 0;
   int recorded = 0;
   for (int t = 1; t <= o.taps; ++t) {
     t0 = thread_cpu_seconds();
-    tap(p, tap_options, rng);
+    tap_validated(p, tap_options, rng);
     m.tap_cpu_seconds += thread_cpu_seconds() - t0;
     record_check(m, p);
     if (t > o.skip_taps) {

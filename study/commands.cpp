@@ -248,12 +248,13 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
   if (p.size() == 0) throw Error(source + ": has no disks");
   if (p.container.aperture > 0)
     throw Error(source + ": has aperture " + format_double(p.container.aperture) + "; tapping needs a closed base");
+  validate_tap_options(options);  // once for the series: its taps use tap_validated
   Rng rng(parameters.seed, 0);
   if (parameters.continues) rng.set_state(parameters.continues->rng);
   Tap_series_stats stats;
   for (std::int64_t k = 0; k < parameters.taps; ++k) {
     if (between_taps) between_taps(k);
-    const Tap_stats s = tap(p, options, rng);
+    const Tap_stats s = tap_validated(p, options, rng);
     stats.mc_trials += s.mc_trials;
     stats.mc_accepted += s.mc_accepted;
     if (after_tap) after_tap(k, s);

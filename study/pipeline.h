@@ -95,7 +95,7 @@ struct Study {
 int study_threads(const Study& study, const Run_control& control);
 
 // 1. Creates the folder and records the effective scene in scene.toml (the scene
-//    validated: validate_scene, as study_work_job does before it plans); refuses
+//    already validated: study_work_job sees to it before it plans); refuses
 //    (silo::Error, nothing written) a folder that holds a run of another scene.
 void prepare_folder(const Study& study);
 

@@ -9,6 +9,7 @@
 // [analysis] lengths, which are in `Scene_analysis::unit`.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,6 +108,16 @@ struct Scene_figures {
   bool operator==(const Scene_figures&) const = default;
 };
 
+struct Scene;
+
+// The values validate_scene last passed, carried by the scene that parse_scene or
+// load_scene returns, so that study_work_job checks again only a scene built or
+// changed in code (scene_is_validated, study/scene_io.h). Invisible to ==.
+struct Scene_validation {
+  std::shared_ptr<const Scene> passed;
+  bool operator==(const Scene_validation&) const { return true; }
+};
+
 struct Scene {
   Scene_container container;
   Scene_particles particles;
@@ -116,6 +127,7 @@ struct Scene {
   std::optional<Scene_structure> structure;  // absent = no structure (and no cost)
   Scene_run run;
   Scene_figures figures;
+  Scene_validation validation;
   bool operator==(const Scene&) const = default;
 };
 

@@ -336,23 +336,43 @@ std::string toml_value(const Scene_key& key, const Scene_value& v) {
   return "";
 }
 
-}  // namespace
-
-Scene parse_scene(std::string_view text, const std::string& source) {
+// The scene of `text`, not yet validated; `spelled` records how the text names each key.
+Scene read_scene_text(std::string_view text, const std::string& source, Spellings& spelled) {
   const toml::table root = parse_toml(text, source);
   const Scene_reader in(source);
   Scene s;
-  Spellings spelled;
   read_scene(in, root, s, spelled);
+  return s;
+}
+
+// Validates `s` (its keys named as `spelled`) and records the values that passed.
+void validate_and_record(Scene& s, const std::string& source, const Spellings& spelled) {
   validate(s, source, spelled);
+  Scene passed = s;
+  passed.validation = {};
+  s.validation.passed = std::make_shared<const Scene>(std::move(passed));
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& source) {
+  Spellings spelled;
+  Scene s = read_scene_text(text, source, spelled);
+  validate_and_record(s, source, spelled);
   return s;
 }
 
 void validate_scene(const Scene& scene, const std::string& source) { validate(scene, source, {}); }
 
+bool scene_is_validated(const Scene& scene) {
+  return scene.validation.passed && *scene.validation.passed == scene;
+}
+
 Scene load_scene(const std::filesystem::path& path) {
-  Scene s = parse_scene(io::read_file(path), path.string());
+  Spellings spelled;
+  Scene s = read_scene_text(io::read_file(path), path.string(), spelled);
   if (s.run.name.empty()) s.run.name = path.stem().string();
+  validate_and_record(s, path.string(), spelled);
   return s;
 }
 

@@ -19,9 +19,13 @@ namespace silo::study {
 // bounds of core/validate.h and the engine's own checks (the filling, the tap
 // amplitudes, the sector openings of the analysis), so that a scene that loads
 // runs to its end. Messages "SOURCE: section.key = VALUE must be ...". Throws
-// silo::Error. parse_scene and load_scene call it; run_study calls it again for
-// scenes built in code.
+// silo::Error. parse_scene and load_scene call it (once, naming the keys as the
+// text spells them); study_work_job calls it for a scene built or changed in code.
 void validate_scene(const Scene& scene, const std::string& source);
+
+// True if the scene holds exactly the values its validation passed: a scene from
+// parse_scene or load_scene, unchanged since (Scene::validation).
+bool scene_is_validated(const Scene& scene);
 
 // Parses scene text; `source` names it in messages. Throws silo::Error.
 Scene parse_scene(std::string_view text, const std::string& source);

@@ -85,7 +85,9 @@ fs::path viewer_file(const Study& st) { return st.out / "analysis" / "viewer.htm
 }  // namespace
 
 Work_job study_work_job(const Study& study, Study* finished) {
-  validate_scene(study.scene, study.scene.run.name.empty() ? "scene" : study.scene.run.name);
+  // A scene from a file was validated when it loaded; one built or changed in code is here.
+  if (!scene_is_validated(study.scene))
+    validate_scene(study.scene, study.scene.run.name.empty() ? "scene" : study.scene.run.name);
   auto st = std::make_shared<Study>();
   st->scene = study.scene;
   st->out = study.out;

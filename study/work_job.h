@@ -87,7 +87,8 @@ class Unit_scheduler {
 // prepare = the clean-up of a killed run and prepare_folder; finish = chain
 // statistics, summary.json and index.html from the units' files (6-8), after
 // which the finished study (its amplitudes, statistics and figures) is stored in
-// *finished if given. Validates the scene (validate_scene) before planning.
+// *finished if given. Validates a scene built or changed in code (validate_scene;
+// one from parse_scene or load_scene was at its load) before planning.
 Work_job study_work_job(const Study& study, Study* finished = nullptr);
 
 // The job of `silo ensemble`: one unit per chain; finish runs the whole folder

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/filling.h"
 #include "core/io/packing_io.h"
+#include "core/mc_index.h"
 #include "core/tapping.h"
 
 namespace silo {

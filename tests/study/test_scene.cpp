@@ -238,6 +238,15 @@ TEST(SceneErrors, WholeSceneIsValidatedAtLoad) {
   // Scenes built in code go through the same check (run_study calls it before writing).
   Scene s = parse_scene(minimal, "ok.toml");
   EXPECT_NO_THROW(silo::study::validate_scene(s, "code"));
+  // A parsed scene carries the values its one validation passed; a change in code
+  // (even one that is valid) makes study_work_job validate it, and undoing it does not.
+  EXPECT_TRUE(silo::study::scene_is_validated(s));
+  EXPECT_TRUE(silo::study::scene_is_validated(Scene(s)));
+  s.deposition.delta = 1e-3;
+  EXPECT_FALSE(silo::study::scene_is_validated(s));
+  s.deposition.delta = parse_scene(minimal, "ok.toml").deposition.delta;
+  EXPECT_TRUE(silo::study::scene_is_validated(s));
+  EXPECT_FALSE(silo::study::scene_is_validated(Scene{}));
   s.particles.distribution = silo::Size_distribution::gaussian;
   s.particles.mean = 0.5, s.particles.radius_min = 0.4, s.particles.radius_max = 0.6, s.particles.sigma = 0;
   EXPECT_THAT(error_message([&] { silo::study::validate_scene(s, "code"); }),

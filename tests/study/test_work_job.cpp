@@ -12,6 +12,7 @@
 #include "study/pipeline.h"
 #include "study/scene_io.h"
 #include "study/work_job.h"
+#include "support/error_message.h"
 #include "support/test_util.h"
 
 namespace silo::study {
@@ -216,6 +217,17 @@ TEST(StudyWorkJob, ASceneWithoutAmplitudesIsRefused) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "scene: tapping.amplitudes must list at least one amplitude");
   }
+  EXPECT_FALSE(std::filesystem::exists("unused"));
+}
+
+// A loaded scene is validated at its load only; one changed in code afterwards is
+// validated again before planning, its messages named after run.name.
+TEST(StudyWorkJob, ASceneChangedAfterItsLoadIsValidatedAgain) {
+  Study st = tiny_study("unused");
+  ASSERT_TRUE(scene_is_validated(st.scene));
+  st.scene.run.name = "changed";
+  st.scene.tapping.amplitudes = {1.5, 1.5};
+  EXPECT_EQ(test::error_message([&] { study_work_job(st); }), "changed: tapping.amplitudes[1] = 1.5 is listed twice");
   EXPECT_FALSE(std::filesystem::exists("unused"));
 }
 
