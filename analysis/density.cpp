@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
@@ -167,52 +168,23 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
 
 namespace {
 
-// The cell of every disk center (-1 for none), as count_centers decides it.
-std::vector<int> locate_centers(const Density_parameters& params, std::span<const Density_cell> cells,
-                                const Packing& packing) {
-  std::vector<int> cell_of(packing.size(), -1);
-  if (cells.empty()) return cell_of;
-  std::vector<geo::Prepared_cell> prepared;
-  prepared.reserve(cells.size());
-  for (const auto& c : cells) {
-    poll_process_stop(prepared.size());
-    prepared.emplace_back(c.shape);
-  }
-  const auto& s0 = cells.front().shape;
-  const double ox = s0.ox, oy = s0.oy;
-  const int n = static_cast<int>(cells.size());
-  // The guess is the cell index in floating point; the exact predicate confirms it, and the
-  // two neighbours cover a guess that rounding put on the wrong side of a boundary.
-  auto guess = [&](double x, double y) -> int {
-    switch (params.family) {
-      case Density_family::rings:
-      case Density_family::cone_rings: return static_cast<int>(std::floor(std::hypot(x - ox, y - oy) / params.rho));
-      case Density_family::sectors:
-      case Density_family::semicircle_sectors: {
-        double theta = std::atan2(y - oy, x - ox) * (180.0 / pi);
-        if (theta < 0) theta += 360.0;
-        return static_cast<int>(std::floor(theta / params.dtheta));
-      }
-      case Density_family::column: return static_cast<int>(std::floor(y / params.rho));
-    }
-    return 0;
-  };
-  const double x_lo = s0.x_lo, x_hi = s0.x_hi;  // every family shares the x range of its cells
-  const double y_lo = cells.front().shape.y_lo, y_hi = cells.back().shape.y_hi;
-  const double y_top = std::max(y_hi, s0.y_hi);
-  for (std::size_t i = 0; i < packing.size(); ++i) {
-    const double x = packing.x[i], y = packing.y[i];
-    if (!(x >= x_lo && x < x_hi && y >= std::min(y_lo, 0.0) && y < y_top)) continue;
-    const int k = guess(x, y);
-    for (int j : {k, k - 1, k + 1}) {
-      if (j < 0 || j >= n) continue;
-      if (prepared[j].contains(x, y)) {
-        cell_of[i] = j;
-        break;
-      }
-    }
-  }
-  return cell_of;
+// Each disk center's coordinate about O that orders the family's cells, computed once for
+// both the center's cell and the coverage: the distance sqrt(dx^2 + dy^2) (rings, cone rings)
+// or the angle atan2(dy, dx) in degrees, in (-180, 180] (sectors); 0 for the column.
+double polar_coordinate(Density_family family, double dx, double dy) {
+  if (is_ring_family(family)) return std::sqrt(dx * dx + dy * dy);
+  if (is_sector_family(family)) return std::atan2(dy, dx) * (180.0 / pi);
+  return 0.0;
+}
+
+std::vector<double> polar_coordinates(const Density_parameters& params, std::span<const Density_cell> cells,
+                                      const Packing& packing) {
+  std::vector<double> polar(packing.size(), 0.0);
+  if (cells.empty()) return polar;
+  const double ox = cells.front().shape.ox, oy = cells.front().shape.oy;
+  for (std::size_t i = 0; i < packing.size(); ++i)
+    polar[i] = polar_coordinate(params.family, packing.x[i] - ox, packing.y[i] - oy);
+  return polar;
 }
 
 // The boundaries of a family's cells, for the coverage's closed forms (add_coverage): ring
@@ -222,6 +194,7 @@ struct Coverage_plan {
   std::vector<double> radii;
   std::vector<geo::Vector_2d> normals;
   geo::Vector_2d cone_lo, cone_hi;  // the cone rings' 60 and 120 degree rays, as normals
+  std::vector<geo::Cell_wedges> wedges;  // each cell's, for geo::disk_cell_area
 };
 
 geo::Vector_2d unit_normal(double theta) {
@@ -243,7 +216,62 @@ Coverage_plan make_coverage_plan(const Density_parameters& params, std::span<con
   }
   plan.cone_lo = unit_normal(60.0);
   plan.cone_hi = unit_normal(120.0);
+  plan.wedges.reserve(cells.size());
+  for (const auto& c : cells) plan.wedges.push_back(geo::cell_wedges(c.shape));
   return plan;
+}
+
+}  // namespace
+
+// What measuring a packing on a map's cells needs besides the cells, made once per map: the
+// cells prepared for membership, and the coverage's boundaries (Coverage_plan).
+struct Density_plan {
+  std::vector<geo::Prepared_cell> prepared;
+  Coverage_plan coverage;
+};
+
+namespace {
+
+// The cell of every disk center (-1 for none), as count_centers decides it. `polar` holds
+// polar_coordinate of each center.
+std::vector<int> locate_centers(const Density_parameters& params, std::span<const Density_cell> cells,
+                                const Density_plan& plan, const Packing& packing, std::span<const double> polar) {
+  std::vector<int> cell_of(packing.size(), -1);
+  if (cells.empty()) return cell_of;
+  const std::vector<geo::Prepared_cell>& prepared = plan.prepared;
+  const auto& s0 = cells.front().shape;
+  const int n = static_cast<int>(cells.size());
+  // The guess is the cell index in floating point; the exact predicate confirms it, and the
+  // two neighbours cover a guess that rounding put on the wrong side of a boundary.
+  auto guess = [&](double y, double p) -> int {
+    switch (params.family) {
+      case Density_family::rings:
+      case Density_family::cone_rings: return static_cast<int>(std::floor(p / params.rho));
+      case Density_family::sectors:
+      case Density_family::semicircle_sectors: {
+        const double theta = p < 0 ? p + 360.0 : p;
+        return static_cast<int>(std::floor(theta / params.dtheta));
+      }
+      case Density_family::column: return static_cast<int>(std::floor(y / params.rho));
+    }
+    return 0;
+  };
+  const double x_lo = s0.x_lo, x_hi = s0.x_hi;  // every family shares the x range of its cells
+  const double y_lo = cells.front().shape.y_lo, y_hi = cells.back().shape.y_hi;
+  const double y_top = std::max(y_hi, s0.y_hi);
+  for (std::size_t i = 0; i < packing.size(); ++i) {
+    const double x = packing.x[i], y = packing.y[i];
+    if (!(x >= x_lo && x < x_hi && y >= std::min(y_lo, 0.0) && y < y_top)) continue;
+    const int k = guess(y, polar[i]);
+    for (int j : {k, k - 1, k + 1}) {
+      if (j < 0 || j >= n) continue;
+      if (prepared[j].contains(x, y)) {
+        cell_of[i] = j;
+        break;
+      }
+    }
+  }
+  return cell_of;
 }
 
 // Signed distance of (dx, dy) = p - O from the line through O of unit normal n (positive on
@@ -261,8 +289,9 @@ constexpr double poke = 1e-9;
 // boundary it crosses, found by walking from its center's cell, a cell's part the difference of
 // its two boundaries', so the cells split the disk exactly. Any other disk (across the top of S
 // or a wall, a cone ray or the semicircle) takes geo::disk_cell_area on each cell it can meet.
+// `polar` is polar_coordinate of the center.
 void add_coverage(const Density_parameters& params, std::span<const Density_cell> cells, const Coverage_plan& plan,
-                  double x, double y, double r, std::vector<double>& coverage) {
+                  double x, double y, double r, double polar, std::vector<double>& coverage) {
   const int n = static_cast<int>(cells.size());
   const geo::Cell_shape& s0 = cells.front().shape;
   const double dx = x - s0.ox, dy = y - s0.oy;
@@ -292,10 +321,10 @@ void add_coverage(const Density_parameters& params, std::span<const Density_cell
   // the walks below find clear of the disk (a boundary's own test, not a rounded index).
   auto general = [&](int k0, int k1) {
     for (int k = std::max(0, k0); k <= std::min(n - 1, k1); ++k)
-      coverage[k] += geo::disk_cell_area(cells[k].shape, x, y, r);
+      coverage[k] += geo::disk_cell_area(cells[k].shape, plan.wedges[k], x, y, r);
   };
   if (is_ring_family(params.family)) {
-    const double d = std::sqrt(dx * dx + dy * dy);
+    const double d = polar;
     // Boundaries b0 < b1 with the disk between them: cells b0 .. b1 - 1.
     int b0 = std::min(n - 1, static_cast<int>(d / params.rho)), b1 = b0 + 1;
     while (b0 > 0 && plan.radii[b0] > d - r) --b0;
@@ -315,7 +344,7 @@ void add_coverage(const Density_parameters& params, std::span<const Density_cell
     return;
   }
   // Sectors: boundaries b0 < b1 (rays) with the disk between them.
-  double theta = std::atan2(dy, dx) * (180.0 / pi);
+  double theta = polar;
   if (theta < -90.0) theta += 360.0;
   int b0 = std::clamp(static_cast<int>(std::floor(theta / params.dtheta)), 0, n - 1), b1 = b0 + 1;
   while (b0 > 0 && distance_along(plan.normals[b0], dx, dy) < r) --b0;
@@ -337,10 +366,23 @@ void add_coverage(const Density_parameters& params, std::span<const Density_cell
 
 }  // namespace
 
+std::shared_ptr<const Density_plan> make_density_plan(const Density_parameters& params,
+                                                      std::span<const Density_cell> cells) {
+  auto plan = std::make_shared<Density_plan>();
+  plan->prepared.reserve(cells.size());
+  for (const auto& c : cells) {
+    poll_process_stop(plan->prepared.size());
+    plan->prepared.emplace_back(c.shape);
+  }
+  plan->coverage = make_coverage_plan(params, cells);
+  return plan;
+}
+
 std::vector<std::int64_t> count_centers(const Density_parameters& params, std::span<const Density_cell> cells,
                                         const Packing& packing) {
   std::vector<std::int64_t> counts(cells.size(), 0);
-  for (const int k : locate_centers(params, cells, packing))
+  const auto plan = make_density_plan(params, cells);
+  for (const int k : locate_centers(params, cells, *plan, packing, polar_coordinates(params, cells, packing)))
     if (k >= 0) ++counts[static_cast<std::size_t>(k)];
   return counts;
 }
@@ -377,13 +419,19 @@ double segregation_index(std::span<const double> radii, std::span<const int> cel
 
 Cell_measures measure_cells(const Density_parameters& params, std::span<const Density_cell> cells,
                             const Packing& packing) {
+  return measure_cells(params, cells, *make_density_plan(params, cells), packing);
+}
+
+Cell_measures measure_cells(const Density_parameters& params, std::span<const Density_cell> cells,
+                            const Density_plan& plan, const Packing& packing) {
   Cell_measures m;
   const std::size_t n = cells.size();
   m.counts.assign(n, 0);
   m.disk_area.assign(n, 0.0);
   m.radius_sum.assign(n, 0.0);
   m.coverage.assign(n, 0.0);
-  const std::vector<int> cell_of = locate_centers(params, cells, packing);
+  const std::vector<double> polar = polar_coordinates(params, cells, packing);
+  const std::vector<int> cell_of = locate_centers(params, cells, plan, packing, polar);
   for (std::size_t i = 0; i < packing.size(); ++i) {
     if (cell_of[i] < 0) continue;
     const auto k = static_cast<std::size_t>(cell_of[i]);
@@ -394,15 +442,18 @@ Cell_measures measure_cells(const Density_parameters& params, std::span<const De
   }
   m.segregation = segregation_index(packing.r, cell_of);
   if (n == 0) return m;
-  const Coverage_plan plan = make_coverage_plan(params, cells);
-  const double w = packing.container.width;
+  const Coverage_plan& boundaries = plan.coverage;
+  const double w = packing.container.width, ox = cells.front().shape.ox, oy = cells.front().shape.oy;
+  auto image = [&](double x, double y, double r) {
+    add_coverage(params, cells, boundaries, x, y, r, polar_coordinate(params.family, x - ox, y - oy), m.coverage);
+  };
   for (std::size_t i = 0; i < packing.size(); ++i) {
     const double x = packing.x[i], y = packing.y[i], r = packing.r[i];
-    add_coverage(params, cells, plan, x, y, r, m.coverage);
+    add_coverage(params, cells, boundaries, x, y, r, polar[i], m.coverage);
     if (!packing.container.periodic) continue;
     // The images that reach into [0, W].
-    if (x - r < 0.0) add_coverage(params, cells, plan, x + w, y, r, m.coverage);
-    if (x + r > w) add_coverage(params, cells, plan, x - w, y, r, m.coverage);
+    if (x - r < 0.0) image(x + w, y, r);
+    if (x + r > w) image(x - w, y, r);
   }
   return m;
 }
@@ -427,6 +478,7 @@ Density_accumulator::Density_accumulator(const Density_parameters& params, const
   map_.container = container;
   map_.height = height;
   map_.cells = std::move(cells);
+  plan_ = make_density_plan(params, map_.cells);
   const std::size_t n = map_.cells.size();
   for (auto* v : {&mean_, &m2_, &area_mean_, &area_m2_, &coverage_mean_, &coverage_m2_, &n_sum_, &q_sum_, &nn_sum_,
                   &p_sum_, &s_sum_})
@@ -436,7 +488,7 @@ Density_accumulator::Density_accumulator(const Density_parameters& params, const
 void Density_accumulator::add(const Packing& packing) { add(packing, measure(packing)); }
 
 Cell_measures Density_accumulator::measure(const Packing& packing) const {
-  return measure_cells(map_.params, map_.cells, packing);
+  return measure_cells(map_.params, map_.cells, *plan_, packing);
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -95,6 +96,15 @@ struct Cell_measures {
 };
 Cell_measures measure_cells(const Density_parameters& params, std::span<const Density_cell> cells,
                             const Packing& packing);
+
+// What measure_cells needs besides the cells (prepared membership tests, the coverage's ring
+// radii, rays and wedges), made once for the many packings of a map; measure_cells(params,
+// cells, *make_density_plan(params, cells), packing) is measure_cells(params, cells, packing).
+struct Density_plan;
+std::shared_ptr<const Density_plan> make_density_plan(const Density_parameters& params,
+                                                      std::span<const Density_cell> cells);
+Cell_measures measure_cells(const Density_parameters& params, std::span<const Density_cell> cells,
+                            const Density_plan& plan, const Packing& packing);
 
 // Lacey's segregation index of the radii over cells (docs/density.md): with N disks counted in
 // C occupied cells, T = sum (r_i - <r>)^2 over the disks and B = sum_c N_c (<r>_c - <r>)^2 over
@@ -204,6 +214,7 @@ class Density_accumulator {
 
  private:
   Density_map map_;  // parameters, container, height and cells; stats filled by map()
+  std::shared_ptr<const Density_plan> plan_;  // of map_'s cells
   // Welford's running means and second moments over configurations: densities, phi_area,
   // phi_coverage (per cell) and the segregation index.
   std::vector<double> mean_, m2_, area_mean_, area_m2_, coverage_mean_, coverage_m2_;

@@ -4,6 +4,7 @@
 // The maps include the columns phi_area, phi_coverage and r_mean (docs/density.md).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -23,10 +24,13 @@ const std::vector<silo::Packing>& ensemble() {
       p.container.width = 24.78;
       p.container.aperture = 2.5;
       // 24 disks per row, rows 0.95 apart, 63 rows ~ 1512 slots; keep 1500. Every disk lies
-      // between the walls (x - r >= 0, x + r <= W), as in a packing.
+      // between the walls (x - r >= 0, x + r <= W) and above the base (y - r >= 0), as in a
+      // packing: the bottom row's jitter below the base is cut off, those disks rest on it.
       for (int row = 0; row < 63 && p.size() < 1500; ++row)
-        for (int i = 0; i < 24 && p.size() < 1500; ++i)
-          p.add_disk(0.54 + i * 1.0 + 0.5 * (row % 2) * 0.98 + jitter(rng), 0.5 + row * 0.95 + jitter(rng), 0.5);
+        for (int i = 0; i < 24 && p.size() < 1500; ++i) {
+          const double x = 0.54 + i * 1.0 + 0.5 * (row % 2) * 0.98 + jitter(rng);
+          p.add_disk(x, std::max(0.5, 0.5 + row * 0.95 + jitter(rng)), 0.5);
+        }
       out.push_back(std::move(p));
     }
     return out;

@@ -16,6 +16,8 @@
 
 #include <CGAL/Gmpq.h>
 
+#include <boost/container/small_vector.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,6 +31,12 @@ constexpr double eps = std::numeric_limits<double>::epsilon();
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
 using P2 = Vector_2d;
+
+// Short lists on the stack: a cell clipped to a disk's bounding box has at most 6 vertices, a
+// circle a few crossings. The same elements in the same order as a std::vector, so the same sums.
+template <class T, std::size_t N>
+using Small = boost::container::small_vector<T, N>;
+using Polygon = Small<P2, 8>;
 P2 operator+(P2 a, P2 b) { return {a.x + b.x, a.y + b.y}; }
 P2 operator-(P2 a, P2 b) { return {a.x - b.x, a.y - b.y}; }
 P2 operator*(double s, P2 a) { return {s * a.x, s * a.y}; }
@@ -36,11 +44,11 @@ double cross(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
 double dot(P2 a, P2 b) { return a.x * b.x + a.y * b.y; }
 
 // Keeps the part of the convex polygon where cross(n, v) >= 0 (Sutherland-Hodgman, one plane).
-std::vector<P2> clip_to_left_of(const std::vector<P2>& poly, P2 n) {
-  std::vector<P2> out;
+Polygon clip_to_left_of(const Polygon& poly, P2 n) {
+  Polygon out;
   const std::size_t m = poly.size();
   for (std::size_t i = 0; i < m; ++i) {
-    const P2 a = poly[i], b = poly[(i + 1) % m];
+    const P2 a = poly[i], b = poly[i + 1 == m ? 0 : i + 1];
     const double sa = cross(n, a), sb = cross(n, b);
     if (sa >= 0) out.push_back(a);
     if ((sa > 0 && sb < 0) || (sa < 0 && sb > 0)) out.push_back(a + (sa / (sa - sb)) * (b - a));
@@ -48,10 +56,10 @@ std::vector<P2> clip_to_left_of(const std::vector<P2>& poly, P2 n) {
   return out;
 }
 
-bool is_inside_convex(const std::vector<P2>& poly, P2 p) {
+bool is_inside_convex(const Polygon& poly, P2 p) {
   const std::size_t m = poly.size();
   for (std::size_t i = 0; i < m; ++i) {
-    const P2 a = poly[i], b = poly[(i + 1) % m];
+    const P2 a = poly[i], b = poly[i + 1 == m ? 0 : i + 1];
     if (cross(b - a, p - a) < 0) return false;
   }
   return true;
@@ -105,7 +113,10 @@ struct Piece {
 
 // Green's theorem over a closed boundary made of pieces: the chords' shoelace sum about the first
 // piece's start, plus the arcs' circular segments, plus the circles that lie whole inside.
-double area_of_pieces(const std::vector<Piece>& pieces, double full_circles) {
+using Pieces = Small<Piece, 32>;
+using Events = Small<Event, 16>;
+
+double area_of_pieces(const Pieces& pieces, double full_circles) {
   if (pieces.empty()) return std::max(0.0, full_circles);
   const P2 o = pieces.front().from;
   double twice_chords = 0.0, segments = 0.0;
@@ -120,8 +131,7 @@ double area_of_pieces(const std::vector<Piece>& pieces, double full_circles) {
 // `center` whose middle point passes `keep`, as pieces: counter-clockwise with their circular
 // segment for orientation +1, clockwise with it subtracted for -1.
 template <class Keep>
-void add_arc_pieces(std::vector<Event>& events, P2 center, double r, int orientation, const Keep& keep,
-                    std::vector<Piece>& pieces) {
+void add_arc_pieces(Events& events, P2 center, double r, int orientation, const Keep& keep, Pieces& pieces) {
   std::sort(events.begin(), events.end(), [](const Event& u, const Event& v) { return u.angle < v.angle; });
   const std::size_t n = events.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -140,9 +150,9 @@ void add_arc_pieces(std::vector<Event>& events, P2 center, double r, int orienta
 }
 
 // Area of (convex polygon, counter-clockwise, coordinates relative to O) ∩ annulus.
-double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
+double annulus_polygon_area(const Polygon& poly, double r_in, double r_out) {
   // Drop repeated vertices: zero-length edges carry no boundary.
-  std::vector<P2> p;
+  Polygon p;
   for (const P2& v : poly)
     if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
   while (p.size() > 1 && p.front().x == p.back().x && p.front().y == p.back().y) p.pop_back();
@@ -150,20 +160,20 @@ double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
 
   const bool has_inner = r_in > 0.0;
   const bool has_outer = std::isfinite(r_out);
-  std::vector<Event> inner_events, outer_events;
-  std::vector<Piece> pieces;
+  Events inner_events, outer_events;
+  Pieces pieces;
 
   const std::size_t m = p.size();
   for (std::size_t i = 0; i < m; ++i) {
-    const P2 a = p[i], b = p[(i + 1) % m], e = b - a;
+    const P2 a = p[i], b = p[i + 1 == m ? 0 : i + 1], e = b - a;
     const Roots in = has_inner ? circle_roots(a, e, r_in) : Roots{};
     const Roots out = has_outer ? circle_roots(a, e, r_out) : Roots{};
     // Parameters of crossings inside (0, 1) split the edge; crossings within rounding of the
     // ends also become arc events (clamped to the vertex) so that no crossing is ever missed.
     const double e_len = std::sqrt(dot(e, e));
     const double scale = std::hypot(a.x, a.y) + std::hypot(b.x, b.y);
-    std::vector<double> cuts{0.0, 1.0};
-    auto add = [&](double t, double r, std::vector<Event>& events) {
+    Small<double, 8> cuts{0.0, 1.0};
+    auto add = [&](double t, double r, Events& events) {
       const double tol = 16.0 * eps * (scale + r) / e_len;
       if (t < -tol || t > 1.0 + tol) return;
       const double tc = std::clamp(t, 0.0, 1.0);
@@ -194,7 +204,7 @@ double annulus_polygon_area(std::vector<P2> poly, double r_in, double r_out) {
   }
 
   double full_circles = 0.0;
-  auto add_arcs = [&](std::vector<Event>& events, double r, int orientation) {
+  auto add_arcs = [&](Events& events, double r, int orientation) {
     if (events.empty()) {
       // The circle meets no edge: it lies wholly inside P or wholly outside.
       if (is_inside_convex(p, P2{r, 0.0})) full_circles += orientation * pi * r * r;
@@ -217,7 +227,7 @@ struct Bound_circle {
   P2 center;
   double r;
   int orientation;
-  std::vector<Event> events;  // crossings, angles about `center`
+  Events events;  // crossings, angles about `center`
 };
 
 bool satisfies(const Bound_circle& c, P2 q) {
@@ -260,14 +270,14 @@ void add_circle_crossings(Bound_circle& a, Bound_circle& b) {
 // |p - c| <= rho: Green's theorem over the boundary pieces of the region, as annulus_polygon_area
 // (edge pieces inside every circle's side, arcs of each circle inside the polygon and on the
 // right side of the other circles), with the disk as a third circle.
-double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, double r_out, P2 c, double rho) {
-  std::vector<P2> p;
+double annulus_polygon_disk_area(const Polygon& poly, double r_in, double r_out, P2 c, double rho) {
+  Polygon p;
   for (const P2& v : poly)
     if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
   while (p.size() > 1 && p.front().x == p.back().x && p.front().y == p.back().y) p.pop_back();
   if (p.size() < 3) return 0.0;
 
-  std::vector<Bound_circle> circles;
+  Small<Bound_circle, 3> circles;
   const bool disk_at_o = c.x == 0.0 && c.y == 0.0;
   if (r_in > 0.0) {
     if (disk_at_o && rho <= r_in) return 0.0;  // the disk lies in the hole
@@ -279,13 +289,13 @@ double annulus_polygon_disk_area(const std::vector<P2>& poly, double r_in, doubl
   for (std::size_t i = 0; i < circles.size(); ++i)
     for (std::size_t j = i + 1; j < circles.size(); ++j) add_circle_crossings(circles[i], circles[j]);
 
-  std::vector<Piece> pieces;
+  Pieces pieces;
   const std::size_t m = p.size();
-  std::vector<Roots> roots(circles.size());
+  Small<Roots, 3> roots(circles.size());
   for (std::size_t i = 0; i < m; ++i) {
-    const P2 a = p[i], b = p[(i + 1) % m], e = b - a;
+    const P2 a = p[i], b = p[i + 1 == m ? 0 : i + 1], e = b - a;
     const double e_len = std::sqrt(dot(e, e));
-    std::vector<double> cuts{0.0, 1.0};
+    Small<double, 8> cuts{0.0, 1.0};
     for (std::size_t j = 0; j < circles.size(); ++j) {
       Bound_circle& circle = circles[j];
       const P2 a_rel = a - circle.center, b_rel = b - circle.center;
@@ -417,7 +427,7 @@ double cell_area(const Cell_shape& cell) {
   if (!(cell.x_hi > cell.x_lo) || !(cell.y_hi > cell.y_lo) || !(cell.r_out > cell.r_in) ||
       !(cell.theta_hi > cell.theta_lo))
     return 0.0;
-  const std::vector<P2> rect{{cell.x_lo - cell.ox, cell.y_lo - cell.oy},
+  const Polygon rect{{cell.x_lo - cell.ox, cell.y_lo - cell.oy},
                              {cell.x_hi - cell.ox, cell.y_lo - cell.oy},
                              {cell.x_hi - cell.ox, cell.y_hi - cell.oy},
                              {cell.x_lo - cell.ox, cell.y_hi - cell.oy}};
@@ -512,7 +522,24 @@ bool is_in_angle_range(double ox, double oy, double theta_lo, double theta_hi, d
 
 bool is_in_cell(const Cell_shape& cell, double px, double py) { return Prepared_cell(cell).contains(px, py); }
 
+Cell_wedges cell_wedges(const Cell_shape& cell) {
+  Cell_wedges w;
+  w.all_angles = cell.theta_hi - cell.theta_lo >= 360.0;
+  if (w.all_angles) return w;
+  for (double lo = cell.theta_lo; lo < cell.theta_hi; lo += 90.0) {
+    const double hi = std::min(lo + 90.0, cell.theta_hi);
+    const P2 d_lo = ray_direction(lo), d_hi = ray_direction(hi);
+    if (!(cross(d_lo, d_hi) > 0.0)) continue;  // a sliver wedge whose rounded rays do not turn
+    w.d_lo[w.count] = d_lo, w.d_hi[w.count] = d_hi, ++w.count;
+  }
+  return w;
+}
+
 double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r) {
+  return disk_cell_area(cell, cell_wedges(cell), cx, cy, r);
+}
+
+double disk_cell_area(const Cell_shape& cell, const Cell_wedges& wedges, double cx, double cy, double r) {
   if (!(r > 0.0) || !(cell.x_hi > cell.x_lo) || !(cell.y_hi > cell.y_lo) || !(cell.r_out > cell.r_in) ||
       !(cell.theta_hi > cell.theta_lo))
     return 0.0;
@@ -526,18 +553,16 @@ double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r) {
   const double d = norm(c.x, c.y);
   const double r_in = std::max(0.0, cell.r_in);
   if (d + r <= r_in || d - r >= cell.r_out) return 0.0;
-  const std::vector<P2> rect{{x_lo - cell.ox, y_lo - cell.oy},
+  const Polygon rect{{x_lo - cell.ox, y_lo - cell.oy},
                              {x_hi - cell.ox, y_lo - cell.oy},
                              {x_hi - cell.ox, y_hi - cell.oy},
                              {x_lo - cell.ox, y_hi - cell.oy}};
-  if (cell.theta_hi - cell.theta_lo >= 360.0) return annulus_polygon_disk_area(rect, r_in, cell.r_out, c, r);
+  if (wedges.all_angles) return annulus_polygon_disk_area(rect, r_in, cell.r_out, c, r);
   // The wedges of cell_area.
   double area = 0.0;
-  for (double lo = cell.theta_lo; lo < cell.theta_hi; lo += 90.0) {
-    const double hi = std::min(lo + 90.0, cell.theta_hi);
-    const P2 d_lo = ray_direction(lo), d_hi = ray_direction(hi);
-    if (!(cross(d_lo, d_hi) > 0.0)) continue;
-    const auto wedge = clip_to_left_of(clip_to_left_of(rect, d_lo), P2{-d_hi.x, -d_hi.y});
+  for (int k = 0; k < wedges.count; ++k) {
+    const P2 d_hi = wedges.d_hi[k];
+    const auto wedge = clip_to_left_of(clip_to_left_of(rect, wedges.d_lo[k]), P2{-d_hi.x, -d_hi.y});
     area += annulus_polygon_disk_area(wedge, r_in, cell.r_out, c, r);
   }
   return area;

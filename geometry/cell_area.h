@@ -52,6 +52,18 @@ double cell_area(const Cell_shape& cell);
 // areas sum to the disk's area inside the partitioned region. Zero for r <= 0 or an empty cell.
 double disk_cell_area(const Cell_shape& cell, double cx, double cy, double r);
 
+// The convex wedges (at most 90 degrees each) that cell_area and disk_cell_area cut a cell's
+// angular range into, as the rounded directions of their rays: computed once for the many disks
+// of a density map (each ray costs a sine and a cosine). disk_cell_area(cell, cell_wedges(cell),
+// ...) is disk_cell_area(cell, ...) to the bit.
+struct Cell_wedges {
+  bool all_angles = false;  // no angular restriction: no wedges
+  int count = 0;            // wedges whose rounded rays turn counter-clockwise (others are empty)
+  Vector_2d d_lo[4], d_hi[4];
+};
+Cell_wedges cell_wedges(const Cell_shape& cell);
+double disk_cell_area(const Cell_shape& cell, const Cell_wedges& wedges, double cx, double cy, double r);
+
 // The closed forms of the common cases of disk_cell_area, for cells bounded by one boundary
 // only across the disk (a disk of radius r):
 //  - lens_area: its area within `radius` of a point at distance d from its center (a lens of

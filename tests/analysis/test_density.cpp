@@ -11,6 +11,7 @@
 #include "analysis/density.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "geometry/disk_rectangle.h"
 
 namespace {
 
@@ -427,6 +428,30 @@ TEST(DensityCoverage, TilingFamiliesCoverExactlyTheDisksInsideTheRegion) {
     for (std::size_t k = 0; k < map.cells.size(); ++k)
       if (map.cells[k].area > 0) covered += map.stats[k].phi_coverage * map.cells[k].area;
     EXPECT_NEAR(covered, total, 1e-10 * total) << family_name(params.family) << " " << params.dtheta;
+  }
+}
+
+// The same with disks across the top of S (y = 20 cuts a row of them): the covered areas sum to
+// the disks' parts below the top, exact areas of disk ∩ rectangle computed independently.
+TEST(DensityCoverage, TilingFamiliesCoverTheDisksPartsInsideTheRegion) {
+  Packing p = bidisperse_packing(25, 11);
+  const double top = 20.0;
+  double inside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    inside += silo::geo::disk_rectangle_area(p.x[i], p.y[i], p.r[i], 0.0, width, 0.0, top);
+  int cut = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) cut += p.y[i] - p.r[i] < top && p.y[i] + p.r[i] > top;
+  ASSERT_GE(cut, 10);  // the general closed form takes part
+  for (const auto& params : {params_of(Density_family::rings, 1.0), params_of(Density_family::rings, 0.37),
+                             params_of(Density_family::sectors, 1, 1), params_of(Density_family::sectors, 1, 10)}) {
+    const auto cells = make_density_cells(params, p.container, top);
+    // One plan for many packings gives the bits of measuring each alone.
+    const auto plan = make_density_plan(params, cells);
+    const Cell_measures m = measure_cells(params, cells, *plan, p);
+    EXPECT_EQ(m.coverage, measure_cells(params, cells, p).coverage);
+    double covered = 0;
+    for (std::size_t k = 0; k < cells.size(); ++k) covered += m.coverage[k];
+    EXPECT_NEAR(covered, inside, 1e-10 * inside) << family_name(params.family) << " " << params.dtheta;
   }
 }
 
