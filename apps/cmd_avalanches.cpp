@@ -12,6 +12,7 @@
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/unclog.h"
@@ -40,7 +41,7 @@ void run_avalanches(const Avalanches_args& a, bool radius_given) {
   run.options.unclog.amplitude = a.amplitude;
   run.options.unclog.radius = a.radius;
   if (radius_given && run.options.unclog.kind != Unclog_kind::local)
-    throw Error("--unclog-radius = " + value_text(a.radius) + " applies to --unclog local only");
+    throw Error("--unclog-radius = " + format_number(a.radius) + " applies to --unclog local only");
   if (radius_given) require_positive(a.radius, "--unclog-radius");
   run.options.unclog.mc_sweeps = static_cast<int>(require_non_negative_count(a.sweeps, "--unclog-sweeps"));
   validate_unclog_options(run.options.unclog, Parameter_style::flag);

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/validate.h"
 
 namespace silo::study {
@@ -193,7 +194,7 @@ std::vector<Scene_key> make_keys() {
       const auto& a = s.tapping.amplitudes;
       if (a.empty()) n.fail(n.key + " must list at least one amplitude");
       for (std::size_t i = 0; i < a.size(); ++i) require_amplitude(a[i], n.at(i));
-      require_distinct(a, n, [](double x) { return value_text(x); });
+      require_distinct(a, n, [](double x) { return format_number(x); });
     },
     nullptr, [](const Scene&) { return true; }});
   k.push_back({"tapping", "mc_sweeps", Key_type::integer, "20", "0 ..= 10^9", "Monte Carlo sweeps per tap.", {},

@@ -1,10 +1,11 @@
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/bounds.h"
 #include "core/validate.h"
 
@@ -66,16 +67,16 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
     require_radius(spec.radius_min, names.radius_min);
     require_radius(spec.radius_max, names.radius_max);
     if (!(spec.radius_min <= spec.radius_max) || (gaussian && !(spec.radius_min < spec.radius_max)))
-      throw Error(names.radius_min + " = " + value_text(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") + " " +
-                  std::string(bare_name(names.radius_max)) + " = " + value_text(spec.radius_max));
+      throw Error(names.radius_min + " = " + format_number(spec.radius_min) + " must be " + (gaussian ? "<" : "<=") +
+                  " " + std::string(bare_name(names.radius_max)) + " = " + format_number(spec.radius_max));
   }
   if (gaussian) {
     if (!(spec.sigma > 0))
-      throw Error(names.sigma + " = " + value_text(spec.sigma) +
+      throw Error(names.sigma + " = " + format_number(spec.sigma) +
                   " must be > 0 (a gaussian of zero width is distribution mono with radius = the mean)");
     require_positive(spec.sigma, names.sigma);
     if (!(spec.sigma >= min_sigma))
-      throw Error(names.sigma + " = " + value_text(spec.sigma) + " must be >= " + value_text(min_sigma) +
+      throw Error(names.sigma + " = " + format_number(spec.sigma) + " must be >= " + format_number(min_sigma) +
                   " (radii closer than the contact band are not told apart: use distribution mono)");
     // The sampler draws uniformly over the range clipped to 9 sigma around the mode (the range's
     // end nearest the mean) and accepts with the density relative to the mode's. With the mean a
@@ -86,9 +87,9 @@ void validate_size_distribution(const Filling_spec& spec, const Filling_names& n
                            : spec.radius > spec.radius_max ? spec.radius - spec.radius_max
                                                            : 0.0;
     if (!(outside <= 1000 * spec.sigma))
-      throw Error(names.radius + " = " + value_text(spec.radius) + " must lie within 1000 " +
-                  std::string(bare_name(names.sigma)) + " = " + value_text(1000 * spec.sigma) + " of [" +
-                  value_text(spec.radius_min) + ", " + value_text(spec.radius_max) +
+      throw Error(names.radius + " = " + format_number(spec.radius) + " must lie within 1000 " +
+                  std::string(bare_name(names.sigma)) + " = " + format_number(1000 * spec.sigma) + " of [" +
+                  format_number(spec.radius_min) + ", " + format_number(spec.radius_max) +
                   "] (further out nearly every radius drawn is rejected: the sampler would not finish)");
   }
 }
@@ -103,20 +104,21 @@ void validate_filling(const Filling_spec& spec, const Filling_names& names) {
   // caller refuses itself (require_delta), there is no step to resolve: nothing to check here.
   if (!(spec.delta >= min_delta && spec.delta <= max_delta)) return;
   const double limit = max_resolved_coordinate(spec.delta);
-  const std::string why = "2^48 delta: beyond, a step of delta = " + value_text(spec.delta) +
+  const std::string why = "2^48 delta: beyond, a step of delta = " + format_number(spec.delta) +
                           " is less than 16 units in the last place of a coordinate and a deposit need not end";
   if (!(spec.width <= limit))
-    throw Error(names.width + " = " + value_text(spec.width) + " must be <= " + value_text(limit) + " (" + why + ")");
+    throw Error(names.width + " = " + format_number(spec.width) + " must be <= " + format_number(limit) + " (" + why +
+                ")");
   if (spec.distribution == Size_distribution::gaussian && !(spec.sigma <= spec.width))
-    throw Error(names.sigma + " = " + value_text(spec.sigma) + " must be <= " + std::string(bare_name(names.width)) +
-                " = " + value_text(spec.width) + " (a wider gaussian is uniform over the range in effect)");
+    throw Error(names.sigma + " = " + format_number(spec.sigma) + " must be <= " + std::string(bare_name(names.width)) +
+                " = " + format_number(spec.width) + " (a wider gaussian is uniform over the range in effect)");
   const double r = max_radius(spec) + 2 * spec.delta;  // the filling's clearance included
   const double area = static_cast<double>(spec.n) * M_PI * r * r;
   const double height = area / (spec.width * spec.fill_fraction);
   if (!(height <= limit))
-    throw Error(names.fill_fraction + " = " + value_text(spec.fill_fraction) + " must be >= " +
-                value_text(area / (spec.width * limit)) + " (the initial filling would be " + value_text(height) +
-                " diameters high; heights must stay <= " + value_text(limit) + ", " + why + ")");
+    throw Error(names.fill_fraction + " = " + format_number(spec.fill_fraction) + " must be >= " +
+                format_number(area / (spec.width * limit)) + " (the initial filling would be " + format_number(height) +
+                " diameters high; heights must stay <= " + format_number(limit) + ", " + why + ")");
 }
 
 double max_radius(const Filling_spec& spec) {
