@@ -13,12 +13,14 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "core/check.h"
 #include "core/engine/certificates.h"
 #include "core/engine/checks.h"
 #include "core/engine/free_fall_group.h"
 #include "core/engine/index_view.h"
+#include "core/engine/member_test.h"
 #include "core/engine/near_lists.h"
 #include "core/engine/roll.h"
 #include "core/engine/types.h"
@@ -85,6 +87,7 @@ class Engine_base {
  public:
   virtual ~Engine_base() = default;
   virtual void single_step(int i) = 0;
+  virtual bool is_removed(int i) const = 0;
 };
 
 template <class Policy, class Index>
@@ -144,12 +147,10 @@ class Engine final : public Engine_base {
   }
 
   void single_step(int i) override {
-    if (!set_up_) {
-      setup();
-      set_up_ = true;
-    }
+    if (!std::exchange(set_up_, true)) setup();
     if (!removed_[i] && !is_stable(i)) step(i);
   }
+  bool is_removed(int i) const override { return removed_[i] != 0; }
 
   Deposition_result run() {
     setup();
@@ -289,18 +290,16 @@ class Engine final : public Engine_base {
     std::vector<char> member(n, 0);
     if (o_.lazy_free_fall) {
       group_.emplace(take_grid(width_, periodic_, 2 * r_max_ + wake_reach, n), n);
-      geo::Cell_grid all = take_grid(width_, periodic_, 2 * r_max_ + margin_, n);
-      for (std::size_t i = 0; i < n; ++i) all.insert(static_cast<int>(i), center(static_cast<int>(i)));
+      const engine::Packed_cells all(p_, 2 * r_max_ + margin_);  // (dropped at the end of the block)
       for (std::size_t i = 0; i < n; ++i) {
         if (p_.s1[i] != support_none) continue;
         const int id = static_cast<int>(i);
         bool clear = true;
-        all.for_each_within(center(id), p_.r[i] + r_max_ + margin_, [&](int k, double shift) {
+        all.for_each_within(p_.x[i], p_.y[i], p_.r[i] + r_max_ + margin_, [&](int k, double shift) {
           if (k != id && gap_between(id, p_.x[i], p_.y[i], k, p_.x[k] + shift, p_.y[k]) <= margin_) clear = false;
         });
         member[i] = clear;
       }
-      give_grid(std::move(all));
     }
     if (group_) far_top_ = engine::far_tops(p_, member, slack_);
     front_ = 0;  // the base
@@ -879,13 +878,13 @@ std::unique_ptr<Engine_base> make_engine(Packing& packing, const Deposition_opti
 
 }  // namespace detail
 
-
 Single_stepper::Single_stepper(Packing& packing, const Deposition_options& options) : options_(options) {
   options_.lazy_free_fall = false;
   engine_ = detail::make_engine(packing, options_);
 }
 Single_stepper::~Single_stepper() = default;
 void Single_stepper::step(int i) { engine_->single_step(i); }
+bool Single_stepper::removed(int i) const { return engine_->is_removed(i); }
 
 Deposition_result deposit(Packing& packing, const Deposition_options& options) {
   require_delta(options.delta, "delta");

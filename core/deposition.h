@@ -109,6 +109,7 @@ class Single_stepper {
   Single_stepper(Packing& packing, const Deposition_options& options);
   ~Single_stepper();
   void step(int i);  // no-op if i is stable or removed
+  bool removed(int i) const;  // i has left through the aperture
 
  private:
   Deposition_options options_;

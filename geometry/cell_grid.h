@@ -27,6 +27,45 @@
 
 namespace silo::geo {
 
+// The cell arithmetic of Cell_grid, shared with the structures that must find
+// the same cells (engine::Packed_cells).
+namespace cells {
+constexpr std::int64_t max_cols = std::int64_t{1} << 24;
+constexpr double max_row = 4e18;
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+}
+// The columns and the cell side of square cells of side >= cell_size (periodic:
+// a whole number of cells over the width).
+inline void layout(double width, bool periodic, double cell_size, std::int64_t& cols, double& cell) {
+  const double c = periodic ? std::floor(width / cell_size) : std::ceil(width / cell_size);
+  cols = static_cast<std::int64_t>(std::clamp(c, 1.0, static_cast<double>(max_cols)));
+  cell = periodic ? width / static_cast<double>(cols) : std::max(cell_size, width / static_cast<double>(cols));
+}
+// floor(y / cell), clamped to [0, max_row] (NaN: 0).
+inline std::int64_t row_of(double y, double inv_cell) {
+  const double v = y * inv_cell;
+  if (!(v >= 1)) return 0;
+  return v < max_row ? static_cast<std::int64_t>(v) : static_cast<std::int64_t>(max_row);
+}
+// floor(x / cell), clamped; not wrapped (periodic queries wrap per column).
+inline std::int64_t col_index(double x, double inv_cell) {
+  constexpr double lim = static_cast<double>(max_cols) * 4;
+  const double v = x * inv_cell;
+  if (v >= 0) return v < lim ? static_cast<std::int64_t>(v) : static_cast<std::int64_t>(lim);
+  if (!(v > -lim)) return -static_cast<std::int64_t>(lim);
+  const auto t = static_cast<std::int64_t>(v);  // toward zero
+  return static_cast<double>(t) == v ? t : t - 1;
+}
+// The column of the cell of a point at x: col_index wrapped (periodic), clamped to the grid.
+inline std::int64_t col_of(double x, double inv_cell, std::int64_t cols, bool periodic) {
+  std::int64_t col = col_index(x, inv_cell);
+  if (periodic) col = ((col % cols) + cols) % cols;
+  return std::clamp<std::int64_t>(col, 0, cols - 1);
+}
+}  // namespace cells
+
 class Cell_grid {
  public:
   // Square cells of side >= cell_size (periodic: the width is a whole number of
@@ -156,9 +195,7 @@ class Cell_grid {
       throw std::invalid_argument("grid index needs a positive finite width and cell size");
     width_ = width;
     periodic_ = periodic;
-    const double cols = periodic_ ? std::floor(width_ / cell_size) : std::ceil(width_ / cell_size);
-    cols_ = static_cast<std::int64_t>(std::clamp(cols, 1.0, static_cast<double>(max_cols)));
-    cell_ = periodic_ ? width_ / static_cast<double>(cols_) : std::max(cell_size, width_ / static_cast<double>(cols_));
+    cells::layout(width_, periodic_, cell_size, cols_, cell_);
     inv_cell_ = 1.0 / cell_;
     const std::size_t budget = 4 * capacity + 1024;
     dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
@@ -281,34 +318,10 @@ class Cell_grid {
   struct Key_equal {
     bool operator()(const Cell_key& a, const Cell_key& b) const { return a.row == b.row && a.col == b.col; }
   };
-  static constexpr std::int64_t max_cols = std::int64_t{1} << 24;
-  static constexpr double max_row = 4e18;
-
-  static std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
-  }
-  // floor(y / cell), clamped to [0, max_row] (NaN: 0).
-  std::int64_t row_of(double y) const {
-    const double v = y * inv_cell_;
-    if (!(v >= 1)) return 0;
-    return v < max_row ? static_cast<std::int64_t>(v) : static_cast<std::int64_t>(max_row);
-  }
-  // floor(x / cell), clamped; not wrapped (periodic queries wrap per column).
-  std::int64_t col_index(double x) const {
-    constexpr double lim = static_cast<double>(max_cols) * 4;
-    const double v = x * inv_cell_;
-    if (v >= 0) return v < lim ? static_cast<std::int64_t>(v) : static_cast<std::int64_t>(lim);
-    if (!(v > -lim)) return -static_cast<std::int64_t>(lim);
-    const auto t = static_cast<std::int64_t>(v);  // toward zero
-    return static_cast<double>(t) == v ? t : t - 1;
-  }
-  Cell_key key_of(Point p) const {
-    std::int64_t col = col_index(p.x);
-    if (periodic_) col = ((col % cols_) + cols_) % cols_;
-    col = std::clamp<std::int64_t>(col, 0, cols_ - 1);
-    return {row_of(p.y), col};
-  }
+  static std::int64_t floor_div(std::int64_t a, std::int64_t b) { return cells::floor_div(a, b); }
+  std::int64_t row_of(double y) const { return cells::row_of(y, inv_cell_); }
+  std::int64_t col_index(double x) const { return cells::col_index(x, inv_cell_); }
+  Cell_key key_of(Point p) const { return {row_of(p.y), cells::col_of(p.x, inv_cell_, cols_, periodic_)}; }
 
   const std::vector<Entry>* find_cell(Cell_key k) const {
     if (k.row < dense_rows_max_) {

@@ -68,6 +68,9 @@ class Near_lists {
   static constexpr double discharge_skin = 0.3;
   static constexpr double discharge_skin_cap = 0.6;
   static_assert(skin <= skin_cap && discharge_skin <= discharge_skin_cap);
+  // The first storage of a list (entries): a list of a deposit holds about 6, of a discharge about
+  // 12 (16 before: 128 bytes more per disk of a large bed, docs/performance.md "Large beds").
+  static constexpr std::size_t min_entries = 8;
 
   // n stale, empty lists, in the storage of `spare` (a former run's lists);
   // discharge: the wider skin; step_bound: the longest move; slack: the
@@ -137,7 +140,7 @@ class Near_lists {
         c, radius + skin_ + 1e-9,
         [&](int k, double shift) {
           if (k == i) return;
-          if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(16, 2 * n));
+          if (n == nl.entries.size()) nl.entries.resize(std::max<std::size_t>(min_entries, 2 * n));
           nl.entries[n++] = {k, shift};
         },
         i);

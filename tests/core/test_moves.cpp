@@ -48,6 +48,22 @@ TEST(Fall, OntoTheBaseStopsExactlyInContact) {
   EXPECT_EQ(p.s1[0], support_base);
 }
 
+TEST(Fall, OverTheApertureLeavesAndIsReportedRemoved) {
+  Packing p = box(10);
+  p.container.aperture = 2;
+  p.add_disk(5, 0.503, 0.5);  // over the opening: the step below y = r leaves
+  p.add_disk(2, 0.503, 0.5);  // beside it: lands on the base
+  Single_stepper s(p, opts());
+  s.step(0);
+  s.step(1);
+  EXPECT_TRUE(s.removed(0));
+  EXPECT_EQ(p.y[0], 0.503);  // it left in its move: the packing keeps it where it was
+  EXPECT_FALSE(s.removed(1));
+  EXPECT_EQ(p.s1[1], support_base);
+  s.step(0);  // no-op
+  EXPECT_EQ(p.y[0], 0.503);
+}
+
 TEST(Fall, OntoADiskHitOffCenter) {
   Packing p = box(10);
   p.add_disk(5, 0.5, 0.5, support_base);
