@@ -1,5 +1,5 @@
 // `silo structure --in PACKING --out DIR`: the per-disk structure of one packing
-// (study/structure_report.h: the files written; docs/structure.md).
+// (study/packing_structure_files.h: the files written; docs/structure.md).
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -8,7 +8,7 @@
 #include "analysis/structure.h"
 #include "apps/commands.h"
 #include "core/validate.h"
-#include "study/structure_report.h"
+#include "study/packing_structure_files.h"
 
 namespace silo::app {
 
@@ -23,7 +23,7 @@ struct Structure_flags {
 void run_structure(const Structure_flags& f) {
   const analysis::Structure_options o = study::structure_options(f.psi6, f.y_top, f.contact_tolerance, f.wall_band,
                                                                  f.bulk_margin, Parameter_style::flag);
-  study::write_structure_report(f.in, o, f.out);
+  study::write_packing_structure_files(f.in, o, f.out);
 }
 
 void setup(CLI::App& cmd) {

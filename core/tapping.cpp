@@ -17,6 +17,7 @@
 #endif
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/validate.h"
 
 namespace silo {
@@ -386,7 +387,7 @@ Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
 
 Tap_stats tap_validated(Packing& p, const Tap_options& options, Rng& rng) {
   if (p.container.aperture > 0)
-    throw Error("tapping needs a closed base, but the packing has aperture " + value_text(p.container.aperture));
+    throw Error("tapping needs a closed base, but the packing has aperture " + format_number(p.container.aperture));
   Tap_stats stats;
   expand_vertically(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {

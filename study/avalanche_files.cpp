@@ -9,6 +9,7 @@
 
 #include "analysis/packing_fraction.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
 #include "core/io/packing_io.h"
@@ -76,7 +77,7 @@ Avalanche_sequence run_avalanche_folder(Packing& p, const Avalanche_run& run, co
       state.set_meta("initial", std::to_string(initial));
       state.set_meta("removed_total", std::to_string(removed));
       state.set_meta("unclog", to_string(run.options.unclog.kind));
-      state.set_meta("unclog_amplitude", io::format_double(run.options.unclog.amplitude));
+      state.set_meta("unclog_amplitude", format_double(run.options.unclog.amplitude));
       state.set_meta("sequence_seed", std::to_string(run.options.seed));
       io::write_packing(dir / row.state_file, state);
     }
@@ -93,7 +94,7 @@ const char* const avalanches_csv_header =
 
 namespace {
 
-std::string number_or_empty(double v) { return std::isfinite(v) ? io::format_double(v) : std::string(); }
+std::string number_or_empty(double v) { return std::isfinite(v) ? format_double(v) : std::string(); }
 
 }  // namespace
 
@@ -105,7 +106,7 @@ std::string avalanches_csv(const Avalanche_sequence& seq) {
     out << a.index << ',' << a.size << ',' << (a.clogged ? 1 : 0) << ',' << row.arch.disks << ','
         << number_or_empty(row.arch.span) << ',' << number_or_empty(row.arch.max_angle) << ','
         << number_or_empty(row.arch.height) << ',' << a.attempts << ',' << a.unclog_removed << ',' << a.remaining
-        << ',' << io::format_double(row.bed_height) << ',' << a.flow.sweeps << ',' << a.flow.total_moves() << ','
+        << ',' << format_double(row.bed_height) << ',' << a.flow.sweeps << ',' << a.flow.total_moves() << ','
         << a.mc_trials << ',' << a.mc_accepted << "\n";
   }
   return out.str();

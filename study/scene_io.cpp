@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "study/scene_schema.h"
 
@@ -283,7 +284,7 @@ void validate(const Scene& s, const std::string& source, const Spellings& spelle
 
 // TOML text of a double: shortest round-trip digits, always recognisable as a float.
 std::string toml_number(double v) {
-  std::string s = io::format_double(v);
+  std::string s = format_double(v);
   if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
   return s;
 }
