@@ -408,7 +408,7 @@ Clogging_fit fit_clogging(std::span<const double> apertures, std::span<const dou
 
 namespace {
 
-void add_to(Histogram& h, double v) {
+void add_to(Bin_histogram& h, double v) {
   if (!std::isfinite(v) || v < h.from) return;
   const auto k = static_cast<std::size_t>((v - h.from) / h.bin_width);
   if (h.counts.size() <= k) h.counts.resize(k + 1, 0);

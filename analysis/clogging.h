@@ -150,7 +150,7 @@ struct Clog_record {
   int next_attempts = 0;    // unclogging attempts it took (0: none followed)
 };
 
-struct Histogram {
+struct Bin_histogram {
   double bin_width = 1, from = 0;  // bin k is [from + k w, from + (k + 1) w)
   std::vector<std::size_t> counts;
 };
@@ -166,8 +166,8 @@ struct Arch_distributions {
   std::size_t clogs = 0;         // clogs given
   std::size_t without_arch = 0;  // of which with no arch spanning the outlet
   std::vector<std::size_t> size_counts;  // size_counts[s]: blocking arches of s disks
-  Histogram span;                        // bins of 0.25 d from 0
-  Histogram max_angle;                   // bins of 5 degrees from 90
+  Bin_histogram span;                        // bins of 0.25 d from 0
+  Bin_histogram max_angle;                   // bins of 5 degrees from 90
   std::vector<Angle_bin> by_angle;       // bins of 10 degrees from 90 to 180 (the last closed)
   // Pearson correlation of the max angle with the next avalanche (NaN below 3 pairs).
   double angle_next_size_correlation = NAN;

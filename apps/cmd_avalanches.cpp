@@ -24,31 +24,18 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Avalanches_args {
-  std::string in, out, unclog;
-  double aperture = 0, amplitude = 0, radius = 0;
-  std::int64_t max_avalanches = 100, sweeps = 20, max_attempts = 100;
-  std::uint64_t seed = 1;
+  study::Avalanche_settings settings;
+  double radius = 0;
+  std::string in, out;
   bool save_states = false, quiet = false;
   Engine_flags engine;
 };
 
-void run_avalanches(const Avalanches_args& a, bool radius_given) {
-  study::Avalanche_run run;
-  run.options.deposition = a.engine.options(a.seed);
-  run.options.seed = a.seed;
-  run.options.unclog.kind = parse_unclog_kind(a.unclog, "--unclog");
-  run.options.unclog.amplitude = a.amplitude;
-  run.options.unclog.radius = a.radius;
-  if (radius_given && run.options.unclog.kind != Unclog_kind::local)
-    throw Error("--unclog-radius = " + value_text(a.radius) + " applies to --unclog local only");
-  if (radius_given) require_positive(a.radius, "--unclog-radius");
-  run.options.unclog.mc_sweeps = static_cast<int>(require_non_negative_count(a.sweeps, "--unclog-sweeps"));
-  validate_unclog_options(run.options.unclog, Parameter_style::flag);
-  run.options.max_clogs = require_count(a.max_avalanches, "--max-avalanches");
-  run.options.max_attempts = static_cast<int>(require_count(a.max_attempts, "--max-attempts"));
+void run_avalanches(Avalanches_args a, bool radius_given) {
+  if (radius_given) a.settings.radius = a.radius;
   Packing p = io::read_admissible_packing(a.in);
-  require_aperture(a.aperture, p.container.width, "--aperture");
-  run.options.aperture = a.aperture;
+  study::Avalanche_run run;
+  run.options = study::checked_sequence_options(a.settings, p, a.engine.options(a.settings.seed), Parameter_style::flag);
   run.source = a.in;
   run.save_states = a.save_states;
   const fs::path dir = a.out;
@@ -78,19 +65,19 @@ void run_avalanches(const Avalanches_args& a, bool radius_given) {
 void setup(CLI::App& cmd) {
   auto a = std::make_shared<Avalanches_args>();
   cmd.add_option("--in", a->in, "stored deposit (packing file)")->required();
-  cmd.add_option("--aperture", a->aperture, "width D of the centered outlet, in diameters (0 < D < width)")
+  cmd.add_option("--aperture", a->settings.aperture, "width D of the centered outlet, in diameters (0 < D < width)")
       ->required();
-  cmd.add_option("--unclog", a->unclog, "unclogging protocol: tap (the whole bed) or local (near the outlet)")
+  cmd.add_option("--unclog", a->settings.unclog, "unclogging protocol: tap (the whole bed) or local (near the outlet)")
       ->required();
-  cmd.add_option("--unclog-amplitude", a->amplitude, "shake amplitude A > 1 (expansion by A, Monte Carlo steps up to A - 1)")
+  cmd.add_option("--unclog-amplitude", a->settings.amplitude, "shake amplitude A > 1 (expansion by A, Monte Carlo steps up to A - 1)")
       ->required();
   auto* radius = cmd.add_option("--unclog-radius", a->radius,
                                 "local: shake the disks within R of the outlet's centre (default D + 1)");
-  cmd.add_option("--unclog-sweeps", a->sweeps, "Monte Carlo sweeps per unclogging attempt")->capture_default_str();
-  cmd.add_option("--max-avalanches", a->max_avalanches, "stop at the K-th clog")->capture_default_str();
-  cmd.add_option("--max-attempts", a->max_attempts, "unclogging attempts without a disk out before giving up")
+  cmd.add_option("--unclog-sweeps", a->settings.sweeps, "Monte Carlo sweeps per unclogging attempt")->capture_default_str();
+  cmd.add_option("--max-avalanches", a->settings.max_avalanches, "stop at the K-th clog")->capture_default_str();
+  cmd.add_option("--max-attempts", a->settings.max_attempts, "unclogging attempts without a disk out before giving up")
       ->capture_default_str();
-  cmd.add_option("--seed", a->seed, "random seed (shakes and flows)")->capture_default_str();
+  cmd.add_option("--seed", a->settings.seed, "random seed (shakes and flows)")->capture_default_str();
   cmd.add_flag("--save-states", a->save_states, "write DIR/state_0001.packing, ... after every clog");
   cmd.add_option("--out", a->out, "output folder (new or without an earlier sequence)")->required();
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");

@@ -28,6 +28,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,9 @@
 #include "core/io/atomic_file.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
+#include "core/io/csv.h"
 #include "python/glue.h"
+#include "study/avalanche_files.h"
 #include "study/commands.h"
 #include "study/ensemble.h"
 #include "study/structure_report.h"
@@ -259,6 +262,75 @@ py::tuple discharge_command(const Packing& packing, double aperture, const py::o
     report = study::discharge_json(res, secs);
   }
   return py::make_tuple(std::move(p), to_python(report));
+}
+
+// silo.avalanches: `silo avalanches` (study/avalanche_files.h); with `out` the same folder.
+py::dict avalanches_command(const Packing& packing, double aperture, const std::string& unclog,
+                            double unclog_amplitude, const std::optional<double>& unclog_radius,
+                            const py::object& unclog_sweeps, const py::object& max_avalanches,
+                            const py::object& max_attempts, const py::object& seed, bool save_states,
+                            const std::optional<std::filesystem::path>& out, double delta, const std::string& index,
+                            const std::string& numeric, bool eager) {
+  study::Avalanche_settings a;
+  a.unclog = unclog;
+  a.aperture = aperture;
+  a.amplitude = unclog_amplitude;
+  a.radius = unclog_radius;
+  a.sweeps = int64_argument(unclog_sweeps, "unclog_sweeps");
+  a.max_avalanches = int64_argument(max_avalanches, "max_avalanches");
+  a.max_attempts = int64_argument(max_attempts, "max_attempts");
+  a.seed = seed_argument(seed);
+  const Deposition_options engine = study::engine_options(engine_settings(delta, index, numeric, eager), a.seed, keyword);
+  study::Avalanche_run run;
+  run.options = study::checked_sequence_options(a, packing, engine, keyword);
+  run.source = "packing";
+  run.save_states = save_states;
+  Signal_check signals;
+  run.options.deposition.progress = signals.on_progress();
+  run.options.deposition.stop = &exit_registry().exiting;
+  Packing p = packing;
+  study::Avalanche_sequence seq;
+  std::vector<Packing> states;
+  std::string csv;
+  nlohmann::json summary;
+  {
+    Released_call release;
+    io::require_inside_and_disjoint(p, "packing");
+    if (out) {
+      study::require_fresh_sequence_folder(*out, "out");
+      seq = study::run_avalanche_folder(p, run, *out, [&](const study::Avalanche_row&) { signals(); });
+    } else {
+      seq = study::run_avalanche_rows(p, run, [&](const study::Avalanche_row& row, const Packing& now) {
+        signals();
+        if (save_states && row.avalanche.clogged) states.push_back(now);
+      });
+    }
+    csv = study::avalanches_csv(seq);
+    summary = study::sequence_json(seq, run);
+  }
+  if (out && save_states)
+    for (const auto& row : seq.rows)
+      if (!row.state_file.empty()) states.push_back(io::read_packing(*out / row.state_file));
+  // The columns of avalanches.csv as arrays (empty cells: NaN).
+  py::dict table;
+  const std::vector<std::string> names = io::split_csv_line(study::avalanches_csv_header);
+  std::vector<std::vector<double>> columns(names.size());
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    const auto f = io::split_csv_line(line);
+    for (std::size_t c = 0; c < names.size() && c < f.size(); ++c) {
+      double v = NAN;
+      if (!f[c].empty()) io::parse_double(f[c], v);
+      columns[c].push_back(v);
+    }
+  }
+  for (std::size_t c = 0; c < names.size(); ++c) table[py::str(names[c])] = array_copy(columns[c]);
+  py::list state_list;
+  for (auto& st : states) state_list.append(py::cast(std::move(st)));
+  return py::dict("summary"_a = to_python(summary), "avalanches"_a = table, "states"_a = state_list,
+                  "packing"_a = py::cast(std::move(p)));
 }
 
 py::dict check_command(const Packing& packing, double tolerance) {
@@ -628,6 +700,10 @@ PYBIND11_MODULE(_silo, m) {
         "contact_tolerance"_a = 1e-9, "wall_band"_a = 2.0, "bulk_margin"_a = 2.0, doc::structure);
   m.def("discharge", &discharge_command, "packing"_a, "aperture"_a, "seed"_a = 1, py::kw_only(), "delta"_a = 0.0062,
         "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::discharge);
+  m.def("avalanches", &avalanches_command, "packing"_a, "aperture"_a, "unclog"_a = "tap", "unclog_amplitude"_a = 1.5,
+        py::kw_only(), "unclog_radius"_a = py::none(), "unclog_sweeps"_a = 20, "max_avalanches"_a = 100,
+        "max_attempts"_a = 100, "seed"_a = 1, "save_states"_a = false, "out"_a = py::none(), "delta"_a = 0.0062,
+        "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::avalanches);
   m.def("check", &check_command, "packing"_a, "tolerance"_a = 1e-9, doc::check);
   m.def("arches", &arches_command, "packing"_a, doc::arches);
   m.def("density", &density_command, "packings"_a, "family"_a, "rho"_a = py::none(), "dtheta"_a = py::none(),

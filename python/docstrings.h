@@ -285,6 +285,50 @@ Returns
     moves, seconds.
 )";
 
+inline constexpr const char* avalanches = R"(A sequence of avalanches from one deposit (as `silo avalanches`).
+
+Opens the outlet, lets the bed flow until an arch clogs it, unclogs it (unclog
+"tap": a tap of the whole bed with the outlet open; "local": the same shake of
+the disks within unclog_radius of the outlet's centre), and so on, until
+max_avalanches clogs or the silo empties (docs/clogging.md). The same arguments
+give the same results as the command line. The input is not changed.
+
+Parameters
+----------
+packing : Packing
+    A stored deposit (no overlaps, inside the walls).
+aperture : float
+    Width D of the outlet, 0 < D < width.
+unclog : str, default "tap"
+    "tap" or "local".
+unclog_amplitude : float, default 1.5
+    Shake amplitude A > 1 (expansion by A, Monte Carlo steps up to A - 1).
+unclog_radius : float, optional
+    local only: shake the disks within it of the outlet's centre (default D + 1).
+unclog_sweeps : int, default 20
+    Monte Carlo sweeps per unclogging attempt.
+max_avalanches : int, default 100
+    The sequence ends at this clog.
+max_attempts : int, default 100
+    Unclogging attempts without a disk out before giving up (end "stuck").
+seed : int, default 1
+save_states : bool, default False
+    Return (and with `out` write) the bed after every clog.
+out : path, optional
+    A new folder: avalanches.csv, sequence.json and, with save_states, the
+    state_NNNN.packing files, as `silo avalanches --out` writes them.
+delta, index, numeric, eager :
+    Engine settings, as for deposit.
+
+Returns
+-------
+dict
+    summary: the JSON summary of `silo avalanches` (its sequence.json: counts,
+    end, statistics, arches) with "in" = "packing"; avalanches: the columns
+    of avalanches.csv as NumPy arrays (empty cells NaN); states: the Packing
+    after every clog (empty without save_states); packing: the bed at the end.
+)";
+
 inline constexpr const char* check = R"(Validate a packing with robust predicates (as `silo check`).
 
 Returns the JSON object of `silo check` as a dict: valid, disks, tolerance,

@@ -23,6 +23,29 @@ std::string state_file_name(std::size_t clog) {
   return name;
 }
 
+Sequence_options checked_sequence_options(const Avalanche_settings& a, const Packing& packing,
+                                          const Deposition_options& engine, Parameter_style style) {
+  const auto name = [style](std::string_view field) { return parameter_name(field, style); };
+  Sequence_options o;
+  o.deposition = engine;
+  o.deposition.seed = a.seed;
+  o.seed = a.seed;
+  o.unclog.kind = parse_unclog_kind(a.unclog, name("unclog"));
+  o.unclog.amplitude = a.amplitude;
+  if (a.radius) {
+    if (o.unclog.kind != Unclog_kind::local)
+      throw Error(name("unclog_radius") + " = " + value_text(*a.radius) + " applies to " + name("unclog") +
+                  " local only");
+    o.unclog.radius = require_positive(*a.radius, name("unclog_radius"));
+  }
+  o.unclog.mc_sweeps = static_cast<int>(require_non_negative_count(a.sweeps, name("unclog_sweeps")));
+  validate_unclog_options(o.unclog, style);
+  o.max_clogs = require_count(a.max_avalanches, name("max_avalanches"));
+  o.max_attempts = static_cast<int>(require_count(a.max_attempts, name("max_attempts")));
+  o.aperture = require_aperture(a.aperture, packing.container.width, name("aperture"));
+  return o;
+}
+
 void require_fresh_sequence_folder(const fs::path& dir, const std::string& name) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
@@ -225,6 +248,14 @@ std::vector<analysis::Clog_record> clog_records(const std::vector<Avalanche_row>
   return clogs;
 }
 
+void Sequence_pool::add(const std::vector<Avalanche_row>& rows) {
+  const analysis::Sequence_sample s = sequence_sample(rows);
+  sample.sizes.insert(sample.sizes.end(), s.sizes.begin(), s.sizes.end());
+  sample.censored += s.censored;
+  const auto c = clog_records(rows);
+  clogs.insert(clogs.end(), c.begin(), c.end());
+}
+
 nlohmann::json statistics_json(const analysis::Sequence_statistics& s) {
   nlohmann::json j;
   j["clogs"] = s.clogs;
@@ -250,7 +281,7 @@ nlohmann::json statistics_json(const analysis::Sequence_statistics& s) {
 
 namespace {
 
-nlohmann::json histogram_json(const analysis::Histogram& h) {
+nlohmann::json histogram_json(const analysis::Bin_histogram& h) {
   return {{"from", h.from}, {"bin_width", h.bin_width}, {"counts", h.counts}};
 }
 
@@ -313,9 +344,7 @@ nlohmann::json avalanche_statistics_json(const std::vector<fs::path>& folders, s
   struct Pool {
     double aperture;
     std::vector<std::string> folders;
-    std::vector<Avalanche_row> rows;  // for the arches: each folder's rows in turn
-    analysis::Sequence_sample sample;
-    std::vector<analysis::Clog_record> clogs;
+    Sequence_pool pooled;
   };
   std::vector<Pool> pools;
   for (const fs::path& dir : folders) {
@@ -331,25 +360,21 @@ nlohmann::json avalanche_statistics_json(const std::vector<fs::path>& folders, s
     const double d = j["aperture"].get<double>();
     const auto rows = read_avalanches_csv(dir / "avalanches.csv");
     auto it = std::find_if(pools.begin(), pools.end(), [d](const Pool& p) { return p.aperture == d; });
-    if (it == pools.end()) it = pools.insert(pools.end(), Pool{d, {}, {}, {}, {}});
+    if (it == pools.end()) it = pools.insert(pools.end(), Pool{d, {}, {}});
     it->folders.push_back(dir.string());
-    const analysis::Sequence_sample s = sequence_sample(rows);
-    it->sample.sizes.insert(it->sample.sizes.end(), s.sizes.begin(), s.sizes.end());
-    it->sample.censored += s.censored;
-    const auto c = clog_records(rows);
-    it->clogs.insert(it->clogs.end(), c.begin(), c.end());
+    it->pooled.add(rows);
   }
   std::sort(pools.begin(), pools.end(), [](const Pool& a, const Pool& b) { return a.aperture < b.aperture; });
   nlohmann::json out;
   nlohmann::json per = nlohmann::json::array();
   std::vector<double> d, mean, sem, mean_c, sem_c;
   for (const Pool& p : pools) {
-    const analysis::Sequence_statistics st = analysis::sequence_statistics(p.sample, seed, bootstrap);
+    const analysis::Sequence_statistics st = analysis::sequence_statistics(p.pooled.sample, seed, bootstrap);
     nlohmann::json j;
     j["aperture"] = p.aperture;
     j["folders"] = p.folders;
     j["sequence"] = statistics_json(st);
-    j["arches"] = arches_json(analysis::arch_distributions(p.clogs));
+    j["arches"] = arches_json(analysis::arch_distributions(p.pooled.clogs));
     per.push_back(j);
     d.push_back(p.aperture);
     mean.push_back(st.mean_size);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,21 @@ struct Avalanche_sequence {
   Sequence_end end = Sequence_end::clogs;
 };
 
+// What a front end gives for a sequence (`silo avalanches`, silo.avalanches), before checking.
+struct Avalanche_settings {
+  std::string unclog;  // "tap" | "local"
+  double aperture = 0, amplitude = 0;
+  std::optional<double> radius;  // local only; absent: aperture + 1
+  std::int64_t max_avalanches = 100, sweeps = 20, max_attempts = 100;
+  std::uint64_t seed = 1;
+};
+
+// The sequence's options from the settings, every bound checked against `packing` (the
+// aperture inside its width), with messages naming the flag or keyword in `style`
+// (--unclog-radius, unclog_radius); the engine's settings are `engine` with the seed.
+Sequence_options checked_sequence_options(const Avalanche_settings& settings, const Packing& packing,
+                                          const Deposition_options& engine, Parameter_style style);
+
 // "state_0001.packing" for the first clog.
 std::string state_file_name(std::size_t clog);
 
@@ -68,6 +84,14 @@ std::vector<Avalanche_row> read_avalanches_csv(const std::filesystem::path& file
 // and the complete avalanche that followed it.
 analysis::Sequence_sample sequence_sample(const std::vector<Avalanche_row>& rows);
 std::vector<analysis::Clog_record> clog_records(const std::vector<Avalanche_row>& rows);
+
+// The avalanches of several sequences at one aperture, pooled in the order added:
+// the complete sizes one after the other, the censored disks summed, the clogs in turn.
+struct Sequence_pool {
+  analysis::Sequence_sample sample;
+  std::vector<analysis::Clog_record> clogs;
+  void add(const std::vector<Avalanche_row>& rows);
+};
 
 nlohmann::json statistics_json(const analysis::Sequence_statistics& statistics);
 nlohmann::json arches_json(const analysis::Arch_distributions& arches);

@@ -519,6 +519,186 @@ void structure_figures(Figure_writer& fw) {
   }
 }
 
+// The value of fit parameter `name` (NaN if absent).
+double fit_value(const analysis::Model_fit& f, const std::string& name) {
+  for (const auto& q : f.parameters)
+    if (q.name == name) return q.value;
+  return NAN;
+}
+
+// discharge.mode = "sequence" (docs/clogging.md): per aperture P(s) of the sequences'
+// complete avalanches on semi-log axes with the geometric law of the same mean; the mean
+// avalanche against D with both fits; per amplitude the size against the avalanche index
+// and the distribution of the blocking arch's maximum angle.
+void sequence_figures(Figure_writer& fw) {
+  const Study& st = fw.st;
+  if (st.scene.discharge.mode != Scene_discharge::Mode::sequence) return;
+  const std::size_t n_apertures = st.scene.container.apertures.size();
+  for (std::size_t ai = 0; ai < n_apertures; ++ai) {
+    const double D = st.scene.container.apertures[ai];
+    plot::Plot p;
+    p.title = "Avalanches of the sequences, D = " + format_double(D);
+    p.xlabel = "avalanche size s (disks)";
+    p.ylabel = "P(s) (per disk)";
+    p.logy = true;
+    std::size_t colour = 0;
+    for (const auto& a : st.amplitudes) {
+      const std::size_t c = colour++;
+      if (ai >= a.apertures.size() || !a.apertures[ai].sequences) continue;
+      const auto& q = *a.apertures[ai].sequences;
+      std::vector<double> sizes;
+      for (const auto& rows : q.rows)
+        for (const auto& row : rows)
+          if (row.avalanche.index >= 2 && row.avalanche.clogged) sizes.push_back(static_cast<double>(row.avalanche.size));
+      if (sizes.empty()) continue;
+      const double top = *std::max_element(sizes.begin(), sizes.end());
+      const double w = std::max(1.0, std::ceil(top / 15));  // about 15 bins
+      std::vector<double> counts(static_cast<std::size_t>(std::floor(top / w)) + 1, 0.0);
+      for (const double v : sizes) counts[static_cast<std::size_t>(std::floor(v / w))] += 1;
+      plot::Series h;
+      h.label = amplitude_name(a.amplitude) + " (" + std::to_string(sizes.size()) + " avalanches)";
+      h.lines = false;
+      h.color = plot::palette_color(c);
+      for (std::size_t k = 0; k < counts.size(); ++k)
+        if (counts[k] > 0) {
+          h.x.push_back(static_cast<double>(k) * w + 0.5 * (w - 1));  // the bin holds k w ... k w + w - 1
+          h.y.push_back(counts[k] / (static_cast<double>(sizes.size()) * w));
+        }
+      p.series.push_back(std::move(h));
+      const double m = q.statistics.mean_size;
+      if (std::isfinite(m) && m >= 1) {
+        plot::Series g;
+        g.label = amplitude_name(a.amplitude) + ": geometric law of the same mean";
+        g.points = false;
+        g.color = plot::palette_color(c);
+        const double pr = 1 / m;
+        for (int k = 0; k <= 60; ++k) {
+          const double sv = std::max(1.0, top * k / 60.0);
+          g.x.push_back(sv);
+          g.y.push_back(pr * std::pow(1 - pr, sv - 1));
+        }
+        p.series.push_back(std::move(g));
+      }
+    }
+    if (!p.series.empty())
+      fw.plot(p, "sequence_sizes_D" + format_double(D),
+              "Distribution of the sizes of the complete avalanches of the sequences (after an unclogging, ended by "
+              "a clog) through D = " + format_double(D) +
+                  ", on semi-log axes: a straight line is an exponential law; the lines are the geometric laws of "
+                  "the same means.");
+  }
+  if (n_apertures > 0) {
+    plot::Plot p;
+    p.title = "Mean avalanche of the sequences against the aperture";
+    p.xlabel = "aperture D (d)";
+    p.ylabel = "mean avalanche size (disks)";
+    p.logy = true;
+    std::size_t colour = 0;
+    for (const auto& a : st.amplitudes) {
+      const std::size_t c = colour++;
+      plot::Series s;
+      s.label = amplitude_name(a.amplitude);
+      s.lines = false;
+      s.color = plot::palette_color(c);
+      for (const auto& r : a.apertures)
+        if (r.sequences && std::isfinite(r.sequences->statistics.mean_size)) {
+          s.x.push_back(r.aperture);
+          s.y.push_back(r.sequences->statistics.mean_size);
+          const double e = r.sequences->statistics.sem;
+          s.err.push_back(std::isfinite(e) ? e : 0);
+        }
+      if (s.x.empty()) continue;
+      const double lo = *std::min_element(s.x.begin(), s.x.end()), hi = *std::max_element(s.x.begin(), s.x.end());
+      p.series.push_back(std::move(s));
+      if (!a.clogging_fit) continue;
+      const auto& pl = a.clogging_fit->power_law;
+      const auto& ex = a.clogging_fit->exponential;
+      const auto curve = [&](const std::string& label, const std::function<double(double)>& f) {
+        plot::Series line;
+        line.label = label;
+        line.points = false;
+        line.color = plot::palette_color(c);
+        for (int k = 0; k <= 50; ++k) {
+          const double x = lo + (hi - lo) * k / 50.0;
+          const double y = f(x);
+          if (std::isfinite(y) && y > 0) {
+            line.x.push_back(x);
+            line.y.push_back(y);
+          }
+        }
+        if (!line.x.empty()) p.series.push_back(std::move(line));
+      };
+      if (ex.converged)
+        curve(amplitude_name(a.amplitude) + ": A exp(B D\u00b2)", [&](double x) {
+          return fit_value(ex, "A") * std::exp(fit_value(ex, "B") * x * x);
+        });
+      if (pl.converged)
+        curve(amplitude_name(a.amplitude) + ": A (Dc - D)^-\u03b3", [&](double x) {
+          return fit_value(pl, "A") * std::pow(fit_value(pl, "Dc") - x, -fit_value(pl, "gamma"));
+        });
+    }
+    if (!p.series.empty())
+      fw.plot(p, "sequence_mean_vs_aperture",
+              "Mean size of the complete avalanches of the sequences against the aperture, error bars one standard "
+              "error corrected for the correlation of successive avalanches; lines: the fits of a divergence "
+              "A (Dc - D)^-gamma and of an exponential A exp(B D^2) (summary.json clogging_fit).");
+  }
+  for (const auto& a : st.amplitudes) {
+    plot::Plot p;
+    p.title = "Avalanche size against its index in the sequence, " + amplitude_name(a.amplitude);
+    p.xlabel = "avalanche index (1: the opening under the deposit)";
+    p.ylabel = "mean avalanche size over the sequences (disks)";
+    p.integer_xticks = true;
+    plot::Plot angles;
+    angles.title = "Maximum angle of the blocking arch, " + amplitude_name(a.amplitude);
+    angles.xlabel = "largest angle between neighbours in the arch (degrees)";
+    angles.ylabel = "fraction of clogs";
+    for (std::size_t ai = 0; ai < a.apertures.size(); ++ai) {
+      const auto& r = a.apertures[ai];
+      if (!r.sequences) continue;
+      std::vector<double> sum, count;
+      for (const auto& rows : r.sequences->rows)
+        for (const auto& row : rows) {
+          if (!row.avalanche.clogged) continue;  // the censored last one is not a size
+          const std::size_t k = row.avalanche.index;
+          if (k >= sum.size()) sum.resize(k + 1, 0.0), count.resize(k + 1, 0.0);
+          sum[k] += static_cast<double>(row.avalanche.size);
+          count[k] += 1;
+        }
+      plot::Series s;
+      s.label = "D = " + format_double(r.aperture);
+      s.color = plot::palette_color(ai);
+      for (std::size_t k = 1; k < sum.size(); ++k)
+        if (count[k] > 0) {
+          s.x.push_back(static_cast<double>(k));
+          s.y.push_back(sum[k] / count[k]);
+        }
+      if (!s.x.empty()) p.series.push_back(std::move(s));
+      const auto& h = r.sequences->arches.max_angle;
+      const std::size_t with_arch = r.sequences->arches.clogs - r.sequences->arches.without_arch;
+      plot::Series hs;
+      hs.label = "D = " + format_double(r.aperture) + " (" + std::to_string(with_arch) + " arches)";
+      hs.color = plot::palette_color(ai);
+      for (std::size_t k = 0; k < h.counts.size() && with_arch > 0; ++k) {
+        hs.x.push_back(h.from + (static_cast<double>(k) + 0.5) * h.bin_width);
+        hs.y.push_back(static_cast<double>(h.counts[k]) / static_cast<double>(with_arch));
+      }
+      if (!hs.x.empty()) angles.series.push_back(std::move(hs));
+    }
+    const std::string stem = amplitude_stem(a.amplitude);
+    if (!p.series.empty())
+      fw.plot(p, "sequence_size_vs_index_" + stem,
+              "Mean size of the avalanches ended by a clog against their index in the sequence (" +
+                  amplitude_name(a.amplitude) +
+                  "), over the sequences of the stored deposits: the bed lowers as the sequence goes on.");
+    if (!angles.series.empty())
+      fw.plot(angles, "sequence_arch_angles_" + stem,
+              "Distribution of the largest angle between neighbours in the blocking arch of every clog of the "
+              "sequences (" + amplitude_name(a.amplitude) + ", 5 degree bins; above 180: a disk lower than both "
+              "neighbours, a defect).");
+  }
+}
+
 }  // namespace
 
 void write_study_figures(Study& st, Figure_part part, const Run_control& control) {
@@ -675,6 +855,7 @@ void write_study_figures(Study& st, Figure_part part, const Run_control& control
   if (n_apertures == 0) density_figures(fw, 0, 0);
   for (std::size_t ai = 0; ai < n_apertures; ++ai) density_figures(fw, st.scene.container.apertures[ai], ai);
   structure_figures(fw);
+  sequence_figures(fw);
   fw.draw(study_threads(st, control));
 }
 

@@ -6,6 +6,7 @@
 //   discharges/A<A>/    discharged states and manifests per aperture (study/discharge_folder.h)
 //   density/            density CSVs, clogged runs, before and after (columns of docs/formats.md + stage)
 //   structure/          per-configuration structure and its distributions ([structure] only)
+//   sequences/A<A>/     discharge.mode = "sequence": one folder of avalanches per deposit and aperture
 //   figures/            PNG and SVG figures of docs/protocol.md section 7
 //   summary.json        per amplitude and aperture
 //   index.html          the report
@@ -25,6 +26,7 @@
 
 #include "analysis/packing_fraction.h"
 #include "core/check.h"
+#include "core/discharge.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
@@ -314,6 +316,26 @@ void run_amplitude_discharges(const Study& st, Amplitude_results& a, const Run_c
   }
 }
 
+bool sequence_mode(const Study& st) { return st.scene.discharge.mode == Scene_discharge::Mode::sequence; }
+
+// Stage 4 for one amplitude, discharge.mode = "sequence": the sequences its units did
+// not run (none when the deposits were planned), in parallel over its deposits.
+void run_amplitude_sequences(const Study& st, std::size_t amplitude, const Run_control& c) {
+  if (!sequence_mode(st)) return;
+  const std::size_t deposits = st.amplitudes.at(amplitude).deposit_files.size();
+  const std::size_t apertures = st.scene.container.apertures.size();
+  std::atomic<bool> interrupted{false};
+  run_jobs_in_parallel(deposits * apertures, c.threads, [&](std::size_t j) {
+    if (interrupted || c.stop_requested()) return;
+    try {
+      run_one_sequence(st, amplitude, j / deposits, j % deposits, c.stop);
+    } catch (const Interrupted&) {
+      interrupted = true;
+    }
+  });
+  if (interrupted || c.stop_requested()) stopped(st);
+}
+
 }  // namespace
 
 int study_threads(const Study& st, const Run_control& control) {
@@ -416,6 +438,7 @@ void analyse_amplitude(Study& st, std::size_t amplitude, const Run_control& cont
   if (control.stop_requested()) stopped(st);
   run_amplitude_discharges(st, a, c);
   if (control.stop_requested()) stopped(st);
+  run_amplitude_sequences(st, amplitude, c);
   run_amplitude_density(st, a, c.threads);
   if (control.stop_requested()) stopped(st);
   a.structure_rows = run_amplitude_structure(st, a, c.threads);
@@ -428,6 +451,7 @@ void analyse_study(Study& st, const Run_control& control, bool write_structure) 
     if (!read_analysis_cache(st, k)) analyse_amplitude(st, k, control);
   }
   analyse_chains(st);
+  read_study_sequences(st);
   if (write_structure) {
     std::vector<Structure_rows> rows;
     for (const auto& a : st.amplitudes) rows.push_back(a.structure_rows);
@@ -493,6 +517,82 @@ Discharge_record run_one_discharge(const Study& st, std::size_t amplitude, std::
   o.stop = stop;
   o.writer = writer;
   return discharge_one(a.deposit_files[deposit], dir, names[deposit], o, deposit);
+}
+
+fs::path sequence_folder(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit) {
+  const Amplitude_results& a = st.amplitudes.at(amplitude);
+  const double D = st.scene.container.apertures.at(aperture);
+  std::string name = discharge_output_names(a.deposit_files, D).at(deposit);  // X.discharge-D<D>.packing
+  const std::string from = ".discharge-D", ext = ".packing";
+  if (name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0)
+    name.resize(name.size() - ext.size());
+  if (const auto at = name.rfind(from); at != std::string::npos) name.replace(at, from.size(), ".sequence-D");
+  return st.out / "sequences" / amplitude_label(a.amplitude) / name;
+}
+
+void run_one_sequence(const Study& st, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                      const std::atomic<bool>* stop) {
+  if (!sequence_mode(st)) throw Error("run_one_sequence: the scene's discharge.mode is not \"sequence\"");
+  if (amplitude >= st.amplitudes.size())
+    throw Error("amplitude index " + std::to_string(amplitude) + " out of range (run_deposits first)");
+  const Amplitude_results& a = st.amplitudes[amplitude];
+  if (aperture >= st.scene.container.apertures.size())
+    throw Error("aperture index " + std::to_string(aperture) + " out of range");
+  if (deposit >= a.deposit_files.size()) throw Error("deposit index " + std::to_string(deposit) + " out of range");
+  const fs::path dir = sequence_folder(st, amplitude, aperture, deposit);
+  if (fs::exists(dir / "avalanches.csv")) return;  // finished: renamed into place whole
+  fs::path partial = dir;
+  partial += ".partial";
+  fs::remove_all(partial);  // a killed run's sequence: run again from its deposit
+  fs::remove_all(dir);
+  io::create_folder(partial);
+  const Scene& sc = st.scene;
+  Avalanche_run run;
+  Sequence_options& o = run.options;
+  o.aperture = sc.container.apertures[aperture];
+  o.unclog.kind = sc.discharge.unclog;
+  o.unclog.amplitude = sc.discharge.unclog_amplitude;
+  o.unclog.radius = sc.discharge.unclog_radius;
+  o.unclog.mc_sweeps = static_cast<int>(sc.tapping.mc_sweeps);
+  o.max_clogs = sc.discharge.max_avalanches;
+  o.seed = discharge_seed(static_cast<std::uint64_t>(sc.run.seed), deposit);
+  o.deposition = deposition_options(sc);
+  o.deposition.stop = stop;
+  run.source = a.deposit_files[deposit].lexically_relative(st.out).generic_string();
+  run.save_states = true;
+  Packing p = io::read_packing(a.deposit_files[deposit]);
+  run_avalanche_folder(p, run, partial);
+  fs::rename(partial, dir);
+}
+
+void read_study_sequences(Study& st) {
+  if (!sequence_mode(st)) return;
+  for (std::size_t ai = 0; ai < st.amplitudes.size(); ++ai) {
+    Amplitude_results& a = st.amplitudes[ai];
+    std::vector<double> d, mean, sem, mean_c, sem_c;
+    for (std::size_t di = 0; di < a.apertures.size(); ++di) {
+      Amplitude_results::Aperture_results::Sequences s;
+      Sequence_pool pool;
+      for (std::size_t k = 0; k < a.deposit_files.size(); ++k) {
+        s.folders.push_back(sequence_folder(st, ai, di, k));
+        const fs::path csv = s.folders.back() / "avalanches.csv";
+        if (!fs::exists(csv))
+          throw Error(s.folders.back().string() + ": the sequence has not finished (run the same command again)");
+        s.rows.push_back(read_avalanches_csv(csv));
+        pool.add(s.rows.back());
+      }
+      s.statistics = analysis::sequence_statistics(pool.sample, static_cast<std::uint64_t>(st.scene.run.seed));
+      s.arches = analysis::arch_distributions(pool.clogs);
+      d.push_back(a.apertures[di].aperture);
+      mean.push_back(s.statistics.mean_size);
+      sem.push_back(s.statistics.sem);
+      mean_c.push_back(s.statistics.mean_size_censored);
+      sem_c.push_back(s.statistics.mean_size_censored_error);
+      a.apertures[di].sequences = std::move(s);
+    }
+    a.clogging_fit = analysis::fit_clogging(d, mean, sem);
+    a.clogging_fit_censored = analysis::fit_clogging(d, mean_c, sem_c);
+  }
 }
 
 void plan_deposits(Study& st) {

@@ -26,10 +26,12 @@
 #include <vector>
 
 #include "analysis/arches.h"
+#include "analysis/clogging.h"
 #include "analysis/density.h"
 #include "analysis/discharge_stats.h"
 #include "analysis/structure_ensemble.h"
 #include "core/packing.h"
+#include "study/avalanche_files.h"
 #include "study/chain_statistics.h"
 #include "study/discharge_folder.h"
 #include "study/ensemble.h"
@@ -71,9 +73,23 @@ struct Amplitude_results {
     std::map<std::string, analysis::Density_before_after> density;  // by CSV stem
     // [structure] only: the clogged runs, before (their deposits) and after the discharge.
     std::optional<analysis::Structure_ensemble> structure_before, structure_after;
+    // discharge.mode = "sequence" only (read_study_sequences): the sequence of
+    // avalanches of every stored deposit (OUT/sequences/), and the statistics of
+    // their avalanches pooled in deposit order (study/avalanche_files.h).
+    struct Sequences {
+      std::vector<std::filesystem::path> folders;    // same order as deposit_files
+      std::vector<std::vector<Avalanche_row>> rows;  // per deposit
+      analysis::Sequence_statistics statistics;
+      analysis::Arch_distributions arches;
+    };
+    std::optional<Sequences> sequences;
   };
   std::vector<Aperture_results> apertures;
   std::vector<analysis::Arch_summary> arches_before;
+  // discharge.mode = "sequence" only: the fits of the mean avalanche of the sequences
+  // against the aperture, of the complete avalanches' means and of the censored
+  // means 1/p (analysis::fit_clogging; not converged below three apertures).
+  std::optional<analysis::Clogging_fit> clogging_fit, clogging_fit_censored;
   // Equilibration, correlation-corrected errors, verdict and warnings of the
   // chains (analyse_chains).
   Amplitude_statistics statistics;
@@ -186,6 +202,23 @@ bool run_tapping_chains(const Study& study, const std::vector<std::size_t>& chai
 // `writer`, the output is queued there (Run_control::writer) instead of written at once.
 Discharge_record run_one_discharge(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
                                    const std::atomic<bool>* stop = nullptr, io::Background_writer* writer = nullptr);
+// discharge.mode = "sequence": the sequence of avalanches of stored deposit
+// `deposit` through aperture `aperture` (indices as run_one_discharge), written
+// to its folder sequence_folder() (avalanches.csv, sequence.json, the state
+// after every clog; study/avalanche_files.h). Its seed is discharge_seed(run.seed,
+// deposit); the unclogging is the scene's [discharge] keys with the tapping's
+// mc_sweeps. The folder is made as FOLDER.partial and renamed when complete: a
+// finished sequence is skipped, a killed one is run again from its deposit (the
+// same files). With `stop`, silo::Interrupted is thrown and nothing is kept.
+void run_one_sequence(const Study& study, std::size_t amplitude, std::size_t aperture, std::size_t deposit,
+                      const std::atomic<bool>* stop = nullptr);
+// OUT/sequences/A<A>/<deposit>.sequence-D<D>/ (the name of the deposit's discharge output).
+std::filesystem::path sequence_folder(const Study& study, std::size_t amplitude, std::size_t aperture,
+                                      std::size_t deposit);
+// discharge.mode = "sequence": fills every aperture's `sequences` and every amplitude's
+// clogging fits from the finished sequence folders (throws silo::Error if one is missing).
+void read_study_sequences(Study& study);
+
 // Fills study.amplitudes with the deposit files the scene's deposits stage
 // will store (names and order of its manifest), without running or reading
 // anything: what run_one_discharge needs before the deposits stage ended.

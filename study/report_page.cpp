@@ -123,7 +123,13 @@ viewer::Viewer_data report_viewer_data(const Study& st) {
   viewer::Viewer_data data;
   data.title = st.scene.run.name;
   if (groups.empty()) return data;
-  const std::size_t share = report_viewer_budget / groups.size();
+  // discharge.mode = "sequence": one more set per amplitude and aperture, stepping through the
+  // sequence of the first stored deposit (the deposit, then the bed after every clog).
+  std::vector<std::pair<const Amplitude_results*, const Amplitude_results::Aperture_results*>> sequences;
+  for (const auto& a : st.amplitudes)
+    for (const auto& r : a.apertures)
+      if (r.sequences && !r.sequences->folders.empty()) sequences.emplace_back(&a, &r);
+  const std::size_t share = report_viewer_budget / (groups.size() + sequences.size());
   for (const auto& [a, r] : groups) {
     const bool discharged = r && !r->discharged_files.empty();
     viewer::Group g;
@@ -176,7 +182,79 @@ viewer::Viewer_data report_viewer_data(const Study& st) {
     }
     data.groups.push_back(std::move(g));
   }
+  for (const auto& [a, r] : sequences) {
+    const auto& q = *r->sequences;
+    viewer::Group g;
+    Packing previous = io::read_packing(a->deposit_files[0]);
+    std::size_t disks = previous.size(), clogs = 0;
+    g.snapshots.push_back({"deposit 0 (" + a->deposit_files[0].filename().string() + ")", previous,
+                           structure_fields(previous), std::nullopt});
+    std::size_t out = 0;
+    for (const auto& row : q.rows[0]) {
+      out += row.avalanche.size;
+      if (!row.avalanche.clogged) continue;
+      Packing state = io::read_packing(q.folders[0] / state_file_name(row.clogs));
+      if (disks + state.size() > share) break;
+      disks += state.size();
+      ++clogs;
+      auto match = viewer::match_disks(previous, state);
+      previous = state;
+      auto fields = structure_fields(state);
+      g.snapshots.push_back({"clog " + std::to_string(row.clogs) + " (avalanche " + std::to_string(row.avalanche.index) +
+                                 ": " + std::to_string(row.avalanche.size) + " out, " + std::to_string(out) +
+                                 " in all)",
+                             std::move(state), std::move(fields), std::move(match)});
+    }
+    g.label = amplitude_name(a->amplitude) + ", D = " + format_double(r->aperture) + ": sequence of deposit 0, " +
+              count_of(clogs, "clog") + " shown";
+    data.groups.push_back(std::move(g));
+  }
   return data;
+}
+
+// discharge.mode = "sequence": the statistics of the avalanches of the sequences per amplitude
+// and aperture, and the fits of the mean against the aperture (docs/clogging.md).
+void write_sequence_section(std::ostringstream& h, const Study& st) {
+  if (st.scene.discharge.mode != Scene_discharge::Mode::sequence) return;
+  h << "<h2>Sequences of avalanches</h2>\n<p>One sequence per stored deposit and aperture (flow, clog, unclog by "
+    << (st.scene.discharge.unclog == Unclog_kind::tap ? "a tap" : "a local shake") << " of amplitude "
+    << format_double(st.scene.discharge.unclog_amplitude) << ", ... up to " << st.scene.discharge.max_avalanches
+    << " clogs), in <a href=\"sequences/\">sequences/</a>. The complete avalanches (after an unclogging, ended by "
+       "a clog) are pooled per aperture; the error of the mean is corrected for the correlation of successive "
+       "avalanches; ks_p is the p-value of the geometric law of the same mean (docs/clogging.md).</p>\n"
+       "<table><tr><th>A</th><th>D</th><th>sequences</th><th>avalanches</th><th>mean size</th><th>&plusmn;</th>"
+       "<th>exp. rate</th><th>&plusmn;</th><th>ks_p</th><th>clog prob. per disk</th><th>&plusmn;</th></tr>\n";
+  for (const auto& a : st.amplitudes)
+    for (const auto& r : a.apertures) {
+      if (!r.sequences) continue;
+      const auto& s = r.sequences->statistics;
+      h << "<tr><td>" << format_double(a.amplitude) << "</td><td>" << format_double(r.aperture) << "</td><td>"
+        << r.sequences->rows.size() << "</td><td>" << s.clogs << "</td><td>" << short_number(s.mean_size) << "</td><td>"
+        << short_number(s.sem, 2) << "</td><td>" << short_number(s.exp_rate, 3) << "</td><td>"
+        << short_number(s.exp_rate_error, 2) << "</td><td>" << short_number(s.ks_p, 2) << "</td><td>"
+        << short_number(s.clog_probability_per_disk, 3) << "</td><td>" << short_number(s.clog_probability_error, 2)
+        << "</td></tr>\n";
+    }
+  h << "</table>\n<table><tr><th>A</th><th>fit of the mean against D</th><th>parameters</th><th>&chi;<sup>2</sup>"
+       "</th><th>AIC</th></tr>\n";
+  for (const auto& a : st.amplitudes) {
+    if (!a.clogging_fit) continue;
+    for (const analysis::Model_fit* f : {&a.clogging_fit->power_law, &a.clogging_fit->exponential}) {
+      std::string params;
+      for (const auto& q : f->parameters)
+        params += (params.empty() ? "" : ", ") + q.name + " = " + short_number(q.value) + " &plusmn; " +
+                  short_number(q.error, 2);
+      h << "<tr><td>" << format_double(a.amplitude) << "</td><td>"
+        << (f->model == "power_law" ? "A (Dc - D)<sup>-&gamma;</sup>" : "A exp(B D<sup>2</sup>)")
+        << (f->converged ? "" : (f->runaway ? " (Dc ran off: no finite divergence)" : " (not converged)"))
+        << "</td><td>" << (f->converged ? params : "&ndash;") << "</td><td>" << short_number(f->chi2, 3) << "</td><td>"
+        << short_number(f->aic, 3) << "</td></tr>\n";
+    }
+    h << "<tr><td>" << format_double(a.amplitude) << "</td><td colspan=\"4\">preferred: "
+      << html_escape(a.clogging_fit->preferred.empty() ? "none (a fit failed)" : a.clogging_fit->preferred)
+      << ", &Delta;AIC = " << short_number(a.clogging_fit->delta_aic, 3) << "</td></tr>\n";
+  }
+  h << "</table>\n";
 }
 
 // The structure summary: one row per ensemble (the stored deposits of each amplitude,
@@ -278,6 +356,7 @@ void write_study_report(const Study& st, const std::optional<fs::path>& viewer_f
   h << "</table>\n";
   write_chain_section(h, st);
   if (st.scene.structure) write_structure_table(h, st);
+  write_sequence_section(h, st);
   // The page goes to the file as it is made (the viewer's data and the inline figures
   // are tens of MB for a reference study): `h` holds one section at a time.
   io::Atomic_file_writer page(st.out / "index.html");

@@ -17,6 +17,7 @@
 #include "analysis/structure.h"
 #include "core/deposition.h"
 #include "core/scenes.h"
+#include "core/unclog.h"
 #include "study/ensemble.h"
 
 namespace silo::study {
@@ -26,6 +27,21 @@ struct Scene_container {
   std::vector<double> apertures;  // one discharge study per aperture; empty = no discharge
   bool periodic = false;
   bool operator==(const Scene_container&) const = default;
+};
+
+// [discharge]: what follows the opening of each aperture under a stored deposit.
+// "single": one discharge until the flow stops (the outputs of docs/run.md);
+// "sequence": in addition, one sequence of avalanches per stored deposit and
+// aperture (core/unclog.h: flow, clog, unclog, ... until max_avalanches clogs or
+// the silo empties; docs/clogging.md), in OUT/sequences/.
+struct Scene_discharge {
+  enum class Mode { single, sequence };
+  Mode mode = Mode::single;
+  Unclog_kind unclog = Unclog_kind::tap;
+  double unclog_amplitude = 1.5;
+  double unclog_radius = 0;  // local only; 0 = aperture + 1
+  std::int64_t max_avalanches = 50;
+  bool operator==(const Scene_discharge&) const = default;
 };
 
 struct Scene_particles {
@@ -109,6 +125,7 @@ struct Scene_figures {
 
 struct Scene {
   Scene_container container;
+  Scene_discharge discharge;
   Scene_particles particles;
   Scene_deposition deposition;
   Scene_tapping tapping;

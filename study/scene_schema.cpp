@@ -112,6 +112,47 @@ std::vector<Scene_key> make_keys() {
     "Another place for container.aperture (give one of the two).", {}, aperture_get, aperture_set});
   k.back().alias_of = "container.aperture";
   k.back().written = [](const Scene&) { return false; };
+  using Mode = Scene_discharge::Mode;
+  const auto sequence_only = [](const Scene& s) -> std::string {
+    return s.discharge.mode == Mode::sequence ? "" : "discharge.mode = \"single\"";
+  };
+  k.push_back({"discharge", "mode", Key_type::choice, "\"single\"", "\"sequence\" needs an aperture",
+    "\"single\": one discharge per deposit and aperture; \"sequence\": also a sequence of avalanches (docs/clogging.md).",
+    {"single", "sequence"},
+    [](const Scene& s) -> V { return index_of(s.discharge.mode); },
+    [](Scene& s, const V& v) { s.discharge.mode = choice<Mode>(v); },
+    [](const Scene& s, const Key_name& n) {
+      if (s.discharge.mode == Mode::sequence && s.container.apertures.empty())
+        n.fail(n.key + " = \"sequence\" needs an aperture (container.aperture), and the scene has none");
+    }});
+  k.back().written = [](const Scene& s) { return s.discharge.mode != Mode::single; };  // single: scene.toml as before
+  k.push_back({"discharge", "unclog", Key_type::choice, "\"tap\"", "",
+    "Unclogging of a sequence: a tap of the whole bed, or the shake of the disks near the outlet.", {"tap", "local"},
+    [](const Scene& s) -> V { return index_of(s.discharge.unclog); },
+    [](Scene& s, const V& v) { s.discharge.unclog = choice<Unclog_kind>(v); }, nullptr, sequence_only});
+  k.push_back({"discharge", "unclog_amplitude", Key_type::number, "1.5", "> 1, <= 100",
+    "Amplitude A of the unclogging shake (expansion by A for a tap, Monte Carlo steps up to A - 1).", {},
+    [](const Scene& s) -> V { return s.discharge.unclog_amplitude; },
+    [](Scene& s, const V& v) { s.discharge.unclog_amplitude = number(v); },
+    [](const Scene& s, const Key_name& n) { require_amplitude(s.discharge.unclog_amplitude, n.full()); },
+    sequence_only});
+  k.push_back({"discharge", "unclog_radius", Key_type::number, "0 (aperture + 1)", ">= 0",
+    "Radius (d) around the outlet's centre of the disks a local unclogging shakes; 0: aperture + 1.", {},
+    [](const Scene& s) -> V { return s.discharge.unclog_radius; },
+    [](Scene& s, const V& v) { s.discharge.unclog_radius = number(v); },
+    [](const Scene& s, const Key_name& n) {
+      require_non_negative(s.discharge.unclog_radius, n.full());
+    },
+    [](const Scene& s) -> std::string {
+      if (s.discharge.mode != Mode::sequence) return "discharge.mode = \"single\"";
+      return s.discharge.unclog == Unclog_kind::local ? "" : "discharge.unclog = \"tap\"";
+    }});
+  k.back().written = [](const Scene& s) { return s.discharge.unclog_radius != 0; };
+  k.push_back({"discharge", "max_avalanches", Key_type::integer, "50", "1 ..= 10^9",
+    "A sequence ends at its max_avalanches-th clog (or when the silo empties).", {},
+    [](const Scene& s) -> V { return s.discharge.max_avalanches; },
+    [](Scene& s, const V& v) { s.discharge.max_avalanches = integer(v); },
+    [](const Scene& s, const Key_name& n) { require_count(s.discharge.max_avalanches, n.full()); }, sequence_only});
 
   // ---- [particles]
   k.push_back({"particles", "count", Key_type::integer, "required", "1 ..= 10^7; the largest disk fits the width",

@@ -192,6 +192,33 @@ nlohmann::json segregation_json(const Amplitude_results::Aperture_results& r) {
   return j;
 }
 
+// discharge.mode = "sequence": the avalanches of an aperture's sequences, pooled over its
+// deposits (docs/formats.md, docs/clogging.md).
+nlohmann::json sequences_json(const Amplitude_results::Aperture_results::Sequences& q) {
+  const analysis::Sequence_statistics& s = q.statistics;
+  std::size_t avalanches = 0, clogs = 0, removed = 0;
+  for (const auto& rows : q.rows)
+    for (const auto& row : rows) {
+      ++avalanches;
+      clogs += row.avalanche.clogged ? 1 : 0;
+      removed += row.avalanche.size;
+    }
+  nlohmann::json j;
+  j["sequences"] = q.rows.size();
+  j["avalanches"] = s.clogs;
+  j["mean_size"] = to_json_or_null(s.mean_size);
+  j["sem"] = to_json_or_null(s.sem);
+  j["exp_rate"] = to_json_or_null(s.exp_rate);
+  j["ks_p"] = to_json_or_null(s.ks_p);
+  j["clog_probability_per_disk"] = to_json_or_null(s.clog_probability_per_disk);
+  j["statistics"] = study::statistics_json(s);
+  j["arches"] = arches_json(q.arches);
+  j["all_avalanches"] = avalanches;
+  j["clogs"] = clogs;
+  j["removed"] = removed;
+  return j;
+}
+
 }  // namespace
 
 void write_study_summary(const Study& st) {
@@ -255,10 +282,13 @@ void write_study_summary(const Study& st) {
         e["structure_before"] = structure_json_or_null(r.structure_before);
         e["structure_after"] = structure_json_or_null(r.structure_after);
       }
+      if (r.sequences) e["sequence"] = sequences_json(*r.sequences);
       jd.push_back(e);
       results.push_back(e);
     }
     ja["apertures"] = jd;
+    if (a.clogging_fit) ja["clogging_fit"] = clogging_fit_json(*a.clogging_fit);
+    if (a.clogging_fit_censored) ja["clogging_fit_censored"] = clogging_fit_json(*a.clogging_fit_censored);
     amplitudes.push_back(ja);
   }
   j["amplitudes"] = amplitudes;

@@ -95,7 +95,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
 
   Work_job job;
   struct Unit {
-    enum class Kind { chain, discharge, analysis, report, figures } kind;
+    enum class Kind { chain, discharge, sequence, analysis, report, figures } kind;
     std::size_t index = 0, amplitude = 0, aperture = 0;
   };
   auto units = std::make_shared<std::vector<Unit>>();
@@ -132,6 +132,14 @@ Work_job study_work_job(const Study& study, Study* finished) {
         analysis_needs[a].push_back(add({Unit::Kind::discharge, k, a, d}, task + " #" + std::to_string(k),
                                         {chain_unit[a * replicas + k / per_chain]}, {task, "discharges", 1}));
     }
+    // 2b. discharge.mode = "sequence": one sequence of avalanches per stored deposit and aperture.
+    if (sc.discharge.mode == Scene_discharge::Mode::sequence)
+      for (std::size_t d = 0; d < sc.container.apertures.size(); ++d) {
+        const std::string task = "sequences A" + num(amp.amplitude) + " D=" + num(sc.container.apertures[d]);
+        for (std::size_t k = 0; k < amp.deposit_files.size(); ++k)
+          analysis_needs[a].push_back(add({Unit::Kind::sequence, k, a, d}, task + " #" + std::to_string(k),
+                                          {chain_unit[a * replicas + k / per_chain]}, {task, "sequences", 1}));
+      }
   }
 
   // 3-4b. Arches, discharges read back (or run), density maps and structure: one unit
@@ -165,6 +173,13 @@ Work_job study_work_job(const Study& study, Study* finished) {
         break;
       case Unit::Kind::discharge:
         if (!run_discharge_unit(*st, unit.amplitude, unit.aperture, unit.index, control)) stopped_in(st->out);
+        break;
+      case Unit::Kind::sequence:
+        try {
+          run_one_sequence(*st, unit.amplitude, unit.aperture, unit.index, control.stop);
+        } catch (const Interrupted&) {
+          stopped_in(st->out);  // stopped inside the sequence: its .partial folder is run again on resume
+        }
         break;
       case Unit::Kind::analysis: {
         Study one = *st;  // this amplitude's stored deposits and their manifest columns, from its chains

@@ -76,9 +76,9 @@ add_test(NAME browser_report_page
 set_tests_properties(browser_report_page PROPERTIES LABELS browser TIMEOUT 600 RESOURCE_LOCK browser)
 
 # MPI (label `mpi`, docs/cluster.md): `mpirun -n 3 silo run` against a one-process run, a rank
-# killed mid-run, a failing unit. Only in builds with MPI.
+# killed mid-run, a failing unit, sequences of avalanches. Only in builds with MPI.
 if(SILO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
-  foreach(case identity kill failure)
+  foreach(case identity kill failure sequence)
     add_test(NAME mpi_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_run.sh ${case} $<TARGET_FILE:silo>
               ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/mpi-test/${case})

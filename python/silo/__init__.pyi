@@ -110,6 +110,24 @@ def discharge(
     numeric: _Numeric = "filtered",
     eager: bool = False,
 ) -> Tuple[Packing, dict[str, Any]]: ...
+def avalanches(
+    packing: Packing,
+    aperture: float,
+    unclog: Literal["tap", "local"] = "tap",
+    unclog_amplitude: float = 1.5,
+    *,
+    unclog_radius: Optional[float] = None,
+    unclog_sweeps: _Int = 20,
+    max_avalanches: _Int = 100,
+    max_attempts: _Int = 100,
+    seed: _Int = 1,
+    save_states: bool = False,
+    out: Optional[_Path] = None,
+    delta: float = 0.0062,
+    index: _Index = "grid",
+    numeric: _Numeric = "filtered",
+    eager: bool = False,
+) -> dict[str, Any]: ...
 def check(packing: Packing, tolerance: float = 1e-09) -> dict[str, Any]: ...
 def arches(packing: Packing) -> dict[str, Any]: ...
 def density(

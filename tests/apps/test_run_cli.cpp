@@ -10,7 +10,9 @@
 
 #include "analysis/density.h"
 #include "core/container.h"
+#include "core/io/atomic_file.h"
 #include "core/io/packing_io.h"
+#include "study/avalanche_files.h"
 #include "study/discharge_folder.h"
 #include "support/test_util.h"
 
@@ -267,6 +269,90 @@ TEST(RunCli, AutoEquilibrationDischargesInTheAnalysisUnits) {
   fs::remove_all(dir);
 }
 
+// The tiny scene with discharge.mode = "sequence" through three apertures.
+std::string sequence_scene(const std::string& extra = "") {
+  std::string text = test::slurp(tiny);
+  text.replace(text.find("aperture = 2.5"), 14, "aperture = [1.6, 2.0, 2.5]");
+  text.replace(text.find("[particles]"), 11, "[discharge]\nmode = \"sequence\"\nmax_avalanches = 4\n" + extra + "\n[particles]");
+  return text;
+}
+
+// discharge.mode = "sequence": one sequence folder per stored deposit and aperture; every
+// saved state is a valid packing with the disks the avalanches left (40 minus the sizes so
+// far); the summary's sequence keys agree with the CSVs; the same files on 1 and 2 threads,
+// and after a sequence killed midway is resumed.
+TEST(RunCli, SequenceModeRunsOneSequencePerDepositAndAperture) {
+  const auto dir = test::temp_dir("run-sequence");
+  std::ofstream(dir / "seq.toml") << sequence_scene();
+  const auto r = test::run_silo("run " + (dir / "seq.toml").string() + " --out " + (dir / "one").string() +
+                                " --threads 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path seqs = dir / "one" / "sequences" / "A1.5";
+  const auto summary = nlohmann::json::parse(test::slurp(dir / "one" / "summary.json"));
+  const auto& amp = summary["amplitudes"][0];
+  ASSERT_EQ(amp["apertures"].size(), 3u);
+  for (const char* k : {"power_law", "exponential", "preferred", "delta_aic"})
+    EXPECT_TRUE(amp["clogging_fit"].contains(k)) << k;
+  std::size_t states = 0;
+  for (const auto& e : amp["apertures"]) {
+    const std::string D = io::format_double(e["aperture"].get<double>());
+    std::size_t complete = 0, clogs_with_next = 0;
+    double sum = 0, removed = 0, clogs = 0;
+    for (const char* tap : {"000004", "000006"}) {
+      const fs::path folder = seqs / ("deposit_" + std::string(tap) + ".sequence-D" + D);
+      ASSERT_TRUE(fs::exists(folder / "avalanches.csv")) << folder;
+      const auto rows = study::read_avalanches_csv(folder / "avalanches.csv");
+      ASSERT_FALSE(rows.empty());
+      std::size_t out_so_far = 0;
+      for (const auto& row : rows) {
+        out_so_far += row.avalanche.size;
+        EXPECT_EQ(row.avalanche.remaining, 40 - out_so_far);
+        if (row.avalanche.index >= 2 && row.avalanche.clogged) {
+          ++complete;
+          sum += static_cast<double>(row.avalanche.size);
+        }
+        removed += static_cast<double>(row.avalanche.size);
+        clogs += row.avalanche.clogged ? 1 : 0;
+        if (!row.avalanche.clogged) continue;
+        ++clogs_with_next;
+        const fs::path state = folder / study::state_file_name(row.clogs);
+        ASSERT_TRUE(fs::exists(state)) << state;
+        ++states;
+        EXPECT_EQ(io::read_packing(state).size(), 40 - out_so_far) << state;
+        const auto check = test::run_silo("check --in " + state.string());
+        EXPECT_EQ(check.exit_code, 0) << state << check.out << check.err;
+      }
+    }
+    const auto& q = e["sequence"];
+    EXPECT_EQ(q["sequences"].get<std::size_t>(), 2u);
+    EXPECT_EQ(q["avalanches"].get<std::size_t>(), complete);
+    EXPECT_EQ(q["removed"].get<double>(), removed);
+    EXPECT_EQ(q["clogs"].get<double>(), clogs);
+    if (complete > 0) {
+      EXPECT_NEAR(q["mean_size"].get<double>(), sum / static_cast<double>(complete), 1e-12);
+    }
+    for (const char* k : {"sem", "exp_rate", "ks_p", "clog_probability_per_disk"}) EXPECT_TRUE(q.contains(k)) << k;
+  }
+  EXPECT_GT(states, 0u);
+  const std::string report = test::slurp(dir / "one" / "index.html");
+  EXPECT_NE(report.find("sequence_mean_vs_aperture.png"), std::string::npos);
+  const auto two = test::run_silo("run " + (dir / "seq.toml").string() + " --out " + (dir / "two").string() +
+                                  " --threads 2 --quiet");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(test::folder_files(dir / "two"), test::folder_files(dir / "one"));
+  // A sequence killed midway: its folder half written as FOLDER.partial, the study unfinished.
+  const fs::path victim = dir / "two" / "sequences" / "A1.5" / "deposit_000004.sequence-D2";
+  fs::rename(victim, fs::path(victim.string() + ".partial"));
+  fs::remove(fs::path(victim.string() + ".partial") / "avalanches.csv");
+  fs::remove(dir / "two" / "summary.json");
+  fs::remove(dir / "two" / "index.html");
+  const auto resumed = test::run_silo("run " + (dir / "seq.toml").string() + " --out " + (dir / "two").string() +
+                                      " --threads 2 --quiet");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(test::folder_files(dir / "two"), test::folder_files(dir / "one"));
+  fs::remove_all(dir);
+}
+
 TEST(RunCli, SceneErrorsGiveOneLineMessages) {
   const auto dir = test::temp_dir("run-bad");
   struct Case {
@@ -293,6 +379,14 @@ TEST(RunCli, SceneErrorsGiveOneLineMessages) {
       {with("[run]", "[structure]\npsi6 = \"hexatic\"\n[run]"), "structure.psi6"},
       {with("[run]", "[structure]\nwall_band = -1\n[run]"), "structure.wall_band"},
       {with("[run]", "[structure]\nlocal_phi_bins = 0\n[run]"), "structure.local_phi_bins"},
+      {with("[run]", "[discharge]\nmode = \"sequences\"\n[run]"), "discharge.mode"},
+      {with("[run]", "[discharge]\nunclog = \"tap\"\n[run]"), "discharge.unclog"},
+      {with("[run]", "[discharge]\nmode = \"sequence\"\nunclog_amplitude = 0.5\n[run]"), "discharge.unclog_amplitude"},
+      {with("[run]", "[discharge]\nmode = \"sequence\"\nunclog_radius = 2\n[run]"), "discharge.unclog_radius"},
+      {with("[run]", "[discharge]\nmode = \"sequence\"\nunclog = \"local\"\nunclog_radius = -1\n[run]"),
+       "discharge.unclog_radius"},
+      {with("[run]", "[discharge]\nmode = \"sequence\"\nmax_avalanches = 0\n[run]"), "discharge.max_avalanches"},
+      {with("aperture = 2.5", "aperture = 0.0\n[discharge]\nmode = \"sequence\""), "discharge.mode"},
   };
   for (const auto& c : cases) {
     std::ofstream(dir / "bad.toml") << c.text;

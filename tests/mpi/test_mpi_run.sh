@@ -6,7 +6,9 @@
 #   kill      one rank is killed (SIGKILL) mid-run: the job exits non-zero without hanging;
 #             the same command resumes and ends with the one-process files.
 #   failure   a unit that fails on some rank: the job exits non-zero with that rank's message.
-# Usage: test_mpi_run.sh identity|kill|failure SILO MPIEXEC SOURCE_DIR WORK_DIR
+#   sequence  discharge.mode = "sequence" (sequences of avalanches as units): 1 and 2 ranks give
+#             the files of a one-process run, byte for byte.
+# Usage: test_mpi_run.sh identity|kill|failure|sequence SILO MPIEXEC SOURCE_DIR WORK_DIR
 set -euo pipefail
 what=$1 silo=$2 mpiexec=$3 src=$4 work=$5
 rm -rf "$work" && mkdir -p "$work"
@@ -108,6 +110,18 @@ failure)
     fail "no one-line message naming the rank and the file"
   [ "$(grep -c '^silo:' "$work/err.txt")" -eq 1 ] || fail "more than one error line"
   [ ! -e "$work/dis/discharge-D2.5.csv" ] || fail "a manifest was written despite the failure"
+  ;;
+sequence)
+  sed -e 's/^aperture = 2.5/aperture = [1.6, 2.0, 2.5]/' -e 's/^\[particles\]/[discharge]\nmode = "sequence"\nmax_avalanches = 4\n\n[particles]/' \
+    -e '/^\[structure\]/,$d' "$scene" > "$work/seq.toml"
+  grep -q '^mode = "sequence"' "$work/seq.toml" || fail "could not make the sequence scene"
+  mkdir -p "$work/one" "$work/n1" "$work/n2"
+  (cd "$work/one" && "$silo" run "$work/seq.toml" --out run --quiet --threads 1)
+  (cd "$work/n1" && mpirun -n 1 "$silo" run "$work/seq.toml" --out run --quiet --threads 2)
+  same_tree "$work/one/run" "$work/n1/run"
+  (cd "$work/n2" && mpirun -n 2 "$silo" run "$work/seq.toml" --out run --quiet --threads 1)
+  same_tree "$work/one/run" "$work/n2/run"
+  [ "$(find "$work/n2/run/sequences" -name avalanches.csv | wc -l)" -eq 36 ] || fail "not 36 sequences"
   ;;
 *) fail "unknown test $what" ;;
 esac

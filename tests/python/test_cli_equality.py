@@ -192,3 +192,37 @@ def test_packing_fraction_windows(deposit_file):
         silo.packing_fraction(p, margin=50)
     with pytest.raises(ValueError, match=r"margin = 100 leaves no bulk window"):
         silo.bulk_window(p, margin=100)
+
+
+def test_avalanches_give_the_files_and_summary_of_the_cli(tmp_path, cli):
+    deposit = tmp_path / "deposit.packing"
+    silo.deposit(200, 8.0, seed=6).write(deposit)
+    flags = ["--aperture", 2.0, "--unclog", "local", "--unclog-amplitude", 1.4, "--unclog-radius", 3.5,
+             "--max-avalanches", 6, "--seed", 3, "--save-states", "--quiet"]
+    report = cli.json("avalanches", "--in", deposit, *flags, "--out", tmp_path / "cli")
+    p = silo.read_packing(deposit)
+    kwargs = dict(unclog_radius=3.5, max_avalanches=6, seed=3, save_states=True)
+    folder = silo.avalanches(p, 2.0, "local", 1.4, out=tmp_path / "py", **kwargs)
+    memory = silo.avalanches(p, 2.0, "local", 1.4, **kwargs)
+    for name in ["avalanches.csv"] + [f.name for f in (tmp_path / "cli").glob("state_*.packing")]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    for result in (folder, memory):
+        summary = dict(result["summary"])
+        assert summary.pop("in") == "packing"
+        expected = {k: v for k, v in report.items() if k not in ("in", "out", "seconds")}
+        assert summary == expected
+        table = result["avalanches"]
+        assert list(table) == ["avalanche", "size", "clogged", "arch_disks", "arch_span", "arch_max_angle",
+                               "arch_height", "unclog_attempts", "unclog_removed", "remaining", "bed_height",
+                               "sweeps", "moves", "mc_trials", "mc_accepted"]
+        # Disks are conserved: the deposit's 200 minus the sizes so far.
+        assert list(table["remaining"]) == list(200 - np.cumsum(table["size"]))
+        assert len(result["states"]) == int(table["clogged"].sum()) == report["clogs"]
+        for state, left in zip(result["states"], table["remaining"][table["clogged"] == 1]):
+            assert state.n == left and silo.check(state)["valid"]
+        assert result["packing"].n == report["remaining"]
+    assert memory["states"][0].n == folder["states"][0].n
+    with pytest.raises(ValueError, match="unclog_radius"):
+        silo.avalanches(p, 2.0, "tap", 1.4, unclog_radius=2.0)
+    with pytest.raises(ValueError, match="unclog_amplitude"):
+        silo.avalanches(p, 2.0, "tap", 0.5)

@@ -45,7 +45,7 @@ std::string parse_error(const std::string& text) {
 }
 
 TEST(Scene, ExampleScenesLoad) {
-  for (const char* name : {"reference.toml", "quick.toml", "tiny.toml"}) {
+  for (const char* name : {"reference.toml", "quick.toml", "tiny.toml", "clogging.toml"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(load_scene(scenes / name));
   }
@@ -346,7 +346,7 @@ TEST(SceneErrors, LoadSceneNamesAMissingFile) {
 }
 
 TEST(SceneRoundTrip, ExampleScenes) {
-  for (const char* name : {"reference.toml", "quick.toml", "tiny.toml"}) {
+  for (const char* name : {"reference.toml", "quick.toml", "tiny.toml", "clogging.toml"}) {
     SCOPED_TRACE(name);
     const Scene s = load_scene(scenes / name);
     const std::string text = scene_to_toml(s);
@@ -425,6 +425,29 @@ TEST(SceneProtocolOptions, BadValuesNameTheFileAndTheKey) {
   EXPECT_THAT(with("equilibration = \"auto\"\nequilibration_taps = 10"),
               StartsWith("bad.toml: tapping.equilibration_taps = 10 must be >= 20 with tapping.equilibration = "
                          "\"auto\""));
+}
+
+// [discharge]: mode "single" (the default) writes no [discharge] table (scene.toml as before
+// the keys existed); "sequence" reads and writes its keys, and the defaults are those documented.
+TEST(Scene, DischargeModeKeys) {
+  const Scene single = parse_scene(minimal, "a.toml");
+  EXPECT_EQ(single.discharge.mode, silo::study::Scene_discharge::Mode::single);
+  EXPECT_EQ(scene_to_toml(single).find("[discharge]"), std::string::npos);
+  std::string text = minimal;
+  text.replace(text.find("[particles]"), 11,
+               "[discharge]\nmode = \"sequence\"\nunclog = \"local\"\nunclog_radius = 3.5\nmax_avalanches = 7\n"
+               "[particles]");
+  const Scene s = parse_scene(text, "b.toml");
+  EXPECT_EQ(s.discharge.mode, silo::study::Scene_discharge::Mode::sequence);
+  EXPECT_EQ(s.discharge.unclog, silo::Unclog_kind::local);
+  EXPECT_EQ(s.discharge.unclog_amplitude, 1.5);
+  EXPECT_EQ(s.discharge.unclog_radius, 3.5);
+  EXPECT_EQ(s.discharge.max_avalanches, 7);
+  EXPECT_EQ(parse_scene(scene_to_toml(s), "c.toml"), s);
+  const Scene clogging = load_scene(scenes / "clogging.toml");
+  EXPECT_EQ(clogging.discharge.mode, silo::study::Scene_discharge::Mode::sequence);
+  EXPECT_GE(clogging.container.apertures.size(), 3u);
+  EXPECT_EQ(clogging.particles.count, 1500);
 }
 
 }  // namespace
