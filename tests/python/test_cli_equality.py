@@ -194,6 +194,15 @@ def test_packing_fraction_windows(deposit_file):
         silo.bulk_window(p, margin=100)
 
 
+def without_nan(value):
+    """The JSON text's view of a value: NaN is null there."""
+    if isinstance(value, dict):
+        return {k: without_nan(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [without_nan(v) for v in value]
+    return None if isinstance(value, float) and math.isnan(value) else value
+
+
 def test_avalanches_give_the_files_and_summary_of_the_cli(tmp_path, cli):
     deposit = tmp_path / "deposit.packing"
     silo.deposit(200, 8.0, seed=6).write(deposit)
@@ -210,7 +219,7 @@ def test_avalanches_give_the_files_and_summary_of_the_cli(tmp_path, cli):
         summary = dict(result["summary"])
         assert summary.pop("in") == "packing"
         expected = {k: v for k, v in report.items() if k not in ("in", "out", "seconds")}
-        assert summary == expected
+        assert without_nan(summary) == expected
         table = result["avalanches"]
         assert list(table) == ["avalanche", "size", "clogged", "arch_disks", "arch_span", "arch_max_angle",
                                "arch_height", "unclog_attempts", "unclog_removed", "remaining", "bed_height",

@@ -59,7 +59,7 @@ def test_function_signatures_match():
         if isinstance(node, ast.FunctionDef) and not is_overload(node):
             assert parameters(node) == runtime_signature(getattr(silo, node.name)), node.name
             checked += 1
-    assert checked == 13  # 9 calls of phase 1, load_scene, run, structure, write_gsd
+    assert checked == 14  # 9 calls of phase 1, load_scene, run, structure, write_gsd, avalanches
 
 
 def test_every_signature_is_introspectable():
