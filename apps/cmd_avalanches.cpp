@@ -12,6 +12,7 @@
 #include "apps/progress.h"
 #include "apps/stop_signal.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/packing_checks.h"
 #include "core/io/packing_io.h"
 #include "core/unclog.h"

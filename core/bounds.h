@@ -1,6 +1,6 @@
 // The bounds of user values derived from what the engine can finish (docs/reliability.md,
 // "Bounds the engine can finish"); require_delta (core/validate.h) and the filling's checks
-// (core/scenes.h) apply them.
+// (core/size_distributions.h) apply them.
 #pragma once
 #include <string_view>
 

@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
+#include "study/labels.h"
 #include "study/scene_io.h"
 
 namespace silo::study {
@@ -220,12 +222,10 @@ void amplitude_fields(Ar& ar, Amplitude_results& a) {
      a.structure, a.structure_rows.configurations, a.structure_rows.distributions);
 }
 
-std::string amplitude_label(double a) { return "A" + io::format_double(a); }
-
 }  // namespace
 
 fs::path analysis_cache_file(const Study& st, std::size_t amplitude) {
-  return st.out / "analysis" / (amplitude_label(st.amplitudes.at(amplitude).amplitude) + ".bin");
+  return st.out / "analysis" / (amplitude_stem(st.amplitudes.at(amplitude).amplitude) + ".bin");
 }
 
 std::string encode_analysis(const Study& st, std::size_t amplitude) {

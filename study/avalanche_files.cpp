@@ -9,6 +9,7 @@
 
 #include "analysis/packing_fraction.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
 #include "core/io/packing_io.h"
@@ -34,7 +35,7 @@ Sequence_options checked_sequence_options(const Avalanche_settings& a, const Pac
   o.unclog.amplitude = a.amplitude;
   if (a.radius) {
     if (o.unclog.kind != Unclog_kind::local)
-      throw Error(name("unclog_radius") + " = " + value_text(*a.radius) + " applies to " + name("unclog") +
+      throw Error(name("unclog_radius") + " = " + format_number(*a.radius) + " applies to " + name("unclog") +
                   " local only");
     o.unclog.radius = require_positive(*a.radius, name("unclog_radius"));
   }
@@ -99,7 +100,7 @@ Avalanche_sequence run_avalanche_folder(Packing& p, const Avalanche_run& run, co
       state.set_meta("initial", std::to_string(initial));
       state.set_meta("removed_total", std::to_string(removed));
       state.set_meta("unclog", to_string(run.options.unclog.kind));
-      state.set_meta("unclog_amplitude", io::format_double(run.options.unclog.amplitude));
+      state.set_meta("unclog_amplitude", format_double(run.options.unclog.amplitude));
       state.set_meta("sequence_seed", std::to_string(run.options.seed));
       io::write_packing(dir / row.state_file, state);
     }
@@ -116,7 +117,7 @@ const char* const avalanches_csv_header =
 
 namespace {
 
-std::string number_or_empty(double v) { return std::isfinite(v) ? io::format_double(v) : std::string(); }
+std::string number_or_empty(double v) { return std::isfinite(v) ? format_double(v) : std::string(); }
 
 }  // namespace
 
@@ -128,7 +129,7 @@ std::string avalanches_csv(const Avalanche_sequence& seq) {
     out << a.index << ',' << a.size << ',' << (a.clogged ? 1 : 0) << ',' << row.arch.disks << ','
         << number_or_empty(row.arch.span) << ',' << number_or_empty(row.arch.max_angle) << ','
         << number_or_empty(row.arch.height) << ',' << a.attempts << ',' << a.unclog_removed << ',' << a.remaining
-        << ',' << io::format_double(row.bed_height) << ',' << a.flow.sweeps << ',' << a.flow.total_moves() << ','
+        << ',' << format_double(row.bed_height) << ',' << a.flow.sweeps << ',' << a.flow.total_moves() << ','
         << a.mc_trials << ',' << a.mc_accepted << "\n";
   }
   return out.str();

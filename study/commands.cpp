@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/random.h"
 #include "study/discharge_folder.h"
 
@@ -78,7 +78,7 @@ Filling_spec checked_filling_spec(const Deposit_parameters& a, Parameter_style s
   spec.periodic = a.periodic;
   spec.fill_fraction = a.fill_fraction;
   spec.seed = a.seed;
-  // The one check of a filling (core/scenes.h), with the parameters named in `style`.
+  // The one check of a filling (core/size_distributions.h), with the parameters named in `style`.
   const Filling_names names{name("n"),          name("width"),     name("radius"),
                             name("radius2"),    name("fraction2"), name("radius_min"),
                             name("radius_max"), name("sigma"),     name("fill_fraction")};
@@ -98,8 +98,8 @@ Deposit_outcome deposit_filling(const Deposit_parameters& parameters, Parameter_
   options.progress = progress;
   out.result = deposit(out.packing, options);
   out.packing.set_meta("seed", std::to_string(parameters.seed));
-  out.packing.set_meta("delta", io::format_double(options.delta));
-  out.packing.set_meta("fill_fraction", io::format_double(parameters.fill_fraction));
+  out.packing.set_meta("delta", format_double(options.delta));
+  out.packing.set_meta("fill_fraction", format_double(parameters.fill_fraction));
   return out;
 }
 
@@ -192,9 +192,9 @@ std::optional<Tap_chain> read_tap_chain(const Packing& p, const std::string& sou
 }
 
 void write_tap_chain(Packing& p, const Tap_chain& c) {
-  p.set_meta("amplitude", io::format_double(c.amplitude));
+  p.set_meta("amplitude", format_double(c.amplitude));
   p.set_meta("mc_sweeps", std::to_string(c.mc_sweeps));
-  p.set_meta("delta", io::format_double(c.engine.delta));
+  p.set_meta("delta", format_double(c.engine.delta));
   p.set_meta("chain_seed", std::to_string(c.seed));
   p.set_meta("chain_taps", std::to_string(c.taps));
   std::string rng;
@@ -225,11 +225,11 @@ Tap_parameters continue_tap_chain(const Packing& p, Tap_parameters a, const Tap_
                  "); a continued chain keeps its settings, a new seed starts a new chain");
   };
   if (a.amplitude != chain->amplitude)
-    throw refuse("amplitude", value_text(a.amplitude), io::format_double(chain->amplitude));
+    throw refuse("amplitude", format_number(a.amplitude), format_double(chain->amplitude));
   if (given.mc_sweeps && a.mc_sweeps != chain->mc_sweeps)
     throw refuse("mc_sweeps", std::to_string(a.mc_sweeps), std::to_string(chain->mc_sweeps));
   if (given.delta && a.engine.delta != chain->engine.delta)
-    throw refuse("delta", value_text(a.engine.delta), io::format_double(chain->engine.delta));
+    throw refuse("delta", format_number(a.engine.delta), format_double(chain->engine.delta));
   if (given.index && a.engine.index != chain->engine.index) throw refuse("index", a.engine.index, chain->engine.index);
   if (given.numeric && a.engine.numeric != chain->engine.numeric)
     throw refuse("numeric", a.engine.numeric, chain->engine.numeric);
@@ -247,7 +247,7 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
                             const std::function<void(std::int64_t, const Tap_stats&)>& after_tap) {
   if (p.size() == 0) throw Error(source + ": has no disks");
   if (p.container.aperture > 0)
-    throw Error(source + ": has aperture " + io::format_double(p.container.aperture) + "; tapping needs a closed base");
+    throw Error(source + ": has aperture " + format_double(p.container.aperture) + "; tapping needs a closed base");
   Rng rng(parameters.seed, 0);
   if (parameters.continues) rng.set_state(parameters.continues->rng);
   Tap_series_stats stats;
@@ -264,11 +264,11 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
   } catch (...) {
     before = 0;
   }
-  p.set_meta("amplitude", io::format_double(options.amplitude));
+  p.set_meta("amplitude", format_double(options.amplitude));
   p.set_meta("taps", std::to_string(before + parameters.taps));
   p.set_meta("mc_sweeps", std::to_string(options.mc_sweeps));
   p.set_meta("seed", std::to_string(parameters.seed));
-  p.set_meta("delta", io::format_double(options.deposition.delta));
+  p.set_meta("delta", format_double(options.deposition.delta));
   Tap_chain chain;
   chain.seed = parameters.seed;
   chain.taps = (parameters.continues ? parameters.continues->taps : 0) + parameters.taps;

@@ -17,7 +17,7 @@
 #include "core/discharge.h"
 #include "core/packing.h"
 #include "core/random.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/tapping.h"
 #include "core/validate.h"
 

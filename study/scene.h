@@ -16,7 +16,7 @@
 #include "analysis/density.h"
 #include "analysis/structure.h"
 #include "core/deposition.h"
-#include "core/scenes.h"
+#include "core/size_distributions.h"
 #include "core/unclog.h"
 #include "study/ensemble.h"
 

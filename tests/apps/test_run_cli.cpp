@@ -10,7 +10,7 @@
 
 #include "analysis/density.h"
 #include "core/container.h"
-#include "core/io/atomic_file.h"
+#include "core/format.h"
 #include "core/io/packing_io.h"
 #include "study/avalanche_files.h"
 #include "study/discharge_folder.h"
@@ -295,7 +295,7 @@ TEST(RunCli, SequenceModeRunsOneSequencePerDepositAndAperture) {
     EXPECT_TRUE(amp["clogging_fit"].contains(k)) << k;
   std::size_t states = 0;
   for (const auto& e : amp["apertures"]) {
-    const std::string D = io::format_double(e["aperture"].get<double>());
+    const std::string D = format_double(e["aperture"].get<double>());
     std::size_t complete = 0, clogs_with_next = 0;
     double sum = 0, removed = 0, clogs = 0;
     for (const char* tap : {"000004", "000006"}) {
