@@ -11,6 +11,7 @@
 #include "study/pipeline.h"
 #include "study/scene_io.h"
 #include "study/scene_schema.h"
+#include "study/sweep.h"
 #include "study/work_job.h"
 
 namespace silo::app {
@@ -42,6 +43,33 @@ void run(const Run_args& a) {
   const auto t0 = std::chrono::steady_clock::now();
   study::Study st;
   bool coordinator = true;
+  // A scene with [[sweep]] tables: every point a study in OUT/points/ (study/sweep.h).
+  if (const auto sweep = study::load_sweep(a.scene)) {
+    const std::filesystem::path out = a.out.empty() ? std::filesystem::path("out") / sweep->name : std::filesystem::path(a.out);
+    std::vector<study::Study> points;
+    if (study::mpi::launched_by_mpi()) {
+      coordinator = study::mpi::run_job_under_mpi(
+          [&] {
+            study::Work_job job = study::sweep_work_job(*sweep, out, &points);
+            study::Study first;
+            first.scene = sweep->points.front().scene;
+            job.threads = study::study_threads(first, control);
+            return job;
+          },
+          control);
+    } else {
+      study::run_sweep(*sweep, out, control, &points);
+    }
+    if (!coordinator) return;
+    for (const auto& point : points)
+      for (const auto& w : study::study_warnings(point))
+        std::fprintf(stderr, "silo run: warning: %s: %s\n", point.scene.run.name.c_str(), w.c_str());
+    if (!a.quiet)
+      std::fprintf(stderr, "silo run: sweep %s (%zu points) done in %.1f s; report %s\n", sweep->name.c_str(),
+                   points.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                   (out / "index.html").c_str());
+    return;
+  }
   if (study::mpi::launched_by_mpi()) {
     // Each rank loads the scene; rank 0 reports any rank's error (docs/cluster.md).
     coordinator = study::mpi::run_job_under_mpi(

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -341,6 +342,7 @@ std::string toml_value(const Scene_key& key, const Scene_value& v) {
 Scene parse_scene(std::string_view text, const std::string& source) {
   const toml::table root = parse_toml(text, source);
   const Scene_reader in(source);
+  if (root.contains("sweep")) in.fail("[[sweep]] tables make a sweep of scenes (silo run runs it; load_sweep reads it)");
   Scene s;
   Spellings spelled;
   read_scene(in, root, s, spelled);
@@ -349,6 +351,137 @@ Scene parse_scene(std::string_view text, const std::string& source) {
 }
 
 void validate_scene(const Scene& scene, const std::string& source) { validate(scene, source, {}); }
+
+namespace {
+
+// A swept value as labels and sweep.json show it: a number's shortest round trip, a
+// string itself, an array's elements joined by "+".
+std::string sweep_value_text(const toml::node& n) {
+  if (const auto* v = n.as_integer()) return std::to_string(v->get());
+  if (const auto* v = n.as_floating_point()) return format_double(v->get());
+  if (const auto* v = n.as_boolean()) return v->get() ? "true" : "false";
+  if (const auto* v = n.as_string()) return v->get();
+  if (const auto* a = n.as_array()) {
+    std::string text;
+    for (std::size_t i = 0; i < a->size(); ++i) text += (i ? "+" : "") + sweep_value_text(*a->get(i));
+    return text;
+  }
+  return "?";
+}
+
+// A folder name: letters, digits and ._=+- kept, anything else '_' (a comma would break the manifests).
+std::string folder_safe(std::string text) {
+  for (char& c : text) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      std::string_view("._=+-").find(c) != std::string_view::npos;
+    if (!keep) c = '_';
+  }
+  return text;
+}
+
+}  // namespace
+
+std::optional<Sweep> parse_sweep(std::string_view text, const std::string& source, const std::string& default_name) {
+  toml::table root = parse_toml(text, source);
+  const toml::node* node = root.get("sweep");
+  if (!node) return std::nullopt;
+  const Scene_reader in(source);
+  const toml::array* tables = node->as_array();
+  if (!tables || tables->empty() || !tables->is_array_of_tables())
+    in.fail("sweep must be [[sweep]] tables, each with key = \"section.name\" and values = [...]");
+  Sweep sweep;
+  std::vector<const Scene_key*> keys;
+  std::vector<std::vector<const toml::node*>> values;
+  for (std::size_t i = 0; i < tables->size(); ++i) {
+    const toml::table& t = *tables->get(i)->as_table();
+    const std::string where = "sweep[" + std::to_string(i) + "]";
+    in.require_known_keys(t, where, {"key", "values"});
+    const toml::node* k = t.get("key");
+    const toml::node* v = t.get("values");
+    if (!k) in.fail("missing key '" + where + ".key'");
+    if (!v) in.fail("missing key '" + where + ".values'");
+    const std::string dotted = in.string(*k, where + ".key");
+    const auto dot = dotted.find('.');
+    const Scene_key* key = dot == std::string::npos
+                               ? nullptr
+                               : find_scene_key(std::string_view(dotted).substr(0, dot),
+                                                std::string_view(dotted).substr(dot + 1));
+    if (!key)
+      in.fail(where + ".key = \"" + one_line(dotted) + "\" is not a scene key (silo run --list-keys lists them)");
+    if (dotted == "run.name" || dotted == "run.threads")
+      in.fail(where + ".key = \"" + dotted + "\" cannot be swept (a point's name is its label; threads are the run's)");
+    for (const Scene_key* other : keys)
+      if (other == key) in.fail(where + ".key = \"" + dotted + "\" is swept twice");
+    const toml::array* list = v->as_array();
+    if (!list || list->empty()) in.fail(where + ".values must be a non-empty array of the key's values");
+    Sweep_axis axis;
+    axis.key = dotted;
+    std::vector<const toml::node*> nodes;
+    for (std::size_t j = 0; j < list->size(); ++j) {
+      const toml::node& value = *list->get(j);
+      const std::string value_text = sweep_value_text(value);
+      if (std::find(axis.values.begin(), axis.values.end(), value_text) != axis.values.end())
+        in.fail(where + ".values[" + std::to_string(j) + "] = " + one_line(value_text) + " is listed twice");
+      axis.values.push_back(value_text);
+      axis.numbers.push_back(value.is_number() ? value.value<double>().value_or(0.0)
+                                               : std::numeric_limits<double>::quiet_NaN());
+      nodes.push_back(&value);
+    }
+    keys.push_back(key);
+    values.push_back(std::move(nodes));
+    sweep.axes.push_back(std::move(axis));
+  }
+  toml::table base = root;
+  base.erase("sweep");
+  {  // the base scene alone: its own errors name the file only
+    const Scene_reader bin(source);
+    Scene s;
+    Spellings spelled;
+    read_scene(bin, base, s, spelled);
+    sweep.name = s.run.name.empty() ? default_name : s.run.name;
+  }
+  std::vector<std::size_t> at(keys.size(), 0);
+  for (bool more = true; more;) {
+    toml::table point = base;
+    std::string what, label;
+    for (std::size_t a = 0; a < keys.size(); ++a) {
+      const Scene_key& key = *keys[a];
+      const std::string section(key.section), name(key.name);
+      if (!point.contains(section)) point.insert(section, toml::table{});
+      if (toml::table* sec = point.get(section)->as_table())
+        values[a][at[a]]->visit([&](const auto& v) { sec->insert_or_assign(name, v); });
+      what += (a ? ", " : "") + sweep.axes[a].key + " = " + one_line(sweep.axes[a].values[at[a]]);
+      label += (a ? "_" : "") + name + "=" + sweep.axes[a].values[at[a]];
+    }
+    const std::string point_source = source + " (sweep point " + what + ")";
+    const Scene_reader pin(point_source);
+    Sweep_point p;
+    p.label = folder_safe(label);
+    p.values = at;
+    Spellings spelled;
+    read_scene(pin, point, p.scene, spelled);
+    p.scene.run.name = p.label;
+    validate(p.scene, pin.source(), spelled);
+    for (const Sweep_point& q : sweep.points)
+      if (q.label == p.label) pin.fail("its folder name " + p.label + " is that of another point");
+    sweep.points.push_back(std::move(p));
+    // The next point: the last table's values turn fastest.
+    more = false;
+    for (std::size_t a = keys.size(); a-- > 0;) {
+      if (++at[a] < values[a].size()) {
+        more = true;
+        break;
+      }
+      at[a] = 0;
+    }
+  }
+  return sweep;
+}
+
+std::optional<Sweep> load_sweep(const std::filesystem::path& path) {
+  return parse_sweep(io::read_file(path), path.string(), path.stem().string());
+}
+
 
 Scene load_scene(const std::filesystem::path& path) {
   Scene s = parse_scene(io::read_file(path), path.string());

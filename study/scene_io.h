@@ -8,10 +8,12 @@
 //   FILE: deposition.delta = -1 must be > 0
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "study/scene.h"
+#include "study/sweep.h"
 
 namespace silo::study {
 
@@ -28,6 +30,15 @@ Scene parse_scene(std::string_view text, const std::string& source);
 
 // Reads and parses a scene file; an absent run.name defaults to the file's stem.
 Scene load_scene(const std::filesystem::path& path);
+
+// A scene with [[sweep]] tables (study/sweep.h): every table is `key = "section.name"`
+// (a key of the schema; not run.name or run.threads) and a non-empty `values` array of
+// distinct values; each point of their product is the scene without the tables, the
+// point's values set, loaded and validated as parse_scene does, before anything runs.
+// A point's error names it: "FILE (sweep point particles.sigma = 0.05): ...". A point's
+// run.name is its label. nullopt: the text has no [[sweep]] tables (a plain scene).
+std::optional<Sweep> parse_sweep(std::string_view text, const std::string& source, const std::string& default_name);
+std::optional<Sweep> load_sweep(const std::filesystem::path& path);
 
 // A complete TOML scene with every key written out (defaults included), such that
 // parse_scene(scene_to_toml(s), ...) == s. Used to record the effective scene of a run.

@@ -78,7 +78,7 @@ set_tests_properties(browser_report_page PROPERTIES LABELS browser TIMEOUT 600 R
 # MPI (label `mpi`, docs/cluster.md): `mpirun -n 3 silo run` against a one-process run, a rank
 # killed mid-run, a failing unit. Only in builds with MPI.
 if(SILO_HAVE_MPI AND MPIEXEC_EXECUTABLE)
-  foreach(case identity kill failure)
+  foreach(case identity kill failure sweep)
     add_test(NAME mpi_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_run.sh ${case} $<TARGET_FILE:silo>
               ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/mpi-test/${case})

@@ -6,7 +6,8 @@
 #   kill      one rank is killed (SIGKILL) mid-run: the job exits non-zero without hanging;
 #             the same command resumes and ends with the one-process files.
 #   failure   a unit that fails on some rank: the job exits non-zero with that rank's message.
-# Usage: test_mpi_run.sh identity|kill|failure SILO MPIEXEC SOURCE_DIR WORK_DIR
+#   sweep     a scene with [[sweep]] tables on 3 ranks gives the files of a one-process run.
+# Usage: test_mpi_run.sh identity|kill|failure|sweep SILO MPIEXEC SOURCE_DIR WORK_DIR
 set -euo pipefail
 what=$1 silo=$2 mpiexec=$3 src=$4 work=$5
 rm -rf "$work" && mkdir -p "$work"
@@ -65,6 +66,16 @@ identity)
   [ "$(find "$work/dis3" -name '*.packing' | wc -l)" -eq 12 ] || fail "not 12 discharges"
   sed "s|dis1|X|" "$work/dis1.json" > "$work/a.json"; sed "s|dis3|X|" "$work/dis3.json" > "$work/b.json"
   cmp -s "$work/a.json" "$work/b.json" || fail "discharge JSON differs"
+  ;;
+sweep)
+  # A sweep of two points (study/sweep.h): its units spread over ranks like a study's.
+  cp "$scene" "$work/sweep.toml"
+  printf '\n[[sweep]]\nkey = "particles.count"\nvalues = [40, 48]\n' >> "$work/sweep.toml"
+  mkdir -p "$work/one" "$work/three"
+  (cd "$work/one" && "$silo" run "$work/sweep.toml" --out run --quiet --threads 2)
+  (cd "$work/three" && mpirun -n 3 "$silo" run "$work/sweep.toml" --out run --quiet --threads 1)
+  same_tree "$work/one/run" "$work/three/run"
+  [ -f "$work/three/run/points/count=48/summary.json" ] || fail "no point folder"
   ;;
 kill)
   # A longer scene, so that the job is still running when a rank is killed (without the
