@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "study/scene_io.h"
+#include "support/error_message.h"
 
 namespace silo::study {
 namespace {
@@ -26,12 +27,7 @@ name = "base"
 )";
 
 std::string message_of(const std::string& text) {
-  try {
-    parse_sweep(text, "s.toml", "s");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_message([&] { parse_sweep(text, "s.toml", "s"); });
 }
 
 TEST(Sweep, PointsAreTheProductFirstTableOutermost) {
