@@ -267,7 +267,8 @@ class Slope_rule {
       return geo::is_in_equilibrium<exact>({x, y}, support_normal(p_, a, is_disk(a) ? p_.x[a] : 0.0),
                                            support_normal(p_, b, is_disk(b) ? p_.x[b] : 0.0));
     };
-    // Blocked at once: no displacement (trap 1).
+    // Blocked at once: no displacement (trap 1). The same steps as Roll_rule::apply's; one shared
+    // helper cost the box's discharges 0.2-0.3 % more instructions (docs/performance-tapping.md).
     if (e.base_block) {
       if (over_aperture(xi)) {
         fx.exit();
