@@ -61,6 +61,7 @@ void run_study_accuracy(const Study_args& a) {
   std::string report = study::format_accuracy_markdown(a.study, rows, command_line(a), a.csv, secs);
   if (std::filesystem::exists(a.out)) {
     const std::string old = io::read_file(a.out);
+    io::forget_input(a.out);  // --update rewrites it
     const auto at = old.find("\n## Conclusion");
     if (at != std::string::npos) report += old.substr(at);
   }

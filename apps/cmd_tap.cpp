@@ -40,6 +40,9 @@ void run_tap(const Tap_args& a, const CLI::App& cmd) {
   study::checked_tap_options(parameters, Parameter_style::flag);
   require_non_negative(a.bulk_margin, "--bulk-margin");
   Packing p = io::read_admissible_packing(a.in);
+  // A chain continued in place (--in P --continue --out P) is the one input a command may replace:
+  // it is read whole first, and the file advances by the taps asked (docs/reliability.md).
+  if (a.continue_chain) io::forget_input(a.in);
   if (a.continue_chain)
     parameters = study::continue_tap_chain(
         p, parameters, {given("--mc-sweeps"), given("--delta"), given("--index"), given("--numeric"), given("--eager")},

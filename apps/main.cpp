@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/error_text.h"
 #include "core/format.h"
+#include "core/io/folder_record.h"
 #include "study/run_control.h"
 
 namespace silo::app {
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
   // Beyond the file size limit (ulimit -f) a write fails with EFBIG, reported with the file's
   // name and its temporary file removed, instead of the signal ending the process silently.
   std::signal(SIGXFSZ, SIG_IGN);
+  // A command never replaces one of its own inputs (`view P --out P`), by file identity.
+  silo::io::track_inputs(true);
   CLI::App app{
       "silo: pseudo-dynamic packings of hard disks in a 2D silo (deposition, tapping, discharge, "
       "arches, density maps)"};

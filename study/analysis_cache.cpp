@@ -253,9 +253,9 @@ void write_analysis_cache(const Study& st, std::size_t amplitude) {
 
 bool read_analysis_cache(Study& st, std::size_t amplitude) {
   const fs::path file = analysis_cache_file(st, amplitude);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return false;
+  const std::string bytes = io::read_file(file);  // checked against the folder's record
   return decode_analysis(st, amplitude, bytes, file.string());
 }
 
@@ -287,8 +287,9 @@ bool decode_analysis(Study& st, std::size_t amplitude, const std::string& bytes,
 }
 
 void remove_analysis_caches(const Study& st) {
-  std::error_code ec;
-  fs::remove_all(st.out / "analysis", ec);
+  // Only the caches this study recorded (core/io/folder_record.h): a user's file in
+  // OUT/analysis/ stays, and with it the folder.
+  io::remove_recorded_tree(st.out / "analysis", false);
 }
 
 }  // namespace silo::study

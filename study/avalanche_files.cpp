@@ -156,8 +156,7 @@ double parse_number(const std::string& s, const std::string& where) {
 }  // namespace
 
 std::vector<Avalanche_row> read_avalanches_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw File_error(file.string() + ": cannot be read", errno);
+  std::istringstream in(io::read_file(file));  // checked against the folder's record on resume
   std::string line;
   if (!std::getline(in, line) || line != avalanches_csv_header)
     throw Error(file.string() + ":1: not an avalanches.csv header (expected " + avalanches_csv_header + ")");

@@ -140,6 +140,7 @@ std::vector<std::string> discharge_output_names(const std::vector<std::filesyste
 Discharge_record discharge_one(const std::filesystem::path& deposit, const std::filesystem::path& out_dir,
                                const std::string& output_name, const Ensemble_discharge_options& options,
                                std::size_t index) {
+  const io::Folder_record record(out_dir, io::Folder_record::Mode::own);  // shared with a study's or a lock's
   const std::string source = deposit.string();
   const std::string listed = relative_to(deposit, out_dir);
   const std::filesystem::path output = out_dir / output_name;
@@ -172,6 +173,7 @@ std::vector<Discharge_record> discharge_ensemble(const std::vector<std::filesyst
   const double aperture = options.aperture;
   if (!std::isfinite(aperture) || !(aperture > 0))
     throw Error("aperture " + format_double(aperture) + " must be a finite number > 0");
+  const io::Folder_record record(out_dir, io::Folder_record::Mode::own);
   const std::vector<std::string> names = discharge_output_names(deposits, aperture);
   io::create_folder(out_dir);
   io::remove_stale_temporaries(out_dir);

@@ -282,6 +282,7 @@ Chain_state finished_chain_state(const Ensemble_folder_options& o, const Chain_i
 
 Ensemble_folder_result run_ensemble_folder(const Ensemble_folder_options& o, const Run_control& control) {
   const std::vector<Chain_id> chains = validate_options(o, control);
+  const io::Folder_record record(o.out, io::Folder_record::Mode::own);  // shared with a study's or a lock's
   std::vector<Chain_id> selected;
   for (const std::size_t k : o.chains) selected.push_back(chains[k]);
   if (o.chains.empty()) selected = chains;

@@ -542,8 +542,10 @@ void run_one_sequence(const Study& st, std::size_t amplitude, std::size_t apertu
   if (fs::exists(dir / "avalanches.csv")) return;  // finished: renamed into place whole
   fs::path partial = dir;
   partial += ".partial";
-  fs::remove_all(partial);  // a killed run's sequence: run again from its deposit
-  fs::remove_all(dir);
+  // A killed run's sequence: run again from its deposit. Only what the study recorded is
+  // removed; a file of someone else's in the way is named.
+  io::remove_recorded_tree(partial, true);
+  io::remove_recorded_tree(dir, true);
   io::create_folder(partial);
   const Scene& sc = st.scene;
   Avalanche_run run;
@@ -561,7 +563,7 @@ void run_one_sequence(const Study& st, std::size_t amplitude, std::size_t apertu
   run.save_states = true;
   Packing p = io::read_packing(a.deposit_files[deposit]);
   run_avalanche_folder(p, run, partial);
-  fs::rename(partial, dir);
+  io::rename_recorded_folder(partial, dir);
 }
 
 void read_study_sequences(Study& st) {

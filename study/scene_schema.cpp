@@ -4,7 +4,9 @@
 #include "study/scene_schema.h"
 
 #include <algorithm>
+#include <cmath>
 
+#include "analysis/density.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/validate.h"
@@ -17,9 +19,13 @@ using V = Scene_value;
 using Distribution = Size_distribution;
 
 std::string one_line(std::string_view s) {
-  std::string out(s);
-  for (auto& c : out)
-    if (c == '\n' || c == '\r') c = ' ';
+  std::string out;
+  for (const char c : s) {
+    if (c == '\0')
+      out += "\\0";  // shown, not sent to the terminal
+    else
+      out += c == '\n' || c == '\r' ? ' ' : c;
+  }
   return out;
 }
 
@@ -81,6 +87,20 @@ Scene_structure& st(Scene& s) { return *s.structure; }
 const Scene_structure& st(const Scene& s) { return *s.structure; }
 double per_d(const Scene& s) { return an(s).unit == Scene_analysis::Unit::au ? Scene_analysis::au_per_d : 1.0; }
 
+// The density stage's bound on the cells of one map (analysis::max_density_cells), checked
+// when the scene loads: ring maps of `family` reach `reach` container widths.
+void require_map_cells(const Scene& s, const Key_name& n, const char* family, double rho, double reach,
+                       const char* reach_text) {
+  const auto& f = an(s).families;
+  if (std::find(f.begin(), f.end(), family) == f.end() || !(s.container.width > 0)) return;
+  const double range = reach * s.container.width * per_d(s);  // in the scene's unit, as rho
+  const double cells = std::ceil(range / rho);
+  if (!(cells <= static_cast<double>(analysis::max_density_cells)))
+    n.fail(n.key + " = " + format_double(rho) + " gives " + format_number(cells) + " " + family + " cells over " +
+           reach_text + " = " + format_number(range) + " (at most " + std::to_string(analysis::max_density_cells) +
+           "); use " + n.key + " >= " + format_number(range / static_cast<double>(analysis::max_density_cells)));
+}
+
 std::vector<Scene_key> make_keys() {
   using E = Ensemble_protocol;
   std::vector<Scene_key> k;
@@ -96,12 +116,13 @@ std::vector<Scene_key> make_keys() {
     const double* one = std::get_if<double>(&v);
     s.container.apertures = one && *one == 0 ? std::vector<double>{} : numbers(v);
   };
-  k.push_back({"container", "aperture", Key_type::number_or_numbers, "0", "each > 0 and < width",
+  k.push_back({"container", "aperture", Key_type::number_or_numbers, "0", "each > 0 and < width, each once",
     "Aperture of the outlet (d), or a list: one discharge study per aperture; 0 = no discharge.", {},
     aperture_get, aperture_set,
     [](const Scene& s, const Key_name& n) {
       for (std::size_t i = 0; i < s.container.apertures.size(); ++i)
         require_aperture(s.container.apertures[i], s.container.width, n.at(i));
+      require_distinct(s.container.apertures, n, [](double x) { return format_double(x); });
     }});
   k.back().none_text = "0.0";
   k.push_back({"container", "periodic", Key_type::boolean, "false", "",
@@ -293,24 +314,31 @@ std::vector<Scene_key> make_keys() {
     "Unit of the lengths below and of the density CSVs: disk diameters or a.u. (1 d = 1.61 a.u.).", {"d", "au"},
     [](const Scene& s) -> V { return index_of(an(s).unit); },
     [](Scene& s, const V& v) { an(s).unit = choice<Scene_analysis::Unit>(v); }});
-  k.push_back({"analysis", "rho", Key_type::number, "1 d", "> 0", "Ring thickness of the rings.", {},
+  k.push_back({"analysis", "rho", Key_type::number, "1 d", "> 0, at most 100000 rings over 5 width", "Ring thickness of the rings.", {},
     [](const Scene& s) -> V { return an(s).rho; },
     [](Scene& s, const V& v) { an(s).rho = number(v); },
-    [](const Scene& s, const Key_name& n) { require_positive(an(s).rho, n.full()); }});
+    [](const Scene& s, const Key_name& n) {
+      require_positive(an(s).rho, n.full());
+      require_map_cells(s, n, "rings", an(s).rho, 5.0, "5 container.width");
+    }});
   k.back().absent = [](Scene& s) { an(s).rho = 1.0 * per_d(s); };
   k.push_back({"analysis", "dtheta", Key_type::number_or_numbers, "[1.0, 10.0]",
-    "at least one; each > 0, dividing 180", "Sector openings (degrees) of the sector families.", {},
+    "at least one; each > 0, dividing 180, each once", "Sector openings (degrees) of the sector families.", {},
     [](const Scene& s) -> V { return an(s).dtheta; },
     [](Scene& s, const V& v) { an(s).dtheta = numbers(v); },
     [](const Scene& s, const Key_name& n) {
       const auto& d = an(s).dtheta;
       if (d.empty()) n.fail(n.key + " must list at least one angle");
       for (std::size_t i = 0; i < d.size(); ++i) analysis::require_sector_opening(d[i], n.at(i));
+      require_distinct(d, n, [](double x) { return format_double(x); });
     }});
-  k.push_back({"analysis", "cone_rho", Key_type::number, "2 a.u.", "> 0", "Ring thickness inside the cone.", {},
+  k.push_back({"analysis", "cone_rho", Key_type::number, "2 a.u.", "> 0, at most 100000 rings over width / 2", "Ring thickness inside the cone.", {},
     [](const Scene& s) -> V { return an(s).cone_rho; },
     [](Scene& s, const V& v) { an(s).cone_rho = number(v); },
-    [](const Scene& s, const Key_name& n) { require_positive(an(s).cone_rho, n.full()); }});
+    [](const Scene& s, const Key_name& n) {
+      require_positive(an(s).cone_rho, n.full());
+      require_map_cells(s, n, "cone-rings", an(s).cone_rho, 0.5, "container.width / 2");
+    }});
   k.back().absent = [](Scene& s) { an(s).cone_rho = 2.0 / Scene_analysis::au_per_d * per_d(s); };
   k.push_back({"analysis", "column_rho", Key_type::number, "2 a.u.", "> 0", "Rectangle height of the column.", {},
     [](const Scene& s) -> V { return an(s).column_rho; },
@@ -344,6 +372,13 @@ std::vector<Scene_key> make_keys() {
     [](Scene& s, const V& v) { an(s).height = number(v); },
     [](const Scene& s, const Key_name& n) {
       if (an(s).height) require_positive(*an(s).height, n.full());
+      if (an(s).height && std::find(an(s).families.begin(), an(s).families.end(), "column") != an(s).families.end()) {
+        const double cells = std::ceil(*an(s).height / an(s).column_rho);
+        if (!(cells <= static_cast<double>(analysis::max_density_cells)))
+          n.fail(n.key + " = " + format_double(*an(s).height) + " gives " + format_number(cells) +
+                 " column cells of analysis.column_rho = " + format_double(an(s).column_rho) + " (at most " +
+                 std::to_string(analysis::max_density_cells) + ")");
+      }
     }});
   k.back().written = [](const Scene& s) { return an(s).height.has_value(); };
 
@@ -386,14 +421,14 @@ std::vector<Scene_key> make_keys() {
     [](const Scene& s) -> V { return s.run.threads; },
     [](Scene& s, const V& v) { s.run.threads = integer(v); },
     [](const Scene& s, const Key_name& n) { require_thread_count(s.run.threads, n.full()); }});
-  k.push_back({"run", "name", Key_type::string, "the file's stem", "a file name (no '/', '\\', newline)",
+  k.push_back({"run", "name", Key_type::string, "the file's stem", "a file name (no '/', '\\', newline, NUL)",
     "Label of the run; the default output folder is out/<name>.", {},
     [](const Scene& s) -> V { return s.run.name; },
     [](Scene& s, const V& v) { s.run.name = as<std::string>(v); },
     [](const Scene& s, const Key_name& n) {
       const std::string& name = s.run.name;
-      if (name.find_first_of("/\\\n\r") != std::string::npos || name == "." || name == "..")
-        n.fail(n.key + " = \"" + one_line(name) + "\" must be usable as a file name (no '/', '\\', newline)");
+      if (name.find_first_of(std::string_view("/\\\n\r\0", 5)) != std::string::npos || name == "." || name == "..")
+        n.fail(n.key + " = \"" + one_line(name) + "\" must be usable as a file name (no '/', '\\', newline, NUL)");
     }});
   k.back().written = [](const Scene& s) { return !s.run.name.empty(); };
 

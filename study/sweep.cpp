@@ -326,7 +326,7 @@ Work_job sweep_work_job(const Sweep& sweep, const fs::path& out, std::vector<Stu
     write_sweep_outputs(*sw, out, sw->points.front().scene.figures.enabled);
     if (finished) *finished = std::move(*results);
   };
-  return job;
+  return recorded(std::move(job));
 }
 
 void run_sweep(const Sweep& sweep, const fs::path& out, const Run_control& control, std::vector<Study>* finished) {

@@ -84,6 +84,24 @@ fs::path viewer_file(const Study& st) { return st.out / "analysis" / "viewer.htm
 
 }  // namespace
 
+Work_job recorded(Work_job job) {
+  if (job.lock_folder.empty()) return job;
+  const fs::path dir = job.lock_folder;
+  job.prepare = [dir, f = std::move(job.prepare)] {
+    const io::Folder_record record(dir, io::Folder_record::Mode::own);
+    f();
+  };
+  job.run_unit = [dir, f = std::move(job.run_unit)](std::size_t u, const Run_control& control) {
+    const io::Folder_record record(dir, io::Folder_record::Mode::own);
+    f(u, control);
+  };
+  job.finish = [dir, f = std::move(job.finish)](const Run_control& control) {
+    const io::Folder_record record(dir, io::Folder_record::Mode::own);
+    f(control);
+  };
+  return job;
+}
+
 Work_job study_work_job(const Study& study, Study* finished) {
   // A scene from a file was validated when it loaded; one built or changed in code is here.
   if (!scene_is_validated(study.scene))
@@ -210,7 +228,7 @@ Work_job study_work_job(const Study& study, Study* finished) {
     remove_analysis_caches(whole);
     if (finished) *finished = std::move(whole);
   };
-  return job;
+  return recorded(std::move(job));
 }
 
 Work_job ensemble_work_job(const Ensemble_folder_options& options, Ensemble_folder_result* result) {
@@ -236,7 +254,7 @@ Work_job ensemble_work_job(const Ensemble_folder_options& options, Ensemble_fold
     for (const Chain_summary& c : result->chains) taps += c.taps_done;
     result->taps_this_run = taps - *taps_before;  // what the units of this job tapped
   };
-  return job;
+  return recorded(std::move(job));
 }
 
 Work_job discharge_work_job(const std::vector<fs::path>& deposits, const fs::path& out_dir,
@@ -276,7 +294,7 @@ Work_job discharge_work_job(const std::vector<fs::path>& deposits, const fs::pat
     *records = discharge_ensemble(s->deposits, s->out, s->options, control);
     for (std::size_t k = 0; k < records->size(); ++k) (*records)[k].resumed = s->existed[k];
   };
-  return job;
+  return recorded(std::move(job));
 }
 
 }  // namespace silo::study

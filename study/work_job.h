@@ -91,6 +91,11 @@ class Unit_scheduler {
 // one from parse_scene or load_scene was at its load) before planning.
 Work_job study_work_job(const Study& study, Study* finished = nullptr);
 
+// `job` with its prepare, run_unit and finish each holding the record of its lock_folder
+// (io::Folder_record, shared with the coordinator's lock when there is one), so a job run
+// stage by stage (tests, a library caller) records and checks its files as a locked run does.
+Work_job recorded(Work_job job);
+
 // The job of `silo ensemble`: one unit per chain; finish runs the whole folder
 // (every chain found finished) and stores its result in *result (its
 // taps_this_run: the taps the job's units did).

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/folder_record.h"
 
 namespace silo::io {
 
@@ -96,6 +97,8 @@ bool is_stale_temporary(const std::string& name) {
 
 }  // namespace
 
+bool record_detail::is_stale_temporary_name(const std::string& name) { return is_stale_temporary(name); }
+
 fs::path output_target(const fs::path& path) {
   fs::path p = path;
   for (int hops = 0;; ++hops) {
@@ -117,12 +120,16 @@ fs::path output_target(const fs::path& path) {
   }
 }
 
-Atomic_file_writer::Atomic_file_writer(const fs::path& path) : path_(path), target_(output_target(path)) {
+Atomic_file_writer::Atomic_file_writer(const fs::path& path)
+    : path_(path), target_(output_target(path)), claim_(record_detail::claim_output(path, target_)) {
   temp_ = temp_path_for(target_);
+  record_detail::announce_temporary(claim_, temp_);  // before it exists: a kill leaves it recorded
   fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   // A leftover of a killed process whose id this process now has: take the next name.
   for (int tries = 0; fd_ < 0 && errno == EEXIST && tries < 100; ++tries) {
+    record_detail::forget_temporary(claim_, temp_);
     temp_ = temp_path_for(target_);
+    record_detail::announce_temporary(claim_, temp_);
     fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   }
   if (fd_ < 0) fail_to_write(path_, errno);
@@ -130,13 +137,17 @@ Atomic_file_writer::Atomic_file_writer(const fs::path& path) : path_(path), targ
 
 Atomic_file_writer::~Atomic_file_writer() {
   if (fd_ >= 0) ::close(fd_);
-  if (!temp_.empty()) ::unlink(temp_.c_str());
+  if (!temp_.empty()) {
+    ::unlink(temp_.c_str());
+    record_detail::forget_temporary(claim_, temp_);
+  }
 }
 
 void Atomic_file_writer::fail(int error) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(temp_.c_str());
+  record_detail::forget_temporary(claim_, temp_);
   temp_.clear();
   fail_to_write(path_, error);
 }
@@ -155,6 +166,8 @@ void Atomic_file_writer::write_all(std::string_view data) {
 
 void Atomic_file_writer::write(std::string_view piece) {
   if (fd_ < 0) throw Error(path_.string() + ": write after commit");
+  digest_ = record_detail::fnv1a(digest_, piece.data(), piece.size());
+  size_ += piece.size();
   constexpr std::size_t chunk = 1 << 16;
   if (buffer_.size() + piece.size() > chunk) {
     write_all(buffer_);
@@ -170,7 +183,11 @@ void Atomic_file_writer::commit() {
   buffer_.clear();
   if (::fsync(fd_) != 0) fail(errno);
   const int fd = std::exchange(fd_, -1);  // closed below whatever happens
-  if (::close(fd) != 0 || ::rename(temp_.c_str(), target_.c_str()) != 0) fail(errno);
+  if (::close(fd) != 0) fail(errno);
+  // Recorded before the rename: after a kill in between, the record's previous digest is the file's.
+  if (claim_.state) record_detail::record_written(claim_, record_detail::hex16(digest_), size_);
+  if (::rename(temp_.c_str(), target_.c_str()) != 0) fail(errno);
+  record_detail::forget_temporary(claim_, temp_);
   temp_.clear();
 }
 
@@ -178,20 +195,6 @@ void write_file_atomically(const fs::path& path, std::string_view content) {
   Atomic_file_writer out(path);
   out.write(content);
   out.commit();
-}
-
-std::size_t remove_stale_temporaries(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return 0;
-  std::vector<fs::path> stale;
-  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
-       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_symlink(ec)) continue;
-    if (is_stale_temporary(it->path().filename().string()) && it->is_regular_file(ec)) stale.push_back(it->path());
-  }
-  std::size_t removed = 0;
-  for (const auto& p : stale) removed += fs::remove(p, ec);
-  return removed;
 }
 
 std::string read_file(const fs::path& path) {
@@ -232,15 +235,13 @@ std::string read_file(const fs::path& path) {
     text.append(chunk, static_cast<std::size_t>(got));
   }
   ::close(fd);
+  record_detail::check_read(path, text, static_cast<unsigned long long>(st.st_dev),
+                            static_cast<unsigned long long>(st.st_ino));
   return text;
 }
 
 std::string content_hash(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return record_detail::hex16(record_detail::fnv1a(record_detail::fnv1a_start, text.data(), text.size()));
 }
 
 }  // namespace silo::io

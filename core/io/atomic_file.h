@@ -11,6 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/io/folder_record.h"
+
 namespace silo::io {
 
 // Writes `content` to `path` atomically; throws silo::Error naming the path on failure.
@@ -38,8 +40,11 @@ class Atomic_file_writer {
   void write_all(std::string_view data);
   [[noreturn]] void fail(int error);
 
-  std::filesystem::path path_, target_, temp_;
+  std::filesystem::path path_, target_;
+  record_detail::Claim claim_;  // the open folder holding the target (core/io/folder_record.h)
+  std::filesystem::path temp_;
   int fd_ = -1;
+  unsigned long long digest_ = record_detail::fnv1a_start, size_ = 0;
   std::string buffer_;
 };
 
@@ -49,9 +54,11 @@ class Atomic_file_writer {
 std::filesystem::path output_target(const std::filesystem::path& path);
 
 // Temporary files of write_file_atomically are named ".NAME.tmp.HOST.PID.K".
-// Removes those under `dir` (recursively) that a process of this host which no
+// Removes those under `dir` (recursively) that the record of an open folder
+// announced (core/io/folder_record.h) and that a process of this host which no
 // longer runs left behind (a kill -9); the temporary files of a live process, or
-// of another host sharing the folder, are kept. Returns how many were removed.
+// of another host sharing the folder, are kept, and so is any file the record does
+// not name, whatever its name. Returns how many were removed.
 std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 
 // Reads a whole file; throws silo::Error naming the path if it cannot be read.

@@ -90,6 +90,7 @@ Folder_lock::Folder_lock(const fs::path& dir) : dir_(dir) {
   create_folder(dir);
   created_ = !existed;
   const fs::path file = dir / file_name;
+  const bool lock_existed = fs::exists(fs::symlink_status(file, ec));
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) throw Error(file.string() + ": cannot open the folder's lock file: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -108,6 +109,14 @@ Folder_lock::Folder_lock(const fs::path& dir) : dir_(dir) {
     release();
     throw;
   }
+  try {
+    record_ = std::make_unique<Folder_record>(dir, Folder_record::Mode::own);
+  } catch (...) {
+    // A folder of someone else's files: not even the lock file is left in it.
+    if (!lock_existed) ::unlink(file.c_str());
+    release();
+    throw;
+  }
   // Who holds it, for the message of a refused second run.
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
@@ -121,6 +130,7 @@ Folder_lock::~Folder_lock() { release(); }
 
 void Folder_lock::release() {
   if (fd_ < 0) return;
+  record_.reset();  // compacted while the lock is held
   // An empty lock file after a normal end, so finished folders compare equal;
   // the file itself stays (removing it would race with a process opening it).
   [[maybe_unused]] const int t = ::ftruncate(fd_, 0);
@@ -129,14 +139,18 @@ void Folder_lock::release() {
   // A process that opened the lock file meanwhile keeps the folder non-empty (its own lock file
   // after the unlink), and rmdir then leaves it.
   std::error_code ec;
-  if (created_ && fs::is_directory(dir_, ec)) {
-    bool only_the_lock = true;
-    for (const auto& e : fs::directory_iterator(dir_, ec))
-      if (e.path().filename() != file_name) only_the_lock = false;
-    if (!ec && only_the_lock) {
-      ::unlink((dir_ / file_name).c_str());
-      ::rmdir(dir_.c_str());
+  try {  // called from the destructor: out of memory here leaves the folder, not a terminate
+    if (created_ && fs::is_directory(dir_, ec)) {
+      bool only_the_lock = true;
+      for (const auto& e : fs::directory_iterator(dir_, ec))
+        if (e.path().filename() != file_name && e.path().filename() != Folder_record::file_name) only_the_lock = false;
+      if (!ec && only_the_lock) {
+        ::unlink((dir_ / Folder_record::file_name).c_str());
+        ::unlink((dir_ / file_name).c_str());
+        ::rmdir(dir_.c_str());
+      }
     }
+  } catch (...) {
   }
   ::close(fd_);  // closing drops the flock
   fd_ = -1;

@@ -5,7 +5,10 @@
 // (kill -9 included), so a stale lock file never blocks a resume.
 #pragma once
 #include <filesystem>
+#include <memory>
 #include <string>
+
+#include "core/io/folder_record.h"
 
 namespace silo::io {
 
@@ -15,6 +18,8 @@ class Folder_lock {
   // "DIR: in use by another silo process (...)" if another process holds it, or holds the lock
   // of a folder above `dir` or below it ("DIR: lies inside OTHER, in use by ..."). Released, a
   // lock whose folder it created and in which nothing else was written removes the folder.
+  // While held, the folder's record is open (core/io/folder_record.h): a non-empty folder that
+  // silo did not write is refused here, naming what is in the way.
   explicit Folder_lock(const std::filesystem::path& dir);
   ~Folder_lock();
   Folder_lock(const Folder_lock&) = delete;
@@ -28,6 +33,7 @@ class Folder_lock {
   std::filesystem::path dir_;
   bool created_ = false;
   int fd_ = -1;
+  std::unique_ptr<Folder_record> record_;
 };
 
 // Creates `dir` and its parents; throws silo::Error naming `dir` and the reason

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/folder_record.h"
 #include "study/job_runner.h"
 
 #ifdef SILO_HAVE_MPI
@@ -164,6 +165,9 @@ void work(const Mpi_session& mpi, const std::function<Work_job()>& make_job, con
   } catch (const std::exception& e) {
     send_report({mpi.rank, 0, -1, failed, e.what()});
   }
+  // The files this rank writes into rank 0's folder go into its record too.
+  std::optional<io::Folder_record> record;
+  if (job && !job->lock_folder.empty()) record.emplace(job->lock_folder, io::Folder_record::Mode::join);
   Wakeup wakeup;
   std::vector<std::unique_ptr<Unit_slot> > slots;
   if (job) {

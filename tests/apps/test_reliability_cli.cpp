@@ -195,12 +195,19 @@ TEST_F(Reliability, RunClearsTemporariesOfKilledRunsKeepsLiveOnesNamesTheChanged
   const fs::path stale_top = out / (".summary.json.tmp." + host() + "." + dead + ".0");
   const fs::path stale_discharge = out / "discharges" / "A1.5" / (".x.packing.tmp." + host() + "." + dead + ".4");
   const fs::path live = out / "ensembles" / (".manifest.csv.tmp." + host() + "." + me + ".0");
-  for (const auto& f : {stale_top, stale_discharge, live}) write_text(f, "partial");
+  // A file of the same pattern that the folder's record did not announce is not silo's: kept.
+  const fs::path unannounced = out / "ensembles" / (".notes.csv.tmp." + host() + "." + dead + ".0");
+  for (const auto& f : {stale_top, stale_discharge, live, unannounced}) write_text(f, "partial");
+  // The record as a killed run leaves it: each temporary announced before it was created.
+  std::string record = "silo-files 1\n";
+  for (const auto& f : {stale_top, stale_discharge, live}) record += "T " + fs::relative(f, out).generic_string() + "\n";
+  write_text(out / ".silo.files", record);
   auto r = silo("run " + tiny + " --quiet --out " + out.string() + "/./");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(stale_top));
   EXPECT_FALSE(fs::exists(stale_discharge));
   EXPECT_TRUE(fs::exists(live)) << "a live process's temporary file was deleted";
+  EXPECT_TRUE(fs::exists(unannounced)) << "a file was removed for its name";
 
   // Manifests name the deposits relative to their own folder, however --out was typed.
   const std::string manifest = test::slurp(out / "discharges" / "A1.5" / "discharge-D2.5.csv");

@@ -344,6 +344,14 @@ TEST(RunCli, SequenceModeRunsOneSequencePerDepositAndAperture) {
   const fs::path victim = dir / "two" / "sequences" / "A1.5" / "deposit_000004.sequence-D2";
   fs::rename(victim, fs::path(victim.string() + ".partial"));
   fs::remove(fs::path(victim.string() + ".partial") / "avalanches.csv");
+  {  // the folder's record as the kill left it: the files under the .partial name
+    const fs::path record = dir / "two" / ".silo.files";
+    std::string text = test::slurp(record);
+    const std::string from = " sequences/A1.5/deposit_000004.sequence-D2/";
+    for (std::size_t at; (at = text.find(from)) != std::string::npos;)
+      text.replace(at, from.size(), " sequences/A1.5/deposit_000004.sequence-D2.partial/");
+    std::ofstream(record, std::ios::binary) << text;
+  }
   fs::remove(dir / "two" / "summary.json");
   fs::remove(dir / "two" / "index.html");
   const auto resumed = test::run_silo("run " + (dir / "seq.toml").string() + " --out " + (dir / "two").string() +

@@ -119,11 +119,21 @@ TEST(OutputFiles, StaleTemporariesOfDeadProcessesOnlyAreRemoved) {
   const fs::path mine = dir / (".d.csv.tmp." + host() + "." + me + ".0");
   const fs::path other_host = dir / (".e.csv.tmp.elsewhere.example." + dead + ".0");
   const fs::path user_file = dir / ".notes.tmp.txt";
-  for (const auto& f : {gone1, gone2, live, mine, other_host, user_file}) std::ofstream(f) << "x";
+  // A file of the pattern that the folder's record did not announce is a user's: kept.
+  const fs::path unannounced = dir / (".f.csv.tmp." + host() + "." + dead + ".0");
+  for (const auto& f : {gone1, gone2, live, mine, other_host, user_file, unannounced}) std::ofstream(f) << "x";
+  {
+    std::ofstream record(dir / io::Folder_record::file_name);
+    record << "silo-files 1\n";
+    for (const auto& f : {gone1, gone2, live, mine, other_host})
+      record << "T " << fs::relative(f, dir).generic_string() << "\n";
+  }
+  EXPECT_EQ(io::remove_stale_temporaries(dir), 0u);  // no open folder: nothing is removed
+  const io::Folder_lock lock(dir);
   EXPECT_EQ(io::remove_stale_temporaries(dir), 2u);
   EXPECT_FALSE(fs::exists(gone1));
   EXPECT_FALSE(fs::exists(gone2));
-  for (const auto& f : {live, mine, other_host, user_file}) EXPECT_TRUE(fs::exists(f)) << f;
+  for (const auto& f : {live, mine, other_host, user_file, unannounced}) EXPECT_TRUE(fs::exists(f)) << f;
   fs::remove_all(dir);
 }
 
@@ -189,10 +199,11 @@ TEST(FolderLock, SecondHolderIsRefusedUntilTheFirstEnds) {
                 HasSubstr(dir.string() + ": in use by another silo process (pid " + std::to_string(::getpid())));
   }
   // The first lock created the folder and nothing else was written in it: it is gone with the
-  // lock. A lock taken on a folder that holds other files leaves its lock file, emptied.
+  // lock. A lock taken on a folder that holds other files (a study of an earlier version, with
+  // its manifest.csv) leaves its lock file, emptied.
   EXPECT_FALSE(fs::exists(dir));
   fs::create_directories(dir);
-  std::ofstream(dir / "result.csv") << "x";
+  std::ofstream(dir / "manifest.csv") << "x";
   EXPECT_NO_THROW(io::Folder_lock again(dir));
   EXPECT_EQ(fs::file_size(dir / io::Folder_lock::file_name), 0u);  // emptied at the end
   fs::remove_all(dir.parent_path());

@@ -44,6 +44,29 @@ std::string parse_error(const std::string& text) {
   return error_message([&] { parse_scene(text, "bad.toml"); });
 }
 
+// The limits of the later stages, checked when the scene loads and named by their scene key
+// (they used to fail after the tapping and discharges, naming the command line's --rho).
+TEST(Scene, StageLimitsAndRepeatsAreRefusedAtLoadByTheirKey) {
+  EXPECT_EQ(parse_error(minimal + "[analysis]\nrho = 1e-9\n"),
+            "bad.toml: analysis.rho = 1e-09 gives 5e+10 rings cells over 5 container.width = 50 (at most 100000); "
+            "use analysis.rho >= 5e-04");
+  // A wide container with the default rho: 5e6 rings.
+  EXPECT_THAT(parse_error(replaced(minimal, "width = 10.0", "width = 1e6") + "[analysis]\n"),
+              StartsWith("bad.toml: analysis.rho = 1 gives 5e+06 rings cells over 5 container.width = 5e+06"));
+  EXPECT_THAT(parse_error(minimal + "[analysis]\ncone_rho = 1e-9\n"),
+              StartsWith("bad.toml: analysis.cone_rho = 1e-09 gives 5e+09 cone-rings cells"));
+  EXPECT_THAT(parse_error(minimal + "[analysis]\nheight = 1e9\ncolumn_rho = 1\n"),
+              StartsWith("bad.toml: analysis.height = 1e+09 gives 1e+09 column cells"));
+  // Without the family, its rho bounds nothing.
+  EXPECT_NO_THROW(parse_scene(minimal + "[analysis]\nrho = 1e-9\nfamilies = [\"sectors\"]\n", "ok.toml"));
+  EXPECT_EQ(parse_error(minimal + "[analysis]\ndtheta = [1.0, 10.0, 1.0]\n"),
+            "bad.toml: analysis.dtheta[2] = 1 is listed twice");
+  EXPECT_EQ(parse_error(replaced(minimal, "aperture = 2.5", "aperture = [2.5, 2.5]")),
+            "bad.toml: container.aperture[1] = 2.5 is listed twice");
+  EXPECT_EQ(parse_error(minimal + "[run]\nname = \"a\\u0000b\"\n"),
+            "bad.toml: run.name = \"a\\0b\" must be usable as a file name (no '/', '\\', newline, NUL)");
+}
+
 TEST(Scene, ExampleScenesLoad) {
   for (const char* name : {"reference.toml", "quick.toml", "tiny.toml", "clogging.toml"}) {
     SCOPED_TRACE(name);
