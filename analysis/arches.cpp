@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/walls.h"
 #include "geometry/horizontal_side.h"
 
 namespace silo::analysis {
@@ -21,12 +22,21 @@ void check_support(const Packing& p, std::size_t i, Support s) {
   if (is_disk(s) && static_cast<std::size_t>(s) >= p.size())
     throw Error("disk " + std::to_string(i) + ": support " + std::to_string(s) + " names no disk (packing has " +
                 std::to_string(p.size()) + ")");
+  if (is_obstacle(s) && static_cast<std::size_t>(obstacle_index(s)) >= p.container.obstacles.size())
+    throw Error("disk " + std::to_string(i) + ": support obstacle-" + std::to_string(obstacle_index(s)) +
+                " names no obstacle (the container has " + std::to_string(p.container.obstacles.size()) + ")");
+  if (is_slope(s) && !p.container.has_hopper())
+    throw Error("disk " + std::to_string(i) + ": support on a hopper wall, but the container has no hopper");
 }
 
 // Side of support `s` relative to the center of disk `i` (docs/protocol.md section 5).
+// A hopper wall's contact point lies against its inward normal from the center:
+// the left wall's is always on the left, the right wall's on the right. An
+// obstacle is sided by its center, as a disk.
 Horizontal_side support_side(const Packing& p, std::size_t i, Support s) {
-  if (s == support_left) return Horizontal_side::left;
-  if (s == support_right) return Horizontal_side::right;
+  if (s == support_left || s == support_hopper_left) return Horizontal_side::left;
+  if (s == support_right || s == support_hopper_right) return Horizontal_side::right;
+  if (is_obstacle(s)) return geo::horizontal_side(p.container.obstacles[obstacle_index(s)].x, p.x[i]);
   const auto j = static_cast<std::size_t>(s);
   if (p.container.periodic) return geo::periodic_horizontal_side(p.x[j], p.x[i], p.container.width);
   return geo::horizontal_side(p.x[j], p.x[i]);
@@ -38,13 +48,21 @@ double unwrapped_x(const Packing& p, std::size_t from, double x_from_unwrapped, 
   return x_from_unwrapped + geo::periodic_displacement(p.x[from], p.x[to], p.container.width);
 }
 
-// Where an end disk rests on its outer side: the outer support's x, or its own.
-double anchor_x(const Packing& p, std::size_t end, double x_end_unwrapped, Support outer) {
+// Where an end disk rests on its outer side: the outer support's x (a disk's or
+// an obstacle's center, a wall's contact point), or its own.
+double anchor_x(const Packing& p, const Slopes& slopes, std::size_t end, double x_end_unwrapped, Support outer) {
   if (outer == support_left) return 0.0;
   if (outer == support_right) return p.container.width;
+  if (is_slope(outer)) {  // the foot of the center on the wall's line
+    const Slope& w = slopes.of(outer);
+    return p.x[end] - w.gap(p.x[end], p.y[end]) * w.ux;
+  }
+  if (is_obstacle(outer)) return p.container.obstacles[obstacle_index(outer)].x;
   if (is_disk(outer)) return unwrapped_x(p, end, x_end_unwrapped, static_cast<std::size_t>(outer));
   return x_end_unwrapped;
 }
+
+int obstacle_of(Support s) { return is_obstacle(s) ? obstacle_index(s) : -1; }
 
 }  // namespace
 
@@ -102,6 +120,7 @@ Arch_report analyse_arches(const Packing& p) {
     }
   }
 
+  const Slopes slopes = slopes_of(p.container);
   Arch_report report;
   std::vector<bool> visited(n, false);
   auto walk = [&](std::size_t start) {
@@ -110,7 +129,8 @@ Arch_report analyse_arches(const Packing& p) {
     std::size_t i = start;
     arch.x_min = arch.x_max = x;
     arch.y_min = arch.y_max = p.y[i];
-    arch.anchor_left = anchor_x(p, start, x, lateral[start].left);
+    arch.anchor_left = anchor_x(p, slopes, start, x, lateral[start].left);
+    arch.obstacle_left = obstacle_of(lateral[start].left);
     while (true) {
       visited[i] = true;
       arch.disks.push_back(i);
@@ -120,7 +140,8 @@ Arch_report analyse_arches(const Packing& p) {
       arch.y_max = std::max(arch.y_max, p.y[i]);
       const std::size_t next = right_partner[i];
       if (next == no_partner) {
-        arch.anchor_right = anchor_x(p, i, x, lateral[i].right);
+        arch.anchor_right = anchor_x(p, slopes, i, x, lateral[i].right);
+        arch.obstacle_right = obstacle_of(lateral[i].right);
         break;
       }
       const double x_next = unwrapped_x(p, i, x, next);
@@ -146,10 +167,46 @@ Arch_report analyse_arches(const Packing& p) {
   std::size_t in_arches = 0;
   for (const auto& arch : report.arches) in_arches += arch.size();
   report.fraction_in_arches = n == 0 ? 0.0 : static_cast<double>(in_arches) / static_cast<double>(n);
-  if (p.container.aperture > 0)
+  if (p.container.aperture > 0) {
     report.blocking = lowest_spanning_arch(report.arches, p.container.aperture_lo(), p.container.aperture_hi(),
                                            p.container.width, p.container.periodic);
+    if (!report.blocking && !p.container.obstacles.empty())
+      report.blocking = lowest_spanning_through_obstacles(report.arches, p.container.aperture_lo(),
+                                                          p.container.aperture_hi(), p.container.obstacles.size());
+  }
   return report;
+}
+
+std::optional<std::size_t> lowest_spanning_through_obstacles(std::span<const Arch> arches, double lo, double hi,
+                                                             std::size_t obstacles) {
+  // ends_on[K] / starts_on[K]: the lowest arch resting on obstacle K from its left
+  // (its right end on K) / from its right (its left end on K).
+  std::vector<std::size_t> ends_on(obstacles, no_partner), starts_on(obstacles, no_partner);
+  for (std::size_t k = arches.size(); k-- > 0;) {
+    if (arches[k].obstacle_right >= 0) ends_on[static_cast<std::size_t>(arches[k].obstacle_right)] = k;
+    if (arches[k].obstacle_left >= 0) starts_on[static_cast<std::size_t>(arches[k].obstacle_left)] = k;
+  }
+  for (std::size_t k = 0; k < arches.size(); ++k) {
+    // Follow the arches through obstacles to the left and to the right (at most
+    // one step per obstacle each way), keeping the outermost anchors.
+    double left = arches[k].anchor_left, right = arches[k].anchor_right;
+    int ob = arches[k].obstacle_left;
+    for (std::size_t step = 0; ob >= 0 && step < obstacles; ++step) {
+      const std::size_t a = ends_on[static_cast<std::size_t>(ob)];
+      if (a == no_partner) break;
+      left = std::min(left, arches[a].anchor_left);
+      ob = arches[a].obstacle_left;
+    }
+    ob = arches[k].obstacle_right;
+    for (std::size_t step = 0; ob >= 0 && step < obstacles; ++step) {
+      const std::size_t a = starts_on[static_cast<std::size_t>(ob)];
+      if (a == no_partner) break;
+      right = std::max(right, arches[a].anchor_right);
+      ob = arches[a].obstacle_right;
+    }
+    if (left <= lo && right >= hi) return k;
+  }
+  return std::nullopt;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> mutually_stable_pairs(const Arch_report& report) {

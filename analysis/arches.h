@@ -4,7 +4,8 @@
 // Guarantees:
 // - Left/right sides are decided exactly (geometry/horizontal_side.h): a support's
 //   contact point lies on the segment between the centers, so its side is the side
-//   of the support's center; the left wall is always left, the right wall right.
+//   of the support's center (an obstacle's: its center); the left wall and the
+//   left hopper wall are always left, the right ones right.
 // - A support exactly above or below the center (equal x) is neither left nor right,
 //   so it never forms a mutual pair. A disk with a base support, with fewer than two
 //   supports, or with both supports on one side has no left/right support at all.
@@ -43,7 +44,10 @@ struct Arch {
   // Where the arch rests on each side, in the same (unwrapped) x: the center of the
   // left end disk's left support (0 for the left wall, the width for the right
   // wall), or the end disk's own center when it has no left support; likewise right.
+  // A hopper wall's anchor is the x of the end disk's contact point on it; an
+  // obstacle's, its center. obstacle_left/right: the obstacle K an end rests on, or -1.
   double anchor_left = 0, anchor_right = 0;
+  int obstacle_left = -1, obstacle_right = -1;
 
   std::size_t size() const { return disks.size(); }
   double span() const { return x_max - x_min; }    // horizontal extent of the centers
@@ -56,7 +60,9 @@ struct Arch {
 struct Arch_report {
   std::vector<Arch> arches;             // lowest first (see above)
   double fraction_in_arches = 0;        // disks in arches / all disks (0 for no disks)
-  std::optional<std::size_t> blocking;  // lowest arch spanning the aperture, if any
+  // The lowest arch spanning the aperture, if any; failing that (obstacles), the
+  // lowest arch that spans together with the arches it meets on obstacles.
+  std::optional<std::size_t> blocking;
 };
 
 // All arches of a packing, and the blocking arch over the container's aperture
@@ -70,6 +76,13 @@ std::vector<int> arch_labels(const Arch_report& report, std::size_t n);
 // Index of the lowest arch of `arches` (ordered as in Arch_report) spanning [lo, hi].
 std::optional<std::size_t> lowest_spanning_arch(std::span<const Arch> arches, double lo, double hi, double width,
                                                 bool periodic);
+
+// Index of the lowest arch that spans [lo, hi] together with the arches resting
+// on the other sides of the obstacles it ends on (and so on, through several
+// obstacles): the clog of an outlet with an obstacle above it is an arch on each
+// side. `obstacles` is the container's obstacle count.
+std::optional<std::size_t> lowest_spanning_through_obstacles(std::span<const Arch> arches, double lo, double hi,
+                                                             std::size_t obstacles);
 
 // Mutually stable pairs (left id, right id), e.g. for drawing arches.
 std::vector<std::pair<std::size_t, std::size_t>> mutually_stable_pairs(const Arch_report& report);
