@@ -12,6 +12,7 @@
 #include "core/parallel.h"
 #include "core/stop.h"
 #include "core/validate.h"
+#include "core/walls.h"
 #include "geometry/disk_rectangle.h"
 
 namespace silo::analysis {
@@ -105,17 +106,38 @@ void check_density_parameters(const Density_parameters& params, const Container&
   }
 }
 
+std::vector<geo::Half_plane> container_half_planes(const Container& container) {
+  std::vector<geo::Half_plane> planes;
+  const Slopes slopes = slopes_of(container);
+  if (slopes.on)
+    for (const Slope& wall : slopes.wall) planes.push_back({wall.x0, 0.0, wall.nx, wall.ny});
+  return planes;
+}
+
+double container_cell_area(const geo::Cell_shape& cell, const Container& container,
+                           std::span<const geo::Half_plane> walls) {
+  if (walls.empty() && container.obstacles.empty()) return geo::cell_area(cell);
+  double area = geo::cell_area(cell, walls);
+  // The obstacles lie inside the container, clear of the walls and of each other
+  // (core/container_checks.h): each takes its own part of the cell off.
+  for (const Obstacle& o : container.obstacles) area -= geo::disk_cell_area(cell, o.x, o.y, o.radius);
+  return std::max(0.0, area);
+}
+
 std::vector<Density_cell> make_density_cells(const Density_parameters& params, const Container& container,
                                              double height) {
   check_density_parameters(params, container, height);
   const double w = container.width, h = height;
+  // O on the base at the outlet's centre (w / 2 to the bit for a centred outlet).
+  const double cx = container.center_x();
   geo::Cell_shape base;
-  base.ox = 0.5 * w, base.oy = 0.0;
+  base.ox = cx, base.oy = 0.0;
   base.x_lo = 0.0, base.x_hi = w, base.y_lo = 0.0, base.y_hi = h;
   std::vector<Density_cell> cells;
+  const std::vector<geo::Half_plane> walls = container_half_planes(container);
   auto push = [&](const geo::Cell_shape& shape) {
     poll_process_stop(cells.size());  // a million exact areas take seconds: Ctrl-C is heard
-    cells.push_back({static_cast<int>(cells.size()), shape, geo::cell_area(shape)});
+    cells.push_back({static_cast<int>(cells.size()), shape, container_cell_area(shape, container, walls)});
   };
   const double rho = params.rho;
   switch (params.family) {
@@ -149,8 +171,8 @@ std::vector<Density_cell> make_density_cells(const Density_parameters& params, c
       const int n = steps_covering(h, rho);
       for (int k = 0; k < n; ++k) {
         geo::Cell_shape c = base;
-        c.x_lo = std::max(0.0, 0.5 * w - 0.5 * params.aperture);
-        c.x_hi = std::min(w, 0.5 * w + 0.5 * params.aperture);
+        c.x_lo = std::max(0.0, cx - 0.5 * params.aperture);
+        c.x_hi = std::min(w, cx + 0.5 * params.aperture);
         c.y_lo = k * rho;
         c.y_hi = std::min((k + 1) * rho, h);
         push(c);

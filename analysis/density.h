@@ -49,8 +49,18 @@ struct Density_parameters {
 struct Density_cell {
   int index = 0;          // position in the family, from O outwards / from theta = 0 / from y = 0
   geo::Cell_shape shape;  // the cell, in disk diameters
-  double area = 0.0;      // exact area of `shape`
+  double area = 0.0;      // exact area of `shape` ∩ the container (below)
 };
+
+// The container's hopper walls as half-planes (none for a box): the container is the
+// box x in [0, W], y >= 0 cut by them (core/walls.h; the solid below each wall lies on
+// its outer side).
+std::vector<geo::Half_plane> container_half_planes(const Container& container);
+// Exact area of cell ∩ container: the cell clipped by the hopper walls (`walls`, from
+// container_half_planes), less each obstacle's disk ∩ cell. geo::cell_area(cell) to the
+// bit for a box.
+double container_cell_area(const geo::Cell_shape& cell, const Container& container,
+                           std::span<const geo::Half_plane> walls);
 
 // Sector opening in degrees: finite, > 0, and 180 / dtheta a whole number of
 // sectors (at most a million), so that the sectors partition 0..180. Returns it,

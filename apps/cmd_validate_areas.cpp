@@ -1,5 +1,6 @@
 // silo validate-areas: compares the closed-form cell areas, and the areas of disks within cells
-// (the coverage of the density maps), with the high-precision references (exact circular kernel
+// (the coverage of the density maps), and of cells clipped by half-planes (the hopper walls
+// of a container), with the high-precision references (exact circular kernel
 // + 60-digit floats) on random and degenerate cases; prints JSON.
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -14,12 +15,15 @@ void setup(CLI::App& app) {
   auto cells = std::make_shared<std::size_t>(10000);
   auto seed = std::make_shared<std::uint64_t>(1);
   auto disks = std::make_shared<std::size_t>(2000);
+  auto clipped = std::make_shared<std::size_t>(2000);
   app.add_option("--cells", *cells, "number of random cells (the degenerate cells are added)");
   app.add_option("--seed", *seed, "random seed");
   app.add_option("--disks", *disks,
                  "number of random disks on random cells for the coverage areas, disk ∩ cell (the degenerate cases "
                  "are added)");
-  app.callback([cells, seed, disks] {
+  app.add_option("--clipped", *clipped,
+                 "number of random cells clipped by one or two half-planes (hopper walls, random lines)");
+  app.callback([cells, seed, disks, clipped] {
     auto list = geo::random_validation_cells(*cells, *seed);
     const auto degenerate = geo::degenerate_validation_cells();
     list.insert(list.end(), degenerate.begin(), degenerate.end());
@@ -41,6 +45,12 @@ void setup(CLI::App& app) {
     out["worst_disk_case"] = c.worst_index;
     out["worst_coverage"] = c.worst_area;
     out["worst_coverage_reference"] = c.worst_reference;
+    // Cells clipped by half-planes (density cells in a hopper).
+    const auto k = geo::validate_clipped_cell_areas(geo::random_clipped_cells(*clipped, *seed));
+    out["clipped_cells"] = k.cells;
+    out["max_clipped_relative_difference"] = k.max_relative_difference;
+    out["max_clipped_difference_zero_area"] = k.max_absolute_difference_zero;
+    out["worst_clipped_cell"] = k.worst_index;
     std::cout << out.dump() << "\n";
   });
 }

@@ -56,6 +56,44 @@ Polygon clip_to_left_of(const Polygon& poly, P2 n) {
   return out;
 }
 
+// Keeps the part of the convex polygon (coordinates relative to O) inside the half-plane
+// n . (v - a) >= 0, with a relative to O too (Sutherland-Hodgman, one plane). A vertex
+// within the rounding of the line is on it: no crossing is made next to it (a sliver edge
+// of rounding length would have no direction, and the convexity tests need one).
+Polygon clip_to_half_plane(const Polygon& poly, P2 n, P2 a) {
+  Polygon out;
+  const std::size_t m = poly.size();
+  const double c = dot(n, a);
+  auto side = [&](P2 u) {
+    const double s = dot(n, u) - c;
+    const double tol = 8.0 * eps * (std::abs(n.x * u.x) + std::abs(n.y * u.y) + std::abs(c));
+    return std::abs(s) <= tol ? 0.0 : s;
+  };
+  for (std::size_t i = 0; i < m; ++i) {
+    const P2 u = poly[i], v = poly[i + 1 == m ? 0 : i + 1];
+    const double su = side(u), sv = side(v);
+    if (su >= 0) out.push_back(u);
+    if ((su > 0 && sv < 0) || (su < 0 && sv > 0)) out.push_back(u + (su / (su - sv)) * (v - u));
+  }
+  return out;
+}
+
+// Drops the vertices within rounding (64 eps of the polygon's extent from O) of the one
+// before them. Three lines through nearly one point (a hopper wall through a wedge's apex
+// O) leave an edge of rounding length, whose direction is noise: the convexity tests
+// (is_inside_convex) need every edge's direction.
+Polygon merge_close_vertices(const Polygon& poly) {
+  double extent = 0.0;
+  for (const P2& v : poly) extent = std::max(extent, std::abs(v.x) + std::abs(v.y));
+  const double tol = 64.0 * eps * extent;
+  auto close = [tol](P2 a, P2 b) { return std::abs(a.x - b.x) + std::abs(a.y - b.y) <= tol; };
+  Polygon out;
+  for (const P2& v : poly)
+    if (out.empty() || !close(v, out.back())) out.push_back(v);
+  while (out.size() > 1 && close(out.front(), out.back())) out.pop_back();
+  return out;
+}
+
 bool is_inside_convex(const Polygon& poly, P2 p) {
   const std::size_t m = poly.size();
   for (std::size_t i = 0; i < m; ++i) {
@@ -423,14 +461,19 @@ Vector_2d ray_direction(double theta_deg) {
   return {sx * c, sy * s};
 }
 
-double cell_area(const Cell_shape& cell) {
+double cell_area(const Cell_shape& cell) { return cell_area(cell, {}); }
+
+double cell_area(const Cell_shape& cell, std::span<const Half_plane> clip) {
   if (!(cell.x_hi > cell.x_lo) || !(cell.y_hi > cell.y_lo) || !(cell.r_out > cell.r_in) ||
       !(cell.theta_hi > cell.theta_lo))
     return 0.0;
-  const Polygon rect{{cell.x_lo - cell.ox, cell.y_lo - cell.oy},
-                             {cell.x_hi - cell.ox, cell.y_lo - cell.oy},
-                             {cell.x_hi - cell.ox, cell.y_hi - cell.oy},
-                             {cell.x_lo - cell.ox, cell.y_hi - cell.oy}};
+  Polygon rect{{cell.x_lo - cell.ox, cell.y_lo - cell.oy},
+               {cell.x_hi - cell.ox, cell.y_lo - cell.oy},
+               {cell.x_hi - cell.ox, cell.y_hi - cell.oy},
+               {cell.x_lo - cell.ox, cell.y_hi - cell.oy}};
+  for (const Half_plane& h : clip) rect = clip_to_half_plane(rect, {h.nx, h.ny}, {h.ax - cell.ox, h.ay - cell.oy});
+  if (!clip.empty()) rect = merge_close_vertices(rect);
+  if (rect.size() < 3) return 0.0;
   const double r_in = std::max(0.0, cell.r_in);
   if (cell.theta_hi - cell.theta_lo >= 360.0) return annulus_polygon_area(rect, r_in, cell.r_out);
   // Convex wedges of at most 90 degrees; the cut rays lie strictly inside the sweep.
@@ -440,7 +483,8 @@ double cell_area(const Cell_shape& cell) {
     const P2 d_lo = ray_direction(lo), d_hi = ray_direction(hi);
     // A sliver wedge whose rounded rays do not turn counter-clockwise is empty.
     if (!(cross(d_lo, d_hi) > 0.0)) continue;
-    const auto wedge = clip_to_left_of(clip_to_left_of(rect, d_lo), P2{-d_hi.x, -d_hi.y});
+    auto wedge = clip_to_left_of(clip_to_left_of(rect, d_lo), P2{-d_hi.x, -d_hi.y});
+    if (!clip.empty()) wedge = merge_close_vertices(wedge);
     area += annulus_polygon_area(wedge, r_in, cell.r_out);
   }
   return area;

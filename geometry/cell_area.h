@@ -16,6 +16,7 @@
 #pragma once
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace silo::geo {
@@ -44,6 +45,18 @@ Vector_2d ray_direction(double theta_deg);
 
 // Exact area of the cell (closed form, double precision). Zero for empty or degenerate cells.
 double cell_area(const Cell_shape& cell);
+
+// A half-plane {p : n . (p - a) >= 0}: the line through the point a with the normal
+// vector n (not necessarily unit) pointing into the kept side. The hopper walls of a
+// container are two of them (core/walls.h).
+struct Half_plane {
+  double ax = 0.0, ay = 0.0, nx = 0.0, ny = 0.0;
+};
+
+// Exact area of cell ∩ every half-plane of `clip` (closed form, as cell_area: each convex
+// wedge is clipped by the half-planes before its Green's-theorem integral). With no
+// half-planes it is cell_area(cell) to the bit.
+double cell_area(const Cell_shape& cell, std::span<const Half_plane> clip);
 
 // Exact area of {|p - (cx, cy)| <= r} ∩ cell (closed form, double precision): Green's theorem
 // over the boundary of the intersection, as cell_area with the disk as one more circle (its
@@ -103,6 +116,8 @@ bool is_in_angle_range(double ox, double oy, double theta_lo, double theta_hi, d
 // evaluated with 50-digit floats (Boost.Multiprecision) by a different decomposition (a fan of
 // triangles from O, each intersected with the annulus). Slow: for tests and `validate-areas`.
 double cell_area_high_precision(const Cell_shape& cell);
+// The same of cell ∩ the half-planes (each wedge clipped by them in exact rationals).
+double cell_area_high_precision(const Cell_shape& cell, std::span<const Half_plane> clip);
 
 // Reference area of disk ∩ cell for validation: the wedge polygons in exact rationals, every
 // crossing of their edges and the circles (the annulus's and the disk's) from CGAL's
@@ -130,6 +145,18 @@ struct Area_validation_result {
 
 // Compares cell_area() with cell_area_high_precision() on every cell.
 Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells);
+
+// Cells clipped by half-planes (as a hopper's walls clip the density cells): random cells
+// (random_validation_cells) with one or two random half-planes whose lines cross the cell's
+// rectangle, among them the two walls of a random hopper (lower ends on y = 0, the angle in
+// (0, 90)), and degenerate lines along the rectangle's sides and through O.
+struct Clipped_cell {
+  Cell_shape cell;
+  std::vector<Half_plane> clip;
+};
+std::vector<Clipped_cell> random_clipped_cells(std::size_t count, std::uint64_t seed);
+// Compares cell_area(cell, clip) with cell_area_high_precision(cell, clip) on every case.
+Area_validation_result validate_clipped_cell_areas(const std::vector<Clipped_cell>& cases);
 
 // One disk against one cell.
 struct Disk_cell_case {

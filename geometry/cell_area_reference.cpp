@@ -152,13 +152,41 @@ bool is_empty_cell(const Cell_shape& cell) {
 
 }  // namespace
 
-double cell_area_high_precision(const Cell_shape& cell) {
+double cell_area_high_precision(const Cell_shape& cell) { return cell_area_high_precision(cell, {}); }
+
+namespace {
+
+// The part of a convex polygon (relative to O) where n . (v - a) >= 0, in exact rationals.
+std::vector<QP> clip_exact_half_plane(const std::vector<QP>& poly, const Half_plane& h, const Cell_shape& cell) {
+  const QP n{Q(h.nx), Q(h.ny)};
+  const Q c = n.x * (Q(h.ax) - Q(cell.ox)) + n.y * (Q(h.ay) - Q(cell.oy));
+  std::vector<QP> out;
+  const std::size_t m = poly.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const QP& a = poly[i];
+    const QP& b = poly[(i + 1) % m];
+    const Q sa = n.x * a.x + n.y * a.y - c, sb = n.x * b.x + n.y * b.y - c;
+    if (sa >= 0) out.push_back(a);
+    if ((sa > 0 && sb < 0) || (sa < 0 && sb > 0)) {
+      const Q t = sa / (sa - sb);
+      out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+double cell_area_high_precision(const Cell_shape& cell, std::span<const Half_plane> clip) {
   if (is_empty_cell(cell)) return 0.0;
   const Q r_in(std::max(0.0, cell.r_in));
   const bool has_outer = std::isfinite(cell.r_out);
   const Q r_out(has_outer ? cell.r_out : 0.0);
   Real area = 0;
-  for (const auto& poly : exact_cell_polygons(cell)) area += annulus_polygon_area_exact(poly, r_in, has_outer, r_out);
+  for (auto poly : exact_cell_polygons(cell)) {
+    for (const Half_plane& h : clip) poly = clip_exact_half_plane(poly, h, cell);
+    if (poly.size() >= 3) area += annulus_polygon_area_exact(poly, r_in, has_outer, r_out);
+  }
   return static_cast<double>(area);
 }
 
@@ -414,6 +442,73 @@ Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells)
     const double reference = cell_area_high_precision(cells[i]);
     const double difference = std::abs(area - reference);
     if (std::abs(reference) < 1e-40) {  // a zero-area cell: judged by absolute difference
+      result.max_absolute_difference_zero = std::max(result.max_absolute_difference_zero, difference);
+      continue;
+    }
+    const double relative = difference / std::abs(reference);
+    if (relative > worst) {
+      worst = relative;
+      result.max_relative_difference = relative;
+      result.worst_index = i;
+      result.worst_area = area;
+      result.worst_reference = reference;
+    }
+  }
+  return result;
+}
+
+std::vector<Clipped_cell> random_clipped_cells(std::size_t count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0x5deece66dULL);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto below = [&](int n) { return static_cast<int>(std::uniform_int_distribution<int>(0, n - 1)(rng)); };
+  const double deg = 3.14159265358979323846 / 180.0;
+  std::vector<Clipped_cell> cases;
+  const auto cells = random_validation_cells(count, seed);
+  for (const Cell_shape& c : cells) {
+    Clipped_cell k{c, {}};
+    switch (below(4)) {
+      case 0: {  // the walls of a hopper on the cell's rectangle (as core/walls.h builds them)
+        const double w = c.x_hi - c.x_lo, b = uniform(0.05, 0.9) * w, t = std::tan(uniform(1, 89) * deg);
+        const double xl = c.x_lo + uniform(0, w - b), xr = xl + b;
+        const double yl = (xl - c.x_lo) * t, run_r = c.x_hi - xr;
+        k.clip.push_back({xl, c.y_lo, yl, xl - c.x_lo});
+        k.clip.push_back({xr, c.y_lo, -run_r * t, run_r});
+        break;
+      }
+      case 1: {  // a degenerate line: along a side of the rectangle, or through O
+        const double a = below(2) == 0 ? 0.0 : 45.0 * below(8);
+        const double nx = std::cos(a * deg), ny = std::sin(a * deg);
+        if (below(2) == 0)
+          k.clip.push_back({c.ox, c.oy, nx, ny});
+        else
+          k.clip.push_back({c.x_lo, c.y_lo, 1.0, 0.0});
+        break;
+      }
+      default: {  // one or two random lines through points of the rectangle
+        const int lines = 1 + below(2);
+        for (int j = 0; j < lines; ++j) {
+          const double a = uniform(0, 360) * deg;
+          k.clip.push_back({uniform(c.x_lo, c.x_hi), uniform(c.y_lo, c.y_hi), std::cos(a), std::sin(a)});
+        }
+      }
+    }
+    cases.push_back(std::move(k));
+  }
+  return cases;
+}
+
+Area_validation_result validate_clipped_cell_areas(const std::vector<Clipped_cell>& cases) {
+  Area_validation_result result;
+  result.cells = cases.size();
+  double worst = -1.0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const double area = cell_area(cases[i].cell, cases[i].clip);
+    const double reference = cell_area_high_precision(cases[i].cell, cases[i].clip);
+    const double difference = std::abs(area - reference);
+    // A zero or near-zero area (a line along the cell's edge, or cutting off all but a
+    // sliver of rounding size): judged by the absolute difference, as a zero-area cell.
+    const double whole = std::abs(cell_area_high_precision(cases[i].cell));
+    if (std::abs(reference) <= 1e-12 * whole || std::abs(reference) < 1e-40) {
       result.max_absolute_difference_zero = std::max(result.max_absolute_difference_zero, difference);
       continue;
     }

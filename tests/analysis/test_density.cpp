@@ -93,6 +93,65 @@ TEST(DensityCells, ConeRingsAndSemicircleSectorsCoverTheirRegions) {
   EXPECT_NEAR(semi[3].area, pi * big * big / 36, 1e-12 * big * big);
 }
 
+// A hopper of width 10: 45-degree walls from the ends of the flat bottom (4, 6) up to
+// (0, 4) and (10, 4), two solid triangles of area 8; and an obstacle of radius 0.5 at
+// (5, 3), inside every family's region.
+Container clipped_container(bool obstacle = true) {
+  Container c;
+  c.width = 10;
+  c.aperture = 1.5;
+  c.wall_angle = 45;
+  c.hopper_outlet = 2;
+  if (obstacle) c.obstacles.push_back({5, 3, 0.5});
+  return c;
+}
+
+TEST(DensityCells, ClippedCellsOfAFamilySumToTheRegionInTheContainer) {
+  const Container c = clipped_container();
+  const double h = 8, hole = pi * 0.25;
+  for (const Density_family f : {Density_family::rings, Density_family::sectors}) {
+    const auto cells = make_density_cells(params_of(f, 0.7, 10), c, h);
+    EXPECT_NEAR(area_sum(cells), 10 * h - 16 - hole, 1e-11 * 10 * h);
+  }
+  // The column (4.25, 5.75) lies over the flat bottom: only the obstacle cuts it.
+  const auto column = make_density_cells(params_of(Density_family::column, 0.7, 10, 1.5), c, h);
+  EXPECT_NEAR(area_sum(column), 1.5 * h - hole, 1e-12 * h);
+  // The cone 60..120 of radius 5 about (5, 0): the walls miss it (their distance from O
+  // is 1 / sqrt 2 at 135 and 45 degrees), the obstacle lies in it.
+  const auto cone = make_density_cells(params_of(Density_family::cone_rings, 0.7), c, h);
+  EXPECT_NEAR(area_sum(cone), pi * 25 / 6 - hole, 1e-12 * 25);
+}
+
+TEST(DensityCells, ARingCutByA45DegreeWall) {
+  // The first ring of radius 2 about O = (5, 0), a half disk: each wall cuts off the part
+  // of it below the line x + y = 4 (the left one; the right one mirrors it). The line
+  // meets the circle at P = (4 - t, t), t = (sqrt 7 - 1) / 2; the part cut off is the
+  // sector of O from P's angle to 180 degrees less the triangle O, (4, 0), P.
+  const Container c = clipped_container(false);
+  const auto cells = make_density_cells(params_of(Density_family::rings, 2.0), c, 8);
+  const double t = (std::sqrt(7.0) - 1) / 2, theta_p = std::atan2(t, -1 - t);
+  const double cut = 0.5 * 4 * (pi - theta_p) - 0.5 * 1 * t;
+  EXPECT_NEAR(cells[0].area, 2 * pi - 2 * cut, 1e-14);
+  // The same cell in a box is the whole half disk, exactly as before.
+  Container box;
+  box.width = 10;
+  EXPECT_EQ(make_density_cells(params_of(Density_family::rings, 2.0), box, 8)[0].area,
+            silo::geo::cell_area(cells[0].shape));
+}
+
+TEST(DensityCells, TheFamiliesAreCentredOnAnOffCentreOutlet) {
+  Container c;
+  c.width = 10;
+  c.aperture = 1;
+  c.aperture_x = 3;
+  const auto rings = make_density_cells(params_of(Density_family::rings, 1.0), c, 8);
+  EXPECT_EQ(rings[0].shape.ox, 3.0);
+  EXPECT_NEAR(rings[0].area, 0.5 * pi, 1e-15);
+  const auto column = make_density_cells(params_of(Density_family::column, 1.0, 10, 1.0), c, 8);
+  EXPECT_EQ(column[0].shape.x_lo, 2.5);
+  EXPECT_EQ(column[0].shape.x_hi, 3.5);
+}
+
 TEST(DensityCells, BadParametersAreRejected) {
   Container c;
   c.width = width;

@@ -132,6 +132,9 @@ TEST_F(AnalyzeCli, ValidateAreasPrintsTheLargestDifference) {
   const auto json = nlohmann::json::parse(line);
   EXPECT_EQ(json.at("disk_cases").get<std::size_t>(), 200 + silo::geo::degenerate_disk_cases().size());
   EXPECT_LE(json.at("max_coverage_difference").get<double>(), 1e-12) << line;
+  // Cells clipped by half-planes (hopper walls): 2000 by default.
+  EXPECT_EQ(json.at("clipped_cells").get<std::size_t>(), 2000u);
+  EXPECT_LE(json.at("max_clipped_relative_difference").get<double>(), 1e-11) << line;
 }
 
 }  // namespace

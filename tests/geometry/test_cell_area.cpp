@@ -118,6 +118,31 @@ TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
   EXPECT_LE(result.max_absolute_difference_zero, 1e-12);
 }
 
+TEST(CellArea, ClippedByA45DegreeWall) {
+  // The wall x + y >= 4 (a hopper's left wall from (4, 0), normal (4, 4) as core/walls.h
+  // makes it): from the half disk of radius 3 about its lower end it keeps 0..135 degrees.
+  const std::vector<silo::geo::Half_plane> wall{{4, 0, 4, 4}};
+  EXPECT_NEAR(cell_area(make(4, 0, 0, 3, 0, 360, 0, 10, 0, 8), wall), 3.0 / 8 * pi * 9, 1e-14);
+  EXPECT_NEAR(cell_area(make(4, 0, 0, 3, 0, 90, 0, 10, 0, 8), wall), 0.25 * pi * 9, 1e-14);
+  // The square [2, 4] x [0, 2] loses the triangle below the wall: 4 - 2.
+  EXPECT_NEAR(cell_area(make(0, 0, 0, inf, 0, 360, 2, 4, 0, 2), wall), 2.0, 1e-15);
+  // Wholly inside the wall's side, or wholly outside.
+  EXPECT_EQ(cell_area(make(0, 0, 0, inf, 0, 360, 5, 6, 0, 2), wall), 2.0);
+  EXPECT_EQ(cell_area(make(0, 0, 0, inf, 0, 360, 0, 1, 0, 1), wall), 0.0);
+  // No half-planes: cell_area to the bit.
+  const auto c = make(12.39, 0, 3, 4, 20, 170, 0, 24.78, 0, 60);
+  EXPECT_EQ(cell_area(c, {}), cell_area(c));
+}
+
+TEST(CellArea, ClippedClosedFormMatchesHighPrecision) {
+  const auto cases = silo::geo::random_clipped_cells(3000, 20261225);
+  const auto result = silo::geo::validate_clipped_cell_areas(cases);
+  EXPECT_EQ(result.cells, 3000u);
+  EXPECT_LE(result.max_relative_difference, 1e-11)
+      << "worst cell " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
+  EXPECT_LE(result.max_absolute_difference_zero, 1e-11);
+}
+
 TEST(CellMembership, ACenterOnASharedRadiusIsInExactlyTheOuterRing) {
   const double w = 24.78;
   // (w/2 + 3, 4) is at distance exactly 5 from O = (w/2, 0)? Only if w/2 + 3 - w/2 == 3 exactly.
