@@ -1,9 +1,14 @@
 // silo deposit: random filling of N disks, then deposition (docs/protocol.md section 2).
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "apps/cli_util.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
+#include "core/error.h"
 #include "core/io/packing_io.h"
 #include "study/commands.h"
 
@@ -12,14 +17,34 @@ namespace {
 
 struct Deposit_args {
   study::Deposit_parameters parameters;
+  std::vector<std::string> obstacles;  // --obstacle X,Y,R, in order
   std::string out;
   bool quiet = false;
   Engine_flags engine;
 };
 
+// "X,Y,R": three finite numbers, else one line naming the flag and its value.
+Obstacle parse_obstacle(const std::string& text) {
+  Obstacle o;
+  double* fields[3] = {&o.x, &o.y, &o.radius};
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? text.find(',', at) : text.size();
+    const std::string field = end == std::string::npos ? std::string() : text.substr(at, end - at);
+    char* stop = nullptr;
+    *fields[k] = field.empty() ? 0.0 : std::strtod(field.c_str(), &stop);
+    if (field.empty() || stop != field.c_str() + field.size() || !std::isfinite(*fields[k]) ||
+        (k == 2 && text.find(',', at) != std::string::npos))
+      throw Error("--obstacle '" + text + "' must be X,Y,R: three finite numbers (the centre and the radius)");
+    at = end + 1;
+  }
+  return o;
+}
+
 void run_deposit(const Deposit_args& a) {
   study::Deposit_parameters parameters = a.parameters;
   parameters.engine = a.engine.settings;
+  for (const std::string& text : a.obstacles) parameters.obstacles.push_back(parse_obstacle(text));
   Progress bar("deposit", "disks stable", static_cast<double>(parameters.n), a.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const study::Deposit_outcome res =
@@ -52,12 +77,20 @@ void setup(CLI::App& cmd) {
   cmd.add_option("--fill-fraction", p.fill_fraction, "packing fraction of the random initial filling")
       ->capture_default_str();
   cmd.add_flag("--periodic", p.periodic, "periodic lateral boundaries (x wraps with period width)");
+  cmd.add_option("--wall-angle", p.wall_angle,
+                 "hopper: walls at DEG in [0, 90) above the horizontal from the ends of the flat bottom (0 = the box)");
+  cmd.add_option("--hopper-outlet", p.hopper_outlet,
+                 "hopper: width B of the flat bottom between the walls' feet, centred on the outlet (needs --wall-angle)");
+  cmd.add_option("--aperture-x", p.aperture_x, "centre of the outlet (and of the hopper's bottom); default width / 2");
+  cmd.add_option("--obstacle", a->obstacles, "a fixed obstacle disk X,Y,R (centre and radius); repeatable")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd.add_flag("--quiet", a->quiet, "no progress on stderr");
   a->engine.add_to(cmd);
   cmd.callback([a] { run_deposit(*a); });
 }
 
-Command_registration reg{"deposit", "Fill a box with N random disks and deposit them (pseudo-dynamics)", 10, setup};
+Command_registration reg{"deposit", "Fill a box (or a hopper, with obstacles) with N random disks and deposit them (pseudo-dynamics)", 10, setup};
 
 }  // namespace
 }  // namespace silo::app

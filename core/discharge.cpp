@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/container_checks.h"
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/random.h"
@@ -21,6 +22,11 @@ std::vector<int> disks_over_aperture(const Packing& p) {
 
 Discharge_result discharge(Packing& packing, double aperture, const Deposition_options& options) {
   validate_aperture(aperture, packing.container.width);
+  if (!packing.container.is_box()) {  // the outlet within the base and the hopper's bottom
+    Container open = packing.container;
+    open.aperture = aperture;
+    if (const std::string problem = container_problem(open); !problem.empty()) throw Error(problem);
+  }
   Discharge_result result;
   result.aperture = aperture;
   result.initial = packing.size();

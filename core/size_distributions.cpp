@@ -146,12 +146,21 @@ std::vector<double> filling_radii(const Filling_spec& spec, Rng& rng) {
   return radii;
 }
 
-Packing make_filling(const Filling_spec& spec) {
-  validate_filling(spec);
-  Rng rng(spec.seed, 1);
+Container filling_container(const Filling_spec& spec) {
   Container c;
   c.width = spec.width;
   c.periodic = spec.periodic;
+  c.wall_angle = spec.wall_angle;
+  c.hopper_outlet = spec.wall_angle > 0 ? spec.hopper_outlet : 0.0;
+  c.aperture_x = spec.aperture_x;
+  c.obstacles = spec.obstacles;
+  return c;
+}
+
+Packing make_filling(const Filling_spec& spec) {
+  validate_filling(spec);
+  Rng rng(spec.seed, 1);
+  const Container c = filling_container(spec);
   Filling_options fill;
   fill.packing_fraction = spec.fill_fraction;
   fill.clearance = 2 * spec.delta + 1e-6;

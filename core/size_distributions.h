@@ -9,6 +9,7 @@
 // std:: distributions. Every radius lies in the range of its distribution.
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,13 @@ struct Filling_spec {
   double fill_fraction = 0.3;
   double delta = 0.0062;  // the filling keeps a clearance of 2 delta between disks
   std::uint64_t seed = 1;
+  // The container beyond the box (docs/containers.md), copied into the filling's
+  // container: a hopper (wall_angle > 0, the flat bottom's width hopper_outlet),
+  // the outlet's centre (NaN: width / 2) and the fixed obstacles. Validated by the
+  // caller (container_problem, core/container_checks.h).
+  double wall_angle = 0.0, hopper_outlet = 0.0;
+  double aperture_x = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Obstacle> obstacles{};
 };
 
 // How the fields of a Filling_spec are named in messages: the command-line flags
@@ -76,6 +84,9 @@ double max_radius(const Filling_spec& spec);
 // 9 sigma around the mode (the density beyond is below 1e-17 of its peak).
 // Throws silo::Error if the distribution is invalid (validate_size_distribution).
 std::vector<double> filling_radii(const Filling_spec& spec, Rng& rng);
+
+// The container of the spec's filling (width, periodic, and the container beyond the box).
+Container filling_container(const Filling_spec& spec);
 
 // The random initial filling of the spec (stream 1 of its seed): radii from
 // filling_radii, placed by random_filling; supports empty. Throws silo::Error

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string_view>
 
+#include "core/container_checks.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/random.h"
@@ -83,6 +84,25 @@ Filling_spec checked_filling_spec(const Deposit_parameters& a, Parameter_style s
                             name("radius2"),    name("fraction2"), name("radius_min"),
                             name("radius_max"), name("sigma"),     name("fill_fraction")};
   validate_filling(spec, names);
+  // The container beyond the box: a hopper needs its bottom and back; the one check of a container.
+  if ((a.wall_angle > 0) != (a.hopper_outlet != 0) && std::isfinite(a.wall_angle) && a.wall_angle >= 0 &&
+      a.wall_angle < 90)
+    throw Error(a.wall_angle > 0 ? name("wall_angle") + " " + format_number(a.wall_angle) + " needs " +
+                                       name("hopper_outlet") + " (the width of the hopper's flat bottom)"
+                                 : name("hopper_outlet") + " " + format_number(a.hopper_outlet) + " needs " +
+                                       name("wall_angle") + " > 0 (a hopper)");
+  spec.wall_angle = a.wall_angle;
+  spec.hopper_outlet = a.hopper_outlet;
+  spec.aperture_x = a.aperture_x;
+  spec.obstacles = a.obstacles;
+  const Container c = filling_container(spec);
+  Container_names cn{name("wall_angle"), name("hopper_outlet"), name("aperture_x"), name("aperture"), {}};
+  cn.obstacle = [&](std::size_t k) {
+    const Obstacle& o = a.obstacles[k];
+    const std::string xyr = format_number(o.x) + "," + format_number(o.y) + "," + format_number(o.radius);
+    return style == Parameter_style::flag ? "--obstacle " + xyr : "obstacles[" + std::to_string(k) + "] = " + xyr;
+  };
+  if (const std::string problem = container_problem(c, cn); !problem.empty()) throw Error(problem);
   return spec;
 }
 
@@ -283,12 +303,29 @@ Tap_series_stats tap_series(Packing& p, const Tap_parameters& parameters, const 
 }
 
 Discharge_result discharge_deposit(Packing& p, double aperture, const Deposition_options& options,
-                                   const std::string& source, Parameter_style style) {
+                                   const std::string& source, Parameter_style style, double aperture_x) {
   try {
     validate_aperture(aperture, p.container.width);
   } catch (const Error& e) {
     throw Error((style == Parameter_style::flag ? "--" : "") + std::string(e.what()) + " of " + source);
   }
+  if (!std::isnan(aperture_x)) {
+    const std::string given = parameter_name("aperture_x", style) + " " + format_number(aperture_x);
+    if (!std::isfinite(aperture_x)) throw Error(given + " must be a finite number");
+    if (p.container.has_hopper() && aperture_x != p.container.center_x())
+      throw Error(given + " moves the outlet off the centre " + format_double(p.container.center_x()) +
+                  " of the hopper's flat bottom in " + source + " (a hopper's outlet is centred on its bottom)");
+  }
+  Container open = p.container;
+  open.aperture = aperture;
+  if (!std::isnan(aperture_x)) open.aperture_x = aperture_x;
+  if (!open.is_box()) {
+    const Container_names cn{"wall_angle", "hopper_outlet", parameter_name("aperture_x", style),
+                             parameter_name("aperture", style), {}};
+    if (const std::string problem = container_problem(open, cn); !problem.empty())
+      throw Error(problem + " (" + source + ")");
+  }
+  if (!p.container.has_hopper()) p.container.aperture_x = open.aperture_x;  // a hopper's stays (its centre)
   Discharge_result result = discharge(p, aperture, options);
   record_discharge(p, result, options.seed);
   return result;

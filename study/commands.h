@@ -10,8 +10,10 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/deposition.h"
 #include "core/discharge.h"
@@ -54,6 +56,12 @@ struct Deposit_parameters {
   bool periodic = false;
   std::uint64_t seed = 1;
   Engine_settings engine;
+  // The container beyond the box (docs/containers.md): a hopper (wall_angle > 0
+  // needs hopper_outlet, the flat bottom's width), the outlet's centre (NaN:
+  // width / 2; the hopper is centred on it) and fixed obstacles.
+  double wall_angle = 0, hopper_outlet = 0;
+  double aperture_x = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Obstacle> obstacles;
 };
 
 struct Deposit_outcome {
@@ -62,7 +70,8 @@ struct Deposit_outcome {
 };
 
 // Checks every parameter (and their combinations: --radius2 needs bidisperse,
-// the largest disk must fit between the walls, ...), fills the container with
+// the largest disk must fit between the walls, the container is valid with
+// container_problem, --hopper-outlet needs --wall-angle and back, ...), fills the container with
 // make_filling and deposits it; the packing carries the header keys seed,
 // delta and fill_fraction. `progress` is the engine's progress callback (it may
 // throw to abandon the deposit).
@@ -142,11 +151,15 @@ Tap_series_stats tap_series(Packing& packing, const Tap_parameters& parameters, 
                             const std::function<void(std::int64_t, const Tap_stats&)>& after_tap = {});
 
 // Checks 0 < aperture < width of the packing (the message names the parameter
-// and `source`), discharges it (core/discharge.h) with `options` and records the
+// and `source`); sets the outlet's centre to aperture_x unless NaN (a hopper's
+// outlet is centred on its bottom: another centre is refused); checks the
+// container with the aperture open (container_problem: the outlet within the
+// base and the hopper's bottom), discharges it (core/discharge.h) with `options` and records the
 // header keys of a discharge (record_discharge, with the seed of `options`: removed=,
 // clogged=, initial=, discharge_seed=, removed_ids=; the viewer matches disks
 // before and after through removed_ids).
 Discharge_result discharge_deposit(Packing& packing, double aperture, const Deposition_options& options,
-                                   const std::string& source, Parameter_style style);
+                                   const std::string& source, Parameter_style style,
+                                   double aperture_x = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace silo::study
