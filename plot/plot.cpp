@@ -481,6 +481,10 @@ void draw_plot(cairo_t* cr, const Plot& plot) {
     }
   for (const auto& h : plot.hlines) ys.push_back(h.y);
   set_range(ax, xs, false);
+  if (!plot.xcategories.empty()) {  // every category in view, half a step beyond the ends
+    ax.lo = -0.5;
+    ax.hi = static_cast<double>(plot.xcategories.size()) - 0.5;
+  }
   set_range(ay, ys, has_bars);
 
   // Layout: measure tick labels for the left margin, then place the axes.
@@ -498,6 +502,15 @@ void draw_plot(cairo_t* cr, const Plot& plot) {
   // Fewer x ticks until their labels leave gaps between them.
   for (int target = std::clamp(static_cast<int>((ax.px_hi - ax.px_lo) / 80), 3, 10); target >= 2; --target) {
     set_ticks(ax, target, plot.integer_xticks);
+    if (!plot.xcategories.empty()) {
+      ax.ticks.clear();
+      ax.labels.clear();
+      for (std::size_t k = 0; k < plot.xcategories.size(); ++k) {
+        ax.ticks.push_back(static_cast<double>(k));
+        ax.labels.push_back({plot.xcategories[k], ""});
+      }
+      break;
+    }
     double widest = 0;
     for (const auto& l : ax.labels) widest = std::max(widest, label_width(cr, l, tick_size));
     double min_gap = std::numeric_limits<double>::infinity();

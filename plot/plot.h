@@ -56,6 +56,7 @@ struct Plot {
   std::vector<Reference_line> hlines;
   bool logx = false, logy = false;
   bool integer_xticks = false;    // x ticks at whole numbers only (e.g. sizes, counts)
+  std::vector<std::string> xcategories;  // a categorical x axis: x = 0, 1, ... labelled with these
   int width = 900, height = 600;  // pixels of the PNG (points of the SVG)
 };
 

@@ -234,7 +234,11 @@ Scene_value read_value(const Scene_reader& in, const Scene_key& key, const toml:
 }
 
 // Every key of the schema read from `root` into `s`, table by table in schema order.
-void read_scene(const Scene_reader& in, const toml::table& root, Scene& s, Spellings& spelled) {
+// For a sweep point, `set_by_point` lists the keys its values set: a key of the base
+// scene (any other) that the point's values leave unused is dropped (a gaussian base's
+// sigma at a bidisperse point), while an unused key the point sets is an error.
+void read_scene(const Scene_reader& in, const toml::table& root, Scene& s, Spellings& spelled,
+                const std::vector<std::string>* set_by_point = nullptr) {
   std::vector<std::string_view> tables;
   for (const Scene_section& sec : scene_sections()) tables.push_back(sec.name);
   in.require_known_keys(root, "", tables);
@@ -256,6 +260,11 @@ void read_scene(const Scene_reader& in, const toml::table& root, Scene& s, Spell
       }
       if (key.not_used) {
         const std::string why = key.not_used(s);
+        if (!why.empty() && set_by_point &&
+            std::find(set_by_point->begin(), set_by_point->end(), key.dotted()) == set_by_point->end()) {
+          if (key.absent) key.absent(s);
+          continue;
+        }
         if (!why.empty()) in.fail("key '" + key.dotted() + "' is not used by " + why);
       }
       std::string target = key.dotted();
@@ -399,6 +408,52 @@ std::string folder_safe(std::string text) {
 
 }  // namespace
 
+namespace {
+
+// The scene key a sweep names, or a one-line error starting `where` ("sweep[0].key =",
+// "sweep[0].points[1]:").
+const Scene_key& sweep_key(const Scene_reader& in, const std::string& where, const std::string& dotted) {
+  const auto dot = dotted.find('.');
+  const Scene_key* key = dot == std::string::npos ? nullptr
+                                                  : find_scene_key(std::string_view(dotted).substr(0, dot),
+                                                                   std::string_view(dotted).substr(dot + 1));
+  if (!key) in.fail(where + " \"" + one_line(dotted) + "\" is not a scene key (silo run --list-keys lists them)");
+  if (dotted == "run.name" || dotted == "run.threads")
+    in.fail(where + " \"" + dotted + "\" cannot be swept (a point's name is its label; threads are the run's)");
+  return *key;
+}
+
+// One value of a sweep table: the keys it sets and their nodes.
+struct Sweep_value {
+  std::vector<const Scene_key*> keys;
+  std::vector<const toml::node*> nodes;
+};
+
+// The settings of one inline table of `points`: "section.name" = value (quoted), or
+// section.name = value / section = {name = value} (nested), and an optional label.
+void flatten_point(const Scene_reader& in, const std::string& where, const toml::table& t, const std::string& prefix,
+                   Sweep_value& value, std::string& label) {
+  for (const auto& [k, node] : t) {
+    const std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (name == "label") {
+      label = in.string(node, where + ".label");
+      if (label.empty()) in.fail(where + ".label must not be empty");
+      continue;
+    }
+    if (const toml::table* sub = node.as_table(); sub && prefix.empty()) {
+      flatten_point(in, where, *sub, name, value, label);
+      continue;
+    }
+    const Scene_key& key = sweep_key(in, where + ":", name);
+    if (std::find(value.keys.begin(), value.keys.end(), &key) != value.keys.end())
+      in.fail(where + ": \"" + name + "\" is set twice");
+    value.keys.push_back(&key);
+    value.nodes.push_back(&node);
+  }
+}
+
+}  // namespace
+
 std::optional<Sweep> parse_sweep(std::string_view text, const std::string& source, const std::string& default_name) {
   toml::table root = parse_toml(text, source);
   const toml::node* node = root.get("sweep");
@@ -406,47 +461,104 @@ std::optional<Sweep> parse_sweep(std::string_view text, const std::string& sourc
   const Scene_reader in(source);
   const toml::array* tables = node->as_array();
   if (!tables || tables->empty() || !tables->is_array_of_tables())
-    in.fail("sweep must be [[sweep]] tables, each with key = \"section.name\" and values = [...]");
+    in.fail("sweep must be [[sweep]] tables, each with key = \"section.name\" and values = [...], or points = [{...}]");
   Sweep sweep;
-  std::vector<const Scene_key*> keys;
-  std::vector<std::vector<const toml::node*>> values;
+  std::vector<const Scene_key*> swept;          // every key any table sets
+  std::vector<std::vector<Sweep_value>> values;  // per table, per value
   for (std::size_t i = 0; i < tables->size(); ++i) {
     const toml::table& t = *tables->get(i)->as_table();
     const std::string where = "sweep[" + std::to_string(i) + "]";
-    in.require_known_keys(t, where, {"key", "values"});
+    in.require_known_keys(t, where, {"key", "values", "points"});
     const toml::node* k = t.get("key");
     const toml::node* v = t.get("values");
-    if (!k) in.fail("missing key '" + where + ".key'");
-    if (!v) in.fail("missing key '" + where + ".values'");
-    const std::string dotted = in.string(*k, where + ".key");
-    const auto dot = dotted.find('.');
-    const Scene_key* key = dot == std::string::npos
-                               ? nullptr
-                               : find_scene_key(std::string_view(dotted).substr(0, dot),
-                                                std::string_view(dotted).substr(dot + 1));
-    if (!key)
-      in.fail(where + ".key = \"" + one_line(dotted) + "\" is not a scene key (silo run --list-keys lists them)");
-    if (dotted == "run.name" || dotted == "run.threads")
-      in.fail(where + ".key = \"" + dotted + "\" cannot be swept (a point's name is its label; threads are the run's)");
-    for (const Scene_key* other : keys)
-      if (other == key) in.fail(where + ".key = \"" + dotted + "\" is swept twice");
-    const toml::array* list = v->as_array();
-    if (!list || list->empty()) in.fail(where + ".values must be a non-empty array of the key's values");
+    const toml::node* pts = t.get("points");
+    if (pts && (k || v)) in.fail(where + " has points = [...] and key/values: give one of the two");
     Sweep_axis axis;
-    axis.key = dotted;
-    std::vector<const toml::node*> nodes;
-    for (std::size_t j = 0; j < list->size(); ++j) {
-      const toml::node& value = *list->get(j);
-      const std::string value_text = sweep_value_text(value);
-      if (std::find(axis.values.begin(), axis.values.end(), value_text) != axis.values.end())
-        in.fail(where + ".values[" + std::to_string(j) + "] = " + one_line(value_text) + " is listed twice");
-      axis.values.push_back(value_text);
-      axis.numbers.push_back(value.is_number() ? value.value<double>().value_or(0.0)
-                                               : std::numeric_limits<double>::quiet_NaN());
-      nodes.push_back(&value);
+    std::vector<Sweep_value> table_values;
+    std::vector<const Scene_key*> table_keys;
+    if (!pts) {
+      if (!k) in.fail("missing key '" + where + ".key'");
+      if (!v) in.fail("missing key '" + where + ".values'");
+      axis.key = in.string(*k, where + ".key");
+      const Scene_key& key = sweep_key(in, where + ".key =", axis.key);
+      table_keys.push_back(&key);
+      const toml::array* list = v->as_array();
+      if (!list || list->empty()) in.fail(where + ".values must be a non-empty array of the key's values");
+      for (std::size_t j = 0; j < list->size(); ++j) {
+        const toml::node& value = *list->get(j);
+        const std::string value_text = sweep_value_text(value);
+        if (std::find(axis.values.begin(), axis.values.end(), value_text) != axis.values.end())
+          in.fail(where + ".values[" + std::to_string(j) + "] = " + one_line(value_text) + " is listed twice");
+        axis.values.push_back(value_text);
+        table_values.push_back({{&key}, {&value}});
+      }
+    } else {
+      const toml::array* list = pts->as_array();
+      if (!list || list->empty() || !list->is_array_of_tables())
+        in.fail(where + ".points must be a non-empty array of inline tables {\"section.name\" = value, ...}");
+      std::vector<std::string> canonical;  // each point's settings, sorted: no point twice
+      for (std::size_t j = 0; j < list->size(); ++j) {
+        const std::string pwhere = where + ".points[" + std::to_string(j) + "]";
+        Sweep_value value;
+        std::string label;
+        flatten_point(in, pwhere, *list->get(j)->as_table(), "", value, label);
+        if (value.keys.empty()) in.fail(pwhere + " sets no key");
+        {  // toml++ keeps a table's keys sorted: back to the file's order
+          std::vector<std::size_t> order(value.keys.size());
+          for (std::size_t s = 0; s < order.size(); ++s) order[s] = s;
+          auto position = [&](std::size_t s) {
+            const toml::source_position b = value.nodes[s]->source().begin;
+            return std::pair(b.line, b.column);
+          };
+          std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return position(x) < position(y); });
+          Sweep_value sorted;
+          for (const std::size_t s : order) {
+            sorted.keys.push_back(value.keys[s]);
+            sorted.nodes.push_back(value.nodes[s]);
+          }
+          value = std::move(sorted);
+        }
+        std::vector<std::string> parts;
+        std::string automatic;
+        for (std::size_t s = 0; s < value.keys.size(); ++s) {
+          const std::string vt = sweep_value_text(*value.nodes[s]);
+          parts.push_back(value.keys[s]->dotted() + "=" + vt);
+          automatic += (s ? "_" : "") + std::string(value.keys[s]->name) + "=" + vt;
+          if (std::find(table_keys.begin(), table_keys.end(), value.keys[s]) == table_keys.end())
+            table_keys.push_back(value.keys[s]);
+        }
+        std::sort(parts.begin(), parts.end());
+        std::string joined;
+        for (const auto& part : parts) joined += part + "\n";
+        if (std::find(canonical.begin(), canonical.end(), joined) != canonical.end())
+          in.fail(pwhere + " sets the same values as another point");
+        canonical.push_back(joined);
+        if (label.empty()) label = automatic;
+        if (std::find(axis.values.begin(), axis.values.end(), label) != axis.values.end())
+          in.fail(pwhere + ": label " + one_line(label) + " is that of another point");
+        axis.values.push_back(label);
+        table_values.push_back(std::move(value));
+      }
     }
-    keys.push_back(key);
-    values.push_back(std::move(nodes));
+    for (const Scene_key* key : table_keys) {
+      if (std::find(swept.begin(), swept.end(), key) != swept.end())
+        in.fail(where + (pts ? ": \"" : ".key = \"") + key->dotted() + "\" is swept twice");
+      swept.push_back(key);
+    }
+    // Per value its settings; a number for each value when every value sets one and the same key to a number.
+    bool one_number = true;
+    for (const Sweep_value& value : table_values) {
+      std::vector<Sweep_setting> settings;
+      for (std::size_t s = 0; s < value.keys.size(); ++s)
+        settings.push_back({value.keys[s]->dotted(), sweep_value_text(*value.nodes[s]),
+                            value.nodes[s]->is_number() ? value.nodes[s]->value<double>().value_or(0.0)
+                                                        : std::numeric_limits<double>::quiet_NaN()});
+      one_number = one_number && settings.size() == 1 && settings[0].key == table_values[0].keys[0]->dotted();
+      axis.settings.push_back(std::move(settings));
+    }
+    for (const auto& settings : axis.settings)
+      axis.numbers.push_back(one_number ? settings[0].number : std::numeric_limits<double>::quiet_NaN());
+    values.push_back(std::move(table_values));
     sweep.axes.push_back(std::move(axis));
   }
   toml::table base = root;
@@ -458,18 +570,24 @@ std::optional<Sweep> parse_sweep(std::string_view text, const std::string& sourc
     read_scene(bin, base, s, spelled);
     sweep.name = s.run.name.empty() ? default_name : s.run.name;
   }
-  std::vector<std::size_t> at(keys.size(), 0);
+  std::vector<std::size_t> at(values.size(), 0);
   for (bool more = true; more;) {
     toml::table point = base;
     std::string what, label;
-    for (std::size_t a = 0; a < keys.size(); ++a) {
-      const Scene_key& key = *keys[a];
-      const std::string section(key.section), name(key.name);
-      if (!point.contains(section)) point.insert(section, toml::table{});
-      if (toml::table* sec = point.get(section)->as_table())
-        values[a][at[a]]->visit([&](const auto& v) { sec->insert_or_assign(name, v); });
-      what += (a ? ", " : "") + sweep.axes[a].key + " = " + one_line(sweep.axes[a].values[at[a]]);
-      label += (a ? "_" : "") + name + "=" + sweep.axes[a].values[at[a]];
+    std::vector<std::string> set_here;  // the keys this point's values set
+    for (std::size_t a = 0; a < values.size(); ++a) {
+      const Sweep_value& value = values[a][at[a]];
+      for (std::size_t s = 0; s < value.keys.size(); ++s) {
+        const Scene_key& key = *value.keys[s];
+        const std::string section(key.section), name(key.name);
+        if (!point.contains(section)) point.insert(section, toml::table{});
+        if (toml::table* sec = point.get(section)->as_table())
+          value.nodes[s]->visit([&](const auto& v) { sec->insert_or_assign(name, v); });
+        what += (what.empty() ? "" : ", ") + key.dotted() + " = " + one_line(sweep_value_text(*value.nodes[s]));
+        set_here.push_back(key.dotted());
+      }
+      const Sweep_axis& axis = sweep.axes[a];
+      label += (a ? "_" : "") + (axis.points_table() ? "" : std::string(value.keys[0]->name) + "=") + axis.values[at[a]];
     }
     const std::string point_source = source + " (sweep point " + what + ")";
     const Scene_reader pin(point_source);
@@ -477,7 +595,7 @@ std::optional<Sweep> parse_sweep(std::string_view text, const std::string& sourc
     p.label = folder_safe(label);
     p.values = at;
     Spellings spelled;
-    read_scene(pin, point, p.scene, spelled);
+    read_scene(pin, point, p.scene, spelled, &set_here);
     p.scene.run.name = p.label;
     validate_and_record(p.scene, pin.source(), spelled);
     for (const Sweep_point& q : sweep.points)
@@ -485,7 +603,7 @@ std::optional<Sweep> parse_sweep(std::string_view text, const std::string& sourc
     sweep.points.push_back(std::move(p));
     // The next point: the last table's values turn fastest.
     more = false;
-    for (std::size_t a = keys.size(); a-- > 0;) {
+    for (std::size_t a = values.size(); a-- > 0;) {
       if (++at[a] < values[a].size()) {
         more = true;
         break;

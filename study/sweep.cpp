@@ -98,12 +98,18 @@ double axis_x(const Sweep& sweep, const Sweep_point& p) {
 }
 
 // A swept value in sweep.json: a number as a number (an integer as one), anything else as its text.
-nlohmann::json json_value(const Sweep_axis& a, std::size_t k) {
-  const double v = a.numbers[k];
-  if (!std::isfinite(v)) return a.values[k];
-  if (a.values[k].find_first_of(".eEn") == std::string::npos && std::abs(v) < 9e15)
-    return static_cast<std::int64_t>(v);
-  return v;
+nlohmann::json json_value(const Sweep_setting& v) {
+  if (!std::isfinite(v.number)) return v.text;
+  if (v.text.find_first_of(".eEn") == std::string::npos && std::abs(v.number) < 9e15)
+    return static_cast<std::int64_t>(v.number);
+  return v.number;
+}
+
+// The keys a value of a table sets, key to value.
+nlohmann::json settings_json(const std::vector<Sweep_setting>& settings) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Sweep_setting& v : settings) j[v.key] = json_value(v);
+  return j;
 }
 
 nlohmann::json measure_json(const Sweep_measure& m) {
@@ -132,7 +138,8 @@ const Quantity quantities[] = {
 std::string other_axes(const Sweep& sweep, const Sweep_point& p) {
   std::string s;
   for (std::size_t a = 1; a < sweep.axes.size(); ++a)
-    s += (s.empty() ? "" : ", ") + sweep.axes[a].key + " = " + sweep.axes[a].values[p.values[a]];
+    s += (s.empty() ? "" : ", ") + (sweep.axes[a].points_table() ? "" : sweep.axes[a].key + " = ") +
+         sweep.axes[a].values[p.values[a]];
   return s;
 }
 
@@ -148,8 +155,17 @@ void write_sweep_outputs(const Sweep& sweep, const fs::path& out, bool figures) 
   j["axes"] = nlohmann::json::array();
   for (const Sweep_axis& a : sweep.axes) {
     nlohmann::json values = nlohmann::json::array();
-    for (std::size_t k = 0; k < a.values.size(); ++k) values.push_back(json_value(a, k));
-    j["axes"].push_back({{"key", a.key}, {"values", values}});
+    if (!a.points_table()) {
+      for (const auto& settings : a.settings) values.push_back(json_value(settings.front()));
+      j["axes"].push_back({{"key", a.key}, {"values", values}});
+      continue;
+    }
+    nlohmann::json points = nlohmann::json::array();
+    for (std::size_t k = 0; k < a.values.size(); ++k) {
+      values.push_back(a.values[k]);
+      points.push_back(settings_json(a.settings[k]));
+    }
+    j["axes"].push_back({{"keys", a.keys()}, {"values", values}, {"points", points}});
   }
   j["points"] = nlohmann::json::array();
   for (std::size_t p = 0; p < n; ++p) {
@@ -158,8 +174,7 @@ void write_sweep_outputs(const Sweep& sweep, const fs::path& out, bool figures) 
     jp["label"] = pt.label;
     jp["folder"] = (fs::path("points") / pt.label).generic_string();
     nlohmann::json values = nlohmann::json::object();
-    for (std::size_t a = 0; a < sweep.axes.size(); ++a)
-      values[sweep.axes[a].key] = json_value(sweep.axes[a], pt.values[a]);
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) values.update(settings_json(sweep.axes[a].settings[pt.values[a]]));
     jp["values"] = values;
     jp["results"] = nlohmann::json::array();
     for (const Sweep_row& r : rows[p]) {
@@ -180,7 +195,8 @@ void write_sweep_outputs(const Sweep& sweep, const fs::path& out, bool figures) 
     for (const Quantity& q : quantities) {
       plot::Plot plot;
       plot.title = q.title;
-      plot.xlabel = first.numeric() ? first.key : first.key + " (value number)";
+      plot.xlabel = first.numeric() || !first.points_table() ? first.title() : "point";
+      if (!first.numeric()) plot.xcategories = first.values;
       plot.ylabel = q.ylabel;
       std::vector<std::string> names;
       for (std::size_t p = 0; p < n; ++p) {
@@ -194,6 +210,7 @@ void write_sweep_outputs(const Sweep& sweep, const fs::path& out, bool figures) 
             names.push_back(name);
             plot.series.push_back({});
             plot.series.back().label = name;
+            plot.series.back().lines = first.numeric();  // no lines between categories
             it = names.end() - 1;
           }
           plot::Series& s = plot.series[static_cast<std::size_t>(it - names.begin())];
@@ -218,10 +235,10 @@ void write_sweep_outputs(const Sweep& sweep, const fs::path& out, bool figures) 
     << " (sweep)</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
        "td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}img{max-width:48%}</style></head><body>\n"
     << "<h1>" << html_escape(sweep.name) << ": sweep of ";
-  for (std::size_t a = 0; a < sweep.axes.size(); ++a) h << (a ? " &times; " : "") << html_escape(sweep.axes[a].key);
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) h << (a ? " &times; " : "") << html_escape(sweep.axes[a].title());
   h << "</h1>\n<p>" << n << " points, each a study of its own (its report linked); errors are standard errors"
     << " of the mean, corrected for the chains' correlation. sweep.json holds these numbers.</p>\n<table><tr><th>point</th>";
-  for (const Sweep_axis& a : sweep.axes) h << "<th>" << html_escape(a.key) << "</th>";
+  for (const Sweep_axis& a : sweep.axes) h << "<th>" << html_escape(a.title()) << "</th>";
   h << "<th>A</th><th>D</th><th>phi_bulk</th><th>mean avalanche</th><th>fraction in arches</th>"
        "<th>rarefied depth</th><th>rarefied extent (d)</th></tr>\n";
   auto cell = [&](const Sweep_measure& m) {
@@ -250,6 +267,21 @@ void write_sweep_outputs(const Sweep& sweep, const fs::path& out, bool figures) 
 
 bool Sweep_axis::numeric() const {
   return std::all_of(numbers.begin(), numbers.end(), [](double v) { return std::isfinite(v); });
+}
+
+std::vector<std::string> Sweep_axis::keys() const {
+  std::vector<std::string> out;
+  for (const auto& value : settings)
+    for (const Sweep_setting& v : value)
+      if (std::find(out.begin(), out.end(), v.key) == out.end()) out.push_back(v.key);
+  return out;
+}
+
+std::string Sweep_axis::title() const {
+  if (!points_table()) return key;
+  std::string t;
+  for (const std::string& k : keys()) t += (t.empty() ? "" : ", ") + k;
+  return t;
 }
 
 fs::path sweep_point_folder(const fs::path& out, const Sweep_point& point) { return out / "points" / point.label; }

@@ -17,15 +17,32 @@
 
 namespace silo::study {
 
+// One key set by a sweep value: "section.name" and the value's text ("0.05",
+// "bidisperse") and number (NaN for a string, boolean or array).
+struct Sweep_setting {
+  std::string key, text;
+  double number = 0;
+};
+
+// One [[sweep]] table: `key` and `values` (one key per value), or `points` (each
+// value an inline table setting one or several keys, e.g. a bidisperse point beside
+// gaussian sigma points).
 struct Sweep_axis {
-  std::string key;                  // "section.name", as the [[sweep]] table gives it
-  std::vector<std::string> values;  // each value's text, as in labels and sweep.json ("0.05", "bidisperse")
-  std::vector<double> numbers;      // each value as a number (NaN for a string, boolean or array)
+  std::string key;                  // "section.name" of a key table; empty for a points table
+  std::vector<std::string> values;  // each value's text, as in labels and sweep.json ("0.05", "bidisperse");
+                                    // a point's label for a points table
+  std::vector<double> numbers;      // each value as a number (NaN for a string, boolean or array, and for a
+                                    // point unless every point sets the same one key to a number)
+  std::vector<std::vector<Sweep_setting>> settings;  // per value, the keys it sets, in the file's order
   bool numeric() const;             // every value is a number
+  bool points_table() const { return key.empty(); }
+  std::vector<std::string> keys() const;  // every key the table sets, in order of first appearance
+  std::string title() const;              // the key, or the points' keys joined by ", "
 };
 
 struct Sweep_point {
-  std::string label;                // the folder name: "sigma=0.05", axes joined by "_"
+  std::string label;                // the folder name: "sigma=0.05" (a key table's name=value, a points
+                                    // table's point label), the axes' parts joined by "_"
   std::vector<std::size_t> values;  // per axis, the index of this point's value
   Scene scene;                      // the base scene with these values, validated
 };

@@ -78,6 +78,46 @@ TEST(SweepCli, TwoPointsGiveTheirStudiesTheComparisonAndThePage) {
   fs::remove_all(dir);
 }
 
+TEST(SweepCli, PointsSettingSeveralKeysGoToSweepJsonAndACategoricalAxis) {
+  const auto dir = test::temp_dir("sweep-points");
+  const fs::path scene = dir / "points.toml";
+  // The tiny scene as a gaussian bed; one point mono, one bidisperse (the base's gaussian keys
+  // dropped there), one gaussian with another sigma.
+  std::string text = tiny_text();
+  text.replace(text.find("count = 40"), 10,
+               "count = 40\ndistribution = \"gaussian\"\nmean = 0.5\nsigma = 0.05\nradius_min = 0.4\nradius_max = 0.6");
+  write(scene, text + "\n[[sweep]]\npoints = [{\"particles.distribution\" = \"mono\", label = \"sigma=0\"},\n"
+                      "  {\"particles.sigma\" = 0.1},\n"
+                      "  {particles = {distribution = \"bidisperse\", radius = 0.45, radius2 = 0.55, fraction2 = 0.5}, "
+                      "label = \"bidisperse\"}]\n");
+  const fs::path out = dir / "out";
+  const auto r = test::run_silo("run " + scene.string() + " --out " + out.string() + " --threads 2 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto sweep = nlohmann::json::parse(test::slurp(out / "sweep.json"));
+  const auto& axis = sweep["axes"][0];
+  EXPECT_FALSE(axis.contains("key"));
+  EXPECT_EQ(axis["keys"], nlohmann::json::parse(R"(["particles.distribution", "particles.sigma", "particles.radius",
+                                                   "particles.radius2", "particles.fraction2"])"));
+  EXPECT_EQ(axis["values"], nlohmann::json::parse(R"(["sigma=0", "sigma=0.1", "bidisperse"])"));
+  EXPECT_EQ(axis["points"][2]["particles.radius2"].get<double>(), 0.55);
+  ASSERT_EQ(sweep["points"].size(), 3u);
+  const auto& bi = sweep["points"][2];
+  EXPECT_EQ(bi["label"], "bidisperse");
+  EXPECT_EQ(bi["values"]["particles.distribution"], "bidisperse");
+  EXPECT_EQ(bi["values"]["particles.fraction2"].get<double>(), 0.5);
+  EXPECT_EQ(sweep["points"][1]["values"], nlohmann::json::parse(R"({"particles.sigma": 0.1})"));
+  // Each point's effective scene is its own: the bidisperse point has no gaussian key left.
+  const std::string bi_scene = test::slurp(out / "points" / "bidisperse" / "scene.toml");
+  EXPECT_NE(bi_scene.find("distribution = \"bidisperse\""), std::string::npos) << bi_scene;
+  EXPECT_EQ(bi_scene.find("sigma"), std::string::npos) << bi_scene;
+  EXPECT_NE(test::slurp(out / "points" / "sigma=0.1" / "scene.toml").find("sigma = 0.1"), std::string::npos);
+  // The figures against the points' labels (a categorical axis), one tick label each.
+  const std::string svg = test::slurp(out / "figures" / "sweep_phi_bulk.svg");
+  EXPECT_GT(svg.size(), 1000u);
+  EXPECT_NE(test::slurp(out / "index.html").find("<td>bidisperse</td>"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(SweepCli, ABadPointIsRefusedBeforeAnyOutput) {
   const auto dir = test::temp_dir("sweep-bad");
   const fs::path scene = dir / "bad.toml";

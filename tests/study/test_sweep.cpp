@@ -105,5 +105,121 @@ TEST(Sweep, EveryPointIsValidatedAndItsErrorNamesTheKeyAndThePoint) {
   }
 }
 
+TEST(Sweep, PointsTablesSetSeveralKeysAtOnce) {
+  const std::string gaussian = R"(
+[particles]
+count = 40
+distribution = "gaussian"
+mean = 0.5
+sigma = 0.05
+radius_min = 0.3
+radius_max = 0.7
+[tapping]
+amplitudes = [1.5]
+equilibration_taps = 2
+production_taps = 4
+save_every = 2
+[[sweep]]
+points = [
+  { "particles.sigma" = 0.1 },
+  { particles.sigma = 0.2, label = "wide" },
+  { particles = { distribution = "bidisperse", radius = 0.4, radius2 = 0.6, fraction2 = 0.5 } },
+  { "particles.distribution" = "mono", label = "sigma=0" },
+]
+[[sweep]]
+key = "container.aperture"
+values = [2.0, 2.5]
+[container]
+width = 6.0
+)";
+  const auto sw = parse_sweep(gaussian, "s.toml", "s");
+  ASSERT_TRUE(sw);
+  ASSERT_EQ(sw->axes.size(), 2u);
+  const Sweep_axis& a = sw->axes[0];
+  EXPECT_TRUE(a.points_table());
+  EXPECT_FALSE(a.numeric());  // one point sets several keys
+  EXPECT_EQ(a.values, (std::vector<std::string>{"sigma=0.1", "wide", "distribution=bidisperse_radius=0.4_radius2=0.6_fraction2=0.5",
+                                                "sigma=0"}));
+  EXPECT_EQ(a.keys(), (std::vector<std::string>{"particles.sigma", "particles.distribution", "particles.radius",
+                                                "particles.radius2", "particles.fraction2"}));
+  EXPECT_EQ(a.title(), "particles.sigma, particles.distribution, particles.radius, particles.radius2, particles.fraction2");
+  ASSERT_EQ(a.settings[2].size(), 4u);
+  EXPECT_EQ(a.settings[2][3].key, "particles.fraction2");
+  EXPECT_EQ(a.settings[2][3].number, 0.5);
+  ASSERT_EQ(sw->points.size(), 8u);
+  EXPECT_EQ(sw->points[0].label, "sigma=0.1_aperture=2");
+  EXPECT_EQ(sw->points[3].label, "wide_aperture=2.5");
+  EXPECT_EQ(sw->points[7].label, "sigma=0_aperture=2.5");
+  EXPECT_EQ(sw->points[1].scene.particles.sigma, 0.1);
+  EXPECT_EQ(sw->points[1].scene.container.apertures, std::vector<double>{2.5});
+  EXPECT_EQ(sw->points[2].scene.particles.sigma, 0.2);
+  EXPECT_EQ(sw->points[2].scene.particles.distribution, Size_distribution::gaussian);
+  EXPECT_EQ(sw->points[2].scene.particles.radius_min, 0.3);  // the base's other keys
+  // The bidisperse point: the base's gaussian keys, unused there, are dropped.
+  const Scene& bi = sw->points[4].scene;
+  EXPECT_EQ(bi.particles.distribution, Size_distribution::bidisperse);
+  EXPECT_EQ(bi.particles.radius, 0.4);
+  EXPECT_EQ(bi.particles.radius2, 0.6);
+  EXPECT_EQ(bi.particles.fraction2, 0.5);
+  EXPECT_EQ(scene_to_toml(bi).find("sigma"), std::string::npos);
+  EXPECT_EQ(sw->points[6].scene.particles.distribution, Size_distribution::mono);
+  EXPECT_EQ(sw->points[6].scene.particles.radius, 0.5);
+  // One key per point, the same key, numbers: a numeric table, as a key table.
+  const auto numeric = parse_sweep(base + "[[sweep]]\npoints = [{\"particles.count\" = 40}, {particles.count = 48}]\n",
+                                   "s.toml", "s");
+  ASSERT_TRUE(numeric);
+  EXPECT_TRUE(numeric->axes[0].numeric());
+  EXPECT_EQ(numeric->axes[0].numbers, (std::vector<double>{40, 48}));
+  EXPECT_EQ(numeric->points[1].label, "count=48");
+}
+
+TEST(Sweep, PointsTablesAreCheckedAtLoad) {
+  // A key the point sets but its own values leave unused is an error naming the point.
+  const std::string unused = message_of(base + "[[sweep]]\npoints = [{\"particles.sigma\" = 0.1}]\n");
+  EXPECT_NE(unused.find("s.toml (sweep point particles.sigma = 0.1): key 'particles.sigma' is not used by"),
+            std::string::npos)
+      << unused;
+  const std::string missing =
+      message_of(base + "[[sweep]]\npoints = [{\"particles.distribution\" = \"bidisperse\", \"particles.radius2\" = 0.6}]\n");
+  EXPECT_NE(missing.find("(sweep point particles.distribution = bidisperse, particles.radius2 = 0.6): missing key "
+                         "'particles.fraction2'"),
+            std::string::npos)
+      << missing;
+  const std::string bound = message_of(base + "[[sweep]]\npoints = [{particles.count = 40, particles.radius = -1}]\n");
+  EXPECT_NE(bound.find("(sweep point particles.count = 40, particles.radius = -1): particles.radius = -1 must be"),
+            std::string::npos)
+      << bound;
+  const struct {
+    const char* tables;
+    const char* expected;
+  } cases[] = {
+      {"[[sweep]]\npoints = [{\"particles.colour\" = 1}]\n", "s.toml: sweep[0].points[0]: \"particles.colour\" is not a scene key"},
+      {"[[sweep]]\npoints = [{count = 1}]\n", "s.toml: sweep[0].points[0]: \"count\" is not a scene key"},
+      {"[[sweep]]\npoints = [{\"run.name\" = \"x\"}]\n", "s.toml: sweep[0].points[0]: \"run.name\" cannot be swept"},
+      {"[[sweep]]\npoints = []\n", "s.toml: sweep[0].points must be a non-empty array of inline tables"},
+      {"[[sweep]]\npoints = [1, 2]\n", "s.toml: sweep[0].points must be a non-empty array of inline tables"},
+      {"[[sweep]]\npoints = [{label = \"x\"}]\n", "s.toml: sweep[0].points[0] sets no key"},
+      {"[[sweep]]\npoints = [{label = 3, \"particles.count\" = 40}]\n", "key 'sweep[0].points[0].label' must be a string"},
+      {"[[sweep]]\npoints = [{\"particles.count\" = 40, particles = {count = 41}}]\n",
+       "s.toml: sweep[0].points[0]: \"particles.count\" is set twice"},
+      {"[[sweep]]\npoints = [{\"particles.count\" = 40, \"deposition.index\" = \"grid\"}, {\"deposition.index\" = \"grid\", "
+       "\"particles.count\" = 40}]\n",
+       "s.toml: sweep[0].points[1] sets the same values as another point"},
+      {"[[sweep]]\npoints = [{\"particles.count\" = 40, label = \"a\"}, {\"particles.count\" = 48, label = \"a\"}]\n",
+       "s.toml: sweep[0].points[1]: label a is that of another point"},
+      {"[[sweep]]\npoints = [{\"particles.count\" = 40}]\nkey = \"particles.count\"\nvalues = [1]\n",
+       "s.toml: sweep[0] has points = [...] and key/values: give one of the two"},
+      {"[[sweep]]\npoints = [{\"particles.count\" = 40}]\n[[sweep]]\nkey = \"particles.count\"\nvalues = [41]\n",
+       "s.toml: sweep[1].key = \"particles.count\" is swept twice"},
+      {"[[sweep]]\nkey = \"particles.count\"\nvalues = [41]\n[[sweep]]\npoints = [{\"particles.count\" = 40}]\n",
+       "s.toml: sweep[1]: \"particles.count\" is swept twice"},
+  };
+  for (const auto& c : cases) {
+    const std::string m = message_of(std::string(c.tables) + base);
+    EXPECT_NE(m.find(c.expected), std::string::npos) << c.tables << " -> " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace silo::study
