@@ -475,6 +475,38 @@ inline constexpr const char* study_deposits =
 inline constexpr const char* study_discharged =
     "The discharged states of those deposits through aperture number `aperture` of the scene, as Packings.";
 
+inline constexpr const char* sweep = R"(The results of silo.run for a scene file with [[sweep]] tables.
+
+Every point of the sweep is a study of its own in out/points/<label>/
+(docs/run.md "Sweeps"); sweep.json compares them.
+
+Attributes
+----------
+name : str
+    The base scene's run.name.
+out : pathlib.Path
+summary : dict
+    sweep.json, as written.
+axes : list of dict
+    One per [[sweep]] table: key and values, or (a points table) keys, values
+    (the points' labels) and points (each point's keys to values).
+points : list of dict
+    One per point, in order: label, values (every key the point sets, key to
+    value), folder (pathlib.Path), results (sweep.json's comparison values per
+    amplitude and aperture) and study (the point's silo.Study).
+figures : list of pathlib.Path
+    The comparison figures (PNG, each with an SVG next to it).
+
+len(sweep) is the number of points.
+)";
+
+inline constexpr const char* sweep_name = "The base scene's run.name.";
+inline constexpr const char* sweep_summary = "sweep.json of the output folder, as a dict.";
+inline constexpr const char* sweep_axes = "The [[sweep]] tables as sweep.json lists them (key/keys and values).";
+inline constexpr const char* sweep_points =
+    "Per point: label, values (key to value), folder, results and study (a silo.Study).";
+inline constexpr const char* sweep_figures = "The comparison figures (PNG paths), sorted by name.";
+
 inline constexpr const char* run = R"(Run the whole study of a scene, as `silo run SCENE --out OUT`.
 
 The same stages, the same files byte for byte, whatever `threads`: tapping
@@ -484,7 +516,9 @@ index.html in `out` (docs/run.md).
 Parameters
 ----------
 scene : Scene or path
-    A Scene, or the path of a scene file (as silo.load_scene).
+    A Scene, or the path of a scene file (as silo.load_scene). A scene file
+    with [[sweep]] tables runs every point of the sweep (docs/run.md
+    "Sweeps") and returns a silo.Sweep.
 out : path, optional
     The output folder; default out/<run.name>, as the command line. A folder
     that holds a run of another scene is refused (ValueError).
@@ -497,8 +531,9 @@ threads : int
 
 Returns
 -------
-Study
-    The results as arrays and dicts, and the files.
+Study or Sweep
+    The results as arrays and dicts, and the files (a Sweep lists its points,
+    each with its key values and its Study).
 
 Every stage is resumable: Ctrl-C (KeyboardInterrupt), or an exception raised
 by `progress`, stops the run at its next safe point (the units of work in

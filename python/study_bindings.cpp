@@ -15,6 +15,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -22,6 +23,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -38,6 +40,7 @@
 #include "study/analysis_cache.h"
 #include "study/pipeline.h"
 #include "study/scene_io.h"
+#include "study/sweep.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -122,31 +125,29 @@ study::Scene scene_argument(const py::object& scene) {
   }
 }
 
-std::shared_ptr<study::Study> run_command(const py::object& scene, const std::optional<std::filesystem::path>& out,
-                                          const py::object& progress, const py::object& threads_arg) {
-  const std::int64_t threads = int64_argument(threads_arg, "threads");
-  require_thread_count(threads, "threads");  // the bound of --threads
-  const Call_in_flight in_flight;
-  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-    throw Error("progress: expected a callable or None, got " +
-                py::str(py::type::of(progress).attr("__name__")).cast<std::string>());
-  auto st = std::make_shared<study::Study>();
-  st->scene = scene_argument(scene);
-  // The default of `silo run`: out/<scene name>.
-  if (!out && st->scene.run.name.empty()) throw Error("out: the scene has no run.name, so give the output folder");
-  st->out = out ? *out : std::filesystem::path("out") / st->scene.run.name;
+// A sweep run by silo.run (study/sweep.h): its folder and every point's study.
+struct Sweep_result {
+  study::Sweep sweep;
+  std::filesystem::path out;
+  std::vector<std::shared_ptr<study::Study>> studies;  // one per point, in sweep.json's order
+};
 
+// Runs `body` on a worker thread while this thread hands its progress events to
+// `progress` and runs Python's signal handlers; rethrows the worker's error or the
+// Python one (which stopped the worker at its next safe point).
+void run_on_worker(const py::object& progress, int threads,
+                   const std::function<void(const study::Run_control&)>& body) {
   std::atomic<bool> stop{false};
   Event_queue queue;
   study::Run_control control;
-  control.threads = static_cast<int>(threads);
+  control.threads = threads;
   control.stop = &stop;
   control.progress = [&queue](const study::Progress_event& e) { queue.push(e); };
   std::exception_ptr failure;
   std::optional<py::error_already_set> python_error;
   std::thread worker([&] {
     try {
-      study::run_study(*st, control);
+      body(control);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -188,7 +189,51 @@ std::shared_ptr<study::Study> run_command(const py::object& scene, const std::op
   }
   if (failure && exit_registry().exiting) throw Interpreter_exit();
   if (failure) rethrow_in_python_terms(failure);
-  return st;
+}
+
+py::object run_command(const py::object& scene, const std::optional<std::filesystem::path>& out,
+                       const py::object& progress, const py::object& threads_arg) {
+  const std::int64_t threads = int64_argument(threads_arg, "threads");
+  require_thread_count(threads, "threads");  // the bound of --threads
+  const Call_in_flight in_flight;
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw Error("progress: expected a callable or None, got " +
+                py::str(py::type::of(progress).attr("__name__")).cast<std::string>());
+  // A scene file with [[sweep]] tables is a sweep: every point's study, then the comparison.
+  std::optional<study::Sweep> sweep;
+  if (!py::isinstance<study::Scene>(scene) && (py::isinstance<py::str>(scene) || py::hasattr(scene, "__fspath__"))) {
+    const std::filesystem::path path = py::module_::import("os").attr("fspath")(scene).cast<std::string>();
+    Released_call release;
+    sweep = study::load_sweep(path);
+  }
+  if (sweep) {
+    auto result = std::make_shared<Sweep_result>();
+    result->sweep = std::move(*sweep);
+    result->out = out ? *out : std::filesystem::path("out") / result->sweep.name;
+    std::vector<study::Study> finished;
+    run_on_worker(progress, static_cast<int>(threads), [&](const study::Run_control& control) {
+      study::run_sweep(result->sweep, result->out, control, &finished);
+    });
+    for (auto& st : finished) result->studies.push_back(std::make_shared<study::Study>(std::move(st)));
+    return py::cast(result);
+  }
+  auto st = std::make_shared<study::Study>();
+  st->scene = scene_argument(scene);
+  // The default of `silo run`: out/<scene name>.
+  if (!out && st->scene.run.name.empty()) throw Error("out: the scene has no run.name, so give the output folder");
+  st->out = out ? *out : std::filesystem::path("out") / st->scene.run.name;
+  run_on_worker(progress, static_cast<int>(threads),
+                [&](const study::Run_control& control) { study::run_study(*st, control); });
+  return py::cast(st);
+}
+
+// A JSON file of an output folder, as Python values.
+py::object json_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw File_error(file.string() + ": cannot be read", ENOENT);
+  std::stringstream text;
+  text << in.rdbuf();
+  return to_python(nlohmann::json::parse(text.str()));
 }
 
 // The density maps as the CSV's columns, lengths in the scene's unit.
@@ -372,16 +417,7 @@ void bind_study(py::module_& m) {
       .def_property_readonly(
           "out", [](const study::Study& st) { return st.out; }, doc::study_out)
       .def_property_readonly(
-          "summary",
-          [](const study::Study& st) {
-            const std::filesystem::path file = st.out / "summary.json";
-            std::ifstream in(file);
-            if (!in) throw File_error(file.string() + ": cannot be read", ENOENT);
-            std::stringstream text;
-            text << in.rdbuf();
-            return to_python(nlohmann::json::parse(text.str()));
-          },
-          doc::study_summary)
+          "summary", [](const study::Study& st) { return json_file(st.out / "summary.json"); }, doc::study_summary)
       .def_property_readonly(
           "figures",
           [](const study::Study& st) {
@@ -416,6 +452,51 @@ void bind_study(py::module_& m) {
   m.def("_study_from_state", &study_from_state, "state"_a,
         "A Study from its pickled state (scene, folder, figures, results).");
   forbid_new(study_class, "silo.run returns one");
+
+  py::class_<Sweep_result, std::shared_ptr<Sweep_result>> sweep_class(m, "Sweep", doc::sweep);
+  sweep_class
+      .def_property_readonly(
+          "name", [](const Sweep_result& r) { return r.sweep.name; }, doc::sweep_name)
+      .def_property_readonly(
+          "out", [](const Sweep_result& r) { return r.out; }, doc::study_out)
+      .def_property_readonly(
+          "summary", [](const Sweep_result& r) { return json_file(r.out / "sweep.json"); }, doc::sweep_summary)
+      .def_property_readonly(
+          "axes", [](const Sweep_result& r) { return py::object(json_file(r.out / "sweep.json")["axes"]); },
+          doc::sweep_axes)
+      .def_property_readonly(
+          "points",
+          [](const Sweep_result& r) {
+            const py::object summary = json_file(r.out / "sweep.json");
+            const py::list listed = summary["points"];
+            py::list points;
+            for (std::size_t p = 0; p < r.studies.size(); ++p) {
+              const py::object entry = listed[p];
+              points.append(py::dict("label"_a = r.sweep.points[p].label, "values"_a = entry["values"],
+                                     "folder"_a = study::sweep_point_folder(r.out, r.sweep.points[p]),
+                                     "results"_a = entry["results"], "study"_a = r.studies[p]));
+            }
+            return points;
+          },
+          doc::sweep_points)
+      .def_property_readonly(
+          "figures",
+          [](const Sweep_result& r) {
+            std::vector<std::filesystem::path> files;
+            const std::filesystem::path folder = r.out / "figures";
+            if (std::filesystem::is_directory(folder))
+              for (const auto& e : std::filesystem::directory_iterator(folder))
+                if (e.path().extension() == ".png") files.push_back(e.path());
+            std::sort(files.begin(), files.end());
+            return files;
+          },
+          doc::sweep_figures)
+      .def("__len__", [](const Sweep_result& r) { return r.studies.size(); })
+      .def("__repr__", [](const Sweep_result& r) {
+        return "<silo.Sweep " + r.sweep.name + ": " + std::to_string(r.studies.size()) + " points in " + r.out.string() +
+               ">";
+      });
+  forbid_new(sweep_class, "silo.run returns one for a scene file with [[sweep]] tables");
 
   m.def("run", &run_command, "scene"_a, "out"_a = py::none(), py::kw_only(), "progress"_a = py::none(), "threads"_a = 0,
         doc::run);
