@@ -433,27 +433,35 @@ std::vector<Cell_shape> random_validation_cells(std::size_t count, std::uint64_t
   return cells;
 }
 
+namespace {
+
+// Case i of a validation: a reference below `zero` in magnitude is a zero-area case, judged
+// by the absolute difference; any other by the relative one, the worst kept.
+void record_difference(Area_validation_result& result, double& worst, std::size_t i, double area, double reference,
+                       double zero) {
+  const double difference = std::abs(area - reference);
+  if (std::abs(reference) < zero) {
+    result.max_absolute_difference_zero = std::max(result.max_absolute_difference_zero, difference);
+    return;
+  }
+  const double relative = difference / std::abs(reference);
+  if (relative > worst) {
+    worst = relative;
+    result.max_relative_difference = relative;
+    result.worst_index = i;
+    result.worst_area = area;
+    result.worst_reference = reference;
+  }
+}
+
+}  // namespace
+
 Area_validation_result validate_cell_areas(const std::vector<Cell_shape>& cells) {
   Area_validation_result result;
   result.cells = cells.size();
   double worst = -1.0;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const double area = cell_area(cells[i]);
-    const double reference = cell_area_high_precision(cells[i]);
-    const double difference = std::abs(area - reference);
-    if (std::abs(reference) < 1e-40) {  // a zero-area cell: judged by absolute difference
-      result.max_absolute_difference_zero = std::max(result.max_absolute_difference_zero, difference);
-      continue;
-    }
-    const double relative = difference / std::abs(reference);
-    if (relative > worst) {
-      worst = relative;
-      result.max_relative_difference = relative;
-      result.worst_index = i;
-      result.worst_area = area;
-      result.worst_reference = reference;
-    }
-  }
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    record_difference(result, worst, i, cell_area(cells[i]), cell_area_high_precision(cells[i]), 1e-40);
   return result;
 }
 
@@ -502,24 +510,11 @@ Area_validation_result validate_clipped_cell_areas(const std::vector<Clipped_cel
   result.cells = cases.size();
   double worst = -1.0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    const double area = cell_area(cases[i].cell, cases[i].clip);
-    const double reference = cell_area_high_precision(cases[i].cell, cases[i].clip);
-    const double difference = std::abs(area - reference);
     // A zero or near-zero area (a line along the cell's edge, or cutting off all but a
     // sliver of rounding size): judged by the absolute difference, as a zero-area cell.
     const double whole = std::abs(cell_area_high_precision(cases[i].cell));
-    if (std::abs(reference) <= 1e-12 * whole || std::abs(reference) < 1e-40) {
-      result.max_absolute_difference_zero = std::max(result.max_absolute_difference_zero, difference);
-      continue;
-    }
-    const double relative = difference / std::abs(reference);
-    if (relative > worst) {
-      worst = relative;
-      result.max_relative_difference = relative;
-      result.worst_index = i;
-      result.worst_area = area;
-      result.worst_reference = reference;
-    }
+    record_difference(result, worst, i, cell_area(cases[i].cell, cases[i].clip),
+                      cell_area_high_precision(cases[i].cell, cases[i].clip), std::max(1e-40, 1e-12 * whole));
   }
   return result;
 }

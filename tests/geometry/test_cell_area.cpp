@@ -109,13 +109,15 @@ TEST(CellArea, ClosedFormMatchesHighPrecisionOnDegenerateCells) {
   }
 }
 
-TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
-  const auto cells = silo::geo::random_validation_cells(10000, 20240601);
-  const auto result = silo::geo::validate_cell_areas(cells);
-  EXPECT_EQ(result.cells, 10000u);
-  EXPECT_LE(result.max_relative_difference, 1e-12)
+void expect_validated(const silo::geo::Area_validation_result& result, std::size_t cells, double bound) {
+  EXPECT_EQ(result.cells, cells);
+  EXPECT_LE(result.max_relative_difference, bound)
       << "worst cell " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
-  EXPECT_LE(result.max_absolute_difference_zero, 1e-12);
+  EXPECT_LE(result.max_absolute_difference_zero, bound);
+}
+
+TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
+  expect_validated(silo::geo::validate_cell_areas(silo::geo::random_validation_cells(10000, 20240601)), 10000, 1e-12);
 }
 
 TEST(CellArea, ClippedByA45DegreeWall) {
@@ -135,12 +137,7 @@ TEST(CellArea, ClippedByA45DegreeWall) {
 }
 
 TEST(CellArea, ClippedClosedFormMatchesHighPrecision) {
-  const auto cases = silo::geo::random_clipped_cells(3000, 20261225);
-  const auto result = silo::geo::validate_clipped_cell_areas(cases);
-  EXPECT_EQ(result.cells, 3000u);
-  EXPECT_LE(result.max_relative_difference, 1e-11)
-      << "worst cell " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
-  EXPECT_LE(result.max_absolute_difference_zero, 1e-11);
+  expect_validated(silo::geo::validate_clipped_cell_areas(silo::geo::random_clipped_cells(3000, 20261225)), 3000, 1e-11);
 }
 
 TEST(CellMembership, ACenterOnASharedRadiusIsInExactlyTheOuterRing) {
