@@ -453,8 +453,19 @@ void check_read(const fs::path& path, const std::string& text, unsigned long lon
     want = *e;
   }
   const std::string got = hex16(fnv1a(fnv1a_start, text.data(), text.size()));
-  const bool same = (got == want.digest && text.size() == want.size) ||
-                    (!want.previous.empty() && got == want.previous && text.size() == want.previous_size);
+  const auto matches = [&](const State::Entry& e) {
+    return (got == e.digest && text.size() == e.size) ||
+           (!e.previous.empty() && got == e.previous && text.size() == e.previous_size);
+  };
+  bool same = matches(want);
+  if (!same) {  // another rank may have rewritten it since this one read the record
+    std::lock_guard<std::mutex> g(s->m);
+    s->replay(false);
+    if (const State::Entry* e = s->find(name)) {
+      want = *e;
+      same = matches(want);
+    }
+  }
   if (!same)
     throw Error(path.string() + ": changed since silo wrote it (" + std::to_string(text.size()) + " bytes of digest " +
                 got + ", recorded " + std::to_string(want.size) + " bytes of digest " + want.digest + " in " +
