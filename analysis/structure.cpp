@@ -9,10 +9,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "analysis/density.h"
 #include "analysis/packing_fraction.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "core/io/packing_io.h"
 #include "core/validate.h"
+#include "core/walls.h"
 #include "geometry/cell_area.h"
 
 namespace silo::analysis {
@@ -174,6 +177,21 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
     if (what.starts_with("power_cells: ")) what.erase(0, 13);
     throw Error("structure: " + what);
   }
+  // A hopper clips the cells to the container; the obstacles' disks come off their areas
+  // (docs/structure.md, "Containers").
+  const bool clipped = p.container.has_hopper() || !p.container.obstacles.empty();
+  if (clipped) {
+    geo::clip_power_cells(s.cells, container_half_planes(p.container));
+    std::vector<geo::Vector_2d> polygon;
+    for (std::size_t i = 0; i < n; ++i)
+      for (const Obstacle& ob : p.container.obstacles) {
+        polygon.clear();
+        for (std::size_t v = s.cells.offset[i]; v < s.cells.offset[i + 1]; ++v)
+          polygon.push_back({s.cells.vertex[v].x, s.cells.vertex[v].y});
+        if (polygon.size() >= 3)
+          s.cells.area[i] = std::max(0.0, s.cells.area[i] - geo::convex_polygon_disk_area(polygon, ob.x, ob.y, ob.radius));
+      }
+  }
   const geo::Power_cells& cells = s.cells;
   const std::vector<double>& cx = cells.center_x;
 
@@ -194,7 +212,10 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
         s.free_surface[i] = 1;
     }
   }
-  s.phi = disk_area / ((s.region.x_hi - s.region.x_lo) * (s.region.y_hi - s.region.y_lo));
+  // Per unit of free area: the region's (the cells tile it), or in a hopper or around
+  // obstacles the region ∩ container less the obstacles, which the clipped cells tile.
+  s.phi = clipped ? disk_area / s.cell_area_sum
+                  : disk_area / ((s.region.x_hi - s.region.x_lo) * (s.region.y_hi - s.region.y_lo));
 
   // Contacts among the power neighbours (docs/structure.md: touching disks always are).
   s.coordination.assign(n, 0);
@@ -220,6 +241,7 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
       ++s.coordination[i];
       ++s.coordination[j];
     }
+  const Slopes slopes = slopes_of(p.container);
   for (std::size_t i = 0; i < n; ++i) {
     auto add = [&](Support wall, double nx, double ny, double gap) {
       if (gap > o.contact_tolerance) return;
@@ -233,6 +255,14 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
       add(support_right, 1, 0, W - p.x[i] - p.r[i]);
     }
     if (!p.container.is_over_aperture(cx[i])) add(support_base, 0, -1, p.y[i] - p.r[i]);
+    for (const Slope& wall : slopes.wall)  // the hopper walls, where they are (along >= 0)
+      if (slopes.on && wall.along(p.x[i], p.y[i]) >= 0)
+        add(wall.code, -wall.ux, -wall.uy, wall.gap(p.x[i], p.y[i]) - p.r[i]);
+    for (std::size_t k = 0; k < p.container.obstacles.size(); ++k) {
+      const Obstacle& ob = p.container.obstacles[k];
+      const double dx = ob.x - p.x[i], dy = ob.y - p.y[i], d = length(dx, dy);
+      add(obstacle_support(static_cast<int>(k)), dx / d, dy / d, d - p.r[i] - ob.radius);
+    }
   }
 
   // Bond order.
@@ -319,12 +349,9 @@ Packing_structure analyse_structure(const Packing& p, const Arch_report& arches,
 
 namespace {
 
-std::string body_name(Support j) {
-  if (j == support_left) return "left";
-  if (j == support_right) return "right";
-  if (j == support_base) return "base";
-  return std::to_string(j);
-}
+// A contact's other body as the packing files name it: a disk id, left, right, base,
+// hopper-left, hopper-right or obstacle-K.
+std::string body_name(Support j) { return io::support_to_string(j); }
 
 std::string side_name(int bound) {
   switch (bound) {
@@ -332,6 +359,8 @@ std::string side_name(int bound) {
     case geo::side_right: return "right";
     case geo::side_bottom: return "bottom";
     case geo::side_top: return "top";
+    case geo::side_clip: return "hopper-left";
+    case geo::side_clip - 1: return "hopper-right";
     default: return std::to_string(bound);
   }
 }

@@ -104,7 +104,7 @@ struct Packing_structure {
   std::vector<std::complex<double>> psi6_complex;  // psi6_i itself (0 for a disk without neighbours)
   std::vector<std::uint8_t> free_surface;  // 1 if the cell has an edge on y = y_top
   std::vector<int> coordination;           // disk-disk contacts
-  std::vector<int> wall_contacts;          // contacts with the left or right wall (0..2)
+  std::vector<int> wall_contacts;          // contacts with a side wall, a hopper wall or an obstacle
   std::vector<int> base_contacts;          // 1 if the disk touches the base (not over the aperture)
   std::vector<int> arch;                   // index into Arch_report::arches, -1 if none
 

@@ -628,6 +628,13 @@ double lens_area(double d, double r, double radius) {
   return 0.5 * radius * radius * phi_minus_sin(phi_big) + segment_beyond(d - x, r);
 }
 
+double convex_polygon_disk_area(std::span<const Vector_2d> polygon, double cx, double cy, double r) {
+  if (!(r > 0.0)) return 0.0;
+  Polygon rel;
+  for (const Vector_2d& v : polygon) rel.push_back({v.x - cx, v.y - cy});
+  return annulus_polygon_area(rel, 0.0, r);
+}
+
 double disk_area_beyond_line(double s, double r) { return r > 0.0 ? segment_beyond(s, r) : 0.0; }
 
 }  // namespace silo::geo

@@ -86,6 +86,10 @@ double disk_cell_area(const Cell_shape& cell, const Cell_wedges& wedges, double 
 double lens_area(double d, double r, double radius);
 double disk_area_beyond_line(double s, double r);
 
+// Exact area of (convex polygon, vertices counter-clockwise) ∩ {|p - (cx, cy)| <= r}, by the
+// same Green's theorem (the polygon about the disk's center as an annulus of r_in = 0).
+double convex_polygon_disk_area(std::span<const Vector_2d> polygon, double cx, double cy, double r);
+
 // Half-open membership with exact predicates (see the header comment).
 bool is_in_cell(const Cell_shape& cell, double px, double py);
 

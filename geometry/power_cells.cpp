@@ -261,4 +261,65 @@ Power_cells power_cells(std::span<const double> x, std::span<const double> y, st
   return out;
 }
 
+void clip_power_cells(Power_cells& cells, std::span<const Half_plane> planes) {
+  if (planes.empty()) return;
+  Power_cells out = cells;
+  out.offset.assign(1, 0);
+  out.vertex.clear();
+  out.edge_bound.clear();
+  out.edge_shift.clear();
+  struct Labelled {
+    Point p;
+    int bound;
+    double shift;
+  };
+  std::vector<Labelled> poly, next;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    poly.clear();
+    for (std::size_t v = cells.offset[k]; v < cells.offset[k + 1]; ++v)
+      poly.push_back({cells.vertex[v], cells.edge_bound[v], cells.edge_shift[v]});
+    for (std::size_t h = 0; h < planes.size() && !poly.empty(); ++h) {
+      const Half_plane& hp = planes[h];
+      const int code = side_clip - static_cast<int>(h);
+      auto side = [&](Point q) { return hp.nx * (q.x - hp.ax) + hp.ny * (q.y - hp.ay); };
+      next.clear();
+      // Sutherland-Hodgman with labels: a kept vertex keeps its edge's bound; where the
+      // boundary leaves the half-plane, the piece along the line (to where it comes back)
+      // is bounded by the line.
+      const std::size_t m = poly.size();
+      for (std::size_t i = 0; i < m; ++i) {
+        const Labelled& u = poly[i];
+        const Labelled& v = poly[(i + 1) % m];
+        const double su = side(u.p), sv = side(v.p);
+        if (su >= 0 && sv >= 0) {
+          next.push_back(u);
+        } else if (su >= 0) {  // leaving
+          if (su > 0) {
+            next.push_back(u);
+            const double t = su / (su - sv);
+            next.push_back({{u.p.x + t * (v.p.x - u.p.x), u.p.y + t * (v.p.y - u.p.y)}, code, 0.0});
+          } else {
+            next.push_back({u.p, code, 0.0});
+          }
+        } else if (sv > 0) {  // entering
+          const double t = su / (su - sv);
+          next.push_back({{u.p.x + t * (v.p.x - u.p.x), u.p.y + t * (v.p.y - u.p.y)}, u.bound, u.shift});
+        }
+      }
+      poly.swap(next);
+      if (poly.size() < 3) poly.clear();
+    }
+    std::vector<Point> points;
+    for (const Labelled& l : poly) {
+      out.vertex.push_back(l.p);
+      out.edge_bound.push_back(l.bound);
+      out.edge_shift.push_back(l.shift);
+      points.push_back(l.p);
+    }
+    out.offset.push_back(out.vertex.size());
+    out.area[k] = points.empty() ? 0.0 : polygon_area(points);
+  }
+  cells = std::move(out);
+}
+
 }  // namespace silo::geo

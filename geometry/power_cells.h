@@ -25,6 +25,7 @@
 #include <span>
 #include <vector>
 
+#include "geometry/cell_area.h"
 #include "geometry/predicates.h"
 
 namespace silo::geo {
@@ -34,6 +35,8 @@ inline constexpr int side_left = -1;
 inline constexpr int side_right = -2;
 inline constexpr int side_bottom = -3;
 inline constexpr int side_top = -4;
+// side_clip - k: the line of half-plane k of clip_power_cells.
+inline constexpr int side_clip = -5;
 
 struct Power_region {
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
@@ -78,5 +81,11 @@ struct Power_cells {
 // (area 0): callers that need non-empty cells refuse overlapping disks first.
 Power_cells power_cells(std::span<const double> x, std::span<const double> y, std::span<const double> r,
                         const Power_region& region);
+
+// Clips every cell to the half-planes (in order; a container's hopper walls), relabelling:
+// an edge along half-plane k's line is bounded by side_clip - k. Areas are recomputed
+// (shoelace); neighbours are kept (a neighbour whose shared edge is cut away stays listed,
+// as one whose edge lies outside the region does). Not for a periodic region.
+void clip_power_cells(Power_cells& cells, std::span<const Half_plane> planes);
 
 }  // namespace silo::geo

@@ -193,6 +193,52 @@ std::vector<int> brute_force_coordination(const Packing& p, double tolerance) {
   return z;
 }
 
+// A hopper of width 10 (45-degree walls from the ends of the bottom (4, 6), solid triangles
+// of area 8 each) with an obstacle of radius 0.5 at (5, 3): the clipped cells tile the
+// region [0, 10] x [0, y_top] ∩ container less the obstacle. Disk 1 touches the left wall,
+// disk 4 the obstacle from above.
+TEST(Structure, CellsClippedToAHopperTileTheFreeArea) {
+  Packing p;
+  p.container.width = 10;
+  p.container.aperture = 1;
+  p.container.wall_angle = 45;
+  p.container.hopper_outlet = 2;
+  p.container.obstacles.push_back({5, 3, 0.5});
+  const double tangent = 4 + 0.5 * std::sqrt(2.0);  // x + y on the left wall's line moved 0.5 inwards
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{
+           {5, 0.5}, {2, tangent - 2}, {8, 3.5}, {3, 6}, {5, 4}, {7, 6}, {1.5, 5}, {8.6, 5.2}})
+    p.add_disk(x, y, 0.5);
+  const auto s = analyse_structure(p);
+  const double y_top = 6.5, free = 10 * y_top - 16 - std::numbers::pi * 0.25;
+  EXPECT_NEAR(s.cell_area_sum, free, 1e-10);
+  double sum = 0;
+  for (const double a : s.cell_area) {
+    EXPECT_GT(a, 0);
+    sum += a;
+  }
+  EXPECT_NEAR(sum, free, 1e-10);
+  EXPECT_NEAR(s.phi, 8 * std::numbers::pi * 0.25 / free, 1e-12);
+  // No cell vertex lies in the solid below a wall: x + y >= 4 and (10 - x) + y >= 4.
+  for (const auto& v : s.cells.vertex) {
+    EXPECT_GE(v.x + v.y, 4 - 1e-12);
+    EXPECT_GE(10 - v.x + v.y, 4 - 1e-12);
+  }
+  // The bottom disk's cell is bounded by both walls.
+  bool left = false, right = false;
+  for (std::size_t v = s.cells.offset[0]; v < s.cells.offset[1]; ++v) {
+    left |= s.cells.edge_bound[v] == geo::side_clip;
+    right |= s.cells.edge_bound[v] == geo::side_clip - 1;
+  }
+  EXPECT_TRUE(left && right);
+  // Contacts with the wall and the obstacle.
+  EXPECT_EQ(s.wall_contacts[1], 1);
+  EXPECT_EQ(s.wall_contacts[4], 1);
+  std::vector<Support> bodies;
+  for (const auto& c : s.boundary_contacts) bodies.push_back(c.j);
+  EXPECT_NE(std::find(bodies.begin(), bodies.end(), support_hopper_left), bodies.end());
+  EXPECT_NE(std::find(bodies.begin(), bodies.end(), obstacle_support(0)), bodies.end());
+}
+
 TEST(Structure, DepositsMatchBruteForceContactsAndExactCells) {
   for (bool periodic : {false, true}) {
     SCOPED_TRACE(periodic ? "periodic" : "walls");
