@@ -221,5 +221,41 @@ TEST(Sweep, PointsTablesAreCheckedAtLoad) {
   }
 }
 
+TEST(Sweep, ThePolydispersitySceneIsTheReferenceProtocolAtFiveDistributions) {
+  // data/scenes/polydispersity.toml (docs/polydispersity.md): loaded and every point validated.
+  const auto sw = load_sweep(std::filesystem::path(SILO_SOURCE_DIR) / "data" / "scenes" / "polydispersity.toml");
+  ASSERT_TRUE(sw);
+  EXPECT_EQ(sw->name, "polydispersity");
+  ASSERT_EQ(sw->points.size(), 5u);
+  const char* labels[] = {"sigma=0", "sigma=0.05", "sigma=0.1", "sigma=0.2", "bidisperse"};
+  for (std::size_t p = 0; p < 5; ++p) {
+    SCOPED_TRACE(labels[p]);
+    const Scene& s = sw->points[p].scene;
+    EXPECT_EQ(sw->points[p].label, labels[p]);
+    EXPECT_EQ(s.particles.count, 1500);
+    EXPECT_EQ(s.container.width, 24.78);
+    EXPECT_EQ(s.container.apertures, std::vector<double>{2.5});
+    EXPECT_EQ(s.deposition.delta, 0.0062);
+    EXPECT_EQ(s.tapping.amplitudes, (std::vector<double>{1.1, 1.5, 2.0}));
+    EXPECT_EQ(s.tapping.mc_sweeps, 20);
+    ASSERT_TRUE(s.analysis);
+    EXPECT_EQ(s.analysis->families.size(), 5u);
+    EXPECT_EQ(parse_scene(scene_to_toml(s), "roundtrip"), s);
+  }
+  EXPECT_EQ(sw->points[0].scene.particles.distribution, Size_distribution::mono);
+  EXPECT_EQ(sw->points[0].scene.particles.radius, 0.5);
+  const double sigmas[] = {0.05, 0.1, 0.2};
+  for (std::size_t p = 1; p <= 3; ++p) {
+    const auto& particles = sw->points[p].scene.particles;
+    EXPECT_EQ(particles.distribution, Size_distribution::gaussian);
+    EXPECT_EQ(particles.mean, 0.5);
+    EXPECT_EQ(particles.sigma, sigmas[p - 1]);
+  }
+  const auto& bi = sw->points[4].scene.particles;
+  EXPECT_EQ(bi.distribution, Size_distribution::bidisperse);
+  EXPECT_EQ(0.5 * (bi.radius + bi.radius2), 0.5);  // the same mean radius, 50:50
+  EXPECT_EQ(bi.fraction2, 0.5);
+}
+
 }  // namespace
 }  // namespace silo::study
