@@ -109,13 +109,35 @@ TEST(CellArea, ClosedFormMatchesHighPrecisionOnDegenerateCells) {
   }
 }
 
-TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
-  const auto cells = silo::geo::random_validation_cells(10000, 20240601);
-  const auto result = silo::geo::validate_cell_areas(cells);
-  EXPECT_EQ(result.cells, 10000u);
-  EXPECT_LE(result.max_relative_difference, 1e-12)
+void expect_validated(const silo::geo::Area_validation_result& result, std::size_t cells, double bound) {
+  EXPECT_EQ(result.cells, cells);
+  EXPECT_LE(result.max_relative_difference, bound)
       << "worst cell " << result.worst_index << ": " << result.worst_area << " vs " << result.worst_reference;
-  EXPECT_LE(result.max_absolute_difference_zero, 1e-12);
+  EXPECT_LE(result.max_absolute_difference_zero, bound);
+}
+
+TEST(CellArea, ClosedFormMatchesHighPrecisionOnRandomCells) {
+  expect_validated(silo::geo::validate_cell_areas(silo::geo::random_validation_cells(10000, 20240601)), 10000, 1e-12);
+}
+
+TEST(CellArea, ClippedByA45DegreeWall) {
+  // The wall x + y >= 4 (a hopper's left wall from (4, 0), normal (4, 4) as core/walls.h
+  // makes it): from the half disk of radius 3 about its lower end it keeps 0..135 degrees.
+  const std::vector<silo::geo::Half_plane> wall{{4, 0, 4, 4}};
+  EXPECT_NEAR(cell_area(make(4, 0, 0, 3, 0, 360, 0, 10, 0, 8), wall), 3.0 / 8 * pi * 9, 1e-14);
+  EXPECT_NEAR(cell_area(make(4, 0, 0, 3, 0, 90, 0, 10, 0, 8), wall), 0.25 * pi * 9, 1e-14);
+  // The square [2, 4] x [0, 2] loses the triangle below the wall: 4 - 2.
+  EXPECT_NEAR(cell_area(make(0, 0, 0, inf, 0, 360, 2, 4, 0, 2), wall), 2.0, 1e-15);
+  // Wholly inside the wall's side, or wholly outside.
+  EXPECT_EQ(cell_area(make(0, 0, 0, inf, 0, 360, 5, 6, 0, 2), wall), 2.0);
+  EXPECT_EQ(cell_area(make(0, 0, 0, inf, 0, 360, 0, 1, 0, 1), wall), 0.0);
+  // No half-planes: cell_area to the bit.
+  const auto c = make(12.39, 0, 3, 4, 20, 170, 0, 24.78, 0, 60);
+  EXPECT_EQ(cell_area(c, {}), cell_area(c));
+}
+
+TEST(CellArea, ClippedClosedFormMatchesHighPrecision) {
+  expect_validated(silo::geo::validate_clipped_cell_areas(silo::geo::random_clipped_cells(3000, 20261225)), 3000, 1e-11);
 }
 
 TEST(CellMembership, ACenterOnASharedRadiusIsInExactlyTheOuterRing) {
