@@ -30,7 +30,10 @@ struct Support_bond {
 };
 
 // Disk-disk contacts recorded as supports, each unordered pair once, ordered by (a, b); a
-// mutually stable pair is typed arch (blocking_arch in the blocking arch).
+// mutually stable pair is typed arch (blocking_arch in the blocking arch). A support on
+// obstacle K is a bond to id n + K (the obstacles follow the n disks in the exports: type-2
+// atoms of the dump; in the .vtp points with "kind" 2, and the hopper walls as lines of
+// BondType 4 between points of kind 3).
 std::vector<Support_bond> support_bonds(const Packing& p);
 
 // Index of each disk's arch (analyse_arches order), or -1.

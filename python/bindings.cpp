@@ -670,6 +670,8 @@ PYBIND11_MODULE(_silo, m) {
         std::vector<std::int64_t> a, b;
         std::vector<std::int32_t> type;
         for (const analysis::Support_bond& bond : analysis::support_bonds(p)) {
+          // Bonds to obstacles (ids n + K) have no particle in the GSD frame.
+          if (static_cast<std::size_t>(bond.b) >= p.size()) continue;
           a.push_back(bond.a);
           b.push_back(bond.b);
           type.push_back(static_cast<std::int32_t>(bond.type));

@@ -12,6 +12,7 @@
 #include "core/format.h"
 #include "core/io/atomic_file.h"
 #include "core/io/csv.h"
+#include "core/walls.h"
 #include "viewer/viewer_assets.h"  // generated from viewer/web by viewer/embed_assets.cmake
 
 namespace silo::viewer {
@@ -37,6 +38,28 @@ bool same_radii(const Packing& a, const Packing& b, const std::vector<int>& ids)
   return true;
 }
 
+// What the page draws of a container beyond the flat box (docs/containers.md): the outlet's
+// ends, each hopper wall's solid (the triangle below it: its upper end on the side wall,
+// its lower end, the corner) and the obstacles as [x, y, radius]. A box has none of it.
+json container_json(const Container& c) {
+  json j;
+  j["aperture_lo"] = c.aperture_lo();
+  j["aperture_hi"] = c.aperture_hi();
+  json walls = json::array();
+  const Slopes slopes = slopes_of(c);
+  if (slopes.on) {
+    walls.push_back(json::array({json::array({0.0, slopes.wall[0].top}), json::array({slopes.wall[0].x0, 0.0}),
+                                 json::array({0.0, 0.0})}));
+    walls.push_back(json::array({json::array({c.width, slopes.wall[1].top}),
+                                 json::array({slopes.wall[1].x0, 0.0}), json::array({c.width, 0.0})}));
+  }
+  j["hopper"] = walls;
+  json obstacles = json::array();
+  for (const Obstacle& o : c.obstacles) obstacles.push_back(json::array({o.x, o.y, o.radius}));
+  j["obstacles"] = obstacles;
+  return j;
+}
+
 json snapshot_json(const Snapshot& s, const Packing* previous) {
   const Packing& p = s.packing;
   const std::size_t n = p.size();
@@ -45,6 +68,7 @@ json snapshot_json(const Snapshot& s, const Packing* previous) {
   j["width"] = p.container.width;
   j["aperture"] = p.container.aperture;
   j["periodic"] = p.container.periodic;
+  if (!p.container.is_box()) j["container"] = container_json(p.container);
   j["x"] = p.x;
   j["y"] = p.y;
   j["r"] = p.r;

@@ -4,12 +4,14 @@
 // typed by whether it is a mutually stable pair (of the blocking arch or another).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <sstream>
 
 #include "analysis/arches.h"
 #include "analysis/export.h"
 #include "core/deposition.h"
+#include "core/format.h"
 #include "core/io/packing_io.h"
 #include "core/size_distributions.h"
 #include "support/test_util.h"
@@ -169,6 +171,36 @@ TEST(Export, VtpHoldsEveryDiskAndContact) {
     EXPECT_EQ(b, p.s2[i]);
     EXPECT_EQ(k, arch_of[i]);
   }
+}
+
+TEST(Export, ObstaclesAndHopperWallsAreExported) {
+  Packing p;
+  p.container.width = 10;
+  p.container.aperture = 1;
+  p.container.wall_angle = 45;
+  p.container.hopper_outlet = 2;
+  p.container.obstacles.push_back({5, 3, 0.5});
+  p.add_disk(5, 4, 0.5, obstacle_support(0));
+  p.add_disk(6, 4, 0.5, support_none);
+  // The dump: the disks, then the obstacle as atom 3 of type 2; disk 1 (atom 1) rests on it.
+  const std::string dump = analysis::format_lammps_dump(p);
+  EXPECT_NE(dump.find("ITEM: NUMBER OF ATOMS\n3\n"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("\n1 1 0.5 5 4 0 3 -1 -1\n"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("\n3 2 0.5 5 3 0 -1 -1 -1\n"), std::string::npos) << dump;
+  const auto bonds = analysis::support_bonds(p);
+  ASSERT_EQ(bonds.size(), 1u);
+  EXPECT_EQ(bonds[0].b, 2);  // the obstacle's id, n + 0
+  // The .vtp: 2 disks + 1 obstacle + 4 wall ends; the walls are two lines of BondType 4.
+  const std::string vtp = analysis::format_vtp(p);
+  EXPECT_NE(vtp.find("NumberOfPoints=\"7\" NumberOfVerts=\"3\" NumberOfLines=\"3\""), std::string::npos);
+  EXPECT_NE(vtp.find("Name=\"kind\" format=\"ascii\">\n1\n1\n2\n3\n3\n3\n3\n"), std::string::npos);
+  // The walls' ends (0, 4)-(4, 0) and (10, 4)-(6, 0); 4 = 4 tan 45 degrees, rounded.
+  const std::string top = format_double(4 * std::tan(45 * (M_PI / 180)));
+  EXPECT_NE(vtp.find("5 3 0\n0 " + top + " 0\n4 0 0\n10 " + top + " 0\n6 0 0\n"), std::string::npos) << vtp;
+  EXPECT_NE(vtp.find("0 2\n3 4\n5 6\n"), std::string::npos);
+  EXPECT_NE(vtp.find("0\n0\n0\n1\n4\n4\n</DataArray>\n</CellData>"), std::string::npos);
+  // A box has no kind array.
+  EXPECT_EQ(analysis::format_vtp(small_deposit()).find("kind"), std::string::npos);
 }
 
 TEST(Export, CommandWritesTheThreeFiles) {

@@ -149,6 +149,38 @@ TEST(Viewer_json, HoldsEveryDiskSupportArchFieldAndCorrespondence) {
   EXPECT_TRUE(snaps[1]["fields"].empty());
 }
 
+TEST(Viewer_json, CarriesTheHopperWallsAndObstacles) {
+  Packing p;
+  p.container.width = 10;
+  p.container.aperture = 1;
+  p.container.wall_angle = 45;
+  p.container.hopper_outlet = 2;
+  p.container.obstacles.push_back({5, 3, 0.5});
+  p.add_disk(5, 4, 0.5, obstacle_support(0));
+  viewer::Group g;
+  g.snapshots.push_back({"hopper", p, {}, std::nullopt});
+  const json s = json::parse(viewer::viewer_json({"", {g}}))["groups"][0]["snapshots"][0];
+  const json& c = s["container"];
+  EXPECT_EQ(c["aperture_lo"].get<double>(), 4.5);
+  EXPECT_EQ(c["aperture_hi"].get<double>(), 5.5);
+  // The solids below the walls: (0, 4), (4, 0), (0, 0) and (10, 4), (6, 0), (10, 0).
+  ASSERT_EQ(c["hopper"].size(), 2u);
+  EXPECT_NEAR(c["hopper"][0][0][1].get<double>(), 4.0, 1e-12);
+  EXPECT_EQ(c["hopper"][0][1][0].get<double>(), 4.0);
+  EXPECT_EQ(c["hopper"][1][0][0].get<double>(), 10.0);
+  EXPECT_NEAR(c["hopper"][1][0][1].get<double>(), 4.0, 1e-12);
+  EXPECT_EQ(c["hopper"][1][1][0].get<double>(), 6.0);
+  EXPECT_EQ(c["obstacles"], json::parse("[[5, 3, 0.5]]"));
+  // A box has no container object (its page stays as it was).
+  Packing box = p;
+  box.container.wall_angle = 0;
+  box.container.obstacles.clear();
+  box.s1[0] = support_base;
+  viewer::Group b;
+  b.snapshots.push_back({"box", box, {}, std::nullopt});
+  EXPECT_FALSE(json::parse(viewer::viewer_json({"", {b}}))["groups"][0]["snapshots"][0].contains("container"));
+}
+
 TEST(Viewer_json, DensityOverlayHasTheCellsAndMeansOfTheAnalysis) {
   const Packing before = deposit_of(200, 9, 7);
   Packing after = before;
