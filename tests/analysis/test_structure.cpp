@@ -13,6 +13,7 @@
 #include "core/deposition.h"
 #include "core/error.h"
 #include "core/size_distributions.h"
+#include "support/containers.h"
 #include "support/exact_power_cells.h"
 
 namespace silo::analysis {
@@ -199,11 +200,7 @@ std::vector<int> brute_force_coordination(const Packing& p, double tolerance) {
 // disk 4 the obstacle from above.
 TEST(Structure, CellsClippedToAHopperTileTheFreeArea) {
   Packing p;
-  p.container.width = 10;
-  p.container.aperture = 1;
-  p.container.wall_angle = 45;
-  p.container.hopper_outlet = 2;
-  p.container.obstacles.push_back({5, 3, 0.5});
+  p.container = test::hopper_with_obstacle();
   const double tangent = 4 + 0.5 * std::sqrt(2.0);  // x + y on the left wall's line moved 0.5 inwards
   for (const auto& [x, y] : std::vector<std::pair<double, double>>{
            {5, 0.5}, {2, tangent - 2}, {8, 3.5}, {3, 6}, {5, 4}, {7, 6}, {1.5, 5}, {8.6, 5.2}})

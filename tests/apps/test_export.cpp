@@ -14,6 +14,7 @@
 #include "core/format.h"
 #include "core/io/packing_io.h"
 #include "core/size_distributions.h"
+#include "support/containers.h"
 #include "support/test_util.h"
 
 namespace silo {
@@ -175,11 +176,7 @@ TEST(Export, VtpHoldsEveryDiskAndContact) {
 
 TEST(Export, ObstaclesAndHopperWallsAreExported) {
   Packing p;
-  p.container.width = 10;
-  p.container.aperture = 1;
-  p.container.wall_angle = 45;
-  p.container.hopper_outlet = 2;
-  p.container.obstacles.push_back({5, 3, 0.5});
+  p.container = test::hopper_with_obstacle();
   p.add_disk(5, 4, 0.5, obstacle_support(0));
   p.add_disk(6, 4, 0.5, support_none);
   // The dump: the disks, then the obstacle as atom 3 of type 2; disk 1 (atom 1) rests on it.

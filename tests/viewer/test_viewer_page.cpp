@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/size_distributions.h"
+#include "support/containers.h"
 #include "support/deposits.h"
 #include "support/test_util.h"
 #include "viewer/viewer_page.h"
@@ -151,11 +152,7 @@ TEST(Viewer_json, HoldsEveryDiskSupportArchFieldAndCorrespondence) {
 
 TEST(Viewer_json, CarriesTheHopperWallsAndObstacles) {
   Packing p;
-  p.container.width = 10;
-  p.container.aperture = 1;
-  p.container.wall_angle = 45;
-  p.container.hopper_outlet = 2;
-  p.container.obstacles.push_back({5, 3, 0.5});
+  p.container = test::hopper_with_obstacle();
   p.add_disk(5, 4, 0.5, obstacle_support(0));
   viewer::Group g;
   g.snapshots.push_back({"hopper", p, {}, std::nullopt});
