@@ -14,6 +14,7 @@ namespace silo {
 // A fixed disk of the container: moving disks collide with it, rest and roll on it.
 struct Obstacle {
   double x = 0, y = 0, radius = 0;
+  bool operator==(const Obstacle&) const = default;
 };
 
 struct Container {

@@ -23,7 +23,23 @@ Filling_spec filling_spec(const Scene& sc) {
   f.fill_fraction = sc.deposition.fill_fraction;
   f.delta = sc.deposition.delta;
   f.seed = static_cast<std::uint64_t>(sc.run.seed);
+  const Container c = scene_container(sc);
+  f.wall_angle = c.wall_angle;
+  f.hopper_outlet = c.hopper_outlet;
+  f.aperture_x = c.aperture_x;
+  f.obstacles = c.obstacles;
   return f;
+}
+
+Container scene_container(const Scene& sc) {
+  Container c;
+  c.width = sc.container.width;
+  c.periodic = sc.container.periodic;
+  c.wall_angle = sc.container.wall_angle;
+  if (c.has_hopper()) c.hopper_outlet = sc.container.bottom();
+  if (sc.container.aperture_x) c.aperture_x = *sc.container.aperture_x;
+  c.obstacles = sc.container.obstacles;
+  return c;
 }
 
 Deposition_options deposition_options(const Scene& sc) {
@@ -53,8 +69,7 @@ Ensemble_protocol ensemble_protocol(const Scene& sc) {
 Chain_start chain_start(const Scene& sc) {
   Chain_start c;
   c.n = static_cast<std::size_t>(sc.particles.count);
-  c.container.width = sc.container.width;
-  c.container.periodic = sc.container.periodic;
+  c.container = scene_container(sc);
   c.radius = sc.particles.radius;
   c.fill_fraction = sc.deposition.fill_fraction;
   if (sc.particles.distribution != Size_distribution::mono) c.sizes = filling_spec(sc);

@@ -8,6 +8,7 @@
 // enumerations are the engine's own. Lengths are in disk diameters except the
 // [analysis] lengths, which are in `Scene_analysis::unit`.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -27,6 +28,19 @@ struct Scene_container {
   double width = 24.78;
   std::vector<double> apertures;  // one discharge study per aperture; empty = no discharge
   bool periodic = false;
+  // Beyond the box (docs/containers.md): a hopper (wall_angle > 0; its flat bottom
+  // hopper_outlet wide, absent: the largest aperture), the outlet's centre (absent:
+  // width / 2) and fixed obstacles.
+  double wall_angle = 0;
+  std::optional<double> hopper_outlet;
+  std::optional<double> aperture_x;
+  std::vector<Obstacle> obstacles;
+  // The hopper's bottom in effect: hopper_outlet, else the largest aperture (0 if none).
+  double bottom() const {
+    double b = 0;
+    for (const double D : apertures) b = std::max(b, D);
+    return hopper_outlet.value_or(b);
+  }
   bool operator==(const Scene_container&) const = default;
 };
 
@@ -153,6 +167,8 @@ struct Scene {
 // deposition options (delta, index, numeric mode, seed), and the tapping
 // protocol and start of its chains.
 Filling_spec filling_spec(const Scene& scene);
+// The container of the scene's deposits (closed base: aperture 0).
+Container scene_container(const Scene& scene);
 Deposition_options deposition_options(const Scene& scene);
 Ensemble_protocol ensemble_protocol(const Scene& scene);
 Chain_start chain_start(const Scene& scene);

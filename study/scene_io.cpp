@@ -105,6 +105,24 @@ class Scene_reader {
     out.push_back(number(n, key));
     return out;
   }
+  // An array of tables {x = ..., y = ..., radius = ...}, as the numbers x, y, radius, x, ...
+  std::vector<double> disks(const toml::node& n, const std::string& key) const {
+    const auto* a = n.as_array();
+    if (!a) type_error(key, "an array of tables {x = ..., y = ..., radius = ...}", n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string item = key + "[" + std::to_string(i) + "]";
+      const toml::table* t = (*a)[i].as_table();
+      if (!t) type_error(item, "a table {x = ..., y = ..., radius = ...}", (*a)[i]);
+      require_known_keys(*t, item, {"x", "y", "radius"});
+      for (const char* field : {"x", "y", "radius"}) {
+        const toml::node* v = t->get(field);
+        if (!v) fail("missing key '" + item + "." + field + "'");
+        out.push_back(number(*v, item + "." + field));
+      }
+    }
+    return out;
+  }
   std::vector<std::string> strings(const toml::node& n, const std::string& key) const {
     const auto* a = n.as_array();
     if (!a) type_error(key, "an array of strings", n);
@@ -229,6 +247,7 @@ Scene_value read_value(const Scene_reader& in, const Scene_key& key, const toml:
       if (n.is_array()) return in.numbers(n, name, true);
       return in.numbers(n, name, true).front();
     case Key_type::strings: return in.strings(n, name);
+    case Key_type::disks: return in.disks(n, name);
   }
   in.fail("key '" + name + "' has no type");
 }
@@ -336,6 +355,14 @@ std::string toml_value(const Scene_key& key, const Scene_value& v) {
       const auto& list = std::get<std::vector<double>>(v);
       return list.empty() && !key.none_text.empty() ? std::string(key.none_text) : toml_list(list);
     }
+    case Key_type::disks: {
+      const auto& xyr = std::get<std::vector<double>>(v);
+      std::string text = "[";
+      for (std::size_t i = 0; i + 2 < xyr.size(); i += 3)
+        text += (i ? ", {x = " : "{x = ") + toml_number(xyr[i]) + ", y = " + toml_number(xyr[i + 1]) +
+                ", radius = " + toml_number(xyr[i + 2]) + "}";
+      return text + "]";
+    }
     case Key_type::strings: {
       std::string text = "[";
       const auto& list = std::get<std::vector<std::string>>(v);
@@ -391,6 +418,11 @@ std::string sweep_value_text(const toml::node& n) {
   if (const auto* a = n.as_array()) {
     std::string text;
     for (std::size_t i = 0; i < a->size(); ++i) text += (i ? "+" : "") + sweep_value_text(*a->get(i));
+    return text;
+  }
+  if (const auto* t = n.as_table()) {  // {x = 1, y = 2, radius = 0.5}: x=1,y=2,radius=0.5
+    std::string text;
+    for (const auto& [key, value] : *t) text += (text.empty() ? "" : ",") + std::string(key.str()) + "=" + sweep_value_text(value);
     return text;
   }
   return "?";

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "core/container_checks.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/validate.h"
@@ -75,6 +76,34 @@ void check_filling(const Scene& s, const Key_name& n) {
   validate_filling(filling_spec(s), fn);
 }
 
+// The container with each aperture open, under the scene's key names (container_problem):
+// the hopper's bottom, the outlet within the base and the bottom, the obstacles.
+void check_container(const Scene& s, const Key_name& n) {
+  const auto& obstacles = s.container.obstacles;
+  const auto item = [&](std::size_t k) { return n.key + "[" + std::to_string(k) + "]"; };
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    require_finite(obstacles[k].x, n.source + ": " + item(k) + ".x");
+    require_finite(obstacles[k].y, n.source + ": " + item(k) + ".y");
+    require_positive(obstacles[k].radius, n.source + ": " + item(k) + ".radius");
+  }
+  Container c = scene_container(s);
+  if (c.is_box()) return;
+  Container_names names{"container.wall_angle =", "container.hopper_outlet =", "container.aperture_x =",
+                        "container.aperture =", {}};
+  if (c.has_hopper() && !s.container.hopper_outlet) names.hopper_outlet = "container.hopper_outlet (default: the largest aperture) =";
+  names.obstacle = [&](std::size_t k) {
+    const Obstacle& o = obstacles[k];
+    return item(k) + " = {x = " + format_double(o.x) + ", y = " + format_double(o.y) + ", radius = " +
+           format_double(o.radius) + "}";
+  };
+  const auto apertures = s.container.apertures.empty() ? std::vector<double>{0.0} : s.container.apertures;
+  for (std::size_t i = 0; i < apertures.size(); ++i) {
+    c.aperture = apertures[i];
+    if (s.container.apertures.size() > 1) names.aperture = "container.aperture[" + std::to_string(i) + "] =";
+    if (const std::string problem = container_problem(c, names); !problem.empty()) n.fail(problem);
+  }
+}
+
 Scene_analysis& an(Scene& s) { return *s.analysis; }
 const Scene_analysis& an(const Scene& s) { return *s.analysis; }
 Scene_structure& st(Scene& s) { return *s.structure; }
@@ -108,6 +137,47 @@ std::vector<Scene_key> make_keys() {
     "Periodic in x instead of walls (docs/periodic.md).", {},
     [](const Scene& s) -> V { return s.container.periodic; },
     [](Scene& s, const V& v) { s.container.periodic = as<bool>(v); }});
+  k.push_back({"container", "wall_angle", Key_type::number, "0", ">= 0, < 90",
+    "Hopper: walls at this angle (degrees above the horizontal) from the ends of the flat bottom; 0 = the box.", {},
+    [](const Scene& s) -> V { return s.container.wall_angle; },
+    [](Scene& s, const V& v) { s.container.wall_angle = number(v); },
+    [](const Scene& s, const Key_name& n) {
+      const double a = s.container.wall_angle;
+      if (!(a >= 0 && a < 90)) n.fail(n.key + " = " + format_number(a) + " must be in [0, 90) degrees");
+      if (a > 0 && !s.container.hopper_outlet && s.container.apertures.empty())
+        n.fail(n.key + " = " + format_number(a) + " needs container.hopper_outlet (or an aperture: its default)");
+    }});
+  k.back().written = [](const Scene& s) { return s.container.wall_angle != 0; };
+  k.push_back({"container", "hopper_outlet", Key_type::number, "the largest aperture", "> 0, < width; >= each aperture",
+    "Width of the hopper's flat bottom between the walls' feet, centred on the outlet (d).", {},
+    [](const Scene& s) -> V { return s.container.hopper_outlet.value_or(0); },
+    [](Scene& s, const V& v) { s.container.hopper_outlet = number(v); },
+    [](const Scene& s, const Key_name& n) {
+      if (s.container.hopper_outlet) require_positive(*s.container.hopper_outlet, n.full());
+    }});
+  k.back().written = [](const Scene& s) { return s.container.hopper_outlet.has_value(); };
+  k.push_back({"container", "aperture_x", Key_type::number, "width / 2", "the outlet within the base",
+    "Centre of the outlet (and of the hopper's bottom) (d).", {},
+    [](const Scene& s) -> V { return s.container.aperture_x.value_or(0); },
+    [](Scene& s, const V& v) { s.container.aperture_x = number(v); },
+    [](const Scene& s, const Key_name& n) {
+      if (s.container.aperture_x) require_finite(*s.container.aperture_x, n.full());
+    }});
+  k.back().written = [](const Scene& s) { return s.container.aperture_x.has_value(); };
+  k.push_back({"container", "obstacles", Key_type::disks, "[]", "clear of the walls, the base and each other",
+    "Fixed obstacle disks [{x = ..., y = ..., radius = ...}, ...] (d; obstacle-K is the K-th).", {},
+    [](const Scene& s) -> V {
+      std::vector<double> v;
+      for (const Obstacle& o : s.container.obstacles) v.insert(v.end(), {o.x, o.y, o.radius});
+      return v;
+    },
+    [](Scene& s, const V& v) {
+      const auto& xyr = as<std::vector<double>>(v);
+      s.container.obstacles.clear();
+      for (std::size_t i = 0; i + 2 < xyr.size(); i += 3) s.container.obstacles.push_back({xyr[i], xyr[i + 1], xyr[i + 2]});
+    },
+    check_container});
+  k.back().written = [](const Scene& s) { return !s.container.obstacles.empty(); };
   // ---- [discharge]: the aperture may also be given here
   k.push_back({"discharge", "aperture", Key_type::number_or_numbers, "0", "as container.aperture",
     "Another place for container.aperture (give one of the two).", {}, aperture_get, aperture_set});
@@ -419,6 +489,7 @@ const char* to_string(Key_type type) {
     case Key_type::numbers: return "array of numbers";
     case Key_type::number_or_numbers: return "number or array";
     case Key_type::strings: return "array of strings";
+    case Key_type::disks: return "array of {x, y, radius}";
   }
   return "?";
 }

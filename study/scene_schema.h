@@ -28,6 +28,7 @@ enum class Key_type {
   numbers,            // an array of numbers
   number_or_numbers,  // a number (held as a double) or an array of numbers
   strings,            // an array of strings
+  disks,              // an array of tables {x = ..., y = ..., radius = ...}, held as numbers x, y, radius, x, ...
 };
 const char* to_string(Key_type type);  // "boolean", "integer", "number", ...
 

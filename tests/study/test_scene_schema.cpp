@@ -41,7 +41,8 @@ TEST(SceneSchema, EveryKeyIsDeclaredOnceInADeclaredTable) {
 // A scene with both optional tables written out has a line for every key that
 // applies to it (aliases and absent optional values aside), in schema order.
 TEST(SceneSchema, SceneTomlWritesEveryKeyThatApplies) {
-  Scene s = parse_scene("[container]\nwidth = 10.0\naperture = 2.5\n"
+  Scene s = parse_scene("[container]\nwidth = 10.0\naperture = 2.5\nwall_angle = 30.0\nhopper_outlet = 3.0\n"
+                        "aperture_x = 5.0\nobstacles = [{x = 5.0, y = 6.0, radius = 0.5}]\n"
                         "[discharge]\nmode = \"sequence\"\nunclog = \"local\"\nunclog_radius = 3.0\n[particles]\ncount = 50\n"
                         "[tapping]\namplitudes = [1.5]\ntarget_sem = 1e-3\n"
                         "[analysis]\nheight = 20.0\n[structure]\n[run]\nname = \"x\"\n",
