@@ -29,6 +29,7 @@
 
 #include "core/packing.h"
 #include "core/random.h"
+#include "core/walls.h"
 #include "geometry/cell_grid.h"
 
 namespace silo {
@@ -139,9 +140,40 @@ class Mc_index {
 // and returns false.
 bool try_displacement(Packing& packing, Mc_index& index, std::size_t i, double dx, double dy);
 
+// The container beyond the box for a Monte Carlo move (docs/model.md, "Tapping a
+// hopper or obstacles"): the closed container is the convex polygon of the base,
+// the side walls and the hopper walls, so a disk is inside when its center is at
+// least r from each of their lines; and it must not overlap an obstacle (center
+// distance >= r + radius, as between disks). Obstacles never move.
+struct Mc_walls {
+  Slopes slopes;
+  std::vector<Obstacle> obstacles;
+  explicit Mc_walls(const Container& container) : slopes(slopes_of(container)), obstacles(container.obstacles) {}
+  bool clear_of_obstacles(double x, double y, double r) const {
+    for (const Obstacle& o : obstacles) {
+      const double ex = o.x - x, ey = o.y - y, contact = r + o.radius;
+      if (ex * ex + ey * ey < contact * contact) return false;
+    }
+    return true;
+  }
+  // Clear of the hopper walls and the obstacles (the base and side walls are tested by the move).
+  bool clear(double x, double y, double r) const {
+    if (slopes.on)
+      for (const Slope& w : slopes.wall)
+        if (w.gap(x, y) < r) return false;
+    return clear_of_obstacles(x, y, r);
+  }
+};
+
+// try_displacement, and the new position also clear of `walls` (a separate
+// instantiation of the move: the box's own has no test of walls).
+bool try_displacement(Packing& packing, Mc_index& index, const Mc_walls& walls, std::size_t i, double dx, double dy);
+
 // One Monte Carlo sweep: every disk tried once, in an order shuffled with the
 // Rng (Fisher-Yates), each with a displacement of length uniform in
 // (0, max_step) and uniformly random direction. Returns the accepted moves.
 std::int64_t monte_carlo_sweep(Packing& packing, Mc_index& index, double max_step, Rng& rng);
+// The same sweep whose moves also stay clear of `walls` (a hopper, obstacles).
+std::int64_t monte_carlo_sweep(Packing& packing, Mc_index& index, const Mc_walls& walls, double max_step, Rng& rng);
 
 }  // namespace silo

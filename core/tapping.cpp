@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 #if defined(__SSE2__)
@@ -316,8 +318,11 @@ namespace {
 
 // The trial move of disk i by (dx, dy) (see try_displacement), inlined into
 // the sweep's loop (no call, prologue and argument passing per trial).
-template <bool Wide>
-[[gnu::always_inline]] inline bool try_move(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
+// Walled: the moves of a hopper or obstacles also test `walls` (null otherwise);
+// the box's instantiation has no such test.
+template <bool Wide, bool Walled>
+[[gnu::always_inline]] inline bool try_move(Packing& p, Mc_index& index, const Mc_walls* walls, std::size_t i,
+                                            double dx, double dy) {
   const double r = p.r[i];
   const double W = p.container.width;
   double x = p.x[i] + dx;
@@ -329,6 +334,9 @@ template <bool Wide>
   } else if (x - r < 0 || x + r > W) {
     return false;
   }
+  if constexpr (Walled) {
+    if (!walls->clear(x, y, r)) return false;
+  }
   if (Wide ? index.overlaps_wide(p, i, x, y, r) : index.overlaps(p, i, x, y, r)) return false;
   p.x[i] = x;
   p.y[i] = y;
@@ -339,13 +347,18 @@ template <bool Wide>
 }  // namespace
 
 bool try_displacement(Packing& p, Mc_index& index, std::size_t i, double dx, double dy) {
-  return try_move<false>(p, index, i, dx, dy);
+  return try_move<false, false>(p, index, nullptr, i, dx, dy);
+}
+
+bool try_displacement(Packing& p, Mc_index& index, const Mc_walls& walls, std::size_t i, double dx, double dy) {
+  return try_move<false, true>(p, index, &walls, i, dx, dy);
 }
 
 namespace {
 
-template <bool Wide>
-[[gnu::always_inline]] inline std::int64_t sweep(Packing& p, Mc_index& index, double max_step, Rng& rng) {
+template <bool Wide, bool Walled>
+[[gnu::always_inline]] inline std::int64_t sweep(Packing& p, Mc_index& index, const Mc_walls* walls, double max_step,
+                                                 Rng& rng) {
   const std::size_t n = p.size();
   thread_local std::vector<std::size_t> order;
   thread_local Below_table below;  // rng.below(k) without a division
@@ -361,14 +374,18 @@ template <bool Wide>
     while (u == 0.0);
     const double length = max_step * u;
     const double angle = 2 * M_PI * rng.uniform();
-    if (try_move<Wide>(p, index, i, length * std::cos(angle), length * std::sin(angle))) ++accepted;
+    if (try_move<Wide, Walled>(p, index, walls, i, length * std::cos(angle), length * std::sin(angle))) ++accepted;
   }
   return accepted;
 }
 
 #if SILO_MC_WIDE
 [[gnu::target("avx")]] std::int64_t sweep_wide(Packing& p, Mc_index& index, double max_step, Rng& rng) {
-  return sweep<true>(p, index, max_step, rng);
+  return sweep<true, false>(p, index, nullptr, max_step, rng);
+}
+[[gnu::target("avx")]] std::int64_t sweep_wide_walled(Packing& p, Mc_index& index, const Mc_walls& walls,
+                                                      double max_step, Rng& rng) {
+  return sweep<true, true>(p, index, &walls, max_step, rng);
 }
 #endif
 
@@ -378,7 +395,79 @@ std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, double max_step, Rng
 #if SILO_MC_WIDE
   if (index.wide()) return sweep_wide(p, index, max_step, rng);
 #endif
-  return sweep<false>(p, index, max_step, rng);
+  return sweep<false, false>(p, index, nullptr, max_step, rng);
+}
+
+std::int64_t monte_carlo_sweep(Packing& p, Mc_index& index, const Mc_walls& walls, double max_step, Rng& rng) {
+#if SILO_MC_WIDE
+  if (index.wide()) return sweep_wide_walled(p, index, walls, max_step, rng);
+#endif
+  return sweep<false, true>(p, index, &walls, max_step, rng);
+}
+
+void expand_in_container(Packing& p, double amplitude) {
+  if (p.container.obstacles.empty()) {  // the box and a hopper: y -> A y keeps every disk inside
+    expand_vertically(p, amplitude);
+    return;
+  }
+  const std::vector<Obstacle>& obstacles = p.container.obstacles;
+  const std::size_t n = p.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.y[a] < p.y[b]; });
+  std::vector<std::size_t> placed, displaced;
+  placed.reserve(n);
+  // The open interval of heights where a disk at x of radius r overlaps the disk (cx, cy, cr), if any.
+  const auto blocked = [](double x, double r, double cx, double cy, double cr, double& lo, double& hi) {
+    const double ex = x - cx, contact = r + cr;
+    if (!(std::abs(ex) < contact)) return false;
+    const double h = std::sqrt(contact * contact - ex * ex);
+    lo = cy - h;
+    hi = cy + h;
+    return true;
+  };
+  const auto overlaps = [&](double x, double y, double r, double cx, double cy, double cr) {
+    const double ex = x - cx, ey = y - cy, contact = r + cr;
+    return ex * ex + ey * ey < contact * contact;
+  };
+  std::vector<double> ends;
+  std::vector<std::pair<double, double>> spans;
+  for (const std::size_t i : order) {
+    const double x = p.x[i], r = p.r[i], y0 = p.y[i], target = y0 * amplitude;
+    bool conflict = false;
+    for (const Obstacle& o : obstacles) conflict = conflict || overlaps(x, target, r, o.x, o.y, o.radius);
+    for (const std::size_t d : displaced) conflict = conflict || overlaps(x, target, r, p.x[d], p.y[d], p.r[d]);
+    if (!conflict) {
+      p.y[i] = target;
+      placed.push_back(i);
+      continue;
+    }
+    // The free height nearest to the target, not below where the disk was (ties: the higher).
+    spans.clear();
+    ends.assign({y0});
+    double lo = 0, hi = 0;
+    const auto add = [&](double cx, double cy, double cr) {
+      if (!blocked(x, r, cx, cy, cr, lo, hi)) return;
+      spans.emplace_back(lo, hi);
+      const double margin = 1e-9 * (1 + std::abs(cy));  // clear by more than the rounding of the ends
+      ends.push_back(lo - margin);
+      ends.push_back(hi + margin);
+    };
+    for (const Obstacle& o : obstacles) add(o.x, o.y, o.radius);
+    for (const std::size_t j : placed) add(p.x[j], p.y[j], p.r[j]);
+    double best = std::numeric_limits<double>::infinity();
+    for (const double c : ends) {
+      if (c < y0) continue;
+      bool free = true;
+      for (const auto& [a, b] : spans) free = free && !(c > a && c < b);
+      if (!free) continue;
+      const double d = std::abs(c - target), db = std::abs(best - target);
+      if (d < db || (d == db && c > best)) best = c;
+    }
+    p.y[i] = best;
+    placed.push_back(i);
+    displaced.push_back(i);
+  }
 }
 
 Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
@@ -389,16 +478,21 @@ Tap_stats tap(Packing& p, const Tap_options& options, Rng& rng) {
 Tap_stats tap_validated(Packing& p, const Tap_options& options, Rng& rng) {
   if (p.container.aperture > 0)
     throw Error("tapping needs a closed base, but the packing has aperture " + format_number(p.container.aperture));
-  if (p.container.has_hopper() || !p.container.obstacles.empty())
-    throw Error("tapping a hopper or obstacles is not supported yet (docs/containers.md)");
   Tap_stats stats;
-  expand_vertically(p, options.amplitude);
+  // A hopper or obstacles: the walled expansion and sweeps, chosen once per tap (the box's are unchanged).
+  const bool walled = p.container.has_hopper() || !p.container.obstacles.empty();
+  if (walled)
+    expand_in_container(p, options.amplitude);
+  else
+    expand_vertically(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {
     Mc_index index(p);
     const double max_step = options.amplitude - 1.0;
+    const std::optional<Mc_walls> walls = walled ? std::optional<Mc_walls>(p.container) : std::nullopt;
     for (int s = 0; s < options.mc_sweeps; ++s) {
       if (options.deposition.stop && options.deposition.stop->load(std::memory_order_relaxed)) throw Interrupted();
-      stats.mc_accepted += monte_carlo_sweep(p, index, max_step, rng);
+      stats.mc_accepted += walls ? monte_carlo_sweep(p, index, *walls, max_step, rng)
+                                 : monte_carlo_sweep(p, index, max_step, rng);
       stats.mc_trials += static_cast<std::int64_t>(p.size());
     }
   }

@@ -10,7 +10,9 @@
 //  - A Monte Carlo move is accepted only if the disk ends with no overlap with
 //    any other disk (center distance >= r_i + r_j), inside the walls
 //    (r <= x <= W - r; x wraps instead when the container is periodic) and above
-//    the base (y >= r). Pairs already closer than contact (rounding of the
+//    the base (y >= r), and in a hopper or with obstacles at least r from each
+//    hopper wall's line and clear of every obstacle (core/mc_index.h, Mc_walls).
+//    Pairs already closer than contact (rounding of the
 //    deposit's contacts) are never pushed closer: every move that ends closer
 //    than contact is rejected.
 //  - Deterministic: the result depends only on the packing, the options and the
@@ -44,6 +46,14 @@ void validate_tap_options(const Tap_options& options);
 
 // Multiplies every center's y by `amplitude` (docs/protocol.md section 3: y measured from the base).
 void expand_vertically(Packing& packing, double amplitude);
+
+// The expansion of a tap in the packing's container (docs/model.md, "Tapping a hopper
+// or obstacles"): expand_vertically without obstacles (a hopper's walls only move
+// away from a disk that rises); with obstacles, which do not move and are not
+// expanded, the disks are placed in the order of their heights (ties: id) at A y
+// unless that overlaps an obstacle or a disk already placed off its A y, and
+// then at the free height on their vertical nearest to A y and not below y.
+void expand_in_container(Packing& packing, double amplitude);
 
 // Largest radius of the packing (0 if empty).
 double max_radius(const Packing& packing);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "core/discharge.h"
 #include "core/error.h"
@@ -114,7 +115,13 @@ Unclog_stats unclog(Packing& p, const Unclog_options& o, Rng& rng, const std::at
   const bool whole = o.kind == Unclog_kind::tap;
   Shake shake{p, std::vector<int>(p.size()), std::vector<char>(p.size(), 0), {}};
   std::iota(shake.original.begin(), shake.original.end(), 0);
-  if (whole) expand_vertically(p, o.amplitude);
+  // A hopper or obstacles: the walled expansion and moves (core/mc_index.h), chosen once.
+  const std::optional<Mc_walls> walls =
+      c.has_hopper() || !c.obstacles.empty() ? std::optional<Mc_walls>(c) : std::nullopt;
+  if (whole && walls)
+    expand_in_container(p, o.amplitude);
+  else if (whole)
+    expand_vertically(p, o.amplitude);
   const double radius = unclog_radius(o, c.aperture);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double dx = c.nearest_image_x(p.x[i], c.center_x()) - c.center_x();
@@ -149,13 +156,14 @@ Unclog_stats unclog(Packing& p, const Unclog_options& o, Rng& rng, const std::at
           // Below the base level over the opening: out of the silo, if the place is free.
           if (!c.periodic && (x - p.r[i] < 0 || x + p.r[i] > W)) continue;
           if (overlaps_any(p, i, x, y)) continue;
+          if (walls && !walls->clear_of_obstacles(x, y, p.r[i])) continue;  // (a wall's tip is never an obstacle)
           ++stats.mc_accepted;
           stats.removed.push_back(shake.original[i]);
           shake.erase(i, order);
           index = std::make_unique<Mc_index>(p);
           continue;
         }
-        if (try_displacement(p, *index, i, dx, dy)) {
+        if (walls ? try_displacement(p, *index, *walls, i, dx, dy) : try_displacement(p, *index, i, dx, dy)) {
           ++stats.mc_accepted;
           shake.moved[i] = 1;
         }

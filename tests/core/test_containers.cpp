@@ -10,6 +10,9 @@
 #include "core/discharge.h"
 #include "core/filling.h"
 #include "core/io/packing_io.h"
+#include "core/mc_index.h"
+#include "core/tapping.h"
+#include "core/unclog.h"
 #include "core/container_checks.h"
 #include "core/error.h"
 #include "core/random.h"
@@ -210,6 +213,111 @@ TEST(Containers, HopperWithAnObstacleDepositsAndDischarges) {
   EXPECT_EQ(p.size() + res.removed.size(), 150u);
   EXPECT_TRUE(check_packing(p).valid());
   EXPECT_EQ(p.container.obstacles[0].y, 2.2);
+}
+
+// A Monte Carlo move of a tap in a hopper: the left wall of hopper45 is the line
+// x + y = 3, so a disk of radius 0.5 may go down to x + y = 3 + 0.5 sqrt 2 = 3.7071.
+TEST(TapInContainer, AMoveIntoTheWallIsRejected) {
+  Packing p = hopper45();
+  p.add_disk(3.5, 1.5, 0.5);
+  Mc_index index(p);
+  const Mc_walls walls(p.container);
+  EXPECT_TRUE(try_displacement(p, index, walls, 0, -1.0, 0.0));   // (2.5, 1.5): x + y = 4
+  EXPECT_FALSE(try_displacement(p, index, walls, 0, -0.3, 0.0));  // (2.2, 1.5): 3.7 < 3.7071
+  EXPECT_EQ(p.x[0], 2.5);
+  EXPECT_TRUE(try_displacement(p, index, walls, 0, -0.29, 0.0));  // (2.21, 1.5): 3.71
+  Packing box = p;  // the box's move knows no hopper wall
+  Mc_index box_index(box);
+  EXPECT_TRUE(try_displacement(box, box_index, 0, -0.3, 0.0));
+}
+
+TEST(TapInContainer, AMoveOntoAnObstacleIsRejected) {
+  Packing p;
+  p.container.width = 10;
+  p.container.obstacles.push_back({5, 5, 1});
+  p.add_disk(5, 7, 0.5);
+  Mc_index index(p);
+  const Mc_walls walls(p.container);
+  EXPECT_FALSE(try_displacement(p, index, walls, 0, 0.0, -0.6));  // 1.4 from the obstacle's centre
+  EXPECT_TRUE(try_displacement(p, index, walls, 0, 0.0, -0.5));   // 1.5: touching
+  EXPECT_EQ(p.y[0], 6.5);
+}
+
+// y -> A y, except where that overlaps an obstacle: the free height nearest A y, not below y.
+TEST(TapInContainer, TheExpansionGoesAroundObstacles) {
+  Packing p;
+  p.container.width = 10;
+  p.container.obstacles.push_back({5, 3, 1});
+  p.add_disk(5, 1.5, 0.5);  // under the obstacle, touching it: 2 x 1.5 = 3 is inside it
+  p.add_disk(8, 1.0, 0.5);  // clear: to 2
+  p.add_disk(5, 4.5, 0.5);  // on its top: to 9
+  expand_in_container(p, 2);
+  EXPECT_EQ(p.y[0], 1.5);  // the free heights are <= 1.5 and >= 4.5: 1.5 is nearer to 3
+  EXPECT_EQ(p.y[1], 2.0);
+  EXPECT_EQ(p.y[2], 9.0);
+  // Beside the axis, 1.4 from it: the obstacle blocks 3 +- sqrt(1.5^2 - 1.4^2) = 3 +- 0.5385;
+  // 1.3 -> 2.6 is in it, and its lower end is the nearest free height.
+  Packing q;
+  q.container = p.container;
+  q.add_disk(6.4, 1.3, 0.5);
+  expand_in_container(q, 2);
+  EXPECT_NEAR(q.y[0], 3 - std::sqrt(2.25 - 1.96), 1e-8);
+  EXPECT_GE(std::hypot(q.x[0] - 5, q.y[0] - 3), 1.5);
+  // Squeezed from below: the disk under it at (4.2, 0.5) rises to 1, so 1.5 is taken too,
+  // and the nearest free height is the obstacle's top 4.5 (docs/model.md: the disk passes it).
+  p.y = {1.5, 1.0, 4.5};
+  p.add_disk(4.2, 0.5, 0.5);
+  expand_in_container(p, 2);
+  EXPECT_EQ(p.y[3], 1.0);
+  EXPECT_NEAR(p.y[0], 4.5, 1e-8);
+  EXPECT_GT(p.y[0], 4.5);
+  EXPECT_EQ(p.y[2], 9.0);
+  // A hopper alone: y -> A y exactly (its walls only move away from a rising disk).
+  Packing h = hopper45();
+  h.add_disk(2.5, 1.2071067811865475, 0.5);
+  expand_in_container(h, 1.5);
+  EXPECT_EQ(h.y[0], 1.2071067811865475 * 1.5);
+}
+
+// A tapped bed of a hopper with an obstacle: every disk kept, inside the walls, off
+// the obstacle, and the bed passes check; the obstacle has not moved.
+TEST(TapInContainer, ATappedHopperBedStaysInsideAndChecks) {
+  Container c;
+  c.width = 12;
+  c.wall_angle = 45;
+  c.hopper_outlet = 3;
+  c.obstacles.push_back({6, 3, 0.8});
+  Rng rng(5, 0);
+  Packing p = random_filling(c, std::vector<double>(200, 0.5), Filling_options{}, rng);
+  deposit(p, opts());
+  Tap_options t;
+  t.amplitude = 1.5;
+  t.deposition = opts();
+  Tap_stats stats;
+  for (int k = 0; k < 3; ++k) stats = tap(p, t, rng);
+  EXPECT_GT(stats.mc_accepted, 0);
+  ASSERT_EQ(p.size(), 200u);
+  const Slopes walls = slopes_of(p.container);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const Slope& w : walls.wall) EXPECT_GE(w.gap(p.x[i], p.y[i]), p.r[i] - 1e-9) << i;
+    EXPECT_GE(std::hypot(p.x[i] - 6, p.y[i] - 3), p.r[i] + 0.8 - 1e-9) << i;
+  }
+  const Check_report rep = check_packing(p);
+  EXPECT_TRUE(rep.valid()) << rep.max_overlap << " " << rep.max_support_gap << " " << rep.unstable.size();
+  EXPECT_EQ(p.container.obstacles[0], (Obstacle{6, 3, 0.8}));
+  // An unclogging tap with the outlet open in the same container keeps the walls too.
+  const auto res = discharge(p, 2, opts());
+  Unclog_options u;
+  u.kind = Unclog_kind::tap;
+  u.amplitude = 1.5;
+  const std::size_t left = p.size();
+  const Unclog_stats us = unclog(p, u, rng);
+  EXPECT_EQ(p.size() + us.removed.size(), left);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.y[i] < p.r[i]) continue;  // leaving through the outlet
+    for (const Slope& w : walls.wall) EXPECT_GE(w.gap(p.x[i], p.y[i]), p.r[i] - 1e-9) << i;
+  }
+  EXPECT_EQ(res.initial, 200u);
 }
 
 // The container and the new supports in a packing file: written only when set
