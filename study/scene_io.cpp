@@ -561,6 +561,13 @@ std::optional<Sweep> parse_sweep(std::string_view text, const std::string& sourc
     values.push_back(std::move(table_values));
     sweep.axes.push_back(std::move(axis));
   }
+  {  // every point is a study: a product beyond any study of its own is refused before it is built
+    double product = 1;
+    for (const auto& v : values) product *= static_cast<double>(v.size());
+    if (product > static_cast<double>(max_sweep_points))
+      in.fail("the [[sweep]] tables give " + format_double(product) + " points; at most " +
+              std::to_string(max_sweep_points));
+  }
   toml::table base = root;
   base.erase("sweep");
   {  // the base scene alone: its own errors name the file only

@@ -40,7 +40,9 @@ Scene load_scene(const std::filesystem::path& path);
 // distinct values; each point of their product is the scene without the tables, the
 // point's values set, loaded and validated as parse_scene does, before anything runs.
 // A point's error names it: "FILE (sweep point particles.sigma = 0.05): ...". A point's
-// run.name is its label. nullopt: the text has no [[sweep]] tables (a plain scene).
+// run.name is its label. A table may list `points` instead, inline tables setting several
+// keys each (docs/run.md "Sweeps"). At most max_sweep_points points. nullopt: the text has no [[sweep]] tables (a plain scene).
+constexpr std::size_t max_sweep_points = 10000;  // the most points a sweep may have
 std::optional<Sweep> parse_sweep(std::string_view text, const std::string& source, const std::string& default_name);
 std::optional<Sweep> load_sweep(const std::filesystem::path& path);
 

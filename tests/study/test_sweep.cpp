@@ -213,6 +213,11 @@ TEST(Sweep, PointsTablesAreCheckedAtLoad) {
        "s.toml: sweep[1].key = \"particles.count\" is swept twice"},
       {"[[sweep]]\nkey = \"particles.count\"\nvalues = [41]\n[[sweep]]\npoints = [{\"particles.count\" = 40}]\n",
        "s.toml: sweep[1]: \"particles.count\" is swept twice"},
+      {"[[sweep]]\nkey = \"particles.count\"\nvalues = [40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50]\n"
+       "[[sweep]]\nkey = \"run.seed\"\nvalues = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n"
+       "[[sweep]]\nkey = \"tapping.mc_sweeps\"\nvalues = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n"
+       "[[sweep]]\nkey = \"deposition.delta\"\nvalues = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.1]\n",
+       "s.toml: the [[sweep]] tables give 11000 points; at most 10000"},
   };
   for (const auto& c : cases) {
     const std::string m = message_of(std::string(c.tables) + base);
