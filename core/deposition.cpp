@@ -7,6 +7,7 @@
 #include "core/deposition.h"
 
 #include <algorithm>
+#include <new>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -119,10 +120,15 @@ class Engine final : public Engine_base {
   }
 
   ~Engine() override {
-    // (LIFO: the grids go back in the order the next run takes them, index last.)
-    if (group_) give_grid(group_->release_frame());
-    if constexpr (std::is_same_v<Index, Grid_index_view>) give_grid(std::move(static_cast<geo::Cell_grid&>(index_)));
-    engine_spares.near_lists = near_lists_.storage();
+    // The spares are a cache: out of memory while keeping them (a destructor must not throw),
+    // the next run allocates its own.
+    try {
+      // (LIFO: the grids go back in the order the next run takes them, index last.)
+      if (group_) give_grid(group_->release_frame());
+      if constexpr (std::is_same_v<Index, Grid_index_view>) give_grid(std::move(static_cast<geo::Cell_grid&>(index_)));
+      engine_spares.near_lists = near_lists_.storage();
+    } catch (const std::bad_alloc&) {
+    }
   }
 
   // The engine's index, with cells as large as a candidate query's radius.
