@@ -174,8 +174,20 @@ study::Engine_settings engine_settings(double delta, const std::string& index, c
 Packing deposit_command(const py::object& n, double width, double delta, const py::object& seed,
                         const std::optional<std::string>& distribution, double radius, double radius2, double fraction2,
                         double radius_min, double radius_max, double sigma, double fill_fraction, bool periodic,
-                        const std::string& index, const std::string& numeric, bool eager) {
+                        const std::string& index, const std::string& numeric, bool eager, double wall_angle,
+                        std::optional<double> hopper_outlet, std::optional<double> aperture_x,
+                        const py::object& obstacles) {
   study::Deposit_parameters a;
+  a.wall_angle = wall_angle;
+  a.hopper_outlet = hopper_outlet.value_or(0.0);
+  if (aperture_x) a.aperture_x = *aperture_x;
+  if (!obstacles.is_none())
+    for (const py::handle item : obstacles) {
+      const auto t = py::cast<py::sequence>(item);
+      if (t.size() != 3)
+        throw Error("obstacles: each obstacle is (x, y, radius), got " + py::str(item).cast<std::string>());
+      a.obstacles.push_back({t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>()});
+    }
   a.n = int64_argument(n, "n");
   a.width = width;
   a.distribution = distribution.value_or("");
@@ -247,7 +259,8 @@ py::object tap_command(const Packing& packing, double amplitude, const py::objec
 }
 
 py::tuple discharge_command(const Packing& packing, double aperture, const py::object& seed, double delta,
-                            const std::string& index, const std::string& numeric, bool eager) {
+                            const std::string& index, const std::string& numeric, bool eager,
+                            std::optional<double> aperture_x) {
   Deposition_options options =
       study::engine_options(engine_settings(delta, index, numeric, eager), seed_argument(seed), keyword);
   Signal_check signals;
@@ -258,7 +271,8 @@ py::tuple discharge_command(const Packing& packing, double aperture, const py::o
     Released_call release;
     io::require_inside_and_disjoint(p, "packing");
     const auto t0 = std::chrono::steady_clock::now();
-    const Discharge_result res = study::discharge_deposit(p, aperture, options, "packing", keyword);
+    const Discharge_result res = study::discharge_deposit(p, aperture, options, "packing", keyword,
+                                                          aperture_x.value_or(std::numeric_limits<double>::quiet_NaN()));
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report = study::discharge_json(res, secs);
   }
@@ -609,6 +623,20 @@ PYBIND11_MODULE(_silo, m) {
       .def_property_readonly(
           "periodic", [](const Packing& p) { return p.container.periodic; }, doc::periodic)
       .def_property_readonly(
+          "wall_angle", [](const Packing& p) { return p.container.wall_angle; }, doc::wall_angle)
+      .def_property_readonly(
+          "hopper_outlet", [](const Packing& p) { return p.container.hopper_outlet; }, doc::hopper_outlet)
+      .def_property_readonly(
+          "aperture_x", [](const Packing& p) { return p.container.center_x(); }, doc::aperture_x)
+      .def_property_readonly(
+          "obstacles",
+          [](const Packing& p) {
+            py::list out;
+            for (const Obstacle& o : p.container.obstacles) out.append(py::make_tuple(o.x, o.y, o.radius));
+            return out;
+          },
+          doc::obstacles)
+      .def_property_readonly(
           "origin", [](const Packing& p) { return py::make_tuple(p.container.origin_x, p.container.origin_y); },
           doc::origin)
       .def_property_readonly(
@@ -695,14 +723,15 @@ PYBIND11_MODULE(_silo, m) {
   m.def("deposit", &deposit_command, "n"_a, "width"_a, "delta"_a = 0.0062, "seed"_a = 1, py::kw_only(),
         "distribution"_a = py::none(), "radius"_a = 0.5, "radius2"_a = 0.0, "fraction2"_a = 0.0, "radius_min"_a = 0.0,
         "radius_max"_a = 0.0, "sigma"_a = 0.0, "fill_fraction"_a = 0.3, "periodic"_a = false, "index"_a = "grid",
-        "numeric"_a = "filtered", "eager"_a = false, doc::deposit);
+        "numeric"_a = "filtered", "eager"_a = false, "wall_angle"_a = 0.0, "hopper_outlet"_a = py::none(),
+        "aperture_x"_a = py::none(), "obstacles"_a = py::none(), doc::deposit);
   m.def("tap", &tap_command, "packing"_a, "amplitude"_a, "taps"_a, "mc_sweeps"_a = py::none(), "seed"_a = 1,
         py::kw_only(), "delta"_a = py::none(), "index"_a = py::none(), "numeric"_a = py::none(),
         "eager"_a = py::none(), "report"_a = false, "callback"_a = py::none(), "bulk_margin"_a = 2.0, doc::tap);
   m.def("structure", &structure_command, "packing"_a, "psi6"_a = "cell-edges", py::kw_only(), "y_top"_a = py::none(),
         "contact_tolerance"_a = 1e-9, "wall_band"_a = 2.0, "bulk_margin"_a = 2.0, doc::structure);
   m.def("discharge", &discharge_command, "packing"_a, "aperture"_a, "seed"_a = 1, py::kw_only(), "delta"_a = 0.0062,
-        "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, doc::discharge);
+        "index"_a = "grid", "numeric"_a = "filtered", "eager"_a = false, "aperture_x"_a = py::none(), doc::discharge);
   m.def("avalanches", &avalanches_command, "packing"_a, "aperture"_a, "unclog"_a = "tap", "unclog_amplitude"_a = 1.5,
         py::kw_only(), "unclog_radius"_a = py::none(), "unclog_sweeps"_a = 20, "max_avalanches"_a = 100,
         "max_attempts"_a = 100, "seed"_a = 1, "save_states"_a = false, "out"_a = py::none(), "delta"_a = 0.0062,

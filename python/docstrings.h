@@ -62,6 +62,11 @@ inline constexpr const char* n = "Number of disks.";
 inline constexpr const char* width = "Container width (diameters).";
 inline constexpr const char* aperture = "Width of the centered opening in the base (0: closed).";
 inline constexpr const char* periodic = "True if x wraps with period width (no walls).";
+inline constexpr const char* wall_angle =
+    "Hopper wall angle in degrees above the horizontal (0: the flat box; docs/containers.md).";
+inline constexpr const char* hopper_outlet = "Width of the hopper's flat bottom (used when wall_angle > 0).";
+inline constexpr const char* aperture_x = "x of the outlet's centre (width / 2 unless off-centre).";
+inline constexpr const char* obstacles = "The fixed obstacle disks, as a list of (x, y, radius).";
 inline constexpr const char* origin =
     "(base_x, base_y): where the container's base-left corner lies in the coordinates of the file it was read "
     "from; x and y are always relative to it.";
@@ -128,6 +133,15 @@ sigma : float
     Standard deviation of the gaussian before truncation.
 fill_fraction : float, default 0.3
     Packing fraction of the random initial filling (0 < phi <= 0.5).
+wall_angle : float, default 0
+    Hopper walls rising at this angle in degrees, [0, 90) (docs/containers.md); 0 is the box.
+hopper_outlet : float, optional
+    Width of the hopper's flat bottom, centred on the outlet (needed with wall_angle > 0).
+aperture_x : float, optional
+    The outlet's centre (default width / 2); the hopper is centred on it.
+obstacles : sequence of (x, y, radius), optional
+    Fixed disks the moving disks collide with, rest and roll on. As `silo deposit
+    --wall-angle --hopper-outlet --aperture-x --obstacle X,Y,R`, validated the same way.
 periodic : bool, default False
     Periodic lateral boundaries (x wraps with period width).
 index : {'grid', 'delaunay'}, default 'grid'
@@ -275,6 +289,9 @@ aperture : float
 seed : int, default 1
 delta, index, numeric, eager :
     Engine settings, as for deposit.
+aperture_x : float, optional
+    The outlet's centre (default: the packing's, width / 2 for a box); a hopper's outlet
+    stays centred on its bottom. As `silo discharge --aperture-x`.
 
 Returns
 -------

@@ -44,6 +44,14 @@ class Packing:
     @property
     def periodic(self) -> bool: ...
     @property
+    def wall_angle(self) -> float: ...
+    @property
+    def hopper_outlet(self) -> float: ...
+    @property
+    def aperture_x(self) -> float: ...
+    @property
+    def obstacles(self) -> list[Tuple[float, float, float]]: ...
+    @property
     def origin(self) -> Tuple[float, float]: ...
     @property
     def metadata(self) -> dict[str, str]: ...
@@ -84,6 +92,10 @@ def deposit(
     index: _Index = "grid",
     numeric: _Numeric = "filtered",
     eager: bool = False,
+    wall_angle: float = 0.0,
+    hopper_outlet: Optional[float] = None,
+    aperture_x: Optional[float] = None,
+    obstacles: Optional[Sequence[Tuple[float, float, float]]] = None,
 ) -> Packing: ...
 def tap(
     packing: Packing,
@@ -109,6 +121,7 @@ def discharge(
     index: _Index = "grid",
     numeric: _Numeric = "filtered",
     eager: bool = False,
+    aperture_x: Optional[float] = None,
 ) -> Tuple[Packing, dict[str, Any]]: ...
 def avalanches(
     packing: Packing,

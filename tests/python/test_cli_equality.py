@@ -23,6 +23,9 @@ DEPOSITS = [
     (dict(numeric="double"), ["--numeric", "double"]),
     (dict(numeric="extended", eager=True), ["--numeric", "extended", "--eager"]),
     (dict(fill_fraction=0.2, seed=9), ["--fill-fraction", 0.2, "--seed", 9]),
+    (dict(wall_angle=30, hopper_outlet=3, obstacles=[(4.5, 2.5, 0.5)], seed=2),
+     ["--wall-angle", 30, "--hopper-outlet", 3, "--obstacle", "4.5,2.5,0.5", "--seed", 2]),
+    (dict(aperture_x=3.0), ["--aperture-x", 3.0]),
 ]
 
 
@@ -235,3 +238,22 @@ def test_avalanches_give_the_files_and_summary_of_the_cli(tmp_path, cli):
         silo.avalanches(p, 2.0, "tap", 1.4, unclog_radius=2.0)
     with pytest.raises(ValueError, match="unclog_amplitude"):
         silo.avalanches(p, 2.0, "tap", 0.5)
+
+
+def test_the_container_of_a_hopper_deposit_and_an_off_centre_discharge(tmp_path, cli, deposit_file):
+    p = silo.deposit(120, 9.0, seed=2, wall_angle=30, hopper_outlet=3, obstacles=[(4.5, 2.5, 0.5)])
+    assert (p.wall_angle, p.hopper_outlet, p.aperture_x) == (30.0, 3.0, 4.5)
+    assert p.obstacles == [(4.5, 2.5, 0.5)]
+    assert silo.check(p)["valid"]
+    box = silo.read_packing(deposit_file)
+    assert (box.wall_angle, box.obstacles, box.aperture_x) == (0.0, [], 5.0)
+    cli.run("discharge", "--in", deposit_file, "--aperture", 2, "--aperture-x", 3.5, "--seed", 1, "--quiet",
+            "--out", tmp_path / "cli.packing")
+    after, _ = silo.discharge(box, 2.0, 1, aperture_x=3.5)
+    after.write(tmp_path / "py.packing")
+    assert (tmp_path / "py.packing").read_bytes() == (tmp_path / "cli.packing").read_bytes()
+    assert after.aperture_x == 3.5
+    with pytest.raises(ValueError, match="wall_angle"):
+        silo.deposit(10, 9.0, wall_angle=95, hopper_outlet=3)
+    with pytest.raises(ValueError, match="obstacles"):
+        silo.deposit(10, 9.0, obstacles=[(1.0, 2.0)])
