@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/size_distributions.h"
+#include "support/containers.h"
 #include "support/deposits.h"
 #include "support/test_util.h"
 #include "viewer/viewer_page.h"
@@ -147,6 +148,34 @@ TEST(Viewer_json, HoldsEveryDiskSupportArchFieldAndCorrespondence) {
       EXPECT_EQ(f[i].get<double>(), values[i]);
   }
   EXPECT_TRUE(snaps[1]["fields"].empty());
+}
+
+TEST(Viewer_json, CarriesTheHopperWallsAndObstacles) {
+  Packing p;
+  p.container = test::hopper_with_obstacle();
+  p.add_disk(5, 4, 0.5, obstacle_support(0));
+  viewer::Group g;
+  g.snapshots.push_back({"hopper", p, {}, std::nullopt});
+  const json s = json::parse(viewer::viewer_json({"", {g}}))["groups"][0]["snapshots"][0];
+  const json& c = s["container"];
+  EXPECT_EQ(c["aperture_lo"].get<double>(), 4.5);
+  EXPECT_EQ(c["aperture_hi"].get<double>(), 5.5);
+  // The solids below the walls: (0, 4), (4, 0), (0, 0) and (10, 4), (6, 0), (10, 0).
+  ASSERT_EQ(c["hopper"].size(), 2u);
+  EXPECT_NEAR(c["hopper"][0][0][1].get<double>(), 4.0, 1e-12);
+  EXPECT_EQ(c["hopper"][0][1][0].get<double>(), 4.0);
+  EXPECT_EQ(c["hopper"][1][0][0].get<double>(), 10.0);
+  EXPECT_NEAR(c["hopper"][1][0][1].get<double>(), 4.0, 1e-12);
+  EXPECT_EQ(c["hopper"][1][1][0].get<double>(), 6.0);
+  EXPECT_EQ(c["obstacles"], json::parse("[[5, 3, 0.5]]"));
+  // A box has no container object (its page stays as it was).
+  Packing box = p;
+  box.container.wall_angle = 0;
+  box.container.obstacles.clear();
+  box.s1[0] = support_base;
+  viewer::Group b;
+  b.snapshots.push_back({"box", box, {}, std::nullopt});
+  EXPECT_FALSE(json::parse(viewer::viewer_json({"", {b}}))["groups"][0]["snapshots"][0].contains("container"));
 }
 
 TEST(Viewer_json, DensityOverlayHasTheCellsAndMeansOfTheAnalysis) {
