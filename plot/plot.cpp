@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "core/io/atomic_file.h"
+#include "core/walls.h"
 #include "plot/png.h"
 
 namespace silo::plot {
@@ -791,6 +792,35 @@ Rgb viridis(double t) {
   return {mix(0), mix(1), mix(2)};
 }
 
+// What a container has beyond the box (docs/containers.md), filled over the drawing: the
+// solid below each hopper wall (grey #bbbbbb, outlined black) and the obstacles (#777777).
+// Nothing for a box.
+template <class Px, class Py>
+void draw_container_solids(cairo_t* cr, const Container& c, const Px& px, const Py& py) {
+  const Slopes slopes = slopes_of(c);
+  if (slopes.on) {
+    const double corners[2][3][2] = {{{0.0, slopes.wall[0].top}, {slopes.wall[0].x0, 0.0}, {0.0, 0.0}},
+                                     {{c.width, slopes.wall[1].top}, {slopes.wall[1].x0, 0.0}, {c.width, 0.0}}};
+    for (const auto& tri : corners) {
+      cairo_move_to(cr, px(tri[0][0]), py(tri[0][1]));
+      cairo_line_to(cr, px(tri[1][0]), py(tri[1][1]));
+      cairo_line_to(cr, px(tri[2][0]), py(tri[2][1]));
+      cairo_close_path(cr);
+      cairo_set_source_rgb(cr, 0xbb / 255.0, 0xbb / 255.0, 0xbb / 255.0);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_set_line_width(cr, 1.5);
+      cairo_stroke(cr);
+    }
+  }
+  for (const Obstacle& o : c.obstacles) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, px(o.x), py(o.y), std::abs(px(o.radius) - px(0)), 0, 2 * M_PI);
+    cairo_set_source_rgb(cr, 0x77 / 255.0, 0x77 / 255.0, 0x77 / 255.0);
+    cairo_fill(cr);
+  }
+}
+
 void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, const Snapshot_options& options) {
   const double W = p.container.width;
   if (options.colour_by && options.colour_by->values.size() != p.size())
@@ -923,6 +953,7 @@ void write_snapshot(const Packing& p, const fs::path& png, const fs::path* svg, 
       cairo_line_to(cr, px(hi), py(-below));
       cairo_stroke(cr);
     }
+    draw_container_solids(cr, p.container, px, py);
     if (!options.title.empty()) draw_text(cr, options.title, title_size, 0.5 * width, margin + title_size, 0.5, true);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
     draw_text(cr, caption, caption_size, 0.5 * width, height - margin - bar_h, 0.5);

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -20,6 +21,7 @@
 #include "core/error.h"
 #include "plot/plot.h"
 #include "plot/png.h"
+#include "support/containers.h"
 
 namespace silo::plot {
 namespace {
@@ -239,6 +241,45 @@ TEST(Snapshot, ArchIsRedAndContactsAreBlue) {
   EXPECT_GT(summary.red, 50u);
   EXPECT_GT(summary.blue, 50u);
   expect_svg(svg);
+}
+
+// Pixels of exactly one colour (0xRRGGBB) in a PNG.
+std::size_t pixels_of(const fs::path& path, std::uint32_t rgb) {
+  cairo_surface_t* surface = cairo_image_surface_create_from_png(path.c_str());
+  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  std::size_t count = 0;
+  for (int row = 0; row < h; ++row)
+    for (int col = 0; col < w; ++col) {
+      std::uint32_t pixel;
+      std::memcpy(&pixel, data + row * stride + 4 * col, 4);
+      if ((pixel & 0xffffff) == rgb) ++count;
+    }
+  cairo_surface_destroy(surface);
+  return count;
+}
+
+TEST(Snapshot, DrawsTheHopperSolidsAndTheObstacles) {
+  Packing p;
+  p.container = test::hopper_with_obstacle();
+  p.add_disk(5, 4, 0.5, obstacle_support(0));
+  const fs::path png = output_dir() / "snapshot_hopper.png";
+  write_snapshot(p, png, nullptr, "hopper");
+  // The solids (two triangles of area 8 each) and the obstacle (area pi / 4): filled areas in
+  // the ratio of their areas, up to their anti-aliased edges.
+  const double solid = static_cast<double>(pixels_of(png, 0xbbbbbb)),
+               obstacle = static_cast<double>(pixels_of(png, 0x777777));
+  EXPECT_GT(obstacle, 50);
+  EXPECT_NEAR(solid / obstacle, 16 / (std::numbers::pi / 4), 0.15 * 16 / (std::numbers::pi / 4));
+  // The box draws neither.
+  Packing box = p;
+  box.container = Container{};
+  box.container.width = 10;
+  box.s1[0] = support_base;
+  write_snapshot(box, png, nullptr, "box");
+  EXPECT_EQ(pixels_of(png, 0xbbbbbb), 0u);
+  EXPECT_EQ(pixels_of(png, 0x777777), 0u);
 }
 
 TEST(Snapshot, NoRedWithoutArchesAndNoBlueWithoutContacts) {
