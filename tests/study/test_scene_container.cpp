@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include <filesystem>
+
 #include "study/scene.h"
 #include "study/scene_io.h"
 #include "support/error_message.h"
@@ -103,6 +105,36 @@ TEST(SceneContainer, BadValuesNameTheKey) {
   EXPECT_THAT(refusal(with("width = 12.0", "width = 12.0\nperiodic = true")), HasSubstr("periodic"));
   EXPECT_THAT(refusal(with("aperture = [2.0, 2.5]", "")),
               HasSubstr("container.wall_angle = 30 needs container.hopper_outlet"));
+}
+
+}  // namespace
+
+namespace {
+
+// The shipped scenes (docs/containers.md): every point loaded and validated, with its container.
+TEST(SceneContainer, ShippedHopperAndObstacleScenesLoad) {
+  const auto dir = std::filesystem::path(SILO_SOURCE_DIR) / "data" / "scenes";
+  const auto hopper = silo::study::load_sweep(dir / "hopper.toml");
+  ASSERT_TRUE(hopper);
+  ASSERT_EQ(hopper->points.size(), 4u);
+  const double angles[] = {0, 30, 45, 60};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const silo::Container c = silo::study::scene_container(hopper->points[k].scene);
+    EXPECT_EQ(c.wall_angle, angles[k]);
+    EXPECT_EQ(c.has_hopper(), k > 0);
+    EXPECT_EQ(c.hopper_outlet, k > 0 ? 2.5 : 0.0);
+    EXPECT_EQ(hopper->points[k].scene.discharge.mode, silo::study::Scene_discharge::Mode::sequence);
+  }
+  const auto obstacle = silo::study::load_sweep(dir / "obstacle.toml");
+  ASSERT_TRUE(obstacle);
+  ASSERT_EQ(obstacle->points.size(), 4u);
+  EXPECT_TRUE(obstacle->points[0].scene.container.obstacles.empty());
+  const double heights[] = {2, 3, 4.5};
+  for (std::size_t k = 1; k < 4; ++k) {
+    ASSERT_EQ(obstacle->points[k].scene.container.obstacles.size(), 1u);
+    EXPECT_EQ(obstacle->points[k].scene.container.obstacles[0], (silo::Obstacle{7.5, heights[k - 1], 1.0}));
+    EXPECT_EQ(obstacle->points[k].scene.discharge.mode, silo::study::Scene_discharge::Mode::sequence);
+  }
 }
 
 }  // namespace
