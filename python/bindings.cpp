@@ -128,14 +128,18 @@ py::array_t<bool> bool_array(std::size_t n, F&& value) {
 }
 
 // What bounds a cell edge, as silo.structure gives it: a disk id, SUPPORT_LEFT,
-// SUPPORT_RIGHT, SUPPORT_BASE (the bottom of the region) or CELL_TOP.
-constexpr std::int32_t cell_top = -5;
+// SUPPORT_RIGHT, SUPPORT_BASE (the bottom of the region), SUPPORT_HOPPER_LEFT,
+// SUPPORT_HOPPER_RIGHT (an edge along a hopper wall) or CELL_TOP. CELL_TOP is a
+// value no support code takes (the obstacles' codes run down from SUPPORT_OBSTACLE_0).
+constexpr std::int32_t cell_top = std::numeric_limits<std::int32_t>::min();
 std::int32_t cell_bound_code(int bound) {
   switch (bound) {
     case geo::side_left: return support_left;
     case geo::side_right: return support_right;
     case geo::side_bottom: return support_base;
     case geo::side_top: return cell_top;
+    case geo::side_clip: return support_hopper_left;
+    case geo::side_clip - 1: return support_hopper_right;
     default: return bound;
   }
 }
@@ -569,6 +573,9 @@ PYBIND11_MODULE(_silo, m) {
   m.attr("SUPPORT_BASE") = support_base;
   m.attr("SUPPORT_LEFT") = support_left;
   m.attr("SUPPORT_RIGHT") = support_right;
+  m.attr("SUPPORT_HOPPER_LEFT") = support_hopper_left;
+  m.attr("SUPPORT_HOPPER_RIGHT") = support_hopper_right;
+  m.attr("SUPPORT_OBSTACLE_0") = support_obstacle_0;
   m.attr("CELL_TOP") = cell_top;
 
   py::register_exception_translator([](std::exception_ptr e) {

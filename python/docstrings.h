@@ -39,7 +39,8 @@ x, y, r : numpy.ndarray of float64, shape (n,)
     Centers and radii (container coordinates: base y = 0, left wall x = 0).
 s1, s2 : numpy.ndarray of int32, shape (n,)
     The two supports of each disk: a disk id, or SUPPORT_BASE, SUPPORT_LEFT,
-    SUPPORT_RIGHT, SUPPORT_NONE.
+    SUPPORT_RIGHT, SUPPORT_HOPPER_LEFT, SUPPORT_HOPPER_RIGHT, obstacle K as
+    SUPPORT_OBSTACLE_0 - K, SUPPORT_NONE.
 positions : numpy.ndarray of float64, shape (n, 2)
     A copy of the centers as (x, y) rows.
 width, aperture, periodic : the container.
@@ -253,12 +254,14 @@ dict
     (disks.csv's psi6, |psi6_i| as C++ rounds it), arch (int32, -1: none), bulk, cone, walls (bool: the
     center lies in that region).
     contacts: dict of arrays, one entry per row of contacts.csv: i, j (a disk
-    id, or SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_BASE), shift_x, nx, ny (unit
+    id, or a SUPPORT_* code: walls, base, hopper walls, obstacles), shift_x, nx, ny (unit
     normal from i), px, py (contact point), gap.
     cells: dict, the polygons of cells.csv as flat arrays: the vertices of
     cell k are x[offset[k]:offset[k + 1]], y[...] (counter-clockwise), and
     bound[v] says what bounds the edge from vertex v to the next: a disk id,
-    SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_BASE (the bottom) or CELL_TOP.
+    SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_BASE (the bottom), SUPPORT_HOPPER_LEFT,
+    SUPPORT_HOPPER_RIGHT (along a hopper wall) or CELL_TOP (a value no support
+    code takes).
     regions: {"all", "bulk", "cone", "walls"}: the region aggregates of
     structure.json (disks, mean_coordination, psi6_mean, mean_local_phi,
     phi, fabric, ...).

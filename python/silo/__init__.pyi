@@ -12,6 +12,9 @@ SUPPORT_NONE: int
 SUPPORT_BASE: int
 SUPPORT_LEFT: int
 SUPPORT_RIGHT: int
+SUPPORT_HOPPER_LEFT: int
+SUPPORT_HOPPER_RIGHT: int
+SUPPORT_OBSTACLE_0: int
 CELL_TOP: int
 
 _Path = Union[str, os.PathLike[str]]

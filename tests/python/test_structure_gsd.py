@@ -171,3 +171,35 @@ def test_freud_reads_the_box_if_it_is_installed(tmp_path):
         frame.particles.position, {"r_max": 1.0 + 1e-6, "exclude_ii": True}).toNeighborList()
     contacts = silo.structure(p)["contacts"]
     assert len(nlist) >= 2 * int((contacts["j"] >= 0).sum())
+
+
+def body_code(name):
+    """contacts.csv's j as silo.structure codes it: a disk id or a SUPPORT_* code."""
+    named = {**BODY, "hopper-left": silo.SUPPORT_HOPPER_LEFT, "hopper-right": silo.SUPPORT_HOPPER_RIGHT}
+    if name in named:
+        return named[name]
+    if name.startswith("obstacle-"):
+        return silo.SUPPORT_OBSTACLE_0 - int(name[len("obstacle-"):])
+    return int(name)
+
+
+def test_structure_codes_hopper_walls_and_obstacles_as_the_files_name_them(tmp_path, cli):
+    p = silo.deposit(120, 8.0, seed=2, wall_angle=45.0, hopper_outlet=2.0, obstacles=[(4.0, 3.0, 0.5)])
+    p.write(tmp_path / "p.packing")
+    cli.run("structure", "--in", tmp_path / "p.packing", "--out", tmp_path / "s")
+    s = silo.structure(p)
+
+    contacts = read_csv(tmp_path / "s" / "contacts.csv")
+    j = [body_code(r["j"]) for r in contacts]
+    assert list(s["contacts"]["j"]) == j
+    # The bed touches both hopper walls and the obstacle.
+    assert {silo.SUPPORT_HOPPER_LEFT, silo.SUPPORT_HOPPER_RIGHT, silo.SUPPORT_OBSTACLE_0} <= set(j)
+
+    cells = read_csv(tmp_path / "s" / "cells.csv")
+    side = {**SIDE, "hopper-left": silo.SUPPORT_HOPPER_LEFT, "hopper-right": silo.SUPPORT_HOPPER_RIGHT}
+    bound = [side[r["bound"]] if r["bound"] in side else int(r["bound"]) for r in cells]
+    assert list(s["cells"]["bound"]) == bound
+    # Edges along both walls and along the region's top, each told apart.
+    assert {silo.SUPPORT_HOPPER_LEFT, silo.SUPPORT_HOPPER_RIGHT, silo.CELL_TOP} <= set(bound)
+    assert len({silo.CELL_TOP, silo.SUPPORT_HOPPER_LEFT, silo.SUPPORT_HOPPER_RIGHT, silo.SUPPORT_OBSTACLE_0,
+                silo.SUPPORT_BASE, silo.SUPPORT_LEFT, silo.SUPPORT_RIGHT, silo.SUPPORT_NONE}) == 8
