@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/packing_io.h"
+#include "support/check_cli.h"
 #include "support/test_util.h"
 
 namespace silo {
@@ -14,11 +15,7 @@ namespace {
 
 using test::run_silo;
 
-void expect_valid(const std::filesystem::path& file) {
-  const auto r = run_silo("check --in " + file.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(nlohmann::json::parse(r.out)["valid"].get<bool>()) << r.out;
-}
+using test::expect_valid;
 
 TEST(ContainerCli, AHopperWithAnObstacleDepositsAndDischarges) {
   const auto dir = test::temp_dir("container-cli");

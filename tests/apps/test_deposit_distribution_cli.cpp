@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/check_cli.h"
 #include "support/test_util.h"
 
 namespace silo {
@@ -10,11 +11,7 @@ namespace {
 
 using test::run_silo;
 
-void expect_valid(const std::filesystem::path& file) {
-  const auto r = run_silo("check --in " + file.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(nlohmann::json::parse(r.out)["valid"].get<bool>());
-}
+using test::expect_valid;
 
 TEST(DepositCli, EveryDistributionDepositsAndChecks) {
   const auto dir = test::temp_dir("deposit-dist");
