@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "support/test_util.h"
+#include "support/replaced.h"
 
 namespace silo {
 namespace {
@@ -16,11 +17,7 @@ using testing::StartsWith;
 
 const std::string tiny = std::string(SILO_SOURCE_DIR) + "/data/scenes/tiny.toml";
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return text.replace(pos, from.size(), to);
-}
+using test::replaced;
 
 // A variant of tiny.toml written to DIR/NAME.
 fs::path tiny_variant(const fs::path& dir, const std::string& name, const std::string& from, const std::string& to) {

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "study/scene_io.h"
 #include "support/error_message.h"
+#include "support/replaced.h"
 
 namespace {
 
@@ -34,11 +35,7 @@ amplitudes = [1.5]
 production_taps = 20
 )";
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return text.replace(pos, from.size(), to);
-}
+using silo::test::replaced;
 
 std::string parse_error(const std::string& text) {
   return error_message([&] { parse_scene(text, "bad.toml"); });

@@ -10,6 +10,7 @@
 #include "study/scene.h"
 #include "study/scene_io.h"
 #include "support/error_message.h"
+#include "support/replaced.h"
 
 namespace {
 
@@ -31,12 +32,7 @@ amplitudes = [1.5]
 production_taps = 20
 )";
 
-std::string with(const std::string& from, const std::string& to) {
-  std::string text = base;
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return text.replace(pos, from.size(), to);
-}
+std::string with(const std::string& from, const std::string& to) { return silo::test::replaced(base, from, to); }
 
 std::string refusal(const std::string& text) { return error_message([&] { parse_scene(text, "c.toml"); }); }
 
