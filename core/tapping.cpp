@@ -479,12 +479,10 @@ Tap_stats tap_validated(Packing& p, const Tap_options& options, Rng& rng) {
   if (p.container.aperture > 0)
     throw Error("tapping needs a closed base, but the packing has aperture " + format_number(p.container.aperture));
   Tap_stats stats;
-  // A hopper or obstacles: the walled expansion and sweeps, chosen once per tap (the box's are unchanged).
+  // A hopper or obstacles: the walled sweeps, chosen once per tap (the box's are unchanged);
+  // expand_in_container is the box's expansion wherever there are no obstacles.
   const bool walled = p.container.has_hopper() || !p.container.obstacles.empty();
-  if (walled)
-    expand_in_container(p, options.amplitude);
-  else
-    expand_vertically(p, options.amplitude);
+  expand_in_container(p, options.amplitude);
   if (options.mc_sweeps > 0 && p.size() > 0) {
     Mc_index index(p);
     const double max_step = options.amplitude - 1.0;
