@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/io/folder_lock.h"
 
 namespace silo::io {
@@ -442,7 +443,7 @@ void check_read(const fs::path& path, const std::string& text, unsigned long lon
       // version) a file of that version, which becomes the study's own as it is read.
       if (s->adopted) {
         State::Entry& n = s->files[name];
-        n.digest = hex16(fnv1a(fnv1a_start, text.data(), text.size()));
+        n.digest = content_hash(text);
         n.size = text.size();
         n.verified = true;
         s->append("F " + n.digest + " " + std::to_string(n.size) + " " + escape(name));
@@ -452,7 +453,7 @@ void check_read(const fs::path& path, const std::string& text, unsigned long lon
     if (e->verified) return;
     want = *e;
   }
-  const std::string got = hex16(fnv1a(fnv1a_start, text.data(), text.size()));
+  const std::string got = content_hash(text);
   const auto matches = [&](const State::Entry& e) {
     return (got == e.digest && text.size() == e.size) ||
            (!e.previous.empty() && got == e.previous && text.size() == e.previous_size);
