@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "core/walls.h"
-#include "geometry/spatial_index.h"
+#include "geometry/cell_grid.h"
 
 namespace silo {
 
@@ -23,8 +23,9 @@ Packing random_filling(const Container& container, const std::vector<double>& ra
   const std::size_t n = radii.size();
   if (n == 0) return p;
   const double W = container.width;
-  double r_max = 0;
-  for (double r : radii) r_max = std::max(r_max, r);
+  double r_max = 0, r_min = radii[0];
+  for (double r : radii) r_max = std::max(r_max, r), r_min = std::min(r_min, r);
+  const bool one_radius = r_min == r_max;  // (then p.r[id] is r_max: not read)
   if (!container.periodic && 2 * r_max > W)
     throw Error("a disk of diameter " + std::to_string(2 * r_max) + " does not fit in width " + std::to_string(W));
   const double gap = options.clearance;
@@ -45,8 +46,9 @@ Packing random_filling(const Container& container, const std::vector<double>& ra
     return true;
   };
   const bool box = container.is_box();
-  auto index = geo::make_grid_index(W, container.periodic, 2 * r_max + gap + 1e-9, n);
-  std::vector<geo::Neighbor> near;
+  // (The grid itself: the overlap test reads the offsets it computes, not the
+  // disks' coordinates, scattered in a large filling, and stops at the first overlap.)
+  geo::Cell_grid index(W, container.periodic, 2 * r_max + gap + 1e-9, n);
   for (auto* v : {&p.x, &p.y, &p.r}) v->reserve(n);
   p.s1.reserve(n);
   p.s2.reserve(n);
@@ -57,19 +59,12 @@ Packing random_filling(const Container& container, const std::vector<double>& ra
       const double x = container.periodic ? rng.uniform(0, W) : rng.uniform(r, W - r);
       const double y = rng.uniform(r + gap, std::max(r + gap, height - r));
       if (!box && !clear_of_container(x, y, r)) continue;
-      near.clear();
-      index->query({x, y}, r + r_max + gap, -1, near);
-      bool free = true;
-      for (const auto& nb : near) {
-        const double dx = p.x[nb.id] + nb.shift_x - x, dy = p.y[nb.id] - y;
-        const double need = r + p.r[nb.id] + gap;
-        if (dx * dx + dy * dy < need * need) {
-          free = false;
-          break;
-        }
-      }
-      if (!free) continue;
-      index->insert(static_cast<int>(i), {x, y});
+      const bool overlap = index.any_offset_within({x, y}, r + r_max + gap, [&](int id, double dx, double dy) {
+        const double need = r + (one_radius ? r_max : p.r[id]) + gap;
+        return dx * dx + dy * dy < need * need;
+      });
+      if (overlap) continue;
+      index.insert(static_cast<int>(i), {x, y});
       p.add_disk(x, y, r);
       placed = true;
     }

@@ -130,7 +130,7 @@ class Cell_grid {
   // Calls f(id, shift_x) for every stored point within `radius` of p.
   template <class F>
   void for_each_within(Point p, double radius, F&& f) const {
-    visit(p, radius, [&](int id, double shift) {
+    visit(p, radius, [&](int id, double shift, double, double) {
       f(id, shift);
       return false;
     });
@@ -150,7 +150,7 @@ class Cell_grid {
     const Block b = block_of(p, radius);
     const auto [row_lo, row_hi, col_lo, col_hi] = b;
     if (col_lo > col_hi || too_many_cells(b)) {
-      auto g = [&](int id, double shift) {
+      auto g = [&](int id, double shift, double, double) {
         f(id, shift);
         return false;
       };
@@ -182,7 +182,14 @@ class Cell_grid {
   // (the points are visited as by for_each_within, up to the first that holds).
   template <class Pred>
   bool any_within(Point p, double radius, Pred&& pred) const {
-    return visit(p, radius, pred);
+    return visit(p, radius, [&](int id, double shift, double, double) { return pred(id, shift); });
+  }
+  // The same with pred(id, dx, dy): (dx, dy) is the point's image minus p, as
+  // computed for the radius test (x + shift - p.x, y - p.y), so that a caller
+  // testing the offset does not read the point's coordinates again.
+  template <class Pred>
+  bool any_offset_within(Point p, double radius, Pred&& pred) const {
+    return visit(p, radius, [&](int id, double, double dx, double dy) { return pred(id, dx, dy); });
   }
 
  private:
@@ -200,7 +207,8 @@ class Cell_grid {
     dense_rows_max_ = static_cast<std::int64_t>(budget) / cols_;
   }
 
-  // Visits the points within radius of p until f(id, shift) returns true; returns whether it did.
+  // Visits the points within radius of p until f(id, shift, dx, dy) returns
+  // true ((dx, dy): the image's offset from p); returns whether it did.
   template <class F>
   bool visit(Point p, double radius, F&& f) const {
     const double r2 = radius * radius;
@@ -209,7 +217,7 @@ class Cell_grid {
     auto scan = [&](const std::vector<Entry>& v, double shift) {
       for (const Entry& e : v) {
         const double dx = e.x + shift - p.x, dy = e.y - p.y;
-        if (dx * dx + dy * dy <= r2 && f(e.id, shift)) return true;
+        if (dx * dx + dy * dy <= r2 && f(e.id, shift, dx, dy)) return true;
       }
       return false;
     };
@@ -401,7 +409,7 @@ class Cell_grid {
       const Entry& e = (*find_cell(k))[static_cast<std::size_t>(span_[static_cast<std::size_t>(id)].slot)];
       if (!periodic_) {
         const double dx = e.x - p.x, dy = e.y - p.y;
-        if (dx * dx + dy * dy <= r2 && f(id, 0.0)) return true;
+        if (dx * dx + dy * dy <= r2 && f(id, 0.0, dx, dy)) return true;
         continue;
       }
       // Every image within reach: x + k W for the k near (p.x - x) / W.
@@ -411,7 +419,7 @@ class Cell_grid {
       for (double k = k_lo; k <= k_hi; ++k) {
         const double shift = k * width_;
         const double dx = e.x + shift - p.x;
-        if (dx * dx + dy * dy <= r2 && f(id, shift)) return true;
+        if (dx * dx + dy * dy <= r2 && f(id, shift, dx, dy)) return true;
       }
     }
     return false;

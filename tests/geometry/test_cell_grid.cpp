@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <utility>
@@ -185,6 +186,77 @@ TEST(Cell_grid, ResetGridReportsWhatANewOneDoes) {
   check_reset_like_new(g, 12, false, 1.3, 1e13, 1.5);
   check_reset_like_new(g, 1e9, false, 1.0, 60, 2.0);
   check_reset_like_new(g, 24.78, false, 1.006, 60, 1.106);
+}
+
+// Crowded cells (up to about a dozen points in a cell of side 1, in dense and
+// in sparse rows): queries report exactly the points a vector per cell
+// (push_back, removal by moving the last entry into the hole) would, in the
+// same order (the order a change of the cells' storage must keep: the
+// engine's outputs are compared byte for byte), through inserts, moves within
+// and across cells, and removes; any_offset_within gives each point's offset
+// from the query.
+TEST(Cell_grid, CrowdedCellsReportInVectorOrder) {
+  for (const double y0 : {0.0, 1e13}) {  // dense rows, then a sparse row
+    const int n = 120;
+    const double width = 3;
+    Cell_grid grid(width, false, 1.0, n);
+    std::map<std::pair<long long, long long>, std::vector<int>> model;  // cell -> ids in slot order
+    std::vector<Point> pts(n);
+    std::vector<char> alive(n, 0);
+    const auto key = [](Point p) {
+      return std::pair<long long, long long>{static_cast<long long>(p.y), static_cast<long long>(p.x)};
+    };
+    const auto model_remove = [&](int i) {
+      auto& v = model[key(pts[i])];
+      const auto it = std::find(v.begin(), v.end(), i);
+      *it = v.back();
+      v.pop_back();
+    };
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> u(0, 1);
+    const auto random_point = [&] { return Point{u(rng) * width, y0 + std::floor(u(rng) * 3) + u(rng) * 0.99}; };
+    std::size_t crowded = 0;
+    for (int step = 0; step < 3000; ++step) {
+      const int i = static_cast<int>(rng() % n);
+      if (!alive[i]) {
+        pts[i] = random_point();
+        grid.insert(i, pts[i]);
+        model[key(pts[i])].push_back(i);
+        alive[i] = 1;
+      } else if (step % 5 == 0) {
+        grid.remove(i);
+        model_remove(i);
+        alive[i] = 0;
+      } else {
+        const Point p = step % 3 ? random_point() : Point{pts[i].x, std::floor(pts[i].y) + u(rng) * 0.99};
+        if (key(p) != key(pts[i])) {
+          model_remove(i);
+          model[key(p)].push_back(i);
+        }
+        pts[i] = p;
+        grid.move(i, p);
+      }
+      for (const auto& [k, v] : model) crowded = std::max(crowded, v.size());
+      // A query covering one cell's row block: its cells in scan order (rows, then columns).
+      const Point q{1.5, y0 + 1.5};
+      std::vector<int> got, want;
+      grid.for_each_within(q, 2.2, [&](int id, double) { got.push_back(id); });
+      for (long long row = static_cast<long long>(y0); row < static_cast<long long>(y0) + 3; ++row)
+        for (long long col = 0; col < 3; ++col)
+          for (const int id : model[{row, col}])
+            if (std::hypot(pts[id].x - q.x, pts[id].y - q.y) <= 2.2) want.push_back(id);
+      ASSERT_EQ(got, want) << "step " << step;
+      std::size_t offsets = 0;
+      EXPECT_FALSE(grid.any_offset_within(q, 2.2, [&](int id, double dx, double dy) {
+        EXPECT_EQ(dx, pts[id].x - q.x);
+        EXPECT_EQ(dy, pts[id].y - q.y);
+        ++offsets;
+        return false;
+      }));
+      EXPECT_EQ(offsets, want.size());
+    }
+    EXPECT_GE(crowded, 8u);  // (the cells are crowded indeed)
+  }
 }
 
 }  // namespace
