@@ -571,16 +571,14 @@ class Engine final : public Engine_base {
   double outside_clearance(int i) const {
     return reach_ + near_lists_[i].skin - r_max_ - near_lists_.closing(i, sweep_);
   }
-  bool certificate_holds(int i, Support support) const {
-    return cert_.holds(i, support, sweep_, near_lists_.epoch());
-  }
+
 
   // A certified roll step of i on the image of j at xj (false: take the full path).
   // (Watch: the certificate watches disks; a separate instance, so the common
   // one has nothing more to do than before watched disks.)
   template <bool Watch>
-  [[gnu::noinline]] bool certified_roll(int i, int j, double xj) {
-    if (!certificate_holds(i, j) || cert_[i].shift != xj - p_.x[j]) return false;
+  [[gnu::noinline]] bool certified_roll(int i, int j, double xj, const Certificate& c) {
+    if (!engine::Certificates::holds(c, j, sweep_, near_lists_.epoch()) || c.shift != xj - p_.x[j]) return false;
     Roll_event<Real> e;
     const int side = rule_.frame(i, j, xj, e);
     if (side == 0) return false;  // the full search draws a side at random
@@ -589,7 +587,6 @@ class Engine final : public Engine_base {
     // The support's end, the wall and the base (as the full search).
     if (!rule_.plain_step_ahead(i, e, vlen, step_bound_ + tol_ + margin_)) return false;
     // The watched disks, by the search's own tests (watched_pass); -1: the full path.
-    const Certificate& c = cert_[i];
     const int watched_candidates =
         Watch ? engine::watched_pass(rule_, c, p_, removed_.data(), i, e, vlen, p_.r[i] + reach_) : 0;
     if (watched_candidates < 0) return false;
@@ -707,8 +704,10 @@ class Engine final : public Engine_base {
     }
     ++stats_.rolls;
     // (The tests that fail most often inline, the rest out of line: most rolls take the full path.)
-    const Certificate& c = cert_[i];
-    if (c.until >= sweep_ && (c.watched > 0 ? certified_roll<true>(i, j, xj) : certified_roll<false>(i, j, xj))) return;
+    const Certificate* c = cert_.find(i);
+    if (c && c->until >= sweep_ &&
+        (c->watched > 0 ? certified_roll<true>(i, j, xj, *c) : certified_roll<false>(i, j, xj, *c)))
+      return;
     gather(i);
     cert_.void_one(i);
     if (certify_ && cand_.size() <= 1) certify(i, j, xj - p_.x[j]);

@@ -81,70 +81,147 @@ struct Clearance_bounds {
   double step_bound, tol, margin;
 };
 
-// The certificates of one run, one per disk.
+// The certificates of one run: at most one per disk, stored only for the
+// disks that have one (docs/performance.md, "Large beds": a dense array cost 64
+// bytes per disk of a large bed, where few disks hold a certificate at once).
+// Per disk a slot (4 bytes, -1: none) into a pool of entries; voiding a
+// certificate clears the slot, and the entries no slot points to or whose
+// certificate has expired (until < the current sweep: it never holds again,
+// sweeps only advance) are collected when the pool is full, before it grows.
+// Having no certificate and having an expired one are the same to the engine
+// (every use tests until >= sweep first), so where they are stored changes
+// nothing but the memory.
 class Certificates {
  public:
-  void start(std::size_t n) { cert_.assign(n, Certificate{}); }
-  Certificate& operator[](int i) { return cert_[static_cast<std::size_t>(i)]; }
-  const Certificate& operator[](int i) const { return cert_[static_cast<std::size_t>(i)]; }
-  void void_one(int i) { (*this)[i].until = stale_sweep; }
-  // i's certificate covers its roll on `support` in `sweep` (epoch: the near lists').
-  bool holds(int i, Support support, std::int64_t sweep, std::int64_t epoch) const {
-    const Certificate& c = (*this)[i];
+  void start(std::size_t n) {
+    slot_.assign(n, none);
+    pool_.clear();
+    free_.clear();
+  }
+  // i's certificate (null if none; an expired one has until < the current sweep).
+  const Certificate* find(int i) const {
+    const std::int32_t s = slot_[static_cast<std::size_t>(i)];
+    return s == none ? nullptr : &pool_[static_cast<std::size_t>(s)].c;
+  }
+  // i has no certificate (its entry, if any, is collected later).
+  void void_one(int i) { slot_[static_cast<std::size_t>(i)] = none; }
+  // Certificate c covers a roll on `support` in `sweep` (epoch: the near lists').
+  static bool holds(const Certificate& c, Support support, std::int64_t sweep, std::int64_t epoch) {
     return c.until >= sweep && c.built >= epoch && c.support == support;
   }
+  // Entries of the pool not free (for tests: the certificates stored, and void ones not yet collected).
+  std::size_t stored() const { return pool_.size() - free_.size(); }
 
   // The certificate of i, made at a full search in `sweep` (after gather)
   // before its move on the image (support, shift); near: i's near list, outside:
   // a lower bound on the gap from i to the index's disks outside it; walls: the
   // least gap from i to the hopper walls' lines (infinite without a hopper).
   // (Made only when the support is the only candidate: any other candidate is
-  // within reach - r_k of i, a small gap unless radii differ widely.)
-  void make(int i, Support support, double shift, std::span<const Candidate> near, double outside, double walls,
-                              const Packing& p, const char* removed, const Clearance_bounds& b, std::int64_t sweep) {
-    Certificate& c = (*this)[i];
+  // within reach - r_k of i, a small gap unless radii differ widely.) i's
+  // former certificate, if any, stays as it was when none is made (the engine
+  // voids it first).
+  [[gnu::always_inline]] void make(int i, Support support, double shift, std::span<const Candidate> near, double outside, double walls,
+            const Packing& p, const char* removed, const Clearance_bounds& b, std::int64_t sweep) {
+    Candidate watch[max_watched];
+    int watched = 0;
     // (Rebuilding an aged list to lengthen the certificate costs more than it saves.)
-    const double clear = list_clearance(i, support, shift, near, outside, p, removed, b, c);
+    const double clear = list_clearance(i, support, shift, near, outside, p, removed, b, watch, watched);
     // Sweeps s > s0 with clear - (2 (s - s0) + 1) step_bound > step_bound + tol + margin,
     // and walls - (s - s0) step_bound > step_bound + tol + margin (the walls do not move).
     double x = (clear - 2 * b.step_bound - b.tol - b.margin) / (2 * b.step_bound);
     // (walls >= clear: the disks' bound is the lower, or none holds.)
     if (walls < clear) x = std::min(x, (walls - b.step_bound - b.tol - b.margin) / b.step_bound);
     if (!(x > 1)) return;
+    Certificate& c = entry_of(i, sweep);
     c.until = sweep + static_cast<std::int64_t>(std::ceil(x)) - 1;
     c.built = sweep;
     c.support = support;
     c.shift = shift;
+    c.watched = watched;
+    for (int w = 0; w < watched; ++w) c.watch[w] = watch[w];
   }
 
  private:
+  static constexpr std::int32_t none = -1;
+  struct Entry {
+    Certificate c;
+    std::int32_t owner;  // none: on the free list; in use while slot_[owner] is this entry
+  };
+  // The entry of i's certificate (a new one if none: made in `sweep`).
+  Certificate& entry_of(int i, std::int64_t sweep) {
+    std::int32_t& s = slot_[static_cast<std::size_t>(i)];
+    if (s == none) {
+      if (free_.empty()) return pool_[static_cast<std::size_t>(take(i, sweep))].c;
+      s = free_.back();
+      free_.pop_back();
+      pool_[static_cast<std::size_t>(s)].owner = i;
+    }
+    return pool_[static_cast<std::size_t>(s)].c;
+  }
+  // A new entry for i's certificate (its slot), none being free.
+  [[gnu::noinline]] std::int32_t take(int i, std::int64_t sweep) {
+    std::int32_t s;
+    if (pool_.size() == pool_.capacity()) collect(sweep);
+    if (free_.empty()) {
+      s = static_cast<std::int32_t>(pool_.size());
+      pool_.push_back({Certificate{}, i});
+    } else {
+      s = free_.back();
+      free_.pop_back();
+      pool_[static_cast<std::size_t>(s)].owner = i;
+    }
+    slot_[static_cast<std::size_t>(i)] = s;
+    return s;
+  }
+  // The entries not in use and the expired certificates (until < sweep) leave the pool; the pool doubles
+  // if that frees less than a quarter of it (so each collection is paid for by
+  // as many new certificates as the pool holds, or a fourth of them).
+  [[gnu::noinline]] void collect(std::int64_t sweep) {
+    for (std::size_t k = 0; k < pool_.size(); ++k) {
+      Entry& e = pool_[k];
+      if (e.owner == none) continue;
+      std::int32_t& s = slot_[static_cast<std::size_t>(e.owner)];
+      if (s == static_cast<std::int32_t>(k)) {
+        if (e.c.until >= sweep) continue;
+        s = none;
+      }
+      e.owner = none;
+      free_.push_back(static_cast<std::int32_t>(k));
+    }
+    if (4 * free_.size() < pool_.size() || pool_.empty()) pool_.reserve(std::max<std::size_t>(64, 2 * pool_.size()));
+  }
+
   // min(bound, the least gap from i to the disks of its near list, the
   // support's image and the watched disks aside); 0 as soon as a gap is too
   // small for a certificate. The disks of the list nearer than too_small (at
-  // most max_watched of them) are watched instead: c.watch, checked at every
+  // most max_watched of them) are watched instead (watch[0, watched): the
+  // certificate's watch), checked at every
   // certified step by the search's own tests (watched_pass).
-  static double list_clearance(int i, Support support, double shift, std::span<const Candidate> near, double bound,
-                               const Packing& p, const char* removed, const Clearance_bounds& b, Certificate& c) {
+  [[gnu::always_inline]] static double list_clearance(int i, Support support, double shift,
+                                                      std::span<const Candidate> near, double bound, const Packing& p,
+                                                      const char* removed, const Clearance_bounds& b,
+                                                      Candidate* watch, int& watched) {
     const double xi = p.x[i], yi = p.y[i], ri = p.r[i];
     const double too_small = 4 * b.step_bound + b.tol + b.margin;  // (covers no sweep)
     double clear = bound;
-    int watched = 0;
+    watched = 0;
     for (const Candidate& k : near) {
       if ((k.id == support && k.shift == shift) || removed[k.id]) continue;
       const double dx = p.x[k.id] + k.shift - xi, dy = p.y[k.id] - yi, R = ri + p.r[k.id];
       const double d2 = dx * dx + dy * dy;
       if (d2 <= (R + too_small) * (R + too_small)) {
         if (watched == max_watched) return 0;
-        c.watch[watched++] = k;
+        watch[watched++] = k;
         continue;
       }
       if (d2 < (R + clear) * (R + clear)) clear = std::min(clear, std::sqrt(d2) - R);
     }
-    c.watched = watched;
     return clear;
   }
 
-  std::vector<Certificate> cert_;
+  std::vector<std::int32_t> slot_;  // per disk: its entry in pool_ (none: no certificate)
+  std::vector<Entry> pool_;
+  std::vector<std::int32_t> free_;  // entries of pool_ not in use
 };
 
 // The watched disks of i's certificate c pass the event search of the roll
