@@ -652,7 +652,7 @@ class Engine final : public Engine_base {
       const double R = ri + p_.r[k];
       const double dx = xk - xi, dy = yk - yi;
       const double touch = R + tol_;
-      if (geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0) {
+      if (geo::within_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch)) {
         const double dot = -dy / std::sqrt(dx * dx + dy * dy);
         if (dot > o_.tolerances.direction && (dot > blocker_dot || (dot == blocker_dot && precedes(c, *blocker)))) {
           blocker = &c;
@@ -739,7 +739,7 @@ class Engine final : public Engine_base {
     release_dependents(i, cand);
   }
   // The move alone (a certified step: i supports nothing, see certify).
-  void move_to(int i, double nx, double ny) {
+  [[gnu::always_inline]] void move_to(int i, double nx, double ny) {
     const double dx = nx - p_.x[i], dy = ny - p_.y[i];
     const double d2 = dx * dx + dy * dy;
     if (d2 > 1e-24) moved_this_sweep_ = true;

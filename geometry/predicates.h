@@ -66,15 +66,34 @@ inline int orientation(Point p, Point q, Point r) {
   return detail::orientation_exact(p, q, r);
 }
 
+namespace detail {
+// |p - q|^2 - d2 in double, and the static bound of its rounding error.
+struct Squared_distance_diff {
+  double diff, errbound;
+};
+inline Squared_distance_diff squared_distance_diff(Point p, Point q, double d2) {
+  const double dx = p.x - q.x, dy = p.y - q.y;
+  const double s = dx * dx + dy * dy;
+  return {s - d2, 8.9e-16 * (s + std::fabs(d2))};
+}
+}  // namespace detail
+
 // Sign of |p - q|^2 - d2 (exact for the given doubles).
 template <bool Exact = true>
 inline int compare_squared_distance(Point p, Point q, double d2) {
-  const double dx = p.x - q.x, dy = p.y - q.y;
-  const double s = dx * dx + dy * dy;
-  const double diff = s - d2;
-  const double errbound = 8.9e-16 * (s + std::fabs(d2));
+  const auto [diff, errbound] = detail::squared_distance_diff(p, q, d2);
   if (diff > errbound || -diff > errbound || !Exact) return detail::sign(diff);
   return detail::compare_squared_distance_exact(p, q, d2);
+}
+
+// compare_squared_distance(p, q, d2) <= 0, by the same filter and fallback
+// (a NaN difference, whose sign is 0, gives true as there).
+template <bool Exact = true>
+inline bool within_squared_distance(Point p, Point q, double d2) {
+  const auto [diff, errbound] = detail::squared_distance_diff(p, q, d2);
+  if (diff > errbound) return false;
+  if (-diff > errbound || !Exact) return !(diff > 0);
+  return detail::compare_squared_distance_exact(p, q, d2) <= 0;
 }
 
 // Sign of (p - apex) . (q - apex) (exact): +1 acute, 0 right angle, -1 obtuse.

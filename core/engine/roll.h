@@ -129,7 +129,7 @@ class Roll_rule {
   };
 
   Roll_rule(const Packing& p, const Deposition_options& o)
-      : p_(p), tol_(o.tolerances.contact), dir_tol_(o.tolerances.direction),
+      : p_(p), tol_(o.tolerances.contact), dir_tol_(o.tolerances.direction), dir_tol_nonneg_(dir_tol_ >= 0),
         tangent_angle_(o.tolerances.tangent_angle), delta_(o.delta), width_(p.container.width),
         periodic_(p.container.periodic), slopes_(p, o) {
     if (p.container.aperture > 0.0) {
@@ -202,10 +202,12 @@ class Roll_rule {
   [[gnu::always_inline]] Contact classify(double xi, double yi, double xk, double yk, double Rk, const Roll_event<Real>& e, double tx,
                    double ty, const Step_angle<Real>& sa) const {
     const double touch = Rk + tol_;
-    if (!(geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0)) return Contact::apart;
+    if (!geo::within_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch)) return Contact::apart;
     const double wx = xk - xi, wy = yk - yi;
-    const double dot = (tx * wx + ty * wy) / std::sqrt(wx * wx + wy * wy);
-    if (dot > dir_tol_) return Contact::into;
+    // The cosine along / |w| exceeds dir_tol_ >= 0 only if along > 0 (else it is at most 0, or
+    // NaN for w = 0): the square root and the division only then.
+    const double along = tx * wx + ty * wy;
+    if ((along > 0 || !dir_tol_nonneg_) && along / std::sqrt(wx * wx + wy * wy) > dir_tol_) return Contact::into;
     // Moving away from k (or along it): its crossings lie one near the start
     // and one beyond the step (geo::crossings_apart), so the search would take
     // its `touching` continue (docs/model.md).
@@ -273,7 +275,7 @@ class Roll_rule {
   // the start that the motion goes into, else the first crossing along the arc
   // of length delta (ties: lowest candidate, then disk before wall before base).
   // rng draws the side of a disk exactly above its support.
-  Roll_event<Real> find_event(int i, int j, double xj, const Growing_buffer<Candidate>& cand, Rng& rng) {
+  [[gnu::always_inline]] Roll_event<Real> find_event(int i, int j, double xj, const Growing_buffer<Candidate>& cand, Rng& rng) {
     std::vector<Deferred>& defer = defer_;
     Roll_event<Real> e;
     const double xi = p_.x[i], yi = p_.y[i], ri = p_.r[i], yj = p_.y[j];
@@ -578,7 +580,9 @@ class Roll_rule {
   double image_shift(int j, double x) const { return p_.container.nearest_image_x(p_.x[j], x) - p_.x[j]; }
 
   const Packing& p_;
-  double tol_, dir_tol_, tangent_angle_, delta_, width_;
+  double tol_, dir_tol_;
+  bool dir_tol_nonneg_;  // dir_tol_ >= 0 (classify)
+  double tangent_angle_, delta_, width_;
   bool periodic_;
   double slack_ = 0, r_max_ = 0;
   double slope_far_ = delta_ + 1e-9;  // a hopper wall farther is beyond the step (Slope_rule::roll_ahead)

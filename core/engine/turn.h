@@ -59,7 +59,7 @@ template <class Real>
 struct Event_angle {
   Real tan;
   bool is_known = true;
-  geo::Vec<Real> w;
+  geo::Vec<Real> w{0, 0};  // (set by take before settle reads it; zeroed for the compiler's flow analysis)
   Real t_P = 0, t_Q = 0;  // the tangents of the crossings of the last turn_verdict
   void take(geo::Vec<Real> w_taken, Real t) {
     w = w_taken;
@@ -101,7 +101,7 @@ enum class Verdict { reject, take_P, take_Q, exact };
 //    certainly below it are ordered by their tangents (margin turn_mu: the
 //    smaller angle, so never a tie).
 template <class Real>
-Verdict turn_verdict(bool touching, bool far_P, bool far_Q, geo::Vec<Real> v, geo::Vec<Real> oP, geo::Vec<Real> oQ,
+[[gnu::always_inline]] inline Verdict turn_verdict(bool touching, bool far_P, bool far_Q, geo::Vec<Real> v, geo::Vec<Real> oP, geo::Vec<Real> oQ,
                      int dir, Real tangent_angle, Event_angle<Real>& ev) {
   if (touching) {
     const Turn<Real> p = Turn<Real>::of(v, oP, dir), q = Turn<Real>::of(v, oQ, dir);

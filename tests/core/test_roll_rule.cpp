@@ -95,6 +95,21 @@ TEST(RollRule, TouchingCandidatesAheadBlockAndBehindAreLeft) {
   EXPECT_EQ(rule.classify(xi, yi, xi - t.x, yi - t.y, 1.0, e, t.x, t.y, sa), Contact::away);
   // Farther than a contact: its crossings are searched.
   EXPECT_EQ(rule.classify(xi, yi, xi + 1.5, yi, 1.0, e, t.x, t.y, sa), Contact::apart);
+  // Touching at right angles to the motion (the cosine 0 up to rounding, at most 1e-9): not
+  // moved into, whichever side of zero the rounded dot product falls.
+  const Contact side = rule.classify(xi, yi, xi + s, yi + s, 1.0, e, t.x, t.y, sa);
+  EXPECT_NE(side, Contact::into);
+  // A direction tolerance below zero counts motions slightly away from a disk as into it too
+  // (classify computes the cosine then): 100 degrees from the motion is into at -0.5, not at 1e-9.
+  Deposition_options wide = o;
+  wide.tolerances.direction = -0.5;
+  Rule wide_rule(p, wide);
+  wide_rule.set_bounds(1e-14, 0.5);
+  const auto& wsa = wide_rule.step_angle(e.R);
+  const double b = 100 * M_PI / 180, c = std::cos(b), d = std::sin(b);  // t turned by 100 degrees
+  const double wx = c * t.x - d * t.y, wy = d * t.x + c * t.y;
+  EXPECT_EQ(wide_rule.classify(xi, yi, xi + wx, yi + wy, 1.0, e, t.x, t.y, wsa), Contact::into);
+  EXPECT_NE(rule.classify(xi, yi, xi + wx, yi + wy, 1.0, e, t.x, t.y, sa), Contact::into);
   // The arc's tangent midpoint: q(0) + (delta / 2) t.
   const engine::Arc_reach m = rule.arc_reach(5.0, 0.5, e, t.x, t.y);
   EXPECT_NEAR(m.mx, xi + 0.5 * o.delta * s, 1e-14);

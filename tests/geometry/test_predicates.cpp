@@ -6,6 +6,7 @@
 
 #include <boost/multiprecision/cpp_bin_float.hpp>
 #include <cmath>
+#include <limits>
 
 #include "core/random.h"
 #include "geometry/equilibrium.h"
@@ -80,6 +81,35 @@ TEST(Predicates, CompareSquaredDistanceIsExact) {
         CGAL::compare_squared_distance(Exact::Point_2(p.x, p.y), Exact::Point_2(q.x, q.y), Exact::FT(1)));
     EXPECT_EQ(got, exact);
   }
+}
+
+// within_squared_distance is compare_squared_distance <= 0: on circles of
+// radius 1 (many exactly at distance 1, decided by the exact fallback), one
+// ulp inside and outside, with and without the exact fallback, and for a NaN (sign 0: within).
+TEST(Predicates, WithinSquaredDistanceIsCompareAtMostZero) {
+  Rng rng(5);
+  int inside = 0, outside = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Point p{rng.uniform(0, 30), rng.uniform(0, 60)};
+    const double a = rng.uniform(0, 6.3);
+    Point q{p.x + std::cos(a), p.y + std::sin(a)};
+    if (k % 3 == 1) q.x = std::nextafter(q.x, q.x + 1);
+    if (k % 3 == 2) q.y = std::nextafter(q.y, q.y - 1);
+    for (const double d2 : {1.0, std::nextafter(1.0, 2.0), std::nextafter(1.0, 0.0)}) {
+      const bool want = compare_squared_distance(p, q, d2) <= 0;
+      EXPECT_EQ(within_squared_distance(p, q, d2), want) << p.x << " " << p.y << " " << q.x << " " << q.y;
+      EXPECT_EQ(within_squared_distance<false>(p, q, d2), compare_squared_distance<false>(p, q, d2) <= 0);
+      (want ? inside : outside) += 1;
+    }
+  }
+  EXPECT_GT(inside, 2000);
+  EXPECT_GT(outside, 2000);
+  // Exactly at the distance: within (the axis-aligned unit offset is exact).
+  EXPECT_TRUE(within_squared_distance({1.5, 2.0}, {2.5, 2.0}, 1.0));
+  EXPECT_FALSE(within_squared_distance({1.5, 2.0}, {std::nextafter(2.5, 3.0), 2.0}, 1.0));
+  const double nan = std::numeric_limits<double>::quiet_NaN();  // (without the fallback, which takes no NaN)
+  EXPECT_EQ(within_squared_distance<false>({nan, 0.0}, {0.0, 0.0}, 1.0),
+            compare_squared_distance<false>({nan, 0.0}, {0.0, 0.0}, 1.0) <= 0);
 }
 
 TEST(Equilibrium, ClosedConeCases) {
