@@ -395,6 +395,9 @@ class Engine final : public Engine_base {
     int g;
     while (group_->pop_due(sweep_, g)) {
       const double xg = p_.x[g], y = member_y(g, sweep_), rg = p_.r[g];
+      // (Read with g's other data, not after the query: in a large bed each is
+      // a cache miss, and these overlap; docs/performance.md, "Large beds".)
+      const double far_top = far_top_[g];
       double c = wake_reach;
       // Beyond the query every gap exceeds wake_reach and closes by at most
       // sqrt(2) step_bound_ per sweep (the largest closing rate below, in any
@@ -433,7 +436,7 @@ class Engine final : public Engine_base {
         safe = std::min(safe, floor_sweeps(q));
       if (c >= wake_reach)  // nothing near: the vertical bound may go farther
         safe = std::min(safe_sweeps(floor, step_bound_),
-                        std::max(safe, safe_sweeps(y - rg - far_top_[g] - slack_, step_bound_)));
+                        std::max(safe, safe_sweeps(y - rg - far_top - slack_, step_bound_)));
       if (safe >= 1)
         group_->schedule_by(g, sweep_ + safe);
       else
