@@ -115,8 +115,9 @@ class Engine final : public Engine_base {
     removed_.assign(n, 0);
     in_active_.assign(n, 0);
     lockstep_.assign(n, 0);
-    near_lists_.start(std::move(engine_spares.near_lists), n, p_.container.aperture > 0.0, step_bound_, slack_);
-    cert_.start(n);
+    near_lists_.start(std::move(engine_spares.near_lists), n, p_.container.aperture > 0.0, step_bound_, slack_,
+                      checks_.pool_collect_min);
+    cert_.start(n, checks_.pool_collect_min);
   }
 
   ~Engine() override {
@@ -304,7 +305,7 @@ class Engine final : public Engine_base {
     for (std::size_t i = 0; i < n; ++i) {
       const int id = static_cast<int>(i);
       if (member[i]) {
-        group_->add_member(id, 0);
+        group_->add_member(id);
         dormant_.push_back({p_.y[i] - p_.r[i], id});
       } else {
         index_.insert(id, center(id));
@@ -360,10 +361,8 @@ class Engine final : public Engine_base {
     return std::sqrt(dx * dx + dy * dy) - p_.r[a] - p_.r[b];
   }
 
-  // Height of member g at the start of sweep s.
-  double member_y(int g, std::int64_t s) const {
-    return anchor_[g] - static_cast<double>(s - group_->base_sweep(g)) * o_.delta;
-  }
+  // Height of member g at the start of sweep s (every member's fall starts at sweep 0).
+  double member_y(int g, std::int64_t s) const { return anchor_[g] - static_cast<double>(s) * o_.delta; }
 
   // Sweeps for which a clearance c, closing by at most `rate` per sweep, stays safe.
   std::int64_t safe_sweeps(double c, double rate) const {
@@ -391,6 +390,12 @@ class Engine final : public Engine_base {
   // up, so that bound only grows slower than the member falls).
   void examine_due_members() {
     if (!group_) return;
+    if (group_->empty()) {  // (no member left: the group's storage is dropped, as if none had been made)
+      group_.reset();
+      far_top_ = {};
+      dormant_ = {};
+      return;
+    }
     wake_dormant();
     int g;
     while (group_->pop_due(sweep_, g)) {
@@ -444,9 +449,8 @@ class Engine final : public Engine_base {
   // Member g becomes an ordinary active disk, still falling in lock-step, at its
   // position at the start of the current sweep.
   void wake(int g) {
-    const std::int64_t base = group_->base_sweep(g);
     p_.y[g] = member_y(g, sweep_);
-    steps_[g] = sweep_ - base;
+    steps_[g] = sweep_;
     group_->remove_member(g);
     index_.insert(g, center(g));
     on_insert(g);
@@ -704,9 +708,8 @@ class Engine final : public Engine_base {
     }
     ++stats_.rolls;
     // (The tests that fail most often inline, the rest out of line: most rolls take the full path.)
-    const Certificate* c = cert_.find(i);
-    if (c && c->until >= sweep_ &&
-        (c->watched > 0 ? certified_roll<true>(i, j, xj, *c) : certified_roll<false>(i, j, xj, *c)))
+    const Certificate& c = cert_[i];
+    if (c.until >= sweep_ && (c.watched > 0 ? certified_roll<true>(i, j, xj, c) : certified_roll<false>(i, j, xj, c)))
       return;
     gather(i);
     cert_.void_one(i);

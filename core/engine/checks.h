@@ -4,6 +4,7 @@
 // tests set them around the runs they check (Scoped_checks). Every engine run
 // reads them once, when it starts: set them before a run, never during one.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -24,6 +25,10 @@ struct Checks {
   // Clearance certificates (docs/model.md, "Clearance certificates"): scheduling
   // only, the results are the same bits either way (off: to test that).
   bool certificates = true;
+  // The near lists' and the certificates' pools are collected once they hold
+  // this many entries (core/engine/near_lists.h, certificates.h): small in a
+  // test, so that a small bed exercises the collection (it changes no bit).
+  std::size_t pool_collect_min = std::size_t{1} << 12;
 };
 
 // The switches every engine run of this process reads when it starts (core/deposition.cpp).

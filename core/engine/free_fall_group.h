@@ -18,36 +18,36 @@ namespace silo::engine {
 using geo::Point;
 
 // The lock-step free-fall group: disks in free fall that the sweeps do not move.
-// A member that started its fall (anchor a, step count 0) at sweep `base` is at
-// a - (s - base) delta at the start of sweep s: the eager fall's own formula.
+// Every member starts its fall (anchor a, step count 0) at sweep 0 (the group
+// is made at the start of the run and none enters it later), so it is at
+// a - s delta at the start of sweep s: the eager fall's own formula.
 // Members are kept at fixed positions in a frame that falls delta per sweep
 // (frame y = y + s delta), where they do not move (frame: the members at the
 // start, at their positions then, base sweep 0, as Packed_cells; a member
 // leaves it when it wakes and none enters it later); the group keeps the wake-up
 // schedule (core/engine/wake_queue.h: (sweep, id) smallest first, stale entries skipped).
+// Per disk 8 bytes: the sweep of its queued examination (not_queued: none;
+// not_member: not in the group). The engine drops the group once it is empty
+// (Engine::examine_due_members).
 class Free_fall_group {
  public:
-  Free_fall_group(Packed_cells&& frame, std::size_t n)
-      : frame_(std::move(frame)), base_(n, 0), scheduled_(n, 0), member_(n, 0) {}
+  Free_fall_group(Packed_cells&& frame, std::size_t n) : frame_(std::move(frame)), scheduled_(n, not_member) {}
 
-  bool contains(int g) const { return member_[g] != 0; }
+  bool contains(int g) const { return scheduled_[g] != not_member; }
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
-  std::int64_t base_sweep(int g) const { return base_[g]; }
 
-  // g (in the frame) is a member since sweep `base`.
-  void add_member(int g, std::int64_t base) {
-    member_[g] = 1;
-    base_[g] = base;
-    scheduled_[g] = std::numeric_limits<std::int64_t>::max();
+  // g (in the frame) is a member (since sweep 0).
+  void add_member(int g) {
+    scheduled_[g] = not_queued;
     ++count_;
   }
   void remove_member(int g) {
-    member_[g] = 0;
+    scheduled_[g] = not_member;
     frame_.remove(g);
     --count_;
   }
-  // Examine member g at the start of `sweep` at the latest.
+  // Examine member g at the start of `sweep` at the latest (sweep >= 0).
   void schedule_by(int g, std::int64_t sweep) {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
@@ -57,8 +57,8 @@ class Free_fall_group {
   bool pop_due(std::int64_t sweep, int& g) {
     Wake_queue::Wake w;
     while (queue_.pop(sweep, w)) {
-      if (!member_[w.id] || scheduled_[w.id] != w.sweep) continue;  // stale entry
-      scheduled_[w.id] = std::numeric_limits<std::int64_t>::max();
+      if (scheduled_[w.id] != w.sweep) continue;  // stale entry (or not a member: never a sweep)
+      scheduled_[w.id] = not_queued;
       g = w.id;
       return true;
     }
@@ -75,9 +75,10 @@ class Free_fall_group {
   }
 
  private:
+  static constexpr std::int64_t not_queued = std::numeric_limits<std::int64_t>::max();
+  static constexpr std::int64_t not_member = std::numeric_limits<std::int64_t>::min();
   Packed_cells frame_;
-  std::vector<std::int64_t> base_, scheduled_;
-  std::vector<char> member_;
+  std::vector<std::int64_t> scheduled_;
   Wake_queue queue_;
   std::size_t count_ = 0;
 };

@@ -19,9 +19,17 @@
 // list longer than the rule m = s - b would.) Disks entering the index (woken
 // members) and moves longer than a step (a periodic wrap) make the lists they
 // could affect stale (Engine::on_insert, void_all), and so do disks leaving it
-// (Engine::forget_removed). A list's own data (built, budget, skin, its
-// block) is 40 bytes per disk (Near_list), its entries 8 bytes each in blocks
-// of one arena (Near_entry_arena); the rebuild is out of line.
+// (Engine::forget_removed). Lists are stored only for the disks that have
+// one that can still serve: a list's own data (built, budget, skin, its block:
+// Near_list, 48 bytes) is in a pool with a 4-byte slot per disk (slot 0: a
+// sink, a stale list every disk without one points to), its entries
+// 8 bytes each in blocks of one arena (Near_entry_arena), and a list that can
+// never serve again (built before the epoch, or its budget below the current
+// sweep: sweeps only advance and the budget only falls) is collected with its
+// block when the pool is full, before the pool grows (a disk at rest keeps
+// nothing once its list has aged: docs/performance.md, "Large beds"). A disk
+// without a list and one with a list that does not serve are the same to
+// gather (it rebuilds). The rebuild is out of line.
 #pragma once
 #include <algorithm>
 #include <bit>
@@ -96,10 +104,10 @@ class Near_entry_arena {
   std::vector<std::vector<Near_entry*>> free_;
 };
 
-// Per disk (40 bytes): its near list, entries[0, n) of a block of cap entries
-// (Near_entry_arena), the sweep it was built (lists built before
-// Near_lists::epoch() are stale), the list's own skin and the last sweep it
-// serves for (budget: the sweep limit of the count moves + sweep less the
+// A disk's near list (48 bytes, in Near_lists' pool): entries[0, n) of a
+// block of cap entries (Near_entry_arena), the sweep it was built (lists built
+// before Near_lists::epoch() are stale), the list's own skin and the last sweep
+// it serves for (budget: the sweep limit of the count moves + sweep less the
 // moves since, so each move takes one off: serving_count).
 struct Near_list {
   std::int64_t built = stale_sweep;
@@ -107,11 +115,10 @@ struct Near_list {
   double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild)
   Near_entry* entries = nullptr;
   std::uint32_t n = 0, cap = 0;
-  // A new list's state (its block given back by the arena's reset).
-  void clear() { *this = Near_list{}; }
+  std::int32_t owner = -1;  // its disk (-1: the pool entry is free, or the sink)
 };
 
-// The storage one run hands on to the next (Engine_spares): the lists and the entries' chunks.
+// The storage one run hands on to the next (Engine_spares): the lists' pool and the entries' chunks.
 struct Near_list_storage {
   std::vector<Near_list> lists;
   Near_entry_arena arena;
@@ -135,12 +142,17 @@ class Near_lists {
 
   // n stale, empty lists, in the storage of `spare` (a former run's);
   // discharge: the wider skin; step_bound: the longest move; slack: the
-  // rounding margin of positions.
-  void start(Near_list_storage&& spare, std::size_t n, bool discharge, double step_bound, double slack) {
+  // rounding margin of positions; collect_min: the pool is not collected
+  // while smaller (a small bed keeps its lists as a dense array would).
+  void start(Near_list_storage&& spare, std::size_t n, bool discharge, double step_bound, double slack,
+             std::size_t collect_min) {
+    collect_min_ = collect_min;
     store_ = std::move(spare);
     store_.arena.reset();
-    for (Near_list& nl : store_.lists) nl.clear();
-    store_.lists.resize(n);
+    store_.lists.assign(1, Near_list{});  // (the sink)
+    slot_.assign(n, sink);
+    free_.clear();
+    now_ = stale_sweep;
     shifts_.assign(1, 0.0);
     skin_ = discharge ? discharge_skin : skin;
     skin_cap_ = discharge ? discharge_skin_cap : skin_cap;
@@ -152,8 +164,17 @@ class Near_lists {
 
   double skin_now() const { return skin_; }
   double skin_cap_now() const { return skin_cap_; }
-  Near_list& operator[](int i) { return store_.lists[static_cast<std::size_t>(i)]; }
-  const Near_list& operator[](int i) const { return store_.lists[static_cast<std::size_t>(i)]; }
+  // i's list (a new, stale one if it has none).
+  Near_list& operator[](int i) {
+    const std::int32_t s = slot_[static_cast<std::size_t>(i)];
+    return store_.lists[static_cast<std::size_t>(s != sink ? s : take(i))];
+  }
+  // i's list (it has one: gathered since its list last served).
+  const Near_list& operator[](int i) const {
+    return store_.lists[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])];
+  }
+  // Lists stored (for tests: the pool's entries in use).
+  std::size_t stored() const { return store_.lists.size() - 1 - free_.size(); }
   // i's list as candidates (decoded into a buffer valid until the next call).
   std::span<const Candidate> list(int i) const {
     const Near_list& nl = (*this)[i];
@@ -165,8 +186,9 @@ class Near_lists {
   // Every list is stale from `sweep` on (a move longer than a step: a periodic wrap).
   void void_all_from(std::int64_t sweep) { epoch_ = sweep; }
   std::int64_t epoch() const { return epoch_; }
-  void make_stale(int i) { (*this)[i].built = stale_sweep; }
-  void moved(int i) { --(*this)[i].budget; }
+  // (A disk without a list writes the sink, which stays stale.)
+  void make_stale(int i) { at(i).built = stale_sweep; }
+  void moved(int i) { --at(i).budget; }
 
   // i's list serves its move in `sweep` (closing <= its skin, counted in whole moves and sweeps: see rebuild).
   bool serves(const Near_list& nl, std::int64_t sweep) const { return nl.built >= epoch_ && sweep <= nl.budget; }
@@ -212,7 +234,7 @@ class Near_lists {
   template <class Index>
   [[gnu::noinline]] void rebuild(int i, const Index& index, geo::Point c, double radius, std::int64_t sweep,
                                  Growing_buffer<Candidate>& cand) {
-    Near_list& nl = (*this)[i];
+    Near_list& nl = at(i);  // (gather made it)
     nl.built = sweep;
     std::uint32_t n = 0;
     const double clear = index.for_each_within_clear(
@@ -226,6 +248,7 @@ class Near_lists {
     nl.n = n;
     nl.skin = std::max(skin_, std::min(skin_cap_, clear - radius - 1e-9 - slack_));
     nl.budget = serving_count(nl.skin) + nl.built - 1;
+    now_ = sweep;
     cand.reserve(n);
   }
 
@@ -245,6 +268,43 @@ class Near_lists {
   }
 
  private:
+  static constexpr std::int32_t sink = 0, none = -1;
+  Near_list& at(int i) { return store_.lists[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])]; }
+  // A new, stale list for i (its slot); the lists that can never serve again
+  // are collected first if the pool is full.
+  [[gnu::noinline]] std::int32_t take(int i) {
+    std::vector<Near_list>& pool = store_.lists;
+    if (free_.empty() && pool.size() == pool.capacity() && pool.size() >= collect_min_) collect();
+    std::int32_t s;
+    if (free_.empty()) {
+      s = static_cast<std::int32_t>(pool.size());
+      pool.emplace_back();
+    } else {
+      s = free_.back();
+      free_.pop_back();
+      pool[static_cast<std::size_t>(s)] = Near_list{};
+    }
+    pool[static_cast<std::size_t>(s)].owner = i;
+    slot_[static_cast<std::size_t>(i)] = s;
+    return s;
+  }
+  // The lists that can never serve again (built before the epoch, or their
+  // budget below now_, the sweep of the last rebuild: at most the current one) leave the pool, their
+  // blocks back to the arena; the pool doubles if that frees less than a
+  // quarter of it (each collection paid for by as many new lists as the pool
+  // holds, or a fourth of them).
+  [[gnu::noinline]] void collect() {
+    std::vector<Near_list>& pool = store_.lists;
+    for (std::size_t k = 1; k < pool.size(); ++k) {
+      Near_list& nl = pool[k];
+      if (nl.owner == none || (nl.built >= epoch_ && nl.budget >= now_)) continue;
+      if (nl.cap > 0) store_.arena.give(nl.entries, std::countr_zero(nl.cap / min_entries));
+      slot_[static_cast<std::size_t>(nl.owner)] = sink;
+      nl.owner = none;
+      free_.push_back(static_cast<std::int32_t>(k));
+    }
+    if (4 * free_.size() < pool.size()) pool.reserve(2 * pool.size());
+  }
   // A full list (its first n entries written) moves to a block twice as large (the first: min_entries).
   [[gnu::noinline]] void grow(Near_list& nl, std::uint32_t n) {
     const int c = nl.cap == 0 ? -1 : std::countr_zero(nl.cap / min_entries);
@@ -267,7 +327,11 @@ class Near_lists {
   }
   double shift_of(std::int32_t image) const { return shifts_[static_cast<std::size_t>(image)]; }
 
-  Near_list_storage store_;
+  Near_list_storage store_;            // the pool of lists and the arena of their entries
+  std::vector<std::int32_t> slot_;     // per disk: its list in the pool (sink: no list)
+  std::vector<std::int32_t> free_;     // free entries of the pool
+  std::int64_t now_ = stale_sweep;     // the sweep of the last rebuild (sweeps only advance)
+  std::size_t collect_min_ = 0;        // see start
   std::vector<double> shifts_{0.0};  // the image shifts of the entries, by code (0: no shift)
   mutable std::vector<Candidate> decoded_;  // list's buffer
   std::int64_t epoch_ = 0;  // lists built before it are stale

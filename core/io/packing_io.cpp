@@ -108,9 +108,11 @@ std::string support_to_string(Support s) {
   return std::string(text, write_support(text, text + sizeof text, s));
 }
 
-std::string format_packing(const Packing& p) {
-  std::string out;
-  out.reserve(64 + p.size() * 64);
+namespace {
+// The text of a packing file into `out` (a std::string, or a Chunked_file:
+// appended to by += and append(first, last)).
+template <class Out>
+void format_packing_into(const Packing& p, Out& out) {
   out += magic;
   out += "\n# width=" + format_double(p.container.width) + " aperture=" + format_double(p.container.aperture) +
          " periodic=" + (p.container.periodic ? "1" : "0") + " n=" + std::to_string(p.size());
@@ -166,6 +168,31 @@ std::string format_packing(const Packing& p) {
     *at++ = '\n';
     out.append(row, at);
   }
+}
+
+// The text written to a crash-safe file in pieces of about 64 kB, not held
+// whole (a packing of 10^6 disks is 60 MB of text: docs/performance.md, "Large beds").
+struct Chunked_file {
+  Atomic_file_writer& file;
+  std::string chunk;
+  static constexpr std::size_t piece = std::size_t{1} << 16;
+  void operator+=(std::string_view text) { append(text.data(), text.data() + text.size()); }
+  void operator+=(char c) { append(&c, &c + 1); }
+  void append(const char* first, const char* last) {
+    chunk.append(first, last);
+    if (chunk.size() >= piece) flush();
+  }
+  void flush() {
+    file.write(chunk);
+    chunk.clear();
+  }
+};
+}  // namespace
+
+std::string format_packing(const Packing& p) {
+  std::string out;
+  out.reserve(64 + p.size() * 64);
+  format_packing_into(p, out);
   return out;
 }
 
@@ -348,7 +375,12 @@ Packing parse_packing(std::string_view text, const std::string& source) {
 Packing read_packing(const std::filesystem::path& path) { return parse_packing(read_file(path), path.string()); }
 
 void write_packing(const std::filesystem::path& path, const Packing& packing) {
-  write_file_atomically(path, format_packing(packing));
+  Atomic_file_writer file(path);
+  Chunked_file out{file, {}};
+  out.chunk.reserve(Chunked_file::piece + 256);
+  format_packing_into(packing, out);
+  out.flush();
+  file.commit();
 }
 
 }  // namespace silo::io

@@ -168,11 +168,10 @@ TEST(Certificates, TheWallBoundAtItsBoundaryCases) {
   // The sweep up to which the certificate of disk 1 (on 0) holds; stale_sweep: none made.
   const auto until = [&](double outside, double walls) {
     engine::Certificates c;
-    c.start(2);
+    c.start(2, 4096);
     c.make(1, 0, 0.0, {}, outside, walls, p, removed, b, s0);
-    const engine::Certificate* made = c.find(1);
-    EXPECT_EQ(c.stored(), made ? 1u : 0u);
-    return made ? made->until : engine::stale_sweep;
+    EXPECT_EQ(c.stored(), c[1].until == engine::stale_sweep ? 0u : 1u);
+    return c[1].until;
   };
   const double edge = b.tol + b.margin;
   for (int k = 1; k <= 4; ++k) {
@@ -192,37 +191,42 @@ TEST(Certificates, TheWallBoundAtItsBoundaryCases) {
 
 // The certificates are stored only for the disks that have one: a pool whose
 // expired entries (until before the current sweep) are collected before it
-// grows. 5000 disks certified 50 per sweep for two sweeps each (clear = 7 steps
-// + edge: until s0 + 2, as above): at most 150 hold one at a time, so far fewer
-// than the 5000 made stay stored, and the live ones are intact; a void one is
-// gone at once.
+// grows (once it holds 4096). 20000 disks certified 200 per sweep for two
+// sweeps each (clear = 7 steps + edge: until s0 + 2, as above): at most 600
+// hold one at a time, so far fewer than the 20000 made stay stored, and the
+// live ones are intact; a void one covers no sweep.
 TEST(Certificates, OnlyTheLiveOnesAreStored) {
+  constexpr int n = 20000, per_sweep = 200;
   Packing p;
   p.container.width = 12;
-  for (int i = 0; i < 5000; ++i) p.add_disk(6.0, 0.5, 0.5, support_base);
-  const std::vector<char> removed(5000, 0);
+  for (int i = 0; i < n; ++i) p.add_disk(6.0, 0.5, 0.5, support_base);
+  const std::vector<char> removed(n, 0);
   const engine::Clearance_bounds b{0x1p-6, 0x1p-10, 0x1p-9};
   const double clear = 7 * b.step_bound + b.tol + b.margin, inf = std::numeric_limits<double>::infinity();
   engine::Certificates c;
-  c.start(5000);
+  c.start(n, 4096);
   std::size_t most = 0;
-  for (std::int64_t s = 0; s < 100; ++s) {
-    for (int k = 0; k < 50; ++k) c.make(static_cast<int>(50 * s + k), 0, 0.0, {}, clear, inf, p, removed.data(), b, s);
+  for (std::int64_t s = 0; s < n / per_sweep; ++s) {
+    for (int k = 0; k < per_sweep; ++k)
+      c.make(static_cast<int>(per_sweep * s + k), 0, 0.0, {}, clear, inf, p, removed.data(), b, s);
     most = std::max(most, c.stored());
     for (std::int64_t t = std::max<std::int64_t>(0, s - 2); t <= s; ++t)
-      for (int k = 0; k < 50; ++k) {
-        const engine::Certificate* f = c.find(static_cast<int>(50 * t + k));
-        ASSERT_NE(f, nullptr) << s << " " << t;
-        EXPECT_EQ(f->until, t + 2);
-        EXPECT_EQ(f->built, t);
+      for (int k = 0; k < per_sweep; ++k) {
+        const engine::Certificate& f = c[static_cast<int>(per_sweep * t + k)];
+        EXPECT_EQ(f.until, t + 2) << s;
+        EXPECT_EQ(f.built, t) << s;
       }
   }
-  EXPECT_LE(most, 1000u);
-  EXPECT_GE(c.stored(), 150u);
-  c.void_one(4999);
-  c.void_one(4999);
-  EXPECT_EQ(c.find(4999), nullptr);
-  EXPECT_EQ(c.find(0), nullptr);  // expired and collected
+  EXPECT_LE(most, 4096u);
+  EXPECT_GE(c.stored(), 600u);
+  const std::size_t stored = c.stored();
+  c.void_one(n - 1);
+  c.void_one(n - 1);
+  EXPECT_EQ(c[n - 1].until, engine::stale_sweep);  // void: it covers no sweep
+  EXPECT_EQ(c[0].until, engine::stale_sweep);      // expired and collected (the sink's)
+  EXPECT_EQ(c.stored(), stored);                   // (the void one collected later)
+  c.void_one(0);                                   // (the sink stays stale)
+  EXPECT_EQ(c[1].until, engine::stale_sweep);
 }
 
 // The least gap from a disk to the walls' lines (hand-computed: the left wall of

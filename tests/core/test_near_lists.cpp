@@ -10,6 +10,7 @@
 #include "core/deposition.h"
 #include "core/discharge.h"
 #include "core/engine/checks.h"
+#include "core/filling.h"
 #include "core/io/packing_io.h"
 #include "core/size_distributions.h"
 #include "core/tapping.h"
@@ -29,6 +30,37 @@ TEST(NearLists, TapsAndADischargeGiveTheIndexQuerysCandidates) {
   Packing p = test::deposit_of(400, 12, 3);
   test::expect_checked_taps_match(p, verified(), 2.0, 5, 2);
   test::expect_checked_discharge_matches(p, verified(), 2.5);
+}
+
+// The pools of near lists and certificates collected from a few entries on
+// (a large bed's collection, engine::Checks::pool_collect_min, on a small one):
+// lists that can never serve again leave with their blocks, void and expired
+// certificates leave, and nothing else changes: the deposit of 600 disks (the
+// lock-step group wakes them from the top of a tall filling while the bottom
+// rests), taps and a discharge give the same bits and the same work, with every
+// candidate set checked against the index.
+TEST(NearLists, CollectedPoolsChangeNothing) {
+  engine::Checks small = verified();
+  small.pool_collect_min = 16;
+  Filling_spec spec;
+  spec.n = 600;
+  spec.width = 15;
+  spec.seed = 8;
+  Packing collected = make_filling(spec), kept = collected;
+  Deposition_result a, b;
+  {
+    const engine::Scoped_checks set(small);
+    ASSERT_NO_THROW(a = deposit(collected, {}));
+  }
+  b = deposit(kept, {});
+  ASSERT_EQ(io::format_packing(collected), io::format_packing(kept));
+  EXPECT_EQ(a.stats.moves, b.stats.moves);
+  EXPECT_EQ(a.stats.rolls, b.stats.rolls);
+  EXPECT_EQ(a.stats.certified_rolls, b.stats.certified_rolls);
+  EXPECT_EQ(a.stats.lazy_moves, b.stats.lazy_moves);
+  EXPECT_GT(a.stats.certified_rolls, 0);
+  test::expect_checked_taps_match(collected, small, 2.0, 5, 2);
+  test::expect_checked_discharge_matches(collected, small, 2.5);
 }
 
 TEST(NearLists, PolydispersePeriodicTapsGiveTheIndexQuerysCandidates) {

@@ -11,6 +11,7 @@
 
 #include "core/io/packing_io.h"
 #include "support/error_message.h"
+#include "support/test_util.h"
 
 namespace {
 
@@ -99,6 +100,31 @@ TEST(PackingRoundTrip, MetadataThatCannotBeReadBackIsRefused) {
   Packing q;
   q.set_meta("width", "3");
   EXPECT_THAT(error_message([&] { format_packing(q); }), HasSubstr("reserved"));
+}
+
+// write_packing streams the text in pieces (a large packing is not held whole):
+// the file is format_packing's text byte for byte, over several pieces (3000 rows,
+// 140 kB) and with a header of container keys and metadata; refused
+// metadata leaves no file behind.
+TEST(PackingRoundTrip, TheFileWrittenIsTheFormattedText) {
+  Packing p;
+  p.container.width = 40;
+  p.container.aperture = 2.5;
+  p.set_meta("seed", "7");
+  for (int i = 0; i < 3000; ++i)
+    p.add_disk(0.5 + 0.013 * i, 0.5 + 1e-3 * std::sqrt(i + 1.0), i % 7 == 0 ? 0.45 : 0.5,
+               i == 0 ? support_base : i - 1, i > 1 ? i - 2 : support_none);
+  const auto dir = test::temp_dir("write-packing");
+  io::write_packing(dir / "p.csv", p);
+  const std::string text = format_packing(p);
+  EXPECT_GT(text.size(), std::size_t{2} << 16);  // (three pieces and more)
+  EXPECT_EQ(test::slurp(dir / "p.csv"), text);
+  Packing bad = p;
+  bad.set_meta("note", "two words");
+  EXPECT_THAT(error_message([&] { io::write_packing(dir / "bad.csv", bad); }), HasSubstr("'note'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.csv"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PackingErrors, MissingColumn) {
