@@ -59,6 +59,7 @@
 #include <vector>
 
 #include "core/engine/roll.h"
+#include "core/engine/slot_pool.h"
 #include "core/engine/types.h"
 #include "core/packing.h"
 
@@ -82,35 +83,27 @@ struct Clearance_bounds {
 };
 
 // The certificates of one run: at most one per disk, stored only for the
-// disks that have one (docs/performance.md, "Large beds": a dense array cost 64
-// bytes per disk of a large bed, where few disks hold a certificate at once).
-// Per disk a slot (4 bytes) into a pool of entries; slot 0 is a sink entry
-// that holds no certificate (until stale: every disk without one points
-// there, so reading and voiding need no test). A disk keeps its entry for its
-// next certificate; the entries whose certificate is void or has expired
-// (until < the current sweep: it never holds again, sweeps only advance) are
-// collected when the pool is full, before it grows (once it holds
-// collect_min entries: engine::Checks::pool_collect_min). Having no certificate and having a void or expired one are the
-// same to the engine (every use tests until >= sweep first), so where they are
-// stored changes nothing but the memory.
+// disks that have one (core/engine/slot_pool.h; a dense array cost 64 bytes per
+// disk of a large bed, where few disks hold a certificate at once). The sink
+// holds none (until stale: voiding writes it again); a disk keeps its entry
+// for its next certificate, and the entries whose certificate is void or has
+// expired are collected (from engine::Checks::pool_collect_min entries on).
+// Having no certificate and having a void or expired one are the same to the
+// engine (every use tests until >= sweep first), so where they are stored
+// changes nothing but the memory.
 class Certificates {
  public:
   // n disks without certificates (collect_min: the pool is not collected while smaller).
-  void start(std::size_t n, std::size_t collect_min) {
-    collect_min_ = collect_min;
-    slot_.assign(n, sink);
-    pool_.assign(1, Entry{});
-    free_.clear();
-  }
+  void start(std::size_t n, std::size_t collect_min) { pool_.start(n, collect_min); }
   // i's certificate (until < the current sweep if it has none: void, expired or the sink's).
-  const Certificate& operator[](int i) const { return pool_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])].c; }
-  void void_one(int i) { pool_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])].c.until = stale_sweep; }
+  const Certificate& operator[](int i) const { return pool_[i]; }
+  void void_one(int i) { pool_[i].until = stale_sweep; }
   // Certificate c covers a roll on `support` in `sweep` (epoch: the near lists').
   static bool holds(const Certificate& c, Support support, std::int64_t sweep, std::int64_t epoch) {
     return c.until >= sweep && c.built >= epoch && c.support == support;
   }
   // Entries in use (for tests: the certificates stored, void and expired ones not yet collected).
-  std::size_t stored() const { return pool_.size() - 1 - free_.size(); }
+  std::size_t stored() const { return pool_.stored(); }
 
   // The certificate of i, made at a full search in `sweep` (after gather)
   // before its move on the image (support, shift); near: i's near list, outside:
@@ -133,9 +126,8 @@ class Certificates {
     // (walls >= clear: the disks' bound is the lower, or none holds.)
     if (walls < clear) x = std::min(x, (walls - b.step_bound - b.tol - b.margin) / b.step_bound);
     if (!(x > 1)) return;
-    std::int32_t s = slot_[static_cast<std::size_t>(i)];
-    if (s == sink) s = take(i, sweep);
-    Certificate& c = pool_[static_cast<std::size_t>(s)].c;
+    // (A void or expired certificate, until < sweep, never holds again: sweeps only advance.)
+    Certificate& c = pool_.has(i) ? pool_[i] : pool_.take(i, [sweep](const Certificate& e) { return e.until < sweep; });
     c.until = sweep + static_cast<std::int64_t>(std::ceil(x)) - 1;
     c.built = sweep;
     c.support = support;
@@ -145,39 +137,7 @@ class Certificates {
   }
 
  private:
-  static constexpr std::int32_t sink = 0, none = -1;
-  struct Entry {
-    Certificate c;
-    std::int32_t owner = none;  // none: free (or the sink)
-  };
-  // A new entry for i's certificate (its slot), i having none.
-  [[gnu::noinline]] std::int32_t take(int i, std::int64_t sweep) {
-    if (free_.empty() && pool_.size() == pool_.capacity() && pool_.size() >= collect_min_) collect(sweep);
-    std::int32_t s;
-    if (free_.empty()) {
-      s = static_cast<std::int32_t>(pool_.size());
-      pool_.emplace_back();
-    } else {
-      s = free_.back();
-      free_.pop_back();
-    }
-    pool_[static_cast<std::size_t>(s)].owner = i;
-    slot_[static_cast<std::size_t>(i)] = s;
-    return s;
-  }
-  // The void and expired certificates (until < sweep) leave the pool; the pool
-  // doubles if that frees less than a quarter of it (so each collection is
-  // paid for by as many new certificates as the pool holds, or a fourth of them).
-  [[gnu::noinline]] void collect(std::int64_t sweep) {
-    for (std::size_t k = 1; k < pool_.size(); ++k) {
-      Entry& e = pool_[k];
-      if (e.owner == none || e.c.until >= sweep) continue;
-      slot_[static_cast<std::size_t>(e.owner)] = sink;
-      e.owner = none;
-      free_.push_back(static_cast<std::int32_t>(k));
-    }
-    if (4 * free_.size() < pool_.size()) pool_.reserve(2 * pool_.size());
-  }
+  Slot_pool<Certificate> pool_;
 
   // min(bound, the least gap from i to the disks of its near list, the
   // support's image and the watched disks aside); 0 as soon as a gap is too
@@ -207,10 +167,6 @@ class Certificates {
     return clear;
   }
 
-  std::vector<std::int32_t> slot_;  // per disk: its entry in pool_ (none: no certificate)
-  std::vector<Entry> pool_;
-  std::vector<std::int32_t> free_;  // entries of pool_ not in use
-  std::size_t collect_min_ = 0;     // see start
 };
 
 // The watched disks of i's certificate c pass the event search of the roll

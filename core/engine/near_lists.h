@@ -21,8 +21,8 @@
 // could affect stale (Engine::on_insert, void_all), and so do disks leaving it
 // (Engine::forget_removed). Lists are stored only for the disks that have
 // one that can still serve: a list's own data (built, budget, skin, its block:
-// Near_list, 48 bytes) is in a pool with a 4-byte slot per disk (slot 0: a
-// sink, a stale list every disk without one points to), its entries
+// Near_list, 40 bytes) is in a pool with a 4-byte slot per disk
+// (core/engine/slot_pool.h; its sink is a stale list that serves nobody), its entries
 // 8 bytes each in blocks of one arena (Near_entry_arena), and a list that can
 // never serve again (built before the epoch, or its budget below the current
 // sweep: sweeps only advance and the budget only falls) is collected with its
@@ -41,6 +41,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/engine/slot_pool.h"
 #include "core/engine/types.h"
 #include "core/packing.h"
 #include "geometry/predicates.h"
@@ -104,7 +105,7 @@ class Near_entry_arena {
   std::vector<std::vector<Near_entry*>> free_;
 };
 
-// A disk's near list (48 bytes, in Near_lists' pool): entries[0, n) of a
+// A disk's near list (40 bytes, in Near_lists' pool): entries[0, n) of a
 // block of cap entries (Near_entry_arena), the sweep it was built (lists built
 // before Near_lists::epoch() are stale), the list's own skin and the last sweep
 // it serves for (budget: the sweep limit of the count moves + sweep less the
@@ -115,12 +116,11 @@ struct Near_list {
   double skin = 0;  // the list's own skin: skin, or more where the build found nothing farther (rebuild)
   Near_entry* entries = nullptr;
   std::uint32_t n = 0, cap = 0;
-  std::int32_t owner = -1;  // its disk (-1: the pool entry is free, or the sink)
 };
 
 // The storage one run hands on to the next (Engine_spares): the lists' pool and the entries' chunks.
 struct Near_list_storage {
-  std::vector<Near_list> lists;
+  std::vector<Slot_pool<Near_list>::Entry> lists;
   Near_entry_arena arena;
 };
 
@@ -146,12 +146,9 @@ class Near_lists {
   // while smaller (a small bed keeps its lists as a dense array would).
   void start(Near_list_storage&& spare, std::size_t n, bool discharge, double step_bound, double slack,
              std::size_t collect_min) {
-    collect_min_ = collect_min;
-    store_ = std::move(spare);
-    store_.arena.reset();
-    store_.lists.assign(1, Near_list{});  // (the sink)
-    slot_.assign(n, sink);
-    free_.clear();
+    lists_.start(n, collect_min, std::move(spare.lists));
+    arena_ = std::move(spare.arena);
+    arena_.reset();
     now_ = stale_sweep;
     shifts_.assign(1, 0.0);
     skin_ = discharge ? discharge_skin : skin;
@@ -160,21 +157,20 @@ class Near_lists {
     slack_ = slack;
   }
   // The lists' storage, for the next run (these lists are not used after this).
-  Near_list_storage&& storage() { return std::move(store_); }
+  Near_list_storage storage() { return {lists_.storage(), std::move(arena_)}; }
 
   double skin_now() const { return skin_; }
   double skin_cap_now() const { return skin_cap_; }
   // i's list (a new, stale one if it has none).
   Near_list& operator[](int i) {
-    const std::int32_t s = slot_[static_cast<std::size_t>(i)];
-    return store_.lists[static_cast<std::size_t>(s != sink ? s : take(i))];
+    return lists_.has(i) ? lists_[i] : take(i);
   }
   // i's list (it has one: gathered since its list last served).
   const Near_list& operator[](int i) const {
-    return store_.lists[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])];
+    return lists_[i];
   }
   // Lists stored (for tests: the pool's entries in use).
-  std::size_t stored() const { return store_.lists.size() - 1 - free_.size(); }
+  std::size_t stored() const { return lists_.stored(); }
   // i's list as candidates (decoded into a buffer valid until the next call).
   std::span<const Candidate> list(int i) const {
     const Near_list& nl = (*this)[i];
@@ -187,8 +183,8 @@ class Near_lists {
   void void_all_from(std::int64_t sweep) { epoch_ = sweep; }
   std::int64_t epoch() const { return epoch_; }
   // (A disk without a list writes the sink, which stays stale.)
-  void make_stale(int i) { at(i).built = stale_sweep; }
-  void moved(int i) { --at(i).budget; }
+  void make_stale(int i) { lists_[i].built = stale_sweep; }
+  void moved(int i) { --lists_[i].budget; }
 
   // i's list serves its move in `sweep` (closing <= its skin, counted in whole moves and sweeps: see rebuild).
   bool serves(const Near_list& nl, std::int64_t sweep) const { return nl.built >= epoch_ && sweep <= nl.budget; }
@@ -234,7 +230,7 @@ class Near_lists {
   template <class Index>
   [[gnu::noinline]] void rebuild(int i, const Index& index, geo::Point c, double radius, std::int64_t sweep,
                                  Growing_buffer<Candidate>& cand) {
-    Near_list& nl = at(i);  // (gather made it)
+    Near_list& nl = lists_[i];  // (gather made it)
     nl.built = sweep;
     std::uint32_t n = 0;
     const double clear = index.for_each_within_clear(
@@ -268,50 +264,24 @@ class Near_lists {
   }
 
  private:
-  static constexpr std::int32_t sink = 0, none = -1;
-  Near_list& at(int i) { return store_.lists[static_cast<std::size_t>(slot_[static_cast<std::size_t>(i)])]; }
-  // A new, stale list for i (its slot); the lists that can never serve again
-  // are collected first if the pool is full.
-  [[gnu::noinline]] std::int32_t take(int i) {
-    std::vector<Near_list>& pool = store_.lists;
-    if (free_.empty() && pool.size() == pool.capacity() && pool.size() >= collect_min_) collect();
-    std::int32_t s;
-    if (free_.empty()) {
-      s = static_cast<std::int32_t>(pool.size());
-      pool.emplace_back();
-    } else {
-      s = free_.back();
-      free_.pop_back();
-      pool[static_cast<std::size_t>(s)] = Near_list{};
-    }
-    pool[static_cast<std::size_t>(s)].owner = i;
-    slot_[static_cast<std::size_t>(i)] = s;
-    return s;
-  }
-  // The lists that can never serve again (built before the epoch, or their
-  // budget below now_, the sweep of the last rebuild: at most the current one) leave the pool, their
-  // blocks back to the arena; the pool doubles if that frees less than a
-  // quarter of it (each collection paid for by as many new lists as the pool
-  // holds, or a fourth of them).
-  [[gnu::noinline]] void collect() {
-    std::vector<Near_list>& pool = store_.lists;
-    for (std::size_t k = 1; k < pool.size(); ++k) {
-      Near_list& nl = pool[k];
-      if (nl.owner == none || (nl.built >= epoch_ && nl.budget >= now_)) continue;
-      if (nl.cap > 0) store_.arena.give(nl.entries, std::countr_zero(nl.cap / min_entries));
-      slot_[static_cast<std::size_t>(nl.owner)] = sink;
-      nl.owner = none;
-      free_.push_back(static_cast<std::int32_t>(k));
-    }
-    if (4 * free_.size() < pool.size()) pool.reserve(2 * pool.size());
+  // A new, stale list for i; the lists that can never serve again (built
+  // before the epoch, or their budget below now_, the sweep of the last
+  // rebuild: at most the current one) are collected first, their blocks back
+  // to the arena, if the pool is full.
+  Near_list& take(int i) {
+    return lists_.take(i, [this](Near_list& nl) {
+      if (nl.built >= epoch_ && nl.budget >= now_) return false;
+      if (nl.cap > 0) arena_.give(nl.entries, std::countr_zero(nl.cap / min_entries));
+      return true;
+    });
   }
   // A full list (its first n entries written) moves to a block twice as large (the first: min_entries).
   [[gnu::noinline]] void grow(Near_list& nl, std::uint32_t n) {
     const int c = nl.cap == 0 ? -1 : std::countr_zero(nl.cap / min_entries);
-    Near_entry* b = store_.arena.take(c + 1);
+    Near_entry* b = arena_.take(c + 1);
     if (nl.cap > 0) {
       std::copy(nl.entries, nl.entries + n, b);
-      store_.arena.give(nl.entries, c);
+      arena_.give(nl.entries, c);
     }
     nl.entries = b;
     nl.cap = static_cast<std::uint32_t>(min_entries << (c + 1));
@@ -327,11 +297,9 @@ class Near_lists {
   }
   double shift_of(std::int32_t image) const { return shifts_[static_cast<std::size_t>(image)]; }
 
-  Near_list_storage store_;            // the pool of lists and the arena of their entries
-  std::vector<std::int32_t> slot_;     // per disk: its list in the pool (sink: no list)
-  std::vector<std::int32_t> free_;     // free entries of the pool
+  Slot_pool<Near_list> lists_;         // (its sink: a stale list that serves nobody)
+  Near_entry_arena arena_;             // the lists' entries
   std::int64_t now_ = stale_sweep;     // the sweep of the last rebuild (sweeps only advance)
-  std::size_t collect_min_ = 0;        // see start
   std::vector<double> shifts_{0.0};  // the image shifts of the entries, by code (0: no shift)
   mutable std::vector<Candidate> decoded_;  // list's buffer
   std::int64_t epoch_ = 0;  // lists built before it are stale
