@@ -25,6 +25,7 @@
 #include "core/engine/member_test.h"
 #include "core/engine/near_lists.h"
 #include "core/engine/policies.h"
+#include "core/engine/renumber.h"
 #include "core/engine/roll.h"
 #include "core/engine/types.h"
 #include "core/error.h"
@@ -90,8 +91,14 @@ class Engine final : public Engine_base {
   using Roll_event = engine::Roll_event<R>;
 
  public:
-  Engine(Packing& p, const Deposition_options& o)
+  // rn: the run's renumbering (core/engine/renumber.h), null if none.
+  Engine(Packing& p, const Deposition_options& o, const engine::Renumbering* rn = nullptr)
       : p_(p), o_(o), rng_(o.seed, 0x5e1f), index_(make_engine_index(p, o)), rule_(p, o) {
+    if (rn) {
+      ord_ = rn->ord();
+      slot_ = rn->slot();
+      rule_.set_order(ord_);
+    }
     const std::size_t n = p_.size();
     width_ = p_.container.width;
     periodic_ = p_.container.periodic;
@@ -192,13 +199,17 @@ class Engine final : public Engine_base {
     if (o_.progress) o_.progress(progress());
     result.stats = stats_;
     result.removed = removed_order_;
-    if (!removed_order_.empty()) engine::erase_removed(p_, removed_);
+    // (A renumbered run's caller erases them, in the original numbering.)
+    if (!removed_order_.empty() && !ord_) engine::erase_removed(p_, removed_);
     return result;
   }
 
  private:
   // ----- state ------------------------------------------------------------
   bool is_stable(int i) const { return rests(p_.s1[i], p_.s2[i]); }
+  // Disk i's original id (the run is renumbered: ord_, core/engine/renumber.h).
+  int ord(int i) const { return ord_ ? ord_[i] : i; }
+  Sweep_key key(double y, int i) const { return {y, i, ord(i)}; }
   Point center(int i) const { return {p_.x[i], p_.y[i]}; }
 
   void activate(int i) {
@@ -235,13 +246,14 @@ class Engine final : public Engine_base {
     const Support* const s1 = p_.s1.data();
     const Support* const s2 = p_.s2.data();
     const char* const removed = removed_.data();
+    const int* const ord = ord_;
     char* const in_active = in_active_.data();
     std::size_t kept = 0;
     const auto scan = [&](std::size_t from, std::size_t to) {
       for (std::size_t k = from; k < to; ++k) {
         const int i = ids[k];
         if (!removed[i] && !rests(s1[i], s2[i]))
-          keys[kept++] = {y[i], i};
+          keys[kept++] = {y[i], i, ord ? ord[i] : i};
         else
           in_active[i] = 0;
       }
@@ -265,7 +277,7 @@ class Engine final : public Engine_base {
     int* const out = active_.data();
     for (std::size_t k = 0; k < kept; ++k) out[k] = keys[k].id;
     sorted_ = kept;
-    if (checks_.sweep_sets) engine::check_sweep_set(p_, removed_.data(), group_ ? &*group_ : nullptr, visit_.contents(), sweep_);
+    if (checks_.sweep_sets) engine::check_sweep_set(p_, removed_.data(), group_ ? &*group_ : nullptr, ord_, visit_.contents(), sweep_);
   }
   struct Key_less {
     bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(a, b); }
@@ -298,6 +310,7 @@ class Engine final : public Engine_base {
       }
       // The frame: the members at their centers now (frame y = y + 0 delta).
       group_.emplace(engine::Packed_cells(p_, 2 * r_max_ + wake_reach, &member), n);
+      group_->set_order(ord_, slot_);
     }
     if (group_) far_top_ = engine::far_tops(p_, member, slack_);
     front_ = rule_.slopes().top();  // the base (and the hopper walls)
@@ -306,7 +319,7 @@ class Engine final : public Engine_base {
       const int id = static_cast<int>(i);
       if (member[i]) {
         group_->add_member(id);
-        dormant_.push_back({p_.y[i] - p_.r[i], id});
+        dormant_.push_back(key(p_.y[i] - p_.r[i], id));
       } else {
         index_.insert(id, center(id));
         if (!is_stable(id)) activate(id);
@@ -483,11 +496,11 @@ class Engine final : public Engine_base {
     for (const auto& nb : near_) {
       const int m = nb.id;
       const double ym = member_y(m, sweep_);
-      const bool later_this_sweep = key_less(current_, {ym, m});
+      const bool later_this_sweep = key_less(current_, key(ym, m));
       const double gap = gap_between(i, p_.x[i], p_.y[i], m, p_.x[m] + nb.shift, ym);
       if (later_this_sweep && gap <= 2 * step_bound_ + margin_) {
         wake(m);
-        late_.push_back({ym, m});
+        late_.push_back(key(ym, m));
         std::push_heap(late_.begin(), late_.end(), Later_key{});
       } else {
         group_->schedule_by(m, sweep_ + 1 + safe_sweeps(gap - step_bound_, 2 * step_bound_));
@@ -658,7 +671,7 @@ class Engine final : public Engine_base {
       const double touch = R + tol_;
       if (geo::within_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch)) {
         const double dot = -dy / std::sqrt(dx * dx + dy * dy);
-        if (dot > o_.tolerances.direction && (dot > blocker_dot || (dot == blocker_dot && precedes(c, *blocker)))) {
+        if (dot > o_.tolerances.direction && (dot > blocker_dot || (dot == blocker_dot && precedes(c, *blocker, ord_)))) {
           blocker = &c;
           blocker_dot = dot;
         }
@@ -667,7 +680,7 @@ class Engine final : public Engine_base {
       if (std::fabs(dx) >= R) continue;
       const double yc = static_cast<double>(geo::fall_contact_y<Real>(xi, xk, yk, R));
       const double t = yi - yc;
-      if (t < travel || (t == travel && event == Event::disk && precedes(c, *hit))) {
+      if (t < travel || (t == travel && event == Event::disk && precedes(c, *hit, ord_))) {
         travel = t;
         event = Event::disk;
         hit = &c;
@@ -799,7 +812,7 @@ class Engine final : public Engine_base {
     int count = 0;
     for (const int i : active_) {
       if (removed_[i] || is_stable(i)) continue;
-      if (count < 12) ids += (ids.empty() ? "" : ", ") + std::to_string(i);
+      if (count < 12) ids += (ids.empty() ? "" : ", ") + std::to_string(ord(i));
       ++count;
     }
     throw Error("deposition stopped making progress: " + std::to_string(count) + " unstable disk(s) did not move in " +
@@ -831,6 +844,9 @@ class Engine final : public Engine_base {
   Packing& p_;
   const Deposition_options& o_;
   const engine::Checks checks_ = engine::checks();  // (test-only switches, core/engine/checks.h)
+  // A renumbered run: run id -> original id, and back (core/engine/renumber.h); null if not.
+  const int* ord_ = nullptr;
+  const int* slot_ = nullptr;
   Rng rng_;
   double width_ = 0, r_max_ = 0, tol_ = 0, reach_ = 0, margin_ = 0, slack_ = 0, step_bound_ = 0, zone_reach_ = 0;
   bool periodic_ = false;
@@ -846,7 +862,7 @@ class Engine final : public Engine_base {
   std::size_t sorted_ = 0;  // active_[0, sorted_) was sorted at the last sweep
   Growing_buffer<Sweep_key> visit_;
   std::vector<Sweep_key> late_, merge_buf_;
-  Sweep_key current_{0, -1};
+  Sweep_key current_{0, -1, -1};
   std::optional<Free_fall_group> group_;
   std::vector<double> far_top_;     // per member: see engine::far_tops
   double front_ = 0;                // see wake_dormant
@@ -869,8 +885,24 @@ class Engine final : public Engine_base {
 
 template <class Policy, class Index>
 Deposition_result run_engine(Packing& packing, const Deposition_options& options) {
-  Engine<Policy, Index> engine(packing, options);
-  return engine.run();
+  if (packing.size() < engine::Renumbering::min_disks && !engine::checks().force_renumbering) {
+    Engine<Policy, Index> engine(packing, options);
+    return engine.run();
+  }
+  // A large bed: its disks renumbered by position for the run (core/engine/renumber.h).
+  const engine::Renumbering rn(packing);
+  Deposition_result result;
+  {
+    Engine<Policy, Index> engine(packing, options, &rn);
+    result = engine.run();
+  }
+  rn.restore(packing, result.removed);
+  if (!result.removed.empty()) {
+    std::vector<char> removed(packing.size(), 0);
+    for (const int i : result.removed) removed[static_cast<std::size_t>(i)] = 1;
+    engine::erase_removed(packing, removed);
+  }
+  return result;
 }
 
 template <class Policy>

@@ -29,6 +29,9 @@ struct Checks {
   // this many entries (core/engine/near_lists.h, certificates.h): small in a
   // test, so that a small bed exercises the collection (it changes no bit).
   std::size_t pool_collect_min = std::size_t{1} << 12;
+  // Renumber the disks by position for every engine run, whatever its size
+  // (core/engine/renumber.h; by default only large beds are): it changes no bit.
+  bool force_renumbering = false;
 };
 
 // The switches every engine run of this process reads when it starts (core/deposition.cpp).
@@ -36,8 +39,9 @@ Checks& checks();
 
 // The verifications (each throws silo::Error naming the sweep on a difference):
 // visit holds exactly the disks that are unstable, present and not members of
-// the group, in the order of their keys (Engine::collect_active);
-void check_sweep_set(const Packing& p, const char* removed, const Free_fall_group* group,
+// the group, in the order of their keys (Engine::collect_active; ord: the
+// original ids, null if the run is not renumbered);
+void check_sweep_set(const Packing& p, const char* removed, const Free_fall_group* group, const int* ord,
                      std::span<const Sweep_key> visit, std::int64_t sweep);
 // a disk whose turn has come is unstable and present;
 void check_mover(const Packing& p, const char* removed, int i, std::int64_t sweep);

@@ -47,19 +47,27 @@ class Free_fall_group {
     frame_.remove(g);
     --count_;
   }
+  // A renumbered run (core/engine/renumber.h): the queue holds original ids
+  // ord[g], so the examinations of a sweep come in original id order; slot
+  // is ord's inverse. (Null: ids are original.)
+  void set_order(const int* ord, const int* slot) {
+    ord_ = ord;
+    slot_ = slot;
+  }
   // Examine member g at the start of `sweep` at the latest (sweep >= 0).
   void schedule_by(int g, std::int64_t sweep) {
     if (sweep >= scheduled_[g]) return;
     scheduled_[g] = sweep;
-    queue_.push(sweep, g);
+    queue_.push(sweep, ord_ ? ord_[g] : g);
   }
   // The next member due for examination at `sweep` (false if none).
   bool pop_due(std::int64_t sweep, int& g) {
     Wake_queue::Wake w;
     while (queue_.pop(sweep, w)) {
-      if (scheduled_[w.id] != w.sweep) continue;  // stale entry (or not a member: never a sweep)
-      scheduled_[w.id] = not_queued;
-      g = w.id;
+      const int id = slot_ ? slot_[w.id] : w.id;
+      if (scheduled_[id] != w.sweep) continue;  // stale entry (or not a member: never a sweep)
+      scheduled_[id] = not_queued;
+      g = id;
       return true;
     }
     return false;
@@ -81,6 +89,8 @@ class Free_fall_group {
   std::vector<std::int64_t> scheduled_;
   Wake_queue queue_;
   std::size_t count_ = 0;
+  const int* ord_ = nullptr;
+  const int* slot_ = nullptr;
 };
 
 // For each member m (member[m] set), the highest top (y + r) of the disks that

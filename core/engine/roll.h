@@ -144,6 +144,12 @@ class Roll_rule {
     slope_far_ = delta_ + 1e-9 + slack;
   }
 
+  // Ties between candidates by original id (ord: core/engine/renumber.h; null: ids are original).
+  void set_order(const int* ord) {
+    ord_ = ord;
+    slopes_.set_order(ord);
+  }
+
   // The hopper walls' part of the moves (core/engine/walls.h).
   const Slope_rule<Policy>& slopes() const { return slopes_; }
 
@@ -340,10 +346,10 @@ class Roll_rule {
       const double xk = p_.x[k] + c.shift, yk = p_.y[k];
       const Contact contact = classify(xi, yi, xk, yk, ri + p_.r[k], e, tx, ty, sa);
       if (contact == Contact::into) {
-        if ((!eq_blocker || precedes(c, *eq_blocker)) &&
+        if ((!eq_blocker || precedes(c, *eq_blocker, ord_)) &&
             geo::is_held_by_disks<exact>({xi, yi}, {p_.x[j] + shift_j, yj}, {xk, yk}))
           eq_blocker = &c;
-        if (!blocker || precedes(c, *blocker)) blocker = &c;
+        if (!blocker || precedes(c, *blocker, ord_)) blocker = &c;
         continue;
       }
       if (contact == Contact::away) continue;
@@ -418,7 +424,7 @@ class Roll_rule {
       }
       const Real a = take_P ? aP : aQ;
       if (touching && dist0(a) <= tangent_angle) continue;
-      if (a < e.angle || (a == e.angle && e.event == Event::disk && precedes(c, *hit))) {
+      if (a < e.angle || (a == e.angle && e.event == Event::disk && precedes(c, *hit, ord_))) {
         e.angle = a;
         e.event = Event::disk;
         hit = &c;
@@ -588,6 +594,7 @@ class Roll_rule {
   double slope_far_ = delta_ + 1e-9;  // a hopper wall farther is beyond the step (Slope_rule::roll_ahead)
   double hole_lo_ = std::numeric_limits<double>::infinity(), hole_hi_ = -std::numeric_limits<double>::infinity();
   Slope_rule<Policy> slopes_;
+  const int* ord_ = nullptr;
   Step_angle<Real> step_angle_;
   std::vector<Deferred> defer_;  // the candidates whose crossings find_event searches (it only grows)
 };

@@ -24,16 +24,25 @@ struct Candidate {
 // parameter go to the earlier candidate in this order, so the result does not
 // depend on the order in which an index backend reports them (and needs no sort).
 inline bool precedes(const Candidate& a, const Candidate& b) { return a.id < b.id || (a.id == b.id && a.shift < b.shift); }
+// The same order in a renumbered run (core/engine/renumber.h): by original id
+// ord[id] (ord null: ids are the original ones). Ties are rare: only they read ord.
+inline bool precedes(const Candidate& a, const Candidate& b, const int* ord) {
+  if (!ord) return precedes(a, b);
+  return ord[a.id] < ord[b.id] || (a.id == b.id && a.shift < b.shift);
+}
 
-// Position in the sweep order: center height at the start of the sweep, then id.
+// Position in the sweep order: center height at the start of the sweep, then
+// original id (ord: the id a renumbered run's disk id has outside it,
+// core/engine/renumber.h; id itself otherwise; it fills the key's padding).
 struct Sweep_key {
   double y;
   int id;
+  int ord;
 };
 // A disk with these supports is stable: on the base, or on two supports.
 inline bool rests(Support s1, Support s2) { return s1 == support_base || (s1 != support_none && s2 != support_none); }
 
-inline bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.id < b.id); }
+inline bool key_less(const Sweep_key& a, const Sweep_key& b) { return a.y < b.y || (a.y == b.y && a.ord < b.ord); }
 
 // A sequence whose storage only grows (the engine's per-sweep lists): size
 // changes write no elements and free nothing, and push_back's capacity check is

@@ -87,6 +87,7 @@ class Slope_rule {
         tol_(o.tolerances.contact),
         dir_tol_(o.tolerances.direction),
         delta_(o.delta) {}
+  void set_order(const int* ord) { ord_ = ord; }  // (as Roll_rule::set_order)
   bool on() const { return s_.on; }
   double top() const { return s_.top; }
 
@@ -203,10 +204,10 @@ class Slope_rule {
       const double touch = Rk + tol_;
       if (geo::compare_squared_distance<exact>({xi, yi}, {xk, yk}, touch * touch) <= 0) {
         if ((ux * wx + uy * wy) / std::sqrt(wx * wx + wy * wy) > dir_tol_) {
-          if ((!eq_blocker || precedes(c, *eq_blocker)) &&
+          if ((!eq_blocker || precedes(c, *eq_blocker, ord_)) &&
               geo::is_in_equilibrium<exact>({xi, yi}, nw, geo::Contact_normal::disk({xk, yk})))
             eq_blocker = &c;
-          if (!blocker || precedes(c, *blocker)) blocker = &c;
+          if (!blocker || precedes(c, *blocker, ord_)) blocker = &c;
         }
         continue;
       }
@@ -214,7 +215,7 @@ class Slope_rule {
       const double b = ux * wx + uy * wy, q = wx * wx + wy * wy - Rk * Rk, disc = b * b - q;
       if (!(b > 0) || disc < 0) continue;
       const double t = q / (b + std::sqrt(disc));
-      if (t < best || (t == best && e.event == Event::disk && precedes(c, *hit))) {
+      if (t < best || (t == best && e.event == Event::disk && precedes(c, *hit, ord_))) {
         best = t;
         e.event = Event::disk;
         hit = &c;
@@ -334,6 +335,7 @@ class Slope_rule {
  private:
   bool over_aperture(double x) const { return p_.container.is_over_aperture(x); }
 
+  const int* ord_ = nullptr;
   const Packing& p_;
   Slopes s_;
   double tol_, dir_tol_, delta_;

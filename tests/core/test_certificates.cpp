@@ -280,12 +280,7 @@ TEST(Certificates, ARollerMeetingAHopperWall) {
 
 // Taps and a discharge of a 60-degree hopper bed: the same bytes and work with and without certificates.
 TEST(Certificates, HopperTapsAndADischargeMatchWithoutThem) {
-  Container c;
-  c.width = 10;
-  c.wall_angle = 60;
-  c.hopper_outlet = 3;
-  Rng rng(7, 0);
-  Packing p = random_filling(c, std::vector<double>(200, 0.5), Filling_options{}, rng);
+  Packing p = test::hopper_filling();
   Packing without = p;
   const Deposition_result a = deposit(p, {}), b = without_certificates([&] { return deposit(without, {}); });
   ASSERT_EQ(io::format_packing(p), io::format_packing(without));

@@ -3,8 +3,11 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/deposition.h"
+#include "core/filling.h"
+#include "core/random.h"
 #include "core/size_distributions.h"
 
 namespace silo::test {
@@ -31,6 +34,17 @@ inline Packing polydisperse_periodic_filling() {
   spec.periodic = true;
   spec.seed = 4;
   return make_filling(spec);
+}
+
+// The random filling (not deposited) of 200 equal disks in a 60-degree hopper of width 10 with
+// a flat bottom 3 wide: the hopper case of the engine tests.
+inline Packing hopper_filling() {
+  Container c;
+  c.width = 10;
+  c.wall_angle = 60;
+  c.hopper_outlet = 3;
+  Rng rng(7, 0);
+  return random_filling(c, std::vector<double>(200, 0.5), Filling_options{}, rng);
 }
 
 }  // namespace silo::test
