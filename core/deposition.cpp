@@ -592,7 +592,6 @@ class Engine final : public Engine_base {
     return reach_ + near_lists_[i].skin - r_max_ - near_lists_.closing(i, sweep_);
   }
 
-
   // A certified roll step of i on the image of j at xj (false: take the full path).
   // (Watch: the certificate watches disks; a separate instance, so the common
   // one has nothing more to do than before watched disks.)

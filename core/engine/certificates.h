@@ -166,7 +166,6 @@ class Certificates {
     }
     return clear;
   }
-
 };
 
 // The watched disks of i's certificate c pass the event search of the roll

@@ -162,13 +162,9 @@ class Near_lists {
   double skin_now() const { return skin_; }
   double skin_cap_now() const { return skin_cap_; }
   // i's list (a new, stale one if it has none).
-  Near_list& operator[](int i) {
-    return lists_.has(i) ? lists_[i] : take(i);
-  }
+  Near_list& operator[](int i) { return lists_.has(i) ? lists_[i] : take(i); }
   // i's list (it has one: gathered since its list last served).
-  const Near_list& operator[](int i) const {
-    return lists_[i];
-  }
+  const Near_list& operator[](int i) const { return lists_[i]; }
   // Lists stored (for tests: the pool's entries in use).
   std::size_t stored() const { return lists_.stored(); }
   // i's list as candidates (decoded into a buffer valid until the next call).
