@@ -2,6 +2,7 @@
 """Where a discharge's instructions go: the model's rule tests against the rest.
 
     /usr/bin/python3 scripts/dev/discharge-split.py CALLGRIND_OUT MOVES
+    /usr/bin/python3 scripts/dev/discharge-split.py --perf SRCLINES core/deposition.cpp
 
 CALLGRIND_OUT: `valgrind --tool=callgrind --dump-instr=no` of a `silo discharge` built with
 `-g` (the same code: `-g` does not change an instruction). MOVES: the run's "moves" (its JSON).
@@ -10,6 +11,10 @@ reach"). The rule tests are counted low: only code that is nothing but the model
 roll rule's headers, the geometry's predicates and constructions, and the fall's own search in
 core/deposition.cpp) counts as rule; reading positions through std::vector and everything the
 compiler folded into the engine's own lines count as the rest.
+
+--perf: the same split of time. SRCLINES: `perf report --no-children --sort srcline --stdio -q`
+of `perf record -e cpu-clock` over repeated discharges of the `-g` build; the rule tests' share of
+the samples in the engine's files (by file name, and core/deposition.cpp's fall search by line).
 """
 import re
 import subprocess
@@ -29,9 +34,38 @@ def count(field):
     return int(field) if field.isdigit() else 0
 
 
+ENGINE_FILES = ("deposition.cpp", "near_lists.h", "cell_grid.h", "types.h", "slot_pool.h", "certificates.h",
+                "member_test.h", "free_fall_group.h", "wake_queue.h", "packing.h", "index_view.h", "policies.h",
+                "stl_vector.h", "stl_algo.h", "stl_algobase.h", "stl_iterator.h", "span", "move.h")
+
+
+def perf_split(srclines, source):
+    code = open(source).read().splitlines()
+    first = next(n for n, c in enumerate(code, 1) if "bool fall_step(int i)" in c)
+    last = next(n for n, c in enumerate(code, 1) if n > first and "displace(i, xi, y_new" in c)
+    rule = rest = other = 0.0
+    for line in open(srclines):
+        fields = line.split(None, 1)
+        if len(fields) != 2 or not fields[0].endswith("%"):
+            continue
+        pct = float(fields[0].rstrip("%"))
+        file, _, num = fields[1].strip().partition(":")
+        if any(file == f.rsplit("/", 1)[-1] for f in RULE_FILES) or (
+                file == "deposition.cpp" and num.isdigit() and first < int(num) < last):
+            rule += pct
+        elif file in ENGINE_FILES:
+            rest += pct
+        else:
+            other += pct
+    print(f"samples: rule tests {rule:.1f} %, the engine's other parts {rest:.1f} %, outside the engine "
+          f"{other:.1f} %; the rule tests' share of the engine's time {100 * rule / (rule + rest):.1f} %")
+
+
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--perf":
+        return perf_split(sys.argv[2], sys.argv[3])
     if len(sys.argv) != 3:
-        sys.exit("usage: discharge-split.py CALLGRIND_OUT MOVES")
+        sys.exit("usage: discharge-split.py CALLGRIND_OUT MOVES | --perf SRCLINES core/deposition.cpp")
     moves = int(sys.argv[2])
     text = annotate(sys.argv[1])
     # The file:function table (self counts).
