@@ -171,23 +171,10 @@ class Engine final : public Engine_base {
       // Members falling in lock-step are progress too.
       moved_this_sweep_ = group_ && !group_->empty();
       const std::size_t group_left = group_ ? group_->size() : 0;
-      // A disk of visit_ is still unstable and present at its turn, and so is
-      // a member woken during the sweep (see collect_active): no test here.
-      // (visit_ does not change during the sweep: read through locals.)
-      const Sweep_key* const visit = visit_.data();
-      const std::size_t n_visit = visit_.size();
-      for (std::size_t k = 0; k < n_visit || !late_.empty();) {
-        // Members woken during the sweep take their place in the sweep order.
-        if (!late_.empty() && (k == n_visit || key_less(late_.front(), visit[k]))) {
-          std::pop_heap(late_.begin(), late_.end(), Later_key{});
-          current_ = late_.back();
-          late_.pop_back();
-        } else {
-          current_ = visit[k++];
-        }
-        if (checks_.sweep_sets) engine::check_mover(p_, removed_.data(), current_.id, sweep_);
-        step(current_.id);
-      }
+      if (checks_.sweep_sets)
+        sweep<true>();
+      else
+        sweep<false>();
       stats_.lazy_moves += static_cast<std::int64_t>(group_left);
       ++stats_.sweeps;
       ++sweep_;
@@ -205,6 +192,28 @@ class Engine final : public Engine_base {
   }
 
  private:
+  // One sweep's moves, in the sweep order (Check: each mover checked, core/engine/checks.h).
+  template <bool Check>
+  void sweep() {
+    // A disk of visit_ is still unstable and present at its turn, and so is
+    // a member woken during the sweep (see collect_active): no test here.
+    // (visit_ does not change during the sweep: read through locals.)
+    const Sweep_key* const visit = visit_.data();
+    const std::size_t n_visit = visit_.size();
+    for (std::size_t k = 0; k < n_visit || !late_.empty();) {
+      // Members woken during the sweep take their place in the sweep order.
+      if (!late_.empty() && (k == n_visit || key_less(late_.front(), visit[k]))) {
+        std::pop_heap(late_.begin(), late_.end(), Later_key{});
+        current_ = late_.back();
+        late_.pop_back();
+      } else {
+        current_ = visit[k++];
+      }
+      if (Check) engine::check_mover(p_, removed_.data(), current_.id, sweep_);
+      step(current_.id);
+    }
+  }
+
   // ----- state ------------------------------------------------------------
   bool is_stable(int i) const { return rests(p_.s1[i], p_.s2[i]); }
   // Disk i's original id (the run is renumbered: ord_, core/engine/renumber.h).
@@ -233,7 +242,8 @@ class Engine final : public Engine_base {
   // (docs/model.md, "The sweep's movers"). Disks
   // activated since the last sweep sit at the end: the old part is nearly in
   // order (disks move by at most delta), so it gets an insertion sort; the new
-  // part a sort; then the two are merged. The keys are sorted, not the ids, so
+  // part, nearly in order too (activated in the sweep's order), gets
+  // engine::sort_nearly_sorted; then the two are merged. The keys are sorted, not the ids, so
   // the comparisons read contiguous keys instead of the heights of scattered
   // disks; (y, id) is a strict total order, so the order is the same either way.
   void collect_active() {
@@ -269,8 +279,7 @@ class Engine final : public Engine_base {
       keys[m] = v;
     }
     if (kept_sorted < kept) {
-      const auto mid = visit_.begin() + static_cast<std::ptrdiff_t>(kept_sorted);
-      std::sort(mid, visit_.end(), Key_less{});
+      engine::sort_nearly_sorted(keys + kept_sorted, keys + kept);
       engine::merge_sorted_parts(visit_.data(), kept_sorted, visit_.size(), merge_buf_);
     }
     active_.resize(kept);
@@ -279,9 +288,6 @@ class Engine final : public Engine_base {
     sorted_ = kept;
     if (checks_.sweep_sets) engine::check_sweep_set(p_, removed_.data(), group_ ? &*group_ : nullptr, ord_, visit_.contents(), sweep_);
   }
-  struct Key_less {
-    bool operator()(const Sweep_key& a, const Sweep_key& b) const { return key_less(a, b); }
-  };
 
   // ----- setup and the lock-step group ---------------------------------------
   // Members: free-falling disks clear of every other disk by more than margin_
@@ -737,7 +743,7 @@ class Engine final : public Engine_base {
     Engine& en;
     int i;
     void exit() { en.exit_through_aperture(i, en.cand_.contents()); }
-    void move(double nx, double ny) { en.displace(i, nx, ny, en.cand_.contents()); }
+    [[gnu::always_inline]] void move(double nx, double ny) { en.displace(i, nx, ny, en.cand_.contents()); }
     void fall() { en.start_fall(i); }
     void set_s1(Support s) { en.p_.s1[i] = s; }
     void set_s2(Support s) { en.p_.s2[i] = s; }
@@ -751,7 +757,7 @@ class Engine final : public Engine_base {
   // Moves disk i and releases the disks it supported (docs/protocol.md section
   // 2: after every move, each disk that had the moved disk as a support loses
   // that support); cand: the candidates of the move (gather), among which they are.
-  void displace(int i, double nx, double ny, std::span<const Candidate> cand) {
+  [[gnu::always_inline]] void displace(int i, double nx, double ny, std::span<const Candidate> cand) {
     move_to(i, nx, ny);
     release_dependents(i, cand);
   }

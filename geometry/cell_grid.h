@@ -102,7 +102,7 @@ class Cell_grid {
     all_slot_[static_cast<std::size_t>(id)] = static_cast<int>(all_.size());
     all_.push_back(id);
   }
-  void move(int id, Point p) {
+  [[gnu::always_inline]] void move(int id, Point p) {
     // Still in its dense cell (most moves): the entry is updated in place,
     // tested against the cell's bounds in units of cells (Span) instead of
     // computing the cell.

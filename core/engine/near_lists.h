@@ -162,7 +162,7 @@ class Near_lists {
   double skin_now() const { return skin_; }
   double skin_cap_now() const { return skin_cap_; }
   // i's list (a new, stale one if it has none).
-  Near_list& operator[](int i) { return lists_.has(i) ? lists_[i] : take(i); }
+  [[gnu::always_inline]] Near_list& operator[](int i) { return lists_.has(i) ? lists_[i] : take(i); }
   // i's list (it has one: gathered since its list last served).
   const Near_list& operator[](int i) const { return lists_[i]; }
   // Lists stored (for tests: the pool's entries in use).

@@ -78,6 +78,28 @@ struct Growing_buffer {
   [[gnu::noinline]] void grow(std::size_t m) { buf.resize(std::max<std::size_t>({m, 2 * buf.size(), 64})); }
 };
 
+// Sorts the keys [lo, hi) by key_less: by insertion while that stays cheap
+// (a part nearly in order, each key a few places from its own), else, once
+// the keys moved exceed 8 per key, by std::sort. (y, ord) is a strict total
+// order: the same sequence either way.
+inline void sort_nearly_sorted(Sweep_key* lo, Sweep_key* hi) {
+  const auto n = static_cast<std::size_t>(hi - lo);
+  if (n < 2) return;
+  std::size_t budget = 8 * n;
+  for (Sweep_key* k = lo + 1; k != hi; ++k) {
+    const Sweep_key v = *k;
+    Sweep_key* m = k;
+    for (; m != lo && key_less(v, *(m - 1)); --m) *m = *(m - 1);
+    *m = v;
+    const auto moved = static_cast<std::size_t>(k - m);
+    if (moved > budget) {
+      std::sort(lo, hi, [](const Sweep_key& a, const Sweep_key& b) { return key_less(a, b); });
+      return;
+    }
+    budget -= moved;
+  }
+}
+
 // Merges the sorted parts v[0, mid) and v[mid, n) (what std::inplace_merge
 // does, without its temporary buffer each sweep): the new part is copied to buf
 // (it only grows) and merged from the back, so the old part moves only above
@@ -92,11 +114,15 @@ inline void merge_sorted_parts(Sweep_key* v, std::size_t mid, std::size_t n, std
   Sweep_key* out = v + n;
   Sweep_key* a = v + mid;          // the old part's unmerged end
   const Sweep_key* e = b + n_new;  // the new part's
+  // (Each new key from the greatest down: the old keys above it move up, then it.)
   while (e != b) {
-    if (a != v && key_less(*(e - 1), *(a - 1)))
-      *--out = *--a;
-    else
-      *--out = *--e;
+    const Sweep_key k = *--e;
+    while (a != v && key_less(k, *(a - 1))) *--out = *--a;
+    *--out = k;
+    if (a == v) {  // the new keys left go below it (out - a == e - b)
+      std::copy(b, e, v);
+      return;
+    }
   }
 }
 
