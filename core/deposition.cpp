@@ -241,7 +241,7 @@ class Engine final : public Engine_base {
   // its own move), so each of them is still unstable and present at its turn
   // (docs/model.md, "The sweep's movers"). Disks
   // activated since the last sweep sit at the end: the old part is nearly in
-  // order (disks move by at most delta), so it gets an insertion sort; the new
+  // order (disks move by at most delta), so it gets engine::insertion_sort; the new
   // part, nearly in order too (activated in the sweep's order), gets
   // engine::sort_nearly_sorted; then the two are merged. The keys are sorted, not the ids, so
   // the comparisons read contiguous keys instead of the heights of scattered
@@ -272,12 +272,7 @@ class Engine final : public Engine_base {
     const std::size_t kept_sorted = kept;
     scan(sorted_, n_active);
     visit_.resize(kept);  // (smaller: keys stays valid)
-    for (std::size_t k = 1; k < kept_sorted; ++k) {
-      const Sweep_key v = keys[k];
-      std::size_t m = k;
-      for (; m > 0 && key_less(v, keys[m - 1]); --m) keys[m] = keys[m - 1];
-      keys[m] = v;
-    }
+    engine::insertion_sort(keys, keys + kept_sorted);
     if (kept_sorted < kept) {
       engine::sort_nearly_sorted(keys + kept_sorted, keys + kept);
       engine::merge_sorted_parts(visit_.data(), kept_sorted, visit_.size(), merge_buf_);

@@ -78,20 +78,30 @@ struct Growing_buffer {
   [[gnu::noinline]] void grow(std::size_t m) { buf.resize(std::max<std::size_t>({m, 2 * buf.size(), 64})); }
 };
 
-// Sorts the keys [lo, hi) by key_less: by insertion while that stays cheap
-// (a part nearly in order, each key a few places from its own), else, once
-// the keys moved exceed 8 per key, by std::sort. (y, ord) is a strict total
-// order: the same sequence either way.
+// Inserts *k into its place in the sorted keys [lo, k); returns how many keys
+// it moved over.
+inline std::size_t insert_sorted(Sweep_key* lo, Sweep_key* k) {
+  const Sweep_key v = *k;
+  Sweep_key* m = k;
+  for (; m != lo && key_less(v, *(m - 1)); --m) *m = *(m - 1);
+  *m = v;
+  return static_cast<std::size_t>(k - m);
+}
+// Sorts the keys [lo, hi) by key_less, by insertion (a part known to be nearly
+// in order: each key a few places from its own).
+inline void insertion_sort(Sweep_key* lo, Sweep_key* hi) {
+  if (hi - lo < 2) return;
+  for (Sweep_key* k = lo + 1; k != hi; ++k) insert_sorted(lo, k);
+}
+// The same for a part that is only likely to be nearly in order: by insertion
+// while that stays cheap, else, once the keys moved exceed 8 per key, by
+// std::sort. (y, ord) is a strict total order: the same sequence either way.
 inline void sort_nearly_sorted(Sweep_key* lo, Sweep_key* hi) {
   const auto n = static_cast<std::size_t>(hi - lo);
   if (n < 2) return;
   std::size_t budget = 8 * n;
   for (Sweep_key* k = lo + 1; k != hi; ++k) {
-    const Sweep_key v = *k;
-    Sweep_key* m = k;
-    for (; m != lo && key_less(v, *(m - 1)); --m) *m = *(m - 1);
-    *m = v;
-    const auto moved = static_cast<std::size_t>(k - m);
+    const std::size_t moved = insert_sorted(lo, k);
     if (moved > budget) {
       std::sort(lo, hi, [](const Sweep_key& a, const Sweep_key& b) { return key_less(a, b); });
       return;
