@@ -5,7 +5,9 @@
     /usr/bin/python3 scripts/dev/discharge-split.py --perf SRCLINES core/deposition.cpp
 
 CALLGRIND_OUT: `valgrind --tool=callgrind --dump-instr=no` of a `silo discharge` built with
-`-g` (the same code: `-g` does not change an instruction). MOVES: the run's "moves" (its JSON).
+`-g` (the same code: `-g` does not change an instruction), annotated while the source tree is
+still the one built (callgrind_annotate reads the files as they are now, by line). MOVES: the
+run's "moves" (its JSON).
 Prints instructions per move by part (docs/performance.md, "Why the discharge targets are out of
 reach"). The rule tests are counted low: only code that is nothing but the model's tests (the
 roll rule's headers, the geometry's predicates and constructions, and the fall's own search in
@@ -22,6 +24,11 @@ import sys
 
 RULE_FILES = ("core/engine/roll.h", "core/engine/turn.h", "core/engine/walls.h", "core/container.h",
               "geometry/predicates.h", "geometry/equilibrium.h", "geometry/motion.h", "bits/std_abs.h")
+ENGINE_FILES = ("deposition.cpp", "near_lists.h", "cell_grid.h", "types.h", "slot_pool.h", "certificates.h",
+                "member_test.h", "free_fall_group.h", "wake_queue.h", "packing.h", "index_view.h", "policies.h",
+                "stl_vector.h", "stl_algo.h", "stl_algobase.h", "stl_iterator.h", "span", "move.h")
+# The fall's own search in core/deposition.cpp: from its first line to its displacement.
+FALL_FIRST, FALL_END = "bool fall_step(int i)", "displace(i, xi, y_new"
 
 
 def annotate(path):
@@ -34,15 +41,10 @@ def count(field):
     return int(field) if field.isdigit() else 0
 
 
-ENGINE_FILES = ("deposition.cpp", "near_lists.h", "cell_grid.h", "types.h", "slot_pool.h", "certificates.h",
-                "member_test.h", "free_fall_group.h", "wake_queue.h", "packing.h", "index_view.h", "policies.h",
-                "stl_vector.h", "stl_algo.h", "stl_algobase.h", "stl_iterator.h", "span", "move.h")
-
-
 def perf_split(srclines, source):
     code = open(source).read().splitlines()
-    first = next(n for n, c in enumerate(code, 1) if "bool fall_step(int i)" in c)
-    last = next(n for n, c in enumerate(code, 1) if n > first and "displace(i, xi, y_new" in c)
+    first = next(n for n, c in enumerate(code, 1) if FALL_FIRST in c)
+    last = next(n for n, c in enumerate(code, 1) if n > first and FALL_END in c)
     rule = rest = other = 0.0
     for line in open(srclines):
         fields = line.split(None, 1)
@@ -120,7 +122,7 @@ def main():
         h = head.match(code)
         if h:
             fn = h.group(1)
-        if fn == "fall_step" and "displace(i, xi, y_new" in code:
+        if fn == "fall_step" and FALL_END in code:
             fn = "fall_step_end"
         if code.lstrip().startswith("=>"):
             continue  # a call's inclusive count: the callee's lines are counted where they are
